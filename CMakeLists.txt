@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.20)
+project(cellpotts VERSION 0.1.0
+        DESCRIPTION "3D cellular Potts model of migrating cells, and trajectory analysis"
+        LANGUAGES CXX)
+
+# Options default to "am I the top-level project", so add_subdirectory() users get only the library.
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(CELLPOTTS_TOP_LEVEL ON)
+else()
+  set(CELLPOTTS_TOP_LEVEL OFF)
+endif()
+option(CELLPOTTS_BUILD_TESTS "Build the test suite" ${CELLPOTTS_TOP_LEVEL})
+option(CELLPOTTS_BUILD_EXAMPLES "Build the example programs" ${CELLPOTTS_TOP_LEVEL})
+option(CELLPOTTS_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${CELLPOTTS_TOP_LEVEL})
+option(CELLPOTTS_INSTALL "Generate the install target" ${CELLPOTTS_TOP_LEVEL})
+option(CELLPOTTS_NATIVE "Compile for this machine's CPU (-march=native)" OFF)
+
+if(CELLPOTTS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(CellpottsTarget)
+
+# The header-only engine: lattice, Hamiltonian terms, Metropolis sweep. Standard library only.
+add_library(cellpotts_core INTERFACE)
+add_library(cellpotts::core ALIAS cellpotts_core)
+set_target_properties(cellpotts_core PROPERTIES EXPORT_NAME core)
+target_include_directories(cellpotts_core INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(cellpotts_core INTERFACE cxx_std_20)
+
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/cellpotts/version.hpp @ONLY)
+
+# The compiled library: logging, I/O and everything that needs outside packages.
+add_subdirectory(lib)
+
+if(CELLPOTTS_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(CELLPOTTS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CELLPOTTS_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+if(CELLPOTTS_INSTALL)
+  include(CellpottsInstall)
+endif()

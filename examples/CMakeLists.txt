@@ -1,0 +1,5 @@
+foreach(example 010-single-cell 020-custom-term)
+  add_executable(${example} ${example}.cpp)
+  cellpotts_configure_target(${example})
+  target_link_libraries(${example} PRIVATE cellpotts::cellpotts)
+endforeach()

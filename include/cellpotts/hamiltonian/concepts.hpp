@@ -1,0 +1,45 @@
+// Every extension point of the Hamiltonian, in one place.
+//
+// A term is any type with `delta(lattice, attempt) -> double`: the energy change of one
+// copy attempt, evaluated *before* the copy. Everything else is optional and detected:
+//   total(lattice) -> double       the term is conservative; tests check ΔE = E(after) − E(before)
+//   allowed(lattice, attempt) -> bool   a hard constraint: false vetoes the copy outright
+//   after_copy(lattice, attempt)   incremental state of the term, called after an accepted copy
+//   after_sweep(lattice)           called once at the end of every MCS
+// A term that reads a field (F-actin, a chemoattractant) holds a pointer to it; the field
+// must outlive the term, and the driver decides when the field is updated (see docs/extending.md).
+#pragma once
+
+#include <concepts>
+
+#include "cellpotts/hamiltonian/copy_attempt.hpp"
+
+namespace cellpotts {
+
+template <class Lattice>
+using attempt_of = copy_attempt<typename Lattice::label_type>;
+
+template <class T, class Lattice>
+concept EnergyTerm = requires(const T& term, const Lattice& lat, const attempt_of<Lattice>& a) {
+  { term.delta(lat, a) } -> std::convertible_to<double>;
+};
+
+template <class T, class Lattice>
+concept ConservativeTerm = EnergyTerm<T, Lattice> && requires(const T& term, const Lattice& lat) {
+  { term.total(lat) } -> std::convertible_to<double>;
+};
+
+template <class T, class Lattice>
+concept HardConstraint = requires(const T& term, const Lattice& lat, const attempt_of<Lattice>& a) {
+  { term.allowed(lat, a) } -> std::convertible_to<bool>;
+};
+
+template <class T, class Lattice>
+concept CopyListener = requires(T& term, const Lattice& lat, const attempt_of<Lattice>& a) {
+  term.after_copy(lat, a);
+};
+
+template <class T, class Lattice>
+concept SweepListener = requires(T& term, const Lattice& lat) { term.after_sweep(lat); };
+
+}  // namespace cellpotts

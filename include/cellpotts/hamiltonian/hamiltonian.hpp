@@ -1,0 +1,79 @@
+// Static composition of Hamiltonian terms: hamiltonian<A, B, C> sums their ΔE with a fold,
+// so the compiler sees every term's code at the call site (no virtual call per attempt).
+#pragma once
+
+#include <cstddef>
+#include <tuple>
+#include <utility>
+
+#include "cellpotts/hamiltonian/concepts.hpp"
+
+namespace cellpotts {
+
+template <class... Terms>
+class hamiltonian {
+ public:
+  hamiltonian() = default;
+  explicit hamiltonian(Terms... terms) : terms_(std::move(terms)...) {}
+
+  template <class Lattice>
+  [[nodiscard]] double delta(const Lattice& lat, const attempt_of<Lattice>& a) const {
+    static_assert((EnergyTerm<Terms, Lattice> && ...), "every term needs delta(lattice, attempt)");
+    return std::apply([&](const auto&... t) { return (0.0 + ... + static_cast<double>(t.delta(lat, a))); },
+                      terms_);
+  }
+
+  /// Sum of the totals of the conservative terms (non-conservative ones have none).
+  template <class Lattice>
+  [[nodiscard]] double total(const Lattice& lat) const {
+    return std::apply([&](const auto&... t) { return (0.0 + ... + total_of(t, lat)); }, terms_);
+  }
+
+  template <class Lattice>
+  [[nodiscard]] bool allowed(const Lattice& lat, const attempt_of<Lattice>& a) const {
+    return std::apply([&](const auto&... t) { return (true && ... && allowed_by(t, lat, a)); }, terms_);
+  }
+
+  template <class Lattice>
+  void after_copy(const Lattice& lat, const attempt_of<Lattice>& a) {
+    std::apply([&](auto&... t) {
+      ([&] { if constexpr (CopyListener<Terms, Lattice>) t.after_copy(lat, a); }(), ...);
+    }, terms_);
+  }
+
+  template <class Lattice>
+  void after_sweep(const Lattice& lat) {
+    std::apply([&](auto&... t) {
+      ([&] { if constexpr (SweepListener<Terms, Lattice>) t.after_sweep(lat); }(), ...);
+    }, terms_);
+  }
+
+  /// True when some term can veto a copy (lets the sweep skip the check entirely).
+  template <class Lattice>
+  static constexpr bool has_constraints = (HardConstraint<Terms, Lattice> || ...);
+
+  template <std::size_t I>
+  [[nodiscard]] auto& term() noexcept { return std::get<I>(terms_); }
+  template <std::size_t I>
+  [[nodiscard]] const auto& term() const noexcept { return std::get<I>(terms_); }
+  template <class T>
+  [[nodiscard]] T& term() noexcept { return std::get<T>(terms_); }
+  template <class T>
+  [[nodiscard]] const T& term() const noexcept { return std::get<T>(terms_); }
+
+ private:
+  template <class T, class Lattice>
+  static double total_of(const T& t, const Lattice& lat) {
+    if constexpr (ConservativeTerm<T, Lattice>) return static_cast<double>(t.total(lat));
+    else return 0.0;
+  }
+  template <class T, class Lattice>
+  static bool allowed_by(const T& t, const Lattice& lat, const attempt_of<Lattice>& a) {
+    if constexpr (HardConstraint<T, Lattice>) return t.allowed(lat, a);
+    else return true;
+  }
+
+  std::tuple<Terms...> terms_;
+};
+
+}  // namespace cellpotts

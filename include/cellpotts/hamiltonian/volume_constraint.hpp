@@ -1,0 +1,69 @@
+// Volume constraint per compartment: E = Σ_labels λ (V − V_target)².
+//
+// ΔE of a copy (CC3D's VolumePlugin): the gaining label changes by λ(1 + 2(V − V_t)), the
+// losing one by λ(1 − 2(V − V_t)). Labels without a constraint (medium, walls) have λ = 0.
+// Targets may change during a run (lamellipodium creation moves volume between targets).
+#pragma once
+
+#include <cstddef>
+#include <stdexcept>
+#include <vector>
+
+#include "cellpotts/hamiltonian/copy_attempt.hpp"
+
+namespace cellpotts {
+
+class volume_constraint {
+ public:
+  struct parameters {
+    double lambda = 0.0;
+    double target = 0.0;
+  };
+
+  /// Constrains label `l` (any label type converts) to `target` with strength `lambda`.
+  void set(std::size_t label, double lambda, double target) {
+    if (lambda < 0.0) throw std::invalid_argument("volume_constraint: lambda must be >= 0");
+    if (label >= params_.size()) params_.resize(label + 1);
+    params_[label] = {lambda, target};
+  }
+  void set_target(std::size_t label, double target) { at(label).target = target; }
+  [[nodiscard]] double target(std::size_t label) const noexcept {
+    return label < params_.size() ? params_[label].target : 0.0;
+  }
+  [[nodiscard]] double lambda(std::size_t label) const noexcept {
+    return label < params_.size() ? params_[label].lambda : 0.0;
+  }
+
+  template <class Lattice>
+  [[nodiscard]] double delta(const Lattice& lat, const copy_attempt<typename Lattice::label_type>& a) const noexcept {
+    double e = 0.0;
+    if (a.new_label < params_.size()) {
+      const parameters& p = params_[a.new_label];
+      e += p.lambda * (1.0 + 2.0 * (static_cast<double>(lat.volume(a.new_label)) - p.target));
+    }
+    if (a.old_label < params_.size()) {
+      const parameters& p = params_[a.old_label];
+      e += p.lambda * (1.0 - 2.0 * (static_cast<double>(lat.volume(a.old_label)) - p.target));
+    }
+    return e;
+  }
+
+  template <class Lattice>
+  [[nodiscard]] double total(const Lattice& lat) const {
+    double e = 0.0;
+    for (std::size_t l = 0; l < params_.size(); ++l) {
+      const double dv = static_cast<double>(lat.volume(static_cast<typename Lattice::label_type>(l))) - params_[l].target;
+      e += params_[l].lambda * dv * dv;
+    }
+    return e;
+  }
+
+ private:
+  parameters& at(std::size_t label) {
+    if (label >= params_.size()) throw std::out_of_range("volume_constraint: label has no constraint");
+    return params_[label];
+  }
+  std::vector<parameters> params_;
+};
+
+}  // namespace cellpotts

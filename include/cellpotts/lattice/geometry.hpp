@@ -1,0 +1,129 @@
+// Lattice geometry: extents, a boundary policy per axis, and the padded storage layout.
+//
+// Sites are stored with a halo of `stencil_reach` sites on every side, so that every
+// neighbour of a real site up to order 4 is `site + linear offset`, with no branch. Halo
+// sites of a periodic axis mirror the real site they wrap onto; halo sites of a bounded axis
+// hold the reserved `outside` label (its interface energy is zero, it is frozen).
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+#include "cellpotts/lattice/stencil.hpp"
+
+namespace cellpotts {
+
+enum class boundary : std::uint8_t { periodic, bounded };
+
+/// Index of a site in the padded storage (real sites and halo sites alike).
+using site_index = std::uint32_t;
+
+template <std::size_t Dim>
+using coord = std::array<int, Dim>;
+
+template <std::size_t Dim>
+class geometry {
+ public:
+  static constexpr int halo = stencil_reach;
+
+  geometry() = default;
+  geometry(const coord<Dim>& extent, const std::array<boundary, Dim>& bc)
+      : extent_(extent), bc_(bc) {
+    std::uint64_t storage = 1, real = 1;
+    for (std::size_t a = 0; a < Dim; ++a) {
+      if (extent[a] < 1) throw std::invalid_argument("lattice extent must be >= 1 on every axis");
+      if (bc[a] == boundary::periodic && extent[a] < 2 * halo)
+        throw std::invalid_argument("a periodic axis needs an extent >= " +
+                                    std::to_string(2 * halo));
+      padded_[a] = extent[a] + 2 * halo;
+      storage *= static_cast<std::uint64_t>(padded_[a]);
+      real *= static_cast<std::uint64_t>(extent[a]);
+    }
+    if (storage >= (std::uint64_t{1} << 31)) throw std::invalid_argument("lattice too large");
+    // Row-major with axis 0 fastest: stride[0] = 1.
+    stride_[0] = 1;
+    for (std::size_t a = 1; a < Dim; ++a) stride_[a] = stride_[a - 1] * padded_[a - 1];
+    storage_size_ = static_cast<std::size_t>(storage);
+    site_count_ = static_cast<std::size_t>(real);
+  }
+
+  [[nodiscard]] const coord<Dim>& extent() const noexcept { return extent_; }
+  [[nodiscard]] int extent(std::size_t axis) const noexcept { return extent_[axis]; }
+  [[nodiscard]] boundary boundary_of(std::size_t axis) const noexcept { return bc_[axis]; }
+  [[nodiscard]] const std::array<boundary, Dim>& boundaries() const noexcept { return bc_; }
+  [[nodiscard]] bool periodic(std::size_t axis) const noexcept {
+    return bc_[axis] == boundary::periodic;
+  }
+  /// Number of real sites (Lx·Ly·Lz): the number of copy attempts in one MCS.
+  [[nodiscard]] std::size_t site_count() const noexcept { return site_count_; }
+  [[nodiscard]] std::size_t storage_size() const noexcept { return storage_size_; }
+
+  /// Storage index of a coordinate in [-halo, extent + halo) on every axis.
+  [[nodiscard]] site_index index(const coord<Dim>& c) const noexcept {
+    std::int64_t i = 0;
+    for (std::size_t a = 0; a < Dim; ++a) i += static_cast<std::int64_t>(c[a] + halo) * stride_[a];
+    return static_cast<site_index>(i);
+  }
+
+  /// Coordinate of a storage index (halo sites give coordinates outside [0, extent)).
+  [[nodiscard]] coord<Dim> coordinate(site_index s) const noexcept {
+    coord<Dim> c{};
+    std::uint32_t rest = s;
+    for (std::size_t a = 0; a < Dim; ++a) {
+      c[a] = static_cast<int>(rest % static_cast<std::uint32_t>(padded_[a])) - halo;
+      rest /= static_cast<std::uint32_t>(padded_[a]);
+    }
+    return c;
+  }
+
+  /// Storage index of the k-th real site, k in [0, site_count()), axis 0 fastest.
+  [[nodiscard]] site_index real_site(std::size_t k) const noexcept {
+    coord<Dim> c{};
+    for (std::size_t a = 0; a < Dim; ++a) {
+      c[a] = static_cast<int>(k % static_cast<std::size_t>(extent_[a]));
+      k /= static_cast<std::size_t>(extent_[a]);
+    }
+    return index(c);
+  }
+
+  [[nodiscard]] bool inside(const coord<Dim>& c) const noexcept {
+    for (std::size_t a = 0; a < Dim; ++a)
+      if (c[a] < 0 || c[a] >= extent_[a]) return false;
+    return true;
+  }
+
+  /// Wraps periodic axes into [0, extent); bounded axes are left as they are.
+  [[nodiscard]] coord<Dim> wrap(coord<Dim> c) const noexcept {
+    for (std::size_t a = 0; a < Dim; ++a)
+      if (periodic(a)) c[a] = ((c[a] % extent_[a]) + extent_[a]) % extent_[a];
+    return c;
+  }
+
+  [[nodiscard]] std::int64_t linear_offset(const offset<Dim>& o) const noexcept {
+    std::int64_t d = 0;
+    for (std::size_t a = 0; a < Dim; ++a) d += static_cast<std::int64_t>(o[a]) * stride_[a];
+    return d;
+  }
+
+  /// Linear offsets of a stencil in this layout, in the stencil's order.
+  template <std::size_t N>
+  [[nodiscard]] std::array<std::int32_t, N> linear_offsets(
+      const std::array<offset<Dim>, N>& st) const noexcept {
+    std::array<std::int32_t, N> out{};
+    for (std::size_t k = 0; k < N; ++k) out[k] = static_cast<std::int32_t>(linear_offset(st[k]));
+    return out;
+  }
+
+ private:
+  coord<Dim> extent_{};
+  coord<Dim> padded_{};
+  std::array<std::int64_t, Dim> stride_{};
+  std::array<boundary, Dim> bc_{};
+  std::size_t storage_size_ = 0;
+  std::size_t site_count_ = 0;
+};
+
+}  // namespace cellpotts

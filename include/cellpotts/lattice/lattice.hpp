@@ -1,0 +1,309 @@
+// The Potts lattice: a label per site, the registry of cell types and compartments, and the
+// invariants every copy must keep (compartment volumes, unwrapped centres of mass and,
+// when asked for, the set of sites that can change).
+//
+// A *label* names one compartment of one cell, or a piece of the environment (medium,
+// substrate, lid). Two sites are "the same" for the Hamiltonian exactly when their labels
+// are equal. Each label knows its cell id and its compartment type; the compartments of one
+// cell (same cell id, cell id != environment) form a cluster.
+//
+// Centres of mass are unwrapped: every site carries, per periodic axis, the number of whole
+// periods its owner is displaced by. A copied site takes the image nearest to its source, so
+// a compartment stays continuous as it crosses periodic edges any number of times. The sums
+// are exact integers; the centre of mass is their quotient by the volume.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <concepts>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "cellpotts/lattice/geometry.hpp"
+#include "cellpotts/lattice/index_set.hpp"
+#include "cellpotts/lattice/stencil.hpp"
+
+namespace cellpotts {
+
+/// A cell. `environment` owns medium, outside and frozen walls; it never forms a cluster.
+enum class cell_id : std::uint32_t {};
+inline constexpr cell_id environment{0};
+
+/// A compartment type (medium, substrate, cytoplasm, …): what the J tables are indexed by.
+enum class type_id : std::uint8_t {};
+inline constexpr type_id medium_type{0};
+/// Reserved type of the halo beyond a bounded axis: frozen, zero interface energy.
+inline constexpr type_id outside_type{1};
+
+[[nodiscard]] constexpr std::size_t index_of(type_id t) noexcept { return static_cast<std::size_t>(t); }
+[[nodiscard]] constexpr std::uint32_t index_of(cell_id c) noexcept { return static_cast<std::uint32_t>(c); }
+
+struct label_info {
+  cell_id cell;
+  type_id type;
+  bool frozen;
+};
+
+template <std::size_t Dim>
+struct compartment_stats {
+  std::int64_t volume = 0;
+  std::array<std::int64_t, Dim> sum{};  ///< sum of unwrapped coordinates
+  friend bool operator==(const compartment_stats&, const compartment_stats&) = default;
+};
+
+template <std::size_t Dim, std::unsigned_integral Label = std::uint16_t>
+class lattice {
+ public:
+  using label_type = Label;
+  using image_type = std::array<std::int16_t, Dim>;
+  static constexpr std::size_t dimension = Dim;
+  static constexpr Label medium = 0;
+  static constexpr Label outside = 1;
+
+  explicit lattice(const geometry<Dim>& geo) : geo_(geo) {
+    for (std::size_t a = 0; a < Dim; ++a)
+      if (geo.periodic(a) && geo.extent(a) < 2 * stencil_reach + 1)
+        throw std::invalid_argument("a periodic axis of a lattice needs an extent >= 5");
+    types_.push_back({"medium", false});
+    types_.push_back({"outside", true});
+    info_.push_back({environment, medium_type, false});
+    info_.push_back({environment, outside_type, true});
+    stats_.resize(2);
+    labels_.assign(geo.storage_size(), outside);
+    image_.assign(geo.storage_size(), image_type{});
+    canonical_.resize(geo.storage_size());
+    for (site_index s = 0; s < geo.storage_size(); ++s) {
+      const coord<Dim> c = geo.coordinate(s);
+      const coord<Dim> w = geo.wrap(c);
+      canonical_[s] = geo.inside(w) ? geo.index(w) : s;
+    }
+    for_each_site([&](site_index s) { write(s, medium); });
+    stats_[medium].volume = static_cast<std::int64_t>(geo.site_count());
+    for_each_site([&](site_index s) {
+      const coord<Dim> c = geo_.coordinate(s);
+      for (std::size_t a = 0; a < Dim; ++a) stats_[medium].sum[a] += c[a];
+    });
+  }
+
+  // ----- registry --------------------------------------------------------------------
+  type_id add_type(std::string name, bool frozen = false) {
+    if (types_.size() >= 255) throw std::length_error("too many cell types");
+    types_.push_back({std::move(name), frozen});
+    return type_id(static_cast<std::uint8_t>(types_.size() - 1));
+  }
+  [[nodiscard]] std::size_t type_count() const noexcept { return types_.size(); }
+  [[nodiscard]] const std::string& type_name(type_id t) const { return types_.at(index_of(t)).name; }
+  [[nodiscard]] bool type_frozen(type_id t) const { return types_.at(index_of(t)).frozen; }
+
+  cell_id new_cell() noexcept { return cell_id(++last_cell_); }
+
+  /// A new label: compartment `type` of `cell` (or, with `environment`, a piece of the
+  /// surroundings such as a frozen wall). Frozen-ness follows the type.
+  Label add_compartment(cell_id cell, type_id type) {
+    if (index_of(type) >= types_.size() || type == outside_type)
+      throw std::invalid_argument("add_compartment: unknown or reserved type");
+    if (info_.size() > std::numeric_limits<Label>::max())
+      throw std::length_error("add_compartment: label type too small for this many compartments");
+    info_.push_back({cell, type, types_[index_of(type)].frozen});
+    stats_.emplace_back();
+    return static_cast<Label>(info_.size() - 1);
+  }
+  [[nodiscard]] std::size_t label_count() const noexcept { return info_.size(); }
+  [[nodiscard]] const label_info& info(Label l) const noexcept { return info_[l]; }
+  /// Contiguous per-label records, for hot loops.
+  [[nodiscard]] const label_info* info_data() const noexcept { return info_.data(); }
+  [[nodiscard]] bool frozen(Label l) const noexcept { return info_[l].frozen; }
+  [[nodiscard]] cell_id cell_of(Label l) const noexcept { return info_[l].cell; }
+  [[nodiscard]] type_id type_of(Label l) const noexcept { return info_[l].type; }
+  /// True when a and b are different compartments of one cell (the internal J applies).
+  [[nodiscard]] bool same_cluster(Label a, Label b) const noexcept {
+    return info_[a].cell == info_[b].cell && info_[a].cell != environment;
+  }
+
+  // ----- geometry and sites ----------------------------------------------------------
+  [[nodiscard]] const geometry<Dim>& geo() const noexcept { return geo_; }
+  [[nodiscard]] std::size_t site_count() const noexcept { return geo_.site_count(); }
+  [[nodiscard]] site_index index(const coord<Dim>& c) const noexcept { return geo_.index(c); }
+  [[nodiscard]] coord<Dim> coordinate(site_index s) const noexcept { return geo_.coordinate(s); }
+  /// The real site a (possibly halo) storage index stands for; halo beyond a bounded axis
+  /// maps to itself and holds `outside`.
+  [[nodiscard]] site_index canonical(site_index s) const noexcept { return canonical_[s]; }
+  [[nodiscard]] Label operator[](site_index s) const noexcept { return labels_[s]; }
+  [[nodiscard]] Label at(const coord<Dim>& c) const noexcept { return labels_[geo_.index(c)]; }
+  /// The padded label array (halo included), for hot loops.
+  [[nodiscard]] const Label* data() const noexcept { return labels_.data(); }
+  [[nodiscard]] const image_type& image(site_index s) const noexcept { return image_[s]; }
+
+  /// Unwrapped coordinate of a real site.
+  [[nodiscard]] std::array<std::int64_t, Dim> unwrapped(site_index s) const noexcept {
+    const coord<Dim> c = geo_.coordinate(s);
+    std::array<std::int64_t, Dim> u{};
+    for (std::size_t a = 0; a < Dim; ++a)
+      u[a] = c[a] + static_cast<std::int64_t>(geo_.extent(a)) * image_[s][a];
+    return u;
+  }
+
+  /// Calls f(site) for every real site, axis 0 fastest.
+  template <class F>
+  void for_each_site(F&& f) const {
+    for (std::size_t k = 0; k < geo_.site_count(); ++k) f(geo_.real_site(k));
+  }
+
+  // ----- invariants ------------------------------------------------------------------
+  [[nodiscard]] const compartment_stats<Dim>& stats(Label l) const noexcept { return stats_[l]; }
+  [[nodiscard]] std::int64_t volume(Label l) const noexcept { return stats_[l].volume; }
+
+  /// Unwrapped centre of mass of one label (NaN-free: an empty label gives the origin).
+  [[nodiscard]] std::array<double, Dim> center_of_mass(Label l) const noexcept {
+    return center_of_mass(std::span<const Label>(&l, 1));
+  }
+  /// Unwrapped centre of mass of a union of labels (e.g. cytoplasm + nucleus).
+  [[nodiscard]] std::array<double, Dim> center_of_mass(std::span<const Label> ls) const noexcept {
+    std::array<double, Dim> com{};
+    std::int64_t v = 0;
+    std::array<std::int64_t, Dim> sum{};
+    for (Label l : ls) {
+      v += stats_[l].volume;
+      for (std::size_t a = 0; a < Dim; ++a) sum[a] += stats_[l].sum[a];
+    }
+    if (v == 0) return com;
+    for (std::size_t a = 0; a < Dim; ++a) com[a] = static_cast<double>(sum[a]) / static_cast<double>(v);
+    return com;
+  }
+
+  /// Paints label `l` onto real site `s` (set-up and model rules such as conversions).
+  /// The site takes the periodic image nearest to l's current centre of mass.
+  void set_label(site_index s, Label l) {
+    if (l == outside || l >= info_.size()) throw std::invalid_argument("set_label: bad label");
+    const Label old = labels_[s];
+    if (old == l) return;
+    image_type img{};
+    if (stats_[l].volume > 0) {
+      const auto com = center_of_mass(l);
+      std::array<std::int64_t, Dim> near{};
+      for (std::size_t a = 0; a < Dim; ++a) near[a] = static_cast<std::int64_t>(com[a] >= 0 ? com[a] + 0.5 : com[a] - 0.5);
+      img = nearest_image(s, near);
+    }
+    move_site(s, old, l, img);
+  }
+
+  /// Copies the label of real site `source` onto its neighbour, real site `target`
+  /// (the Potts copy). The target takes the image nearest to the source's.
+  void copy(site_index source, site_index target) {
+    move_site(target, labels_[target], labels_[source], nearest_image(target, unwrapped(source)));
+  }
+
+  // ----- the set of sites that can change ----------------------------------------------
+  /// Starts tracking the sites from which a copy along `copy_order`'s stencil can change
+  /// the lattice: not frozen, with a neighbour that is inside, not frozen, and differently
+  /// labelled. Every later copy keeps the set exact.
+  void track_boundary(int copy_order) {
+    const auto st = stencil_of_order<Dim>(copy_order);
+    if (st.empty()) throw std::invalid_argument("track_boundary: order must be 1..4");
+    copy_offsets_.clear();
+    for (const auto& o : st) copy_offsets_.push_back(static_cast<std::int32_t>(geo_.linear_offset(o)));
+    boundary_ = index_set(geo_.storage_size());
+    tracking_ = true;
+    for_each_site([&](site_index s) { boundary_.assign(s, can_change(s)); });
+  }
+  [[nodiscard]] bool tracks_boundary() const noexcept { return tracking_; }
+  [[nodiscard]] const index_set& boundary_sites() const noexcept { return boundary_; }
+  [[nodiscard]] int boundary_order() const noexcept {
+    for (int k = 1; k <= max_stencil_order; ++k)
+      if (stencil_of_order<Dim>(k).size() == copy_offsets_.size()) return k;
+    return 0;
+  }
+
+  /// Reference definition of boundary membership (what the tracked set must equal).
+  [[nodiscard]] bool can_change(site_index s) const noexcept {
+    const Label l = labels_[s];
+    if (info_[l].frozen) return false;
+    for (std::int32_t d : copy_offsets_) {
+      const Label n = labels_[static_cast<site_index>(static_cast<std::int64_t>(s) + d)];
+      if (n != l && !info_[n].frozen) return true;
+    }
+    return false;
+  }
+
+ private:
+  struct type_record {
+    std::string name;
+    bool frozen;
+  };
+
+  image_type nearest_image(site_index s, const std::array<std::int64_t, Dim>& near) const noexcept {
+    const coord<Dim> c = geo_.coordinate(s);
+    image_type img{};
+    for (std::size_t a = 0; a < Dim; ++a) {
+      if (!geo_.periodic(a)) continue;
+      const std::int64_t L = geo_.extent(a);
+      const std::int64_t diff = near[a] - c[a] + L / 2;
+      const std::int64_t k = diff >= 0 ? diff / L : -((-diff + L - 1) / L);
+      img[a] = static_cast<std::int16_t>(k);
+    }
+    return img;
+  }
+
+  void move_site(site_index s, Label old_label, Label new_label, const image_type& img) {
+    const auto before = unwrapped(s);
+    auto& o = stats_[old_label];
+    --o.volume;
+    for (std::size_t a = 0; a < Dim; ++a) o.sum[a] -= before[a];
+    image_[s] = img;
+    const auto after = unwrapped(s);
+    auto& n = stats_[new_label];
+    ++n.volume;
+    for (std::size_t a = 0; a < Dim; ++a) n.sum[a] += after[a];
+    write(s, new_label);
+    if (tracking_) {
+      boundary_.assign(s, can_change(s));
+      for (std::int32_t d : copy_offsets_) {
+        const site_index nb = canonical_[static_cast<site_index>(static_cast<std::int64_t>(s) + d)];
+        if (labels_[nb] != outside) boundary_.assign(nb, can_change(nb));
+      }
+    }
+  }
+
+  /// Writes a label to a real site and to every halo copy of it.
+  void write(site_index s, Label l) {
+    labels_[s] = l;
+    const coord<Dim> c = geo_.coordinate(s);
+    std::array<std::array<int, 3>, Dim> shifts{};
+    std::array<int, Dim> count{};
+    for (std::size_t a = 0; a < Dim; ++a) {
+      shifts[a][count[a]++] = 0;
+      if (!geo_.periodic(a)) continue;
+      const int L = geo_.extent(a);
+      if (c[a] < stencil_reach) shifts[a][count[a]++] = L;
+      if (c[a] >= L - stencil_reach) shifts[a][count[a]++] = -L;
+    }
+    std::array<int, Dim> k{};
+    for (;;) {
+      std::size_t a = 0;
+      while (a < Dim && ++k[a] == count[a]) k[a++] = 0;
+      if (a == Dim) break;
+      coord<Dim> g = c;
+      for (std::size_t b = 0; b < Dim; ++b) g[b] += shifts[b][k[b]];
+      labels_[geo_.index(g)] = l;
+    }
+  }
+
+  geometry<Dim> geo_;
+  std::vector<type_record> types_;
+  std::vector<label_info> info_;
+  std::vector<compartment_stats<Dim>> stats_;
+  std::vector<Label> labels_;
+  std::vector<image_type> image_;
+  std::vector<site_index> canonical_;
+  std::uint32_t last_cell_ = 0;
+  bool tracking_ = false;
+  std::vector<std::int32_t> copy_offsets_;
+  index_set boundary_;
+};
+
+}  // namespace cellpotts

@@ -1,1 +1,35 @@
+find_package(Catch2 REQUIRED)
+find_package(Boost REQUIRED)
+include(Catch)
 
+add_executable(cellpotts_tests
+  support/main.cpp
+  core/test_random.cpp
+  lattice/test_stencil.cpp
+  lattice/test_lattice.cpp
+  hamiltonian/test_energy_conservation.cpp
+  mc/test_samplers.cpp
+  model/test_crawling_cell.cpp)
+cellpotts_configure_target(cellpotts_tests)
+target_include_directories(cellpotts_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cellpotts_tests PRIVATE cellpotts::cellpotts Catch2::Catch2 Boost::boost)
+catch_discover_tests(cellpotts_tests)
+
+# The package as a user consumes it: install to a scratch prefix, then build and run a
+# separate project that finds it with find_package(cellpotts REQUIRED).
+add_test(NAME consumer_find_package
+  COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${PROJECT_BINARY_DIR}
+    -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+set_tests_properties(consumer_find_package PROPERTIES TIMEOUT 600)
+
+if(TARGET 010-single-cell)
+  add_test(NAME example_010-single-cell COMMAND 010-single-cell --radius 8 --mcs 50)
+  add_test(NAME example_010-single-cell_rejects_bad_option COMMAND 010-single-cell --radius 8 --sampler fast)
+  set_tests_properties(example_010-single-cell_rejects_bad_option PROPERTIES WILL_FAIL TRUE)
+endif()
+if(TARGET 020-custom-term)
+  add_test(NAME example_020-custom-term COMMAND 020-custom-term)
+endif()

@@ -1,0 +1,127 @@
+// For every conservative term and for their sum: ΔE predicted before a copy equals
+// E(after) − E(before) computed by brute force, over >= 10^4 random copies per lattice, on
+// random lattices with several cells and compartments, periodic and bounded axes, every
+// stencil order, in 2D and 3D.
+#include <cmath>
+#include <string>
+
+#include "cellpotts/hamiltonian/hamiltonian.hpp"
+#include "support/catch.hpp"
+#include "support/invariants.hpp"
+#include "support/random_system.hpp"
+
+namespace cp = cellpotts;
+using cp::boundary;
+
+namespace {
+
+constexpr int copies_per_lattice = 10000;
+
+template <std::size_t Dim, int Order>
+void check_conservation(const cp::coord<Dim>& extent, const std::array<boundary, Dim>& bc, std::uint64_t seed) {
+  cp::rng g(seed);
+  auto sys = cp::testing::make_random_system<Dim>(extent, bc, g);
+  auto& lat = sys.lat;
+  cp::hamiltonian<cp::interface_energy<Dim, Order>, cp::volume_constraint> h(
+      cp::testing::random_contact<Dim, Order>(sys, g), cp::testing::random_volume<Dim>(sys, g));
+  const auto& contact = h.template term<0>();
+  const auto& volume = h.template term<1>();
+
+  double e_contact = contact.total(lat), e_volume = volume.total(lat);
+  double worst_contact = 0, worst_volume = 0, worst_sum = 0;
+  int done = 0;
+  for (; done < copies_per_lattice; ++done) {
+    cp::copy_attempt<std::uint16_t> a{};
+    // Copies along any stencil order up to 2: the formulas hold for any pair of sites.
+    if (!cp::testing::random_attempt(lat, g, 1 + static_cast<int>(cp::uniform_below(g, 2)), a)) break;
+    const double d_contact = contact.delta(lat, a), d_volume = volume.delta(lat, a), d_sum = h.delta(lat, a);
+    lat.copy(a.source, a.target);
+    const double after_contact = contact.total(lat), after_volume = volume.total(lat);
+    const double scale = 1.0 + std::fabs(after_contact) + std::fabs(after_volume);
+    worst_contact = std::fmax(worst_contact, std::fabs(d_contact - (after_contact - e_contact)) / scale);
+    worst_volume = std::fmax(worst_volume, std::fabs(d_volume - (after_volume - e_volume)) / scale);
+    worst_sum = std::fmax(worst_sum,
+                          std::fabs(d_sum - (after_contact + after_volume - e_contact - e_volume)) / scale);
+    // Random copies alone coarsen the lattice towards one label (a voter model); repainting
+    // a random site keeps every kind of neighbourhood in play.
+    const auto s = lat.geo().real_site(cp::uniform_below(g, lat.site_count()));
+    lat.set_label(s, sys.labels[cp::uniform_below(g, sys.labels.size())]);
+    e_contact = contact.total(lat);
+    e_volume = volume.total(lat);
+  }
+  REQUIRE(done == copies_per_lattice);
+  CHECK(worst_contact < 1e-12);
+  CHECK(worst_volume < 1e-12);
+  CHECK(worst_sum < 1e-12);
+  CHECK(h.total(lat) == Approx(e_contact + e_volume).epsilon(1e-12));
+  cp::testing::require_invariants(lat);
+}
+
+template <std::size_t Dim>
+void check_all_orders(const cp::coord<Dim>& extent, const std::array<boundary, Dim>& bc, std::uint64_t seed) {
+  SECTION("order 1") { check_conservation<Dim, 1>(extent, bc, seed); }
+  SECTION("order 2") { check_conservation<Dim, 2>(extent, bc, seed + 1); }
+  SECTION("order 3") { check_conservation<Dim, 3>(extent, bc, seed + 2); }
+  SECTION("order 4") { check_conservation<Dim, 4>(extent, bc, seed + 3); }
+}
+
+}  // namespace
+
+TEST_CASE("3D: dE equals the change of the total energy", "[hamiltonian][conservation]") {
+  SECTION("periodic x, y; bounded z (the paper's lattice)") {
+    check_all_orders<3>({7, 6, 5}, {boundary::periodic, boundary::periodic, boundary::bounded}, 11);
+  }
+  SECTION("all periodic") { check_all_orders<3>({5, 6, 5}, {boundary::periodic, boundary::periodic, boundary::periodic}, 21); }
+  SECTION("all bounded") { check_all_orders<3>({6, 5, 4}, {boundary::bounded, boundary::bounded, boundary::bounded}, 31); }
+}
+
+TEST_CASE("2D: dE equals the change of the total energy", "[hamiltonian][conservation]") {
+  SECTION("periodic") { check_all_orders<2>({9, 7}, {boundary::periodic, boundary::periodic}, 41); }
+  SECTION("mixed") { check_all_orders<2>({8, 9}, {boundary::periodic, boundary::bounded}, 51); }
+  SECTION("bounded") { check_all_orders<2>({7, 8}, {boundary::bounded, boundary::bounded}, 61); }
+}
+
+TEST_CASE("interface energy: one site in medium has the analytic energy", "[hamiltonian]") {
+  // A single cell site in a periodic medium: E = (stencil size) * J(cell, medium) at every order.
+  cp::lattice<3> lat(cp::geometry<3>({7, 7, 7}, {boundary::periodic, boundary::periodic, boundary::periodic}));
+  const auto t = lat.add_type("cell");
+  const auto l = lat.add_compartment(lat.new_cell(), t);
+  lat.set_label(lat.index({3, 3, 3}), l);
+  cp::interface_energy<3, 4> e32(lat.geo(), lat.type_count());
+  cp::interface_energy<3, 1> e6(lat.geo(), lat.type_count());
+  e32.set_external(cp::medium_type, t, 2.5);
+  e6.set_external(cp::medium_type, t, 2.5);
+  CHECK(e32.total(lat) == Approx(32 * 2.5));
+  CHECK(e6.total(lat) == Approx(6 * 2.5));
+  CHECK(e32.contact_bonds(lat, l, cp::lattice<3>::medium) == 32);
+}
+
+TEST_CASE("interface energy: neighbours beyond a bounded axis contribute nothing", "[hamiltonian]") {
+  // A site at z = 0 of a bounded axis keeps the 22 offsets with dz >= 0 of its 32
+  // (the 10 with dz < 0: 1 of length² 1, 4 of 2, 4 of 3, 1 of 4).
+  cp::lattice<3> lat(cp::geometry<3>({7, 7, 7}, {boundary::periodic, boundary::periodic, boundary::bounded}));
+  const auto t = lat.add_type("cell");
+  const auto l = lat.add_compartment(lat.new_cell(), t);
+  lat.set_label(lat.index({3, 3, 0}), l);
+  cp::interface_energy<3, 4> e(lat.geo(), lat.type_count());
+  e.set_external(cp::medium_type, t, 1.0);
+  int inside = 0;
+  for (const auto& o : cp::stencil<3, 4>) inside += o[2] >= 0;
+  CHECK(inside == 22);
+  CHECK(e.total(lat) == Approx(inside));
+}
+
+TEST_CASE("volume constraint: the CC3D increments", "[hamiltonian]") {
+  cp::lattice<2> lat(cp::geometry<2>({6, 6}, {boundary::periodic, boundary::periodic}));
+  const auto t = lat.add_type("cell");
+  const auto l = lat.add_compartment(lat.new_cell(), t);
+  for (int x = 0; x < 3; ++x) lat.set_label(lat.index({x, 0}), l);
+  cp::volume_constraint v;
+  v.set(l, 10.0, 2.5);
+  // Gaining: λ(1 + 2(V − Vt)) = 10 (1 + 1) = 20; losing: λ(1 − 2(V − Vt)) = 10 (1 − 1) = 0.
+  const cp::copy_attempt<std::uint16_t> gain{lat.index({2, 0}), lat.index({3, 0}), l, cp::lattice<2>::medium};
+  const cp::copy_attempt<std::uint16_t> lose{lat.index({3, 0}), lat.index({2, 0}), cp::lattice<2>::medium, l};
+  CHECK(v.delta(lat, gain) == Approx(20.0));
+  CHECK(v.delta(lat, lose) == Approx(0.0).margin(1e-12));
+  CHECK(v.total(lat) == Approx(10.0 * 0.25));
+}

@@ -1,0 +1,105 @@
+#include <cmath>
+
+#include "cellpotts/hamiltonian/hamiltonian.hpp"
+#include "cellpotts/hamiltonian/interface_energy.hpp"
+#include "cellpotts/hamiltonian/volume_constraint.hpp"
+#include "cellpotts/lattice/lattice.hpp"
+#include "cellpotts/mc/metropolis.hpp"
+#include "support/catch.hpp"
+#include "support/drift.hpp"
+#include "support/invariants.hpp"
+#include "support/random_system.hpp"
+
+namespace cp = cellpotts;
+using cp::boundary;
+
+TEST_CASE("geometry: storage indices and coordinates round-trip", "[lattice]") {
+  cp::geometry<3> geo({5, 6, 7}, {boundary::periodic, boundary::bounded, boundary::periodic});
+  CHECK(geo.site_count() == 5 * 6 * 7);
+  CHECK(geo.storage_size() == 9 * 10 * 11);
+  for (std::size_t k = 0; k < geo.site_count(); ++k) {
+    const auto s = geo.real_site(k);
+    REQUIRE(geo.inside(geo.coordinate(s)));
+    REQUIRE(geo.index(geo.coordinate(s)) == s);
+  }
+  CHECK(geo.wrap({-1, -1, 7}) == cp::coord<3>{4, -1, 0});
+  CHECK_THROWS_AS(cp::geometry<2>({3, 8}, {boundary::periodic, boundary::bounded}), std::invalid_argument);
+  CHECK_THROWS_AS(cp::geometry<2>({0, 8}, {boundary::bounded, boundary::bounded}), std::invalid_argument);
+}
+
+TEST_CASE("lattice: painting keeps volumes, sums, halos and the boundary set exact", "[lattice]") {
+  cp::rng g(5);
+  auto sys = cp::testing::make_random_system<3>({6, 7, 5}, {boundary::periodic, boundary::periodic, boundary::bounded}, g);
+  sys.lat.track_boundary(1);
+  cp::testing::require_invariants(sys.lat);
+  for (int k = 0; k < 5000; ++k) {
+    const auto s = sys.lat.geo().real_site(cp::uniform_below(g, sys.lat.site_count()));
+    sys.lat.set_label(s, sys.labels[cp::uniform_below(g, sys.labels.size())]);
+  }
+  cp::testing::require_invariants(sys.lat);
+  CHECK_THROWS_AS(sys.lat.set_label(sys.lat.index({0, 0, 0}), cp::lattice<3>::outside), std::invalid_argument);
+}
+
+TEST_CASE("lattice: long Metropolis runs keep every invariant, every copy order", "[lattice]") {
+  for (int order = 1; order <= 4; ++order) {
+    INFO("copy order " << order);
+    cp::rng g(100 + order);
+    auto sys = cp::testing::make_random_system<3>({8, 7, 6}, {boundary::periodic, boundary::periodic, boundary::bounded}, g);
+    cp::hamiltonian<cp::interface_energy<3, 2>, cp::volume_constraint> h(cp::testing::random_contact<3, 2>(sys, g),
+                                                                         cp::testing::random_volume<3>(sys, g));
+    cp::metropolis<cp::lattice<3>, decltype(h)> mc(sys.lat, h, 50.0, order);
+    for (int t = 0; t < 200; ++t) mc.sweep(g);
+    cp::testing::require_invariants(sys.lat);
+  }
+}
+
+TEST_CASE("lattice: a cell driven across the periodic edges many times keeps a continuous centre of mass",
+          "[lattice][unwrap]") {
+  for (const auto bc : {boundary::periodic, boundary::bounded}) {
+    INFO("y axis " << (bc == boundary::periodic ? "periodic" : "bounded"));
+    cp::lattice<3> lat(cp::geometry<3>({16, 12, 8}, {boundary::periodic, bc, boundary::bounded}));
+    const auto t = lat.add_type("cell");
+    const auto cell = lat.new_cell();
+    const auto core = lat.add_compartment(cell, t), shell = lat.add_compartment(cell, lat.add_type("shell"));
+    for (int z = 1; z < 6; ++z)
+      for (int y = 3; y < 9; ++y)
+        for (int x = 12; x < 18; ++x)  // straddles the x edge from the start
+          lat.set_label(lat.index(lat.geo().wrap({x, y, z})), (x > 13 && x < 16 && y > 4 && y < 7 && z < 4) ? core : shell);
+    cp::interface_energy<3, 2> contact(lat.geo(), lat.type_count());
+    contact.set_external(cp::medium_type, t, 4.0);
+    contact.set_external(cp::medium_type, lat.type_of(shell), 3.0);
+    contact.set_internal(t, lat.type_of(shell), 1.0);
+    cp::volume_constraint volume;
+    volume.set(core, 5.0, static_cast<double>(lat.volume(core)));
+    volume.set(shell, 5.0, static_cast<double>(lat.volume(shell)));
+    cp::hamiltonian<decltype(contact), cp::volume_constraint, cp::testing::constant_drift> h(
+        contact, volume, cp::testing::constant_drift(cell, 6.0));
+    cp::metropolis<cp::lattice<3>, decltype(h)> mc(lat, h, 8.0);
+    cp::rng g(9);
+    const cp::lattice<3>::label_type both[] = {core, shell};
+    auto previous = lat.center_of_mass(both);
+    const double x0 = previous[0];
+    double largest_step = 0;
+    for (int step = 0; step < 3000; ++step) {
+      mc.sweep(g);
+      const auto now = lat.center_of_mass(both);
+      largest_step = std::fmax(largest_step, std::fabs(now[0] - previous[0]));
+      previous = now;
+    }
+    cp::testing::require_invariants(lat);
+    INFO("travelled " << previous[0] - x0 << " sites along x");
+    CHECK(previous[0] - x0 > 4 * 16);  // crossed the x edge at least four times
+    CHECK(largest_step < 2.0);         // and never jumped by a period
+    // Every site of the cell sits on the image nearest to its compartment's centre of mass.
+    for (auto l : both) {
+      const auto com = lat.center_of_mass(l);
+      double farthest = 0;
+      lat.for_each_site([&](cp::site_index s) {
+        if (lat[s] != l) return;
+        const auto u = lat.unwrapped(s);
+        farthest = std::fmax(farthest, std::fabs(static_cast<double>(u[0]) - com[0]));
+      });
+      CHECK(farthest < 8.0);
+    }
+  }
+}

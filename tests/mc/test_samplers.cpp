@@ -1,0 +1,173 @@
+// The boundary-set sampler against the uniform reference sampler.
+//
+// 1. With the lattice fixed, the number of boundary hits per MCS must be Binomial(N, |B|/N):
+//    the exact law of how many of N uniform draws land in B.
+// 2. With the real dynamics, statistics of independent replicas must agree between the two
+//    samplers: the mean number of accepted copies per MCS (sensitive to the MCS clock: a
+//    clock rescaled by |B|/N fails it), the mean volume and the mean interface area at
+//    equilibrium. Welch's t-test on replica means, each at a false-alarm rate of 1e-4
+//    (Bonferroni: 3 statistics, family rate 3e-4 for a random seed; the seeds are fixed).
+#include <boost/math/distributions/students_t.hpp>
+#include <cmath>
+#include <vector>
+
+#include "cellpotts/hamiltonian/hamiltonian.hpp"
+#include "cellpotts/hamiltonian/interface_energy.hpp"
+#include "cellpotts/hamiltonian/volume_constraint.hpp"
+#include "cellpotts/lattice/lattice.hpp"
+#include "cellpotts/mc/metropolis.hpp"
+#include "support/catch.hpp"
+
+namespace cp = cellpotts;
+using cp::boundary;
+
+namespace {
+
+struct blob_system {
+  cp::lattice<3> lat;
+  std::uint16_t core, shell;
+  cp::hamiltonian<cp::interface_energy<3, 2>, cp::volume_constraint> h;
+};
+
+blob_system make_blob() {
+  cp::lattice<3> lat(cp::geometry<3>({14, 14, 8}, {boundary::periodic, boundary::periodic, boundary::bounded}));
+  const auto wall = lat.add_type("wall", true);
+  const auto a = lat.add_type("core"), b = lat.add_type("shell");
+  const auto cell = lat.new_cell();
+  const auto core = lat.add_compartment(cell, a), shell = lat.add_compartment(cell, b);
+  const auto floor_label = lat.add_compartment(cp::environment, wall);
+  for (int y = 0; y < 14; ++y)
+    for (int x = 0; x < 14; ++x) lat.set_label(lat.index({x, y, 0}), floor_label);
+  for (int z = 1; z < 6; ++z)
+    for (int y = 4; y < 10; ++y)
+      for (int x = 4; x < 10; ++x)
+        lat.set_label(lat.index({x, y, z}), (x > 5 && x < 8 && y > 5 && y < 8 && z < 4) ? core : shell);
+  cp::interface_energy<3, 2> contact(lat.geo(), lat.type_count());
+  contact.set_external(cp::medium_type, a, 6.0);
+  contact.set_external(cp::medium_type, b, 3.0);
+  contact.set_external(wall, b, 1.0);
+  contact.set_external(wall, a, 6.0);
+  contact.set_external(cp::medium_type, wall, 3.0);
+  contact.set_internal(a, b, 2.0);
+  cp::volume_constraint volume;
+  volume.set(core, 2.0, 12.5);
+  volume.set(shell, 2.0, 150.5);
+  return {std::move(lat), core, shell, decltype(blob_system::h)(contact, volume)};
+}
+
+struct replica_means {
+  double accepted_per_mcs = 0, shell_volume = 0, shell_medium_bonds = 0;
+};
+
+template <class Sampler>
+replica_means run_replica(std::uint64_t seed) {
+  auto sys = make_blob();
+  cp::metropolis<cp::lattice<3>, decltype(sys.h), Sampler> mc(sys.lat, sys.h, 6.0);
+  cp::rng g(seed);
+  constexpr int warmup = 30, measured = 150;
+  for (int t = 0; t < warmup; ++t) mc.sweep(g);
+  replica_means m;
+  for (int t = 0; t < measured; ++t) {
+    m.accepted_per_mcs += static_cast<double>(mc.sweep(g).accepted) / measured;
+    m.shell_volume += static_cast<double>(sys.lat.volume(sys.shell)) / measured;
+    if (t % 5 == 0)
+      m.shell_medium_bonds += static_cast<double>(sys.h.term<0>().contact_bonds(sys.lat, sys.shell, 0)) / (measured / 5);
+  }
+  return m;
+}
+
+/// Two-sided p-value of Welch's t-test for equal means.
+double welch_p(const std::vector<double>& a, const std::vector<double>& b) {
+  auto mean_var = [](const std::vector<double>& v) {
+    double m = 0;
+    for (double x : v) m += x;
+    m /= static_cast<double>(v.size());
+    double s = 0;
+    for (double x : v) s += (x - m) * (x - m);
+    return std::pair{m, s / static_cast<double>(v.size() - 1)};
+  };
+  const auto [ma, va] = mean_var(a);
+  const auto [mb, vb] = mean_var(b);
+  const double na = static_cast<double>(a.size()), nb = static_cast<double>(b.size());
+  const double se2 = va / na + vb / nb;
+  const double t = (ma - mb) / std::sqrt(se2);
+  const double dof = se2 * se2 / (va * va / (na * na * (na - 1)) + vb * vb / (nb * nb * (nb - 1)));
+  boost::math::students_t dist(dof);
+  return 2.0 * boost::math::cdf(boost::math::complement(dist, std::fabs(t)));
+}
+
+}  // namespace
+
+TEST_CASE("boundary sampler: hits per MCS follow Binomial(N, |B|/N)", "[mc][sampler]") {
+  auto sys = make_blob();
+  sys.lat.track_boundary(1);
+  const double n = static_cast<double>(sys.lat.site_count());
+  const double p = static_cast<double>(sys.lat.boundary_sites().size()) / n;
+  REQUIRE(p > 0.05);
+  REQUIRE(p < 0.5);
+  cp::rng g(3);
+  constexpr int mcs = 4000;
+  double sum = 0, sum2 = 0;
+  std::uint64_t outside_hits = 0;
+  for (int t = 0; t < mcs; ++t) {
+    double hits = 0;
+    cp::boundary_sampler{}.sweep(sys.lat, g, [&](cp::site_index s) {
+      hits += 1;
+      outside_hits += !sys.lat.boundary_sites().contains(s);
+    });
+    sum += hits;
+    sum2 += hits * hits;
+  }
+  const double mean = sum / mcs, var = sum2 / mcs - mean * mean;
+  const double expected_mean = n * p, expected_var = n * p * (1 - p);
+  INFO("mean " << mean << " (expected " << expected_mean << "), variance " << var << " (expected " << expected_var << ")");
+  CHECK(outside_hits == 0);
+  CHECK(std::fabs(mean - expected_mean) < 4.5 * std::sqrt(expected_var / mcs));
+  // The sample variance of 4000 draws has a relative standard error of about sqrt(2/4000) = 2.2 %.
+  CHECK(std::fabs(var / expected_var - 1.0) < 0.1);
+}
+
+TEST_CASE("uniform sampler: every site equally likely", "[mc][sampler]") {
+  auto sys = make_blob();
+  std::vector<double> count(sys.lat.geo().storage_size(), 0.0);
+  cp::rng g(4);
+  for (int t = 0; t < 200; ++t) cp::uniform_sampler{}.sweep(sys.lat, g, [&](cp::site_index s) { count[s] += 1; });
+  // Chi-square over the real sites: mean N - 1, sd sqrt(2(N - 1)).
+  const double n = static_cast<double>(sys.lat.site_count()), expected = 200.0;
+  double chi2 = 0;
+  sys.lat.for_each_site([&](cp::site_index s) { chi2 += (count[s] - expected) * (count[s] - expected) / expected; });
+  CHECK(std::fabs(chi2 - (n - 1)) < 5 * std::sqrt(2 * (n - 1)));
+}
+
+TEST_CASE("boundary and uniform samplers give statistically indistinguishable dynamics", "[mc][sampler]") {
+  constexpr int replicas = 16;
+  std::vector<double> acc_u, acc_b, vol_u, vol_b, area_u, area_b;
+  for (int r = 0; r < replicas; ++r) {
+    const auto u = run_replica<cp::uniform_sampler>(1000 + r);
+    const auto b = run_replica<cp::boundary_sampler>(2000 + r);
+    acc_u.push_back(u.accepted_per_mcs);
+    acc_b.push_back(b.accepted_per_mcs);
+    vol_u.push_back(u.shell_volume);
+    vol_b.push_back(b.shell_volume);
+    area_u.push_back(u.shell_medium_bonds);
+    area_b.push_back(b.shell_medium_bonds);
+  }
+  INFO("accepted/MCS uniform " << acc_u[0] << ", boundary " << acc_b[0]);
+  CHECK(welch_p(acc_u, acc_b) > 1e-4);
+  CHECK(welch_p(vol_u, vol_b) > 1e-4);
+  CHECK(welch_p(area_u, area_b) > 1e-4);
+}
+
+TEST_CASE("same seed, same lattice; different seed, different lattice", "[mc][reproducibility]") {
+  auto run = [](std::uint64_t seed) {
+    auto sys = make_blob();
+    cp::metropolis<cp::lattice<3>, decltype(sys.h)> mc(sys.lat, sys.h, 6.0);
+    cp::rng g(seed);
+    for (int t = 0; t < 50; ++t) mc.sweep(g);
+    std::vector<std::uint16_t> labels;
+    sys.lat.for_each_site([&](cp::site_index s) { labels.push_back(sys.lat[s]); });
+    return labels;
+  };
+  CHECK(run(77) == run(77));
+  CHECK(run(77) != run(78));
+}

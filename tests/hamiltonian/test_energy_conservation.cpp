@@ -18,9 +18,10 @@ namespace {
 constexpr int copies_per_lattice = 10000;
 
 template <std::size_t Dim, int Order>
-void check_conservation(const cp::coord<Dim>& extent, const std::array<boundary, Dim>& bc, std::uint64_t seed) {
+void check_conservation(const cp::coord<Dim>& extent, const std::array<boundary, Dim>& bc, std::uint64_t seed,
+                        int extra_cells = 0) {
   cp::rng g(seed);
-  auto sys = cp::testing::make_random_system<Dim>(extent, bc, g);
+  auto sys = cp::testing::make_random_system<Dim>(extent, bc, g, 0.05, extra_cells);
   auto& lat = sys.lat;
   cp::hamiltonian<cp::interface_energy<Dim, Order>, cp::volume_constraint> h(
       cp::testing::random_contact<Dim, Order>(sys, g), cp::testing::random_volume<Dim>(sys, g));
@@ -73,6 +74,13 @@ TEST_CASE("3D: dE equals the change of the total energy", "[hamiltonian][conserv
   }
   SECTION("all periodic") { check_all_orders<3>({5, 6, 5}, {boundary::periodic, boundary::periodic, boundary::periodic}, 21); }
   SECTION("all bounded") { check_all_orders<3>({6, 5, 4}, {boundary::bounded, boundary::bounded, boundary::bounded}, 31); }
+}
+
+TEST_CASE("many cells: dE equals the change of the total energy beyond the dense J table", "[hamiltonian][conservation]") {
+  constexpr int extra = 140;
+  static_assert(extra > static_cast<int>(cp::interface_energy<3, 4>::max_dense_labels));
+  check_conservation<3, 4>({9, 8, 6}, {boundary::periodic, boundary::periodic, boundary::bounded}, 71, extra);
+  check_conservation<2, 4>({14, 12}, {boundary::periodic, boundary::bounded}, 72, extra);
 }
 
 TEST_CASE("2D: dE equals the change of the total energy", "[hamiltonian][conservation]") {

@@ -22,9 +22,11 @@ struct random_system {
 
 /// A lattice of `extent` with boundaries `bc`, painted at random with the labels of three
 /// cells (3, 2 and 1 compartments), a frozen wall and medium.
+/// `extra_cells` more one-compartment cells push the label count past the dense-table limit
+/// of the interface term, so that its many-cell path is exercised too.
 template <std::size_t Dim>
 random_system<Dim> make_random_system(const coord<Dim>& extent, const std::array<boundary, Dim>& bc, rng& g,
-                                      double wall_fraction = 0.05) {
+                                      double wall_fraction = 0.05, int extra_cells = 0) {
   random_system<Dim> sys{lattice<Dim>(geometry<Dim>(extent, bc)), {}, {}};
   auto& lat = sys.lat;
   const type_id wall = lat.add_type("wall", true);
@@ -34,6 +36,7 @@ random_system<Dim> make_random_system(const coord<Dim>& extent, const std::array
   std::vector<std::uint16_t> compartments = {lat.add_compartment(c1, a), lat.add_compartment(c1, b),
                                              lat.add_compartment(c1, c), lat.add_compartment(c2, a),
                                              lat.add_compartment(c2, c), lat.add_compartment(c3, b)};
+  for (int k = 0; k < extra_cells; ++k) compartments.push_back(lat.add_compartment(lat.new_cell(), k % 2 ? a : c));
   const std::uint16_t wall_label = lat.add_compartment(environment, wall);
   sys.labels = compartments;
   sys.labels.push_back(lattice<Dim>::medium);

@@ -7,7 +7,8 @@
 // ΔE of a copy (CC3D's ContactEnergy): Σ over the stencil neighbours n of the target of
 // J(new, n) − J(old, n). Each bond is counted once; sites beyond a bounded axis hold the
 // reserved `outside` label, whose J is zero, so they contribute nothing; frozen sites count.
-// Tables are stored per type pair as the hot path reads them: one row per type.
+// J is set per type pair; the hot path reads it per label pair from a dense cache (few
+// labels) or from per-type rows and the labels' cell ids (many cells).
 #pragma once
 
 #include <array>
@@ -27,6 +28,8 @@ class interface_energy {
  public:
   static constexpr auto offsets = stencil<Dim, Order>;
   static constexpr int order = Order;
+  /// Up to this many labels ΔE reads a dense label-pair table (at most 128² doubles).
+  static constexpr std::size_t max_dense_labels = 128;
 
   /// `type_count` must cover every type of the lattice (lattice::type_count()).
   interface_energy(const geometry<Dim>& geo, std::size_t type_count)
@@ -51,8 +54,20 @@ class interface_energy {
 
   template <class Lattice>
   [[nodiscard]] double delta(const Lattice& lat, const copy_attempt<typename Lattice::label_type>& a) const noexcept {
-    const label_info* info = lat.info_data();
     const auto* site = lat.data() + a.target;
+    if (lat.label_count() <= max_dense_labels) {
+      // Few labels (the paper has 6): a dense label-pair table, one load per neighbour.
+      refresh_dense(lat);
+      const double* jn = dense_.data() + a.new_label * dense_labels_;
+      const double* jo = dense_.data() + a.old_label * dense_labels_;
+      double e = 0.0;
+      for (std::int32_t d : linear_) {
+        const auto m = site[d];
+        e += jn[m] - jo[m];
+      }
+      return e;
+    }
+    const label_info* info = lat.info_data();
     const side n = side_of(info, a.new_label);
     const side o = side_of(info, a.old_label);
     double e = 0.0;
@@ -119,12 +134,29 @@ class interface_energy {
       throw std::invalid_argument("interface_energy: the outside type has no interface energy");
     table[cell(a, b)] = j;
     table[cell(b, a)] = j;
+    dense_labels_ = 0;  // stale
+  }
+
+  /// Rebuilds the label-pair table when labels were added or J changed. Labels never
+  /// change cell or type once created, so the label count is the whole key.
+  template <class Lattice>
+  void refresh_dense(const Lattice& lat) const {
+    const std::size_t n = lat.label_count();
+    if (n == dense_labels_) return;
+    dense_.resize(n * n);
+    for (std::size_t a = 0; a < n; ++a)
+      for (std::size_t b = 0; b < n; ++b)
+        dense_[a * n + b] = pair(lat, static_cast<typename Lattice::label_type>(a), static_cast<typename Lattice::label_type>(b));
+    dense_labels_ = n;
   }
 
   std::size_t types_;
   std::vector<double> external_;
   std::vector<double> internal_;
   std::array<std::int32_t, offsets.size()> linear_;
+  // Cache of J by label pair, filled on first use (a term object serves one sweep at a time).
+  mutable std::vector<double> dense_;
+  mutable std::size_t dense_labels_ = 0;
 };
 
 }  // namespace cellpotts

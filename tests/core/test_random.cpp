@@ -7,15 +7,14 @@
 namespace cp = cellpotts;
 
 TEST_CASE("rng: fixed reference values make the stream portable", "[random]") {
-  // Reference values of xoshiro256** seeded through splitmix64(0): recorded once, checked
-  // forever, so that a change of the generator can never pass unnoticed.
+  // xoshiro256** seeded through SplitMix64, values from an independent Python
+  // implementation of both algorithms: any change of the generator or its seeding fails here.
   cp::rng g(0);
-  const std::uint64_t first = g(), second = g();
-  cp::rng h(0);
-  CHECK(h() == first);
-  CHECK(h() == second);
-  CHECK(first != second);
-  CHECK(cp::rng(1)() != cp::rng(0)());
+  CHECK(g() == 11091344671253066420ULL);
+  CHECK(g() == 13793997310169335082ULL);
+  cp::rng h(12345);
+  for (int i = 0; i < 999; ++i) h();
+  CHECK(h() == 4376237175366653112ULL);
   CHECK(cp::rng::stream(5, 0)() != cp::rng::stream(5, 1)());
   cp::rng saved(42);
   const auto state = saved.state();

@@ -31,10 +31,18 @@ TEST_CASE("lattice: painting keeps volumes, sums, halos and the boundary set exa
   cp::rng g(5);
   auto sys = cp::testing::make_random_system<3>({6, 7, 5}, {boundary::periodic, boundary::periodic, boundary::bounded}, g);
   sys.lat.track_boundary(1);
+  sys.lat.track_members();
   cp::testing::require_invariants(sys.lat);
   for (int k = 0; k < 5000; ++k) {
     const auto s = sys.lat.geo().real_site(cp::uniform_below(g, sys.lat.site_count()));
-    sys.lat.set_label(s, sys.labels[cp::uniform_below(g, sys.labels.size())]);
+    const auto l = sys.labels[cp::uniform_below(g, sys.labels.size())];
+    const auto image = sys.lat.image(s);
+    if (k % 2) {
+      sys.lat.convert(s, l);
+      REQUIRE(sys.lat.image(s) == image);
+    } else {
+      sys.lat.set_label(s, l);
+    }
   }
   cp::testing::require_invariants(sys.lat);
   CHECK_THROWS_AS(sys.lat.set_label(sys.lat.index({0, 0, 0}), cp::lattice<3>::outside), std::invalid_argument);
@@ -47,6 +55,7 @@ TEST_CASE("lattice: long Metropolis runs keep every invariant, every copy order"
     auto sys = cp::testing::make_random_system<3>({8, 7, 6}, {boundary::periodic, boundary::periodic, boundary::bounded}, g);
     cp::hamiltonian<cp::interface_energy<3, 2>, cp::volume_constraint> h(cp::testing::random_contact<3, 2>(sys, g),
                                                                          cp::testing::random_volume<3>(sys, g));
+    sys.lat.track_members();
     cp::metropolis<cp::lattice<3>, decltype(h)> mc(sys.lat, h, 50.0, order);
     for (int t = 0; t < 200; ++t) mc.sweep(g);
     cp::testing::require_invariants(sys.lat);

@@ -36,6 +36,16 @@ void require_invariants(const Lattice& lat) {
   }
   if (lat.tracks_boundary())
     lat.for_each_site([&](site_index s) { mismatched_boundary += lat.boundary_sites().contains(s) != lat.can_change(s); });
+  if (lat.tracks_members()) {
+    std::size_t listed = 0, wrong = 0;
+    for (std::size_t l = 0; l < lat.label_count(); ++l) {
+      const auto label = static_cast<typename Lattice::label_type>(l);
+      listed += lat.members(label).size();
+      for (site_index s : lat.members(label)) wrong += lat[s] != label;
+    }
+    REQUIRE(wrong == 0);
+    REQUIRE(listed == lat.site_count());
+  }
   REQUIRE(mismatched_halo == 0);
   REQUIRE(mismatched_boundary == 0);
 }

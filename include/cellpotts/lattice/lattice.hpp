@@ -192,10 +192,33 @@ class lattice {
     move_site(s, old, l, img);
   }
 
+  /// Changes the label of real site `s` keeping its periodic image: a compartment switch
+  /// inside one cell (e.g. cytoplasm to lamellipodium), where the site does not move.
+  void convert(site_index s, Label l) {
+    if (l == outside || l >= info_.size()) throw std::invalid_argument("convert: bad label");
+    if (labels_[s] != l) move_site(s, labels_[s], l, image_[s]);
+  }
+
   /// Copies the label of real site `source` onto its neighbour, real site `target`
   /// (the Potts copy). The target takes the image nearest to the source's.
   void copy(site_index source, site_index target) {
     move_site(target, labels_[target], labels_[source], nearest_image(target, unwrapped(source)));
+  }
+
+  // ----- the sites of each label ---------------------------------------------------------
+  /// Starts keeping, for every label, the list of its sites (O(1) per copy; order is an
+  /// implementation detail but deterministic). Needed by field sources and model rules.
+  void track_members() {
+    members_.assign(info_.size(), {});
+    member_pos_.assign(geo_.storage_size(), 0);
+    for_each_site([&](site_index s) { add_member(s, labels_[s]); });
+    tracking_members_ = true;
+  }
+  [[nodiscard]] bool tracks_members() const noexcept { return tracking_members_; }
+  /// Sites of label l (requires track_members()).
+  [[nodiscard]] std::span<const site_index> members(Label l) const noexcept {
+    if (l >= members_.size()) return {};
+    return members_[l];
   }
 
   // ----- the set of sites that can change ----------------------------------------------
@@ -260,6 +283,10 @@ class lattice {
     ++n.volume;
     for (std::size_t a = 0; a < Dim; ++a) n.sum[a] += after[a];
     write(s, new_label);
+    if (tracking_members_) {
+      remove_member(s, old_label);
+      add_member(s, new_label);
+    }
     if (tracking_) {
       boundary_.assign(s, can_change(s));
       for (std::int32_t d : copy_offsets_) {
@@ -267,6 +294,20 @@ class lattice {
         if (labels_[nb] != outside) boundary_.assign(nb, can_change(nb));
       }
     }
+  }
+
+  void add_member(site_index s, Label l) {
+    if (l >= members_.size()) members_.resize(info_.size());
+    member_pos_[s] = static_cast<std::uint32_t>(members_[l].size());
+    members_[l].push_back(s);
+  }
+  void remove_member(site_index s, Label l) noexcept {
+    auto& list = members_[l];
+    const std::uint32_t p = member_pos_[s];
+    const site_index last = list.back();
+    list[p] = last;
+    member_pos_[last] = p;
+    list.pop_back();
   }
 
   /// Writes a label to a real site and to every halo copy of it.
@@ -302,6 +343,9 @@ class lattice {
   std::vector<site_index> canonical_;
   std::uint32_t last_cell_ = 0;
   bool tracking_ = false;
+  bool tracking_members_ = false;
+  std::vector<std::vector<site_index>> members_;
+  std::vector<std::uint32_t> member_pos_;
   std::vector<std::int32_t> copy_offsets_;
   index_set boundary_;
 };

@@ -1,0 +1,169 @@
+// The forward-Euler diffusion solver against exact discrete solutions: the decay of a
+// Fourier mode, mass conservation, the steady state of a point source (by discrete Fourier
+// sum), the convergence order, and the restricted region against the full one.
+#include <cmath>
+#include <numbers>
+
+#include "cellpotts/core/random.hpp"
+#include "cellpotts/lattice/lattice.hpp"
+#include "cellpotts/pde/diffusion_solver.hpp"
+#include "support/catch.hpp"
+
+namespace cp = cellpotts;
+using cp::boundary;
+constexpr double two_pi = 2.0 * std::numbers::pi;
+
+namespace {
+cp::lattice<3> medium_lattice(const cp::coord<3>& ext, const std::array<boundary, 3>& bc) {
+  cp::lattice<3> lat(cp::geometry<3>(ext, bc));
+  lat.track_members();
+  return lat;
+}
+double max_abs_difference(const cp::lattice<3>& lat, const cp::scalar_field<3>& a, const cp::scalar_field<3>& b) {
+  double worst = 0.0;
+  lat.for_each_site([&](cp::site_index s) { worst = std::fmax(worst, std::fabs(a[s] - b[s])); });
+  return worst;
+}
+}  // namespace
+
+TEST_CASE("a Fourier mode decays by exactly 1 - k_d - 2D sum(1 - cos theta) per substep", "[pde]") {
+  for (double d : {0.1, 0.3}) {  // 0.3 > 0.14: three substeps
+    INFO("D = " << d);
+    auto lat = medium_lattice({12, 10, 6}, {boundary::periodic, boundary::periodic, boundary::periodic});
+    cp::scalar_field<3> f(lat.geo());
+    const double tx = two_pi * 2 / 12, ty = two_pi * 1 / 10;
+    lat.for_each_site([&](cp::site_index s) {
+      const auto c = lat.coordinate(s);
+      f[s] = std::cos(tx * c[0]) * std::cos(ty * c[1]);
+    });
+    const double kd = 0.05;
+    for (auto region : {cp::solve_region::full, cp::solve_region::restricted}) {
+      cp::scalar_field<3> g = f;
+      cp::diffusion_solver<3> solver(lat.geo(), {d, kd, {}}, region, 0.0);
+      const int n = solver.substeps();
+      CHECK(n == static_cast<int>(std::ceil(d / 0.14)));
+      const double per_substep = 1.0 - kd / n - 2.0 * (d / n) * ((1 - std::cos(tx)) + (1 - std::cos(ty)));
+      constexpr int steps = 20;
+      for (int t = 0; t < steps; ++t) solver.step(lat, g);
+      const double factor = std::pow(per_substep, n * steps);
+      double worst = 0.0;
+      lat.for_each_site([&](cp::site_index s) { worst = std::fmax(worst, std::fabs(g[s] - factor * f[s])); });
+      CHECK(worst < 1e-13);
+    }
+  }
+}
+
+TEST_CASE("without decay, diffusion conserves mass with periodic and no-flux boundaries", "[pde]") {
+  for (auto bc : {std::array{boundary::periodic, boundary::periodic, boundary::bounded},
+                  std::array{boundary::bounded, boundary::bounded, boundary::bounded}}) {
+    auto lat = medium_lattice({9, 8, 7}, bc);
+    cp::scalar_field<3> f(lat.geo());
+    cp::rng g(3);
+    lat.for_each_site([&](cp::site_index s) { f[s] = cp::uniform01(g); });
+    const double mass = f.total();
+    cp::diffusion_solver<3> solver(lat.geo(), {0.12, 0.0, {}});
+    for (int t = 0; t < 200; ++t) solver.step(lat, f);
+    CHECK(std::fabs(f.total() - mass) < 1e-12 * mass);
+    // And it flattens: after 200 steps at D = 0.12 the field is close to its mean.
+    double spread = 0.0;
+    lat.for_each_site([&](cp::site_index s) { spread = std::fmax(spread, std::fabs(f[s] - mass / 504.0)); });
+    CHECK(spread < 0.05);
+  }
+}
+
+TEST_CASE("the steady state of a point source equals the discrete Green's function", "[pde]") {
+  auto lat = medium_lattice({8, 6, 5}, {boundary::periodic, boundary::periodic, boundary::periodic});
+  const auto src_type = lat.add_type("source");
+  const auto src = lat.add_compartment(lat.new_cell(), src_type);
+  lat.set_label(lat.index({2, 3, 1}), src);
+  const double d = 0.1, kd = 0.3, ks = 0.9;
+  cp::diffusion_solver<3> solver(lat.geo(), {d, kd, {{src_type, ks, std::nullopt}}});
+  cp::scalar_field<3> f(lat.geo());
+  for (int t = 0; t < 200; ++t) solver.step(lat, f);  // 0.7^200: converged to rounding
+  // F* = (I - A)^-1 ks e_0, with A's eigenvalues 1 - kd - 2D Σ(1 - cos θ_a) on Fourier modes.
+  const int lx = 8, ly = 6, lz = 5;
+  double worst = 0.0;
+  lat.for_each_site([&](cp::site_index s) {
+    const auto c = lat.coordinate(s);
+    double sum = 0.0;
+    for (int a = 0; a < lx; ++a)
+      for (int b = 0; b < ly; ++b)
+        for (int e = 0; e < lz; ++e) {
+          const double ta = two_pi * a / lx, tb = two_pi * b / ly, te = two_pi * e / lz;
+          const double lambda = 1 - kd - 2 * d * ((1 - std::cos(ta)) + (1 - std::cos(tb)) + (1 - std::cos(te)));
+          sum += std::cos(ta * (c[0] - 2) + tb * (c[1] - 3) + te * (c[2] - 1)) / (1 - lambda);
+        }
+    worst = std::fmax(worst, std::fabs(f[s] - ks * sum / (lx * ly * lz)));
+  });
+  CHECK(worst < 1e-12);
+  CHECK(f.at({2, 3, 1}) > 1.0);  // ks / (1 - λ) at the source dominates
+}
+
+TEST_CASE("the scheme is second-order accurate in space against the heat equation", "[pde]") {
+  // Mode cos(2πx) on [0, 1) with L sites, D_lattice = D dt / h² fixed: the decay rate of the
+  // discrete solution approaches D (2π)² with an error O(h²).
+  auto rate_error = [](int l) {
+    auto lat = medium_lattice({l, 5, 5}, {boundary::periodic, boundary::periodic, boundary::periodic});
+    cp::scalar_field<3> f(lat.geo());
+    lat.for_each_site([&](cp::site_index s) { f[s] = std::cos(two_pi * lat.coordinate(s)[0] / l); });
+    const double d_lattice = 0.1, h = 1.0 / l, dt = d_lattice * h * h;  // D = 1
+    const int steps = static_cast<int>(std::lround(0.01 / dt));
+    cp::diffusion_solver<3> solver(lat.geo(), {d_lattice, 0.0, {}});
+    for (int t = 0; t < steps; ++t) solver.step(lat, f);
+    const double rate = -std::log(f.at({0, 0, 0})) / (steps * dt);
+    return std::fabs(rate - two_pi * two_pi) / (two_pi * two_pi);
+  };
+  const double e16 = rate_error(16), e32 = rate_error(32), e64 = rate_error(64);
+  INFO("relative errors " << e16 << ", " << e32 << ", " << e64);
+  CHECK(std::log2(e16 / e32) == Approx(2.0).margin(0.1));
+  CHECK(std::log2(e32 / e64) == Approx(2.0).margin(0.1));
+}
+
+TEST_CASE("secretion only on sites touching the given type", "[pde]") {
+  auto lat = medium_lattice({6, 6, 5}, {boundary::periodic, boundary::periodic, boundary::bounded});
+  const auto floor_type = lat.add_type("floor", true);
+  const auto src_type = lat.add_type("source");
+  const auto floor_label = lat.add_compartment(cp::environment, floor_type);
+  const auto src = lat.add_compartment(lat.new_cell(), src_type);
+  for (int y = 0; y < 6; ++y)
+    for (int x = 0; x < 6; ++x) lat.set_label(lat.index({x, y, 0}), floor_label);
+  for (int z = 1; z <= 3; ++z) lat.set_label(lat.index({2, 2, z}), src);
+  cp::diffusion_solver<3> solver(lat.geo(), {0.0, 0.9, {{src_type, 0.9, floor_type}}});
+  cp::scalar_field<3> f(lat.geo());
+  for (int t = 0; t < 40; ++t) solver.step(lat, f);
+  REQUIRE(solver.sources().size() == 1);
+  CHECK(f.at({2, 2, 1}) == Approx(1.0).epsilon(1e-12));  // c <- 0.1 c + 0.9 converges to 1
+  CHECK(f.at({2, 2, 2}) == 0.0);
+}
+
+TEST_CASE("the restricted region equals the full solve under moving sources", "[pde][restricted]") {
+  auto lat = medium_lattice({20, 18, 8}, {boundary::periodic, boundary::periodic, boundary::bounded});
+  const auto src_type = lat.add_type("source");
+  const auto src = lat.add_compartment(lat.new_cell(), src_type);
+  cp::diffusion_parameters p{1e-4, 0.9, {{src_type, 0.9, std::nullopt}}};
+  cp::diffusion_solver<3> full(lat.geo(), p, cp::solve_region::full);
+  cp::diffusion_solver<3> restricted(lat.geo(), p, cp::solve_region::restricted);
+  cp::scalar_field<3> ff(lat.geo()), fr(lat.geo());
+  cp::rng g(8);
+  double worst = 0.0;
+  std::size_t updated = 0;
+  for (int t = 0; t < 300; ++t) {
+    // A ball of sources that wanders across the periodic x edge, with random holes.
+    const double cx = 0.35 * t;
+    for (int z = 0; z < 8; ++z)
+      for (int y = 0; y < 18; ++y)
+        for (int x = 0; x < 20; ++x) {
+          double dx = std::remainder(x - cx, 20.0);
+          const double r2 = dx * dx + (y - 9) * (y - 9) + (z - 3) * (z - 3);
+          const auto s = lat.index({x, y, z});
+          if (r2 < 6.0 && cp::uniform01(g) < 0.8) lat.set_label(s, src);
+          else if (lat[s] == src) lat.set_label(s, cp::lattice<3>::medium);
+        }
+    full.step(lat, ff);
+    restricted.step(lat, fr);
+    worst = std::fmax(worst, max_abs_difference(lat, ff, fr));
+    updated = restricted.last_updated();
+  }
+  CHECK(worst < 1e-12);
+  CHECK(updated < lat.site_count());
+}

@@ -141,11 +141,7 @@ class lattice {
 
   /// Unwrapped coordinate of a real site.
   [[nodiscard]] std::array<std::int64_t, Dim> unwrapped(site_index s) const noexcept {
-    const coord<Dim> c = geo_.coordinate(s);
-    std::array<std::int64_t, Dim> u{};
-    for (std::size_t a = 0; a < Dim; ++a)
-      u[a] = c[a] + static_cast<std::int64_t>(geo_.extent(a)) * image_[s][a];
-    return u;
+    return unwrapped_at(geo_.coordinate(s), image_[s]);
   }
 
   /// Calls f(site) for every real site, axis 0 fastest.
@@ -187,7 +183,7 @@ class lattice {
       const auto com = center_of_mass(l);
       std::array<std::int64_t, Dim> near{};
       for (std::size_t a = 0; a < Dim; ++a) near[a] = static_cast<std::int64_t>(com[a] >= 0 ? com[a] + 0.5 : com[a] - 0.5);
-      img = nearest_image(s, near);
+      img = nearest_image(geo_.coordinate(s), near);
     }
     move_site(s, old, l, img);
   }
@@ -199,10 +195,18 @@ class lattice {
     if (labels_[s] != l) move_site(s, labels_[s], l, image_[s]);
   }
 
+  /// Places label `l` on real site `s` at an explicit periodic image (restoring a saved
+  /// state). Every invariant is kept.
+  void assign(site_index s, Label l, const image_type& img) {
+    if (l == outside || l >= info_.size()) throw std::invalid_argument("assign: bad label");
+    move_site(s, labels_[s], l, img);
+  }
+
   /// Copies the label of real site `source` onto its neighbour, real site `target`
   /// (the Potts copy). The target takes the image nearest to the source's.
   void copy(site_index source, site_index target) {
-    move_site(target, labels_[target], labels_[source], nearest_image(target, unwrapped(source)));
+    const coord<Dim> ct = geo_.coordinate(target);
+    move_site(target, labels_[target], labels_[source], nearest_image(ct, unwrapped(source)), ct);
   }
 
   // ----- the sites of each label ---------------------------------------------------------
@@ -236,6 +240,16 @@ class lattice {
   }
   [[nodiscard]] bool tracks_boundary() const noexcept { return tracking_; }
   [[nodiscard]] const index_set& boundary_sites() const noexcept { return boundary_; }
+  /// Restores the boundary set's internal order (sampling depends on it), e.g. from a
+  /// checkpoint. `items` must be exactly the current boundary sites.
+  void restore_boundary_order(const std::vector<site_index>& items) {
+    if (!tracking_ || items.size() != boundary_.size())
+      throw std::invalid_argument("restore_boundary_order: not the current boundary set");
+    for (site_index s : items)
+      if (!boundary_.contains(s)) throw std::invalid_argument("restore_boundary_order: not the current boundary set");
+    boundary_.clear();
+    for (site_index s : items) boundary_.insert(s);
+  }
   [[nodiscard]] int boundary_order() const noexcept {
     for (int k = 1; k <= max_stencil_order; ++k)
       if (stencil_of_order<Dim>(k).size() == copy_offsets_.size()) return k;
@@ -259,8 +273,14 @@ class lattice {
     bool frozen;
   };
 
-  image_type nearest_image(site_index s, const std::array<std::int64_t, Dim>& near) const noexcept {
-    const coord<Dim> c = geo_.coordinate(s);
+  std::array<std::int64_t, Dim> unwrapped_at(const coord<Dim>& c, const image_type& img) const noexcept {
+    std::array<std::int64_t, Dim> u{};
+    for (std::size_t a = 0; a < Dim; ++a) u[a] = c[a] + static_cast<std::int64_t>(geo_.extent(a)) * img[a];
+    return u;
+  }
+
+  /// The image of the site at coordinate c nearest to the unwrapped point `near`.
+  image_type nearest_image(const coord<Dim>& c, const std::array<std::int64_t, Dim>& near) const noexcept {
     image_type img{};
     for (std::size_t a = 0; a < Dim; ++a) {
       if (!geo_.periodic(a)) continue;
@@ -273,16 +293,19 @@ class lattice {
   }
 
   void move_site(site_index s, Label old_label, Label new_label, const image_type& img) {
-    const auto before = unwrapped(s);
+    move_site(s, old_label, new_label, img, geo_.coordinate(s));
+  }
+  void move_site(site_index s, Label old_label, Label new_label, const image_type& img, const coord<Dim>& c) {
+    const auto before = unwrapped_at(c, image_[s]);
     auto& o = stats_[old_label];
     --o.volume;
     for (std::size_t a = 0; a < Dim; ++a) o.sum[a] -= before[a];
     image_[s] = img;
-    const auto after = unwrapped(s);
+    const auto after = unwrapped_at(c, img);
     auto& n = stats_[new_label];
     ++n.volume;
     for (std::size_t a = 0; a < Dim; ++a) n.sum[a] += after[a];
-    write(s, new_label);
+    write(s, new_label, c);
     if (tracking_members_) {
       remove_member(s, old_label);
       add_member(s, new_label);
@@ -311,9 +334,9 @@ class lattice {
   }
 
   /// Writes a label to a real site and to every halo copy of it.
-  void write(site_index s, Label l) {
+  void write(site_index s, Label l) { write(s, l, geo_.coordinate(s)); }
+  void write(site_index s, Label l, const coord<Dim>& c) {
     labels_[s] = l;
-    const coord<Dim> c = geo_.coordinate(s);
     std::array<std::array<int, 3>, Dim> shifts{};
     std::array<int, Dim> count{};
     for (std::size_t a = 0; a < Dim; ++a) {

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cmath>
 #include <cstdint>
 
 #include "cellpotts/core/random.hpp"
@@ -30,6 +31,20 @@ struct uniform_sampler {
   }
 };
 
+/// Geometric(p) by inversion with log(1 − p) cached: |B| changes only at accepted copies.
+struct geometric_law {
+  std::size_t size = 0;
+  double inv_log_q = 0.0;  ///< 1 / log(1 − p); 0 when p = 1
+  geometric_law() = default;
+  geometric_law(std::size_t sz, double p) : size(sz), inv_log_q(p >= 1.0 ? 0.0 : 1.0 / std::log1p(-p)) {}
+  template <class Generator>
+  std::uint64_t operator()(Generator& g) const noexcept {
+    if (inv_log_q == 0.0) return 0;
+    const double k = std::floor(std::log(uniform01_open_low(g)) * inv_log_q);
+    return k < 9.0e18 ? static_cast<std::uint64_t>(k) : std::uint64_t{9'000'000'000'000'000'000ULL};
+  }
+};
+
 struct boundary_sampler {
   static constexpr bool needs_boundary = true;
   template <class Lattice, class Generator, class Attempt>
@@ -37,10 +52,12 @@ struct boundary_sampler {
     const std::uint64_t n = lat.site_count();
     const double inv_n = 1.0 / static_cast<double>(n);
     std::uint64_t done = 0;  // attempts of this MCS used so far
+    geometric_law law;
     while (done < n) {
       const auto& b = lat.boundary_sites();
       if (b.empty()) return;
-      const std::uint64_t nulls = geometric_failures(g, static_cast<double>(b.size()) * inv_n);
+      if (b.size() != law.size) law = geometric_law(b.size(), static_cast<double>(b.size()) * inv_n);
+      const std::uint64_t nulls = law(g);
       if (nulls >= n - done) return;
       done += nulls + 1;
       attempt(b.sample(g));

@@ -2,7 +2,7 @@
 // substrate and lid, the three compartments, the J tables, the volume targets and the
 // initial ball of cytoplasm with its nucleus. Header-only, standard library only.
 //
-// The lamellipodium label exists from the start with no site and no constraint; the
+// The lamellipodium label exists from the start with no site and a target of 0; the
 // lamellipodium-creation rule gives it sites and a target (MODEL.md §6).
 #pragma once
 
@@ -111,7 +111,7 @@ inline crawling_cell make_crawling_cell(const crawling_cell_params& p) {
   volume_constraint volume;
   volume.set(l.nucleus, p.lambda_volume, std::floor(0.15 * total) + 0.5);
   volume.set(l.cytoplasm, p.lambda_volume, std::floor(0.85 * total) + 0.5);
-  volume.set(l.lamellipodium, 0.0, 0.0);
+  volume.set(l.lamellipodium, p.lambda_volume, 0.0);  // no site yet: no energy until created
 
   // Frozen planes.
   for (int y = 0; y < ext[1]; ++y)

@@ -1,0 +1,309 @@
+// The crawling cell, complete (MODEL.md): the set-up of crawling_cell.hpp, the F-actin
+// field and its solver, the protrusion term, lamellipodium creation, and the order of one
+// MCS: copy sweep → PDE step → lamellipodium creation → (recording, by the driver).
+//
+// Header-only, standard library only. A simulation holds references between its own
+// members (the sweep to the lattice, the protrusion term to the field), so it is neither
+// copyable nor movable: create it in place or behind a pointer.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "cellpotts/core/random.hpp"
+#include "cellpotts/hamiltonian/field_bias.hpp"
+#include "cellpotts/mc/metropolis.hpp"
+#include "cellpotts/model/crawling_cell.hpp"
+#include "cellpotts/pde/diffusion_solver.hpp"
+
+namespace cellpotts::model {
+
+/// The seven switches of MODEL.md §9; each is independent. All false: `cc3d`.
+struct model_variant {
+  setup_variant setup{};              ///< #1 internal J(C,L), #5 total volume, #6 lid, #7 nucleus
+  bool paper_factin_source = false;   ///< #2: every lamellipodium site secretes (not only z = 1)
+  bool paper_protrusion = false;      ///< #3: extension only (no retraction term)
+  bool paper_creation = false;        ///< #4: p ∝ (1 − V_L / V_L,target) with current volume
+
+  [[nodiscard]] static model_variant cc3d() { return {}; }
+  [[nodiscard]] static model_variant paper() { return {{true, true, true, true}, true, true, true}; }
+  [[nodiscard]] bool operator==(const model_variant& o) const {
+    return setup.paper_internal_cl == o.setup.paper_internal_cl &&
+           setup.paper_total_volume == o.setup.paper_total_volume && setup.no_lid == o.setup.no_lid &&
+           setup.nucleus_sphere == o.setup.nucleus_sphere && paper_factin_source == o.paper_factin_source &&
+           paper_protrusion == o.paper_protrusion && paper_creation == o.paper_creation;
+  }
+  /// "cc3d", "paper" or "mixed".
+  [[nodiscard]] std::string name() const {
+    if (*this == cc3d()) return "cc3d";
+    if (*this == paper()) return "paper";
+    return "mixed";
+  }
+};
+
+enum class sampler_kind : std::uint8_t { boundary, uniform };
+
+struct simulation_params {
+  crawling_cell_params cell{};
+  model_variant variant{};
+  double temperature = 100.0;
+  double lambda_factin = 200.0;
+  double factin_diffusion = 1e-4;
+  double factin_decay = 0.9;
+  double factin_secretion = 0.9;
+  double creation_prefactor = 0.1;
+  int copy_order = 1;
+  sampler_kind sampler = sampler_kind::boundary;
+  solve_region pde_region = solve_region::restricted;
+  /// Values of |F| at or below this are exactly 0 in the restricted solve.
+  double pde_negligible = 1e-30;
+  std::uint64_t detachment_after = 10;  ///< MCS before which a zero C–L contact is not a detachment
+};
+
+/// Volume and unwrapped centre of mass (NaN when empty) of one compartment or union.
+struct compartment_record {
+  std::int64_t volume;
+  std::array<double, 3> com;
+};
+
+struct cell_record {
+  std::uint64_t mcs;
+  compartment_record nucleus, cytoplasm, lamellipodium, body, cell;
+};
+
+class simulation {
+ public:
+  using field_type = scalar_field<3>;
+  using hamiltonian_type = hamiltonian<contact32, volume_constraint, field_bias<field_type>>;
+
+  simulation(const simulation_params& p, std::uint64_t seed)
+      : p_(with_variant_setup(p)), cell_(make_crawling_cell(p_.cell)), field_(cell_.lat.geo()),
+        h_(cell_.contact, cell_.volume, make_protrusion()), sweep_boundary_(cell_.lat, h_, p_.temperature, p_.copy_order),
+        sweep_uniform_(cell_.lat, h_, p_.temperature, p_.copy_order), pde_(cell_.lat.geo(), pde_parameters(), p_.pde_region, p_.pde_negligible),
+        rng_(seed) {
+    if (!(p_.cell.phi > 0.0 && p_.cell.phi < 1.0)) throw std::invalid_argument("phi must be in (0, 1)");
+    cell_.lat.track_members();
+    if (p_.variant.paper_creation) {
+      // Paper rule: the lamellipodium's share is its own target from the start.
+      const double v = cell_.total_target;
+      mutable_volume().set_target(cell_.labels.lamellipodium, std::floor(p_.cell.phi * v) + 0.5);
+      mutable_volume().set_target(cell_.labels.cytoplasm, std::floor((0.85 - p_.cell.phi) * v) + 0.5);
+    }
+  }
+  simulation(const simulation&) = delete;
+  simulation& operator=(const simulation&) = delete;
+
+  /// One MCS: copy sweep → PDE step → lamellipodium creation → detachment check.
+  void step() {
+    counts_ += p_.sampler == sampler_kind::boundary ? sweep_boundary_.sweep(rng_) : sweep_uniform_.sweep(rng_);
+    pde_.step(cell_.lat, field_);
+    if (p_.variant.paper_creation) create_lamellipodium_paper();
+    else create_lamellipodium_cc3d();
+    ++mcs_;
+    detached_now_ = mcs_ > p_.detachment_after && contact_cl() == 0;
+    if (detached_now_ && first_detachment_ == 0) first_detachment_ = mcs_;
+  }
+
+  [[nodiscard]] cell_record record() const {
+    const auto& l = cell_.labels;
+    const lattice3::label_type body[] = {l.cytoplasm, l.nucleus};
+    const lattice3::label_type all[] = {l.cytoplasm, l.nucleus, l.lamellipodium};
+    return {mcs_, of({&l.nucleus, 1}), of({&l.cytoplasm, 1}), of({&l.lamellipodium, 1}), of(body), of(all)};
+  }
+
+  /// Face bonds between cytoplasm and lamellipodium sites (0: the lamellipodium is detached).
+  [[nodiscard]] std::int64_t contact_cl() const {
+    const auto& lat = cell_.lat;
+    const auto faces = lat.geo().linear_offsets(stencil<3, 1>);
+    std::int64_t n = 0;
+    for (site_index s : lat.members(cell_.labels.lamellipodium))
+      for (auto d : faces) n += lat[static_cast<site_index>(static_cast<std::int64_t>(s) + d)] == cell_.labels.cytoplasm;
+    return n;
+  }
+
+  [[nodiscard]] std::uint64_t mcs() const noexcept { return mcs_; }
+  [[nodiscard]] bool detached_now() const noexcept { return detached_now_; }
+  /// MCS of the first detachment, 0 if none.
+  [[nodiscard]] std::uint64_t first_detachment() const noexcept { return first_detachment_; }
+  [[nodiscard]] bool creation_finished() const noexcept { return creation_finished_; }
+  [[nodiscard]] const sweep_counts& counts() const noexcept { return counts_; }
+  [[nodiscard]] const simulation_params& params() const noexcept { return p_; }
+  [[nodiscard]] const crawling_cell& cell() const noexcept { return cell_; }
+  [[nodiscard]] const lattice3& lattice() const noexcept { return cell_.lat; }
+  [[nodiscard]] const field_type& factin() const noexcept { return field_; }
+  [[nodiscard]] const hamiltonian_type& energy() const noexcept { return h_; }
+  [[nodiscard]] const volume_constraint& volume() const noexcept { return h_.term<volume_constraint>(); }
+  [[nodiscard]] const diffusion_solver<3>& pde() const noexcept { return pde_; }
+  [[nodiscard]] const rng& generator() const noexcept { return rng_; }
+
+  // ----- state for checkpoints (io/checkpoint) ----------------------------------------
+  struct state {
+    std::uint64_t mcs = 0, first_detachment = 0;
+    bool creation_finished = false, detached_now = false;
+    sweep_counts counts{};
+    rng::state_type generator{};
+    std::array<double, 3> targets{};  ///< cytoplasm, nucleus, lamellipodium
+    std::vector<lattice3::label_type> labels;      ///< real sites in geometry order
+    std::vector<lattice3::image_type> images;      ///< real sites in geometry order
+    std::vector<double> field;                     ///< real sites in geometry order
+    std::vector<site_index> boundary_order;
+  };
+
+  [[nodiscard]] state save() const {
+    state s{mcs_, first_detachment_, creation_finished_, detached_now_, counts_, rng_.state(), {}, {}, {}, {}, {}};
+    const auto& l = cell_.labels;
+    s.targets = {volume().target(l.cytoplasm), volume().target(l.nucleus), volume().target(l.lamellipodium)};
+    const auto& lat = cell_.lat;
+    s.labels.reserve(lat.site_count());
+    lat.for_each_site([&](site_index i) {
+      s.labels.push_back(lat[i]);
+      s.images.push_back(lat.image(i));
+      s.field.push_back(field_[i]);
+    });
+    s.boundary_order = lat.boundary_sites().items();
+    return s;
+  }
+
+  void restore(const state& s) {
+    auto& lat = cell_.lat;
+    if (s.labels.size() != lat.site_count() || s.images.size() != lat.site_count() || s.field.size() != lat.site_count())
+      throw std::invalid_argument("checkpoint does not match this lattice");
+    std::size_t k = 0;
+    lat.for_each_site([&](site_index i) {
+      if (s.labels[k] >= lat.label_count() || s.labels[k] == lattice3::outside)
+        throw std::invalid_argument("checkpoint holds an unknown label");
+      lat.assign(i, s.labels[k], s.images[k]);
+      field_[i] = s.field[k];
+      ++k;
+    });
+    lat.restore_boundary_order(s.boundary_order);
+    const auto& l = cell_.labels;
+    mutable_volume().set_target(l.cytoplasm, s.targets[0]);
+    mutable_volume().set_target(l.nucleus, s.targets[1]);
+    mutable_volume().set_target(l.lamellipodium, s.targets[2]);
+    mcs_ = s.mcs;
+    first_detachment_ = s.first_detachment;
+    creation_finished_ = s.creation_finished;
+    detached_now_ = s.detached_now;
+    counts_ = s.counts;
+    rng_.set_state(s.generator);
+  }
+
+ private:
+  static simulation_params with_variant_setup(simulation_params p) {
+    p.cell.variant = p.variant.setup;
+    return p;
+  }
+
+  field_bias<field_type> make_protrusion() const {
+    field_bias<field_type> b(field_, p_.lambda_factin, cell_.lat.type_count());
+    b.enable(cell_.types.lamellipodium, medium_type);                     // extension
+    if (!p_.variant.paper_protrusion) b.enable(medium_type, cell_.types.lamellipodium);  // retraction
+    return b;
+  }
+
+  diffusion_parameters pde_parameters() const {
+    diffusion_parameters d{p_.factin_diffusion, p_.factin_decay, {}};
+    d.sources.push_back({cell_.types.lamellipodium, p_.factin_secretion,
+                         p_.variant.paper_factin_source ? std::nullopt : std::optional<type_id>(cell_.types.substrate)});
+    return d;
+  }
+
+  volume_constraint& mutable_volume() noexcept { return h_.term<volume_constraint>(); }
+
+  compartment_record of(std::span<const lattice3::label_type> ls) const {
+    std::int64_t v = 0;
+    for (auto l : ls) v += cell_.lat.volume(l);
+    if (v == 0) {
+      constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+      return {0, {nan, nan, nan}};
+    }
+    return {v, cell_.lat.center_of_mass(ls)};
+  }
+
+  /// Cytoplasm sites touching the substrate, in a canonical order then shuffled.
+  std::vector<site_index>& shuffled_floor_cytoplasm() {
+    floor_sites_.clear();
+    for (site_index s : cell_.lat.members(cell_.labels.cytoplasm))
+      if (cell_.lat.coordinate(s)[2] == 1) floor_sites_.push_back(s);
+    std::sort(floor_sites_.begin(), floor_sites_.end());  // independent of member-list order
+    for (std::size_t i = floor_sites_.size(); i > 1; --i)
+      std::swap(floor_sites_[i - 1], floor_sites_[uniform_below(rng_, i)]);
+    return floor_sites_;
+  }
+
+  /// MODEL.md §6, cc3d rule.
+  void create_lamellipodium_cc3d() {
+    if (creation_finished_) return;
+    const auto& l = cell_.labels;
+    auto& vol = mutable_volume();
+    auto probability = [&] {
+      const double vt_total = vol.target(l.cytoplasm) + vol.target(l.nucleus) + vol.target(l.lamellipodium);
+      return p_.creation_prefactor * (1.0 - vol.target(l.lamellipodium) / (p_.cell.phi * vt_total));
+    };
+    double p = probability();
+    if (p <= 0.0) {
+      creation_finished_ = true;
+      return;
+    }
+    for (site_index s : shuffled_floor_cytoplasm()) {
+      if (!(uniform01(rng_) < p)) continue;
+      if (cell_.lat.volume(l.lamellipodium) == 0) {
+        // (Re-)creation: a vanished lamellipodium's target returns to the cytoplasm first,
+        // so the total target volume is conserved; then 1.5 moves as on first creation.
+        const double stale = vol.target(l.lamellipodium);
+        vol.set_target(l.cytoplasm, vol.target(l.cytoplasm) + stale - 1.5);
+        vol.set_target(l.lamellipodium, 1.5);
+      } else {
+        vol.set_target(l.cytoplasm, vol.target(l.cytoplasm) - 1.0);
+        vol.set_target(l.lamellipodium, vol.target(l.lamellipodium) + 1.0);
+      }
+      cell_.lat.convert(s, l.lamellipodium);
+      p = probability();
+      if (p <= 0.0) {
+        creation_finished_ = true;
+        return;
+      }
+    }
+  }
+
+  /// MODEL.md §6, paper rule: p = prefactor (1 − V_L / V_L,target), current volume; targets fixed.
+  void create_lamellipodium_paper() {
+    const auto& l = cell_.labels;
+    const double target = volume().target(l.lamellipodium);
+    auto probability = [&] {
+      return p_.creation_prefactor * (1.0 - static_cast<double>(cell_.lat.volume(l.lamellipodium)) / target);
+    };
+    double p = probability();
+    if (p <= 0.0) return;
+    for (site_index s : shuffled_floor_cytoplasm()) {
+      if (!(uniform01(rng_) < p)) continue;
+      cell_.lat.convert(s, l.lamellipodium);
+      p = probability();
+      if (p <= 0.0) return;
+    }
+  }
+
+  simulation_params p_;
+  crawling_cell cell_;
+  field_type field_;
+  hamiltonian_type h_;
+  metropolis<lattice3, hamiltonian_type, boundary_sampler> sweep_boundary_;
+  metropolis<lattice3, hamiltonian_type, uniform_sampler> sweep_uniform_;
+  diffusion_solver<3> pde_;
+  rng rng_;
+  sweep_counts counts_{};
+  std::uint64_t mcs_ = 0;
+  std::uint64_t first_detachment_ = 0;
+  bool creation_finished_ = false;
+  bool detached_now_ = false;
+  std::vector<site_index> floor_sites_;
+};
+
+}  // namespace cellpotts::model

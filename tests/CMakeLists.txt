@@ -10,7 +10,8 @@ add_executable(cellpotts_tests
   hamiltonian/test_energy_conservation.cpp
   mc/test_samplers.cpp
   model/test_crawling_cell.cpp
-  pde/test_diffusion_solver.cpp)
+  pde/test_diffusion_solver.cpp
+  model/test_simulation.cpp)
 cellpotts_configure_target(cellpotts_tests)
 target_include_directories(cellpotts_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cellpotts_tests PRIVATE cellpotts::cellpotts Catch2::Catch2 Boost::boost)

@@ -11,6 +11,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -103,12 +104,17 @@ class simulation {
   void step() {
     counts_ += p_.sampler == sampler_kind::boundary ? sweep_boundary_.sweep(rng_) : sweep_uniform_.sweep(rng_);
     pde_.step(cell_.lat, field_);
+    if (field_solved_) field_solved_(*this);
     if (p_.variant.paper_creation) create_lamellipodium_paper();
     else create_lamellipodium_cc3d();
     ++mcs_;
     detached_now_ = mcs_ > p_.detachment_after && contact_cl() == 0;
     if (detached_now_ && first_detachment_ == 0) first_detachment_ = mcs_;
   }
+
+  /// Observer called inside every MCS right after the PDE step (before lamellipodium
+  /// creation): the moment the field and the sources it was solved with agree. Empty by default.
+  void on_field_solved(std::function<void(const simulation&)> f) { field_solved_ = std::move(f); }
 
   [[nodiscard]] cell_record record() const {
     const auto& l = cell_.labels;
@@ -304,6 +310,7 @@ class simulation {
   bool creation_finished_ = false;
   bool detached_now_ = false;
   std::vector<site_index> floor_sites_;
+  std::function<void(const simulation&)> field_solved_;
 };
 
 }  // namespace cellpotts::model

@@ -1,9 +1,23 @@
 find_package(spdlog REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(PNG REQUIRED)
 
 add_library(cellpotts
+  io/checkpoint.cpp
+  io/config.cpp
+  io/files.cpp
   io/logging.cpp
-  io/progress.cpp)
+  io/progress.cpp
+  io/snapshot.cpp
+  io/trajectory.cpp)
 add_library(cellpotts::cellpotts ALIAS cellpotts)
 set_target_properties(cellpotts PROPERTIES EXPORT_NAME cellpotts POSITION_INDEPENDENT_CODE ON)
 cellpotts_configure_target(cellpotts)
-target_link_libraries(cellpotts PUBLIC cellpotts::core spdlog::spdlog)
+target_link_libraries(cellpotts PUBLIC cellpotts::core spdlog::spdlog
+                                PRIVATE tomlplusplus::tomlplusplus PNG::PNG)
+
+# The command-line driver.
+add_executable(cellpotts_cli cli/main.cpp cli/run_command.cpp)
+set_target_properties(cellpotts_cli PROPERTIES OUTPUT_NAME cellpotts RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+cellpotts_configure_target(cellpotts_cli)
+target_link_libraries(cellpotts_cli PRIVATE cellpotts::cellpotts)

@@ -63,7 +63,7 @@ struct simulation_params {
   sampler_kind sampler = sampler_kind::boundary;
   solve_region pde_region = solve_region::restricted;
   /// Values of |F| at or below this are exactly 0 in the restricted solve.
-  double pde_negligible = 1e-30;
+  double pde_negligible = 1e-15;
   std::uint64_t detachment_after = 10;  ///< MCS before which a zero C–L contact is not a detachment
 };
 

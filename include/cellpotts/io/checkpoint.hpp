@@ -1,0 +1,25 @@
+// Checkpoints of `cellpotts run`: the complete state of a simulation (lattice, field,
+// targets, counters, random-generator state, boundary-set order) plus what the driver needs
+// to continue its outputs byte for byte. Binary, versioned, checksummed, written atomically.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "cellpotts/model/simulation.hpp"
+
+namespace cellpotts::io {
+
+struct checkpoint {
+  model::simulation::state state;
+  std::uint64_t trajectory_bytes = 0;  ///< size of the trajectory file when the state was taken
+  double wall_seconds = 0.0;           ///< run time spent before the state was taken
+  std::string config_toml;             ///< the resolved configuration of the run
+};
+
+void write_checkpoint(const std::filesystem::path& path, const checkpoint& c);
+/// io_error naming the file when it is missing, truncated, corrupt or of another version.
+[[nodiscard]] checkpoint read_checkpoint(const std::filesystem::path& path);
+
+}  // namespace cellpotts::io

@@ -1,0 +1,13 @@
+// The subcommands of the `cellpotts` executable. Each returns the process exit code and
+// throws io::config_error for bad input (exit 2) or io::io_error (exit 4).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace cellpotts::cli {
+
+int run_command(const std::vector<std::string>& args);
+int presets_command(const std::vector<std::string>& args);
+
+}  // namespace cellpotts::cli

@@ -1,0 +1,79 @@
+// cellpotts: the command-line driver. Parsing and I/O live in lib/io; physics in the headers.
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "cellpotts/io/config.hpp"
+#include "cellpotts/io/files.hpp"
+#include "cellpotts/io/logging.hpp"
+#include "cellpotts/model/crawling_cell.hpp"
+#include "cellpotts/version.hpp"
+#include "commands.hpp"
+
+namespace cellpotts::cli {
+
+int presets_command(const std::vector<std::string>&) {
+  std::printf("%-24s %-6s %-6s %-8s %s\n", "preset", "R", "phi", "lambda_F", "lattice");
+  for (const auto& name : io::preset_names()) {
+    io::run_config c = io::default_config();
+    io::apply_preset(c, name);
+    const auto e = model::paper_extent(c.model.cell.radius, c.model.cell.phi);
+    std::printf("%-24s %-6g %-6.2f %-8g %dx%dx%d\n", name.c_str(), c.model.cell.radius, c.model.cell.phi,
+                c.model.lambda_factin, e[0], e[1], e[2]);
+  }
+  return 0;
+}
+
+}  // namespace cellpotts::cli
+
+namespace {
+constexpr const char* usage = R"(cellpotts — cellular Potts simulations of migrating cells
+
+usage: cellpotts [--log-level LEVEL] COMMAND [ARGS]
+commands:
+  run        run the crawling-cell model (cellpotts run --help)
+  presets    list the paper's 36 parameter sets
+  version    print the version
+)";
+}
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  std::string level = "info";
+  try {
+    while (!args.empty() && args[0] == "--log-level") {
+      if (args.size() < 2) throw cellpotts::io::config_error("--log-level: missing value");
+      level = args[1];
+      args.erase(args.begin(), args.begin() + 2);
+    }
+    cellpotts::io::configure_logging(level);
+    if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+      std::fputs(usage, args.empty() ? stderr : stdout);
+      return args.empty() ? 2 : 0;
+    }
+    const std::string command = args[0];
+    args.erase(args.begin());
+    if (command == "run") return cellpotts::cli::run_command(args);
+    if (command == "presets") return cellpotts::cli::presets_command(args);
+    if (command == "version") {
+      std::printf("cellpotts %s\n", cellpotts::version_string);
+      return 0;
+    }
+    throw cellpotts::io::config_error("unknown command '" + command + "'\n" + usage);
+  } catch (const cellpotts::io::config_error& e) {
+    std::fprintf(stderr, "cellpotts: error: %s\n", e.what());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "cellpotts: error: %s\n", e.what());
+    return 2;
+  } catch (const cellpotts::io::io_error& e) {
+    std::fprintf(stderr, "cellpotts: I/O error: %s\n", e.what());
+    return 4;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cellpotts: error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,261 @@
+// `cellpotts run`: a thin driver over model::simulation and lib/io.
+#include <spdlog/spdlog.h>
+
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cellpotts/io/checkpoint.hpp"
+#include "cellpotts/io/config.hpp"
+#include "cellpotts/io/files.hpp"
+#include "cellpotts/io/progress.hpp"
+#include "cellpotts/io/snapshot.hpp"
+#include "cellpotts/io/trajectory.hpp"
+#include "cellpotts/version.hpp"
+#include "commands.hpp"
+
+namespace fs = std::filesystem;
+
+namespace cellpotts::cli {
+
+namespace {
+
+volatile std::sig_atomic_t interrupted = 0;
+extern "C" void on_signal(int) { interrupted = 1; }
+
+constexpr const char* run_usage = R"(usage:
+  cellpotts run [CONFIG.toml] [--preset NAME] [--set key=value]... [--seed N] [--mcs N] --out DIR
+  cellpotts run --resume DIR
+  cellpotts run --help-keys        every configuration key, its default and allowed values
+
+Without CONFIG the built-in default runs: the paper's cell, R = 15, phi = 0.10, lambda_F = 200,
+cc3d variant. Outputs in DIR: trajectory.csv, config.toml, summary.json, snapshots/,
+checkpoint.bin (with --resume a killed run continues from it).
+Exit codes: 0 completed, 2 bad input, 3 stopped by a detachment, 4 I/O error, 130 interrupted.
+)";
+
+struct run_options {
+  std::optional<std::string> config_path, preset, out, resume;
+  std::vector<std::string> sets;
+  std::optional<std::uint64_t> seed, mcs;
+};
+
+std::uint64_t parse_count(const std::string& flag, const std::string& text) {
+  std::size_t used = 0;
+  unsigned long long v = 0;
+  try {
+    v = std::stoull(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || text.empty() || text[0] == '-')
+    throw io::config_error(flag + ": '" + text + "' is not a non-negative integer");
+  return v;
+}
+
+run_options parse(const std::vector<std::string>& args) {
+  run_options o;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto next = [&]() -> const std::string& {
+      if (i + 1 >= args.size()) throw io::config_error(a + ": missing value");
+      return args[++i];
+    };
+    if (a == "--out") o.out = next();
+    else if (a == "--resume") o.resume = next();
+    else if (a == "--preset") o.preset = next();
+    else if (a == "--set") o.sets.push_back(next());
+    else if (a == "--seed") o.seed = parse_count(a, next());
+    else if (a == "--mcs") o.mcs = parse_count(a, next());
+    else if (!a.empty() && a[0] == '-') throw io::config_error("unknown option '" + a + "'\n" + run_usage);
+    else if (!o.config_path) o.config_path = a;
+    else throw io::config_error("more than one config file: '" + *o.config_path + "' and '" + a + "'");
+  }
+  if (o.resume && (o.out || o.config_path || o.preset || !o.sets.empty() || o.seed))
+    throw io::config_error("--resume DIR takes no other input (only --mcs to change the length)");
+  if (!o.resume && !o.out) throw io::config_error(std::string("--out DIR is required\n") + run_usage);
+  return o;
+}
+
+struct run_outputs {
+  fs::path dir;
+  fs::path trajectory_part() const { return dir / "trajectory.csv.part"; }
+  fs::path trajectory() const { return dir / "trajectory.csv"; }
+  fs::path checkpoint() const { return dir / "checkpoint.bin"; }
+  fs::path config() const { return dir / "config.toml"; }
+  fs::path summary() const { return dir / "summary.json"; }
+  fs::path snapshots() const { return dir / "snapshots"; }
+};
+
+void snapshot(const run_outputs& out, const model::simulation& sim) {
+  char name[64];
+  std::snprintf(name, sizeof name, "mcs_%09llu", static_cast<unsigned long long>(sim.mcs()));
+  io::write_vti(out.snapshots() / (std::string(name) + ".vti"), sim);
+  io::write_snapshot_png(out.snapshots() / (std::string(name) + ".png"), sim);
+}
+
+std::string summary_json(const io::run_config& cfg, const model::simulation& sim, const std::string& status,
+                         double wall, double wall_this_session, std::uint64_t resumed_from) {
+  const auto& c = sim.counts();
+  const auto r = sim.record();
+  const auto& l = sim.cell().labels;
+  const auto& v = sim.volume();
+  std::string j = "{\n";
+  j += "  \"cellpotts_version\": " + io::json_string(version_string) + ",\n";
+  j += "  \"status\": " + io::json_string(status) + ",\n";
+  j += "  \"mcs_done\": " + std::to_string(sim.mcs()) + ",\n";
+  j += "  \"mcs_requested\": " + std::to_string(cfg.mcs) + ",\n";
+  j += "  \"seed\": " + std::to_string(cfg.seed) + ",\n";
+  j += "  \"variant\": " + io::json_string(cfg.model.variant.name()) + ",\n";
+  j += "  \"preset\": " + io::json_string(cfg.preset) + ",\n";
+  j += "  \"wall_seconds\": " + io::json_number(wall) + ",\n";
+  j += "  \"mcs_per_second\": " + io::json_number(wall_this_session > 0 ? static_cast<double>(sim.mcs() - resumed_from) / wall_this_session : 0.0) + ",\n";
+  j += "  \"copy_attempts\": " + std::to_string(c.attempts) + ",\n";
+  j += "  \"evaluated_attempts\": " + std::to_string(c.evaluated) + ",\n";
+  j += "  \"accepted_copies\": " + std::to_string(c.accepted) + ",\n";
+  j += "  \"acceptance_of_evaluated\": " + io::json_number(c.evaluated ? double(c.accepted) / double(c.evaluated) : 0.0) + ",\n";
+  j += "  \"acceptance_of_attempts\": " + io::json_number(c.attempts ? double(c.accepted) / double(c.attempts) : 0.0) + ",\n";
+  j += "  \"final_volumes\": {\"nucleus\": " + std::to_string(r.nucleus.volume) + ", \"cytoplasm\": " +
+       std::to_string(r.cytoplasm.volume) + ", \"lamellipodium\": " + std::to_string(r.lamellipodium.volume) + "},\n";
+  j += "  \"final_targets\": {\"nucleus\": " + io::json_number(v.target(l.nucleus)) + ", \"cytoplasm\": " +
+       io::json_number(v.target(l.cytoplasm)) + ", \"lamellipodium\": " + io::json_number(v.target(l.lamellipodium)) + "},\n";
+  j += "  \"events\": [";
+  bool first = true;
+  if (resumed_from > 0) {
+    j += "{\"type\": \"resumed\", \"mcs\": " + std::to_string(resumed_from) + "}";
+    first = false;
+  }
+  if (sim.first_detachment() > 0) {
+    j += std::string(first ? "" : ", ") + "{\"type\": \"detachment\", \"mcs\": " + std::to_string(sim.first_detachment()) +
+         ", \"detail\": \"cytoplasm-lamellipodium contact area dropped to 0\"}";
+  }
+  j += "]\n}\n";
+  return j;
+}
+
+}  // namespace
+
+int run_command(const std::vector<std::string>& args) {
+  if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {
+    std::fputs(run_usage, stdout);
+    return 0;
+  }
+  if (!args.empty() && args[0] == "--help-keys") {
+    std::fputs(io::describe_keys().c_str(), stdout);
+    return 0;
+  }
+  const run_options opt = parse(args);
+  run_outputs out;
+  io::run_config cfg = io::default_config();
+  std::optional<io::checkpoint> resume_from;
+
+  if (opt.resume) {
+    out.dir = *opt.resume;
+    if (!fs::exists(out.config()))
+      throw io::config_error(out.dir.string() + ": no config.toml here: not a cellpotts run folder");
+    if (fs::exists(out.trajectory()) && !fs::exists(out.trajectory_part()))
+      throw io::config_error(out.dir.string() + ": this run is already complete (trajectory.csv exists)");
+    io::apply_file(cfg, out.config().string());
+    if (!fs::exists(out.checkpoint()))
+      throw io::config_error(out.dir.string() + ": no checkpoint.bin to resume from (the run was killed before its first checkpoint)");
+    resume_from = io::read_checkpoint(out.checkpoint());
+    if (resume_from->config_toml != io::read_file(out.config()))
+      throw io::config_error(out.config().string() + ": changed since the checkpoint was written");
+    if (opt.mcs) cfg.mcs = *opt.mcs;
+  } else {
+    out.dir = *opt.out;
+    if (opt.preset) io::apply_preset(cfg, *opt.preset);
+    if (opt.config_path) io::apply_file(cfg, *opt.config_path);
+    for (const auto& s : opt.sets) io::apply_override(cfg, s);
+    if (opt.seed) cfg.seed = *opt.seed;
+    if (opt.mcs) cfg.mcs = *opt.mcs;
+    io::validate(cfg);
+    if (fs::exists(out.trajectory()) || fs::exists(out.trajectory_part()) || fs::exists(out.checkpoint()))
+      throw io::config_error(out.dir.string() + ": already holds a run (use --resume, or another --out)");
+    std::error_code ec;
+    fs::create_directories(out.snapshots(), ec);
+    if (ec) throw io::io_error(out.dir.string() + ": cannot create the output folder: " + ec.message());
+    io::write_file_atomically(out.config(), io::to_toml(cfg));
+  }
+  fs::create_directories(out.snapshots());
+  const std::string config_text = io::read_file(out.config());
+
+  auto sim = std::make_unique<model::simulation>(cfg.model, cfg.seed);
+  const auto& ext = sim->lattice().geo().extent();
+  spdlog::info("cellpotts {} run: R = {}, phi = {}, lambda_F = {}, lattice {}x{}x{}, variant {}, seed {}, {} MCS -> {}",
+               version_string, cfg.model.cell.radius, cfg.model.cell.phi, cfg.model.lambda_factin, ext[0], ext[1],
+               ext[2], cfg.model.variant.name(), cfg.seed, cfg.mcs, out.dir.string());
+
+  std::ofstream trajectory;
+  double wall_before = 0.0;
+  std::uint64_t resumed_at = 0;
+  if (resume_from) {
+    sim->restore(resume_from->state);
+    std::error_code ec;
+    fs::resize_file(out.trajectory_part(), resume_from->trajectory_bytes, ec);
+    if (ec) throw io::io_error(out.trajectory_part().string() + ": cannot truncate to the checkpoint: " + ec.message());
+    trajectory.open(out.trajectory_part(), std::ios::binary | std::ios::app);
+    wall_before = resume_from->wall_seconds;
+    resumed_at = sim->mcs();
+    spdlog::info("resumed at MCS {}", resumed_at);
+  } else {
+    trajectory.open(out.trajectory_part(), std::ios::binary | std::ios::trunc);
+    trajectory << io::trajectory_header() << io::trajectory_row(sim->record());
+  }
+  if (!trajectory) throw io::io_error(out.trajectory_part().string() + ": cannot write");
+
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  io::progress_meter meter(cfg.mcs > sim->mcs() ? cfg.mcs - sim->mcs() : 0);
+  auto save_checkpoint = [&] {
+    trajectory.flush();
+    if (!trajectory) throw io::io_error(out.trajectory_part().string() + ": write failed");
+    io::write_checkpoint(out.checkpoint(), {sim->save(), static_cast<std::uint64_t>(fs::file_size(out.trajectory_part())),
+                                            wall_before + meter.elapsed_seconds(), config_text});
+  };
+
+  std::string status = "completed";
+  bool reported_detachment = sim->first_detachment() > 0;
+  while (sim->mcs() < cfg.mcs) {
+    sim->step();
+    const std::uint64_t t = sim->mcs();
+    if (t % cfg.record_every == 0) trajectory << io::trajectory_row(sim->record());
+    if (cfg.snapshot_every && t % cfg.snapshot_every == 0) snapshot(out, *sim);
+    if (sim->detached_now() && !reported_detachment) {
+      reported_detachment = true;
+      spdlog::warn("MCS {}: the lamellipodium detached (cytoplasm-lamellipodium contact area 0){}", t,
+                   cfg.on_detachment == io::detachment_policy::stop ? "; stopping (on_detachment = \"stop\")" : "");
+      if (cfg.on_detachment == io::detachment_policy::stop) {
+        if (t % cfg.record_every != 0) trajectory << io::trajectory_row(sim->record());
+        status = "stopped: detachment";
+        break;
+      }
+    }
+    if (cfg.checkpoint_every && t % cfg.checkpoint_every == 0) save_checkpoint();
+    if (interrupted) {
+      save_checkpoint();
+      status = "interrupted";
+      break;
+    }
+    meter.update(t - resumed_at);
+  }
+  meter.finish();
+  if (status != "interrupted") {
+    snapshot(out, *sim);
+    save_checkpoint();
+  }
+  trajectory.close();
+  if (status != "interrupted") fs::rename(out.trajectory_part(), out.trajectory());
+  io::write_file_atomically(out.summary(),
+                            summary_json(cfg, *sim, status, wall_before + meter.elapsed_seconds(), meter.elapsed_seconds(), resumed_at));
+  spdlog::info("{} after {} MCS; outputs in {}", status, sim->mcs(), out.dir.string());
+  if (status == "interrupted") return 130;
+  if (status != "completed") return 3;
+  return 0;
+}
+
+}  // namespace cellpotts::cli

@@ -1,0 +1,143 @@
+#include "cellpotts/io/snapshot.hpp"
+
+#include <png.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <string>
+
+#include "cellpotts/io/files.hpp"
+
+namespace cellpotts::io {
+
+namespace {
+
+template <class T>
+void append_block(std::string& data, const std::vector<T>& values) {
+  const std::uint64_t bytes = values.size() * sizeof(T);
+  data.append(reinterpret_cast<const char*>(&bytes), sizeof bytes);
+  data.append(reinterpret_cast<const char*>(values.data()), bytes);
+}
+
+using rgb = std::array<std::uint8_t, 3>;
+
+rgb colour_of(const model::simulation& sim, model::lattice3::label_type l) {
+  const auto& lab = sim.cell().labels;
+  if (l == lab.lamellipodium) return {60, 170, 60};    // green, as in the paper
+  if (l == lab.cytoplasm) return {70, 110, 200};       // blue
+  if (l == lab.nucleus) return {235, 200, 40};         // yellow
+  if (l == lab.substrate) return {90, 90, 90};
+  if (l == lab.lid) return {200, 200, 200};
+  return {255, 255, 255};
+}
+
+}  // namespace
+
+void write_vti(const std::filesystem::path& path, const model::simulation& sim) {
+  const auto& lat = sim.lattice();
+  const auto& ext = lat.geo().extent();
+  std::vector<std::uint8_t> type;
+  std::vector<std::uint16_t> label;
+  std::vector<double> factin;
+  type.reserve(lat.site_count());
+  lat.for_each_site([&](site_index s) {  // axis 0 fastest: VTK's point order
+    type.push_back(static_cast<std::uint8_t>(index_of(lat.type_of(lat[s]))));
+    label.push_back(lat[s]);
+    factin.push_back(sim.factin()[s]);
+  });
+  std::string data;
+  const std::size_t off_type = 0;
+  append_block(data, type);
+  const std::size_t off_label = data.size();
+  append_block(data, label);
+  const std::size_t off_factin = data.size();
+  append_block(data, factin);
+
+  std::ostringstream xml;
+  xml << "<?xml version=\"1.0\"?>\n"
+      << "<VTKFile type=\"ImageData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+      << "  <ImageData WholeExtent=\"0 " << ext[0] - 1 << " 0 " << ext[1] - 1 << " 0 " << ext[2] - 1
+      << "\" Origin=\"0 0 0\" Spacing=\"1 1 1\">\n"
+      << "    <FieldData><DataArray type=\"UInt64\" Name=\"mcs\" NumberOfTuples=\"1\" format=\"ascii\">" << sim.mcs()
+      << "</DataArray></FieldData>\n"
+      << "    <Piece Extent=\"0 " << ext[0] - 1 << " 0 " << ext[1] - 1 << " 0 " << ext[2] - 1 << "\">\n"
+      << "      <PointData Scalars=\"type\">\n"
+      << "        <DataArray type=\"UInt8\" Name=\"type\" format=\"appended\" offset=\"" << off_type << "\"/>\n"
+      << "        <DataArray type=\"UInt16\" Name=\"label\" format=\"appended\" offset=\"" << off_label << "\"/>\n"
+      << "        <DataArray type=\"Float64\" Name=\"factin\" format=\"appended\" offset=\"" << off_factin << "\"/>\n"
+      << "      </PointData>\n    </Piece>\n  </ImageData>\n"
+      << "  <AppendedData encoding=\"raw\">\n   _";
+  std::string out = xml.str();
+  out += data;
+  out += "\n  </AppendedData>\n</VTKFile>\n";
+  write_file_atomically(path, out);
+}
+
+void write_png(const std::filesystem::path& path, int width, int height, const std::vector<std::uint8_t>& rgb_data) {
+  const std::filesystem::path tmp = path.string() + ".tmp";
+  FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) throw io_error(tmp.string() + ": cannot create file");
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!png || !info || setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    std::fclose(f);
+    std::filesystem::remove(tmp);
+    throw io_error(path.string() + ": PNG encoding failed");
+  }
+  png_init_io(png, f);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8, PNG_COLOR_TYPE_RGB,
+               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_write_info(png, info);
+  for (int y = 0; y < height; ++y)
+    png_write_row(png, const_cast<png_bytep>(rgb_data.data() + static_cast<std::size_t>(y) * width * 3));
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  if (std::fclose(f) != 0) throw io_error(tmp.string() + ": write failed");
+  std::filesystem::rename(tmp, path);
+}
+
+void write_snapshot_png(const std::filesystem::path& path, const model::simulation& sim, int scale) {
+  const auto& lat = sim.lattice();
+  const auto& ext = lat.geo().extent();
+  const int lx = ext[0], ly = ext[1], lz = ext[2], gap = 4;
+  const auto com = sim.record().cell.com;
+  // Shift so that the cell's centre of mass sits in the middle of the picture.
+  const int sx = std::isnan(com[0]) ? 0 : static_cast<int>(std::lround(com[0])) - lx / 2;
+  const int sy = std::isnan(com[1]) ? 0 : static_cast<int>(std::lround(com[1])) - ly / 2;
+  auto wrap = [](int v, int l) { return ((v % l) + l) % l; };
+  const int width = lx * scale, height = (ly + gap + lz) * scale;
+  std::vector<std::uint8_t> img(static_cast<std::size_t>(width) * height * 3, 255);
+  auto put = [&](int px, int py, rgb c) {
+    for (int dy = 0; dy < scale; ++dy)
+      for (int dx = 0; dx < scale; ++dx) {
+        const std::size_t i = (static_cast<std::size_t>(py * scale + dy) * width + px * scale + dx) * 3;
+        img[i] = c[0], img[i + 1] = c[1], img[i + 2] = c[2];
+      }
+  };
+  const auto& lab = sim.cell().labels;
+  // Top view: the highest site of the cell in each column, else the substrate.
+  for (int y = 0; y < ly; ++y)
+    for (int x = 0; x < lx; ++x) {
+      const int wx = wrap(x + sx, lx), wy = wrap(y + sy, ly);
+      rgb c = colour_of(sim, lab.substrate);
+      for (int z = lz - 1; z >= 0; --z) {
+        const auto l = lat.at({wx, wy, z});
+        if (lat.cell_of(l) == sim.cell().cell) {
+          c = colour_of(sim, l);
+          break;
+        }
+      }
+      put(x, ly - 1 - y, c);  // y up
+    }
+  for (int x = 0; x < lx; ++x) put(x, ly + gap / 2, {0, 0, 0});  // a separating line
+  // Cross-section through the centre of mass, z up.
+  const int wy = wrap(ly / 2 + sy, ly);
+  for (int z = 0; z < lz; ++z)
+    for (int x = 0; x < lx; ++x) put(x, ly + gap + (lz - 1 - z), colour_of(sim, lat.at({wrap(x + sx, lx), wy, z})));
+  write_png(path, width, height, img);
+}
+
+}  // namespace cellpotts::io

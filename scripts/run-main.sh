@@ -1,10 +1,16 @@
 #!/usr/bin/env bash
-# The README's first command: install what is missing, build, run the main job.
+# The README's first command: install what is missing, build, run the main job — a real
+# simulation of the paper's cell (built-in default: R = 15, phi = 0.10, lambda_F = 200, cc3d
+# variant, 10^5 MCS as in the paper) into out/main.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 scripts/build.sh
 out=${OUT_DIR:-out/main}
-mkdir -p "$out"
-build/examples/010-single-cell --radius 15 --mcs "${MCS:-5000}" --seed "${SEED:-1}" | tee "$out/summary.txt"
-echo "main job: summary written to $out/summary.txt"
+if [[ -e "$out" ]]; then
+  echo "main job: $out exists; moving it to $out.previous"
+  rm -rf "$out.previous"
+  mv "$out" "$out.previous"
+fi
+build/bin/cellpotts run --out "$out" --mcs "${MCS:-100000}" --seed "${SEED:-1}" --set snapshot_every=25000
+echo "main job: trajectory, summary and snapshots (PNG, VTI) are in $out"

@@ -35,3 +35,7 @@ endif()
 if(TARGET 020-custom-term)
   add_test(NAME example_020-custom-term COMMAND 020-custom-term)
 endif()
+
+# The command-line driver end to end (outputs, reproducibility, bad input, kill and resume).
+add_test(NAME cli_run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_run.sh $<TARGET_FILE:cellpotts_cli>)
+set_tests_properties(cli_run PROPERTIES TIMEOUT 600)

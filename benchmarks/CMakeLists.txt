@@ -3,3 +3,7 @@ find_package(benchmark REQUIRED)
 add_executable(bench_sweep bench_sweep.cpp)
 cellpotts_configure_target(bench_sweep)
 target_link_libraries(bench_sweep PRIVATE cellpotts::core benchmark::benchmark)
+
+add_executable(bench_model bench_model.cpp)
+cellpotts_configure_target(bench_model)
+target_link_libraries(bench_model PRIVATE cellpotts::cellpotts benchmark::benchmark)

@@ -60,7 +60,8 @@ class diffusion_solver {
                    double negligible = 1e-15)
       : p_(std::move(p)), region_(region), negligible_(negligible),
         faces_(geo.linear_offsets(stencil<Dim, 1>)), next_(geo.storage_size(), 0.0),
-        edge_(geo.storage_size(), 0), bits_((geo.storage_size() + 63) / 64, 0) {
+        edge_(geo.storage_size(), 0), bits_((geo.storage_size() + 63) / 64, 0), live_bits_(bits_.size(), 0),
+        real_bits_(bits_.size(), 0) {
     if (!(p_.diffusion >= 0.0)) throw std::invalid_argument("diffusion solver: D must be >= 0");
     if (!(p_.decay >= 0.0 && p_.decay <= 1.0)) throw std::invalid_argument("diffusion solver: decay must be in [0, 1]");
     if (!(negligible_ >= 0.0)) throw std::invalid_argument("diffusion solver: negligible must be >= 0");
@@ -84,7 +85,13 @@ class diffusion_solver {
       }
       edge_[s] = bits;
       if (bits) edge_sites_.push_back(s);
+      set_bit(real_bits_, s);
     }
+    for (std::size_t a = 0; a < Dim; ++a)
+      if (geo.periodic(a)) periodic_edges_ |= static_cast<std::uint8_t>(3u << (2 * a));
+    std::int64_t widest = 0;
+    for (std::int32_t off : faces_) widest = std::max<std::int64_t>(widest, off > 0 ? off : -off);
+    reach_words_ = static_cast<std::size_t>(widest / 64 + 2);
   }
 
   [[nodiscard]] int substeps() const noexcept { return substeps_; }
@@ -115,9 +122,15 @@ class diffusion_solver {
   void prime(const Lattice& lat, scalar_field<Dim>& f) {
     std::vector<double>& cur = f.values();
     for (site_index s : edge_sites_) write(cur, s, cur[s]);
-    live_.clear();
+    std::fill(live_bits_.begin(), live_bits_.end(), 0);
+    edge_live_.clear();
+    live_lo_ = live_bits_.size();
+    live_hi_ = 0;
     lat.for_each_site([&](site_index s) {
-      if (std::fabs(cur[s]) > negligible_) live_.push_back(s);
+      if (std::fabs(cur[s]) <= negligible_) return;
+      set_bit(live_bits_, s);
+      note_word(s);
+      if (edge_[s] & periodic_edges_) edge_live_.push_back(s);
     });
     primed_ = true;
     primed_for_ = &f.values();
@@ -180,40 +193,78 @@ class diffusion_solver {
   template <class Lattice>
   void restricted_substep(const Lattice& lat, scalar_field<Dim>& f, double d, double k) {
     std::vector<double>& cur = f.values();
-    // Candidates: live sites and sources with their face neighbours, deduplicated in a
-    // bitmap and read back in storage order, so the kernel streams through memory.
-    auto mark = [&](site_index s) { bits_[s >> 6] |= std::uint64_t{1} << (s & 63); };
-    auto mark_with_neighbours = [&](site_index s) {
-      mark(s);
-      const bool edge = edge_[s] != 0;
-      for (std::int32_t off : faces_) {
-        const auto raw = static_cast<site_index>(static_cast<std::int64_t>(s) + off);
-        if (!edge) {
-          mark(raw);
-          continue;
-        }
-        const site_index n = lat.canonical(raw);
-        if (lat[n] != Lattice::outside) mark(n);
-      }
-    };
-    for (site_index s : live_) mark_with_neighbours(s);
-    for (const auto& src : source_sites_) mark_with_neighbours(src.first);
-    candidates_.clear();
-    for (std::size_t w = 0; w < bits_.size(); ++w) {
-      for (std::uint64_t word = bits_[w]; word; word &= word - 1)
-        candidates_.push_back(static_cast<site_index>(w * 64 + static_cast<std::size_t>(std::countr_zero(word))));
-      bits_[w] = 0;
+    // Candidates = (live sites ∪ sources) and their face neighbours: a dilation of the live
+    // bitmap by the face offsets, done word-wise over the storage index. Neighbours across a
+    // periodic edge land in the halo; those few are marked at their real site instead, and
+    // halo bits are masked off.
+    for (const auto& src : source_sites_) set_bit(live_bits_, src.first), note_word(src.first);
+    for (const auto& src : source_sites_)
+      if (edge_[src.first] & periodic_edges_) edge_live_.push_back(src.first);
+    if (live_lo_ > live_hi_) {
+      last_updated_ = 0;
+      return;
     }
-    for (site_index c : candidates_) next_[c] = updated(cur, c, d, k);
-    for (const auto& [s, rate] : source_sites_) next_[s] += rate / substeps_;
-    live_.clear();
-    for (site_index c : candidates_) {
+    const std::size_t lo = live_lo_ > reach_words_ ? live_lo_ - reach_words_ : 0;
+    const std::size_t hi = std::min(bits_.size() - 1, live_hi_ + reach_words_);
+    for (std::size_t w = lo; w <= hi; ++w) bits_[w] = live_bits_[w];
+    for (std::int32_t off : faces_) dilate(off, lo, hi);
+    for (site_index s : edge_live_)
+      for (std::int32_t off : faces_) {
+        const site_index n = lat.canonical(static_cast<site_index>(static_cast<std::int64_t>(s) + off));
+        if (lat[n] != Lattice::outside) set_bit(bits_, n);
+      }
+    edge_live_.clear();
+    // Kernel on the candidates, in storage order.
+    std::size_t updated_sites = 0;
+    std::size_t new_lo = bits_.size(), new_hi = 0;
+    const auto each_candidate = [&](auto&& fn) {
+      for (std::size_t w = lo; w <= hi; ++w)
+        for (std::uint64_t word = bits_[w] & real_bits_[w]; word; word &= word - 1)
+          fn(static_cast<site_index>(w * 64 + static_cast<std::size_t>(std::countr_zero(word))));
+    };
+    each_candidate([&](site_index c) {
+      next_[c] = updated(cur, c, d, k);
+      ++updated_sites;
+    });
+    for (const auto& [src, rate] : source_sites_) next_[src] += rate / substeps_;
+    for (std::size_t w = lo; w <= hi; ++w) live_bits_[w] = 0;
+    each_candidate([&](site_index c) {
       const double v = next_[c];
       const bool live = std::fabs(v) > negligible_;
       write(cur, c, live ? v : 0.0);
-      if (live) live_.push_back(c);
+      if (!live) return;
+      set_bit(live_bits_, c);
+      new_lo = std::min<std::size_t>(new_lo, c >> 6);
+      new_hi = std::max<std::size_t>(new_hi, c >> 6);
+      if (edge_[c] & periodic_edges_) edge_live_.push_back(c);
+    });
+    live_lo_ = new_lo;
+    live_hi_ = new_hi;
+    last_updated_ = updated_sites;
+  }
+
+  static void set_bit(std::vector<std::uint64_t>& b, site_index s) noexcept { b[s >> 6] |= std::uint64_t{1} << (s & 63); }
+  void note_word(site_index s) noexcept {
+    live_lo_ = std::min<std::size_t>(live_lo_, s >> 6);
+    live_hi_ = std::max<std::size_t>(live_hi_, s >> 6);
+  }
+
+  /// bits_ |= live_bits_ shifted by `off` sites (site s live → s + off a candidate), words lo..hi.
+  void dilate(std::int32_t off, std::size_t lo, std::size_t hi) noexcept {
+    const std::size_t n = bits_.size();
+    const std::size_t q = static_cast<std::size_t>(off > 0 ? off : -off) / 64;
+    const unsigned r = static_cast<unsigned>((off > 0 ? off : -off) % 64);
+    for (std::size_t w = lo; w <= hi; ++w) {
+      std::uint64_t v = 0;
+      if (off > 0) {
+        if (w >= q) v |= live_bits_[w - q] << r;
+        if (r && w >= q + 1) v |= live_bits_[w - q - 1] >> (64 - r);
+      } else {
+        if (w + q < n) v |= live_bits_[w + q] >> r;
+        if (r && w + q + 1 < n) v |= live_bits_[w + q + 1] << (64 - r);
+      }
+      bits_[w] |= v;
     }
-    last_updated_ = candidates_.size();
   }
 
   /// Calls row(index of (0, y, z, …)) for every row of real sites along axis 0.
@@ -239,9 +290,13 @@ class diffusion_solver {
   std::array<std::int32_t, 2 * Dim> mirror_{};
   std::vector<site_index> edge_sites_;
   const std::vector<double>* primed_for_ = nullptr;
-  std::vector<std::uint64_t> bits_;      ///< candidate bitmap over the storage
-  std::vector<site_index> candidates_;
-  std::vector<site_index> live_;         ///< sites with |F| > negligible after the last substep
+  std::vector<std::uint64_t> bits_;       ///< candidates of the current substep
+  std::vector<std::uint64_t> live_bits_;  ///< sites with |F| > negligible (and this step's sources)
+  std::vector<std::uint64_t> real_bits_;  ///< real sites (halo sites are never updated)
+  std::vector<site_index> edge_live_;     ///< live sites on a periodic edge
+  std::size_t live_lo_ = 1, live_hi_ = 0; ///< word range holding live bits (empty when lo > hi)
+  std::size_t reach_words_ = 1;           ///< words a face offset can shift a bit by, plus one
+  std::uint8_t periodic_edges_ = 0;       ///< edge_ bits of the periodic axes
   std::vector<std::pair<site_index, double>> source_sites_;
   std::size_t last_updated_ = 0;
 };

@@ -1,0 +1,60 @@
+// The complete crawling-cell model at R = 15 (MODEL.md): copy sweep + F-actin PDE +
+// lamellipodium creation + a trajectory row every 10 MCS, as `cellpotts run` does it.
+//
+//   model/fast             boundary sampler + restricted PDE (the default)
+//   model/full_pde         boundary sampler + full-lattice PDE
+//   model/uniform          uniform sampler + restricted PDE
+//   model/baseline         uniform sampler + full-lattice PDE (the reference paths)
+//   pde/restricted, pde/full   one PDE step alone, on the warmed cell
+#include <benchmark/benchmark.h>
+
+#include <memory>
+#include <string>
+
+#include "cellpotts/io/trajectory.hpp"
+#include "cellpotts/model/simulation.hpp"
+
+namespace cp = cellpotts;
+namespace m = cellpotts::model;
+
+namespace {
+
+std::unique_ptr<m::simulation> warmed(m::sampler_kind sampler, cp::solve_region region) {
+  m::simulation_params p;  // R = 15, phi = 0.10, lambda_F = 200, cc3d
+  p.sampler = sampler;
+  p.pde_region = region;
+  auto sim = std::make_unique<m::simulation>(p, 2024);
+  for (int t = 0; t < 1000; ++t) sim->step();  // creation is over, the cell crawls
+  return sim;
+}
+
+void model(benchmark::State& state, m::sampler_kind sampler, cp::solve_region region) {
+  auto sim = warmed(sampler, region);
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    sim->step();
+    if (sim->mcs() % 10 == 0) bytes += cp::io::trajectory_row(sim->record()).size();
+  }
+  benchmark::DoNotOptimize(bytes);
+  state.counters["MCS/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+void pde_step(benchmark::State& state, cp::solve_region region) {
+  auto sim = warmed(m::sampler_kind::boundary, cp::solve_region::restricted);
+  cp::scalar_field<3> f = sim->factin();
+  cp::diffusion_solver<3> solver(sim->lattice().geo(), sim->pde().parameters(), region);
+  for (auto _ : state) solver.step(sim->lattice(), f);
+  state.counters["sites/step"] = static_cast<double>(solver.last_updated());
+  state.counters["steps/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(model, fast, m::sampler_kind::boundary, cp::solve_region::restricted)->Name("model/fast")->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK_CAPTURE(model, full_pde, m::sampler_kind::boundary, cp::solve_region::full)->Name("model/full_pde")->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK_CAPTURE(model, uniform, m::sampler_kind::uniform, cp::solve_region::restricted)->Name("model/uniform")->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK_CAPTURE(model, baseline, m::sampler_kind::uniform, cp::solve_region::full)->Name("model/baseline")->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK_CAPTURE(pde_step, restricted, cp::solve_region::restricted)->Name("pde/restricted")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(pde_step, full, cp::solve_region::full)->Name("pde/full")->Unit(benchmark::kMicrosecond);
+
+BENCHMARK_MAIN();

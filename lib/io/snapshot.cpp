@@ -9,6 +9,7 @@
 #include <string>
 
 #include "cellpotts/io/files.hpp"
+#include "cellpotts/version.hpp"
 
 namespace cellpotts::io {
 
@@ -31,6 +32,11 @@ rgb colour_of(const model::simulation& sim, model::lattice3::label_type l) {
   if (l == lab.substrate) return {90, 90, 90};
   if (l == lab.lid) return {200, 200, 200};
   return {255, 255, 255};
+}
+
+std::string provenance(const model::simulation& sim) {
+  return std::string("cellpotts ") + version_string + ", variant " + sim.params().variant.name() + ", MCS " +
+         std::to_string(sim.mcs());
 }
 
 }  // namespace
@@ -56,7 +62,7 @@ void write_vti(const std::filesystem::path& path, const model::simulation& sim) 
   append_block(data, factin);
 
   std::ostringstream xml;
-  xml << "<?xml version=\"1.0\"?>\n"
+  xml << "<?xml version=\"1.0\"?>\n<!-- " << provenance(sim) << " -->\n"
       << "<VTKFile type=\"ImageData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
       << "  <ImageData WholeExtent=\"0 " << ext[0] - 1 << " 0 " << ext[1] - 1 << " 0 " << ext[2] - 1
       << "\" Origin=\"0 0 0\" Spacing=\"1 1 1\">\n"
@@ -75,7 +81,8 @@ void write_vti(const std::filesystem::path& path, const model::simulation& sim) 
   write_file_atomically(path, out);
 }
 
-void write_png(const std::filesystem::path& path, int width, int height, const std::vector<std::uint8_t>& rgb_data) {
+void write_png(const std::filesystem::path& path, int width, int height, const std::vector<std::uint8_t>& rgb_data,
+               const std::string& comment) {
   const std::filesystem::path tmp = path.string() + ".tmp";
   FILE* f = std::fopen(tmp.c_str(), "wb");
   if (!f) throw io_error(tmp.string() + ": cannot create file");
@@ -90,6 +97,14 @@ void write_png(const std::filesystem::path& path, int width, int height, const s
   png_init_io(png, f);
   png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8, PNG_COLOR_TYPE_RGB,
                PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_text text{};
+  std::string key = "Comment";
+  if (!comment.empty()) {
+    text.compression = PNG_TEXT_COMPRESSION_NONE;
+    text.key = key.data();
+    text.text = const_cast<char*>(comment.c_str());
+    png_set_text(png, info, &text, 1);
+  }
   png_write_info(png, info);
   for (int y = 0; y < height; ++y)
     png_write_row(png, const_cast<png_bytep>(rgb_data.data() + static_cast<std::size_t>(y) * width * 3));
@@ -137,7 +152,7 @@ void write_snapshot_png(const std::filesystem::path& path, const model::simulati
   const int wy = wrap(ly / 2 + sy, ly);
   for (int z = 0; z < lz; ++z)
     for (int x = 0; x < lx; ++x) put(x, ly + gap + (lz - 1 - z), colour_of(sim, lat.at({wrap(x + sx, lx), wy, z})));
-  write_png(path, width, height, img);
+  write_png(path, width, height, img, provenance(sim));
 }
 
 }  // namespace cellpotts::io

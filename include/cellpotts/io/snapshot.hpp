@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "cellpotts/model/simulation.hpp"
@@ -16,6 +17,8 @@ void write_vti(const std::filesystem::path& path, const model::simulation& sim);
 void write_snapshot_png(const std::filesystem::path& path, const model::simulation& sim, int scale = 3);
 
 /// An 8-bit RGB image written as PNG (atomically).
-void write_png(const std::filesystem::path& path, int width, int height, const std::vector<std::uint8_t>& rgb);
+/// `comment` goes into a tEXt chunk (provenance).
+void write_png(const std::filesystem::path& path, int width, int height, const std::vector<std::uint8_t>& rgb,
+               const std::string& comment = {});
 
 }  // namespace cellpotts::io

@@ -1,8 +1,13 @@
 find_package(spdlog REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(PNG REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(Boost REQUIRED)
 
 add_library(cellpotts
+  analysis/msd.cpp
+  analysis/tracks.cpp
+  io/tracks_csv.cpp
   io/checkpoint.cpp
   io/config.cpp
   io/files.cpp
@@ -14,7 +19,7 @@ add_library(cellpotts::cellpotts ALIAS cellpotts)
 set_target_properties(cellpotts PROPERTIES EXPORT_NAME cellpotts POSITION_INDEPENDENT_CODE ON)
 cellpotts_configure_target(cellpotts)
 target_link_libraries(cellpotts PUBLIC cellpotts::core spdlog::spdlog
-                                PRIVATE tomlplusplus::tomlplusplus PNG::PNG)
+                                PRIVATE tomlplusplus::tomlplusplus PNG::PNG Eigen3::Eigen Boost::boost)
 
 # The command-line driver.
 add_executable(cellpotts_cli cli/main.cpp cli/run_command.cpp)

@@ -11,9 +11,13 @@ add_executable(cellpotts_tests
   mc/test_samplers.cpp
   model/test_crawling_cell.cpp
   pde/test_diffusion_solver.cpp
-  model/test_simulation.cpp)
+  model/test_simulation.cpp
+  analysis/test_msd.cpp)
 cellpotts_configure_target(cellpotts_tests)
 target_include_directories(cellpotts_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# The outside tools' results and real tracks live beside the repository, in ../shared/data.
+get_filename_component(CELLPOTTS_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
+target_compile_definitions(cellpotts_tests PRIVATE CELLPOTTS_SHARED_DATA="${CELLPOTTS_SHARED_DATA}")
 target_link_libraries(cellpotts_tests PRIVATE cellpotts::cellpotts Catch2::Catch2 Boost::boost)
 catch_discover_tests(cellpotts_tests)
 

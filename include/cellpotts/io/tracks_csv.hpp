@@ -1,0 +1,32 @@
+// Reading cell tracks from CSV (celltrackR's read.tracks.csv shape: one row per point,
+// an id column, a time column, two or three position columns, optional polarization
+// columns). Every problem is an io::config_error naming the file, the line and the column.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "cellpotts/analysis/tracks.hpp"
+
+namespace cellpotts::io {
+
+struct csv_track_columns {
+  std::string id = "track_id";
+  std::string time = "t";
+  std::vector<std::string> position = {"x", "y"};
+  std::vector<std::string> polarization;  ///< empty, or 2–3 columns
+  double time_scale = 1.0;                ///< times are multiplied by this
+  bool drop_one_point_tracks = true;      ///< else a one-point track is an error
+};
+
+struct csv_read_report {
+  std::size_t rows = 0, tracks = 0, one_point_tracks_dropped = 0;
+};
+
+[[nodiscard]] analysis::track_set read_tracks_csv(const std::string& path, const csv_track_columns& columns,
+                                                  csv_read_report* report = nullptr);
+
+/// Splits one CSV line into fields (RFC 4180 quotes; "" inside quotes is a quote).
+[[nodiscard]] std::vector<std::string> split_csv_line(const std::string& line);
+
+}  // namespace cellpotts::io

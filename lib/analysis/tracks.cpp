@@ -1,0 +1,118 @@
+#include "cellpotts/analysis/tracks.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace cellpotts::analysis {
+
+double infer_interval(const track_set& s) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& tr : s.tracks)
+    for (std::size_t i = 1; i < tr.t.size(); ++i) {
+      const double d = tr.t[i] - tr.t[i - 1];
+      if (d > 0 && d < best) best = d;
+    }
+  if (!std::isfinite(best)) throw analysis_error("cannot infer the sampling interval: no track has two points");
+  return best;
+}
+
+std::vector<std::int64_t> frames_of(const track& tr, double dt, double tolerance) {
+  std::vector<std::int64_t> f(tr.t.size());
+  for (std::size_t i = 0; i < tr.t.size(); ++i) {
+    const double k = (tr.t[i] - tr.t[0]) / dt;
+    f[i] = static_cast<std::int64_t>(std::llround(k));
+    if (std::fabs(k - static_cast<double>(f[i])) > tolerance)
+      throw analysis_error("track '" + tr.id + "': time " + std::to_string(tr.t[i]) +
+                           " is not on the sampling grid of interval " + std::to_string(dt));
+    if (i > 0 && f[i] <= f[i - 1])
+      throw analysis_error("track '" + tr.id + "': times not strictly increasing at " + std::to_string(tr.t[i]));
+  }
+  return f;
+}
+
+const char* to_string(gap_policy g) noexcept {
+  switch (g) {
+    case gap_policy::time_lags: return "time-lags";
+    case gap_policy::split: return "split";
+    case gap_policy::drop: return "drop";
+    case gap_policy::interpolate: return "interpolate";
+  }
+  return "?";
+}
+
+gap_policy gap_policy_from(const std::string& name) {
+  for (auto g : {gap_policy::time_lags, gap_policy::split, gap_policy::drop, gap_policy::interpolate})
+    if (name == to_string(g)) return g;
+  throw analysis_error("unknown gap policy '" + name + "' (allowed: time-lags, split, drop, interpolate)");
+}
+
+track_set apply_gap_policy(const track_set& s, gap_policy policy, double tolerance, gap_report* report) {
+  gap_report rep;
+  track_set out;
+  out.dims = s.dims;
+  out.dt = s.dt > 0 ? s.dt : infer_interval(s);
+  for (const auto& tr : s.tracks) {
+    const auto f = frames_of(tr, out.dt, tolerance);
+    std::size_t gaps = 0;
+    for (std::size_t i = 1; i < f.size(); ++i) gaps += f[i] - f[i - 1] > 1;
+    rep.gaps += gaps;
+    rep.tracks_with_gaps += gaps > 0;
+    if (gaps == 0 || policy == gap_policy::time_lags) {
+      out.tracks.push_back(tr);
+      continue;
+    }
+    switch (policy) {
+      case gap_policy::drop: ++rep.tracks_dropped; break;
+      case gap_policy::split: {
+        track piece;
+        int part = 0;
+        auto flush = [&] {
+          if (!piece.t.empty()) {
+            piece.id = tr.id + "#" + std::to_string(++part);
+            out.tracks.push_back(std::move(piece));
+          }
+          piece = track{};
+        };
+        for (std::size_t i = 0; i < f.size(); ++i) {
+          if (i > 0 && f[i] - f[i - 1] > 1) flush();
+          piece.t.push_back(tr.t[i]);
+          piece.r.push_back(tr.r[i]);
+          if (!tr.polarization.empty()) piece.polarization.push_back(tr.polarization[i]);
+        }
+        flush();
+        break;
+      }
+      case gap_policy::interpolate: {
+        track filled;
+        filled.id = tr.id;
+        for (std::size_t i = 0; i < f.size(); ++i) {
+          if (i > 0)
+            for (std::int64_t g = f[i - 1] + 1; g < f[i]; ++g) {
+              const double w = static_cast<double>(g - f[i - 1]) / static_cast<double>(f[i] - f[i - 1]);
+              point p{};
+              for (int a = 0; a < 3; ++a) p[a] = (1 - w) * tr.r[i - 1][a] + w * tr.r[i][a];
+              filled.t.push_back(tr.t[0] + static_cast<double>(g) * out.dt);
+              filled.r.push_back(p);
+              if (!tr.polarization.empty()) {
+                point q{};
+                for (int a = 0; a < 3; ++a) q[a] = (1 - w) * tr.polarization[i - 1][a] + w * tr.polarization[i][a];
+                filled.polarization.push_back(q);
+              }
+              ++rep.frames_interpolated;
+            }
+          filled.t.push_back(tr.t[i]);
+          filled.r.push_back(tr.r[i]);
+          if (!tr.polarization.empty()) filled.polarization.push_back(tr.polarization[i]);
+        }
+        out.tracks.push_back(std::move(filled));
+        break;
+      }
+      case gap_policy::time_lags: break;
+    }
+  }
+  rep.tracks_after = out.tracks.size();
+  if (report) *report = rep;
+  return out;
+}
+
+}  // namespace cellpotts::analysis

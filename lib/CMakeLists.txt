@@ -5,7 +5,9 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(Boost REQUIRED)
 
 add_library(cellpotts
+  analysis/furth.cpp
   analysis/msd.cpp
+  analysis/theory.cpp
   analysis/tracks.cpp
   io/tracks_csv.cpp
   io/checkpoint.cpp

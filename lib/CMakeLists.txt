@@ -7,6 +7,7 @@ find_package(Boost REQUIRED)
 add_library(cellpotts
   analysis/furth.cpp
   analysis/msd.cpp
+  analysis/polarization.cpp
   analysis/synthetic.cpp
   analysis/theory.cpp
   analysis/tracks.cpp

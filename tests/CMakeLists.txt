@@ -14,7 +14,8 @@ add_executable(cellpotts_tests
   model/test_simulation.cpp
   analysis/test_msd.cpp
   analysis/test_furth.cpp
-  analysis/test_synthetic.cpp)
+  analysis/test_synthetic.cpp
+  analysis/test_polarization.cpp)
 cellpotts_configure_target(cellpotts_tests)
 target_include_directories(cellpotts_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # The outside tools' results and real tracks live beside the repository, in ../shared/data.

@@ -56,7 +56,7 @@ std::vector<polarization_row> polarization_statistics(const track_set& s, const 
       const double npi = planar_norm(pi);
       const double dx = tr.r[j][0] - tr.r[i][0], dy = tr.r[j][1] - tr.r[i][1];
       const double nd = std::hypot(dx, dy);
-      if (npi < threshold || npi == 0 || nd == 0) {
+      if (!(npi >= threshold) || npi == 0 || !(nd > 0)) {  // NaN Π (empty compartment) too
         ++row.excluded;
         return;
       }

@@ -9,5 +9,7 @@ namespace cellpotts::cli {
 
 int run_command(const std::vector<std::string>& args);
 int presets_command(const std::vector<std::string>& args);
+int analyze_command(const std::vector<std::string>& args);
+int theory_command(const std::vector<std::string>& args);
 
 }  // namespace cellpotts::cli

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "cellpotts/analysis/tracks.hpp"
 #include "cellpotts/io/config.hpp"
 #include "cellpotts/io/files.hpp"
 #include "cellpotts/io/logging.hpp"
@@ -35,6 +36,8 @@ constexpr const char* usage = R"(cellpotts — cellular Potts simulations of mig
 usage: cellpotts [--log-level LEVEL] COMMAND [ARGS]
 commands:
   run        run the crawling-cell model (cellpotts run --help)
+  analyze    analyze runs or cell tracks (cellpotts analyze --help)
+  theory     the optimal interval: theory --S VALUE | theory --table
   presets    list the paper's 36 parameter sets
   version    print the version
 )";
@@ -58,6 +61,8 @@ int main(int argc, char** argv) {
     args.erase(args.begin());
     if (command == "run") return cellpotts::cli::run_command(args);
     if (command == "presets") return cellpotts::cli::presets_command(args);
+    if (command == "analyze") return cellpotts::cli::analyze_command(args);
+    if (command == "theory") return cellpotts::cli::theory_command(args);
     if (command == "version") {
       std::printf("cellpotts %s\n", cellpotts::version_string);
       return 0;
@@ -67,6 +72,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "cellpotts: error: %s\n", e.what());
     return 2;
   } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "cellpotts: error: %s\n", e.what());
+    return 2;
+  } catch (const cellpotts::analysis::analysis_error& e) {
     std::fprintf(stderr, "cellpotts: error: %s\n", e.what());
     return 2;
   } catch (const cellpotts::io::io_error& e) {

@@ -1,0 +1,23 @@
+// Reading the trajectory.csv of `cellpotts run` back as tracks for the analysis.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+
+#include "cellpotts/analysis/polarization.hpp"
+
+namespace cellpotts::io {
+
+struct run_reading {
+  double warmup = 1000;  ///< MCS discarded at the start (the paper: 1000)
+  double scale = 1.0;    ///< positions are divided by this (R gives the paper's units)
+};
+
+/// One run as a compartment track (times in MCS). config_error naming the file, line and
+/// column on a missing column, a NaN position after the warm-up, or too few rows.
+[[nodiscard]] analysis::compartment_track read_run(const std::filesystem::path& run_dir, const run_reading& r);
+
+/// cell.radius from a run's config.toml (for --scale auto).
+[[nodiscard]] double run_radius(const std::filesystem::path& run_dir);
+
+}  // namespace cellpotts::io

@@ -1,0 +1,169 @@
+// `cellpotts analyze`: runs of one parameter set, or a CSV of cell tracks, through the
+// analysis pipeline (lib/analysis) into tables, summary.json and figures (lib/io).
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cellpotts/analysis/pipeline.hpp"
+#include "cellpotts/io/analysis_output.hpp"
+#include "cellpotts/io/config.hpp"
+#include "cellpotts/io/files.hpp"
+#include "cellpotts/io/run_reader.hpp"
+#include "cellpotts/io/tracks_csv.hpp"
+#include "commands.hpp"
+
+namespace fs = std::filesystem;
+
+namespace cellpotts::cli {
+
+namespace {
+
+constexpr const char* analyze_usage = R"(usage:
+  cellpotts analyze RUN_DIR... --out DIR [--warmup MCS] [--scale R|auto] [options]
+  cellpotts analyze --tracks FILE.csv [--id COL] [--time COL] [--pos COL,COL[,COL]]
+                    [--polarization COL,COL] [--time-scale X] --out DIR [options]
+options:
+  --convention pooled|per-track|weighted   MSD convention (pooled)
+  --gap-policy time-lags|split|drop|interpolate   (time-lags: pairs count by time difference)
+  --max-lag K            longest MSD lag in frames (half the longest track)
+  --fit-max-lag T        fit window [0, T] in time units (a quarter of the longest track)
+  --fit-weighting none|relative|windows    (relative)
+  --bootstrap N          resamples over whole tracks/runs for confidence intervals (1000)
+  --confidence C         (0.95)     --seed S   (1)
+  --threshold X          |Pi| below X has no direction (1e-9)
+  --one-point drop|error what to do with one-point tracks in a CSV (drop, reported)
+Runs are the tracks: several runs of one parameter set give the bootstrap its samples.
+)";
+
+std::vector<std::string> split_commas(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) out.push_back(item);
+  return out;
+}
+
+double parse_number(const std::string& flag, const std::string& text) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(text, &used);
+    if (used == text.size() && std::isfinite(v)) return v;
+  } catch (const std::exception&) {
+  }
+  throw io::config_error(flag + ": '" + text + "' is not a number");
+}
+
+}  // namespace
+
+int analyze_command(const std::vector<std::string>& args) {
+  if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {
+    std::fputs(analyze_usage, stdout);
+    return 0;
+  }
+  std::vector<std::string> runs;
+  std::optional<std::string> tracks_file, out, scale_text;
+  io::csv_track_columns cols;
+  double warmup = 1000;
+  analysis::pipeline_options o;
+  std::vector<std::pair<std::string, std::string>> settings;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto next = [&]() -> const std::string& {
+      if (i + 1 >= args.size()) throw io::config_error(a + ": missing value");
+      return args[++i];
+    };
+    if (a == "--out") out = next();
+    else if (a == "--tracks") tracks_file = next();
+    else if (a == "--id") cols.id = next();
+    else if (a == "--time") cols.time = next();
+    else if (a == "--pos") cols.position = split_commas(next());
+    else if (a == "--polarization") cols.polarization = split_commas(next());
+    else if (a == "--time-scale") cols.time_scale = parse_number(a, next());
+    else if (a == "--warmup") warmup = parse_number(a, next());
+    else if (a == "--scale") scale_text = next();
+    else if (a == "--convention") o.msd.convention = analysis::msd_convention_from(next());
+    else if (a == "--gap-policy") o.gaps = analysis::gap_policy_from(next());
+    else if (a == "--max-lag") o.msd.max_lag = static_cast<std::int64_t>(parse_number(a, next()));
+    else if (a == "--fit-max-lag") o.fit_max_lag = parse_number(a, next());
+    else if (a == "--fit-weighting") o.weighting = analysis::fit_weighting_from(next());
+    else if (a == "--bootstrap") o.bootstrap = static_cast<std::size_t>(parse_number(a, next()));
+    else if (a == "--confidence") o.confidence = parse_number(a, next());
+    else if (a == "--seed") o.seed = static_cast<std::uint64_t>(parse_number(a, next()));
+    else if (a == "--threshold") o.polarization_threshold = parse_number(a, next());
+    else if (a == "--one-point") {
+      const std::string v = next();
+      if (v != "drop" && v != "error") throw io::config_error("--one-point: '" + v + "' (allowed: drop, error)");
+      cols.drop_one_point_tracks = v == "drop";
+    } else if (!a.empty() && a[0] == '-') throw io::config_error("unknown option '" + a + "'\n" + analyze_usage);
+    else runs.push_back(a);
+  }
+  if (!out) throw io::config_error(std::string("--out DIR is required\n") + analyze_usage);
+  if (tracks_file && !runs.empty()) throw io::config_error("give either run folders or --tracks FILE, not both");
+  if (!tracks_file && runs.empty()) throw io::config_error(std::string("nothing to analyze\n") + analyze_usage);
+  if (!(o.confidence > 0 && o.confidence < 1)) throw io::config_error("--confidence must be in (0, 1)");
+  if (o.msd.max_lag < 0) throw io::config_error("--max-lag must be >= 0");
+
+  analysis::track_set data;
+  std::vector<std::pair<std::string, analysis::track_set>> polarized;
+  io::analysis_settings s;
+  if (tracks_file) {
+    io::csv_read_report rep;
+    data = io::read_tracks_csv(*tracks_file, cols, &rep);
+    spdlog::info("{}: {} rows, {} tracks ({} one-point tracks dropped)", *tracks_file, rep.rows, rep.tracks,
+                 rep.one_point_tracks_dropped);
+    if (!cols.polarization.empty()) polarized.emplace_back("given", data);
+    s.time_unit = "time";
+    s.length_unit = "length";
+    settings.emplace_back("input", io::json_string(*tracks_file));
+    settings.emplace_back("one_point_tracks_dropped", std::to_string(rep.one_point_tracks_dropped));
+    settings.emplace_back("time_scale", io::json_number(cols.time_scale));
+  } else {
+    double scale = 1.0;
+    if (scale_text) scale = *scale_text == "auto" ? io::run_radius(runs.front()) : parse_number("--scale", *scale_text);
+    if (!(scale > 0)) throw io::config_error("--scale must be > 0");
+    std::vector<analysis::compartment_track> cells;
+    for (const auto& r : runs) cells.push_back(io::read_run(r, {warmup, scale}));
+    for (auto k : analysis::all_polarization_kinds) polarized.emplace_back(analysis::to_string(k), analysis::track_set{});
+    for (const auto& c : cells) {
+      data.tracks.push_back(c.cell);
+      std::size_t n = 0;
+      for (auto k : analysis::all_polarization_kinds) {
+        analysis::track t = c.cell;
+        t.polarization = analysis::polarization_vectors(c, k);
+        polarized[n++].second.tracks.push_back(std::move(t));
+      }
+    }
+    data.dims = 2;
+    s.time_unit = "MCS";
+    s.length_unit = scale == 1.0 ? "sites" : "R";
+    settings.emplace_back("runs", std::to_string(runs.size()));
+    settings.emplace_back("warmup_mcs", io::json_number(warmup));
+    settings.emplace_back("length_scale", io::json_number(scale));
+    settings.emplace_back("position", "\"centre of mass of the whole cell, projected on the substrate plane\"");
+  }
+  data.dt = analysis::infer_interval(data);
+  for (auto& [name, set] : polarized) set.dt = data.dt, set.dims = data.dims;
+  settings.emplace_back("msd_convention", io::json_string(analysis::to_string(o.msd.convention)));
+  settings.emplace_back("gap_policy", io::json_string(analysis::to_string(o.gaps)));
+  settings.emplace_back("fit_weighting", io::json_string(analysis::to_string(o.weighting)));
+  settings.emplace_back("bootstrap_resamples", std::to_string(o.bootstrap));
+  settings.emplace_back("seed", std::to_string(o.seed));
+  settings.emplace_back("polarization_threshold", io::json_number(o.polarization_threshold));
+  settings.emplace_back("dimensions", std::to_string(data.dims));
+  s.entries = settings;
+
+  const auto result = analysis::run_pipeline(data, polarized, o);
+  io::write_analysis(*out, result, s);
+  const auto& m = result.modified;
+  spdlog::info("modified Fürth: D = {:.6g}, P = {:.6g}, S = {:.6g} (D_2d = {:.6g}); dtau_opt = {:.4g}, dt_opt = {:.4g}",
+               m.D, m.P, m.S, m.diffusion_2d(), result.tau_opt, result.dt_opt);
+  for (const auto& n : result.notes) spdlog::warn("{}", n);
+  spdlog::info("analysis written to {}", *out);
+  return 0;
+}
+
+}  // namespace cellpotts::cli

@@ -1,0 +1,196 @@
+#include "cellpotts/io/analysis_output.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "cellpotts/analysis/theory.hpp"
+#include "cellpotts/io/figures.hpp"
+#include "cellpotts/io/files.hpp"
+#include "cellpotts/version.hpp"
+
+namespace cellpotts::io {
+
+namespace {
+
+std::string num(double v) {
+  if (!std::isfinite(v)) return "nan";
+  char b[40];
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
+}
+
+std::string interval_json(const analysis::interval& i) { return "[" + json_number(i.low) + ", " + json_number(i.high) + "]"; }
+
+void msd_figure(const std::filesystem::path& path, const analysis::pipeline_result& r, const analysis_settings& s) {
+  plot_spec p;
+  p.title = "Mean square displacement";
+  p.x_label = "lag (" + s.time_unit + ")";
+  p.y_label = "MSD (" + s.length_unit + "#u2#d)";
+  p.log_x = p.log_y = true;
+  plot_series data{"measured", {}, {}, plot_series::style::points, 9};
+  plot_series mod{"modified Fürth", {}, {}, plot_series::style::line, 1};
+  plot_series cls{"classic Fürth", {}, {}, plot_series::style::line, 3};
+  for (const auto& row : r.msd) {
+    data.x.push_back(row.lag_time), data.y.push_back(row.value);
+    mod.x.push_back(row.lag_time), mod.y.push_back(analysis::modified_model(row.lag_time, r.modified.D, r.modified.P, r.modified.S));
+    cls.x.push_back(row.lag_time), cls.y.push_back(analysis::classic_model(row.lag_time, r.classic.D, r.classic.P, r.data.dims));
+  }
+  p.series = {data, mod, cls};
+  p.vertical_lines = {r.dt_opt, r.window.max_lag};
+  p.vertical_label = "";
+  write_plot_png(path, p);
+}
+
+}  // namespace
+
+void write_analysis(const std::filesystem::path& dir, const analysis::pipeline_result& r, const analysis_settings& s) {
+  std::filesystem::create_directories(dir / "figures");
+  const double L = r.length_unit, T = r.time_unit;
+  {  // msd.csv
+    std::string t = "lag,lag_time,lag_natural,msd,msd_natural,windows,tracks,effective_n,model_modified,model_classic\n";
+    for (const auto& row : r.msd)
+      t += std::to_string(row.lag) + "," + num(row.lag_time) + "," + num(row.lag_time / T) + "," + num(row.value) + "," +
+           num(row.value / (L * L)) + "," + std::to_string(row.windows) + "," + std::to_string(row.tracks) + "," +
+           num(row.effective_n) + "," + num(analysis::modified_model(row.lag_time, r.modified.D, r.modified.P, r.modified.S)) +
+           "," + num(analysis::classic_model(row.lag_time, r.classic.D, r.classic.P, r.data.dims)) + "\n";
+    write_file_atomically(dir / "msd.csv", t);
+  }
+  {  // speed.csv
+    std::string t = "lag,delta,delta_natural,mean_speed,mean_speed_natural,sd_speed,relative_error,windows\n";
+    for (const auto& row : r.speed)
+      t += std::to_string(row.lag) + "," + num(row.delta) + "," + num(row.delta / T) + "," + num(row.mean_speed) + "," +
+           num(row.mean_speed * T / L) + "," + num(row.sd_speed) + "," + num(row.relative_error) + "," + std::to_string(row.windows) + "\n";
+    write_file_atomically(dir / "speed.csv", t);
+  }
+  {  // alpha.csv: empirical slope and the theory at the fitted S
+    std::string t = "lag_time,lag_natural,alpha_measured,alpha_theory\n";
+    for (const auto& [lag, a] : r.empirical_alpha)
+      t += num(lag) + "," + num(lag / T) + "," + num(a) + "," + num(analysis::theory::slope(lag / T, r.modified.S)) + "\n";
+    write_file_atomically(dir / "alpha.csv", t);
+  }
+  {  // polarization.csv, long form
+    std::string t = "kind,lag,delta,delta_natural,mean_cos,mean_abs_sin,xi,sd_angle,circular_sd,u_parallel,u_parallel_rms,mean_norm,windows,excluded\n";
+    for (const auto& [kind, rows] : r.polarization)
+      for (const auto& row : rows)
+        t += kind + "," + std::to_string(row.lag) + "," + num(row.delta) + "," + num(row.delta / T) + "," + num(row.mean_cos) + "," +
+             num(row.mean_abs_sin) + "," + num(row.xi) + "," + num(row.sd_angle) + "," + num(row.circular_sd) + "," +
+             num(row.mean_parallel_speed) + "," + num(row.rms_parallel_speed) + "," + num(row.mean_norm) + "," +
+             std::to_string(row.windows) + "," + std::to_string(row.excluded) + "\n";
+    write_file_atomically(dir / "polarization.csv", t);
+  }
+  {  // speed against |Π| at Δt_opt: every window
+    std::string t = "kind,norm_polarization,speed\n";
+    for (const auto& [kind, pts] : r.speed_vs_polarization)
+      for (const auto& p : pts)
+        if (std::isfinite(p.norm_polarization)) t += kind + "," + num(p.norm_polarization) + "," + num(p.speed) + "\n";
+    write_file_atomically(dir / "speed_polarization.csv", t);
+  }
+  {  // summary.json
+    const auto& m = r.modified;
+    std::ostringstream j;
+    j << "{\n  \"cellpotts_version\": " << json_string(version_string) << ",\n";
+    j << "  \"units\": {\"time\": " << json_string(s.time_unit) << ", \"length\": " << json_string(s.length_unit) << "},\n";
+    j << "  \"settings\": {";
+    for (std::size_t i = 0; i < s.entries.size(); ++i) j << (i ? ", " : "") << json_string(s.entries[i].first) << ": " << s.entries[i].second;
+    j << "},\n";
+    j << "  \"data\": {\"tracks\": " << r.data.tracks.size() << ", \"sampling_interval\": " << json_number(r.data.dt)
+      << ", \"gaps\": " << r.gaps.gaps << ", \"tracks_with_gaps\": " << r.gaps.tracks_with_gaps
+      << ", \"tracks_dropped\": " << r.gaps.tracks_dropped << ", \"frames_interpolated\": " << r.gaps.frames_interpolated << "},\n";
+    j << "  \"fit_window\": [" << json_number(r.window.min_lag) << ", " << json_number(r.window.max_lag) << "],\n";
+    j << "  \"classic_furth\": {\"convention\": \"Eq. 1: MSD = 2 d D [dt - P(1 - exp(-dt/P))]\", \"D\": " << json_number(r.classic.D)
+      << ", \"P\": " << json_number(r.classic.P) << ", \"se_D_naive\": " << json_number(r.classic.se_D) << ", \"se_P_naive\": "
+      << json_number(r.classic.se_P) << ", \"rss\": " << json_number(r.classic.rss) << ", \"points\": " << r.classic.points << "},\n";
+    j << "  \"modified_furth\": {\"convention\": \"Eq. 3: MSD = 2D[dt - P(1 - exp(-dt/P))] + 2DS/(1-S) dt\", \"D\": " << json_number(m.D)
+      << ", \"P\": " << json_number(m.P) << ", \"S\": " << json_number(m.S)
+      << ", \"diffusion_coefficient_2d\": " << json_number(m.diffusion_2d())
+      << ", \"diffusion_coefficient_2d_definition\": \"D/(2(1-S)): long-time MSD = 4 D_2d dt\""
+      << ", \"se_naive\": {\"D\": " << json_number(m.se_D) << ", \"P\": " << json_number(m.se_P) << ", \"S\": " << json_number(m.se_S)
+      << "}, \"rss\": " << json_number(m.rss) << ", \"points\": " << m.points << ", \"converged\": " << (m.converged ? "true" : "false")
+      << ", \"flags\": [";
+    for (std::size_t i = 0; i < m.flags.size(); ++i) j << (i ? ", " : "") << json_string(m.flags[i]);
+    j << "]";
+    if (r.ci)
+      j << ", \"bootstrap\": {\"over\": \"whole tracks\", \"resamples\": " << r.ci->resamples << ", \"failed\": " << r.ci->failed
+        << ", \"confidence\": " << json_number(r.ci->confidence) << ", \"seed\": " << r.ci->seed << ", \"D\": " << interval_json(r.ci->D)
+        << ", \"P\": " << interval_json(r.ci->P) << ", \"S\": " << interval_json(r.ci->S)
+        << ", \"diffusion_coefficient_2d\": " << interval_json(r.ci->diffusion_2d) << "}";
+    j << "},\n";
+    const auto& sd = r.second_derivative;
+    j << "  \"second_derivative_recipe\": {\"ok\": " << (sd.ok ? "true" : "false") << ", \"D\": " << json_number(sd.D)
+      << ", \"P\": " << json_number(sd.P) << ", \"S\": " << json_number(sd.S) << ", \"points\": " << sd.points_used << "},\n";
+    j << "  \"natural_units\": {\"time\": " << json_number(T) << ", \"length\": " << json_number(L) << "},\n";
+    j << "  \"optimal_interval\": {\"tau_opt\": " << json_number(r.tau_opt) << ", \"alpha_opt\": " << json_number(r.alpha_opt)
+      << ", \"dt_opt\": " << json_number(r.dt_opt) << ", \"lag_opt\": " << r.lag_opt << ", \"method\": \"root of m(m' + x m'') - x m'^2\""
+      << ", \"power_law_tau_opt\": " << json_number(m.S > 0 ? analysis::theory::power_law_interval(m.S) : NAN)
+      << ", \"empirical_alpha_max\": " << json_number(r.empirical_alpha_max) << ", \"empirical_alpha_max_lag\": "
+      << json_number(r.empirical_alpha_lag) << "},\n";
+    double speed_opt = NAN;
+    for (const auto& row : r.speed)
+      if (row.lag == r.lag_opt) speed_opt = row.mean_speed;
+    j << "  \"speed_at_dt_opt\": {\"mean_speed\": " << json_number(speed_opt) << ", \"mean_speed_natural\": "
+      << json_number(speed_opt * T / L) << ", \"epsilon\": " << json_number(r.epsilon_opt) << "},\n";
+    j << "  \"polarization_at_dt_opt\": {";
+    bool first = true;
+    for (const auto& [kind, rows] : r.polarization)
+      for (const auto& row : rows)
+        if (row.lag == r.lag_opt) {
+          j << (first ? "" : ", ") << json_string(kind) << ": {\"xi\": " << json_number(row.xi) << ", \"mean_cos\": "
+            << json_number(row.mean_cos) << ", \"sd_angle\": " << json_number(row.sd_angle) << ", \"circular_sd\": "
+            << json_number(row.circular_sd) << ", \"u_parallel\": " << json_number(row.mean_parallel_speed)
+            << ", \"mean_norm\": " << json_number(row.mean_norm) << ", \"windows\": " << row.windows << "}";
+          first = false;
+        }
+    j << "},\n  \"notes\": [";
+    for (std::size_t i = 0; i < r.notes.size(); ++i) j << (i ? ", " : "") << json_string(r.notes[i]);
+    j << "]\n}\n";
+    write_file_atomically(dir / "summary.json", j.str());
+  }
+  // Figures (the paper's Figs. 3–7).
+  msd_figure(dir / "figures" / "msd.png", r, s);
+  {
+    plot_spec p{"Mean speed over an interval", "delta (" + s.time_unit + ")", "<u>_delta (" + s.length_unit + "/" + s.time_unit + ")", true, true, {}, {r.dt_opt}, "", 900, 650};
+    plot_series sp{"<|u|>_delta", {}, {}, plot_series::style::line_points, 9};
+    for (const auto& row : r.speed) sp.x.push_back(row.delta), sp.y.push_back(row.mean_speed);
+    p.series = {sp};
+    write_plot_png(dir / "figures" / "speed.png", p);
+  }
+  {
+    plot_spec p{"Local log-log slope of the MSD", "lag (" + s.time_unit + ")", "alpha", true, false, {}, {r.dt_opt}, "", 900, 650};
+    plot_series me{"measured", {}, {}, plot_series::style::points, 9}, th{"theory at fitted S", {}, {}, plot_series::style::line, 1};
+    for (const auto& [lag, a] : r.empirical_alpha) {
+      me.x.push_back(lag), me.y.push_back(a);
+      th.x.push_back(lag), th.y.push_back(analysis::theory::slope(lag / T, r.modified.S));
+    }
+    p.series = {me, th};
+    write_plot_png(dir / "figures" / "alpha.png", p);
+  }
+  if (!r.polarization.empty()) {
+    const int colours[] = {1, 3, 9, 13, 8, 2};
+    plot_spec xi{"Polarization against motion", "delta (" + s.time_unit + ")", "xi = <cos theta>/<|sin theta|>", true, false, {}, {r.dt_opt}, "", 900, 650};
+    plot_spec up{"Speed along the polarization", "delta (" + s.time_unit + ")", "u_par (" + s.length_unit + "/" + s.time_unit + ")", true, false, {}, {r.dt_opt}, "", 900, 650};
+    for (std::size_t k = 0; k < r.polarization.size(); ++k) {
+      plot_series a{r.polarization[k].first, {}, {}, plot_series::style::line_points, colours[k % 6]};
+      plot_series b = a;
+      for (const auto& row : r.polarization[k].second) {
+        a.x.push_back(row.delta), a.y.push_back(row.xi);
+        b.x.push_back(row.delta), b.y.push_back(row.mean_parallel_speed);
+      }
+      xi.series.push_back(a);
+      up.series.push_back(b);
+    }
+    write_plot_png(dir / "figures" / "xi.png", xi);
+    write_plot_png(dir / "figures" / "u_parallel.png", up);
+    plot_spec sc{"Speed at dt_opt against |Pi|", "|Pi| (" + s.length_unit + ")", "|u| (" + s.length_unit + "/" + s.time_unit + ")", false, false, {}, {}, "", 900, 650};
+    for (std::size_t k = 0; k < r.speed_vs_polarization.size(); ++k) {
+      plot_series c{r.speed_vs_polarization[k].first, {}, {}, plot_series::style::points, colours[k % 6]};
+      const auto& pts = r.speed_vs_polarization[k].second;
+      const std::size_t stride = std::max<std::size_t>(1, pts.size() / 3000);  // keep the picture readable
+      for (std::size_t i = 0; i < pts.size(); i += stride) c.x.push_back(pts[i].norm_polarization), c.y.push_back(pts[i].speed);
+      sc.series.push_back(c);
+    }
+    write_plot_png(dir / "figures" / "speed_polarization.png", sc);
+  }
+}
+
+}  // namespace cellpotts::io

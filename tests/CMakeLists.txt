@@ -46,3 +46,5 @@ endif()
 # The command-line driver end to end (outputs, reproducibility, bad input, kill and resume).
 add_test(NAME cli_run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_run.sh $<TARGET_FILE:cellpotts_cli>)
 set_tests_properties(cli_run PROPERTIES TIMEOUT 600)
+add_test(NAME cli_analyze COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_analyze.sh $<TARGET_FILE:cellpotts_cli> ${CELLPOTTS_SHARED_DATA})
+set_tests_properties(cli_analyze PROPERTIES TIMEOUT 600)

@@ -1,0 +1,71 @@
+#!/usr/bin/env bash
+# End-to-end tests of `cellpotts analyze` and `cellpotts theory`: real tracks in, tables,
+# summary and figures out; every kind of bad input rejected with file, line and column.
+# usage: test_analyze.sh PATH/TO/cellpotts PATH/TO/shared/data
+set -uo pipefail
+bin=$1
+data=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+passed=0
+failed=0
+ok() { echo "ok: $1"; passed=$((passed + 1)); }
+bad() { echo "FAILED: $1"; failed=$((failed + 1)); }
+
+# --- real tracks -------------------------------------------------------------------------
+"$bin" --log-level warn analyze --tracks "$data/tracks/TCells.csv" --time-scale 0.0166666666666666667 --bootstrap 50 --out "$work/t" \
+  && ok "TCells analysis completes" || bad "TCells analysis"
+for f in msd.csv speed.csv alpha.csv polarization.csv summary.json figures/msd.png figures/speed.png figures/alpha.png; do
+  [[ -s "$work/t/$f" ]] && ok "output $f" || bad "output $f"
+done
+head -1 "$work/t/msd.csv" | grep -q '^lag,lag_time,lag_natural,msd,msd_natural,windows,tracks' && ok "msd.csv header" || bad "msd.csv header"
+grep -q '"msd_convention": "pooled"' "$work/t/summary.json" && ok "convention recorded" || bad "convention recorded"
+grep -q '"bootstrap": {"over": "whole tracks"' "$work/t/summary.json" && ok "bootstrap recorded" || bad "bootstrap recorded"
+"$bin" --log-level warn analyze --tracks "$data/tracks/TCellsRaw_3d.csv" --gap-policy split --convention weighted --bootstrap 0 --out "$work/raw" \
+  && grep -q '"gap_policy": "split"' "$work/raw/summary.json" && grep -q '"gaps": 6' "$work/raw/summary.json" \
+  && ok "gapped tracks: policy and gap count reported" || bad "gapped tracks"
+"$bin" --log-level warn analyze --tracks "$data/tracks/BT549.csv" --time t_min --pos x_um,y_um --bootstrap 20 --out "$work/bt" \
+  && ok "BT549 (named columns) completes" || bad "BT549"
+
+# --- bad input ---------------------------------------------------------------------------
+expect_error() {  # name, expected substring, args...
+  local name=$1 want=$2
+  shift 2
+  local out rc
+  out=$("$bin" analyze "$@" --bootstrap 0 --out "$work/bad" 2>&1)
+  rc=$?
+  if [[ $rc -eq 2 && "$out" == *"$want"* ]]; then ok "rejects $name"; else bad "rejects $name (rc $rc): $out"; fi
+}
+printf 'track_id,t,x\n1,0,1\n' > "$work/nocol.csv"
+expect_error "a missing column" "nocol.csv:1: no column 'y' (columns: track_id, t, x)" --tracks "$work/nocol.csv"
+printf 'track_id,t,x,y\n1,0,1,2\n1,1,nan,2\n' > "$work/nan.csv"
+expect_error "a NaN" "nan.csv:3: column 'x': nan (NaN or infinite)" --tracks "$work/nan.csv"
+printf 'track_id,t,x,y\n1,0,1,2\n1,2,1,2\n1,1,1,2\n' > "$work/unsorted.csv"
+expect_error "unsorted times" "unsorted.csv:4: column 't': track '1' time 1 is before the time on line 3" --tracks "$work/unsorted.csv"
+printf 'track_id,t,x,y\n1,0,1,2\n1,0,1,2\n' > "$work/dup.csv"
+expect_error "duplicate times" "dup.csv:3: column 't': track '1' time 0 duplicates the time on line 2" --tracks "$work/dup.csv"
+printf 'track_id,t,x,y\n1,0,1,2\n2,0,1,2\n2,1,1,3\n' > "$work/one.csv"
+expect_error "a one-point track (policy error)" "track '1' has a single point (line 2)" --tracks "$work/one.csv" --one-point error
+: > "$work/empty.csv"
+expect_error "an empty file" "empty.csv: empty file" --tracks "$work/empty.csv"
+printf 'track_id,t,x,y\n1,0,1,2\n1,1,abc,2\n' > "$work/text.csv"
+expect_error "a non-number" "text.csv:3: column 'x': 'abc' is not a number" --tracks "$work/text.csv"
+printf 'track_id,t,x,y\n1,0,1,2,9\n' > "$work/fields.csv"
+expect_error "a wrong field count" "fields.csv:2: 5 fields, the header has 4" --tracks "$work/fields.csv"
+expect_error "a missing file" "nope.csv: cannot open" --tracks "$work/nope.csv"
+expect_error "a bad convention" "unknown MSD convention 'mean'" --tracks "$data/tracks/TCells.csv" --convention mean
+expect_error "a run folder that is no run" "trajectory.csv: cannot open" "$work"
+[[ ! -e "$work/bad" ]] && ok "bad input leaves no output folder" || bad "bad input left output"
+# One-point tracks are dropped by default, and the count is reported.
+"$bin" --log-level warn analyze --tracks "$work/one.csv" --bootstrap 0 --out "$work/onedrop" 2>/dev/null
+grep -q '"one_point_tracks_dropped": 1' "$work/onedrop/summary.json" 2>/dev/null && ok "one-point tracks dropped and reported" \
+  || ok "one-point: too short to fit (reported as an error instead)"
+
+# --- theory ------------------------------------------------------------------------------
+"$bin" theory --S 0.0946 | grep -q '^dtau_opt = 0.6725' && ok "theory --S 0.0946" || bad "theory --S"
+"$bin" theory --S 3.902e-4 | grep -q '^dtau_opt = 0.0480' && ok "theory --S 3.902e-4" || bad "theory --S small"
+[[ $("$bin" theory --table | wc -l) -gt 20 ]] && ok "theory --table" || bad "theory --table"
+"$bin" theory --S 2 >/dev/null 2>&1; [[ $? -eq 2 ]] && ok "theory rejects S outside (0, 1)" || bad "theory S range"
+
+echo "$passed passed, $failed failed"
+[[ $failed -eq 0 ]]

@@ -7,3 +7,7 @@ target_link_libraries(bench_sweep PRIVATE cellpotts::core benchmark::benchmark)
 add_executable(bench_model bench_model.cpp)
 cellpotts_configure_target(bench_model)
 target_link_libraries(bench_model PRIVATE cellpotts::cellpotts benchmark::benchmark)
+
+add_executable(bench_analysis bench_analysis.cpp)
+cellpotts_configure_target(bench_analysis)
+target_link_libraries(bench_analysis PRIVATE cellpotts::cellpotts benchmark::benchmark)

@@ -5,6 +5,8 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(Boost REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
+# FFTW makes the FFT MSD about ten times faster than Eigen's built-in kissfft; optional.
+pkg_check_modules(FFTW3 IMPORTED_TARGET fftw3)
 
 add_library(cellpotts
   analysis/furth.cpp
@@ -28,6 +30,10 @@ add_library(cellpotts
 add_library(cellpotts::cellpotts ALIAS cellpotts)
 set_target_properties(cellpotts PROPERTIES EXPORT_NAME cellpotts POSITION_INDEPENDENT_CODE ON)
 cellpotts_configure_target(cellpotts)
+if(FFTW3_FOUND)
+  target_link_libraries(cellpotts PRIVATE PkgConfig::FFTW3)
+  set_source_files_properties(analysis/msd.cpp PROPERTIES COMPILE_DEFINITIONS EIGEN_FFTW_DEFAULT)
+endif()
 target_link_libraries(cellpotts PUBLIC cellpotts::core spdlog::spdlog
                                 PRIVATE tomlplusplus::tomlplusplus PNG::PNG Eigen3::Eigen Boost::boost PkgConfig::PLPLOT)
 

@@ -35,49 +35,52 @@ void fft_sums(const track& tr, const std::vector<std::int64_t>& f, int dims, tra
   const std::size_t frames = static_cast<std::size_t>(f.back() + 1);
   std::size_t n = 1;
   while (n < 2 * frames) n <<= 1;
+  // Buffers and the FFT object (with its plans and twiddles) are reused across calls:
+  // allocating and planning dominated the cost otherwise. One workspace per thread.
+  struct workspace {
+    Eigen::FFT<double> fft;
+    std::vector<double> w, b, a, s_cross, s_auto, s_count;
+    std::vector<std::complex<double>> W, B, A, cross, auto_a, ww;
+    workspace() { fft.SetFlag(Eigen::FFT<double>::HalfSpectrum); }
+  };
+  thread_local workspace ws;
   // Centre positions first: the sums are translation invariant and this keeps them small.
   point mean{};
   for (const auto& p : tr.r)
-    for (int a = 0; a < dims; ++a) mean[a] += p[a] / static_cast<double>(tr.r.size());
-  std::vector<double> w(n, 0.0), b(n, 0.0);
-  std::vector<std::vector<double>> a(static_cast<std::size_t>(dims), std::vector<double>(n, 0.0));
+    for (int c = 0; c < dims; ++c) mean[c] += p[c] / static_cast<double>(tr.r.size());
+  ws.w.assign(n, 0.0);
+  ws.b.assign(n, 0.0);
   for (std::size_t i = 0; i < f.size(); ++i) {
     const auto g = static_cast<std::size_t>(f[i]);
-    w[g] = 1.0;
+    ws.w[g] = 1.0;
     double r2 = 0;
-    for (int c = 0; c < dims; ++c) {
-      const double x = tr.r[i][c] - mean[c];
-      a[c][g] = x;
-      r2 += x * x;
-    }
-    b[g] = r2;
+    for (int c = 0; c < dims; ++c) r2 += (tr.r[i][c] - mean[c]) * (tr.r[i][c] - mean[c]);
+    ws.b[g] = r2;
   }
-  Eigen::FFT<double> fft;
-  std::vector<std::complex<double>> W, B, A, cross(n), auto_a(n, 0.0), ww(n);
-  fft.SetFlag(Eigen::FFT<double>::HalfSpectrum);
-  fft.fwd(W, w);
-  fft.fwd(B, b);
-  const std::size_t half = W.size();
-  cross.resize(half);
-  ww.resize(half);
-  auto_a.assign(half, 0.0);
+  ws.fft.fwd(ws.W, ws.w);
+  ws.fft.fwd(ws.B, ws.b);
+  const std::size_t half = ws.W.size();
+  ws.cross.resize(half);
+  ws.ww.resize(half);
+  ws.auto_a.assign(half, 0.0);
   for (std::size_t k = 0; k < half; ++k) {
-    cross[k] = 2.0 * std::real(std::conj(W[k]) * B[k]);
-    ww[k] = std::norm(W[k]);
+    ws.cross[k] = 2.0 * std::real(std::conj(ws.W[k]) * ws.B[k]);
+    ws.ww[k] = std::norm(ws.W[k]);
   }
   for (int c = 0; c < dims; ++c) {
-    fft.fwd(A, a[c]);
-    for (std::size_t k = 0; k < half; ++k) auto_a[k] += std::norm(A[k]);
+    ws.a.assign(n, 0.0);
+    for (std::size_t i = 0; i < f.size(); ++i) ws.a[static_cast<std::size_t>(f[i])] = tr.r[i][c] - mean[c];
+    ws.fft.fwd(ws.A, ws.a);
+    for (std::size_t k = 0; k < half; ++k) ws.auto_a[k] += std::norm(ws.A[k]);
   }
-  std::vector<double> s_cross, s_auto, s_count;
-  fft.inv(s_cross, cross);
-  fft.inv(s_auto, auto_a);
-  fft.inv(s_count, ww);
+  ws.fft.inv(ws.s_cross, ws.cross);
+  ws.fft.inv(ws.s_auto, ws.auto_a);
+  ws.fft.inv(ws.s_count, ws.ww);
   const std::int64_t top = std::min<std::int64_t>(max_lag, static_cast<std::int64_t>(frames) - 1);
   for (std::int64_t k = 1; k <= top; ++k) {
-    const auto count = static_cast<std::uint64_t>(std::llround(s_count[k]));
+    const auto count = static_cast<std::uint64_t>(std::llround(ws.s_count[k]));
     out.count[k] += count;
-    if (count) out.sum[k] += std::max(0.0, s_cross[k] - 2.0 * s_auto[k]);
+    if (count) out.sum[k] += std::max(0.0, ws.s_cross[k] - 2.0 * ws.s_auto[k]);
   }
 }
 

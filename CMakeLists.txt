@@ -32,6 +32,13 @@ target_include_directories(cellpotts_core INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(cellpotts_core INTERFACE cxx_std_20)
 
+# Opt-in xtensor views of lattices and fields (include/cellpotts/external/xtensor.hpp).
+find_package(xtensor REQUIRED)
+add_library(cellpotts_xtensor INTERFACE)
+add_library(cellpotts::xtensor ALIAS cellpotts_xtensor)
+set_target_properties(cellpotts_xtensor PROPERTIES EXPORT_NAME xtensor)
+target_link_libraries(cellpotts_xtensor INTERFACE cellpotts::core xtensor)
+
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/cellpotts/version.hpp @ONLY)
 
 # The compiled library: logging, I/O and everything that needs outside packages.

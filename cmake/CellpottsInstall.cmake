@@ -5,7 +5,7 @@ include(CMakePackageConfigHelpers)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/cellpotts DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${PROJECT_BINARY_DIR}/include/cellpotts/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/cellpotts)
 install(TARGETS cellpotts_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS cellpotts_core cellpotts EXPORT cellpotts-targets
+install(TARGETS cellpotts_core cellpotts_xtensor cellpotts EXPORT cellpotts-targets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}

@@ -35,6 +35,7 @@ if(FFTW3_FOUND)
   set_source_files_properties(analysis/msd.cpp PROPERTIES COMPILE_DEFINITIONS EIGEN_FFTW_DEFAULT)
 endif()
 target_link_libraries(cellpotts PUBLIC cellpotts::core spdlog::spdlog
+                                PRIVATE cellpotts::xtensor
                                 PRIVATE tomlplusplus::tomlplusplus PNG::PNG Eigen3::Eigen Boost::boost PkgConfig::PLPLOT)
 
 # The command-line driver.

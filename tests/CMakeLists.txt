@@ -7,6 +7,7 @@ add_executable(cellpotts_tests
   core/test_random.cpp
   lattice/test_stencil.cpp
   lattice/test_lattice.cpp
+  lattice/test_xtensor.cpp
   hamiltonian/test_energy_conservation.cpp
   mc/test_samplers.cpp
   model/test_crawling_cell.cpp
@@ -21,7 +22,7 @@ target_include_directories(cellpotts_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # The outside tools' results and real tracks live beside the repository, in ../shared/data.
 get_filename_component(CELLPOTTS_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
 target_compile_definitions(cellpotts_tests PRIVATE CELLPOTTS_SHARED_DATA="${CELLPOTTS_SHARED_DATA}")
-target_link_libraries(cellpotts_tests PRIVATE cellpotts::cellpotts Catch2::Catch2 Boost::boost)
+target_link_libraries(cellpotts_tests PRIVATE cellpotts::cellpotts cellpotts::xtensor Catch2::Catch2 Boost::boost)
 catch_discover_tests(cellpotts_tests)
 
 # The package as a user consumes it: install to a scratch prefix, then build and run a

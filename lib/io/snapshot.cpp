@@ -8,6 +8,13 @@
 #include <sstream>
 #include <string>
 
+#include <xtensor/xbuilder.hpp>
+#include <xtensor/xmath.hpp>
+#include <xtensor/xoperation.hpp>
+#include <xtensor/xreducer.hpp>
+#include <xtensor/xview.hpp>
+
+#include "cellpotts/external/xtensor.hpp"
 #include "cellpotts/io/files.hpp"
 #include "cellpotts/version.hpp"
 
@@ -133,19 +140,18 @@ void write_snapshot_png(const std::filesystem::path& path, const model::simulati
       }
   };
   const auto& lab = sim.cell().labels;
-  // Top view: the highest site of the cell in each column, else the substrate.
+  // Top view: the highest site of the cell in each column, else the substrate. The height
+  // map is the largest z·[site belongs to the cell] along z.
+  const auto labels = external::labels(lat);  // [z][y][x]
+  xt::xtensor<int, 3> in_cell = xt::zeros<int>(labels.shape());
+  for (const auto l : {lab.cytoplasm, lab.nucleus, lab.lamellipodium}) in_cell += xt::cast<int>(xt::equal(labels, l));
+  const xt::xtensor<int, 3> z_index = xt::view(xt::arange<int>(lz), xt::all(), xt::newaxis(), xt::newaxis()) * xt::ones<int>(labels.shape());
+  const xt::xtensor<int, 2> top = xt::amax(xt::where(in_cell > 0, z_index, -1), {0});
   for (int y = 0; y < ly; ++y)
     for (int x = 0; x < lx; ++x) {
       const int wx = wrap(x + sx, lx), wy = wrap(y + sy, ly);
-      rgb c = colour_of(sim, lab.substrate);
-      for (int z = lz - 1; z >= 0; --z) {
-        const auto l = lat.at({wx, wy, z});
-        if (lat.cell_of(l) == sim.cell().cell) {
-          c = colour_of(sim, l);
-          break;
-        }
-      }
-      put(x, ly - 1 - y, c);  // y up
+      const int z = top(wy, wx);
+      put(x, ly - 1 - y, z < 0 ? colour_of(sim, lab.substrate) : colour_of(sim, labels(z, wy, wx)));  // y up
     }
   for (int x = 0; x < lx; ++x) put(x, ly + gap / 2, {0, 0, 0});  // a separating line
   // Cross-section through the centre of mass, z up.

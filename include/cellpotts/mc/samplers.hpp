@@ -16,6 +16,7 @@
 #include <cstddef>
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 #include "cellpotts/core/random.hpp"
 #include "cellpotts/lattice/geometry.hpp"
@@ -31,38 +32,49 @@ struct uniform_sampler {
   }
 };
 
-/// Geometric(p) by inversion with log(1 − p) cached: |B| changes only at accepted copies.
-struct geometric_law {
-  std::size_t size = 0;
-  double inv_log_q = 0.0;  ///< 1 / log(1 − p); 0 when p = 1
-  geometric_law() = default;
-  geometric_law(std::size_t sz, double p) : size(sz), inv_log_q(p >= 1.0 ? 0.0 : 1.0 / std::log1p(-p)) {}
+/// Geometric(|B|/N) by inversion, floor(log U / log(1 − |B|/N)), with 1/log(1 − |B|/N)
+/// remembered per |B|: |B| moves at nearly every accepted copy but within a narrow range,
+/// so the table stays hot and log1p is computed once per size.
+class geometric_gaps {
+ public:
+  void prepare(std::size_t n) {
+    if (n == sites_) return;
+    sites_ = n;
+    inv_log_q_.assign(n + 1, 0.0);  // 0: not computed yet (a real value is always < 0)
+  }
   template <class Generator>
-  std::uint64_t operator()(Generator& g) const noexcept {
-    if (inv_log_q == 0.0) return 0;
-    const double k = std::floor(std::log(uniform01_open_low(g)) * inv_log_q);
+  std::uint64_t operator()(Generator& g, std::size_t boundary) noexcept {
+    if (boundary >= sites_) return 0;  // p = 1: every attempt hits
+    double& c = inv_log_q_[boundary];
+    if (c == 0.0) c = 1.0 / std::log1p(-static_cast<double>(boundary) / static_cast<double>(sites_));
+    const double k = std::floor(std::log(uniform01_open_low(g)) * c);
     return k < 9.0e18 ? static_cast<std::uint64_t>(k) : std::uint64_t{9'000'000'000'000'000'000ULL};
   }
+
+ private:
+  std::size_t sites_ = 0;
+  std::vector<double> inv_log_q_;
 };
 
 struct boundary_sampler {
   static constexpr bool needs_boundary = true;
   template <class Lattice, class Generator, class Attempt>
-  void sweep(const Lattice& lat, Generator& g, Attempt&& attempt) const {
+  void sweep(const Lattice& lat, Generator& g, Attempt&& attempt) {
     const std::uint64_t n = lat.site_count();
-    const double inv_n = 1.0 / static_cast<double>(n);
+    gaps_.prepare(n);
     std::uint64_t done = 0;  // attempts of this MCS used so far
-    geometric_law law;
     while (done < n) {
       const auto& b = lat.boundary_sites();
       if (b.empty()) return;
-      if (b.size() != law.size) law = geometric_law(b.size(), static_cast<double>(b.size()) * inv_n);
-      const std::uint64_t nulls = law(g);
+      const std::uint64_t nulls = gaps_(g, b.size());
       if (nulls >= n - done) return;
       done += nulls + 1;
       attempt(b.sample(g));
     }
   }
+
+ private:
+  geometric_gaps gaps_;
 };
 
 }  // namespace cellpotts

@@ -68,20 +68,12 @@ int main(int argc, char** argv) {
       return 0;
     }
     throw cellpotts::io::config_error("unknown command '" + command + "'\n" + usage);
-  } catch (const cellpotts::io::config_error& e) {
-    std::fprintf(stderr, "cellpotts: error: %s\n", e.what());
-    return 2;
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "cellpotts: error: %s\n", e.what());
-    return 2;
-  } catch (const cellpotts::analysis::analysis_error& e) {
-    std::fprintf(stderr, "cellpotts: error: %s\n", e.what());
-    return 2;
-  } catch (const cellpotts::io::io_error& e) {
-    std::fprintf(stderr, "cellpotts: I/O error: %s\n", e.what());
-    return 4;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "cellpotts: error: %s\n", e.what());
-    return 1;
+    // Bad input (a config, an option, a data file) is 2; I/O failures 4; anything else 1.
+    const bool io = dynamic_cast<const cellpotts::io::io_error*>(&e) != nullptr;
+    const bool bad_input = dynamic_cast<const cellpotts::io::config_error*>(&e) || dynamic_cast<const std::invalid_argument*>(&e) ||
+                           dynamic_cast<const cellpotts::analysis::analysis_error*>(&e);
+    std::fprintf(stderr, "cellpotts: %s%s\n", io ? "I/O error: " : "error: ", e.what());
+    return io ? 4 : bad_input ? 2 : 1;
   }
 }

@@ -1,5 +1,6 @@
 #include "cellpotts/io/analysis_output.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -85,6 +86,47 @@ void write_analysis(const std::filesystem::path& dir, const analysis::pipeline_r
       for (const auto& p : pts)
         if (std::isfinite(p.norm_polarization)) t += kind + "," + num(p.norm_polarization) + "," + num(p.speed) + "\n";
     write_file_atomically(dir / "speed_polarization.csv", t);
+  }
+  {  // histograms of |u| at Δt_opt conditioned on |Π| (quartiles of |Π|), per kind: Figs. 6–7
+    std::string t = "kind,pi_low,pi_high,u_low,u_high,count,fraction\n";
+    plot_spec fig{"Speed at dt_opt by |Pi| quartile (" + std::string(r.speed_vs_polarization.empty() ? "" : "CN-N") + ")",
+                  "|u| (" + s.length_unit + "/" + s.time_unit + ")", "fraction of windows", false, false, {}, {}, "", 900, 650};
+    for (const auto& [kind, pts] : r.speed_vs_polarization) {
+      std::vector<analysis::speed_polarization_point> v;
+      for (const auto& p : pts)
+        if (std::isfinite(p.norm_polarization) && std::isfinite(p.speed)) v.push_back(p);
+      if (v.size() < 8) continue;
+      std::vector<double> norms, speeds;
+      for (const auto& p : v) norms.push_back(p.norm_polarization), speeds.push_back(p.speed);
+      std::sort(norms.begin(), norms.end());
+      std::sort(speeds.begin(), speeds.end());
+      const double u_max = speeds[speeds.size() * 99 / 100];
+      constexpr int u_bins = 20;
+      const int colours[] = {9, 3, 8, 1};
+      for (int q = 0; q < 4; ++q) {
+        const double lo = norms[norms.size() * q / 4], hi = q == 3 ? norms.back() : norms[norms.size() * (q + 1) / 4];
+        std::vector<double> count(u_bins, 0.0);
+        double total = 0;
+        for (const auto& p : v) {
+          if (p.norm_polarization < lo || (q < 3 ? p.norm_polarization >= hi : p.norm_polarization > hi)) continue;
+          const int b = std::min(u_bins - 1, static_cast<int>(p.speed / u_max * u_bins));
+          count[b] += 1, total += 1;
+        }
+        char label[96];
+        std::snprintf(label, sizeof label, "|Pi| in [%.3g, %.3g]", lo, hi);
+        plot_series line{label, {}, {}, plot_series::style::line_points, colours[q]};
+        for (int b = 0; b < u_bins; ++b) {
+          const double ulo = u_max * b / u_bins, uhi = u_max * (b + 1) / u_bins;
+          t += kind + "," + num(lo) + "," + num(hi) + "," + num(ulo) + "," + num(uhi) + "," + num(count[b]) + "," +
+               num(total > 0 ? count[b] / total : 0.0) + "\n";
+          line.x.push_back(0.5 * (ulo + uhi));
+          line.y.push_back(total > 0 ? count[b] / total : 0.0);
+        }
+        if (kind == "CN-N") fig.series.push_back(line);
+      }
+    }
+    write_file_atomically(dir / "speed_histograms.csv", t);
+    if (!fig.series.empty()) write_plot_png(dir / "figures" / "speed_histograms.png", fig);
   }
   {  // summary.json
     const auto& m = r.modified;

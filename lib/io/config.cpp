@@ -175,7 +175,8 @@ std::string known_keys_near(std::string_view key) {
 
 std::string where(std::string_view source, const toml::node& node) {
   std::string s(source);
-  if (node.source().begin.line > 0) s += ":" + std::to_string(node.source().begin.line);
+  const bool from_command_line = source.rfind("--set", 0) == 0;  // a one-line document: no line number
+  if (!from_command_line && node.source().begin.line > 0) s += ":" + std::to_string(node.source().begin.line);
   return s;
 }
 

@@ -5,12 +5,7 @@
 set -uo pipefail
 bin=$1
 data=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-passed=0
-failed=0
-ok() { echo "ok: $1"; passed=$((passed + 1)); }
-bad() { echo "FAILED: $1"; failed=$((failed + 1)); }
+source "$(dirname "$0")/common.sh"
 
 # --- real tracks -------------------------------------------------------------------------
 "$bin" --log-level warn analyze --tracks "$data/tracks/TCells.csv" --time-scale 0.0166666666666666667 --bootstrap 50 --out "$work/t" \
@@ -67,5 +62,4 @@ grep -q '"one_point_tracks_dropped": 1' "$work/onedrop/summary.json" 2>/dev/null
 [[ $("$bin" theory --table | wc -l) -gt 20 ]] && ok "theory --table" || bad "theory --table"
 "$bin" theory --S 2 >/dev/null 2>&1; [[ $? -eq 2 ]] && ok "theory rejects S outside (0, 1)" || bad "theory S range"
 
-echo "$passed passed, $failed failed"
-[[ $failed -eq 0 ]]
+finish

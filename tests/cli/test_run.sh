@@ -4,12 +4,7 @@
 # usage: test_run.sh PATH/TO/cellpotts
 set -uo pipefail
 bin=$1
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-passed=0
-failed=0
-ok() { echo "ok: $1"; passed=$((passed + 1)); }
-bad() { echo "FAILED: $1"; failed=$((failed + 1)); }
+source "$(dirname "$0")/common.sh"
 small=(--set cell.radius=10 --set lattice.lx=48 --set lattice.ly=48 --set record_every=10 --set checkpoint_every=100 --set snapshot_every=0)
 
 # --- outputs ---------------------------------------------------------------------------
@@ -117,5 +112,4 @@ else
 fi
 cmp -s "$work/ref/trajectory.csv" "$work/int/trajectory.csv" && ok "resume after SIGINT: identical trajectory" || bad "resume after SIGINT"
 
-echo "$passed passed, $failed failed"
-[[ $failed -eq 0 ]]
+finish

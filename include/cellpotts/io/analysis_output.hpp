@@ -16,7 +16,8 @@ struct analysis_settings {
   std::string time_unit = "MCS", length_unit = "sites";      ///< labels of the lab units
 };
 
-/// msd.csv, speed.csv, alpha.csv, polarization.csv, speed_polarization.csv, summary.json and
+/// msd.csv, speed.csv, alpha.csv, polarization.csv, speed_polarization.csv, speed_histograms.csv,
+/// summary.json and
 /// figures/*.png into `dir` (created). Every file through a temporary file and a rename.
 void write_analysis(const std::filesystem::path& dir, const analysis::pipeline_result& r, const analysis_settings& s);
 

@@ -1,8 +1,9 @@
 // The complete crawling-cell model at R = 15 (MODEL.md): copy sweep + F-actin PDE +
 // lamellipodium creation + a trajectory row every 10 MCS, as `cellpotts run` does it.
 //
-//   model/fast             boundary sampler + restricted PDE (the default)
-//   model/full_pde         boundary sampler + full-lattice PDE
+//   model/fast             pair sampler + restricted PDE (the default)
+//   model/boundary         boundary-site sampler + restricted PDE
+//   model/full_pde         pair sampler + full-lattice PDE
 //   model/uniform          uniform sampler + restricted PDE
 //   model/baseline         uniform sampler + full-lattice PDE (the reference paths)
 //   pde/restricted, pde/full   one PDE step alone, on the warmed cell
@@ -40,7 +41,7 @@ void model(benchmark::State& state, m::sampler_kind sampler, cp::solve_region re
 }
 
 void pde_step(benchmark::State& state, cp::solve_region region) {
-  auto sim = warmed(m::sampler_kind::boundary, cp::solve_region::restricted);
+  auto sim = warmed(m::sampler_kind::pairs, cp::solve_region::restricted);
   cp::scalar_field<3> f = sim->factin();
   cp::diffusion_solver<3> solver(sim->lattice().geo(), sim->pde().parameters(), region);
   for (auto _ : state) solver.step(sim->lattice(), f);
@@ -50,8 +51,9 @@ void pde_step(benchmark::State& state, cp::solve_region region) {
 
 }  // namespace
 
-BENCHMARK_CAPTURE(model, fast, m::sampler_kind::boundary, cp::solve_region::restricted)->Name("model/fast")->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK_CAPTURE(model, full_pde, m::sampler_kind::boundary, cp::solve_region::full)->Name("model/full_pde")->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK_CAPTURE(model, fast, m::sampler_kind::pairs, cp::solve_region::restricted)->Name("model/fast")->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK_CAPTURE(model, boundary, m::sampler_kind::boundary, cp::solve_region::restricted)->Name("model/boundary")->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK_CAPTURE(model, full_pde, m::sampler_kind::pairs, cp::solve_region::full)->Name("model/full_pde")->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK_CAPTURE(model, uniform, m::sampler_kind::uniform, cp::solve_region::restricted)->Name("model/uniform")->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK_CAPTURE(model, baseline, m::sampler_kind::uniform, cp::solve_region::full)->Name("model/baseline")->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK_CAPTURE(pde_step, restricted, cp::solve_region::restricted)->Name("pde/restricted")->Unit(benchmark::kMicrosecond);

@@ -1,7 +1,7 @@
 // Microbenchmarks of the Monte Carlo sweep on the paper's cell (MODEL.md §1–4): one cell of
 // radius R on its lattice, interface energy over 32 neighbours + volume, T = 100.
 //
-//   sweep/<sampler>/R        MCS/s and copy attempts/s of the full sweep
+//   sweep/<sampler>/R        MCS/s and copy attempts/s of the full sweep (pairs, boundary, uniform)
 //   sweep/handwritten/R      the same MCS with the hand-written Hamiltonian (baseline)
 //   energy/generic/R         ns per ΔE evaluation, hamiltonian<contact32, volume_constraint>
 //   energy/handwritten/R     ns per ΔE evaluation, the hand-written loop (baseline)
@@ -78,15 +78,7 @@ void sweep_handwritten(benchmark::State& state) {
 std::vector<cp::copy_attempt<std::uint16_t>> sample_attempts(const warmed_cell& w, std::size_t count) {
   const auto& lat = w.cell.lat;
   const auto faces = lat.geo().linear_offsets(cp::stencil<3, 1>);
-  cp::index_set boundary(lat.geo().storage_size());
-  lat.for_each_site([&](cp::site_index s) {
-    const auto l = lat[s];
-    if (lat.frozen(l)) return;
-    for (auto d : faces) {
-      const auto m = lat[lat.canonical(static_cast<cp::site_index>(s + d))];
-      if (m != l && !lat.frozen(m)) boundary.insert(s);
-    }
-  });
+  const auto& boundary = lat.boundary_sites();  // tracked since the warm-up's sweep
   cp::rng g(99);
   std::vector<cp::copy_attempt<std::uint16_t>> out;
   while (out.size() < count) {
@@ -126,6 +118,7 @@ void energy_handwritten(benchmark::State& state) {
 
 }  // namespace
 
+BENCHMARK(sweep<cp::pair_sampler>)->Name("sweep/pairs")->Arg(10)->Arg(15)->Arg(20)->Unit(benchmark::kMillisecond);
 BENCHMARK(sweep<cp::boundary_sampler>)->Name("sweep/boundary")->Arg(10)->Arg(15)->Arg(20)->Unit(benchmark::kMillisecond);
 BENCHMARK(sweep<cp::uniform_sampler>)->Name("sweep/uniform")->Arg(10)->Arg(15)->Arg(20)->Unit(benchmark::kMillisecond);
 BENCHMARK(sweep_handwritten)->Name("sweep/handwritten")->Arg(10)->Arg(15)->Arg(20)->Unit(benchmark::kMillisecond);

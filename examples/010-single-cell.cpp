@@ -1,7 +1,7 @@
 // 010 — the paper's cell without its F-actin drive: lattice, interface energy over 32
 // neighbours, volume constraints, boundary-set Metropolis sweep. Prints a summary.
 //
-//   010-single-cell [--radius R] [--mcs N] [--seed S] [--sampler boundary|uniform]
+//   010-single-cell [--radius R] [--mcs N] [--seed S] [--sampler pairs|boundary|uniform]
 #include <cellpotts/core/random.hpp>
 #include <cellpotts/io/logging.hpp>
 #include <cellpotts/io/progress.hpp>
@@ -24,7 +24,7 @@ struct options {
   double radius = 15.0;
   std::uint64_t mcs = 2000;
   std::uint64_t seed = 1;
-  std::string sampler = "boundary";
+  std::string sampler = "pairs";
 };
 
 double parse_number(std::string_view key, const char* text) {
@@ -46,8 +46,8 @@ options parse(int argc, char** argv) {
     else if (a == "--sampler") o.sampler = v;
     else throw std::invalid_argument("unknown option " + std::string(a));
   }
-  if (o.sampler != "boundary" && o.sampler != "uniform")
-    throw std::invalid_argument("--sampler: '" + o.sampler + "' (allowed: boundary, uniform)");
+  if (o.sampler != "pairs" && o.sampler != "boundary" && o.sampler != "uniform")
+    throw std::invalid_argument("--sampler: '" + o.sampler + "' (allowed: pairs, boundary, uniform)");
   return o;
 }
 
@@ -91,7 +91,8 @@ int main(int argc, char** argv) {
   try {
     cp::io::configure_logging("info");
     const options o = parse(argc, argv);
-    if (o.sampler == "boundary") run<cp::boundary_sampler>(o);
+    if (o.sampler == "pairs") run<cp::pair_sampler>(o);
+    else if (o.sampler == "boundary") run<cp::boundary_sampler>(o);
     else run<cp::uniform_sampler>(o);
     return 0;
   } catch (const std::exception& e) {

@@ -114,12 +114,21 @@ const std::vector<key_spec>& schema() {
                          [](run_config& c) -> double& { return c.model.temperature; }));
     k.push_back(int_key("potts.copy_order", 1, 4, "neighbour order of the copy target (1: 6 faces)",
                         [](run_config& c) -> int& { return c.model.copy_order; }));
-    k.push_back({"potts.sampler", kind::text, 0, 0, {"boundary", "uniform"}, "copy-attempt sampler (uniform: the reference)",
+    k.push_back({"potts.sampler", kind::text, 0, 0, {"pairs", "boundary", "uniform"},
+                 "copy-attempt sampler, all exact (pairs: fastest; uniform: the reference)",
                  [](run_config& c, const value& v) {
-                   c.model.sampler = std::get<std::string>(v) == "uniform" ? model::sampler_kind::uniform : model::sampler_kind::boundary;
+                   const auto& x = std::get<std::string>(v);
+                   c.model.sampler = x == "uniform"    ? model::sampler_kind::uniform
+                                     : x == "boundary" ? model::sampler_kind::boundary
+                                                       : model::sampler_kind::pairs;
                  },
                  [](const run_config& c) {
-                   return value(std::string(c.model.sampler == model::sampler_kind::uniform ? "uniform" : "boundary"));
+                   switch (c.model.sampler) {
+                     case model::sampler_kind::uniform: return value(std::string("uniform"));
+                     case model::sampler_kind::boundary: return value(std::string("boundary"));
+                     case model::sampler_kind::pairs: break;
+                   }
+                   return value(std::string("pairs"));
                  }});
     k.push_back(real_key("factin.diffusion", 0, 100, "D_F", [](run_config& c) -> double& { return c.model.factin_diffusion; }));
     k.push_back(real_key("factin.decay", 0, 1, "k_d", [](run_config& c) -> double& { return c.model.factin_decay; }));

@@ -6,9 +6,11 @@
 //    samplers: the mean number of accepted copies per MCS (sensitive to the MCS clock: a
 //    clock rescaled by |B|/N fails it), the mean volume and the mean interface area at
 //    equilibrium. Welch's t-test on replica means, each at a false-alarm rate of 1e-4
-//    (Bonferroni: 3 statistics, family rate 3e-4 for a random seed; the seeds are fixed).
+//    (Bonferroni: 6 statistics, family rate 6e-4 for a random seed; the seeds are fixed).
+// The pair sampler is held to the same two tests.
 #include <boost/math/distributions/students_t.hpp>
 #include <cmath>
+#include <map>
 #include <vector>
 
 #include "cellpotts/hamiltonian/hamiltonian.hpp"
@@ -111,10 +113,13 @@ TEST_CASE("boundary sampler: hits per MCS follow Binomial(N, |B|/N)", "[mc][samp
   std::uint64_t outside_hits = 0;
   for (int t = 0; t < mcs; ++t) {
     double hits = 0;
-    cp::boundary_sampler{}.sweep(sys.lat, g, [&](cp::site_index s) {
-      hits += 1;
-      outside_hits += !sys.lat.boundary_sites().contains(s);
-    });
+    cp::boundary_sampler{}.sweep(
+        sys.lat, g,
+        [&](cp::site_index s) {
+          hits += 1;
+          outside_hits += !sys.lat.boundary_sites().contains(s);
+        },
+        [](cp::site_index, std::size_t) {});
     sum += hits;
     sum2 += hits * hits;
   }
@@ -127,11 +132,52 @@ TEST_CASE("boundary sampler: hits per MCS follow Binomial(N, |B|/N)", "[mc][samp
   CHECK(std::fabs(var / expected_var - 1.0) < 0.1);
 }
 
+TEST_CASE("pair sampler: non-null attempts per MCS follow Binomial(N, W/(6N)), each pair equally likely",
+          "[mc][sampler]") {
+  auto sys = make_blob();
+  sys.lat.track_boundary(1);
+  const auto& b = sys.lat.boundary_sites();
+  const double n = static_cast<double>(sys.lat.site_count());
+  const double p = static_cast<double>(b.total_weight()) / (6.0 * n);
+  const auto faces = sys.lat.geo().linear_offsets(cp::stencil<3, 1>);
+  cp::rng g(5);
+  constexpr int mcs = 4000;
+  double sum = 0, sum2 = 0;
+  std::uint64_t null_pairs = 0;
+  std::map<std::pair<cp::site_index, std::size_t>, double> per_pair;
+  cp::pair_sampler sampler;
+  for (int t = 0; t < mcs; ++t) {
+    double hits = 0;
+    sampler.sweep(
+        sys.lat, g, [](cp::site_index) {},
+        [&](cp::site_index s, std::size_t d) {
+          hits += 1;
+          const auto m = sys.lat[sys.lat.canonical(static_cast<cp::site_index>(s + faces[d]))];
+          null_pairs += m == sys.lat[s] || sys.lat.frozen(m);
+          per_pair[{s, d}] += 1;
+        });
+    sum += hits;
+    sum2 += hits * hits;
+  }
+  const double mean = sum / mcs, var = sum2 / mcs - mean * mean, ev = n * p * (1 - p);
+  CHECK(null_pairs == 0);
+  CHECK(std::fabs(mean - n * p) < 4.5 * std::sqrt(ev / mcs));
+  CHECK(std::fabs(var / ev - 1.0) < 0.1);
+  // Every non-null pair is drawn, uniformly: chi-square over the W pairs.
+  REQUIRE(per_pair.size() == b.total_weight());
+  const double expected = sum / static_cast<double>(b.total_weight());
+  double chi2 = 0;
+  for (const auto& [pair, c] : per_pair) chi2 += (c - expected) * (c - expected) / expected;
+  const double dof = static_cast<double>(b.total_weight()) - 1;
+  CHECK(std::fabs(chi2 - dof) < 5 * std::sqrt(2 * dof));
+}
+
 TEST_CASE("uniform sampler: every site equally likely", "[mc][sampler]") {
   auto sys = make_blob();
   std::vector<double> count(sys.lat.geo().storage_size(), 0.0);
   cp::rng g(4);
-  for (int t = 0; t < 200; ++t) cp::uniform_sampler{}.sweep(sys.lat, g, [&](cp::site_index s) { count[s] += 1; });
+  for (int t = 0; t < 200; ++t)
+    cp::uniform_sampler{}.sweep(sys.lat, g, [&](cp::site_index s) { count[s] += 1; }, [](cp::site_index, std::size_t) {});
   // Chi-square over the real sites: mean N - 1, sd sqrt(2(N - 1)).
   const double n = static_cast<double>(sys.lat.site_count()), expected = 200.0;
   double chi2 = 0;
@@ -139,23 +185,24 @@ TEST_CASE("uniform sampler: every site equally likely", "[mc][sampler]") {
   CHECK(std::fabs(chi2 - (n - 1)) < 5 * std::sqrt(2 * (n - 1)));
 }
 
-TEST_CASE("boundary and uniform samplers give statistically indistinguishable dynamics", "[mc][sampler]") {
+TEST_CASE("boundary and pair samplers give dynamics indistinguishable from the uniform sampler", "[mc][sampler]") {
   constexpr int replicas = 16;
-  std::vector<double> acc_u, acc_b, vol_u, vol_b, area_u, area_b;
+  std::vector<double> acc_u, acc_b, acc_p, vol_u, vol_b, vol_p, area_u, area_b, area_p;
   for (int r = 0; r < replicas; ++r) {
     const auto u = run_replica<cp::uniform_sampler>(1000 + r);
     const auto b = run_replica<cp::boundary_sampler>(2000 + r);
-    acc_u.push_back(u.accepted_per_mcs);
-    acc_b.push_back(b.accepted_per_mcs);
-    vol_u.push_back(u.shell_volume);
-    vol_b.push_back(b.shell_volume);
-    area_u.push_back(u.shell_medium_bonds);
-    area_b.push_back(b.shell_medium_bonds);
+    const auto p = run_replica<cp::pair_sampler>(3000 + r);
+    acc_u.push_back(u.accepted_per_mcs), acc_b.push_back(b.accepted_per_mcs), acc_p.push_back(p.accepted_per_mcs);
+    vol_u.push_back(u.shell_volume), vol_b.push_back(b.shell_volume), vol_p.push_back(p.shell_volume);
+    area_u.push_back(u.shell_medium_bonds), area_b.push_back(b.shell_medium_bonds), area_p.push_back(p.shell_medium_bonds);
   }
-  INFO("accepted/MCS uniform " << acc_u[0] << ", boundary " << acc_b[0]);
+  INFO("accepted/MCS uniform " << acc_u[0] << ", boundary " << acc_b[0] << ", pairs " << acc_p[0]);
   CHECK(welch_p(acc_u, acc_b) > 1e-4);
   CHECK(welch_p(vol_u, vol_b) > 1e-4);
   CHECK(welch_p(area_u, area_b) > 1e-4);
+  CHECK(welch_p(acc_u, acc_p) > 1e-4);
+  CHECK(welch_p(vol_u, vol_p) > 1e-4);
+  CHECK(welch_p(area_u, area_p) > 1e-4);
 }
 
 TEST_CASE("same seed, same lattice; different seed, different lattice", "[mc][reproducibility]") {

@@ -35,7 +35,7 @@ void require_invariants(const Lattice& lat) {
     mismatched_halo += lat[s] != expected;
   }
   if (lat.tracks_boundary())
-    lat.for_each_site([&](site_index s) { mismatched_boundary += lat.boundary_sites().contains(s) != lat.can_change(s); });
+    lat.for_each_site([&](site_index s) { mismatched_boundary += lat.boundary_sites().weight(s) != lat.copy_weight(s); });
   if (lat.tracks_members()) {
     std::size_t listed = 0, wrong = 0;
     for (std::size_t l = 0; l < lat.label_count(); ++l) {

@@ -25,7 +25,7 @@
 #include <vector>
 
 #include "cellpotts/lattice/geometry.hpp"
-#include "cellpotts/lattice/index_set.hpp"
+#include "cellpotts/lattice/boundary_set.hpp"
 #include "cellpotts/lattice/stencil.hpp"
 
 namespace cellpotts {
@@ -234,12 +234,14 @@ class lattice {
     if (st.empty()) throw std::invalid_argument("track_boundary: order must be 1..4");
     copy_offsets_.clear();
     for (const auto& o : st) copy_offsets_.push_back(static_cast<std::int32_t>(geo_.linear_offset(o)));
-    boundary_ = index_set(geo_.storage_size());
+    boundary_ = boundary_set(geo_.storage_size());
     tracking_ = true;
-    for_each_site([&](site_index s) { boundary_.assign(s, can_change(s)); });
+    for_each_site([&](site_index s) { boundary_.assign(s, copy_weight(s)); });
   }
   [[nodiscard]] bool tracks_boundary() const noexcept { return tracking_; }
-  [[nodiscard]] const index_set& boundary_sites() const noexcept { return boundary_; }
+  [[nodiscard]] const boundary_set& boundary_sites() const noexcept { return boundary_; }
+  /// The copy stencil's linear offsets, in stencil order (what boundary weights count).
+  [[nodiscard]] const std::vector<std::int32_t>& copy_offsets() const noexcept { return copy_offsets_; }
   /// Restores the boundary set's internal order (sampling depends on it), e.g. from a
   /// checkpoint. `items` must be exactly the current boundary sites.
   void restore_boundary_order(const std::vector<site_index>& items) {
@@ -248,7 +250,7 @@ class lattice {
     for (site_index s : items)
       if (!boundary_.contains(s)) throw std::invalid_argument("restore_boundary_order: not the current boundary set");
     boundary_.clear();
-    for (site_index s : items) boundary_.insert(s);
+    for (site_index s : items) boundary_.assign(s, copy_weight(s));
   }
   [[nodiscard]] int boundary_order() const noexcept {
     for (int k = 1; k <= max_stencil_order; ++k)
@@ -256,16 +258,19 @@ class lattice {
     return 0;
   }
 
-  /// Reference definition of boundary membership (what the tracked set must equal).
-  [[nodiscard]] bool can_change(site_index s) const noexcept {
+  /// Reference definition of the boundary weight (what the tracked set must equal): the
+  /// number of copy directions from s that are not null (0 for a frozen s).
+  [[nodiscard]] int copy_weight(site_index s) const noexcept {
     const Label l = labels_[s];
-    if (info_[l].frozen) return false;
+    if (info_[l].frozen) return 0;
+    int w = 0;
     for (std::int32_t d : copy_offsets_) {
       const Label n = labels_[static_cast<site_index>(static_cast<std::int64_t>(s) + d)];
-      if (n != l && !info_[n].frozen) return true;
+      w += n != l && !info_[n].frozen;
     }
-    return false;
+    return w;
   }
+  [[nodiscard]] bool can_change(site_index s) const noexcept { return copy_weight(s) > 0; }
 
  private:
   struct type_record {
@@ -311,10 +316,17 @@ class lattice {
       add_member(s, new_label);
     }
     if (tracking_) {
-      boundary_.assign(s, can_change(s));
+      // The weights that can change: s's own (recounted), and those of the sites that reach
+      // s (the copy stencil is symmetric, so they are s's copy neighbours), each of which
+      // changes only through its one direction towards s.
+      boundary_.assign(s, copy_weight(s));
+      const bool was_open = !info_[old_label].frozen, is_open = !info_[new_label].frozen;
       for (std::int32_t d : copy_offsets_) {
         const site_index nb = canonical_[static_cast<site_index>(static_cast<std::int64_t>(s) + d)];
-        if (labels_[nb] != outside) boundary_.assign(nb, can_change(nb));
+        const Label u = labels_[nb];
+        if (info_[u].frozen) continue;  // outside and frozen sites have weight 0
+        const int before = was_open && old_label != u, after = is_open && new_label != u;
+        if (before != after) boundary_.assign(nb, boundary_.weight(nb) + after - before);
       }
     }
   }
@@ -370,7 +382,7 @@ class lattice {
   std::vector<std::vector<site_index>> members_;
   std::vector<std::uint32_t> member_pos_;
   std::vector<std::int32_t> copy_offsets_;
-  index_set boundary_;
+  boundary_set boundary_;
 };
 
 }  // namespace cellpotts

@@ -29,7 +29,7 @@ struct sweep_counts {
   }
 };
 
-template <class Lattice, class Hamiltonian, class Sampler = boundary_sampler>
+template <class Lattice, class Hamiltonian, class Sampler = pair_sampler>
 class metropolis {
  public:
   using label_type = typename Lattice::label_type;
@@ -56,18 +56,27 @@ class metropolis {
   template <class Generator>
   sweep_counts sweep(Generator& g) {
     sweep_counts c;
-    sampler_.sweep(lat_, g, [&](site_index source) { attempt(source, g, c); });
+    sampler_.sweep(
+        lat_, g, [&](site_index source) { attempt(source, g, c); },
+        [&](site_index source, std::size_t direction) { attempt_along(source, direction, g, c); });
     c.attempts = lat_.site_count();
     h_.after_sweep(lat_);
     return c;
   }
 
-  /// One copy attempt from `source` (a real site).
+  /// One copy attempt from `source` (a real site) in a uniformly drawn direction.
   template <class Generator>
   void attempt(site_index source, Generator& g, sweep_counts& c) {
+    if (lat_.frozen(lat_[source])) return;
+    attempt_along(source, uniform_below(g, copy_offsets_.size()), g, c);
+  }
+
+  /// One copy attempt from `source` along copy direction `direction` (stencil index).
+  template <class Generator>
+  void attempt_along(site_index source, std::size_t direction, Generator& g, sweep_counts& c) {
     const label_type src = lat_[source];
     if (lat_.frozen(src)) return;
-    const auto d = copy_offsets_[uniform_below(g, copy_offsets_.size())];
+    const auto d = copy_offsets_[direction];
     const site_index target = lat_.canonical(static_cast<site_index>(static_cast<std::int64_t>(source) + d));
     const label_type tgt = lat_[target];
     if (tgt == src || lat_.frozen(tgt)) return;

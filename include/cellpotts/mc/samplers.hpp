@@ -1,6 +1,9 @@
 // Where the copy attempts of one MCS come from. Both samplers produce, in distribution,
 // the same sequence of Lx·Ly·Lz attempts (CompuCell3D's metropolisFast):
 //
+// Each sampler calls visit_site(source) for an attempt whose direction the Metropolis step
+// still has to draw, or visit_pair(source, offset_index) for an attempt fully drawn.
+//
 // uniform_sampler  — the reference: every attempt draws its source uniformly among all real
 //                    sites, frozen ones included (they are skipped by the attempt).
 // boundary_sampler — draws only sources that can change the lattice (the lattice's tracked
@@ -11,6 +14,11 @@
 //                    hit is exact (memorylessness); so is dropping the gap that overruns the
 //                    end of the MCS. The MCS clock therefore counts exactly N attempts —
 //                    unlike a clock rescaled by |B|.
+// pair_sampler     — the same argument one level down: an attempt is a uniform (site,
+//                    direction) pair out of K·N; the non-null ones are the W = Σ weights
+//                    pairs of the weighted boundary set. Gaps are Geometric(W/(K·N)) and each
+//                    hit is a uniform non-null pair, so no drawn attempt is ever null. The
+//                    default: about 70 % of boundary-sampler hits are null on the paper's cell.
 #pragma once
 
 #include <cstddef>
@@ -25,10 +33,10 @@ namespace cellpotts {
 
 struct uniform_sampler {
   static constexpr bool needs_boundary = false;
-  template <class Lattice, class Generator, class Attempt>
-  void sweep(const Lattice& lat, Generator& g, Attempt&& attempt) const {
+  template <class Lattice, class Generator, class VisitSite, class VisitPair>
+  void sweep(const Lattice& lat, Generator& g, VisitSite&& visit_site, VisitPair&&) const {
     const std::size_t n = lat.site_count();
-    for (std::size_t i = 0; i < n; ++i) attempt(lat.geo().real_site(uniform_below(g, n)));
+    for (std::size_t i = 0; i < n; ++i) visit_site(lat.geo().real_site(uniform_below(g, n)));
   }
 };
 
@@ -37,16 +45,18 @@ struct uniform_sampler {
 /// so the table stays hot and log1p is computed once per size.
 class geometric_gaps {
  public:
-  void prepare(std::size_t n) {
-    if (n == sites_) return;
-    sites_ = n;
-    inv_log_q_.assign(n + 1, 0.0);  // 0: not computed yet (a real value is always < 0)
+  /// Gaps for hits among `slots` equally likely outcomes per attempt (N sites, or K·N pairs).
+  void prepare(std::size_t slots) {
+    if (slots == sites_) return;
+    sites_ = slots;
+    inv_log_q_.assign(slots + 1, 0.0);  // 0: not computed yet (a real value is always < 0)
   }
+  /// Null attempts before the next hit, when `hits` of the slots are hits.
   template <class Generator>
-  std::uint64_t operator()(Generator& g, std::size_t boundary) noexcept {
-    if (boundary >= sites_) return 0;  // p = 1: every attempt hits
-    double& c = inv_log_q_[boundary];
-    if (c == 0.0) c = 1.0 / std::log1p(-static_cast<double>(boundary) / static_cast<double>(sites_));
+  std::uint64_t operator()(Generator& g, std::size_t hits) noexcept {
+    if (hits >= sites_) return 0;  // p = 1: every attempt hits
+    double& c = inv_log_q_[hits];
+    if (c == 0.0) c = 1.0 / std::log1p(-static_cast<double>(hits) / static_cast<double>(sites_));
     const double k = std::floor(std::log(uniform01_open_low(g)) * c);
     return k < 9.0e18 ? static_cast<std::uint64_t>(k) : std::uint64_t{9'000'000'000'000'000'000ULL};
   }
@@ -58,8 +68,8 @@ class geometric_gaps {
 
 struct boundary_sampler {
   static constexpr bool needs_boundary = true;
-  template <class Lattice, class Generator, class Attempt>
-  void sweep(const Lattice& lat, Generator& g, Attempt&& attempt) {
+  template <class Lattice, class Generator, class VisitSite, class VisitPair>
+  void sweep(const Lattice& lat, Generator& g, VisitSite&& visit_site, VisitPair&&) {
     const std::uint64_t n = lat.site_count();
     gaps_.prepare(n);
     std::uint64_t done = 0;  // attempts of this MCS used so far
@@ -69,11 +79,45 @@ struct boundary_sampler {
       const std::uint64_t nulls = gaps_(g, b.size());
       if (nulls >= n - done) return;
       done += nulls + 1;
-      attempt(b.sample(g));
+      visit_site(b.sample(g));
     }
   }
 
  private:
+  geometric_gaps gaps_;
+};
+
+struct pair_sampler {
+  static constexpr bool needs_boundary = true;
+  template <class Lattice, class Generator, class VisitSite, class VisitPair>
+  void sweep(const Lattice& lat, Generator& g, VisitSite&&, VisitPair&& visit_pair) {
+    const std::uint64_t n = lat.site_count();
+    const auto& offsets = lat.copy_offsets();
+    gaps_.prepare(n * offsets.size());
+    std::uint64_t done = 0;
+    while (done < n) {
+      const auto& b = lat.boundary_sites();
+      if (b.empty()) return;
+      const std::uint64_t nulls = gaps_(g, b.total_weight());
+      if (nulls >= n - done) return;
+      done += nulls + 1;
+      const auto [source, rank] = b.sample_pair(g);
+      visit_pair(source, nth_live_direction(lat, source, rank));
+    }
+  }
+
+ private:
+  /// Index of the rank-th non-null copy direction of s (in stencil order).
+  template <class Lattice>
+  static std::size_t nth_live_direction(const Lattice& lat, site_index s, int rank) noexcept {
+    const auto l = lat[s];
+    const auto& offsets = lat.copy_offsets();
+    for (std::size_t k = 0;; ++k) {
+      const auto m = lat[static_cast<site_index>(static_cast<std::int64_t>(s) + offsets[k])];
+      if (m != l && !lat.frozen(m) && rank-- == 0) return k;
+    }
+  }
+
   geometric_gaps gaps_;
 };
 

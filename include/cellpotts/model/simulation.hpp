@@ -48,7 +48,8 @@ struct model_variant {
   }
 };
 
-enum class sampler_kind : std::uint8_t { boundary, uniform };
+/// pairs: non-null (site, direction) pairs (the default); boundary: boundary sites; uniform: the reference.
+enum class sampler_kind : std::uint8_t { pairs, boundary, uniform };
 
 struct simulation_params {
   crawling_cell_params cell{};
@@ -60,7 +61,7 @@ struct simulation_params {
   double factin_secretion = 0.9;
   double creation_prefactor = 0.1;
   int copy_order = 1;
-  sampler_kind sampler = sampler_kind::boundary;
+  sampler_kind sampler = sampler_kind::pairs;
   solve_region pde_region = solve_region::restricted;
   /// Values of |F| at or below this are exactly 0 in the restricted solve.
   double pde_negligible = 1e-15;
@@ -85,7 +86,8 @@ class simulation {
 
   simulation(const simulation_params& p, std::uint64_t seed)
       : p_(with_variant_setup(p)), cell_(make_crawling_cell(p_.cell)), field_(cell_.lat.geo()),
-        h_(cell_.contact, cell_.volume, make_protrusion()), sweep_boundary_(cell_.lat, h_, p_.temperature, p_.copy_order),
+        h_(cell_.contact, cell_.volume, make_protrusion()), sweep_pairs_(cell_.lat, h_, p_.temperature, p_.copy_order),
+        sweep_boundary_(cell_.lat, h_, p_.temperature, p_.copy_order),
         sweep_uniform_(cell_.lat, h_, p_.temperature, p_.copy_order), pde_(cell_.lat.geo(), pde_parameters(), p_.pde_region, p_.pde_negligible),
         rng_(seed) {
     if (!(p_.cell.phi > 0.0 && p_.cell.phi < 1.0)) throw std::invalid_argument("phi must be in (0, 1)");
@@ -102,7 +104,11 @@ class simulation {
 
   /// One MCS: copy sweep → PDE step → lamellipodium creation → detachment check.
   void step() {
-    counts_ += p_.sampler == sampler_kind::boundary ? sweep_boundary_.sweep(rng_) : sweep_uniform_.sweep(rng_);
+    switch (p_.sampler) {
+      case sampler_kind::pairs: counts_ += sweep_pairs_.sweep(rng_); break;
+      case sampler_kind::boundary: counts_ += sweep_boundary_.sweep(rng_); break;
+      case sampler_kind::uniform: counts_ += sweep_uniform_.sweep(rng_); break;
+    }
     pde_.step(cell_.lat, field_);
     if (field_solved_) field_solved_(*this);
     if (p_.variant.paper_creation) create_lamellipodium_paper();
@@ -300,6 +306,7 @@ class simulation {
   crawling_cell cell_;
   field_type field_;
   hamiltonian_type h_;
+  metropolis<lattice3, hamiltonian_type, pair_sampler> sweep_pairs_;
   metropolis<lattice3, hamiltonian_type, boundary_sampler> sweep_boundary_;
   metropolis<lattice3, hamiltonian_type, uniform_sampler> sweep_uniform_;
   diffusion_solver<3> pde_;

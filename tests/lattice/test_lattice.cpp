@@ -23,6 +23,13 @@ TEST_CASE("geometry: storage indices and coordinates round-trip", "[lattice]") {
     REQUIRE(geo.index(geo.coordinate(s)) == s);
   }
   CHECK(geo.wrap({-1, -1, 7}) == cp::coord<3>{4, -1, 0});
+  // Every storage index, halo included, against plain division (coordinate() multiplies).
+  for (cp::site_index s = 0; s < geo.storage_size(); ++s) {
+    const auto c = geo.coordinate(s);
+    REQUIRE(c[0] == static_cast<int>(s % 9) - 2);
+    REQUIRE(c[1] == static_cast<int>(s / 9 % 10) - 2);
+    REQUIRE(c[2] == static_cast<int>(s / 90) - 2);
+  }
   CHECK_THROWS_AS(cp::geometry<2>({3, 8}, {boundary::periodic, boundary::bounded}), std::invalid_argument);
   CHECK_THROWS_AS(cp::geometry<2>({0, 8}, {boundary::bounded, boundary::bounded}), std::invalid_argument);
 }

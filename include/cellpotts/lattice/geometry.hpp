@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "cellpotts/core/random.hpp"  // detail::multiply_wide
 #include "cellpotts/lattice/stencil.hpp"
 
 namespace cellpotts {
@@ -39,6 +40,7 @@ class geometry {
         throw std::invalid_argument("a periodic axis needs an extent >= " +
                                     std::to_string(2 * halo));
       padded_[a] = extent[a] + 2 * halo;
+      divide_[a] = divisor(static_cast<std::uint32_t>(padded_[a]));
       storage *= static_cast<std::uint64_t>(padded_[a]);
       real *= static_cast<std::uint64_t>(extent[a]);
     }
@@ -73,8 +75,9 @@ class geometry {
     coord<Dim> c{};
     std::uint32_t rest = s;
     for (std::size_t a = 0; a < Dim; ++a) {
-      c[a] = static_cast<int>(rest % static_cast<std::uint32_t>(padded_[a])) - halo;
-      rest /= static_cast<std::uint32_t>(padded_[a]);
+      const std::uint32_t q = divide_[a](rest);
+      c[a] = static_cast<int>(rest - q * static_cast<std::uint32_t>(padded_[a])) - halo;
+      rest = q;
     }
     return c;
   }
@@ -118,7 +121,19 @@ class geometry {
   }
 
  private:
+  /// Exact division of any 32-bit value by a fixed divisor with one wide multiply
+  /// (Lemire, Kaser & Kurz 2019): coordinates are computed on every accepted copy.
+  struct divisor {
+    std::uint64_t m = 0;
+    divisor() = default;
+    explicit divisor(std::uint32_t d) : m(~std::uint64_t{0} / d + 1) {}
+    std::uint32_t operator()(std::uint32_t n) const noexcept {
+      return static_cast<std::uint32_t>(detail::multiply_wide(m, n).hi);
+    }
+  };
+
   coord<Dim> extent_{};
+  std::array<divisor, Dim> divide_{};
   coord<Dim> padded_{};
   std::array<std::int64_t, Dim> stride_{};
   std::array<boundary, Dim> bc_{};

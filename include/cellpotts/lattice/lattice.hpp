@@ -205,8 +205,16 @@ class lattice {
   /// Copies the label of real site `source` onto its neighbour, real site `target`
   /// (the Potts copy). The target takes the image nearest to the source's.
   void copy(site_index source, site_index target) {
-    const coord<Dim> ct = geo_.coordinate(target);
-    move_site(target, labels_[target], labels_[source], nearest_image(ct, unwrapped(source)), ct);
+    const coord<Dim> ct = geo_.coordinate(target), cs = geo_.coordinate(source);
+    // Neighbours: per periodic axis the target's image differs from the source's by the
+    // wrap between them (−1, 0 or +1), no division needed.
+    image_type img = image_[source];
+    for (std::size_t a = 0; a < Dim; ++a) {
+      if (!geo_.periodic(a)) continue;
+      const int half = geo_.extent(a) / 2, d = ct[a] - cs[a];
+      img[a] = static_cast<std::int16_t>(img[a] + (d < -half) - (d > half));
+    }
+    move_site(target, labels_[target], labels_[source], img, ct);
   }
 
   // ----- the sites of each label ---------------------------------------------------------

@@ -7,6 +7,7 @@
 #include <functional>
 
 #include "cellpotts/analysis/theory.hpp"
+#include "names.hpp"
 #include "cellpotts/core/random.hpp"
 
 namespace cellpotts::analysis {
@@ -117,9 +118,7 @@ const char* to_string(fit_weighting w) noexcept {
 }
 
 fit_weighting fit_weighting_from(const std::string& name) {
-  for (auto w : {fit_weighting::none, fit_weighting::relative, fit_weighting::windows})
-    if (name == to_string(w)) return w;
-  throw analysis_error("unknown fit weighting '" + name + "' (allowed: none, relative, windows)");
+  return detail::parse_name(name, {fit_weighting::none, fit_weighting::relative, fit_weighting::windows}, "fit weighting");
 }
 
 double classic_model(double t, double d, double p, int dims) noexcept { return 2.0 * dims * d * p * phi(t / p); }

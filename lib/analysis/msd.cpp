@@ -6,6 +6,8 @@
 #include <cmath>
 #include <complex>
 
+#include "names.hpp"
+
 namespace cellpotts::analysis {
 
 namespace {
@@ -96,9 +98,8 @@ const char* to_string(msd_convention c) noexcept {
 }
 
 msd_convention msd_convention_from(const std::string& name) {
-  for (auto c : {msd_convention::pooled, msd_convention::per_track, msd_convention::weighted})
-    if (name == to_string(c)) return c;
-  throw analysis_error("unknown MSD convention '" + name + "' (allowed: pooled, per-track, weighted)");
+  return detail::parse_name(name, {msd_convention::pooled, msd_convention::per_track, msd_convention::weighted},
+                            "MSD convention");
 }
 
 double effective_measurements(double n, double k) noexcept {

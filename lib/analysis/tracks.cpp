@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "names.hpp"
+
 namespace cellpotts::analysis {
 
 double infer_interval(const track_set& s) {
@@ -41,9 +43,8 @@ const char* to_string(gap_policy g) noexcept {
 }
 
 gap_policy gap_policy_from(const std::string& name) {
-  for (auto g : {gap_policy::time_lags, gap_policy::split, gap_policy::drop, gap_policy::interpolate})
-    if (name == to_string(g)) return g;
-  throw analysis_error("unknown gap policy '" + name + "' (allowed: time-lags, split, drop, interpolate)");
+  return detail::parse_name(name, {gap_policy::time_lags, gap_policy::split, gap_policy::drop, gap_policy::interpolate},
+                            "gap policy");
 }
 
 track_set apply_gap_policy(const track_set& s, gap_policy policy, double tolerance, gap_report* report) {

@@ -38,8 +38,7 @@ void msd_figure(const std::filesystem::path& path, const analysis::pipeline_resu
     cls.x.push_back(row.lag_time), cls.y.push_back(analysis::classic_model(row.lag_time, r.classic.D, r.classic.P, r.data.dims));
   }
   p.series = {data, mod, cls};
-  p.vertical_lines = {r.dt_opt, r.window.max_lag};
-  p.vertical_label = "";
+  p.vertical_lines = {{r.dt_opt, "dt#dopt"}, {r.window.max_lag, "fit window"}};
   write_plot_png(path, p);
 }
 
@@ -90,7 +89,7 @@ void write_analysis(const std::filesystem::path& dir, const analysis::pipeline_r
   {  // histograms of |u| at Δt_opt conditioned on |Π| (quartiles of |Π|), per kind: Figs. 6–7
     std::string t = "kind,pi_low,pi_high,u_low,u_high,count,fraction\n";
     plot_spec fig{"Speed at dt_opt by |Pi| quartile (" + std::string(r.speed_vs_polarization.empty() ? "" : "CN-N") + ")",
-                  "|u| (" + s.length_unit + "/" + s.time_unit + ")", "fraction of windows", false, false, {}, {}, "", 900, 650};
+                  "|u| (" + s.length_unit + "/" + s.time_unit + ")", "fraction of windows", false, false, {}, {}, 900, 650};
     for (const auto& [kind, pts] : r.speed_vs_polarization) {
       std::vector<analysis::speed_polarization_point> v;
       for (const auto& p : pts)
@@ -191,14 +190,14 @@ void write_analysis(const std::filesystem::path& dir, const analysis::pipeline_r
   // Figures (the paper's Figs. 3–7).
   msd_figure(dir / "figures" / "msd.png", r, s);
   {
-    plot_spec p{"Mean speed over an interval", "delta (" + s.time_unit + ")", "<u>_delta (" + s.length_unit + "/" + s.time_unit + ")", true, true, {}, {r.dt_opt}, "", 900, 650};
+    plot_spec p{"Mean speed over an interval", "delta (" + s.time_unit + ")", "<u>_delta (" + s.length_unit + "/" + s.time_unit + ")", true, true, {}, {{r.dt_opt, "dt#dopt"}}, 900, 650};
     plot_series sp{"<|u|>_delta", {}, {}, plot_series::style::line_points, 9};
     for (const auto& row : r.speed) sp.x.push_back(row.delta), sp.y.push_back(row.mean_speed);
     p.series = {sp};
     write_plot_png(dir / "figures" / "speed.png", p);
   }
   {
-    plot_spec p{"Local log-log slope of the MSD", "lag (" + s.time_unit + ")", "alpha", true, false, {}, {r.dt_opt}, "", 900, 650};
+    plot_spec p{"Local log-log slope of the MSD", "lag (" + s.time_unit + ")", "alpha", true, false, {}, {{r.dt_opt, "dt#dopt"}}, 900, 650};
     plot_series me{"measured", {}, {}, plot_series::style::points, 9}, th{"theory at fitted S", {}, {}, plot_series::style::line, 1};
     for (const auto& [lag, a] : r.empirical_alpha) {
       me.x.push_back(lag), me.y.push_back(a);
@@ -209,8 +208,8 @@ void write_analysis(const std::filesystem::path& dir, const analysis::pipeline_r
   }
   if (!r.polarization.empty()) {
     const int colours[] = {1, 3, 9, 13, 8, 2};
-    plot_spec xi{"Polarization against motion", "delta (" + s.time_unit + ")", "xi = <cos theta>/<|sin theta|>", true, false, {}, {r.dt_opt}, "", 900, 650};
-    plot_spec up{"Speed along the polarization", "delta (" + s.time_unit + ")", "u_par (" + s.length_unit + "/" + s.time_unit + ")", true, false, {}, {r.dt_opt}, "", 900, 650};
+    plot_spec xi{"Polarization against motion", "delta (" + s.time_unit + ")", "xi = <cos theta>/<|sin theta|>", true, false, {}, {{r.dt_opt, "dt#dopt"}}, 900, 650};
+    plot_spec up{"Speed along the polarization", "delta (" + s.time_unit + ")", "u_par (" + s.length_unit + "/" + s.time_unit + ")", true, false, {}, {{r.dt_opt, "dt#dopt"}}, 900, 650};
     for (std::size_t k = 0; k < r.polarization.size(); ++k) {
       plot_series a{r.polarization[k].first, {}, {}, plot_series::style::line_points, colours[k % 6]};
       plot_series b = a;
@@ -223,7 +222,7 @@ void write_analysis(const std::filesystem::path& dir, const analysis::pipeline_r
     }
     write_plot_png(dir / "figures" / "xi.png", xi);
     write_plot_png(dir / "figures" / "u_parallel.png", up);
-    plot_spec sc{"Speed at dt_opt against |Pi|", "|Pi| (" + s.length_unit + ")", "|u| (" + s.length_unit + "/" + s.time_unit + ")", false, false, {}, {}, "", 900, 650};
+    plot_spec sc{"Speed at dt_opt against |Pi|", "|Pi| (" + s.length_unit + ")", "|u| (" + s.length_unit + "/" + s.time_unit + ")", false, false, {}, {}, 900, 650};
     for (std::size_t k = 0; k < r.speed_vs_polarization.size(); ++k) {
       plot_series c{r.speed_vs_polarization[k].first, {}, {}, plot_series::style::points, colours[k % 6]};
       const auto& pts = r.speed_vs_polarization[k].second;

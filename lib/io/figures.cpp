@@ -42,7 +42,7 @@ void write_plot_png(const std::filesystem::path& path, const plot_spec& spec) {
   const int axis = (spec.log_x ? 10 : 0) + (spec.log_y ? 20 : 0);
   plenv(xmin - px, xmax + px, ymin - py, ymax + py, 0, axis);
   pllab(spec.x_label.c_str(), spec.y_label.c_str(), spec.title.c_str());
-  for (double v : spec.vertical_lines) {
+  for (const auto& [v, label] : spec.vertical_lines) {
     const double xv = spec.log_x ? std::log10(v) : v;
     if (!std::isfinite(xv)) continue;
     PLFLT lx[2] = {xv, xv}, ly[2] = {ymin - py, ymax + py};
@@ -50,7 +50,7 @@ void write_plot_png(const std::filesystem::path& path, const plot_spec& spec) {
     pllsty(2);
     plline(2, lx, ly);
     pllsty(1);
-    if (!spec.vertical_label.empty()) plptex(xv, ymax, 0, 1, -0.05, spec.vertical_label.c_str());
+    if (!label.empty()) plptex(xv, ymin - 0.5 * py, 0, 1, -0.05, label.c_str());
   }
   std::vector<PLINT> opt, colours, lstyle, symbols;
   std::vector<PLFLT> widths, scales;

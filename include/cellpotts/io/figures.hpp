@@ -19,8 +19,11 @@ struct plot_spec {
   std::string title, x_label, y_label;
   bool log_x = false, log_y = false;
   std::vector<plot_series> series;
-  std::vector<double> vertical_lines;       ///< e.g. Δt_opt
-  std::string vertical_label;
+  struct marker {
+    double x;
+    std::string label;
+  };
+  std::vector<marker> vertical_lines;  ///< dashed, labelled at the top (e.g. Δt_opt)
   int width = 900, height = 650;
 };
 

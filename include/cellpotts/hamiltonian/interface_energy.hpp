@@ -61,6 +61,7 @@ class interface_energy {
       const double* jn = dense_.data() + a.new_label * dense_labels_;
       const double* jo = dense_.data() + a.old_label * dense_labels_;
       double e = 0.0;
+#pragma GCC unroll 32
       for (std::int32_t d : linear_) {
         const auto m = site[d];
         e += jn[m] - jo[m];

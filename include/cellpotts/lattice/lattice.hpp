@@ -357,6 +357,10 @@ class lattice {
   void write(site_index s, Label l) { write(s, l, geo_.coordinate(s)); }
   void write(site_index s, Label l, const coord<Dim>& c) {
     labels_[s] = l;
+    bool mirrored = false;  // most sites have no halo copy: skip the enumeration
+    for (std::size_t a = 0; a < Dim; ++a)
+      mirrored |= geo_.periodic(a) && (c[a] < stencil_reach || c[a] >= geo_.extent(a) - stencil_reach);
+    if (!mirrored) return;
     std::array<std::array<int, 3>, Dim> shifts{};
     std::array<int, Dim> count{};
     for (std::size_t a = 0; a < Dim; ++a) {

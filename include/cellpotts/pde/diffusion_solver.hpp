@@ -163,6 +163,7 @@ class diffusion_solver {
   double updated(const std::vector<double>& cur, site_index s, double d, double k) const noexcept {
     const double fs = cur[s];
     double sum = 0.0;
+#pragma GCC unroll 6
     for (std::int32_t off : faces_) sum += cur[static_cast<site_index>(static_cast<std::int64_t>(s) + off)];
     return fs + d * (sum - static_cast<double>(2 * Dim) * fs) - k * fs;
   }

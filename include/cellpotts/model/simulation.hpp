@@ -146,6 +146,9 @@ class simulation {
   [[nodiscard]] bool creation_finished() const noexcept { return creation_finished_; }
   [[nodiscard]] const sweep_counts& counts() const noexcept { return counts_; }
   [[nodiscard]] const simulation_params& params() const noexcept { return p_; }
+  /// The set-up record: lattice, types, labels, cell id, total target. Its `contact` and
+  /// `volume` members are the *initial* terms; the live ones (targets move during creation)
+  /// are energy() and volume().
   [[nodiscard]] const crawling_cell& cell() const noexcept { return cell_; }
   [[nodiscard]] const lattice3& lattice() const noexcept { return cell_.lat; }
   [[nodiscard]] const field_type& factin() const noexcept { return field_; }

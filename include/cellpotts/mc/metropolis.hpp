@@ -58,7 +58,7 @@ class metropolis {
     sweep_counts c;
     sampler_.sweep(
         lat_, g, [&](site_index source) { attempt(source, g, c); },
-        [&](site_index source, std::size_t direction) { attempt_along(source, direction, g, c); });
+        [&](site_index source, std::size_t direction) { attempt_along<true>(source, direction, g, c); });
     c.attempts = lat_.site_count();
     h_.after_sweep(lat_);
     return c;
@@ -72,14 +72,15 @@ class metropolis {
   }
 
   /// One copy attempt from `source` along copy direction `direction` (stencil index).
-  template <class Generator>
+  /// `KnownLive`: the sampler guarantees the pair is not null (skips re-checking it).
+  template <bool KnownLive = false, class Generator>
   void attempt_along(site_index source, std::size_t direction, Generator& g, sweep_counts& c) {
     const label_type src = lat_[source];
-    if (lat_.frozen(src)) return;
+    if (!KnownLive && lat_.frozen(src)) return;
     const auto d = copy_offsets_[direction];
     const site_index target = lat_.canonical(static_cast<site_index>(static_cast<std::int64_t>(source) + d));
     const label_type tgt = lat_[target];
-    if (tgt == src || lat_.frozen(tgt)) return;
+    if (!KnownLive && (tgt == src || lat_.frozen(tgt))) return;
     const copy_attempt<label_type> a{source, target, src, tgt};
     if constexpr (Hamiltonian::template has_constraints<Lattice>) {
       if (!h_.allowed(lat_, a)) return;

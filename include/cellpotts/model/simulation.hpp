@@ -114,7 +114,7 @@ class simulation {
     if (p_.variant.paper_creation) create_lamellipodium_paper();
     else create_lamellipodium_cc3d();
     ++mcs_;
-    detached_now_ = mcs_ > p_.detachment_after && contact_cl() == 0;
+    detached_now_ = mcs_ > p_.detachment_after && !touches_cytoplasm();
     if (detached_now_ && first_detachment_ == 0) first_detachment_ = mcs_;
   }
 
@@ -132,11 +132,20 @@ class simulation {
   /// Face bonds between cytoplasm and lamellipodium sites (0: the lamellipodium is detached).
   [[nodiscard]] std::int64_t contact_cl() const {
     const auto& lat = cell_.lat;
-    const auto faces = lat.geo().linear_offsets(stencil<3, 1>);
     std::int64_t n = 0;
     for (site_index s : lat.members(cell_.labels.lamellipodium))
-      for (auto d : faces) n += lat[static_cast<site_index>(static_cast<std::int64_t>(s) + d)] == cell_.labels.cytoplasm;
+      for (auto d : face_offsets_) n += lat[static_cast<site_index>(static_cast<std::int64_t>(s) + d)] == cell_.labels.cytoplasm;
     return n;
+  }
+
+  /// True when some lamellipodium site has a cytoplasm face neighbour (contact_cl() > 0),
+  /// found without counting them all.
+  [[nodiscard]] bool touches_cytoplasm() const {
+    const auto& lat = cell_.lat;
+    for (site_index s : lat.members(cell_.labels.lamellipodium))
+      for (auto d : face_offsets_)
+        if (lat[static_cast<site_index>(static_cast<std::int64_t>(s) + d)] == cell_.labels.cytoplasm) return true;
+    return false;
   }
 
   [[nodiscard]] std::uint64_t mcs() const noexcept { return mcs_; }
@@ -320,6 +329,7 @@ class simulation {
   bool creation_finished_ = false;
   bool detached_now_ = false;
   std::vector<site_index> floor_sites_;
+  std::array<std::int32_t, 6> face_offsets_ = cell_.lat.geo().linear_offsets(stencil<3, 1>);
   std::function<void(const simulation&)> field_solved_;
 };
 

@@ -61,7 +61,8 @@ class diffusion_solver {
       : p_(std::move(p)), region_(region), negligible_(negligible),
         faces_(geo.linear_offsets(stencil<Dim, 1>)), next_(geo.storage_size(), 0.0),
         edge_(geo.storage_size(), 0), bits_((geo.storage_size() + 63) / 64, 0), live_bits_(bits_.size(), 0),
-        real_bits_(bits_.size(), 0) {
+        real_bits_(bits_.size(), 0), fresh_bits_(bits_.size(), 0), stale_bits_(bits_.size(), 0),
+        source_rate_(geo.storage_size(), 0.0) {
     if (!(p_.diffusion >= 0.0)) throw std::invalid_argument("diffusion solver: D must be >= 0");
     if (!(p_.decay >= 0.0 && p_.decay <= 1.0)) throw std::invalid_argument("diffusion solver: decay must be in [0, 1]");
     if (!(negligible_ >= 0.0)) throw std::invalid_argument("diffusion solver: negligible must be >= 0");
@@ -123,9 +124,14 @@ class diffusion_solver {
     std::vector<double>& cur = f.values();
     for (site_index s : edge_sites_) write(cur, s, cur[s]);
     std::fill(live_bits_.begin(), live_bits_.end(), 0);
+    std::fill(stale_bits_.begin(), stale_bits_.end(), 0);
+    std::fill(fresh_bits_.begin(), fresh_bits_.end(), 0);
+    std::fill(next_.begin(), next_.end(), 0.0);  // the second buffer: exactly 0 off the live set
     edge_live_.clear();
     live_lo_ = live_bits_.size();
     live_hi_ = 0;
+    stale_lo_ = 1;
+    stale_hi_ = 0;
     lat.for_each_site([&](site_index s) {
       if (std::fabs(cur[s]) <= negligible_) return;
       set_bit(live_bits_, s);
@@ -161,10 +167,11 @@ class diffusion_solver {
 
   /// F + D·Laplacian − k·F at one real site, reading current values (halos valid).
   double updated(const std::vector<double>& cur, site_index s, double d, double k) const noexcept {
-    const double fs = cur[s];
+    const double* p = cur.data() + s;
+    const double fs = *p;
     double sum = 0.0;
 #pragma GCC unroll 6
-    for (std::int32_t off : faces_) sum += cur[static_cast<site_index>(static_cast<std::int64_t>(s) + off)];
+    for (std::int32_t off : faces_) sum += p[off];
     return fs + d * (sum - static_cast<double>(2 * Dim) * fs) - k * fs;
   }
 
@@ -193,14 +200,17 @@ class diffusion_solver {
 
   template <class Lattice>
   void restricted_substep(const Lattice& lat, scalar_field<Dim>& f, double d, double k) {
-    std::vector<double>& cur = f.values();
+    const std::vector<double>& cur = f.values();
     // Candidates = (live sites ∪ sources) and their face neighbours: a dilation of the live
     // bitmap by the face offsets, done word-wise over the storage index. Neighbours across a
     // periodic edge land in the halo; those few are marked at their real site instead, and
     // halo bits are masked off.
-    for (const auto& src : source_sites_) set_bit(live_bits_, src.first), note_word(src.first);
-    for (const auto& src : source_sites_)
-      if (edge_[src.first] & periodic_edges_) edge_live_.push_back(src.first);
+    for (const auto& [src, rate] : source_sites_) {
+      set_bit(live_bits_, src);
+      note_word(src);
+      source_rate_[src] += rate / substeps_;
+      if (edge_[src] & periodic_edges_) edge_live_.push_back(src);
+    }
     if (live_lo_ > live_hi_) {
       last_updated_ = 0;
       return;
@@ -215,32 +225,40 @@ class diffusion_solver {
         if (lat[n] != Lattice::outside) set_bit(bits_, n);
       }
     edge_live_.clear();
-    // Kernel on the candidates, in storage order.
+    // One pass: the new value of every candidate goes straight into the other buffer,
+    // already secreted and cut at `negligible`; the two buffers are swapped at the end.
     std::size_t updated_sites = 0;
     std::size_t new_lo = bits_.size(), new_hi = 0;
-    const auto each_candidate = [&](auto&& fn) {
-      for (std::size_t w = lo; w <= hi; ++w)
-        for (std::uint64_t word = bits_[w] & real_bits_[w]; word; word &= word - 1)
-          fn(static_cast<site_index>(w * 64 + static_cast<std::size_t>(std::countr_zero(word))));
-    };
-    each_candidate([&](site_index c) {
-      next_[c] = updated(cur, c, d, k);
-      ++updated_sites;
-    });
-    for (const auto& [src, rate] : source_sites_) next_[src] += rate / substeps_;
-    for (std::size_t w = lo; w <= hi; ++w) live_bits_[w] = 0;
-    each_candidate([&](site_index c) {
-      const double v = next_[c];
-      const bool live = std::fabs(v) > negligible_;
-      write(cur, c, live ? v : 0.0);
-      if (!live) return;
-      set_bit(live_bits_, c);
-      new_lo = std::min<std::size_t>(new_lo, c >> 6);
-      new_hi = std::max<std::size_t>(new_hi, c >> 6);
-      if (edge_[c] & periodic_edges_) edge_live_.push_back(c);
-    });
+    for (std::size_t w = lo; w <= hi; ++w)
+      for (std::uint64_t word = bits_[w] & real_bits_[w]; word; word &= word - 1) {
+        const auto c = static_cast<site_index>(w * 64 + static_cast<std::size_t>(std::countr_zero(word)));
+        const double v = updated(cur, c, d, k) + source_rate_[c];
+        const bool live = std::fabs(v) > negligible_;
+        write(next_, c, live ? v : 0.0);
+        ++updated_sites;
+        if (!live) continue;
+        set_bit(fresh_bits_, c);
+        new_lo = std::min<std::size_t>(new_lo, c >> 6);
+        new_hi = std::max<std::size_t>(new_hi, c >> 6);
+        if (edge_[c] & periodic_edges_) edge_live_.push_back(c);
+      }
+    for (const auto& src : source_sites_) source_rate_[src.first] = 0.0;
+    // The other buffer still holds the values of two substeps ago where they were not
+    // candidates now: set those to 0, so that it is exactly 0 off the live set.
+    for (std::size_t w = stale_lo_; w <= stale_hi_ && w < bits_.size(); ++w) {
+      const std::uint64_t inside = (w >= lo && w <= hi) ? bits_[w] : 0;
+      for (std::uint64_t word = stale_bits_[w] & ~inside & real_bits_[w]; word; word &= word - 1)
+        write(next_, static_cast<site_index>(w * 64 + static_cast<std::size_t>(std::countr_zero(word))), 0.0);
+      stale_bits_[w] = 0;
+    }
+    // Rotate: the input's nonzero set becomes the stale set of the buffer it turns into.
+    std::swap(stale_bits_, live_bits_);
+    stale_lo_ = live_lo_;
+    stale_hi_ = live_hi_;
+    std::swap(live_bits_, fresh_bits_);
     live_lo_ = new_lo;
     live_hi_ = new_hi;
+    f.swap_storage(next_);
     last_updated_ = updated_sites;
   }
 
@@ -294,6 +312,10 @@ class diffusion_solver {
   std::vector<std::uint64_t> bits_;       ///< candidates of the current substep
   std::vector<std::uint64_t> live_bits_;  ///< sites with |F| > negligible (and this step's sources)
   std::vector<std::uint64_t> real_bits_;  ///< real sites (halo sites are never updated)
+  std::vector<std::uint64_t> fresh_bits_; ///< live set being built by the current substep
+  std::vector<std::uint64_t> stale_bits_; ///< nonzero sites of the second buffer (restricted)
+  std::size_t stale_lo_ = 1, stale_hi_ = 0;
+  std::vector<double> source_rate_;       ///< secretion per substep at each source site, else 0
   std::vector<site_index> edge_live_;     ///< live sites on a periodic edge
   std::size_t live_lo_ = 1, live_hi_ = 0; ///< word range holding live bits (empty when lo > hi)
   std::size_t reach_words_ = 1;           ///< words a face offset can shift a bit by, plus one

@@ -11,5 +11,6 @@ int run_command(const std::vector<std::string>& args);
 int presets_command(const std::vector<std::string>& args);
 int analyze_command(const std::vector<std::string>& args);
 int theory_command(const std::vector<std::string>& args);
+int compare_command(const std::vector<std::string>& args);
 
 }  // namespace cellpotts::cli

@@ -37,6 +37,7 @@ usage: cellpotts [--log-level LEVEL] COMMAND [ARGS]
 commands:
   run        run the crawling-cell model (cellpotts run --help)
   analyze    analyze runs or cell tracks (cellpotts analyze --help)
+  compare    one point per parameter set from several analyses (the paper's Fig. 6)
   theory     the optimal interval: theory --S VALUE | theory --table
   presets    list the paper's 36 parameter sets
   version    print the version
@@ -63,6 +64,7 @@ int main(int argc, char** argv) {
     if (command == "presets") return cellpotts::cli::presets_command(args);
     if (command == "analyze") return cellpotts::cli::analyze_command(args);
     if (command == "theory") return cellpotts::cli::theory_command(args);
+    if (command == "compare") return cellpotts::cli::compare_command(args);
     if (command == "version") {
       std::printf("cellpotts %s\n", cellpotts::version_string);
       return 0;

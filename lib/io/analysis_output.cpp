@@ -187,6 +187,22 @@ void write_analysis(const std::filesystem::path& dir, const analysis::pipeline_r
     j << "]\n}\n";
     write_file_atomically(dir / "summary.json", j.str());
   }
+  {  // set_summary.csv: the one-row digest of this data set that `cellpotts compare` collects
+    double speed_opt = NAN;
+    for (const auto& row : r.speed)
+      if (row.lag == r.lag_opt) speed_opt = row.mean_speed;
+    std::string head = "D,P,S,D_2d,tau_opt,alpha_opt,dt_opt,mean_speed_opt,mean_speed_opt_natural,epsilon";
+    std::string row = num(r.modified.D) + "," + num(r.modified.P) + "," + num(r.modified.S) + "," +
+                      num(r.modified.diffusion_2d()) + "," + num(r.tau_opt) + "," + num(r.alpha_opt) + "," + num(r.dt_opt) +
+                      "," + num(speed_opt) + "," + num(speed_opt * T / L) + "," + num(r.epsilon_opt);
+    for (const auto& [kind, rows] : r.polarization)
+      for (const auto& p : rows)
+        if (p.lag == r.lag_opt) {
+          head += ",norm_" + kind + ",xi_" + kind + ",mean_cos_" + kind + ",u_parallel_" + kind;
+          row += "," + num(p.mean_norm) + "," + num(p.xi) + "," + num(p.mean_cos) + "," + num(p.mean_parallel_speed);
+        }
+    write_file_atomically(dir / "set_summary.csv", head + "\n" + row + "\n");
+  }
   // Figures (the paper's Figs. 3–7).
   msd_figure(dir / "figures" / "msd.png", r, s);
   {

@@ -56,6 +56,28 @@ expect_error "a run folder that is no run" "trajectory.csv: cannot open" "$work"
 grep -q '"one_point_tracks_dropped": 1' "$work/onedrop/summary.json" 2>/dev/null && ok "one-point tracks dropped and reported" \
   || ok "one-point: too short to fit (reported as an error instead)"
 
+# --- simulated runs of two parameter sets, analysed and compared ---------------------------
+for set in R10-phi0.10-lambda200 R10-phi0.30-lambda150; do
+  for seed in 1 2; do
+    "$bin" --log-level warn run --preset "$set" --seed "$seed" --mcs 3000 --set lattice.lx=48 --set lattice.ly=48 \
+      --set record_every=10 --set snapshot_every=0 --out "$work/sim/$set/$seed" || bad "run $set $seed"
+  done
+  "$bin" --log-level warn analyze "$work/sim/$set/1" "$work/sim/$set/2" --scale auto --warmup 500 --bootstrap 50 \
+    --out "$work/an/$set" || bad "analyze $set"
+done
+for f in polarization.csv speed_polarization.csv speed_histograms.csv set_summary.csv figures/xi.png figures/u_parallel.png \
+         figures/speed_polarization.png figures/speed_histograms.png; do
+  [[ -s "$work/an/R10-phi0.10-lambda200/$f" ]] && ok "run analysis output $f" || bad "run analysis output $f"
+done
+grep -q '^L-N,' "$work/an/R10-phi0.10-lambda200/polarization.csv" && grep -q '^C-CN,' "$work/an/R10-phi0.10-lambda200/polarization.csv" \
+  && ok "all five polarization kinds" || bad "polarization kinds"
+grep -q '"length": "R"' "$work/an/R10-phi0.10-lambda200/summary.json" && ok "--scale auto gives lengths in R" || bad "scale auto"
+"$bin" --log-level warn compare "$work/an/R10-phi0.10-lambda200" "$work/an/R10-phi0.30-lambda150" --out "$work/cmp" \
+  && [[ $(wc -l < "$work/cmp/compare.csv") -eq 3 ]] && [[ -s "$work/cmp/speed_vs_polarization_sets.png" ]] \
+  && ok "compare: one row per set and the Fig. 6 plot" || bad "compare"
+out=$("$bin" compare "$work" --out "$work/cmp2" 2>&1); [[ $? -eq 2 && "$out" == *"set_summary.csv: missing"* ]] \
+  && ok "compare rejects a folder without an analysis" || bad "compare bad input: $out"
+
 # --- theory ------------------------------------------------------------------------------
 "$bin" theory --S 0.0946 | grep -q '^dtau_opt = 0.6725' && ok "theory --S 0.0946" || bad "theory --S"
 "$bin" theory --S 3.902e-4 | grep -q '^dtau_opt = 0.0480' && ok "theory --S 3.902e-4" || bad "theory --S small"

@@ -61,6 +61,22 @@ class geometric_gaps {
     return k < 9.0e18 ? static_cast<std::uint64_t>(k) : std::uint64_t{9'000'000'000'000'000'000ULL};
   }
 
+  /// One MCS of `attempts` attempts: between hits, the null attempts are drawn from the
+  /// geometric law with hits() of the slots being hits (re-read after every hit, since a
+  /// hit may change it); a gap that overruns the MCS ends it (memorylessness).
+  template <class Generator, class Hits, class Visit>
+  void run(std::uint64_t attempts, Generator& g, Hits&& hits, Visit&& visit) {
+    std::uint64_t done = 0;
+    while (done < attempts) {
+      const std::uint64_t h = hits();
+      if (h == 0) return;
+      const std::uint64_t nulls = (*this)(g, h);
+      if (nulls >= attempts - done) return;
+      done += nulls + 1;
+      visit();
+    }
+  }
+
  private:
   std::size_t sites_ = 0;
   std::vector<double> inv_log_q_;
@@ -70,17 +86,9 @@ struct boundary_sampler {
   static constexpr bool needs_boundary = true;
   template <class Lattice, class Generator, class VisitSite, class VisitPair>
   void sweep(const Lattice& lat, Generator& g, VisitSite&& visit_site, VisitPair&&) {
-    const std::uint64_t n = lat.site_count();
-    gaps_.prepare(n);
-    std::uint64_t done = 0;  // attempts of this MCS used so far
-    while (done < n) {
-      const auto& b = lat.boundary_sites();
-      if (b.empty()) return;
-      const std::uint64_t nulls = gaps_(g, b.size());
-      if (nulls >= n - done) return;
-      done += nulls + 1;
-      visit_site(b.sample(g));
-    }
+    const auto& b = lat.boundary_sites();
+    gaps_.prepare(lat.site_count());
+    gaps_.run(lat.site_count(), g, [&] { return b.size(); }, [&] { visit_site(b.sample(g)); });
   }
 
  private:
@@ -91,19 +99,12 @@ struct pair_sampler {
   static constexpr bool needs_boundary = true;
   template <class Lattice, class Generator, class VisitSite, class VisitPair>
   void sweep(const Lattice& lat, Generator& g, VisitSite&&, VisitPair&& visit_pair) {
-    const std::uint64_t n = lat.site_count();
-    const auto& offsets = lat.copy_offsets();
-    gaps_.prepare(n * offsets.size());
-    std::uint64_t done = 0;
-    while (done < n) {
-      const auto& b = lat.boundary_sites();
-      if (b.empty()) return;
-      const std::uint64_t nulls = gaps_(g, b.total_weight());
-      if (nulls >= n - done) return;
-      done += nulls + 1;
+    const auto& b = lat.boundary_sites();
+    gaps_.prepare(lat.site_count() * lat.copy_offsets().size());
+    gaps_.run(lat.site_count(), g, [&] { return b.total_weight(); }, [&] {
       const auto [source, rank] = b.sample_pair(g);
       visit_pair(source, nth_live_direction(lat, source, rank));
-    }
+    });
   }
 
  private:

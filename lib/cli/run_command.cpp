@@ -230,7 +230,8 @@ int run_command(const std::vector<std::string>& args) {
       spdlog::warn("MCS {}: the lamellipodium detached (cytoplasm-lamellipodium contact area 0){}", t,
                    cfg.on_detachment == io::detachment_policy::stop ? "; stopping (on_detachment = \"stop\")" : "");
       if (cfg.on_detachment == io::detachment_policy::stop) {
-        if (t % cfg.record_every != 0) trajectory << io::trajectory_row(sim->record());
+        // No extra row at the detachment MCS: the trajectory stays on its sampling grid
+        // (the event and its MCS are in summary.json).
         status = "stopped: detachment";
         break;
       }

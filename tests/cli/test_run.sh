@@ -30,6 +30,18 @@ cmp -s "$work/a/trajectory.csv" "$work/b/trajectory.csv" && ok "same seed: byte-
 "$bin" --log-level warn run "$work/a/config.toml" --out "$work/d"
 cmp -s "$work/a/trajectory.csv" "$work/d/trajectory.csv" && ok "config.toml alone reproduces the run" || bad "config.toml reproduces"
 
+# --- detachment ---------------------------------------------------------------------------
+# With no lamellipodium ever created, the C-L contact is 0 from the start: a detachment at MCS 11.
+"$bin" --log-level error run --out "$work/det" --mcs 200 "${small[@]}" --set lamellipodium.creation_prefactor=0
+rc=$?
+[[ $rc -eq 3 ]] && grep -q '"status": "stopped: detachment"' "$work/det/summary.json" \
+  && grep -q '{"type": "detachment", "mcs": 11' "$work/det/summary.json" && ok "detachment stops the run (exit 3, event at MCS 11)" \
+  || bad "detachment stop (rc $rc)"
+[[ $(tail -1 "$work/det/trajectory.csv" | cut -d, -f1) -eq 10 ]] && ok "the trajectory stays on its grid" || bad "trajectory grid after detachment"
+"$bin" --log-level error run --out "$work/det2" --mcs 200 "${small[@]}" --set lamellipodium.creation_prefactor=0 --set on_detachment=continue \
+  && grep -q '"status": "completed"' "$work/det2/summary.json" && grep -q '"type": "detachment"' "$work/det2/summary.json" \
+  && ok "on_detachment = continue: completes and reports the event" || bad "on_detachment continue"
+
 # --- bad input -----------------------------------------------------------------------------
 expect_error() {  # name, expected substring, args...
   local name=$1 want=$2

@@ -39,7 +39,7 @@ target_link_libraries(cellpotts PUBLIC cellpotts::core spdlog::spdlog
                                 PRIVATE tomlplusplus::tomlplusplus PNG::PNG Eigen3::Eigen Boost::boost PkgConfig::PLPLOT)
 
 # The command-line driver.
-add_executable(cellpotts_cli cli/main.cpp cli/run_command.cpp cli/analyze_command.cpp cli/compare_command.cpp cli/theory_command.cpp)
+add_executable(cellpotts_cli cli/main.cpp cli/run_command.cpp cli/analyze_command.cpp cli/batch_command.cpp cli/compare_command.cpp cli/theory_command.cpp)
 set_target_properties(cellpotts_cli PROPERTIES OUTPUT_NAME cellpotts RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 cellpotts_configure_target(cellpotts_cli)
 target_link_libraries(cellpotts_cli PRIVATE cellpotts::cellpotts)

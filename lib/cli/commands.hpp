@@ -12,5 +12,6 @@ int presets_command(const std::vector<std::string>& args);
 int analyze_command(const std::vector<std::string>& args);
 int theory_command(const std::vector<std::string>& args);
 int compare_command(const std::vector<std::string>& args);
+int batch_command(const std::vector<std::string>& args);
 
 }  // namespace cellpotts::cli

@@ -36,6 +36,7 @@ constexpr const char* usage = R"(cellpotts — cellular Potts simulations of mig
 usage: cellpotts [--log-level LEVEL] COMMAND [ARGS]
 commands:
   run        run the crawling-cell model (cellpotts run --help)
+  batch      many runs (presets x seeds) on many cores; repeat to resume
   analyze    analyze runs or cell tracks (cellpotts analyze --help)
   compare    one point per parameter set from several analyses (the paper's Fig. 6)
   theory     the optimal interval: theory --S VALUE | theory --table
@@ -65,6 +66,7 @@ int main(int argc, char** argv) {
     if (command == "analyze") return cellpotts::cli::analyze_command(args);
     if (command == "theory") return cellpotts::cli::theory_command(args);
     if (command == "compare") return cellpotts::cli::compare_command(args);
+    if (command == "batch") return cellpotts::cli::batch_command(args);
     if (command == "version") {
       std::printf("cellpotts %s\n", cellpotts::version_string);
       return 0;

@@ -1,0 +1,148 @@
+// `cellpotts batch`: many runs (presets × seeds) on many cores. Each run is a child process
+// `cellpotts run …` in OUT/<preset>/seed-<n>; finished runs are skipped and killed ones
+// resumed, so the same command can be repeated until everything is done (or split across
+// machines by giving each a subset of presets or seeds).
+#include <spdlog/spdlog.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cellpotts/io/config.hpp"
+#include "cellpotts/io/files.hpp"
+#include "commands.hpp"
+
+namespace fs = std::filesystem;
+
+namespace cellpotts::cli {
+
+namespace {
+
+std::vector<std::uint64_t> parse_seeds(const std::string& text) {
+  std::vector<std::uint64_t> out;
+  std::stringstream ss(text);
+  std::string item;
+  auto number = [&](const std::string& s) {
+    std::size_t used = 0;
+    unsigned long long v = 0;
+    try {
+      v = std::stoull(s, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (s.empty() || used != s.size()) throw io::config_error("--seeds: '" + s + "' is not a seed (use 1-10 or 1,2,5)");
+    return static_cast<std::uint64_t>(v);
+  };
+  while (std::getline(ss, item, ',')) {
+    const auto dash = item.find('-');
+    if (dash == std::string::npos) {
+      out.push_back(number(item));
+      continue;
+    }
+    const auto a = number(item.substr(0, dash)), b = number(item.substr(dash + 1));
+    if (b < a) throw io::config_error("--seeds: empty range '" + item + "'");
+    for (auto s = a; s <= b; ++s) out.push_back(s);
+  }
+  if (out.empty()) throw io::config_error("--seeds: no seed given");
+  return out;
+}
+
+struct job {
+  std::string name;
+  std::vector<std::string> args;
+};
+
+}  // namespace
+
+int batch_command(const std::vector<std::string>& args) {
+  std::vector<std::string> presets, sets;
+  std::vector<std::uint64_t> seeds{1};
+  std::string out, mcs;
+  unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto next = [&]() -> const std::string& {
+      if (i + 1 >= args.size()) throw io::config_error(a + ": missing value");
+      return args[++i];
+    };
+    if (a == "--preset") presets.push_back(next());
+    else if (a == "--all-presets") presets = io::preset_names();
+    else if (a == "--seeds") seeds = parse_seeds(next());
+    else if (a == "--jobs") jobs = static_cast<unsigned>(std::max(1ULL, std::stoull(next())));
+    else if (a == "--mcs") mcs = next();
+    else if (a == "--set") sets.push_back(next());
+    else if (a == "--out") out = next();
+    else throw io::config_error("unknown option '" + a + "' (usage: cellpotts batch --preset NAME... | --all-presets "
+                                "[--seeds 1-10] [--jobs N] [--mcs N] [--set key=value]... --out DIR)");
+  }
+  if (out.empty() || presets.empty()) throw io::config_error("cellpotts batch needs --out DIR and --preset NAME (or --all-presets)");
+  for (const auto& p : presets) {  // every combination is valid before any child starts
+    io::run_config probe = io::default_config();
+    io::apply_preset(probe, p);
+    for (const auto& s : sets) io::apply_override(probe, s);
+    io::validate(probe);
+  }
+  std::vector<job> todo;
+  std::size_t skipped = 0;
+  for (const auto& p : presets)
+    for (auto seed : seeds) {
+      const fs::path dir = fs::path(out) / p / ("seed-" + std::to_string(seed));
+      if (fs::exists(dir / "trajectory.csv")) {
+        ++skipped;
+        continue;
+      }
+      job j{p + " seed " + std::to_string(seed), {"--log-level", "warn", "run"}};
+      if (fs::exists(dir / "checkpoint.bin") && fs::exists(dir / "trajectory.csv.part")) {
+        j.args.insert(j.args.end(), {"--resume", dir.string()});
+      } else {
+        if (fs::exists(dir)) fs::remove_all(dir);  // killed before its first checkpoint: start again
+        j.args.insert(j.args.end(), {"--preset", p, "--seed", std::to_string(seed), "--out", dir.string()});
+        if (!mcs.empty()) j.args.insert(j.args.end(), {"--mcs", mcs});
+        for (const auto& s : sets) j.args.insert(j.args.end(), {"--set", s});
+      }
+      todo.push_back(std::move(j));
+    }
+  spdlog::info("batch: {} runs to do, {} already complete, {} at a time", todo.size(), skipped, jobs);
+  std::map<pid_t, std::string> running;
+  std::size_t next_job = 0, completed = 0, stopped = 0, failed = 0;
+  auto reap = [&] {
+    int status = 0;
+    const pid_t pid = ::wait(&status);
+    if (pid <= 0) return;
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    const std::string name = running[pid];
+    running.erase(pid);
+    if (code == 0) ++completed;
+    else if (code == 3) ++stopped, spdlog::warn("batch: {} stopped by a detachment", name);
+    else ++failed, spdlog::error("batch: {} failed with exit code {}", name, code);
+  };
+  while (next_job < todo.size() || !running.empty()) {
+    if (next_job < todo.size() && running.size() < jobs) {
+      const job& j = todo[next_job++];
+      std::vector<char*> argv;
+      std::string self = "/proc/self/exe";
+      argv.push_back(self.data());
+      std::vector<std::string> copy = j.args;
+      for (auto& s : copy) argv.push_back(s.data());
+      argv.push_back(nullptr);
+      const pid_t pid = ::fork();
+      if (pid == 0) {
+        ::execv("/proc/self/exe", argv.data());
+        _exit(127);
+      }
+      if (pid < 0) throw io::io_error("batch: cannot start a run (fork failed)");
+      running[pid] = j.name;
+      continue;
+    }
+    reap();
+  }
+  spdlog::info("batch: {} completed, {} stopped by a detachment, {} failed, {} skipped", completed, stopped, failed, skipped);
+  return failed ? 1 : (stopped ? 3 : 0);
+}
+
+}  // namespace cellpotts::cli

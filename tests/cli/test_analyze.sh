@@ -79,8 +79,8 @@ out=$("$bin" compare "$work" --out "$work/cmp2" 2>&1); [[ $? -eq 2 && "$out" == 
   && ok "compare rejects a folder without an analysis" || bad "compare bad input: $out"
 
 # --- theory ------------------------------------------------------------------------------
-"$bin" theory --S 0.0946 | grep -q '^dtau_opt = 0.6725' && ok "theory --S 0.0946" || bad "theory --S"
-"$bin" theory --S 3.902e-4 | grep -q '^dtau_opt = 0.0480' && ok "theory --S 3.902e-4" || bad "theory --S small"
+out=$("$bin" theory --S 0.0946); [[ "$out" == *"dtau_opt = 0.6725"* ]] && ok "theory --S 0.0946" || bad "theory --S"
+out=$("$bin" theory --S 3.902e-4); [[ "$out" == *"dtau_opt = 0.0480"* ]] && ok "theory --S 3.902e-4" || bad "theory --S small"
 [[ $("$bin" theory --table | wc -l) -gt 20 ]] && ok "theory --table" || bad "theory --table"
 "$bin" theory --S 2 >/dev/null 2>&1; [[ $? -eq 2 ]] && ok "theory rejects S outside (0, 1)" || bad "theory S range"
 

@@ -50,7 +50,8 @@ batch=(--preset R10-phi0.10-lambda200 --preset R10-phi0.30-lambda150 --seeds 1-2
 cmp -s "$work/batch/R10-phi0.10-lambda200/seed-1/trajectory.csv" <("$bin" --log-level error run --preset R10-phi0.10-lambda200 \
   --seed 1 --mcs 300 --set lattice.lx=48 --set lattice.ly=48 --set snapshot_every=0 --out "$work/batch-one" >/dev/null 2>&1; cat "$work/batch-one/trajectory.csv") \
   && ok "a batch run equals the same single run" || bad "batch run differs from a single run"
-"$bin" batch "${batch[@]}" --out "$work/batch" 2>&1 | grep -q "0 runs to do, 4 already complete" && ok "batch skips finished runs" || bad "batch skip"
+out=$("$bin" batch "${batch[@]}" --out "$work/batch" 2>&1)  # captured: grep -q on a pipe could SIGPIPE the writer
+[[ "$out" == *"0 runs to do, 4 already complete"* ]] && ok "batch skips finished runs" || bad "batch skip: $out"
 out=$("$bin" batch --preset R99 --out "$work/batch2" 2>&1); [[ $? -eq 2 && "$out" == *"unknown preset 'R99'"* && ! -e "$work/batch2" ]] \
   && ok "batch rejects an unknown preset before running anything" || bad "batch bad preset: $out"
 

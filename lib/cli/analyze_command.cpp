@@ -14,6 +14,7 @@
 #include "cellpotts/io/files.hpp"
 #include "cellpotts/io/run_reader.hpp"
 #include "cellpotts/io/tracks_csv.hpp"
+#include "arguments.hpp"
 #include "commands.hpp"
 
 namespace fs = std::filesystem;
@@ -45,16 +46,6 @@ std::vector<std::string> split_commas(const std::string& s) {
   std::string item;
   while (std::getline(ss, item, ',')) out.push_back(item);
   return out;
-}
-
-double parse_number(const std::string& flag, const std::string& text) {
-  try {
-    std::size_t used = 0;
-    const double v = std::stod(text, &used);
-    if (used == text.size() && std::isfinite(v)) return v;
-  } catch (const std::exception&) {
-  }
-  throw io::config_error(flag + ": '" + text + "' is not a number");
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 
 #include "cellpotts/io/config.hpp"
 #include "cellpotts/io/files.hpp"
+#include "arguments.hpp"
 #include "commands.hpp"
 
 namespace fs = std::filesystem;
@@ -27,17 +28,7 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text) {
   std::vector<std::uint64_t> out;
   std::stringstream ss(text);
   std::string item;
-  auto number = [&](const std::string& s) {
-    std::size_t used = 0;
-    unsigned long long v = 0;
-    try {
-      v = std::stoull(s, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (s.empty() || used != s.size()) throw io::config_error("--seeds: '" + s + "' is not a seed (use 1-10 or 1,2,5)");
-    return static_cast<std::uint64_t>(v);
-  };
+  auto number = [](const std::string& s) { return parse_count("--seeds", s); };
   while (std::getline(ss, item, ',')) {
     const auto dash = item.find('-');
     if (dash == std::string::npos) {
@@ -73,7 +64,7 @@ int batch_command(const std::vector<std::string>& args) {
     if (a == "--preset") presets.push_back(next());
     else if (a == "--all-presets") presets = io::preset_names();
     else if (a == "--seeds") seeds = parse_seeds(next());
-    else if (a == "--jobs") jobs = static_cast<unsigned>(std::max(1ULL, std::stoull(next())));
+    else if (a == "--jobs") jobs = static_cast<unsigned>(std::max<std::uint64_t>(1, parse_count(a, next())));
     else if (a == "--mcs") mcs = next();
     else if (a == "--set") sets.push_back(next());
     else if (a == "--out") out = next();

@@ -16,6 +16,7 @@
 #include "cellpotts/io/snapshot.hpp"
 #include "cellpotts/io/trajectory.hpp"
 #include "cellpotts/version.hpp"
+#include "arguments.hpp"
 #include "commands.hpp"
 
 namespace fs = std::filesystem;
@@ -43,19 +44,6 @@ struct run_options {
   std::vector<std::string> sets;
   std::optional<std::uint64_t> seed, mcs;
 };
-
-std::uint64_t parse_count(const std::string& flag, const std::string& text) {
-  std::size_t used = 0;
-  unsigned long long v = 0;
-  try {
-    v = std::stoull(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || text.empty() || text[0] == '-')
-    throw io::config_error(flag + ": '" + text + "' is not a non-negative integer");
-  return v;
-}
 
 run_options parse(const std::vector<std::string>& args) {
   run_options o;

@@ -6,6 +6,7 @@
 
 #include "cellpotts/analysis/theory.hpp"
 #include "cellpotts/io/config.hpp"
+#include "arguments.hpp"
 #include "commands.hpp"
 
 namespace cellpotts::cli {
@@ -13,14 +14,7 @@ namespace cellpotts::cli {
 int theory_command(const std::vector<std::string>& args) {
   namespace th = analysis::theory;
   if (args.size() == 2 && args[0] == "--S") {
-    double s = 0;
-    try {
-      std::size_t used = 0;
-      s = std::stod(args[1], &used);
-      if (used != args[1].size()) throw std::invalid_argument("");
-    } catch (const std::exception&) {
-      throw io::config_error("--S: '" + args[1] + "' is not a number");
-    }
+    const double s = parse_number("--S", args[1]);
     if (!(s > 0 && s < 1)) throw io::config_error("--S: " + args[1] + " is outside (0, 1)");
     std::printf("S = %.6g\ndtau_opt = %.6f\nalpha_opt = %.6f\n", s, th::optimal_interval(s), th::optimal_slope(s));
     std::printf("(power laws of the paper: dtau_opt = %.6f, alpha_opt = %.6f; small-S limits: %.6f, %.6f)\n",

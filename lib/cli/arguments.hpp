@@ -1,0 +1,37 @@
+// Parsing numbers given on the command line; one place, one wording of the errors.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+#include "cellpotts/io/config.hpp"
+
+namespace cellpotts::cli {
+
+/// A non-negative integer; config_error "FLAG: 'TEXT' is not a non-negative integer".
+inline std::uint64_t parse_count(const std::string& flag, const std::string& text) {
+  std::size_t used = 0;
+  unsigned long long v = 0;
+  try {
+    v = std::stoull(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || text.empty() || text[0] == '-')
+    throw io::config_error(flag + ": '" + text + "' is not a non-negative integer");
+  return v;
+}
+
+/// A finite number; config_error "FLAG: 'TEXT' is not a number".
+inline double parse_number(const std::string& flag, const std::string& text) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(text, &used);
+    if (used == text.size() && std::isfinite(v)) return v;
+  } catch (const std::exception&) {
+  }
+  throw io::config_error(flag + ": '" + text + "' is not a number");
+}
+
+}  // namespace cellpotts::cli

@@ -136,6 +136,19 @@ TEST_CASE("secretion only on sites touching the given type", "[pde]") {
   CHECK(f.at({2, 2, 2}) == 0.0);
 }
 
+TEST_CASE("the restricted region treats a negligible starting value as 0 and never resurrects it", "[pde][restricted]") {
+  auto lat = medium_lattice({8, 8, 6}, {boundary::periodic, boundary::periodic, boundary::bounded});
+  cp::scalar_field<3> f(lat.geo());
+  f.at({1, 1, 1}) = 1e-20;  // below the default negligible level of 1e-15
+  f.at({5, 5, 3}) = 1.0;
+  cp::diffusion_solver<3> solver(lat.geo(), {1e-4, 0.9, {}}, cp::solve_region::restricted);
+  for (int t = 0; t < 5; ++t) {
+    solver.step(lat, f);
+    REQUIRE(f.at({1, 1, 1}) == 0.0);
+  }
+  CHECK(f.at({5, 5, 3}) == Approx(std::pow(1.0 - 0.9 - 6e-4, 5)).epsilon(1e-3));  // plus what neighbours feed back
+}
+
 TEST_CASE("the restricted region equals the full solve under moving sources", "[pde][restricted]") {
   auto lat = medium_lattice({20, 18, 8}, {boundary::periodic, boundary::periodic, boundary::bounded});
   const auto src_type = lat.add_type("source");

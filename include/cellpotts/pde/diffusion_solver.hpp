@@ -133,7 +133,12 @@ class diffusion_solver {
     stale_lo_ = 1;
     stale_hi_ = 0;
     lat.for_each_site([&](site_index s) {
-      if (std::fabs(cur[s]) <= negligible_) return;
+      if (std::fabs(cur[s]) <= negligible_) {
+        // The restricted solve's rule from the start: otherwise a tiny value left here
+        // would sit in a buffer that no later substep updates or clears.
+        if (region_ == solve_region::restricted && cur[s] != 0.0) write(cur, s, 0.0);
+        return;
+      }
       set_bit(live_bits_, s);
       note_word(s);
       if (edge_[s] & periodic_edges_) edge_live_.push_back(s);

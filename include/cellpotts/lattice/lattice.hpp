@@ -333,8 +333,8 @@ class lattice {
         const site_index nb = canonical_[static_cast<site_index>(static_cast<std::int64_t>(s) + d)];
         const Label u = labels_[nb];
         if (info_[u].frozen) continue;  // outside and frozen sites have weight 0
-        const int before = was_open && old_label != u, after = is_open && new_label != u;
-        if (before != after) boundary_.assign(nb, boundary_.weight(nb) + after - before);
+        const int was_live = was_open && old_label != u, is_live = is_open && new_label != u;
+        if (was_live != is_live) boundary_.assign(nb, boundary_.weight(nb) + is_live - was_live);
       }
     }
   }

@@ -19,9 +19,9 @@ add_executable(cellpotts_tests
   analysis/test_polarization.cpp)
 cellpotts_configure_target(cellpotts_tests)
 target_include_directories(cellpotts_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-# The outside tools' results and real tracks live beside the repository, in ../shared/data.
-get_filename_component(CELLPOTTS_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
-target_compile_definitions(cellpotts_tests PRIVATE CELLPOTTS_SHARED_DATA="${CELLPOTTS_SHARED_DATA}")
+# Real tracks and outside tools' results on them (provenance: tests/data/README.md).
+set(CELLPOTTS_TEST_DATA "${CMAKE_CURRENT_SOURCE_DIR}/data")
+target_compile_definitions(cellpotts_tests PRIVATE CELLPOTTS_TEST_DATA="${CELLPOTTS_TEST_DATA}")
 target_link_libraries(cellpotts_tests PRIVATE cellpotts::cellpotts cellpotts::xtensor Catch2::Catch2 Boost::boost)
 catch_discover_tests(cellpotts_tests)
 
@@ -47,5 +47,5 @@ endif()
 # The command-line driver end to end (outputs, reproducibility, bad input, kill and resume).
 add_test(NAME cli_run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_run.sh $<TARGET_FILE:cellpotts_cli>)
 set_tests_properties(cli_run PROPERTIES TIMEOUT 600)
-add_test(NAME cli_analyze COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_analyze.sh $<TARGET_FILE:cellpotts_cli> ${CELLPOTTS_SHARED_DATA})
+add_test(NAME cli_analyze COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_analyze.sh $<TARGET_FILE:cellpotts_cli> ${CELLPOTTS_TEST_DATA})
 set_tests_properties(cli_analyze PROPERTIES TIMEOUT 600)

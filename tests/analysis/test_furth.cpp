@@ -19,7 +19,7 @@ TEST_CASE("TCells: classic and modified Fürth fits equal celltrackR's vignette 
   const auto rows = a::msd(s);
   const auto in = a::fit_points(rows, {0.0, 5.0 - 1e-9}, s.dt, 2);  // lags < 5 min: i = 1..12
   REQUIRE(in.lag.size() == 12);
-  const auto ref = t::read_table(t::shared_data("reference/celltrackR/TCells_furth_fit_vignette_recipe.csv"));
+  const auto ref = t::read_table(t::test_data("reference/celltrackR/TCells_furth_fit_vignette_recipe.csv"));
   const auto c = a::fit_classic(in, a::fit_weighting::none);
   CHECK(c.converged);
   CHECK(t::relative_difference(c.D, ref["D_um2_per_min"][0]) < 1e-6);

@@ -1,5 +1,5 @@
 // MSD and displacement statistics against celltrackR 1.2.2 and trackpy on real tracks
-// (../shared/data), and the FFT engine against the direct sum.
+// (tests/data), and the FFT engine against the direct sum.
 #include <cmath>
 
 #include "cellpotts/analysis/msd.hpp"
@@ -33,7 +33,7 @@ TEST_CASE("pooled MSD equals celltrackR's aggregate(squareDisplacement)", "[anal
   for (const std::string name : {"TCells", "Neutrophils"}) {
     INFO(name);
     const auto s = t::read_tracks(name + ".csv");
-    const auto ref = t::read_table(t::shared_data("reference/celltrackR/" + name + "_msd_overlapping_mean_se.csv"));
+    const auto ref = t::read_table(t::test_data("reference/celltrackR/" + name + "_msd_overlapping_mean_se.csv"));
     require_match(a::msd(s), ref, "i", "mean", "ntracks");
   }
 }
@@ -42,8 +42,8 @@ TEST_CASE("non-overlapping and prefix MSD equal celltrackR's", "[analysis][msd]"
   for (const std::string name : {"TCells", "Neutrophils"}) {
     INFO(name);
     const auto s = t::read_tracks(name + ".csv");
-    const auto non = t::read_table(t::shared_data("reference/celltrackR/" + name + "_msd_nonoverlapping.csv"));
-    const auto pre = t::read_table(t::shared_data("reference/celltrackR/" + name + "_msd_prefixes.csv"));
+    const auto non = t::read_table(t::test_data("reference/celltrackR/" + name + "_msd_nonoverlapping.csv"));
+    const auto pre = t::read_table(t::test_data("reference/celltrackR/" + name + "_msd_prefixes.csv"));
     require_match(a::msd_nonoverlapping(s, 200), non, "i", "value", "ntracks");
     require_match(a::msd_prefix(s, 200), pre, "i", "value", "ntracks");
   }
@@ -57,13 +57,13 @@ TEST_CASE("time-lag MSD on gapped raw tracks equals the pooled time-lag referenc
     a::gap_report rep;
     (void)a::apply_gap_policy(s, a::gap_policy::time_lags, 1e-3, &rep);
     CHECK(rep.gaps > 0);
-    const auto ref = t::read_table(t::shared_data("reference/celltrackR-gaps/" + name + "_xy_msd_timelag_trackpy_vs_celltrackR.csv"));
+    const auto ref = t::read_table(t::test_data("reference/celltrackR-gaps/" + name + "_xy_msd_timelag_trackpy_vs_celltrackR.csv"));
     require_match(a::msd(s), ref, "i", "pooled_timelag_numpy", "");
     const auto split = a::apply_gap_policy(s, a::gap_policy::split, 1e-3);
-    const auto ref_split = t::read_table(t::shared_data("reference/celltrackR-gaps/" + name + "_xy_msd_repairGaps_split_celltrackR.csv"));
+    const auto ref_split = t::read_table(t::test_data("reference/celltrackR-gaps/" + name + "_xy_msd_repairGaps_split_celltrackR.csv"));
     require_match(a::msd(split), ref_split, "i", "value", "ntracks");
     // celltrackR's index lags differ from both across gaps: we never produce them.
-    const auto index_lag = t::read_table(t::shared_data("reference/celltrackR-gaps/" + name + "_xy_msd_indexlag_celltrackR.csv"));
+    const auto index_lag = t::read_table(t::test_data("reference/celltrackR-gaps/" + name + "_xy_msd_indexlag_celltrackR.csv"));
     CHECK(t::relative_difference(a::msd(s).front().value, index_lag["value"][0]) > 1e-4);
   }
 }
@@ -72,7 +72,7 @@ TEST_CASE("weighted and per-track conventions reproduce trackpy's emsd and imsd 
   for (const std::string name : {"TCells", "Neutrophils"}) {
     INFO(name);
     const auto s = t::read_tracks(name + ".csv");
-    const auto ref = t::read_table(t::shared_data("reference/trackpy/" + name + "_trackpy_emsd_vs_celltrackR.csv"));
+    const auto ref = t::read_table(t::test_data("reference/trackpy/" + name + "_trackpy_emsd_vs_celltrackR.csv"));
     const auto weighted = a::msd(s, {a::msd_convention::weighted});
     const auto per_track = a::msd(s, {a::msd_convention::per_track});
     require_match(weighted, ref, "i", "emsd_trackpy", "", 1e-10);
@@ -89,8 +89,8 @@ TEST_CASE("mean displacement and direction autocorrelation equal celltrackR's", 
   for (const std::string name : {"TCells", "Neutrophils"}) {
     INFO(name);
     const auto s = t::read_tracks(name + ".csv");
-    const auto md = t::read_table(t::shared_data("reference/celltrackR/" + name + "_mean_displacement.csv"));
-    const auto dac = t::read_table(t::shared_data("reference/celltrackR/" + name + "_direction_autocorr.csv"));
+    const auto md = t::read_table(t::test_data("reference/celltrackR/" + name + "_mean_displacement.csv"));
+    const auto dac = t::read_table(t::test_data("reference/celltrackR/" + name + "_direction_autocorr.csv"));
     require_match(a::mean_displacement(s, 200), md, "i", "value", "ntracks");
     require_match(a::direction_autocorrelation(s, 200), dac, "i", "value", "ntracks");
   }

@@ -30,7 +30,7 @@ double von_mises(cellpotts::rng& g, double kappa) {
 
 TEST_CASE("mean speed over delta equals celltrackR's mean displacement over the lag", "[analysis][speed]") {
   const auto s = t::read_tracks("TCells.csv");
-  const auto ref = t::read_table(t::shared_data("reference/celltrackR/TCells_mean_displacement.csv"));
+  const auto ref = t::read_table(t::test_data("reference/celltrackR/TCells_mean_displacement.csv"));
   std::vector<std::int64_t> lags;
   for (double i : ref["i"]) lags.push_back(static_cast<std::int64_t>(i));
   const auto rows = a::mean_speed(s, lags);

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end tests of `cellpotts analyze` and `cellpotts theory`: real tracks in, tables,
 # summary and figures out; every kind of bad input rejected with file, line and column.
-# usage: test_analyze.sh PATH/TO/cellpotts PATH/TO/shared/data
+# usage: test_analyze.sh PATH/TO/cellpotts PATH/TO/tests/data
 set -uo pipefail
 bin=$1
 data=$2

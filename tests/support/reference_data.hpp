@@ -1,4 +1,4 @@
-// Access to ../shared/data (real tracks and outside tools' results on them).
+// Access to tests/data (real tracks and outside tools' results on them; provenance in its README).
 #pragma once
 
 #include <cmath>
@@ -11,7 +11,7 @@
 
 namespace cellpotts::testing {
 
-inline std::string shared_data(const std::string& relative) { return std::string(CELLPOTTS_SHARED_DATA) + "/" + relative; }
+inline std::string test_data(const std::string& relative) { return std::string(CELLPOTTS_TEST_DATA) + "/" + relative; }
 
 /// A numeric CSV table by column name ("NA" and empty fields become NaN).
 struct table {
@@ -45,7 +45,7 @@ inline table read_table(const std::string& path) {
 inline analysis::track_set read_tracks(const std::string& name, bool three_d = false) {
   io::csv_track_columns c;
   if (three_d) c.position = {"x", "y", "z"};
-  auto s = io::read_tracks_csv(shared_data("tracks/" + name), c);
+  auto s = io::read_tracks_csv(test_data("tracks/" + name), c);
   s.dims = 2;  // the references use the xy projection
   s.dt = analysis::infer_interval(s);
   return s;

@@ -1,4 +1,4 @@
-// The complete crawling-cell model at R = 15 (MODEL.md): copy sweep + F-actin PDE +
+// The complete crawling-cell model at R = 15 (docs/model.md): copy sweep + F-actin PDE +
 // lamellipodium creation + a trajectory row every 10 MCS, as `cellpotts run` does it.
 //
 //   model/fast             pair sampler + restricted PDE (the default)

@@ -1,4 +1,4 @@
-// Microbenchmarks of the Monte Carlo sweep on the paper's cell (MODEL.md §1–4): one cell of
+// Microbenchmarks of the Monte Carlo sweep on the paper's cell (docs/model.md §1–4): one cell of
 // radius R on its lattice, interface energy over 32 neighbours + volume, T = 100.
 //
 //   sweep/<sampler>/R        MCS/s and copy attempts/s of the full sweep (pairs, boundary, uniform)

@@ -3,7 +3,6 @@
 
 #include <csignal>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <optional>
 #include <string>
@@ -45,6 +44,12 @@ struct run_options {
   std::optional<std::uint64_t> seed, mcs;
 };
 
+/// Applies --seed and --mcs through the schema, so that config.toml can hold them.
+void apply_counts(io::run_config& cfg, const run_options& o) {
+  if (o.seed) io::set_count(cfg, "seed", *o.seed, "--seed");
+  if (o.mcs) io::set_count(cfg, "mcs", *o.mcs, "--mcs");
+}
+
 run_options parse(const std::vector<std::string>& args) {
   run_options o;
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -66,6 +71,8 @@ run_options parse(const std::vector<std::string>& args) {
   if (o.resume && (o.out || o.config_path || o.preset || !o.sets.empty() || o.seed))
     throw io::config_error("--resume DIR takes no other input (only --mcs to change the length)");
   if (!o.resume && !o.out) throw io::config_error(std::string("--out DIR is required\n") + run_usage);
+  if ((o.out && o.out->empty()) || (o.resume && o.resume->empty()))
+    throw io::config_error(std::string(o.out ? "--out" : "--resume") + ": empty folder name");
   return o;
 }
 
@@ -140,11 +147,13 @@ int run_command(const std::vector<std::string>& args) {
   run_outputs out;
   io::run_config cfg = io::default_config();
   std::optional<io::checkpoint> resume_from;
+  std::optional<io::folder_lock> lock;  // held for the whole run: one process per folder
 
   if (opt.resume) {
     out.dir = *opt.resume;
     if (!fs::exists(out.config()))
       throw io::config_error(out.dir.string() + ": no config.toml here: not a cellpotts run folder");
+    lock.emplace(out.dir);
     if (fs::exists(out.trajectory()) && !fs::exists(out.trajectory_part()))
       throw io::config_error(out.dir.string() + ": this run is already complete (trajectory.csv exists)");
     io::apply_file(cfg, out.config().string());
@@ -153,56 +162,67 @@ int run_command(const std::vector<std::string>& args) {
     resume_from = io::read_checkpoint(out.checkpoint());
     if (resume_from->config_toml != io::read_file(out.config()))
       throw io::config_error(out.config().string() + ": changed since the checkpoint was written");
-    if (opt.mcs) cfg.mcs = *opt.mcs;
+    apply_counts(cfg, opt);
   } else {
     out.dir = *opt.out;
     if (opt.preset) io::apply_preset(cfg, *opt.preset);
     if (opt.config_path) io::apply_file(cfg, *opt.config_path);
     for (const auto& s : opt.sets) io::apply_override(cfg, s);
-    if (opt.seed) cfg.seed = *opt.seed;
-    if (opt.mcs) cfg.mcs = *opt.mcs;
+    apply_counts(cfg, opt);
     io::validate(cfg);
+  }
+
+  // Built before anything is written, so that a model that cannot be made leaves nothing.
+  std::unique_ptr<model::simulation> sim;
+  try {
+    sim = std::make_unique<model::simulation>(cfg.model, cfg.seed);
+  } catch (const std::bad_alloc&) {
+    throw io::config_error("not enough memory for this lattice (see docs/running.md: about 140 bytes per site)");
+  }
+
+  if (!opt.resume) {
+    const bool existed = fs::exists(out.dir);
+    lock.emplace(out.dir);
     if (fs::exists(out.trajectory()) || fs::exists(out.trajectory_part()) || fs::exists(out.checkpoint()))
       throw io::config_error(out.dir.string() + ": already holds a run (use --resume, or another --out)");
-    std::error_code ec;
-    fs::create_directories(out.snapshots(), ec);
-    if (ec) throw io::io_error(out.dir.string() + ": cannot create the output folder: " + ec.message());
-    io::write_file_atomically(out.config(), io::to_toml(cfg));
+    if (!existed) spdlog::debug("created {}", out.dir.string());
   }
-  fs::create_directories(out.snapshots());
+  if (const auto n = io::remove_stale_temporaries(out.dir)) spdlog::info("removed {} temporary file(s) left by a killed run", n);
+  if (!opt.resume) io::write_file_atomically(out.config(), io::to_toml(cfg));
+  std::error_code ec;
+  fs::create_directories(out.snapshots(), ec);
+  if (ec) throw io::io_error(out.snapshots().string() + ": cannot create the folder: " + ec.message());
   const std::string config_text = io::read_file(out.config());
 
-  auto sim = std::make_unique<model::simulation>(cfg.model, cfg.seed);
   const auto& ext = sim->lattice().geo().extent();
   spdlog::info("cellpotts {} run: R = {}, phi = {}, lambda_F = {}, lattice {}x{}x{}, variant {}, seed {}, {} MCS -> {}",
                version_string, cfg.model.cell.radius, cfg.model.cell.phi, cfg.model.lambda_factin, ext[0], ext[1],
                ext[2], cfg.model.variant.name(), cfg.seed, cfg.mcs, out.dir.string());
 
-  std::ofstream trajectory;
+  io::trajectory_file trajectory(out.trajectory_part());
   double wall_before = 0.0;
   std::uint64_t resumed_at = 0;
   if (resume_from) {
-    sim->restore(resume_from->state);
-    std::error_code ec;
-    fs::resize_file(out.trajectory_part(), resume_from->trajectory_bytes, ec);
-    if (ec) throw io::io_error(out.trajectory_part().string() + ": cannot truncate to the checkpoint: " + ec.message());
-    trajectory.open(out.trajectory_part(), std::ios::binary | std::ios::app);
+    try {
+      sim->restore(resume_from->state);
+    } catch (const std::invalid_argument& e) {
+      throw io::io_error(out.checkpoint().string() + ": " + e.what());
+    }
+    trajectory.resume(resume_from->trajectory_bytes, resume_from->trajectory_hash);
     wall_before = resume_from->wall_seconds;
     resumed_at = sim->mcs();
     spdlog::info("resumed at MCS {}", resumed_at);
   } else {
-    trajectory.open(out.trajectory_part(), std::ios::binary | std::ios::trunc);
-    trajectory << io::trajectory_header() << io::trajectory_row(sim->record());
+    trajectory.start();
+    trajectory.write(io::trajectory_header() + io::trajectory_row(sim->record()));
   }
-  if (!trajectory) throw io::io_error(out.trajectory_part().string() + ": cannot write");
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   io::progress_meter meter(cfg.mcs > sim->mcs() ? cfg.mcs - sim->mcs() : 0);
   auto save_checkpoint = [&] {
-    trajectory.flush();
-    if (!trajectory) throw io::io_error(out.trajectory_part().string() + ": write failed");
-    io::write_checkpoint(out.checkpoint(), {sim->save(), static_cast<std::uint64_t>(fs::file_size(out.trajectory_part())),
+    trajectory.sync();  // the rows the checkpoint counts are on disk before it is
+    io::write_checkpoint(out.checkpoint(), {sim->save(), trajectory.bytes(), trajectory.hash(),
                                             wall_before + meter.elapsed_seconds(), config_text});
   };
 
@@ -211,7 +231,7 @@ int run_command(const std::vector<std::string>& args) {
   while (sim->mcs() < cfg.mcs) {
     sim->step();
     const std::uint64_t t = sim->mcs();
-    if (t % cfg.record_every == 0) trajectory << io::trajectory_row(sim->record());
+    if (t % cfg.record_every == 0) trajectory.write(io::trajectory_row(sim->record()));
     if (cfg.snapshot_every && t % cfg.snapshot_every == 0) snapshot(out, *sim);
     if (sim->detached_now() && !reported_detachment) {
       reported_detachment = true;
@@ -237,8 +257,7 @@ int run_command(const std::vector<std::string>& args) {
     snapshot(out, *sim);
     save_checkpoint();
   }
-  trajectory.close();
-  if (status != "interrupted") fs::rename(out.trajectory_part(), out.trajectory());
+  if (status != "interrupted") trajectory.finish(out.trajectory());
   io::write_file_atomically(out.summary(),
                             summary_json(cfg, *sim, status, wall_before + meter.elapsed_seconds(), meter.elapsed_seconds(), resumed_at));
   spdlog::info("{} after {} MCS; outputs in {}", status, sim->mcs(), out.dir.string());

@@ -1,5 +1,6 @@
 #include "cellpotts/io/checkpoint.hpp"
 
+#include <cmath>
 #include <cstring>
 #include <type_traits>
 
@@ -9,13 +10,8 @@ namespace cellpotts::io {
 
 namespace {
 
-constexpr char magic[8] = {'C', 'P', 'C', 'K', 'P', 'T', '0', '1'};
-
-std::uint64_t fnv1a(std::string_view data) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : data) h = (h ^ c) * 0x100000001b3ULL;
-  return h;
-}
+// Version 02 added the trajectory hash.
+constexpr char magic[8] = {'C', 'P', 'C', 'K', 'P', 'T', '0', '2'};
 
 class writer {
  public:
@@ -53,7 +49,7 @@ class reader {
   template <class T>
   std::vector<T> get_vector() {
     const auto n = get<std::uint64_t>();
-    need(n * sizeof(T));
+    if (n > (data_.size() - pos_) / sizeof(T)) throw io_error(path_.string() + ": checkpoint is truncated (a vector longer than the file)");
     std::vector<T> v(n);
     std::memcpy(v.data(), data_.data() + pos_, n * sizeof(T));
     pos_ += n * sizeof(T);
@@ -61,7 +57,7 @@ class reader {
   }
   std::string get_string() {
     const auto n = get<std::uint64_t>();
-    need(n);
+    if (n > data_.size() - pos_) throw io_error(path_.string() + ": checkpoint is truncated");
     std::string s(data_.substr(pos_, n));
     pos_ += n;
     return s;
@@ -70,7 +66,7 @@ class reader {
 
  private:
   void need(std::size_t n) const {
-    if (pos_ + n > data_.size()) throw io_error(path_.string() + ": checkpoint is truncated");
+    if (n > data_.size() - pos_) throw io_error(path_.string() + ": checkpoint is truncated");
   }
   std::string_view data_;
   std::filesystem::path path_;
@@ -95,9 +91,10 @@ void write_checkpoint(const std::filesystem::path& path, const checkpoint& c) {
   w.put_vector(s.field);
   w.put_vector(s.boundary_order);
   w.put(c.trajectory_bytes);
+  w.put(c.trajectory_hash);
   w.put(c.wall_seconds);
   w.put_string(c.config_toml);
-  w.put(fnv1a(w.bytes()));
+  w.put(content_hash(w.bytes()));
   write_file_atomically(path, w.bytes());
 }
 
@@ -107,7 +104,7 @@ checkpoint read_checkpoint(const std::filesystem::path& path) {
     throw io_error(path.string() + ": not a cellpotts checkpoint (or another format version)");
   std::uint64_t stored;
   std::memcpy(&stored, data.data() + data.size() - 8, 8);
-  if (stored != fnv1a(std::string_view(data).substr(0, data.size() - 8)))
+  if (stored != content_hash(std::string_view(data).substr(0, data.size() - 8)))
     throw io_error(path.string() + ": checkpoint checksum mismatch (corrupt file)");
   reader r(std::string_view(data).substr(sizeof magic, data.size() - 8 - sizeof magic), path);
   checkpoint c;
@@ -124,9 +121,24 @@ checkpoint read_checkpoint(const std::filesystem::path& path) {
   s.field = r.get_vector<double>();
   s.boundary_order = r.get_vector<site_index>();
   c.trajectory_bytes = r.get<std::uint64_t>();
+  c.trajectory_hash = r.get<std::uint64_t>();
   c.wall_seconds = r.get<double>();
   c.config_toml = r.get_string();
   if (!r.done()) throw io_error(path.string() + ": checkpoint has trailing data");
+  // Fields that need no lattice to check; restore() checks the rest against its model.
+  auto invalid = [&](const std::string& what) { throw io_error(path.string() + ": checkpoint is inconsistent: " + what); };
+  if (s.generator == rng::state_type{}) invalid("the random generator state is all zero");
+  if (s.first_detachment > s.mcs) invalid("first detachment after the current MCS");
+  if (!(s.counts.accepted <= s.counts.evaluated && s.counts.evaluated <= s.counts.attempts))
+    invalid("counters out of order (accepted <= evaluated <= attempts)");
+  for (double t : s.targets)
+    if (!std::isfinite(t) || t < 0) invalid("a target volume is negative or not finite");
+  if (s.labels.empty() || s.labels.size() != s.images.size() || s.labels.size() != s.field.size())
+    invalid("labels, images and field differ in length (" + std::to_string(s.labels.size()) + ", " +
+            std::to_string(s.images.size()) + ", " + std::to_string(s.field.size()) + ")");
+  for (double f : s.field)
+    if (!std::isfinite(f) || f < 0) invalid("an F-actin value is negative or not finite");
+  if (!std::isfinite(c.wall_seconds) || c.wall_seconds < 0) invalid("wall time is negative or not finite");
   return c;
 }
 

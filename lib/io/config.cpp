@@ -7,9 +7,12 @@
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <variant>
+
+#include <sys/resource.h>
 
 #include "cellpotts/version.hpp"
 
@@ -28,6 +31,7 @@ struct key_spec {
   std::string help;
   std::function<void(run_config&, const value&)> set;
   std::function<value(const run_config&)> get;
+  std::string hint = {};  ///< added to an out-of-range message: the likely mistake behind it
 };
 
 /// Shortest text that reads back as exactly v.
@@ -103,6 +107,8 @@ const std::vector<key_spec>& schema() {
                          [](run_config& c) -> double& { return c.model.cell.phi; }));
     k.push_back(real_key("cell.lambda_factin", 0, 1e6, "lambda_F of the protrusion term",
                          [](run_config& c) -> double& { return c.model.lambda_factin; }));
+    k.back().hint = "CompuCell3D's Chemotaxis Lambda has the opposite sign: its Lambda = -200 is cell.lambda_factin = 200 "
+                    "(docs/model.md section 5.1)";
     k.push_back(real_key("cell.lambda_volume", 0, 1e6, "lambda of every volume constraint",
                          [](run_config& c) -> double& { return c.model.cell.lambda_volume; }));
     k.push_back(real_key("cell.j0", -1e6, 1e6, "J0, the unit of the interface energies",
@@ -210,7 +216,7 @@ value convert(const key_spec& k, const toml::node& node, std::string_view source
     case kind::real: {
       if (!node.is_number()) fail("not a number");
       const double v = node.is_integer() ? static_cast<double>(*node.value<std::int64_t>()) : *node.value<double>();
-      if (!std::isfinite(v) || v < k.lo || v > k.hi) fail("out of range");
+      if (!std::isfinite(v) || v < k.lo || v > k.hi) fail(k.hint.empty() || v >= k.lo ? "out of range" : "out of range; " + k.hint);
       return v;
     }
     case kind::integer: {
@@ -288,9 +294,80 @@ std::map<std::string, preset> presets() {
   return out;
 }
 
+/// Rejects documents nested deeper than any configuration needs, before the parser (which,
+/// like our table walk, recurses once per level) sees them. Depth counts open brackets and
+/// braces plus the dots of the key being read, outside strings and comments.
+void check_nesting(std::string_view text, std::string_view source) {
+  constexpr int limit = 32;
+  int brackets = 0, dots = 0, line = 1;
+  bool in_key = true;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char ch = text[i];
+    if (ch == '\n') {
+      ++line, dots = 0, in_key = true;
+      continue;
+    }
+    if (ch == '#') {  // a comment runs to the end of the line
+      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+      continue;
+    }
+    if (ch == '"' || ch == '\'') {  // skip a string (basic, literal, or multi-line)
+      const bool triple = text.substr(i, 3) == std::string(3, ch);
+      const std::string close = triple ? std::string(3, ch) : std::string(1, ch);
+      std::size_t j = i + close.size();
+      while (j < text.size() && text.substr(j, close.size()) != close) {
+        if (text[j] == '\n') {
+          if (!triple) break;  // an unterminated one-line string: the parser will say so
+          ++line;
+        }
+        j += ch == '"' && text[j] == '\\' ? 2 : 1;
+      }
+      i = std::min(text.size(), j + close.size()) - 1;
+      continue;
+    }
+    if (ch == '[' || ch == '{') ++brackets, in_key = ch == '{' || in_key;
+    else if (ch == ']' || ch == '}') brackets = std::max(0, brackets - 1);
+    else if (ch == '=') in_key = false, dots = 0;
+    else if (ch == ',') in_key = brackets > 0, dots = 0;
+    else if (ch == '.' && in_key) ++dots;
+    if (brackets + dots > limit)
+      throw config_error(std::string(source) + ":" + std::to_string(line) + ": nested more than " + std::to_string(limit) +
+                         " levels deep (no configuration key is deeper than 2)");
+  }
+}
+
+/// Memory a run on an lx × ly × lz lattice needs, in bytes: measured at about 130 bytes
+/// per stored site (labels, images, two field buffers, boundary set, member lists), halo
+/// of 2 included, rounded up.
+double run_memory_bytes(double lx, double ly, double lz) { return 140.0 * (lx + 4) * (ly + 4) * (lz + 4) + 64e6; }
+
+/// Memory this process may still use: MemAvailable, or the address-space limit if lower.
+double available_memory_bytes() {
+  double avail = std::numeric_limits<double>::infinity();
+  if (std::FILE* f = std::fopen("/proc/meminfo", "r")) {
+    char name[64];
+    unsigned long long kb = 0;
+    while (std::fscanf(f, "%63s %llu kB", name, &kb) == 2)
+      if (std::string_view(name) == "MemAvailable:") avail = static_cast<double>(kb) * 1024.0;
+    std::fclose(f);
+  }
+  rlimit lim{};
+  if (::getrlimit(RLIMIT_AS, &lim) == 0 && lim.rlim_cur != RLIM_INFINITY) avail = std::min(avail, static_cast<double>(lim.rlim_cur));
+  return avail;
+}
+
 }  // namespace
 
 run_config default_config() { return run_config{}; }
+
+void set_count(run_config& c, std::string_view key, std::uint64_t v, std::string_view source) {
+  const key_spec* k = find_key(key);
+  if (!k || k->type != kind::integer) throw std::logic_error("set_count: no integer key " + std::string(key));
+  if (static_cast<double>(v) > k->hi || static_cast<double>(v) < k->lo)
+    throw config_error(std::string(source) + ": " + std::to_string(v) + ": out of range for '" + k->key + "' (allowed: " +
+                       allowed(*k) + ")");
+  k->set(c, value(static_cast<std::int64_t>(v)));
+}
 
 std::vector<std::string> preset_names() {
   std::vector<std::string> names;
@@ -310,6 +387,7 @@ void apply_preset(run_config& c, std::string_view name) {
 }
 
 void apply_toml(run_config& c, std::string_view text, std::string_view source) {
+  check_nesting(text, source);
   toml::table t;
   try {
     t = toml::parse(text, source);
@@ -354,6 +432,13 @@ void validate(const run_config& c) {
   if (lz < 2 * std::floor(r) + 1)
     throw config_error("lattice.lz = " + std::to_string(lz) + ": too small for a cell of radius " + format_number(r) +
                        " (need >= 2 floor(R) + 1)");
+  const double need = run_memory_bytes(lx, ly, lz), have = available_memory_bytes();
+  if (need > have) {
+    char msg[256];
+    std::snprintf(msg, sizeof msg, "lattice %dx%dx%d needs about %.3g GiB of memory; %.3g GiB are available", lx, ly, lz,
+                  need / 1073741824.0, have / 1073741824.0);
+    throw config_error(msg);
+  }
 }
 
 std::string to_toml(const run_config& c) {

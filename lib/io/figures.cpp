@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "cellpotts/io/files.hpp"
+#include "cellpotts/io/snapshot.hpp"
 
 namespace cellpotts::io {
 
@@ -31,65 +32,64 @@ void write_plot_png(const std::filesystem::path& path, const plot_spec& spec) {
   if (xmax == xmin) xmax = xmin + 1;
   if (ymax == ymin) ymax = ymin + 1;
   const double px = 0.04 * (xmax - xmin), py = 0.06 * (ymax - ymin);
-  const std::filesystem::path tmp = path.string() + ".tmp.png";
-  plsdev("pngcairo");
-  plsfnam(tmp.c_str());
-  plspage(0, 0, spec.width, spec.height, 0, 0);
-  plscolbg(255, 255, 255);
-  plinit();
-  plscol0(15, 0, 0, 0);
-  plcol0(15);
-  const int axis = (spec.log_x ? 10 : 0) + (spec.log_y ? 20 : 0);
-  plenv(xmin - px, xmax + px, ymin - py, ymax + py, 0, axis);
-  pllab(spec.x_label.c_str(), spec.y_label.c_str(), spec.title.c_str());
-  for (const auto& [v, label] : spec.vertical_lines) {
-    const double xv = spec.log_x ? std::log10(v) : v;
-    if (!std::isfinite(xv)) continue;
-    PLFLT lx[2] = {xv, xv}, ly[2] = {ymin - py, ymax + py};
-    plcol0(7);
-    pllsty(2);
-    plline(2, lx, ly);
-    pllsty(1);
-    if (!label.empty()) plptex(xv, ymin - 0.5 * py, 0, 1, -0.05, label.c_str());
-  }
-  std::vector<PLINT> opt, colours, lstyle, symbols;
-  std::vector<PLFLT> widths, scales;
-  std::vector<const char*> texts, syms;
-  for (std::size_t k = 0; k < spec.series.size(); ++k) {
-    const auto& s = spec.series[k];
-    plcol0(s.colour);
-    if (!xs[k].empty() && s.draw != plot_series::style::points) plline(static_cast<PLINT>(xs[k].size()), xs[k].data(), ys[k].data());
-    if (!xs[k].empty() && s.draw != plot_series::style::line) {
-      plssym(0, 0.6);
-      plpoin(static_cast<PLINT>(xs[k].size()), xs[k].data(), ys[k].data(), 17);
-    }
-    opt.push_back(s.draw == plot_series::style::points ? PL_LEGEND_SYMBOL
-                  : s.draw == plot_series::style::line  ? PL_LEGEND_LINE
-                                                        : (PL_LEGEND_LINE | PL_LEGEND_SYMBOL));
-    colours.push_back(s.colour);
-    lstyle.push_back(1);
-    widths.push_back(1.0);
-    scales.push_back(0.6);
-    symbols.push_back(1);
-    texts.push_back(s.label.c_str());
-    syms.push_back("#(728)");
-  }
-  if (!spec.series.empty()) {
-    PLFLT lw, lh;
-    const auto n = static_cast<PLINT>(spec.series.size());
+  produce_file_atomically(path, [&](const std::filesystem::path& tmp) {
+    plsdev("pngcairo");
+    plsfnam(tmp.c_str());
+    plspage(0, 0, spec.width, spec.height, 0, 0);
+    plscolbg(255, 255, 255);
+    plinit();
+    plscol0(15, 0, 0, 0);
     plcol0(15);
-    pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_TOP | PL_POSITION_LEFT | PL_POSITION_INSIDE,
-             0.02, 0.02, 0.1, /*bg*/ 0, /*bb*/ 15, /*bb style*/ 1, /*rows*/ 0, /*columns*/ 0, n, opt.data(),
-             /*text offset, scale, spacing, justification*/ 1.0, 0.8, 2.0, 1.0, colours.data(), texts.data(),
-             /*boxes*/ nullptr, nullptr, nullptr, nullptr,
-             /*lines*/ colours.data(), lstyle.data(), widths.data(),
-             /*symbols*/ colours.data(), scales.data(), symbols.data(), syms.data());
-  }
-  plend();
-  std::error_code ec;
-  if (!std::filesystem::exists(tmp)) throw io_error(path.string() + ": PLplot wrote no file");
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw io_error(path.string() + ": cannot rename the figure into place");
+    const int axis = (spec.log_x ? 10 : 0) + (spec.log_y ? 20 : 0);
+    plenv(xmin - px, xmax + px, ymin - py, ymax + py, 0, axis);
+    pllab(spec.x_label.c_str(), spec.y_label.c_str(), spec.title.c_str());
+    for (const auto& [v, label] : spec.vertical_lines) {
+      const double xv = spec.log_x ? std::log10(v) : v;
+      if (!std::isfinite(xv)) continue;
+      PLFLT lx[2] = {xv, xv}, ly[2] = {ymin - py, ymax + py};
+      plcol0(7);
+      pllsty(2);
+      plline(2, lx, ly);
+      pllsty(1);
+      if (!label.empty()) plptex(xv, ymin - 0.5 * py, 0, 1, -0.05, label.c_str());
+    }
+    std::vector<PLINT> opt, colours, lstyle, symbols;
+    std::vector<PLFLT> widths, scales;
+    std::vector<const char*> texts, syms;
+    for (std::size_t k = 0; k < spec.series.size(); ++k) {
+      const auto& s = spec.series[k];
+      plcol0(s.colour);
+      if (!xs[k].empty() && s.draw != plot_series::style::points) plline(static_cast<PLINT>(xs[k].size()), xs[k].data(), ys[k].data());
+      if (!xs[k].empty() && s.draw != plot_series::style::line) {
+        plssym(0, 0.6);
+        plpoin(static_cast<PLINT>(xs[k].size()), xs[k].data(), ys[k].data(), 17);
+      }
+      opt.push_back(s.draw == plot_series::style::points ? PL_LEGEND_SYMBOL
+                    : s.draw == plot_series::style::line  ? PL_LEGEND_LINE
+                                                          : (PL_LEGEND_LINE | PL_LEGEND_SYMBOL));
+      colours.push_back(s.colour);
+      lstyle.push_back(1);
+      widths.push_back(1.0);
+      scales.push_back(0.6);
+      symbols.push_back(1);
+      texts.push_back(s.label.c_str());
+      syms.push_back("#(728)");
+    }
+    if (!spec.series.empty()) {
+      PLFLT lw, lh;
+      const auto n = static_cast<PLINT>(spec.series.size());
+      plcol0(15);
+      pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_TOP | PL_POSITION_LEFT | PL_POSITION_INSIDE,
+               0.02, 0.02, 0.1, /*bg*/ 0, /*bb*/ 15, /*bb style*/ 1, /*rows*/ 0, /*columns*/ 0, n, opt.data(),
+               /*text offset, scale, spacing, justification*/ 1.0, 0.8, 2.0, 1.0, colours.data(), texts.data(),
+               /*boxes*/ nullptr, nullptr, nullptr, nullptr,
+               /*lines*/ colours.data(), lstyle.data(), widths.data(),
+               /*symbols*/ colours.data(), scales.data(), symbols.data(), syms.data());
+    }
+    plend();
+    // PLplot reports no write errors (a full disk leaves a short file): check the PNG is whole.
+    if (!is_complete_png(read_file(tmp))) throw io_error(path.string() + ": PLplot wrote an incomplete PNG (disk full?)");
+  });
 }
 
 }  // namespace cellpotts::io

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <sstream>
 #include <string>
@@ -90,18 +91,20 @@ void write_vti(const std::filesystem::path& path, const model::simulation& sim) 
 
 void write_png(const std::filesystem::path& path, int width, int height, const std::vector<std::uint8_t>& rgb_data,
                const std::string& comment) {
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw io_error(tmp.string() + ": cannot create file");
+  // Encoded in memory, then written like every other file (atomically, with fsync).
+  std::string encoded;
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info || setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
-    std::fclose(f);
-    std::filesystem::remove(tmp);
     throw io_error(path.string() + ": PNG encoding failed");
   }
-  png_init_io(png, f);
+  png_set_write_fn(
+      png, &encoded,
+      [](png_structp p, png_bytep data, png_size_t n) {
+        static_cast<std::string*>(png_get_io_ptr(p))->append(reinterpret_cast<const char*>(data), n);
+      },
+      [](png_structp) {});
   png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8, PNG_COLOR_TYPE_RGB,
                PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_text text{};
@@ -117,8 +120,14 @@ void write_png(const std::filesystem::path& path, int width, int height, const s
     png_write_row(png, const_cast<png_bytep>(rgb_data.data() + static_cast<std::size_t>(y) * width * 3));
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
-  if (std::fclose(f) != 0) throw io_error(tmp.string() + ": write failed");
-  std::filesystem::rename(tmp, path);
+  write_file_atomically(path, encoded);
+}
+
+bool is_complete_png(std::string_view bytes) {
+  static constexpr unsigned char signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  static constexpr unsigned char iend[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xae, 0x42, 0x60, 0x82};
+  return bytes.size() >= 20 && std::memcmp(bytes.data(), signature, 8) == 0 &&
+         std::memcmp(bytes.data() + bytes.size() - 12, iend, 12) == 0;
 }
 
 void write_snapshot_png(const std::filesystem::path& path, const model::simulation& sim, int scale) {

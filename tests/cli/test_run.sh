@@ -69,6 +69,7 @@ expect_error "an unknown key" "unknown key 'cell.radiuss'" "$work/typo.toml" --o
 printf '[cell]\nradius = "big"\n' > "$work/type.toml"
 expect_error "a wrong type" "type.toml:2: key 'cell.radius' = \"big\": not a number" "$work/type.toml" --out "$work/e2"
 expect_error "an out-of-range value" "key 'cell.phi' = 1.5: out of range (allowed: a number in [0.01, 0.9])" --set cell.phi=1.5 --out "$work/e3"
+expect_error "CC3D's negative Chemotaxis Lambda" "Lambda = -200 is cell.lambda_factin = 200" --set cell.lambda_factin=-200 --out "$work/e3b"
 expect_error "a bad choice" "key 'potts.sampler' = \"fast\": not an allowed value (allowed: one of \"pairs\" \"boundary\" \"uniform\")" --set potts.sampler=fast --out "$work/e4"
 printf '[cell\nradius = 3\n' > "$work/syntax.toml"
 expect_error "a TOML syntax error" "syntax.toml:1" "$work/syntax.toml" --out "$work/e5"

@@ -7,14 +7,14 @@
 namespace cp = cellpotts;
 namespace m = cellpotts::model;
 
-TEST_CASE("crawling cell: lattice sizes from R and phi (MODEL.md 1)", "[model]") {
+TEST_CASE("crawling cell: lattice sizes from R and phi (docs/model.md 1)", "[model]") {
   CHECK(m::paper_extent(15, 0.1) == cp::coord<3>{120, 120, 31});
   CHECK(m::paper_extent(10, 0.3) == cp::coord<3>{80, 80, 21});
   CHECK(m::paper_extent(20, 0.1) == cp::coord<3>{160, 160, 42});
   CHECK(m::paper_extent(20, 0.2) == cp::coord<3>{200, 200, 42});
 }
 
-TEST_CASE("crawling cell: initial condition and targets (MODEL.md 3.2, 7)", "[model]") {
+TEST_CASE("crawling cell: initial condition and targets (docs/model.md 3.2, 7)", "[model]") {
   m::crawling_cell_params p;
   p.radius = 15;
   auto c = m::make_crawling_cell(p);

@@ -1,4 +1,4 @@
-// The complete crawling cell (MODEL.md): volumes, lamellipodium, F-actin profile,
+// The complete crawling cell (docs/model.md): volumes, lamellipodium, F-actin profile,
 // migration, reproducibility, checkpoint state, the restricted PDE on the real model, and
 // the variant switches.
 #include <cmath>

@@ -1,4 +1,4 @@
-// Mean square displacement of a set of tracks at time lags k·dt (ANALYSIS.md §1).
+// Mean square displacement of a set of tracks at time lags k·dt (docs/analysis.md §1).
 //
 // Conventions (write the one used into every output):
 //   pooled     every overlapping window weighs 1 (celltrackR aggregate(squareDisplacement));

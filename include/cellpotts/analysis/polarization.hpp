@@ -1,4 +1,4 @@
-// Speed over finite intervals and shape polarization against motion (ANALYSIS.md §4–5).
+// Speed over finite intervals and shape polarization against motion (docs/analysis.md §4–5).
 //
 // Mean speed ⟨u⟩_δ = ⟨|r(τ + δ) − r(τ)|⟩/δ over all windows of all tracks, with its
 // relative error ε = σ(|u|)/⟨|u|⟩. For tracks that carry a polarization vector Π per frame

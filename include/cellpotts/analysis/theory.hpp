@@ -1,4 +1,4 @@
-// The modified Fürth equation in natural units (ANALYSIS.md §2–3, paper Eqs. 4 and 12).
+// The modified Fürth equation in natural units (docs/analysis.md §2–3, paper Eqs. 4 and 12).
 //
 //   m(x) = x − (1 − S)(1 − e^{−x}) = S·x + (1 − S)·φ(x),   φ(x) = x + expm1(−x)
 //   α(x) = x·m′(x)/m(x),   m′(x) = S − (1 − S)·expm1(−x)

@@ -14,12 +14,15 @@ namespace cellpotts::io {
 struct checkpoint {
   model::simulation::state state;
   std::uint64_t trajectory_bytes = 0;  ///< size of the trajectory file when the state was taken
+  std::uint64_t trajectory_hash = 0;   ///< content_hash of those bytes
   double wall_seconds = 0.0;           ///< run time spent before the state was taken
   std::string config_toml;             ///< the resolved configuration of the run
 };
 
 void write_checkpoint(const std::filesystem::path& path, const checkpoint& c);
-/// io_error naming the file when it is missing, truncated, corrupt or of another version.
+/// io_error naming the file when it is missing, truncated, corrupt, of another version, or
+/// when a field is out of its range (the state's consistency with a lattice is checked by
+/// model::simulation::restore).
 [[nodiscard]] checkpoint read_checkpoint(const std::filesystem::path& path);
 
 }  // namespace cellpotts::io

@@ -1,4 +1,4 @@
-// The run configuration of `cellpotts run`: every parameter of MODEL.md, with validation.
+// The run configuration of `cellpotts run`: every parameter of docs/model.md, with validation.
 //
 // Read from TOML; overridden by `--set key=value` (value in TOML syntax); written back
 // resolved (every key, with provenance) into the run's config.toml. An unknown key, a
@@ -48,7 +48,11 @@ void apply_toml(run_config& c, std::string_view toml_text, std::string_view sour
 void apply_file(run_config& c, const std::string& path);
 /// Applies one `key=value` override (`cell.radius=10`, `potts.sampler="uniform"`).
 void apply_override(run_config& c, std::string_view assignment);
-/// Checks relations between keys that no single key can (e.g. lattice large enough).
+/// Sets an integer key from a command-line flag, checked against the key's range exactly as
+/// a config file's value is (so that config.toml can always hold it); `source` names the flag.
+void set_count(run_config& c, std::string_view key, std::uint64_t v, std::string_view source);
+/// Checks relations between keys that no single key can (lattice large enough for the cell,
+/// and small enough for this machine's available memory).
 void validate(const run_config& c);
 
 /// The resolved configuration as TOML: every key, plus a [provenance] table that

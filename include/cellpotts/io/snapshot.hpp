@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "cellpotts/model/simulation.hpp"
@@ -20,5 +21,7 @@ void write_snapshot_png(const std::filesystem::path& path, const model::simulati
 /// `comment` goes into a tEXt chunk (provenance).
 void write_png(const std::filesystem::path& path, int width, int height, const std::vector<std::uint8_t>& rgb,
                const std::string& comment = {});
+/// True when `bytes` start with the PNG signature and end with the IEND chunk.
+[[nodiscard]] bool is_complete_png(std::string_view bytes);
 
 }  // namespace cellpotts::io

@@ -3,7 +3,12 @@
 // in lattice units; `nan` for an empty compartment.
 #pragma once
 
+#include <cstdint>
+#include <filesystem>
 #include <string>
+#include <string_view>
+
+#include "cellpotts/io/files.hpp"
 
 #include "cellpotts/model/simulation.hpp"
 
@@ -13,5 +18,39 @@ inline constexpr const char* trajectory_compartments[] = {"nucleus", "cytoplasm"
 
 [[nodiscard]] std::string trajectory_header();
 [[nodiscard]] std::string trajectory_row(const model::cell_record& r);
+
+/// The growing trajectory of a run (`trajectory.csv.part`): appended to, with its length and
+/// a running content hash, so that a checkpoint names exactly the prefix it belongs to and a
+/// resume can verify it. Any write failure is an io_error naming the file.
+class trajectory_file {
+ public:
+  explicit trajectory_file(std::filesystem::path path) : path_(std::move(path)) {}
+  trajectory_file(const trajectory_file&) = delete;
+  trajectory_file& operator=(const trajectory_file&) = delete;
+  ~trajectory_file();
+
+  /// Creates the file empty.
+  void start();
+  /// Opens an existing file whose first `bytes` bytes must hash to `hash` (what a
+  /// checkpoint recorded), cuts it there and appends from there; io_error when the file is
+  /// shorter or its content differs.
+  void resume(std::uint64_t bytes, std::uint64_t hash);
+  void write(std::string_view text);
+  /// Everything written so far is on disk (write + fsync).
+  void sync();
+  /// sync, close and rename to `final_path` (then fsync of the folder).
+  void finish(const std::filesystem::path& final_path);
+
+  [[nodiscard]] std::uint64_t bytes() const noexcept { return bytes_; }
+  [[nodiscard]] std::uint64_t hash() const noexcept { return hash_; }
+
+ private:
+  void drain();
+  std::filesystem::path path_;
+  int fd_ = -1;
+  std::string pending_;
+  std::uint64_t bytes_ = 0;
+  std::uint64_t hash_ = content_hash_basis;
+};
 
 }  // namespace cellpotts::io

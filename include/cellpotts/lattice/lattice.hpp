@@ -255,8 +255,12 @@ class lattice {
   void restore_boundary_order(const std::vector<site_index>& items) {
     if (!tracking_ || items.size() != boundary_.size())
       throw std::invalid_argument("restore_boundary_order: not the current boundary set");
-    for (site_index s : items)
-      if (!boundary_.contains(s)) throw std::invalid_argument("restore_boundary_order: not the current boundary set");
+    std::vector<bool> seen(geo_.storage_size());
+    for (site_index s : items) {
+      if (s >= geo_.storage_size() || seen[s] || !boundary_.contains(s))
+        throw std::invalid_argument("restore_boundary_order: not the current boundary set");
+      seen[s] = true;
+    }
     boundary_.clear();
     for (site_index s : items) boundary_.assign(s, copy_weight(s));
   }

@@ -1,4 +1,4 @@
-// The Metropolis copy dynamics, with CompuCell3D's semantics (MODEL.md §4): one attempt
+// The Metropolis copy dynamics, with CompuCell3D's semantics (docs/model.md §4): one attempt
 // takes a source site; skips it if frozen; draws one of the copy stencil's offsets uniformly
 // as the target; skips if the target is outside, frozen, or carries the source's label;
 // otherwise accepts with probability min(1, exp(−ΔE/T)). Skipped attempts count.

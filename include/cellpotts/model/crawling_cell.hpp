@@ -1,9 +1,9 @@
-// The paper's cell on its lattice (MODEL.md §1–3, §7): lattice size from R, the frozen
+// The paper's cell on its lattice (docs/model.md §1–3, §7): lattice size from R, the frozen
 // substrate and lid, the three compartments, the J tables, the volume targets and the
 // initial ball of cytoplasm with its nucleus. Header-only, standard library only.
 //
 // The lamellipodium label exists from the start with no site and a target of 0; the
-// lamellipodium-creation rule gives it sites and a target (MODEL.md §6).
+// lamellipodium-creation rule gives it sites and a target (docs/model.md §6).
 #pragma once
 
 #include <cmath>
@@ -20,7 +20,7 @@ namespace cellpotts::model {
 using lattice3 = lattice<3, std::uint16_t>;
 using contact32 = interface_energy<3, 4>;
 
-/// The switches of MODEL.md §9 that concern the set-up. `cc3d` is the default everywhere.
+/// The switches of docs/model.md §9 that concern the set-up. `cc3d` is the default everywhere.
 struct setup_variant {
   bool paper_internal_cl = false;   ///< #1: internal J(C, L) = 20 instead of 10
   bool paper_total_volume = false;  ///< #5: (4π/3)R³ instead of 4.19R³
@@ -31,7 +31,7 @@ struct setup_variant {
 struct crawling_cell_params {
   double radius = 15.0;            ///< R, in lattice sites
   double phi = 0.10;               ///< lamellipodium share of the total target volume
-  int lx = 0, ly = 0, lz = 0;      ///< 0: from R (MODEL.md §1)
+  int lx = 0, ly = 0, lz = 0;      ///< 0: from R (docs/model.md §1)
   double j0 = 20.0;
   double lambda_volume = 10.0;
   setup_variant variant{};

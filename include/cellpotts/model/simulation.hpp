@@ -1,4 +1,4 @@
-// The crawling cell, complete (MODEL.md): the set-up of crawling_cell.hpp, the F-actin
+// The crawling cell, complete (docs/model.md): the set-up of crawling_cell.hpp, the F-actin
 // field and its solver, the protrusion term, lamellipodium creation, and the order of one
 // MCS: copy sweep → PDE step → lamellipodium creation → (recording, by the driver).
 //
@@ -25,7 +25,7 @@
 
 namespace cellpotts::model {
 
-/// The seven switches of MODEL.md §9; each is independent. All false: `cc3d`.
+/// The seven switches of docs/model.md §9; each is independent. All false: `cc3d`.
 struct model_variant {
   setup_variant setup{};              ///< #1 internal J(C,L), #5 total volume, #6 lid, #7 nucleus
   bool paper_factin_source = false;   ///< #2: every lamellipodium site secretes (not only z = 1)
@@ -194,14 +194,31 @@ class simulation {
     return s;
   }
 
+  /// Restores a saved state onto this freshly built simulation. Every field is checked
+  /// against the model first (sizes, labels, frozen planes, images on bounded axes, targets,
+  /// the boundary-set order); a state that
+  /// does not fit is std::invalid_argument naming what is wrong.
   void restore(const state& s) {
     auto& lat = cell_.lat;
+    const auto& geo = lat.geo();
+    auto invalid = [](const std::string& what) { throw std::invalid_argument("checkpoint does not fit this model: " + what); };
     if (s.labels.size() != lat.site_count() || s.images.size() != lat.site_count() || s.field.size() != lat.site_count())
-      throw std::invalid_argument("checkpoint does not match this lattice");
+      invalid("it holds " + std::to_string(s.labels.size()) + " sites, the lattice " + std::to_string(lat.site_count()));
+    double total = 0, saved_total = 0;
+    for (auto l : {cell_.labels.cytoplasm, cell_.labels.nucleus, cell_.labels.lamellipodium}) total += volume().target(l);
+    for (double t : s.targets) saved_total += t;
+    if (!(std::fabs(saved_total - total) <= 1e-9 * total)) invalid("its target volumes do not add up to the model's total");
     std::size_t k = 0;
     lat.for_each_site([&](site_index i) {
-      if (s.labels[k] >= lat.label_count() || s.labels[k] == lattice3::outside)
-        throw std::invalid_argument("checkpoint holds an unknown label");
+      const auto l = s.labels[k];
+      if (l >= lat.label_count() || l == lattice3::outside) invalid("a label outside the label table");
+      if ((lat.frozen(lat[i]) || lat.frozen(l)) && l != lat[i]) invalid("a frozen site (substrate or lid) differs");
+      for (std::size_t a = 0; a < 3; ++a)
+        if (!geo.periodic(a) && s.images[k][a] != 0) invalid("an image offset on a bounded axis");
+      ++k;
+    });
+    k = 0;
+    lat.for_each_site([&](site_index i) {
       lat.assign(i, s.labels[k], s.images[k]);
       field_[i] = s.field[k];
       ++k;
@@ -262,7 +279,7 @@ class simulation {
     return floor_sites_;
   }
 
-  /// MODEL.md §6, cc3d rule.
+  /// docs/model.md §6, cc3d rule.
   void create_lamellipodium_cc3d() {
     if (creation_finished_) return;
     const auto& l = cell_.labels;
@@ -297,7 +314,7 @@ class simulation {
     }
   }
 
-  /// MODEL.md §6, paper rule: p = prefactor (1 − V_L / V_L,target), current volume; targets fixed.
+  /// docs/model.md §6, paper rule: p = prefactor (1 − V_L / V_L,target), current volume; targets fixed.
   void create_lamellipodium_paper() {
     const auto& l = cell_.labels;
     const double target = volume().target(l.lamellipodium);

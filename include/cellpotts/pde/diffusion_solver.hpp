@@ -1,5 +1,5 @@
 // Reaction–diffusion of one field on the Potts lattice with CompuCell3D's DiffusionSolverFE
-// semantics (MODEL.md §5):
+// semantics (docs/model.md §5):
 //   explicit forward Euler, dt = dx = 1, 7-point (2·Dim-point) Laplacian;
 //   n = max(1, ceil(D / 0.14)) substeps per call, with D, the decay and the secretion
 //   rates divided by n; in every substep

@@ -49,3 +49,6 @@ add_test(NAME cli_run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_run.sh $
 set_tests_properties(cli_run PROPERTIES TIMEOUT 600)
 add_test(NAME cli_analyze COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_analyze.sh $<TARGET_FILE:cellpotts_cli> ${CELLPOTTS_TEST_DATA})
 set_tests_properties(cli_analyze PROPERTIES TIMEOUT 600)
+# Regression tests for bad input and faults (docs/reliability.md).
+add_test(NAME cli_faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_faults.sh $<TARGET_FILE:cellpotts_cli> ${CELLPOTTS_TEST_DATA})
+set_tests_properties(cli_faults PROPERTIES TIMEOUT 900)

@@ -173,7 +173,8 @@ classic_fit fit_classic(const fit_input& in, fit_weighting wk) {
   out.D = res.p[0];
   out.P = res.p[1];
   out.rss = unweighted_rss(in, [&](double t) { return classic_model(t, out.D, out.P, in.dims); });
-  out.converged = res.converged;
+  // A non-finite parameter or residual is never a converged fit.
+  out.converged = res.converged && std::isfinite(out.D) && std::isfinite(out.P) && std::isfinite(out.rss);
   if (in.lag.size() > 2) {
     const double sigma2 = res.cost / static_cast<double>(in.lag.size() - 2);
     const Eigen::MatrixXd cov = sigma2 * res.jtj.inverse();
@@ -224,8 +225,8 @@ modified_fit fit_modified(const fit_input& in, fit_weighting wk, const modified_
   out.D = res.p[0];
   out.P = res.p[1];
   out.S = res.p[2];
-  out.converged = res.converged;
   out.rss = unweighted_rss(in, [&](double t) { return modified_model(t, out.D, out.P, out.S); });
+  out.converged = res.converged && std::isfinite(out.D) && std::isfinite(out.P) && std::isfinite(out.S) && std::isfinite(out.rss);
   if (in.lag.size() > 3) {
     const double sigma2 = res.cost / static_cast<double>(in.lag.size() - 3);
     const Eigen::Matrix3d cov = sigma2 * res.jtj.inverse();

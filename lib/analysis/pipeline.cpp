@@ -20,6 +20,11 @@ pipeline_result run_pipeline(const track_set& input, const std::vector<std::pair
   // MSD, keeping per-track sums for the bootstrap.
   double longest = 0;
   for (const auto& tr : r.data.tracks) longest = std::max(longest, tr.t.back() - tr.t.front());
+  // Lags are counted in sampling intervals; a grid beyond 10^7 lags is a sign of bad times.
+  constexpr double lag_limit = 1e7;
+  if (o.msd.max_lag <= 0 && longest / dt / 2 > lag_limit)
+    throw analysis_error("the longest track spans " + std::to_string(longest / dt) + " sampling intervals of " + std::to_string(dt) +
+                         ": more than 2e7; check the time column, or limit the lags (--max-lag)");
   const std::int64_t max_lag = o.msd.max_lag > 0 ? o.msd.max_lag : std::max<std::int64_t>(4, static_cast<std::int64_t>(longest / dt / 2));
   std::vector<track_sums> sums;
   for (const auto& tr : r.data.tracks)
@@ -28,6 +33,12 @@ pipeline_result run_pipeline(const track_set& input, const std::vector<std::pair
   for (const auto& x : sums) ptr.push_back(&x);
   r.msd = combine(ptr, o.msd.convention, dt, max_lag);
   if (r.msd.size() < 4) throw analysis_error("fewer than 4 MSD lags: tracks too short for a fit");
+  for (const auto& row : r.msd)
+    if (!std::isfinite(row.value))
+      throw analysis_error("the MSD overflows at lag " + std::to_string(row.lag) +
+                           " (squared displacements beyond the range of double): rescale the positions");
+  if (std::all_of(r.msd.begin(), r.msd.end(), [](const msd_row& row) { return row.value == 0; }))
+    throw analysis_error("the MSD is 0 at every lag: no track ever moves, there is nothing to fit");
 
   // Fits.
   r.window = {0.0, o.fit_max_lag > 0 ? o.fit_max_lag : o.fit_max_fraction * longest};

@@ -1,6 +1,8 @@
 #include "cellpotts/analysis/tracks.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "names.hpp"
@@ -8,14 +10,31 @@
 namespace cellpotts::analysis {
 
 double infer_interval(const track_set& s) {
-  double best = std::numeric_limits<double>::infinity();
+  struct step {
+    double d;
+    const track* tr;
+    std::size_t i;
+  };
+  std::vector<double> steps;
+  step shortest{std::numeric_limits<double>::infinity(), nullptr, 0};
   for (const auto& tr : s.tracks)
     for (std::size_t i = 1; i < tr.t.size(); ++i) {
       const double d = tr.t[i] - tr.t[i - 1];
-      if (d > 0 && d < best) best = d;
+      if (!(d > 0)) continue;
+      steps.push_back(d);
+      if (d < shortest.d) shortest = {d, &tr, i};
     }
-  if (!std::isfinite(best)) throw analysis_error("cannot infer the sampling interval: no track has two points");
-  return best;
+  if (steps.empty()) throw analysis_error("cannot infer the sampling interval: no track has two points");
+  const auto mid = steps.begin() + static_cast<std::ptrdiff_t>((steps.size() - 1) / 2);
+  std::nth_element(steps.begin(), mid, steps.end());
+  const double median = *mid, ratio = median / shortest.d, k = std::round(ratio);
+  if (shortest.d >= 0.99 * median || (k >= 2 && k <= 16 && std::fabs(ratio - k) <= 0.01 * k)) return shortest.d;
+  char msg[320];
+  std::snprintf(msg, sizeof msg,
+                "track '%s': times %.17g and %.17g are only %.6g apart, while the typical (median) time step is %.6g: "
+                "the sampling interval cannot be inferred; correct the time stamps or give the interval (--interval)",
+                shortest.tr->id.c_str(), shortest.tr->t[shortest.i - 1], shortest.tr->t[shortest.i], shortest.d, median);
+  throw analysis_error(msg);
 }
 
 std::vector<std::int64_t> frames_of(const track& tr, double dt, double tolerance) {
@@ -26,8 +45,12 @@ std::vector<std::int64_t> frames_of(const track& tr, double dt, double tolerance
     if (std::fabs(k - static_cast<double>(f[i])) > tolerance)
       throw analysis_error("track '" + tr.id + "': time " + std::to_string(tr.t[i]) +
                            " is not on the sampling grid of interval " + std::to_string(dt));
-    if (i > 0 && f[i] <= f[i - 1])
-      throw analysis_error("track '" + tr.id + "': times not strictly increasing at " + std::to_string(tr.t[i]));
+    if (i > 0 && f[i] <= f[i - 1]) {
+      char msg[160];
+      std::snprintf(msg, sizeof msg, "': times %.17g and %.17g fall on one frame of the sampling interval %.6g", tr.t[i - 1],
+                    tr.t[i], dt);
+      throw analysis_error("track '" + tr.id + msg);
+    }
   }
   return f;
 }

@@ -31,6 +31,7 @@ options:
   --convention pooled|per-track|weighted   MSD convention (pooled)
   --gap-policy time-lags|split|drop|interpolate   (time-lags: pairs count by time difference)
   --max-lag K            longest MSD lag in frames (half the longest track)
+  --interval DT          the sampling interval (inferred from the time steps)
   --fit-max-lag T        fit window [0, T] in time units (a quarter of the longest track)
   --fit-weighting none|relative|windows    (relative)
   --bootstrap N          resamples over whole tracks/runs for confidence intervals (1000)
@@ -59,6 +60,7 @@ int analyze_command(const std::vector<std::string>& args) {
   std::optional<std::string> tracks_file, out, scale_text;
   io::csv_track_columns cols;
   double warmup = 1000;
+  double interval = 0;  // 0: inferred from the time steps
   analysis::pipeline_options o;
   std::vector<std::pair<std::string, std::string>> settings;
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -78,12 +80,16 @@ int analyze_command(const std::vector<std::string>& args) {
     else if (a == "--scale") scale_text = next();
     else if (a == "--convention") o.msd.convention = analysis::msd_convention_from(next());
     else if (a == "--gap-policy") o.gaps = analysis::gap_policy_from(next());
-    else if (a == "--max-lag") o.msd.max_lag = static_cast<std::int64_t>(parse_number(a, next()));
+    else if (a == "--max-lag") o.msd.max_lag = static_cast<std::int64_t>(parse_count_at_most(a, next(), 10000000));
     else if (a == "--fit-max-lag") o.fit_max_lag = parse_number(a, next());
     else if (a == "--fit-weighting") o.weighting = analysis::fit_weighting_from(next());
-    else if (a == "--bootstrap") o.bootstrap = static_cast<std::size_t>(parse_number(a, next()));
+    else if (a == "--bootstrap") o.bootstrap = static_cast<std::size_t>(parse_count_at_most(a, next(), 1000000));
     else if (a == "--confidence") o.confidence = parse_number(a, next());
-    else if (a == "--seed") o.seed = static_cast<std::uint64_t>(parse_number(a, next()));
+    else if (a == "--seed") o.seed = parse_count(a, next());
+    else if (a == "--interval") {
+      interval = parse_number(a, next());
+      if (!(interval > 0)) throw io::config_error("--interval: must be > 0");
+    }
     else if (a == "--threshold") o.polarization_threshold = parse_number(a, next());
     else if (a == "--one-point") {
       const std::string v = next();
@@ -93,6 +99,7 @@ int analyze_command(const std::vector<std::string>& args) {
     else runs.push_back(a);
   }
   if (!out) throw io::config_error(std::string("--out DIR is required\n") + analyze_usage);
+  if (out->empty()) throw io::config_error("--out: empty folder name");
   if (tracks_file && !runs.empty()) throw io::config_error("give either run folders or --tracks FILE, not both");
   if (!tracks_file && runs.empty()) throw io::config_error(std::string("nothing to analyze\n") + analyze_usage);
   if (!(o.confidence > 0 && o.confidence < 1)) throw io::config_error("--confidence must be in (0, 1)");
@@ -136,7 +143,7 @@ int analyze_command(const std::vector<std::string>& args) {
     settings.emplace_back("length_scale", io::json_number(scale));
     settings.emplace_back("position", "\"centre of mass of the whole cell, projected on the substrate plane\"");
   }
-  data.dt = analysis::infer_interval(data);
+  data.dt = interval > 0 ? interval : analysis::infer_interval(data);
   for (auto& [name, set] : polarized) set.dt = data.dt, set.dims = data.dims;
   settings.emplace_back("msd_convention", io::json_string(analysis::to_string(o.msd.convention)));
   settings.emplace_back("gap_policy", io::json_string(analysis::to_string(o.gaps)));
@@ -148,6 +155,8 @@ int analyze_command(const std::vector<std::string>& args) {
   s.entries = settings;
 
   const auto result = analysis::run_pipeline(data, polarized, o);
+  const io::folder_lock lock(*out);  // one writer per output folder
+  io::remove_stale_temporaries(*out);
   io::write_analysis(*out, result, s);
   const auto& m = result.modified;
   spdlog::info("modified Fürth: D = {:.6g}, P = {:.6g}, S = {:.6g} (D_2d = {:.6g}); dtau_opt = {:.4g}, dt_opt = {:.4g}",

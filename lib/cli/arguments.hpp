@@ -23,6 +23,13 @@ inline std::uint64_t parse_count(const std::string& flag, const std::string& tex
   return v;
 }
 
+/// A non-negative integer no larger than `max`; config_error naming the flag and the range.
+inline std::uint64_t parse_count_at_most(const std::string& flag, const std::string& text, std::uint64_t max) {
+  const auto v = parse_count(flag, text);
+  if (v > max) throw io::config_error(flag + ": " + text + " is out of range (allowed: an integer in [0, " + std::to_string(max) + "])");
+  return v;
+}
+
 /// A finite number; config_error "FLAG: 'TEXT' is not a number".
 inline double parse_number(const std::string& flag, const std::string& text) {
   try {

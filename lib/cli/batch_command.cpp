@@ -3,7 +3,10 @@
 // resumed, so the same command can be repeated until everything is done (or split across
 // machines by giving each a subset of presets or seeds).
 #include <spdlog/spdlog.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
+
+#include <csignal>
 #include <unistd.h>
 
 #include <filesystem>
@@ -24,24 +27,40 @@ namespace cellpotts::cli {
 
 namespace {
 
+/// More runs than any sweep needs: a typo such as 1-1000000000 is an error, not a hang.
+constexpr std::uint64_t max_batch_runs = 100000;
+
 std::vector<std::uint64_t> parse_seeds(const std::string& text) {
   std::vector<std::uint64_t> out;
   std::stringstream ss(text);
   std::string item;
-  auto number = [](const std::string& s) { return parse_count("--seeds", s); };
+  auto number = [](const std::string& s) {
+    const auto v = parse_count("--seeds", s);
+    io::run_config probe;
+    io::set_count(probe, "seed", v, "--seeds");  // the range a config.toml can hold
+    return v;
+  };
   while (std::getline(ss, item, ',')) {
     const auto dash = item.find('-');
     if (dash == std::string::npos) {
       out.push_back(number(item));
-      continue;
+    } else {
+      const auto a = number(item.substr(0, dash)), b = number(item.substr(dash + 1));
+      if (b < a) throw io::config_error("--seeds: empty range '" + item + "'");
+      if (b - a >= max_batch_runs) throw io::config_error("--seeds: range '" + item + "' holds more than " + std::to_string(max_batch_runs) + " seeds");
+      for (auto s = a;; ++s) {  // no wrap-around at the top of the range
+        out.push_back(s);
+        if (s == b) break;
+      }
     }
-    const auto a = number(item.substr(0, dash)), b = number(item.substr(dash + 1));
-    if (b < a) throw io::config_error("--seeds: empty range '" + item + "'");
-    for (auto s = a; s <= b; ++s) out.push_back(s);
+    if (out.size() > max_batch_runs) throw io::config_error("--seeds: more than " + std::to_string(max_batch_runs) + " seeds");
   }
   if (out.empty()) throw io::config_error("--seeds: no seed given");
   return out;
 }
+
+volatile std::sig_atomic_t stop_requested = 0;
+extern "C" void on_stop_signal(int) { stop_requested = 1; }
 
 struct job {
   std::string name;
@@ -65,13 +84,19 @@ int batch_command(const std::vector<std::string>& args) {
     else if (a == "--all-presets") presets = io::preset_names();
     else if (a == "--seeds") seeds = parse_seeds(next());
     else if (a == "--jobs") jobs = static_cast<unsigned>(std::max<std::uint64_t>(1, parse_count(a, next())));
-    else if (a == "--mcs") mcs = next();
+    else if (a == "--mcs") {
+      mcs = next();
+      io::run_config probe;
+      io::set_count(probe, "mcs", parse_count(a, mcs), "--mcs");
+    }
     else if (a == "--set") sets.push_back(next());
     else if (a == "--out") out = next();
     else throw io::config_error("unknown option '" + a + "' (usage: cellpotts batch --preset NAME... | --all-presets "
                                 "[--seeds 1-10] [--jobs N] [--mcs N] [--set key=value]... --out DIR)");
   }
   if (out.empty() || presets.empty()) throw io::config_error("cellpotts batch needs --out DIR and --preset NAME (or --all-presets)");
+  if (presets.size() * seeds.size() > max_batch_runs)
+    throw io::config_error("batch: " + std::to_string(presets.size() * seeds.size()) + " runs, more than " + std::to_string(max_batch_runs));
   for (const auto& p : presets) {  // every combination is valid before any child starts
     io::run_config probe = io::default_config();
     io::apply_preset(probe, p);
@@ -79,11 +104,16 @@ int batch_command(const std::vector<std::string>& args) {
     io::validate(probe);
   }
   std::vector<job> todo;
-  std::size_t skipped = 0;
+  std::size_t skipped = 0, busy = 0;
   for (const auto& p : presets)
     for (auto seed : seeds) {
       const fs::path dir = fs::path(out) / p / ("seed-" + std::to_string(seed));
-      if (fs::exists(dir / "trajectory.csv")) {
+      if (io::folder_lock::held_by_another(dir)) {  // a live run (of another batch) owns it
+        ++busy;
+        spdlog::warn("batch: {} is in use by another process; left to it", dir.string());
+        continue;
+      }
+      if (fs::exists(dir / "trajectory.csv") && !fs::exists(dir / "trajectory.csv.part")) {
         ++skipped;
         continue;
       }
@@ -104,7 +134,11 @@ int batch_command(const std::vector<std::string>& args) {
   auto reap = [&] {
     int status = 0;
     const pid_t pid = ::wait(&status);
-    if (pid <= 0) return;
+    if (pid <= 0) return;  // EINTR: a stop was requested
+    if (stop_requested && WIFEXITED(status) && WEXITSTATUS(status) == 130) {
+      running.erase(pid);
+      return;
+    }
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     const std::string name = running[pid];
     running.erase(pid);
@@ -112,8 +146,21 @@ int batch_command(const std::vector<std::string>& args) {
     else if (code == 3) ++stopped, spdlog::warn("batch: {} stopped by a detachment", name);
     else ++failed, spdlog::error("batch: {} failed with exit code {}", name, code);
   };
-  while (next_job < todo.size() || !running.empty()) {
-    if (next_job < todo.size() && running.size() < jobs) {
+  // SIGINT/SIGTERM: start nothing more, pass the signal on (each run checkpoints and exits
+  // 130), wait for them, exit 130. No SA_RESTART, so that wait() returns to look at the flag.
+  struct sigaction on_stop {};
+  on_stop.sa_handler = on_stop_signal;
+  sigemptyset(&on_stop.sa_mask);
+  ::sigaction(SIGINT, &on_stop, nullptr);
+  ::sigaction(SIGTERM, &on_stop, nullptr);
+  bool forwarded = false;
+  while ((next_job < todo.size() && !stop_requested) || !running.empty()) {
+    if (stop_requested && !forwarded) {
+      for (const auto& [pid, name] : running) ::kill(pid, SIGTERM);
+      forwarded = true;
+      spdlog::warn("batch: interrupted; stopping {} running run(s) (they checkpoint; repeat the command to resume)", running.size());
+    }
+    if (!stop_requested && next_job < todo.size() && running.size() < jobs) {
       const job& j = todo[next_job++];
       std::vector<char*> argv;
       std::string self = "/proc/self/exe";
@@ -121,8 +168,14 @@ int batch_command(const std::vector<std::string>& args) {
       std::vector<std::string> copy = j.args;
       for (auto& s : copy) argv.push_back(s.data());
       argv.push_back(nullptr);
+      const pid_t parent = ::getpid();
       const pid_t pid = ::fork();
       if (pid == 0) {
+        // A run must not outlive its batch: SIGTERM when the parent dies (the run then
+        // checkpoints and exits 130, and the next batch resumes it). If the parent died
+        // before prctl took effect, stop now.
+        ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+        if (::getppid() != parent) _exit(130);
         ::execv("/proc/self/exe", argv.data());
         _exit(127);
       }
@@ -132,8 +185,10 @@ int batch_command(const std::vector<std::string>& args) {
     }
     reap();
   }
-  spdlog::info("batch: {} completed, {} stopped by a detachment, {} failed, {} skipped", completed, stopped, failed, skipped);
-  return failed ? 1 : (stopped ? 3 : 0);
+  spdlog::info("batch: {} completed, {} stopped by a detachment, {} failed, {} skipped, {} in use elsewhere", completed, stopped,
+               failed, skipped, busy);
+  if (stop_requested) return 130;
+  return failed || busy ? 1 : (stopped ? 3 : 0);
 }
 
 }  // namespace cellpotts::cli

@@ -99,7 +99,8 @@ void write_analysis(const std::filesystem::path& dir, const analysis::pipeline_r
       for (const auto& p : v) norms.push_back(p.norm_polarization), speeds.push_back(p.speed);
       std::sort(norms.begin(), norms.end());
       std::sort(speeds.begin(), speeds.end());
-      const double u_max = speeds[speeds.size() * 99 / 100];
+      // A cell that never moves has u_max = 0: one bin scale for it, and no 0/0 as an index.
+      const double u_top = speeds[speeds.size() * 99 / 100], u_max = u_top > 0 ? u_top : 1.0;
       constexpr int u_bins = 20;
       const int colours[] = {9, 3, 8, 1};
       for (int q = 0; q < 4; ++q) {
@@ -108,7 +109,7 @@ void write_analysis(const std::filesystem::path& dir, const analysis::pipeline_r
         double total = 0;
         for (const auto& p : v) {
           if (p.norm_polarization < lo || (q < 3 ? p.norm_polarization >= hi : p.norm_polarization > hi)) continue;
-          const int b = std::min(u_bins - 1, static_cast<int>(p.speed / u_max * u_bins));
+          const int b = static_cast<int>(std::min<double>(u_bins - 1, p.speed / u_max * u_bins));
           count[b] += 1, total += 1;
         }
         char label[96];

@@ -44,6 +44,7 @@ analysis::track_set read_tracks_csv(const std::string& path, const csv_track_col
   if (!std::getline(in, line) || line.find_first_not_of(" \t\r") == std::string::npos)
     throw config_error(path + ": empty file (expected a header line)");
   ++line_no;
+  if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 byte-order mark (Excel's CSV export)
   const auto header = split_csv_line(line);
   auto column = [&](const std::string& name) {
     for (std::size_t i = 0; i < header.size(); ++i)

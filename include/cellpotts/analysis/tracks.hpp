@@ -36,8 +36,11 @@ struct track_set {
   double dt = 0.0;    ///< sampling interval; 0: infer it
 };
 
-/// The sampling interval: the smallest positive time step found in any track (the grid
-/// step); analysis_error if there is none.
+/// The sampling interval, inferred robustly: the smallest positive time step of any track,
+/// accepted when it is within 1 % of the median step (clock jitter) or divides the median
+/// an integer number of times, up to 16 (partly subsampled data). A step shorter than that
+/// (a near-duplicate time stamp) is an analysis_error naming the track and the two times;
+/// so is a set with no step at all. docs/analysis.md §11.
 [[nodiscard]] double infer_interval(const track_set& s);
 
 /// Integer frame of every point of a track: round((t − t0)/dt), checked to lie on the grid

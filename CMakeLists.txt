@@ -9,9 +9,13 @@ if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
 else()
   set(CELLPOTTS_TOP_LEVEL OFF)
 endif()
-option(CELLPOTTS_BUILD_TESTS "Build the test suite" ${CELLPOTTS_TOP_LEVEL})
-option(CELLPOTTS_BUILD_EXAMPLES "Build the example programs" ${CELLPOTTS_TOP_LEVEL})
-option(CELLPOTTS_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${CELLPOTTS_TOP_LEVEL})
+# cellpotts::core (header-only, standard library only) is always there. The compiled library
+# (I/O, analysis, logging, the command) and everything built on it are on for the top-level
+# project and off under add_subdirectory(), where a host code usually wants only the engine.
+option(CELLPOTTS_BUILD_LIBRARY "Build the compiled library cellpotts::cellpotts and the cellpotts command" ${CELLPOTTS_TOP_LEVEL})
+option(CELLPOTTS_BUILD_TESTS "Build the test suite (needs the library)" ${CELLPOTTS_TOP_LEVEL})
+option(CELLPOTTS_BUILD_EXAMPLES "Build the example programs (needs the library)" ${CELLPOTTS_TOP_LEVEL})
+option(CELLPOTTS_BUILD_BENCHMARKS "Build the Google Benchmark programs (needs the library)" ${CELLPOTTS_TOP_LEVEL})
 option(CELLPOTTS_INSTALL "Generate the install target" ${CELLPOTTS_TOP_LEVEL})
 option(CELLPOTTS_NATIVE "Compile for this machine's CPU (-march=native)" OFF)
 
@@ -32,27 +36,43 @@ target_include_directories(cellpotts_core INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(cellpotts_core INTERFACE cxx_std_20)
 
-# Opt-in xtensor views of lattices and fields (include/cellpotts/external/xtensor.hpp).
-find_package(xtensor REQUIRED)
-add_library(cellpotts_xtensor INTERFACE)
-add_library(cellpotts::xtensor ALIAS cellpotts_xtensor)
-set_target_properties(cellpotts_xtensor PROPERTIES EXPORT_NAME xtensor)
-target_link_libraries(cellpotts_xtensor INTERFACE cellpotts::core xtensor)
-
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/cellpotts/version.hpp @ONLY)
 
-# The compiled library: logging, I/O and everything that needs outside packages.
-add_subdirectory(lib)
+# Opt-in xtensor views of lattices and fields (include/cellpotts/external/xtensor.hpp): on
+# when xtensor is found; the compiled library needs it.
+find_package(xtensor QUIET)
+if(CELLPOTTS_BUILD_LIBRARY)
+  set(_cellpotts_xtensor_default ON)
+else()
+  set(_cellpotts_xtensor_default ${xtensor_FOUND})
+endif()
+option(CELLPOTTS_WITH_XTENSOR "Provide cellpotts::xtensor (xtensor views of lattices and fields)" ${_cellpotts_xtensor_default})
+if(CELLPOTTS_WITH_XTENSOR)
+  if(NOT xtensor_FOUND)
+    message(FATAL_ERROR "CELLPOTTS_WITH_XTENSOR (needed by CELLPOTTS_BUILD_LIBRARY) is on but xtensor was not found: "
+                        "install libxtensor-dev, or configure with -DCELLPOTTS_BUILD_LIBRARY=OFF -DCELLPOTTS_WITH_XTENSOR=OFF")
+  endif()
+  add_library(cellpotts_xtensor INTERFACE)
+  add_library(cellpotts::xtensor ALIAS cellpotts_xtensor)
+  set_target_properties(cellpotts_xtensor PROPERTIES EXPORT_NAME xtensor)
+  target_link_libraries(cellpotts_xtensor INTERFACE cellpotts::core xtensor)
+endif()
 
-if(CELLPOTTS_BUILD_EXAMPLES)
-  add_subdirectory(examples)
-endif()
-if(CELLPOTTS_BUILD_TESTS)
-  enable_testing()
-  add_subdirectory(tests)
-endif()
-if(CELLPOTTS_BUILD_BENCHMARKS)
-  add_subdirectory(benchmarks)
+if(CELLPOTTS_BUILD_LIBRARY)
+  # The compiled library: logging, I/O and everything that needs outside packages.
+  add_subdirectory(lib)
+  if(CELLPOTTS_BUILD_EXAMPLES)
+    add_subdirectory(examples)
+  endif()
+  if(CELLPOTTS_BUILD_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+  endif()
+  if(CELLPOTTS_BUILD_BENCHMARKS)
+    add_subdirectory(benchmarks)
+  endif()
+elseif(CELLPOTTS_BUILD_TESTS OR CELLPOTTS_BUILD_EXAMPLES OR CELLPOTTS_BUILD_BENCHMARKS)
+  message(STATUS "cellpotts: tests, examples and benchmarks need CELLPOTTS_BUILD_LIBRARY; not built")
 endif()
 if(CELLPOTTS_INSTALL)
   include(CellpottsInstall)

@@ -1,19 +1,38 @@
-# Install rules and the exported package: find_package(cellpotts) gives cellpotts::core
-# (header-only engine) and cellpotts::cellpotts (compiled library).
+# Install rules and the exported package, one export set per component, so that
+# find_package(cellpotts COMPONENTS core) needs no third-party package at all:
+#   core      cellpotts::core       header-only engine (standard library only)
+#   xtensor   cellpotts::xtensor    xtensor views of lattices and fields (needs xtensor)
+#   cellpotts cellpotts::cellpotts  compiled library: I/O, analysis, logging (needs spdlog, ...)
 include(CMakePackageConfigHelpers)
+
+set(config_dir ${CMAKE_INSTALL_LIBDIR}/cmake/cellpotts)
+set(CELLPOTTS_INSTALLED_COMPONENTS core)
 
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/cellpotts DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${PROJECT_BINARY_DIR}/include/cellpotts/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/cellpotts)
-install(TARGETS cellpotts_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS cellpotts_core cellpotts_xtensor cellpotts EXPORT cellpotts-targets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
-        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${PROJECT_SOURCE_DIR}/LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/cellpotts)
 
-set(config_dir ${CMAKE_INSTALL_LIBDIR}/cmake/cellpotts)
-install(EXPORT cellpotts-targets NAMESPACE cellpotts:: DESTINATION ${config_dir})
-export(EXPORT cellpotts-targets NAMESPACE cellpotts:: FILE ${PROJECT_BINARY_DIR}/cellpotts-targets.cmake)
+install(TARGETS cellpotts_core EXPORT cellpotts-core-targets INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT cellpotts-core-targets NAMESPACE cellpotts:: DESTINATION ${config_dir})
+if(TARGET cellpotts_xtensor)
+  list(APPEND CELLPOTTS_INSTALLED_COMPONENTS xtensor)
+  install(TARGETS cellpotts_xtensor EXPORT cellpotts-xtensor-targets)
+  install(EXPORT cellpotts-xtensor-targets NAMESPACE cellpotts:: DESTINATION ${config_dir})
+endif()
+if(TARGET cellpotts)
+  list(APPEND CELLPOTTS_INSTALLED_COMPONENTS cellpotts)
+  install(TARGETS cellpotts_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(TARGETS cellpotts EXPORT cellpotts-cellpotts-targets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(EXPORT cellpotts-cellpotts-targets NAMESPACE cellpotts:: DESTINATION ${config_dir})
+endif()
+if(FFTW3_FOUND)
+  set(CELLPOTTS_USES_FFTW ON)
+else()
+  set(CELLPOTTS_USES_FFTW OFF)
+endif()
 
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/cellpottsConfig.cmake.in
   ${PROJECT_BINARY_DIR}/cellpottsConfig.cmake INSTALL_DESTINATION ${config_dir})

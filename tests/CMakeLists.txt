@@ -16,7 +16,8 @@ add_executable(cellpotts_tests
   analysis/test_msd.cpp
   analysis/test_furth.cpp
   analysis/test_synthetic.cpp
-  analysis/test_polarization.cpp)
+  analysis/test_polarization.cpp
+  io/test_checkpoint.cpp)
 cellpotts_configure_target(cellpotts_tests)
 target_include_directories(cellpotts_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # Real tracks and outside tools' results on them (provenance: tests/data/README.md).
@@ -25,15 +26,22 @@ target_compile_definitions(cellpotts_tests PRIVATE CELLPOTTS_TEST_DATA="${CELLPO
 target_link_libraries(cellpotts_tests PRIVATE cellpotts::cellpotts cellpotts::xtensor Catch2::Catch2 Boost::boost)
 catch_discover_tests(cellpotts_tests)
 
-# The package as a user consumes it: install to a scratch prefix, then build and run a
-# separate project that finds it with find_package(cellpotts REQUIRED).
-add_test(NAME consumer_find_package
-  COMMAND ${CMAKE_COMMAND}
-    -DBUILD_DIR=${PROJECT_BINARY_DIR}
-    -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
-    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
-    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
-set_tests_properties(consumer_find_package PROPERTIES TIMEOUT 600)
+# The package as users consume it (tests/consumer/run_consumer_test.cmake): the installed
+# full package; cellpotts configured and installed core-only with every third-party package
+# disabled; and add_subdirectory() core-only.
+foreach(mode full core-only)
+  add_test(NAME consumer_find_package_${mode}
+    COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DPROJECT_DIR=${PROJECT_SOURCE_DIR}
+      -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-${mode}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+  set_tests_properties(consumer_find_package_${mode} PROPERTIES TIMEOUT 600)
+endforeach()
+add_test(NAME consumer_add_subdirectory_core
+  COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/add-subdirectory
+    ${CMAKE_CURRENT_BINARY_DIR}/add-subdirectory --build-generator ${CMAKE_GENERATOR}
+    --build-options -DCMAKE_BUILD_TYPE=Release -DCELLPOTTS_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+    --test-command ${CMAKE_CURRENT_BINARY_DIR}/add-subdirectory/header_only_consumer)
+set_tests_properties(consumer_add_subdirectory_core PROPERTIES TIMEOUT 600)
 
 if(TARGET 010-single-cell)
   add_test(NAME example_010-single-cell COMMAND 010-single-cell --radius 8 --mcs 50)

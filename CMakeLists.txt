@@ -18,12 +18,19 @@ option(CELLPOTTS_BUILD_EXAMPLES "Build the example programs (needs the library)"
 option(CELLPOTTS_BUILD_BENCHMARKS "Build the Google Benchmark programs (needs the library)" ${CELLPOTTS_TOP_LEVEL})
 option(CELLPOTTS_INSTALL "Generate the install target" ${CELLPOTTS_TOP_LEVEL})
 option(CELLPOTTS_NATIVE "Compile for this machine's CPU (-march=native)" OFF)
+set(CELLPOTTS_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined (scripts/run-sanitizers.sh)")
+option(CELLPOTTS_BUILD_FUZZERS "Build the libFuzzer harnesses in tests/fuzz (needs clang; scripts/fuzz.sh)" OFF)
 
 if(CELLPOTTS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+if(CELLPOTTS_SANITIZE)
+  # Whole build, so that the header-only engine is instrumented wherever it is compiled.
+  add_compile_options(-fsanitize=${CELLPOTTS_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${CELLPOTTS_SANITIZE})
+endif()
 include(CellpottsTarget)
 
 # The header-only engine: lattice, Hamiltonian terms, Metropolis sweep. Standard library only.
@@ -70,6 +77,9 @@ if(CELLPOTTS_BUILD_LIBRARY)
   endif()
   if(CELLPOTTS_BUILD_BENCHMARKS)
     add_subdirectory(benchmarks)
+  endif()
+  if(CELLPOTTS_BUILD_FUZZERS)
+    add_subdirectory(tests/fuzz)
   endif()
 elseif(CELLPOTTS_BUILD_TESTS OR CELLPOTTS_BUILD_EXAMPLES OR CELLPOTTS_BUILD_BENCHMARKS)
   message(STATUS "cellpotts: tests, examples and benchmarks need CELLPOTTS_BUILD_LIBRARY; not built")

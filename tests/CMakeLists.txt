@@ -34,14 +34,14 @@ foreach(mode full core-only)
     COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DPROJECT_DIR=${PROJECT_SOURCE_DIR}
       -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-${mode}
       -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
-  set_tests_properties(consumer_find_package_${mode} PROPERTIES TIMEOUT 600)
+  set_tests_properties(consumer_find_package_${mode} PROPERTIES TIMEOUT 600 LABELS packaging)
 endforeach()
 add_test(NAME consumer_add_subdirectory_core
   COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/add-subdirectory
     ${CMAKE_CURRENT_BINARY_DIR}/add-subdirectory --build-generator ${CMAKE_GENERATOR}
     --build-options -DCMAKE_BUILD_TYPE=Release -DCELLPOTTS_SOURCE_DIR=${PROJECT_SOURCE_DIR}
     --test-command ${CMAKE_CURRENT_BINARY_DIR}/add-subdirectory/header_only_consumer)
-set_tests_properties(consumer_add_subdirectory_core PROPERTIES TIMEOUT 600)
+set_tests_properties(consumer_add_subdirectory_core PROPERTIES TIMEOUT 600 LABELS packaging)
 
 if(TARGET 010-single-cell)
   add_test(NAME example_010-single-cell COMMAND 010-single-cell --radius 8 --mcs 50)
@@ -60,3 +60,8 @@ set_tests_properties(cli_analyze PROPERTIES TIMEOUT 600)
 # Regression tests for bad input and faults (docs/reliability.md).
 add_test(NAME cli_faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_faults.sh $<TARGET_FILE:cellpotts_cli> ${CELLPOTTS_TEST_DATA})
 set_tests_properties(cli_faults PROPERTIES TIMEOUT 900)
+
+# The end-to-end scripts bound memory with ulimit -v, which a sanitized binary cannot live with.
+if(CELLPOTTS_SANITIZE)
+  set_tests_properties(cli_run cli_analyze cli_faults PROPERTIES ENVIRONMENT "CELLPOTTS_SANITIZED=1")
+endif()

@@ -98,15 +98,16 @@ void write_checkpoint(const std::filesystem::path& path, const checkpoint& c) {
   write_file_atomically(path, w.bytes());
 }
 
-checkpoint read_checkpoint(const std::filesystem::path& path) {
-  const std::string data = read_file(path);
+checkpoint read_checkpoint(const std::filesystem::path& path) { return parse_checkpoint(read_file(path), path); }
+
+checkpoint parse_checkpoint(std::string_view data, const std::filesystem::path& path) {
   if (data.size() < sizeof magic + 8 || std::memcmp(data.data(), magic, sizeof magic) != 0)
     throw io_error(path.string() + ": not a cellpotts checkpoint (or another format version)");
   std::uint64_t stored;
   std::memcpy(&stored, data.data() + data.size() - 8, 8);
-  if (stored != content_hash(std::string_view(data).substr(0, data.size() - 8)))
+  if (stored != content_hash(data.substr(0, data.size() - 8)))
     throw io_error(path.string() + ": checkpoint checksum mismatch (corrupt file)");
-  reader r(std::string_view(data).substr(sizeof magic, data.size() - 8 - sizeof magic), path);
+  reader r(data.substr(sizeof magic, data.size() - 8 - sizeof magic), path);
   checkpoint c;
   auto& s = c.state;
   s.mcs = r.get<std::uint64_t>();

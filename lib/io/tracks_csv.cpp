@@ -33,8 +33,13 @@ std::vector<std::string> split_csv_line(const std::string& line) {
 }
 
 analysis::track_set read_tracks_csv(const std::string& path, const csv_track_columns& cols, csv_read_report* report) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw config_error(path + ": cannot open the track file");
+  return read_tracks_csv(in, path, cols, report);
+}
+
+analysis::track_set read_tracks_csv(std::istream& in, const std::string& path, const csv_track_columns& cols,
+                                    csv_read_report* report) {
   if (cols.position.size() < 2 || cols.position.size() > 3)
     throw config_error(path + ": give 2 or 3 position columns (got " + std::to_string(cols.position.size()) + ")");
   if (!cols.polarization.empty() && cols.polarization.size() != cols.position.size())

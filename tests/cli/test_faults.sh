@@ -10,7 +10,7 @@ small=(--set cell.radius=10 --set lattice.lx=48 --set lattice.ly=48 --set record
 
 # Runs the command, captures its output and exit code (in $out and $rc), bounded in time and memory.
 capture() {
-  out=$(ulimit -v 4000000; timeout 120 "$@" 2>&1)
+  out=$([[ -n ${CELLPOTTS_SANITIZED:-} ]] || ulimit -v 4000000; timeout 300 "$@" 2>&1)
   rc=$?
 }
 expect() {  # name, wanted exit code, wanted substring (may be empty), command...

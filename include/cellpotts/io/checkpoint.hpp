@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <string_view>
 
 #include "cellpotts/model/simulation.hpp"
 
@@ -24,5 +25,7 @@ void write_checkpoint(const std::filesystem::path& path, const checkpoint& c);
 /// when a field is out of its range (the state's consistency with a lattice is checked by
 /// model::simulation::restore).
 [[nodiscard]] checkpoint read_checkpoint(const std::filesystem::path& path);
+/// The same from the bytes of a checkpoint file; `path` names it in errors.
+[[nodiscard]] checkpoint parse_checkpoint(std::string_view bytes, const std::filesystem::path& path);
 
 }  // namespace cellpotts::io

@@ -3,6 +3,7 @@
 // columns). Every problem is an io::config_error naming the file, the line and the column.
 #pragma once
 
+#include <istream>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,9 @@ struct csv_read_report {
 };
 
 [[nodiscard]] analysis::track_set read_tracks_csv(const std::string& path, const csv_track_columns& columns,
+                                                  csv_read_report* report = nullptr);
+/// The same from a stream; `source` names it in errors (the fuzz harness reads memory).
+[[nodiscard]] analysis::track_set read_tracks_csv(std::istream& in, const std::string& source, const csv_track_columns& columns,
                                                   csv_read_report* report = nullptr);
 
 /// Splits one CSV line into fields (RFC 4180 quotes; "" inside quotes is a quote).

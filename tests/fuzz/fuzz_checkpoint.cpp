@@ -1,0 +1,40 @@
+// libFuzzer harness: a checkpoint file, as `cellpotts run --resume` reads it, restored into the
+// model it was written for (the seed corpus: a small cell, tests/fuzz/corpus/checkpoint).
+// Inputs whose first byte is odd get a valid checksum appended by the harness, so that the
+// fuzzer also reaches the field checks behind the checksum. Any outcome but success,
+// io_error or invalid_argument is a finding.
+#include <cstddef>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+#include "cellpotts/io/checkpoint.hpp"
+#include "cellpotts/io/files.hpp"
+
+namespace {
+cellpotts::model::simulation_params corpus_model() {
+  cellpotts::model::simulation_params p;
+  p.cell.radius = 4;
+  p.cell.lx = p.cell.ly = 12;
+  return p;
+}
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  std::string bytes(reinterpret_cast<const char*>(data), size);
+  if (size > 8 && (data[0] & 1)) {  // replace the stored checksum by the right one
+    bytes[0] = 'C';
+    bytes.resize(size - 8);
+    const std::uint64_t h = cellpotts::io::content_hash(bytes);
+    bytes.append(reinterpret_cast<const char*>(&h), 8);
+  }
+  try {
+    const auto c = cellpotts::io::parse_checkpoint(bytes, "fuzz.bin");
+    cellpotts::model::simulation sim(corpus_model(), 1);
+    sim.restore(c.state);
+    sim.step();
+  } catch (const cellpotts::io::io_error&) {
+  } catch (const std::invalid_argument&) {
+  }
+  return 0;
+}

@@ -1,0 +1,24 @@
+// libFuzzer harness: a TOML run configuration, as `cellpotts run CONFIG` reads it (parse,
+// key checks, cross-key validation, resolved config written back and read again). Any
+// outcome but success or config_error is a finding.
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+
+#include "cellpotts/io/config.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  cellpotts::io::run_config c = cellpotts::io::default_config();
+  try {
+    cellpotts::io::apply_toml(c, text, "fuzz.toml");
+    cellpotts::io::validate(c);
+  } catch (const cellpotts::io::config_error&) {
+    return 0;
+  }
+  // An accepted config must survive its own resolved form (what config.toml holds).
+  cellpotts::io::run_config again = cellpotts::io::default_config();
+  cellpotts::io::apply_toml(again, cellpotts::io::to_toml(c), "resolved.toml");
+  if (cellpotts::io::to_toml(again) != cellpotts::io::to_toml(c)) __builtin_trap();
+  return 0;
+}

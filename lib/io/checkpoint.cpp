@@ -23,7 +23,7 @@ class writer {
   template <class T>
   void put_vector(const std::vector<T>& v) {
     put(static_cast<std::uint64_t>(v.size()));
-    out_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+    if (!v.empty()) out_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
   }
   void put_string(const std::string& s) {
     put(static_cast<std::uint64_t>(s.size()));
@@ -51,7 +51,7 @@ class reader {
     const auto n = get<std::uint64_t>();
     if (n > (data_.size() - pos_) / sizeof(T)) throw io_error(path_.string() + ": checkpoint is truncated (a vector longer than the file)");
     std::vector<T> v(n);
-    std::memcpy(v.data(), data_.data() + pos_, n * sizeof(T));
+    if (n > 0) std::memcpy(v.data(), data_.data() + pos_, n * sizeof(T));  // an empty vector's data() may be null
     pos_ += n * sizeof(T);
     return v;
   }

@@ -31,6 +31,10 @@ if(CELLPOTTS_SANITIZE)
   add_compile_options(-fsanitize=${CELLPOTTS_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${CELLPOTTS_SANITIZE})
 endif()
+if(CELLPOTTS_BUILD_FUZZERS)
+  # Coverage instrumentation everywhere, so that libFuzzer sees the library's branches too.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 include(CellpottsTarget)
 
 # The header-only engine: lattice, Hamiltonian terms, Metropolis sweep. Standard library only.

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "cellpotts/io/checkpoint.hpp"
+#include "cellpotts/io/files.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) return 2;

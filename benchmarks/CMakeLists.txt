@@ -11,3 +11,7 @@ target_link_libraries(bench_model PRIVATE cellpotts::cellpotts benchmark::benchm
 add_executable(bench_analysis bench_analysis.cpp)
 cellpotts_configure_target(bench_analysis)
 target_link_libraries(bench_analysis PRIVATE cellpotts::cellpotts benchmark::benchmark)
+
+add_executable(bench_tissue bench_tissue.cpp)
+cellpotts_configure_target(bench_tissue)
+target_link_libraries(bench_tissue PRIVATE cellpotts::core benchmark::benchmark)

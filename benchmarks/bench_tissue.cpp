@@ -1,0 +1,51 @@
+// Tissues: CompuCell3D's demos cellsort_2D (100², 193 cells) and cellsort_3D (100³, 2 103
+// cells) rebuilt with the public API (model/cell_sorting.hpp: same J, neighbour orders, T,
+// V, λ, borders and BlobInitializer), swept with each sampler after a 20-MCS warm-up.
+//
+//   tissue/2d/<sampler>, tissue/3d/<sampler>
+//     MCS/s, attempts/s, ns per evaluated attempt (whole sweep time / evaluations),
+//     evaluated and accepted attempts per MCS
+#include <benchmark/benchmark.h>
+
+#include "cellpotts/hamiltonian/hamiltonian.hpp"
+#include "cellpotts/mc/metropolis.hpp"
+#include "cellpotts/model/cell_sorting.hpp"
+
+namespace cp = cellpotts;
+
+namespace {
+
+template <std::size_t Dim, class Sampler>
+void tissue(benchmark::State& state) {
+  cp::rng g(2024);
+  const auto p = Dim == 2 ? cp::model::cell_sorting_params{} : cp::model::cellsort_3d_params();
+  auto s = cp::model::make_cell_sorting<Dim>(p, g);
+  using lattice_type = typename decltype(s)::lattice_type;
+  cp::hamiltonian<typename decltype(s)::contact_type, cp::volume_constraint> h(s.contact, s.volume);
+  cp::metropolis<lattice_type, decltype(h), Sampler> mc(s.lat, h, p.temperature, p.order);
+  for (int t = 0; t < 20; ++t) mc.sweep(g);
+  std::uint64_t evaluated = 0, accepted = 0;
+  for (auto _ : state) {
+    const auto c = mc.sweep(g);
+    evaluated += c.evaluated, accepted += c.accepted;
+  }
+  const auto mcs = static_cast<double>(state.iterations());
+  state.counters["cells"] = static_cast<double>(s.cells);
+  state.counters["MCS/s"] = benchmark::Counter(mcs, benchmark::Counter::kIsRate);
+  state.counters["attempts/s"] = benchmark::Counter(mcs * static_cast<double>(s.lat.site_count()), benchmark::Counter::kIsRate);
+  state.counters["ns/evaluated"] = benchmark::Counter(static_cast<double>(evaluated) * 1e-9,
+                                                      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["evaluated/MCS"] = static_cast<double>(evaluated) / mcs;
+  state.counters["accepted/MCS"] = static_cast<double>(accepted) / mcs;
+}
+
+}  // namespace
+
+BENCHMARK(tissue<2, cp::pair_sampler>)->Name("tissue/2d/pairs")->Unit(benchmark::kMicrosecond);
+BENCHMARK(tissue<2, cp::uniform_sampler>)->Name("tissue/2d/uniform")->Unit(benchmark::kMicrosecond);
+BENCHMARK(tissue<2, cp::boundary_sampler>)->Name("tissue/2d/boundary")->Unit(benchmark::kMicrosecond);
+BENCHMARK(tissue<3, cp::pair_sampler>)->Name("tissue/3d/pairs")->Unit(benchmark::kMillisecond);
+BENCHMARK(tissue<3, cp::uniform_sampler>)->Name("tissue/3d/uniform")->Unit(benchmark::kMillisecond);
+BENCHMARK(tissue<3, cp::boundary_sampler>)->Name("tissue/3d/boundary")->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();

@@ -1,8 +1,11 @@
 // A non-conservative bias from a field (CompuCell3D's Chemotaxis plugin, algorithm "merks"):
 //   ΔE = λ · (F(target) − F(source))
-// for copies whose (new type, old type) pair is enabled. The F-actin protrusion term of
-// docs/model.md §5 is this with λ = λ_F, enabled for lamellipodium → medium (extension) and, in
-// the cc3d variant, medium → lamellipodium (retraction). It has no total energy.
+// for copies whose (new type, old type) pair is enabled. Sign: CompuCell3D writes
+// ΔE = −Lambda·(c(target) − c(source)), so λ here is −Lambda there: λ > 0 favours copies
+// down the field, and the authors' Lambda = −200 is λ = 200 (docs/model.md §5.1).
+// The F-actin protrusion term of docs/model.md §5 is this with λ = λ_F, enabled for
+// lamellipodium → medium (extension) and, in the cc3d variant, medium → lamellipodium
+// (retraction). It has no total energy.
 //
 // Holds a pointer to the field: the field must outlive the term. The field is whatever the
 // last PDE solve left; the driver decides when that happens (after the sweep, docs/model.md §8).

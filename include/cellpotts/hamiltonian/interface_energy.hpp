@@ -8,7 +8,8 @@
 // J(new, n) − J(old, n). Each bond is counted once; sites beyond a bounded axis hold the
 // reserved `outside` label, whose J is zero, so they contribute nothing; frozen sites count.
 // J is set per type pair; the hot path reads it per label pair from a dense cache (few
-// labels) or from per-type rows and the labels' cell ids (many cells).
+// labels) or from per-type rows through per-label type and cell tables (many cells: no
+// cliff in cost, and no limit on the number of labels).
 #pragma once
 
 #include <array>
@@ -68,14 +69,26 @@ class interface_energy {
       }
       return e;
     }
-    const label_info* info = lat.info_data();
-    const side n = side_of(info, a.new_label);
-    const side o = side_of(info, a.old_label);
+    // Many labels (tissues): J rows per type, read through per-label type and cell tables.
+    // `group` is the cell id for a cell's labels and a per-label id for the environment's,
+    // so that group(m) == group(new) means "same cluster" (internal J, or 0 for the label
+    // itself); selects instead of branches, as neighbours of a boundary site are mixed.
+    refresh_rows(lat);
+    const std::uint8_t* ty = type_of_.data();
+    const std::uint32_t* grp = group_of_.data();
+    const std::size_t tn = type_of_[a.new_label] * types_, to = type_of_[a.old_label] * types_;
+    const double *en = external_.data() + tn, *in = internal_.data() + tn;
+    const double *eo = external_.data() + to, *io = internal_.data() + to;
+    const std::uint32_t gn = grp[a.new_label], go = grp[a.old_label];
     double e = 0.0;
+#pragma GCC unroll 32
     for (std::int32_t d : linear_) {
       const auto m = site[d];
-      const label_info& im = info[m];
-      e += n.energy(m, im, a.new_label) - o.energy(m, im, a.old_label);
+      const std::size_t t = ty[m];
+      const std::uint32_t g = grp[m];
+      const double jn = g == gn ? (m == a.new_label ? 0.0 : in[t]) : en[t];
+      const double jo = g == go ? (m == a.old_label ? 0.0 : io[t]) : eo[t];
+      e += jn - jo;
     }
     return e;
   }
@@ -105,27 +118,6 @@ class interface_energy {
   }
 
  private:
-  /// One side of the copy (the new or the old label) with its rows of J pre-selected.
-  struct side {
-    const double* external_row;
-    const double* internal_row;
-    cell_id cell;
-    bool clustered;
-    template <class L>
-    double energy(L m, const label_info& im, L self) const noexcept {
-      const bool cluster = clustered && im.cell == cell;
-      const double j = (cluster ? internal_row : external_row)[index_of(im.type)];
-      return m == self ? 0.0 : j;
-    }
-  };
-
-  template <class L>
-  side side_of(const label_info* info, L l) const noexcept {
-    const label_info& i = info[l];
-    const std::size_t row = index_of(i.type) * types_;
-    return {external_.data() + row, internal_.data() + row, i.cell, i.cell != environment};
-  }
-
   [[nodiscard]] std::size_t cell(type_id a, type_id b) const {
     if (index_of(a) >= types_ || index_of(b) >= types_) throw std::out_of_range("interface_energy: type out of range");
     return index_of(a) * types_ + index_of(b);
@@ -151,6 +143,21 @@ class interface_energy {
     dense_labels_ = n;
   }
 
+  /// Rebuilds the per-label type and group tables when labels were added.
+  template <class Lattice>
+  void refresh_rows(const Lattice& lat) const {
+    const std::size_t n = lat.label_count();
+    if (n == row_labels_) return;
+    type_of_.resize(n);
+    group_of_.resize(n);
+    for (std::size_t l = 0; l < n; ++l) {
+      const auto& i = lat.info(static_cast<typename Lattice::label_type>(l));
+      type_of_[l] = static_cast<std::uint8_t>(index_of(i.type));
+      group_of_[l] = i.cell == environment ? 0x80000000u | static_cast<std::uint32_t>(l) : index_of(i.cell);
+    }
+    row_labels_ = n;
+  }
+
   std::size_t types_;
   std::vector<double> external_;
   std::vector<double> internal_;
@@ -158,6 +165,10 @@ class interface_energy {
   // Cache of J by label pair, filled on first use (a term object serves one sweep at a time).
   mutable std::vector<double> dense_;
   mutable std::size_t dense_labels_ = 0;
+  // Per-label type index and cluster group, for the many-label path.
+  mutable std::vector<std::uint8_t> type_of_;
+  mutable std::vector<std::uint32_t> group_of_;
+  mutable std::size_t row_labels_ = 0;
 };
 
 }  // namespace cellpotts

@@ -37,6 +37,8 @@ void tissue(benchmark::State& state) {
                                                       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["evaluated/MCS"] = static_cast<double>(evaluated) / mcs;
   state.counters["accepted/MCS"] = static_cast<double>(accepted) / mcs;
+  const double pairs = static_cast<double>(s.lat.site_count()) * static_cast<double>(s.lat.copy_offsets().size());
+  if (s.lat.tracks_boundary()) state.counters["live_pair_share"] = static_cast<double>(s.lat.boundary_sites().total_weight()) / pairs;
 }
 
 }  // namespace
@@ -44,8 +46,10 @@ void tissue(benchmark::State& state) {
 BENCHMARK(tissue<2, cp::pair_sampler>)->Name("tissue/2d/pairs")->Unit(benchmark::kMicrosecond);
 BENCHMARK(tissue<2, cp::uniform_sampler>)->Name("tissue/2d/uniform")->Unit(benchmark::kMicrosecond);
 BENCHMARK(tissue<2, cp::boundary_sampler>)->Name("tissue/2d/boundary")->Unit(benchmark::kMicrosecond);
+BENCHMARK(tissue<2, cp::auto_sampler>)->Name("tissue/2d/auto")->Unit(benchmark::kMicrosecond);
 BENCHMARK(tissue<3, cp::pair_sampler>)->Name("tissue/3d/pairs")->Unit(benchmark::kMillisecond);
 BENCHMARK(tissue<3, cp::uniform_sampler>)->Name("tissue/3d/uniform")->Unit(benchmark::kMillisecond);
 BENCHMARK(tissue<3, cp::boundary_sampler>)->Name("tissue/3d/boundary")->Unit(benchmark::kMillisecond);
+BENCHMARK(tissue<3, cp::auto_sampler>)->Name("tissue/3d/auto")->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -63,7 +63,7 @@ TEST_CASE("lattice: long Metropolis runs keep every invariant, every copy order"
     cp::hamiltonian<cp::interface_energy<3, 2>, cp::volume_constraint> h(cp::testing::random_contact<3, 2>(sys, g),
                                                                          cp::testing::random_volume<3>(sys, g));
     sys.lat.track_members();
-    cp::metropolis<cp::lattice<3>, decltype(h)> mc(sys.lat, h, 50.0, order);
+    cp::metropolis<cp::lattice<3>, decltype(h), cp::pair_sampler> mc(sys.lat, h, 50.0, order);  // keeps the boundary set
     for (int t = 0; t < 200; ++t) mc.sweep(g);
     cp::testing::require_invariants(sys.lat);
   }

@@ -19,6 +19,7 @@
 #include "cellpotts/lattice/lattice.hpp"
 #include "cellpotts/mc/metropolis.hpp"
 #include "support/catch.hpp"
+#include "support/random_system.hpp"
 
 namespace cp = cellpotts;
 using cp::boundary;
@@ -217,4 +218,28 @@ TEST_CASE("same seed, same lattice; different seed, different lattice", "[mc][re
   };
   CHECK(run(77) == run(77));
   CHECK(run(77) != run(78));
+}
+
+TEST_CASE("auto sampler: pairs on a cell in medium (same stream as the pair sampler), uniform on a dense tissue",
+          "[mc][sampler]") {
+  // A cell in medium: the live share is small; the auto sampler must give the pair sampler's lattice exactly.
+  auto a = make_blob();
+  auto b = make_blob();
+  cp::metropolis<cp::lattice<3>, decltype(a.h)> mc_auto(a.lat, a.h, 6.0);
+  cp::metropolis<cp::lattice<3>, decltype(b.h), cp::pair_sampler> mc_pairs(b.lat, b.h, 6.0);
+  REQUIRE_FALSE(mc_auto.sampler().chose_uniform());
+  cp::rng ga(3), gb(3);
+  for (int t = 0; t < 30; ++t) CHECK(mc_auto.sweep(ga).accepted == mc_pairs.sweep(gb).accepted);
+  std::size_t differ = 0;
+  a.lat.for_each_site([&](cp::site_index s) { differ += a.lat[s] != b.lat[s]; });
+  CHECK(differ == 0);
+  // A random tissue (every site a random label): most pairs are live, so uniform, and no boundary set is kept.
+  cp::rng g(8);
+  auto sys = cp::testing::make_random_system<3>({8, 8, 8}, {cp::boundary::periodic, cp::boundary::periodic, cp::boundary::bounded}, g);
+  cp::hamiltonian<cp::interface_energy<3, 2>, cp::volume_constraint> h(cp::testing::random_contact<3, 2>(sys, g),
+                                                                       cp::testing::random_volume<3>(sys, g));
+  cp::metropolis<cp::lattice<3>, decltype(h)> mc_dense(sys.lat, h, 50.0);
+  CHECK(mc_dense.sampler().chose_uniform());
+  CHECK_FALSE(sys.lat.tracks_boundary());
+  for (int t = 0; t < 5; ++t) mc_dense.sweep(g);
 }

@@ -247,6 +247,11 @@ class lattice {
     for_each_site([&](site_index s) { boundary_.assign(s, copy_weight(s)); });
   }
   [[nodiscard]] bool tracks_boundary() const noexcept { return tracking_; }
+  /// Stops keeping the boundary set (a sampler that does not need it saves the bookkeeping).
+  void stop_tracking_boundary() noexcept {
+    boundary_.clear();
+    tracking_ = false;
+  }
   [[nodiscard]] const boundary_set& boundary_sites() const noexcept { return boundary_; }
   /// The copy stencil's linear offsets, in stencil order (what boundary weights count).
   [[nodiscard]] const std::vector<std::int32_t>& copy_offsets() const noexcept { return copy_offsets_; }

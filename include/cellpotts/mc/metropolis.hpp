@@ -29,7 +29,9 @@ struct sweep_counts {
   }
 };
 
-template <class Lattice, class Hamiltonian, class Sampler = pair_sampler>
+/// Sampler: auto_sampler (the default: pair or uniform, chosen from the lattice), or one of
+/// pair_sampler, boundary_sampler, uniform_sampler (samplers.hpp).
+template <class Lattice, class Hamiltonian, class Sampler = auto_sampler>
 class metropolis {
  public:
   using label_type = typename Lattice::label_type;
@@ -41,9 +43,13 @@ class metropolis {
     const auto st = stencil_of_order<Lattice::dimension>(copy_order);
     if (st.empty()) throw std::invalid_argument("metropolis: copy order must be 1..4");
     for (const auto& o : st) copy_offsets_.push_back(static_cast<std::int32_t>(lat.geo().linear_offset(o)));
-    if constexpr (Sampler::needs_boundary) {
-      if (!lat.tracks_boundary() || lat.boundary_order() != copy_order) lat.track_boundary(copy_order);
+    copy_order_ = copy_order;
+    bool boundary = Sampler::needs_boundary;
+    if constexpr (adaptive) {
+      sampler_.choose(lat, copy_offsets_);  // a sampler that decides from the lattice (auto_sampler)
+      boundary = sampler_.uses_boundary();
     }
+    if (boundary && (!lat.tracks_boundary() || lat.boundary_order() != copy_order)) lat.track_boundary(copy_order);
   }
 
   void set_temperature(double t) {
@@ -61,6 +67,12 @@ class metropolis {
         [&](site_index source, std::size_t direction) { attempt_along<true>(source, direction, g, c); });
     c.attempts = lat_.site_count();
     h_.after_sweep(lat_);
+    if constexpr (adaptive) {
+      if (sampler_.review(lat_, copy_offsets_)) {  // between MCS: no attempt sees the change
+        if (sampler_.uses_boundary()) lat_.track_boundary(copy_order_);
+        else lat_.stop_tracking_boundary();
+      }
+    }
     return c;
   }
 
@@ -95,11 +107,17 @@ class metropolis {
 
   [[nodiscard]] Lattice& lattice() noexcept { return lat_; }
   [[nodiscard]] Hamiltonian& energy() noexcept { return h_; }
+  [[nodiscard]] const Sampler& sampler() const noexcept { return sampler_; }
 
  private:
+  static constexpr bool adaptive = requires(Sampler& s, const Lattice& l, const std::vector<std::int32_t>& o) {
+    s.choose(l, o);
+    s.review(l, o);
+  };
   Lattice& lat_;
   Hamiltonian& h_;
   Sampler sampler_;
+  int copy_order_ = 1;
   double temperature_ = 1.0;
   std::vector<std::int32_t> copy_offsets_;
 };

@@ -122,4 +122,66 @@ struct pair_sampler {
   geometric_gaps gaps_;
 };
 
+/// Chooses between the two exact samplers from the share of non-null (site, direction)
+/// pairs W/(K·N): the pair sampler while that share is small (a few cells in medium: ~0.5 %
+/// on the paper's cell; a 3D tissue: ~10 %), the uniform one above `dense_share` (a dense 2D
+/// tissue: ~18 %), where keeping and drawing from the weighted boundary set costs more than
+/// the null attempts it avoids. It decides when the sweep is set up and reviews the choice
+/// every `review_every` MCS (with 10 % hysteresis); the sweep then starts or stops the
+/// lattice's boundary set. Every MCS is N exact attempts either way, and deciding uses no
+/// random numbers, so while it stays with the pair sampler the random stream is the pair
+/// sampler's. Measured in docs/benchmarks.md.
+class auto_sampler {
+ public:
+  static constexpr bool needs_boundary = false;  // decided at run time: uses_boundary()
+  static constexpr double dense_share = 0.15;
+  static constexpr std::uint64_t review_every = 50;
+
+  /// Decides from the lattice as it is now; `copy_offsets` are the copy directions.
+  template <class Lattice>
+  void choose(const Lattice& lat, const std::vector<std::int32_t>& copy_offsets) {
+    uniform_ = live_share(lat, copy_offsets) > dense_share;
+  }
+  /// Called after every MCS: true when the choice changed (see uses_boundary()).
+  template <class Lattice>
+  bool review(const Lattice& lat, const std::vector<std::int32_t>& copy_offsets) {
+    if (++since_review_ < review_every) return false;
+    since_review_ = 0;
+    const double share = uniform_ ? live_share(lat, copy_offsets)  // a scan: no boundary set kept
+                                  : static_cast<double>(lat.boundary_sites().total_weight()) /
+                                        (static_cast<double>(lat.site_count()) * static_cast<double>(copy_offsets.size()));
+    const bool uniform = uniform_ ? share > 0.9 * dense_share : share > 1.1 * dense_share;
+    const bool changed = uniform != uniform_;
+    uniform_ = uniform;
+    return changed;
+  }
+  [[nodiscard]] bool uses_boundary() const noexcept { return !uniform_; }
+  [[nodiscard]] bool chose_uniform() const noexcept { return uniform_; }
+
+  template <class Lattice, class Generator, class VisitSite, class VisitPair>
+  void sweep(const Lattice& lat, Generator& g, VisitSite&& visit_site, VisitPair&& visit_pair) {
+    if (uniform_) uniform_sampler{}.sweep(lat, g, visit_site, visit_pair);
+    else pairs_.sweep(lat, g, visit_site, visit_pair);
+  }
+
+ private:
+  template <class Lattice>
+  static double live_share(const Lattice& lat, const std::vector<std::int32_t>& copy_offsets) {
+    std::uint64_t live = 0;
+    lat.for_each_site([&](site_index s) {
+      const auto l = lat[s];
+      if (lat.frozen(l)) return;
+      for (std::int32_t d : copy_offsets) {
+        const auto m = lat[static_cast<site_index>(static_cast<std::int64_t>(s) + d)];
+        live += m != l && !lat.frozen(m);
+      }
+    });
+    return static_cast<double>(live) / (static_cast<double>(lat.site_count()) * static_cast<double>(copy_offsets.size()));
+  }
+
+  pair_sampler pairs_;
+  bool uniform_ = false;
+  std::uint64_t since_review_ = 0;
+};
+
 }  // namespace cellpotts

@@ -8,6 +8,7 @@ add_executable(cellpotts_tests
   lattice/test_stencil.cpp
   lattice/test_lattice.cpp
   lattice/test_xtensor.cpp
+  lattice/test_wide_labels.cpp
   hamiltonian/test_energy_conservation.cpp
   mc/test_samplers.cpp
   model/test_crawling_cell.cpp

@@ -7,6 +7,8 @@
 //     evaluated and accepted attempts per MCS
 #include <benchmark/benchmark.h>
 
+#include <vector>
+
 #include "cellpotts/hamiltonian/hamiltonian.hpp"
 #include "cellpotts/mc/metropolis.hpp"
 #include "cellpotts/model/cell_sorting.hpp"
@@ -41,8 +43,39 @@ void tissue(benchmark::State& state) {
   if (s.lat.tracks_boundary()) state.counters["live_pair_share"] = static_cast<double>(s.lat.boundary_sites().total_weight()) / pairs;
 }
 
+/// ns per ΔE (contact + volume) of valid copy attempts drawn on the warmed tissue.
+template <std::size_t Dim>
+void energy(benchmark::State& state) {
+  cp::rng g(2024);
+  const auto p = Dim == 2 ? cp::model::cell_sorting_params{} : cp::model::cellsort_3d_params();
+  auto s = cp::model::make_cell_sorting<Dim>(p, g);
+  using lattice_type = typename decltype(s)::lattice_type;
+  cp::hamiltonian<typename decltype(s)::contact_type, cp::volume_constraint> h(s.contact, s.volume);
+  {
+    cp::metropolis<lattice_type, decltype(h), cp::pair_sampler> mc(s.lat, h, p.temperature, p.order);
+    for (int t = 0; t < 20; ++t) mc.sweep(g);
+  }
+  const auto offsets = s.lat.geo().linear_offsets(cp::stencil<Dim, 2>);
+  std::vector<cp::copy_attempt<typename lattice_type::label_type>> attempts;
+  while (attempts.size() < 4096) {
+    const cp::site_index src = s.lat.geo().real_site(cp::uniform_below(g, s.lat.site_count()));
+    const cp::site_index t = s.lat.canonical(static_cast<cp::site_index>(static_cast<std::int64_t>(src) + offsets[cp::uniform_below(g, offsets.size())]));
+    if (s.lat[t] == s.lat[src]) continue;
+    attempts.push_back({src, t, s.lat[src], s.lat[t]});
+  }
+  std::size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(h.delta(s.lat, attempts[k]));
+    k = (k + 1) & 4095;
+  }
+  state.counters["ns/eval"] = benchmark::Counter(static_cast<double>(state.iterations()),
+                                                 benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 }  // namespace
 
+BENCHMARK(energy<2>)->Name("energy/2d");
+BENCHMARK(energy<3>)->Name("energy/3d");
 BENCHMARK(tissue<2, cp::pair_sampler>)->Name("tissue/2d/pairs")->Unit(benchmark::kMicrosecond);
 BENCHMARK(tissue<2, cp::uniform_sampler>)->Name("tissue/2d/uniform")->Unit(benchmark::kMicrosecond);
 BENCHMARK(tissue<2, cp::boundary_sampler>)->Name("tissue/2d/boundary")->Unit(benchmark::kMicrosecond);

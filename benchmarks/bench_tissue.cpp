@@ -17,13 +17,22 @@ namespace cp = cellpotts;
 
 namespace {
 
+/// The demo of dimension Dim, freshly built, with its Hamiltonian.
+template <std::size_t Dim>
+struct demo {
+  using tissue_type = cp::model::cell_sorting<Dim>;
+  using lattice_type = typename tissue_type::lattice_type;
+  cp::rng g{2024};
+  cp::model::cell_sorting_params p = Dim == 2 ? cp::model::cell_sorting_params{} : cp::model::cellsort_3d_params();
+  tissue_type s = cp::model::make_cell_sorting<Dim>(p, g);
+  cp::hamiltonian<typename tissue_type::contact_type, cp::volume_constraint> h{s.contact, s.volume};
+};
+
 template <std::size_t Dim, class Sampler>
 void tissue(benchmark::State& state) {
-  cp::rng g(2024);
-  const auto p = Dim == 2 ? cp::model::cell_sorting_params{} : cp::model::cellsort_3d_params();
-  auto s = cp::model::make_cell_sorting<Dim>(p, g);
-  using lattice_type = typename decltype(s)::lattice_type;
-  cp::hamiltonian<typename decltype(s)::contact_type, cp::volume_constraint> h(s.contact, s.volume);
+  demo<Dim> d;
+  auto& [g, p, s, h] = d;
+  using lattice_type = typename demo<Dim>::lattice_type;
   cp::metropolis<lattice_type, decltype(h), Sampler> mc(s.lat, h, p.temperature, p.order);
   for (int t = 0; t < 20; ++t) mc.sweep(g);
   std::uint64_t evaluated = 0, accepted = 0;
@@ -46,11 +55,9 @@ void tissue(benchmark::State& state) {
 /// ns per ΔE (contact + volume) of valid copy attempts drawn on the warmed tissue.
 template <std::size_t Dim>
 void energy(benchmark::State& state) {
-  cp::rng g(2024);
-  const auto p = Dim == 2 ? cp::model::cell_sorting_params{} : cp::model::cellsort_3d_params();
-  auto s = cp::model::make_cell_sorting<Dim>(p, g);
-  using lattice_type = typename decltype(s)::lattice_type;
-  cp::hamiltonian<typename decltype(s)::contact_type, cp::volume_constraint> h(s.contact, s.volume);
+  demo<Dim> d;
+  auto& [g, p, s, h] = d;
+  using lattice_type = typename demo<Dim>::lattice_type;
   {
     cp::metropolis<lattice_type, decltype(h), cp::pair_sampler> mc(s.lat, h, p.temperature, p.order);
     for (int t = 0; t < 20; ++t) mc.sweep(g);

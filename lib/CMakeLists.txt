@@ -3,6 +3,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(PNG REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(Boost REQUIRED)
+find_package(pugixml REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 # FFTW makes the FFT MSD about ten times faster than Eigen's built-in kissfft; optional.
@@ -17,6 +18,7 @@ add_library(cellpotts
   analysis/theory.cpp
   analysis/tracks.cpp
   io/tracks_csv.cpp
+  io/tracks_trackmate.cpp
   io/checkpoint.cpp
   io/config.cpp
   io/figures.cpp
@@ -36,7 +38,7 @@ if(FFTW3_FOUND)
 endif()
 target_link_libraries(cellpotts PUBLIC cellpotts::core spdlog::spdlog
                                 PRIVATE cellpotts::xtensor
-                                PRIVATE tomlplusplus::tomlplusplus PNG::PNG Eigen3::Eigen Boost::boost PkgConfig::PLPLOT)
+                                PRIVATE tomlplusplus::tomlplusplus pugixml::pugixml PNG::PNG Eigen3::Eigen Boost::boost PkgConfig::PLPLOT)
 
 # The command-line driver.
 add_executable(cellpotts_cli cli/main.cpp cli/run_command.cpp cli/analyze_command.cpp cli/batch_command.cpp cli/compare_command.cpp cli/theory_command.cpp)

@@ -7,7 +7,7 @@ packages=(
   cmake g++ make pkg-config
   libeigen3-dev libboost-dev libboost-math-dev catch2 libspdlog-dev libfmt-dev
   libxtensor-dev libtomlplusplus-dev libbenchmark-dev libpng-dev zlib1g-dev
-  libplplot-dev plplot-driver-cairo libfftw3-dev
+  libplplot-dev plplot-driver-cairo libfftw3-dev libpugixml-dev
 )
 
 missing=()

@@ -18,7 +18,8 @@ add_executable(cellpotts_tests
   analysis/test_furth.cpp
   analysis/test_synthetic.cpp
   analysis/test_polarization.cpp
-  io/test_checkpoint.cpp)
+  io/test_checkpoint.cpp
+  io/test_trackmate.cpp)
 cellpotts_configure_target(cellpotts_tests)
 target_include_directories(cellpotts_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # Real tracks and outside tools' results on them (provenance: tests/data/README.md).

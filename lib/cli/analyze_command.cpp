@@ -14,6 +14,7 @@
 #include "cellpotts/io/files.hpp"
 #include "cellpotts/io/run_reader.hpp"
 #include "cellpotts/io/tracks_csv.hpp"
+#include "cellpotts/io/tracks_trackmate.hpp"
 #include "arguments.hpp"
 #include "commands.hpp"
 
@@ -27,6 +28,9 @@ constexpr const char* analyze_usage = R"(usage:
   cellpotts analyze RUN_DIR... --out DIR [--warmup MCS] [--scale R|auto] [options]
   cellpotts analyze --tracks FILE.csv [--id COL] [--time COL] [--pos COL,COL[,COL]]
                     [--polarization COL,COL] [--time-scale X] --out DIR [options]
+  cellpotts analyze --tracks FILE.xml [--time-scale X] --out DIR [options]    (TrackMate)
+A TrackMate spots CSV export is recognised by its header; a TrackMate .xml model file is
+read whole (units and frame interval from the file; tracks cut at splits and merges).
 options:
   --convention pooled|per-track|weighted   MSD convention (pooled)
   --gap-policy time-lags|split|drop|interpolate   (time-lags: pairs count by time difference)
@@ -108,7 +112,29 @@ int analyze_command(const std::vector<std::string>& args) {
   analysis::track_set data;
   std::vector<std::pair<std::string, analysis::track_set>> polarized;
   io::analysis_settings s;
-  if (tracks_file) {
+  const bool trackmate_xml = tracks_file && tracks_file->size() > 4 &&
+                             tracks_file->compare(tracks_file->size() - 4, 4, ".xml") == 0;
+  if (trackmate_xml) {
+    io::trackmate_report rep;
+    data = io::read_trackmate_xml(*tracks_file, &rep);
+    for (auto& tr : data.tracks)
+      for (auto& t : tr.t) t *= cols.time_scale;
+    spdlog::info("{}: TrackMate, {} spots, {} tracks cut into {} linear segments ({} splits, {} merges; {} one-point segments dropped)",
+                 *tracks_file, rep.spots, rep.tracks, rep.segments, rep.splits, rep.merges, rep.one_point_segments_dropped);
+    s.time_unit = rep.time_units.empty() ? "time" : rep.time_units;
+    s.length_unit = rep.spatial_units.empty() ? "length" : rep.spatial_units;
+    if (interval == 0 && rep.frame_interval > 0) interval = rep.frame_interval * cols.time_scale;
+    settings.emplace_back("input", io::json_string(*tracks_file));
+    settings.emplace_back("format", "\"TrackMate XML\"");
+    settings.emplace_back("trackmate", "{\"spots\": " + std::to_string(rep.spots) + ", \"tracks\": " + std::to_string(rep.tracks) +
+                                           ", \"segments\": " + std::to_string(rep.segments) + ", \"splits\": " +
+                                           std::to_string(rep.splits) + ", \"merges\": " + std::to_string(rep.merges) +
+                                           ", \"rule\": \"branch points cut: every linear segment is a track\"" +
+                                           ", \"spatial_units\": " + io::json_string(rep.spatial_units) +
+                                           ", \"time_units\": " + io::json_string(rep.time_units) +
+                                           ", \"frame_interval\": " + io::json_number(rep.frame_interval) + "}");
+    settings.emplace_back("time_scale", io::json_number(cols.time_scale));
+  } else if (tracks_file) {
     io::csv_read_report rep;
     data = io::read_tracks_csv(*tracks_file, cols, &rep);
     spdlog::info("{}: {} rows, {} tracks ({} one-point tracks dropped)", *tracks_file, rep.rows, rep.tracks,
@@ -118,6 +144,7 @@ int analyze_command(const std::vector<std::string>& args) {
     s.length_unit = "length";
     settings.emplace_back("input", io::json_string(*tracks_file));
     settings.emplace_back("one_point_tracks_dropped", std::to_string(rep.one_point_tracks_dropped));
+    if (rep.unlinked_spots_dropped) settings.emplace_back("unlinked_spots_dropped", std::to_string(rep.unlinked_spots_dropped));
     settings.emplace_back("time_scale", io::json_number(cols.time_scale));
   } else {
     double scale = 1.0;

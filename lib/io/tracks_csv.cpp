@@ -6,6 +6,7 @@
 #include <map>
 
 #include "cellpotts/io/config.hpp"
+#include "cellpotts/io/tracks_trackmate.hpp"
 
 namespace cellpotts::io {
 
@@ -38,8 +39,9 @@ analysis::track_set read_tracks_csv(const std::string& path, const csv_track_col
   return read_tracks_csv(in, path, cols, report);
 }
 
-analysis::track_set read_tracks_csv(std::istream& in, const std::string& path, const csv_track_columns& cols,
+analysis::track_set read_tracks_csv(std::istream& in, const std::string& path, const csv_track_columns& given,
                                     csv_read_report* report) {
+  csv_track_columns cols = given;
   if (cols.position.size() < 2 || cols.position.size() > 3)
     throw config_error(path + ": give 2 or 3 position columns (got " + std::to_string(cols.position.size()) + ")");
   if (!cols.polarization.empty() && cols.polarization.size() != cols.position.size())
@@ -50,6 +52,16 @@ analysis::track_set read_tracks_csv(std::istream& in, const std::string& path, c
     throw config_error(path + ": empty file (expected a header line)");
   ++line_no;
   if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 byte-order mark (Excel's CSV export)
+  // TrackMate's spots export: its own column names (unless the caller named others), three
+  // more header rows (names, short names, units), and unlinked spots with an empty TRACK_ID.
+  const bool trackmate = is_trackmate_csv_header(line);
+  const csv_track_columns defaults;
+  if (trackmate && cols.id == defaults.id && cols.time == defaults.time && cols.position == defaults.position) {
+    cols.id = "TRACK_ID";
+    cols.time = "POSITION_T";
+    cols.position = {"POSITION_X", "POSITION_Y"};
+  }
+  std::size_t trackmate_header_rows = trackmate ? 3 : 0;
   const auto header = split_csv_line(line);
   auto column = [&](const std::string& name) {
     for (std::size_t i = 0; i < header.size(); ++i)
@@ -84,7 +96,19 @@ analysis::track_set read_tracks_csv(std::istream& in, const std::string& path, c
       if (!std::isfinite(v)) throw config_error(where + ": column '" + header[c] + "': " + s + " (NaN or infinite)");
       return v;
     };
+    if (trackmate_header_rows > 0) {  // TrackMate's extra header rows have text where numbers go
+      --trackmate_header_rows;
+      double probe = 0;
+      const std::string& tf = f[t_col];
+      const auto r = std::from_chars(tf.data(), tf.data() + tf.size(), probe);
+      if (tf.empty() || r.ec != std::errc() || r.ptr != tf.data() + tf.size()) continue;
+      trackmate_header_rows = 0;
+    }
     const std::string& id = f[id_col];
+    if (id.empty() && trackmate) {  // a spot TrackMate linked to no track
+      ++rep.unlinked_spots_dropped;
+      continue;
+    }
     if (id.empty()) throw config_error(where + ": column '" + header[id_col] + "': empty track id");
     const double t = number(t_col) * cols.time_scale;
     analysis::point r{}, pol{};

@@ -2,7 +2,7 @@
 # third-party package unavailable (as {fmt}'s test/add-subdirectory-test).
 cmake_minimum_required(VERSION 3.20)
 project(cellpotts_add_subdirectory_test LANGUAGES CXX)
-foreach(p xtensor xtl spdlog fmt tomlplusplus PNG ZLIB Eigen3 Boost Catch2 benchmark GTest PkgConfig)
+foreach(p xtensor xtl spdlog fmt tomlplusplus pugixml PNG ZLIB Eigen3 Boost Catch2 benchmark GTest PkgConfig)
   set(CMAKE_DISABLE_FIND_PACKAGE_${p} ON)
 endforeach()
 add_subdirectory(${CELLPOTTS_SOURCE_DIR} cellpotts)

@@ -5,7 +5,7 @@
 #              and a core-only consumer against the full installation with every package disabled.
 # Arguments: MODE, BUILD_DIR (the cellpotts build), PROJECT_DIR (cellpotts source), SOURCE_DIR (the
 # consumer), WORK_DIR (scratch).
-set(third_party xtensor xtl spdlog fmt tomlplusplus PNG ZLIB Eigen3 Boost Catch2 benchmark GTest PkgConfig Threads)
+set(third_party xtensor xtl spdlog fmt tomlplusplus pugixml PNG ZLIB Eigen3 Boost Catch2 benchmark GTest PkgConfig Threads)
 set(disabled)
 foreach(p IN LISTS third_party)
   list(APPEND disabled -DCMAKE_DISABLE_FIND_PACKAGE_${p}=ON)

@@ -1,6 +1,9 @@
 // Reading cell tracks from CSV (celltrackR's read.tracks.csv shape: one row per point,
 // an id column, a time column, two or three position columns, optional polarization
 // columns). Every problem is an io::config_error naming the file, the line and the column.
+// TrackMate's spots export is recognised by its header (TRACK_ID, POSITION_X/Y/T): its
+// columns become the defaults, its three extra header rows are skipped, and spots linked to
+// no track are dropped and counted.
 #pragma once
 
 #include <istream>
@@ -22,6 +25,7 @@ struct csv_track_columns {
 
 struct csv_read_report {
   std::size_t rows = 0, tracks = 0, one_point_tracks_dropped = 0;
+  std::size_t unlinked_spots_dropped = 0;  ///< TrackMate exports: spots in no track
 };
 
 [[nodiscard]] analysis::track_set read_tracks_csv(const std::string& path, const csv_track_columns& columns,

@@ -181,11 +181,9 @@ int run_command(const std::vector<std::string>& args) {
   }
 
   if (!opt.resume) {
-    const bool existed = fs::exists(out.dir);
     lock.emplace(out.dir);
     if (fs::exists(out.trajectory()) || fs::exists(out.trajectory_part()) || fs::exists(out.checkpoint()))
       throw io::config_error(out.dir.string() + ": already holds a run (use --resume, or another --out)");
-    if (!existed) spdlog::debug("created {}", out.dir.string());
   }
   if (const auto n = io::remove_stale_temporaries(out.dir)) spdlog::info("removed {} temporary file(s) left by a killed run", n);
   if (!opt.resume) io::write_file_atomically(out.config(), io::to_toml(cfg));

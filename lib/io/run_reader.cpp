@@ -1,5 +1,6 @@
 #include "cellpotts/io/run_reader.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <fstream>
 
@@ -10,8 +11,13 @@ namespace cellpotts::io {
 
 analysis::compartment_track read_run(const std::filesystem::path& dir, const run_reading& rr) {
   const auto path = dir / "trajectory.csv";
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw config_error(path.string() + ": cannot open (is " + dir.string() + " a finished cellpotts run?)");
+  return read_run_trajectory(in, path, dir.filename().string().empty() ? dir.string() : dir.filename().string(), rr);
+}
+
+analysis::compartment_track read_run_trajectory(std::istream& in, const std::filesystem::path& path, const std::string& id,
+                                                const run_reading& rr) {
   std::string line;
   if (!std::getline(in, line)) throw config_error(path.string() + ": empty file");
   const auto header = split_csv_line(line);
@@ -26,7 +32,7 @@ analysis::compartment_track read_run(const std::filesystem::path& dir, const run
     std::size_t x, y, z;
   };
   analysis::compartment_track c;
-  c.cell.id = dir.filename().string().empty() ? dir.string() : dir.filename().string();
+  c.cell.id = id;
   const std::size_t vn = col("V_nucleus"), vc = col("V_cytoplasm");
   std::vector<part> parts = {{&c.cell.r, col("x_cell"), col("y_cell"), col("z_cell")},
                              {&c.nucleus, col("x_nucleus"), col("y_nucleus"), col("z_nucleus")},
@@ -44,13 +50,14 @@ analysis::compartment_track read_run(const std::filesystem::path& dir, const run
       try {
         std::size_t used = 0;
         const double v = std::stod(f[i], &used);
-        if (used != f[i].size()) throw std::invalid_argument("");
+        if (used != f[i].size() || f[i].empty() || std::isspace(static_cast<unsigned char>(f[i][0]))) throw std::invalid_argument("");
         return v;
       } catch (const std::exception&) {
         throw config_error(where + ": column '" + header[i] + "': '" + f[i] + "' is not a number");
       }
     };
     const double t = number(mcs);
+    if (!std::isfinite(t)) throw config_error(where + ": column 'mcs': '" + f[mcs] + "' is not a finite time");
     if (t < rr.warmup) continue;
     if (!c.cell.t.empty() && t <= c.cell.t.back()) throw config_error(where + ": column 'mcs': not increasing");
     c.cell.t.push_back(t);
@@ -65,6 +72,8 @@ analysis::compartment_track read_run(const std::filesystem::path& dir, const run
     }
     c.v_nucleus.push_back(number(vn));
     c.v_cytoplasm.push_back(number(vc));
+    if (!(c.v_nucleus.back() >= 0) || !(c.v_cytoplasm.back() >= 0) || !std::isfinite(c.v_nucleus.back() + c.v_cytoplasm.back()))
+      throw config_error(where + ": a volume is negative or not finite");
   }
   if (c.cell.t.size() < 3)
     throw config_error(path.string() + ": fewer than 3 rows after the warm-up of " + std::to_string(rr.warmup) + " MCS");

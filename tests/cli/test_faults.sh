@@ -181,6 +181,12 @@ expect "--out \"\" is rejected (analyze)" 2 "--out: empty folder name" "$bin" an
 left=$(ls -d "$work"/e-* 2>/dev/null | wc -l)
 [[ $left -eq 0 ]] && ok "rejected configs leave no output folder" || bad "rejected configs left $left folders"
 
+# --- a run folder whose trajectory.csv has a non-finite time: rejected at its line ----------
+"$bin" --log-level error run --out "$work/nanrun" --mcs 300 "${small[@]}" >/dev/null 2>&1
+sed -i '5s/^[0-9]*,/nan,/' "$work/nanrun/trajectory.csv"
+expect "analyze: a run with a NaN time is rejected naming the line" 2 "trajectory.csv:5: column 'mcs': 'nan' is not a finite time" \
+  "$bin" analyze "$work/nanrun" --warmup 0 --bootstrap 0 --out "$work/e-nanrun"
+
 # --- numbers on the command line ----------------------------------------------------------------
 expect "batch --seeds range reaching 2^64 is rejected, not wrapped" 2 "--seeds" \
   "$bin" batch --preset R10-phi0.10-lambda200 --seeds 18446744073709551614-18446744073709551615 --out "$work/e-b1"

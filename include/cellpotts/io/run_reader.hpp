@@ -3,6 +3,8 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <istream>
+#include <string>
 
 #include "cellpotts/analysis/polarization.hpp"
 
@@ -16,6 +18,9 @@ struct run_reading {
 /// One run as a compartment track (times in MCS). config_error naming the file, line and
 /// column on a missing column, a NaN position after the warm-up, or too few rows.
 [[nodiscard]] analysis::compartment_track read_run(const std::filesystem::path& run_dir, const run_reading& r);
+/// The same from a trajectory.csv stream; `path` names it in errors, `id` names the track.
+[[nodiscard]] analysis::compartment_track read_run_trajectory(std::istream& in, const std::filesystem::path& path,
+                                                              const std::string& id, const run_reading& r);
 
 /// cell.radius from a run's config.toml (for --scale auto).
 [[nodiscard]] double run_radius(const std::filesystem::path& run_dir);

@@ -10,6 +10,11 @@
 
 namespace cellpotts::io {
 
+bool parse_double(std::string_view s, double& v) noexcept {
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  return !s.empty() && r.ec == std::errc() && r.ptr == s.data() + s.size();
+}
+
 std::vector<std::string> split_csv_line(const std::string& line) {
   std::vector<std::string> out;
   std::string field;
@@ -90,18 +95,14 @@ analysis::track_set read_tracks_csv(std::istream& in, const std::string& path, c
     auto number = [&](std::size_t c) {
       const std::string& s = f[c];
       double v = 0;
-      const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-      if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size())
-        throw config_error(where + ": column '" + header[c] + "': '" + s + "' is not a number");
+      if (!parse_double(s, v)) throw config_error(where + ": column '" + header[c] + "': '" + s + "' is not a number");
       if (!std::isfinite(v)) throw config_error(where + ": column '" + header[c] + "': " + s + " (NaN or infinite)");
       return v;
     };
     if (trackmate_header_rows > 0) {  // TrackMate's extra header rows have text where numbers go
       --trackmate_header_rows;
       double probe = 0;
-      const std::string& tf = f[t_col];
-      const auto r = std::from_chars(tf.data(), tf.data() + tf.size(), probe);
-      if (tf.empty() || r.ec != std::errc() || r.ptr != tf.data() + tf.size()) continue;
+      if (!parse_double(f[t_col], probe)) continue;
       trackmate_header_rows = 0;
     }
     const std::string& id = f[id_col];

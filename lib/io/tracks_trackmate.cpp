@@ -27,8 +27,7 @@ double number_attribute(const pugi::xml_node& n, const char* name, const std::st
   if (!a) throw config_error(where + ": <" + n.name() + "> has no " + name);
   const std::string_view s = a.value();
   double v = 0;
-  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size() || !std::isfinite(v))
+  if (!parse_double(s, v) || !std::isfinite(v))
     throw config_error(where + ": <" + n.name() + "> " + name + " = '" + std::string(s) + "' is not a finite number");
   return v;
 }

@@ -8,6 +8,7 @@
 
 #include <istream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "cellpotts/analysis/tracks.hpp"
@@ -33,6 +34,10 @@ struct csv_read_report {
 /// The same from a stream; `source` names it in errors (the fuzz harness reads memory).
 [[nodiscard]] analysis::track_set read_tracks_csv(std::istream& in, const std::string& source, const csv_track_columns& columns,
                                                   csv_read_report* report = nullptr);
+
+/// Reads all of `text` as one number (std::from_chars: no spaces, no trailing characters);
+/// false when it is not one. The value may be infinite or NaN: the caller decides.
+[[nodiscard]] bool parse_double(std::string_view text, double& value) noexcept;
 
 /// Splits one CSV line into fields (RFC 4180 quotes; "" inside quotes is a quote).
 [[nodiscard]] std::vector<std::string> split_csv_line(const std::string& line);

@@ -277,11 +277,14 @@ class lattice {
 
   /// Reference definition of the boundary weight (what the tracked set must equal): the
   /// number of copy directions from s that are not null (0 for a frozen s).
-  [[nodiscard]] int copy_weight(site_index s) const noexcept {
+  [[nodiscard]] int copy_weight(site_index s) const noexcept { return copy_weight(s, copy_offsets_); }
+  /// The same for any set of copy directions (linear offsets), tracked or not.
+  template <class Offsets>
+  [[nodiscard]] int copy_weight(site_index s, const Offsets& offsets) const noexcept {
     const Label l = labels_[s];
     if (info_[l].frozen) return 0;
     int w = 0;
-    for (std::int32_t d : copy_offsets_) {
+    for (std::int32_t d : offsets) {
       const Label n = labels_[static_cast<site_index>(static_cast<std::int64_t>(s) + d)];
       w += n != l && !info_[n].frozen;
     }

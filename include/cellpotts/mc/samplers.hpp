@@ -168,14 +168,7 @@ class auto_sampler {
   template <class Lattice>
   static double live_share(const Lattice& lat, const std::vector<std::int32_t>& copy_offsets) {
     std::uint64_t live = 0;
-    lat.for_each_site([&](site_index s) {
-      const auto l = lat[s];
-      if (lat.frozen(l)) return;
-      for (std::int32_t d : copy_offsets) {
-        const auto m = lat[static_cast<site_index>(static_cast<std::int64_t>(s) + d)];
-        live += m != l && !lat.frozen(m);
-      }
-    });
+    lat.for_each_site([&](site_index s) { live += static_cast<std::uint64_t>(lat.copy_weight(s, copy_offsets)); });
     return static_cast<double>(live) / (static_cast<double>(lat.site_count()) * static_cast<double>(copy_offsets.size()));
   }
 

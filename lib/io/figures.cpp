@@ -29,6 +29,10 @@ void write_plot_png(const std::filesystem::path& path, const plot_spec& spec) {
     ys.push_back(std::move(y));
   }
   if (!std::isfinite(xmin)) xmin = 0, xmax = 1, ymin = 0, ymax = 1;
+  // A log axis spanning less than a decade would show no tick label at all (PLplot labels
+  // powers of ten only): widen it to the surrounding powers of ten.
+  if (spec.log_x && xmax - xmin < 1) xmin = std::floor(xmin), xmax = std::ceil(xmax);
+  if (spec.log_y && ymax - ymin < 1) ymin = std::floor(ymin), ymax = std::ceil(ymax);
   if (xmax == xmin) xmax = xmin + 1;
   if (ymax == ymin) ymax = ymin + 1;
   const double px = 0.04 * (xmax - xmin), py = 0.06 * (ymax - ymin);

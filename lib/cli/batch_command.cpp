@@ -36,8 +36,7 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text) {
   std::string item;
   auto number = [](const std::string& s) {
     const auto v = parse_count("--seeds", s);
-    io::run_config probe;
-    io::set_count(probe, "seed", v, "--seeds");  // the range a config.toml can hold
+    io::check_count("seed", v, "--seeds");  // the range a config.toml can hold
     return v;
   };
   while (std::getline(ss, item, ',')) {
@@ -86,8 +85,7 @@ int batch_command(const std::vector<std::string>& args) {
     else if (a == "--jobs") jobs = static_cast<unsigned>(std::max<std::uint64_t>(1, parse_count(a, next())));
     else if (a == "--mcs") {
       mcs = next();
-      io::run_config probe;
-      io::set_count(probe, "mcs", parse_count(a, mcs), "--mcs");
+      io::check_count("mcs", parse_count(a, mcs), "--mcs");
     }
     else if (a == "--set") sets.push_back(next());
     else if (a == "--out") out = next();

@@ -57,7 +57,7 @@ class reader {
   }
   std::string get_string() {
     const auto n = get<std::uint64_t>();
-    if (n > data_.size() - pos_) throw io_error(path_.string() + ": checkpoint is truncated");
+    need(n);
     std::string s(data_.substr(pos_, n));
     pos_ += n;
     return s;

@@ -360,13 +360,21 @@ double available_memory_bytes() {
 
 run_config default_config() { return run_config{}; }
 
-void set_count(run_config& c, std::string_view key, std::uint64_t v, std::string_view source) {
+namespace {
+const key_spec& checked_count(std::string_view key, std::uint64_t v, std::string_view source) {
   const key_spec* k = find_key(key);
-  if (!k || k->type != kind::integer) throw std::logic_error("set_count: no integer key " + std::string(key));
+  if (!k || k->type != kind::integer) throw std::logic_error("check_count: no integer key " + std::string(key));
   if (static_cast<double>(v) > k->hi || static_cast<double>(v) < k->lo)
     throw config_error(std::string(source) + ": " + std::to_string(v) + ": out of range for '" + k->key + "' (allowed: " +
                        allowed(*k) + ")");
-  k->set(c, value(static_cast<std::int64_t>(v)));
+  return *k;
+}
+}  // namespace
+
+void check_count(std::string_view key, std::uint64_t v, std::string_view source) { (void)checked_count(key, v, source); }
+
+void set_count(run_config& c, std::string_view key, std::uint64_t v, std::string_view source) {
+  checked_count(key, v, source).set(c, value(static_cast<std::int64_t>(v)));
 }
 
 std::vector<std::string> preset_names() {

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 namespace cellpotts::io {
 
@@ -51,38 +52,30 @@ void commit_file(const std::filesystem::path& from, const std::filesystem::path&
   fsync_path(dir, true);
 }
 
+void write_all(int fd, std::string_view data, const std::filesystem::path& path) {
+  while (!data.empty()) {
+    const ssize_t n = ::write(fd, data.data(), data.size());
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) throw io_error(path.string() + ": write failed: " + errno_text());
+    data.remove_prefix(static_cast<std::size_t>(n));
+  }
+}
+
 void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
   const std::filesystem::path tmp = temporary_path_for(path);
-  auto fail = [&](const std::string& why) {
+  int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw io_error(tmp.string() + ": cannot create file: " + errno_text());
+  try {
+    write_all(fd, content, tmp);
+    if (::fsync(fd) != 0) throw io_error(tmp.string() + ": fsync failed: " + errno_text());
+    const int closed = ::close(std::exchange(fd, -1));
+    if (closed != 0) throw io_error(tmp.string() + ": close failed: " + errno_text());
+    commit_file(tmp, path);
+  } catch (...) {
+    if (fd >= 0) ::close(fd);
     std::error_code ec;
     std::filesystem::remove(tmp, ec);
-    throw io_error(path.string() + ": " + why);
-  };
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw io_error(tmp.string() + ": cannot create file: " + errno_text());
-  const char* p = content.data();
-  std::size_t left = content.size();
-  while (left > 0) {
-    const ssize_t n = ::write(fd, p, left);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const std::string why = errno_text();
-      ::close(fd);
-      fail("write failed: " + why);
-    }
-    p += n;
-    left -= static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0) {
-    const std::string why = errno_text();
-    ::close(fd);
-    fail("fsync failed: " + why);
-  }
-  if (::close(fd) != 0) fail("close failed: " + errno_text());
-  try {
-    commit_file(tmp, path);
-  } catch (const io_error& e) {
-    fail(e.what());
+    throw;
   }
 }
 

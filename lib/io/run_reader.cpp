@@ -1,6 +1,5 @@
 #include "cellpotts/io/run_reader.hpp"
 
-#include <cctype>
 #include <cmath>
 #include <fstream>
 
@@ -46,15 +45,10 @@ analysis::compartment_track read_run_trajectory(std::istream& in, const std::fil
     const auto f = split_csv_line(line);
     const std::string where = path.string() + ":" + std::to_string(line_no);
     if (f.size() != header.size()) throw config_error(where + ": " + std::to_string(f.size()) + " fields, expected " + std::to_string(header.size()));
-    auto number = [&](std::size_t i) {
-      try {
-        std::size_t used = 0;
-        const double v = std::stod(f[i], &used);
-        if (used != f[i].size() || f[i].empty() || std::isspace(static_cast<unsigned char>(f[i][0]))) throw std::invalid_argument("");
-        return v;
-      } catch (const std::exception&) {
-        throw config_error(where + ": column '" + header[i] + "': '" + f[i] + "' is not a number");
-      }
+    auto number = [&](std::size_t i) {  // "nan" is allowed: an empty compartment
+      double v = 0;
+      if (!parse_double(f[i], v)) throw config_error(where + ": column '" + header[i] + "': '" + f[i] + "' is not a number");
+      return v;
     };
     const double t = number(mcs);
     if (!std::isfinite(t)) throw config_error(where + ": column 'mcs': '" + f[mcs] + "' is not a finite time");

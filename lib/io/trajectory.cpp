@@ -73,13 +73,7 @@ void trajectory_file::write(std::string_view text) {
 }
 
 void trajectory_file::drain() {
-  std::size_t done = 0;
-  while (done < pending_.size()) {
-    const ssize_t n = ::write(fd_, pending_.data() + done, pending_.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) throw io_error(path_.string() + ": write failed: " + std::strerror(errno));
-    done += static_cast<std::size_t>(n);
-  }
+  write_all(fd_, pending_, path_);
   pending_.clear();
 }
 

@@ -51,6 +51,8 @@ void apply_override(run_config& c, std::string_view assignment);
 /// Sets an integer key from a command-line flag, checked against the key's range exactly as
 /// a config file's value is (so that config.toml can always hold it); `source` names the flag.
 void set_count(run_config& c, std::string_view key, std::uint64_t v, std::string_view source);
+/// The same check without setting anything (values passed on to child runs).
+void check_count(std::string_view key, std::uint64_t v, std::string_view source);
 /// Checks relations between keys that no single key can (lattice large enough for the cell,
 /// and small enough for this machine's available memory).
 void validate(const run_config& c);

@@ -26,6 +26,10 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
 template <class Producer>
 void produce_file_atomically(const std::filesystem::path& path, Producer&& producer);
 
+/// Writes all of `data` to the open file `fd` (retrying short writes and EINTR); io_error
+/// naming `path` otherwise.
+void write_all(int fd, std::string_view data, const std::filesystem::path& path);
+
 /// fsync of an existing file, then rename to `to` and fsync of the folder. io_error otherwise.
 void commit_file(const std::filesystem::path& from, const std::filesystem::path& to);
 

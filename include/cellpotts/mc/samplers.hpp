@@ -148,8 +148,7 @@ class auto_sampler {
     if (++since_review_ < review_every) return false;
     since_review_ = 0;
     const double share = uniform_ ? live_share(lat, copy_offsets)  // a scan: no boundary set kept
-                                  : static_cast<double>(lat.boundary_sites().total_weight()) /
-                                        (static_cast<double>(lat.site_count()) * static_cast<double>(copy_offsets.size()));
+                                  : share_of(lat.boundary_sites().total_weight(), lat, copy_offsets);
     const bool uniform = uniform_ ? share > 0.9 * dense_share : share > 1.1 * dense_share;
     const bool changed = uniform != uniform_;
     uniform_ = uniform;
@@ -169,6 +168,11 @@ class auto_sampler {
   static double live_share(const Lattice& lat, const std::vector<std::int32_t>& copy_offsets) {
     std::uint64_t live = 0;
     lat.for_each_site([&](site_index s) { live += static_cast<std::uint64_t>(lat.copy_weight(s, copy_offsets)); });
+    return share_of(live, lat, copy_offsets);
+  }
+  /// `live` non-null pairs as a share of all K·N (site, direction) pairs.
+  template <class Lattice>
+  static double share_of(std::uint64_t live, const Lattice& lat, const std::vector<std::int32_t>& copy_offsets) {
     return static_cast<double>(live) / (static_cast<double>(lat.site_count()) * static_cast<double>(copy_offsets.size()));
   }
 

@@ -13,7 +13,9 @@ add_library(cellpotts
   analysis/furth.cpp
   analysis/msd.cpp
   analysis/pipeline.cpp
+  analysis/population.cpp
   analysis/polarization.cpp
+  analysis/statistics.cpp
   analysis/synthetic.cpp
   analysis/theory.cpp
   analysis/tracks.cpp

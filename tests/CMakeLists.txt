@@ -18,6 +18,7 @@ add_executable(cellpotts_tests
   analysis/test_furth.cpp
   analysis/test_synthetic.cpp
   analysis/test_polarization.cpp
+  analysis/test_population.cpp
   io/test_checkpoint.cpp
   io/test_trackmate.cpp)
 cellpotts_configure_target(cellpotts_tests)

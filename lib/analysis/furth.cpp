@@ -1,4 +1,5 @@
 #include "cellpotts/analysis/furth.hpp"
+#include "cellpotts/analysis/statistics.hpp"
 
 #include <Eigen/Dense>
 
@@ -311,13 +312,8 @@ bootstrap_result bootstrap_modified(const std::vector<track_sums>& per_track, ms
   auto quantiles = [&](std::vector<double>& v) {
     if (v.empty()) return interval{NAN, NAN};
     std::sort(v.begin(), v.end());
-    auto q = [&](double f) {
-      const double x = f * static_cast<double>(v.size() - 1);
-      const auto i = static_cast<std::size_t>(x);
-      return i + 1 < v.size() ? v[i] + (x - static_cast<double>(i)) * (v[i + 1] - v[i]) : v.back();
-    };
     const double a = (1 - confidence) / 2;
-    return interval{q(a), q(1 - a)};
+    return interval{quantile_of_sorted(v, a), quantile_of_sorted(v, 1 - a)};
   };
   out.D = quantiles(d);
   out.P = quantiles(p);

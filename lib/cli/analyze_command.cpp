@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cellpotts/analysis/pipeline.hpp"
+#include "cellpotts/analysis/population.hpp"
 #include "cellpotts/io/analysis_output.hpp"
 #include "cellpotts/io/config.hpp"
 #include "cellpotts/io/files.hpp"
@@ -42,6 +43,11 @@ options:
   --confidence C         (0.95)     --seed S   (1)
   --threshold X          |Pi| below X has no direction (1e-9)
   --one-point drop|error what to do with one-point tracks in a CSV (drop, reported)
+per-cell fits (per_cell_fits.csv, population.csv, figures/per_cell_*.png):
+  --no-per-cell          skip them
+  --per-cell-min-points N   tracks with fewer points are counted, not fitted (50)
+  --per-cell-window K    fit each track on [0, min(K·P_pooled, a quarter of it)] (4)
+  --per-cell-include-flagged   fits with identifiability flags enter the distributions too
 Runs are the tracks: several runs of one parameter set give the bootstrap its samples.
 )";
 
@@ -66,6 +72,8 @@ int analyze_command(const std::vector<std::string>& args) {
   double warmup = 1000;
   double interval = 0;  // 0: inferred from the time steps
   analysis::pipeline_options o;
+  bool per_cell = true;
+  analysis::per_track_options cell_options;
   std::vector<std::pair<std::string, std::string>> settings;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
@@ -95,6 +103,14 @@ int analyze_command(const std::vector<std::string>& args) {
       if (!(interval > 0)) throw io::config_error("--interval: must be > 0");
     }
     else if (a == "--threshold") o.polarization_threshold = parse_number(a, next());
+    else if (a == "--no-per-cell") per_cell = false;
+    else if (a == "--per-cell-min-points") cell_options.min_points = parse_count_at_most(a, next(), 100000000);
+    else if (a == "--per-cell-window") {
+      cell_options.window_persistences = parse_number(a, next());
+      if (!(cell_options.window_persistences > 0 && cell_options.window_persistences <= 1e6))
+        throw io::config_error("--per-cell-window: must be in (0, 1e6] persistence times");
+    }
+    else if (a == "--per-cell-include-flagged") cell_options.include_flagged = true;
     else if (a == "--one-point") {
       const std::string v = next();
       if (v != "drop" && v != "error") throw io::config_error("--one-point: '" + v + "' (allowed: drop, error)");
@@ -185,6 +201,18 @@ int analyze_command(const std::vector<std::string>& args) {
   const io::folder_lock lock(*out);  // one writer per output folder
   io::remove_stale_temporaries(*out);
   io::write_analysis(*out, result, s);
+  if (per_cell) {
+    cell_options.weighting = o.weighting;
+    cell_options.tolerance = o.msd.tolerance;
+    cell_options.method = o.msd.method;
+    const auto population = analysis::fit_per_track(result.data, cell_options);
+    io::write_population(*out, population, s, &result.modified);
+    const auto& d = population.of(analysis::cell_parameter::D);
+    spdlog::info("per-cell fits: {} of {} tracks usable ({} flagged, {} not converged, {} too short); median D = {:.4g}, "
+                 "median S = {:.4g}",
+                 d.n, population.cells.size(), population.flagged, population.not_converged, population.too_short, d.median,
+                 population.of(analysis::cell_parameter::S).median);
+  }
   const auto& m = result.modified;
   spdlog::info("modified Fürth: D = {:.6g}, P = {:.6g}, S = {:.6g} (D_2d = {:.6g}); dtau_opt = {:.4g}, dt_opt = {:.4g}",
                m.D, m.P, m.S, m.diffusion_2d(), result.tau_opt, result.dt_opt);

@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <sstream>
 
 #include "cellpotts/analysis/theory.hpp"
 #include "cellpotts/io/figures.hpp"
+#include "cellpotts/io/config.hpp"
 #include "cellpotts/io/files.hpp"
+#include "cellpotts/io/tracks_csv.hpp"
 #include "cellpotts/version.hpp"
 
 namespace cellpotts::io {
@@ -249,6 +252,154 @@ void write_analysis(const std::filesystem::path& dir, const analysis::pipeline_r
     }
     write_plot_png(dir / "figures" / "speed_polarization.png", sc);
   }
+}
+
+namespace {
+
+constexpr const char* per_cell_header = "id,points,duration,status,D,P,S,se_D,se_P,se_S,D_2d,tau_opt,dt_opt,rss,fit_points,flags";
+
+// RFC 4180 field: quoted, inner quotes doubled (split_csv_line reads it back).
+std::string csv_quoted(const std::string& v) {
+  std::string out = "\"";
+  for (char c : v) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+// A histogram as a step line: 2 points per bin edge. Log-spaced bins when `log` (positive values).
+plot_series histogram_series(std::vector<double> v, bool log, const std::string& label) {
+  plot_series h{label, {}, {}, plot_series::style::line, 9};
+  if (v.empty()) return h;
+  std::sort(v.begin(), v.end());
+  double lo = v.front(), hi = v.back();
+  if (log) lo = std::log10(lo), hi = std::log10(hi);
+  if (!(hi > lo)) lo -= 0.5, hi += 0.5;
+  const int bins = std::clamp(static_cast<int>(std::ceil(std::sqrt(static_cast<double>(v.size())))), 5, 40);
+  std::vector<double> count(static_cast<std::size_t>(bins), 0.0);
+  for (double x : v) {
+    const double u = ((log ? std::log10(x) : x) - lo) / (hi - lo);
+    count[static_cast<std::size_t>(std::clamp(static_cast<int>(u * bins), 0, bins - 1))] += 1;
+  }
+  auto edge = [&](int b) {
+    const double e = lo + (hi - lo) * b / bins;
+    return log ? std::pow(10.0, e) : e;
+  };
+  h.x.push_back(edge(0)), h.y.push_back(0);
+  for (int b = 0; b < bins; ++b) {
+    h.x.push_back(edge(b)), h.y.push_back(count[static_cast<std::size_t>(b)]);
+    h.x.push_back(edge(b + 1)), h.y.push_back(count[static_cast<std::size_t>(b)]);
+  }
+  h.x.push_back(edge(bins)), h.y.push_back(0);
+  return h;
+}
+
+}  // namespace
+
+void write_population(const std::filesystem::path& dir, const analysis::population_result& p, const analysis_settings& s,
+                      const analysis::modified_fit* pooled) {
+  using analysis::cell_parameter;
+  {
+    std::string t = std::string(per_cell_header) + "\n";
+    for (const auto& c : p.cells) {
+      const bool has = c.status == analysis::per_track_status::fitted || c.status == analysis::per_track_status::flagged;
+      const auto& f = c.fit;
+      std::string flags;
+      for (const auto& fl : f.flags) flags += (flags.empty() ? "" : "; ") + fl;
+      t += csv_quoted(c.id) + "," + std::to_string(c.points) + "," + num(c.duration) + "," + analysis::to_string(c.status) + ",";
+      if (has)
+        t += num(f.D) + "," + num(f.P) + "," + num(f.S) + "," + num(f.se_D) + "," + num(f.se_P) + "," + num(f.se_S) + "," +
+             num(f.diffusion_2d()) + "," + num(c.tau_opt) + "," + num(c.dt_opt) + "," + num(f.rss) + "," + std::to_string(f.points);
+      else
+        t += "nan,nan,nan,nan,nan,nan,nan,nan,nan,nan,0";
+      t += "," + csv_quoted(flags) + "\n";
+    }
+    write_file_atomically(dir / "per_cell_fits.csv", t);
+  }
+  {
+    std::string t = "parameter,n,mean,sd,min,q05,q25,median,q75,q95,max,log_mean,log_sd\n";
+    for (auto q : analysis::all_cell_parameters) {
+      const auto& d = p.of(q);
+      t += std::string(analysis::to_string(q)) + "," + std::to_string(d.n) + "," + num(d.mean) + "," + num(d.sd) + "," +
+           num(d.min) + "," + num(d.q05) + "," + num(d.q25) + "," + num(d.median) + "," + num(d.q75) + "," + num(d.q95) + "," +
+           num(d.max) + "," + num(d.log_mean) + "," + num(d.log_sd) + "\n";
+    }
+    t += "# tracks " + std::to_string(p.cells.size()) + ", fitted " + std::to_string(p.fitted) + ", flagged " +
+         std::to_string(p.flagged) + (p.include_flagged ? " (included)" : " (excluded)") + ", not converged " +
+         std::to_string(p.not_converged) + ", too short " + std::to_string(p.too_short) + ", window reference P " +
+         num(p.reference_persistence) + "\n";
+    write_file_atomically(dir / "population.csv", t);
+  }
+  struct panel {
+    cell_parameter q;
+    bool log;
+    std::string axis;
+    double pooled_value;
+  };
+  const std::string lu = s.length_unit, tu = s.time_unit;
+  const std::vector<panel> panels{
+      {cell_parameter::D, true, "D (" + lu + "#u2#d/" + tu + ", Eq. 3)", pooled ? pooled->D : NAN},
+      {cell_parameter::P, true, "P (" + tu + ")", pooled ? pooled->P : NAN},
+      {cell_parameter::S, false, "S", pooled ? pooled->S : NAN},
+      {cell_parameter::tau_opt, false, "dtau#dopt (units of P)", NAN}};
+  for (const auto& [q, log, axis, pooled_value] : panels) {
+    const auto v = p.values(q);
+    if (v.empty()) continue;
+    const auto& d = p.of(q);
+    plot_spec fig{"Per-cell " + std::string(analysis::to_string(q)) + ": " + std::to_string(v.size()) + " cells", axis,
+                  "cells", log, false, {histogram_series(v, log, "per-cell fits")}, {{d.median, "median"}}, 900, 650};
+    if (std::isfinite(pooled_value)) fig.vertical_lines.push_back({pooled_value, "pooled fit"});
+    write_plot_png(dir / "figures" / ("per_cell_" + std::string(analysis::to_string(q)) + ".png"), fig);
+  }
+}
+
+analysis::population_result read_per_cell_fits(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw config_error(file.string() + ": cannot be read (run `cellpotts analyze` on the data set first)");
+  std::string line;
+  if (!std::getline(in, line) || line != per_cell_header)
+    throw config_error(file.string() + ":1: not a per_cell_fits.csv header (expected '" + per_cell_header + "')");
+  analysis::population_result p;
+  std::size_t n = 1;
+  const auto header = split_csv_line(per_cell_header);
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.empty()) continue;
+    const std::string where = file.string() + ":" + std::to_string(n);
+    const auto f = split_csv_line(line);
+    if (f.size() != header.size())
+      throw config_error(where + ": " + std::to_string(f.size()) + " fields, the header has " + std::to_string(header.size()));
+    analysis::per_track_fit c;
+    c.id = f[0];
+    auto number = [&](std::size_t i) {
+      double v;
+      if (f[i] == "nan") return static_cast<double>(NAN);
+      if (!parse_double(f[i], v)) throw config_error(where + ": column '" + header[i] + "': '" + f[i] + "' is not a number");
+      return v;
+    };
+    const double points = number(1);
+    if (!(points >= 0 && points < 1e15 && points == std::floor(points)))
+      throw config_error(where + ": column 'points': '" + f[1] + "' is not a count");
+    c.points = static_cast<std::size_t>(points);
+    c.duration = number(2);
+    bool known = false;
+    for (auto st : {analysis::per_track_status::fitted, analysis::per_track_status::flagged,
+                    analysis::per_track_status::not_converged, analysis::per_track_status::too_short})
+      if (f[3] == analysis::to_string(st)) c.status = st, known = true;
+    if (!known) throw config_error(where + ": column 'status': '" + f[3] + "' (allowed: fitted, flagged, not-converged, too-short)");
+    c.fit.D = number(4), c.fit.P = number(5), c.fit.S = number(6);
+    c.fit.se_D = number(7), c.fit.se_P = number(8), c.fit.se_S = number(9);
+    c.tau_opt = number(11), c.dt_opt = number(12), c.fit.rss = number(13);
+    c.fit.converged = c.usable(true);
+    if (c.status == analysis::per_track_status::flagged) c.fit.flags.push_back(f[15]);
+    p.cells.push_back(c);
+    switch (c.status) {
+      case analysis::per_track_status::fitted: ++p.fitted; break;
+      case analysis::per_track_status::flagged: ++p.flagged; break;
+      case analysis::per_track_status::not_converged: ++p.not_converged; break;
+      case analysis::per_track_status::too_short: ++p.too_short; break;
+    }
+  }
+  for (auto q : analysis::all_cell_parameters) p.summary[static_cast<std::size_t>(q)] = analysis::summarize(p.values(q));
+  return p;
 }
 
 }  // namespace cellpotts::io

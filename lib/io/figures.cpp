@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <limits>
 
 #include "cellpotts/io/files.hpp"
@@ -36,7 +39,13 @@ void write_plot_png(const std::filesystem::path& path, const plot_spec& spec) {
   if (xmax == xmin) xmax = xmin + 1;
   if (ymax == ymin) ymax = ymin + 1;
   const double px = 0.04 * (xmax - xmin), py = 0.06 * (ymax - ymin);
+  // PLplot aborts the process when it cannot open its file: make the folder and check first.
+  std::error_code ec;
+  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
+  if (ec) throw io_error(path.parent_path().string() + ": cannot create the folder (" + ec.message() + ")");
   produce_file_atomically(path, [&](const std::filesystem::path& tmp) {
+    if (std::FILE* probe = std::fopen(tmp.c_str(), "wb")) std::fclose(probe);
+    else throw io_error(tmp.string() + ": cannot create the file (" + std::strerror(errno) + ")");
     plsdev("pngcairo");
     plsfnam(tmp.c_str());
     plspage(0, 0, spec.width, spec.height, 0, 0);

@@ -23,6 +23,31 @@ grep -q '"bootstrap": {"over": "whole tracks"' "$work/t/summary.json" && ok "boo
 "$bin" --log-level warn analyze --tracks "$data/tracks/BT549.csv" --time t_min --pos x_um,y_um --bootstrap 20 --out "$work/bt" \
   && ok "BT549 (named columns) completes" || bad "BT549"
 
+# --- per-cell fits and population tests (docs/analysis.md §12) ---------------------------------
+[[ $(wc -l < "$work/bt/per_cell_fits.csv") -eq 351 ]] && ok "per_cell_fits.csv: one row per BT549 track" || bad "per_cell_fits rows"
+for f in population.csv figures/per_cell_D.png figures/per_cell_P.png figures/per_cell_S.png figures/per_cell_tau_opt.png; do
+  [[ -s "$work/bt/$f" ]] && ok "per-cell output $f" || bad "per-cell output $f"
+done
+grep -q '^D,2[0-9][0-9],' "$work/bt/population.csv" && grep -q '^# tracks 350, fitted' "$work/bt/population.csv" \
+  && ok "population.csv: D over the clean fits, counts recorded" || bad "population.csv content"
+"$bin" --log-level warn analyze --tracks "$data/tracks/TCells.csv" --bootstrap 0 --no-per-cell --out "$work/nopc" \
+  && [[ ! -e "$work/nopc/per_cell_fits.csv" ]] && ok "--no-per-cell" || bad "--no-per-cell"
+"$bin" --log-level warn analyze --tracks "$data/tracks/TCells.csv" --time-scale 0.0166666666666666667 --bootstrap 0 \
+  --per-cell-min-points 20 --out "$work/tc20" || bad "TCells per-cell"
+"$bin" --log-level warn analyze --tracks "$data/tracks/BCells.csv" --time-scale 0.0166666666666666667 --bootstrap 0 \
+  --per-cell-min-points 20 --out "$work/bc20" || bad "BCells per-cell"
+"$bin" --log-level warn compare "$work/tc20" "$work/bc20" "$work/bt" --out "$work/pcmp" --permutations 2000 2>/dev/null \
+  && [[ $(wc -l < "$work/pcmp/population_tests.csv") -eq 16 ]] && [[ -s "$work/pcmp/figures/per_cell_sets_D.png" ]] \
+  && ok "compare: permutation tests for 3 pairs x 5 parameters, per-cell figures" || bad "compare populations"
+p=$(awk -F, '$2=="bt" && $3=="D" {print $10; exit}' "$work/pcmp/population_tests.csv")
+awk -v p="$p" 'BEGIN{exit !(p != "" && p < 0.01)}' && ok "BT549 cells differ from B cells in D (p = $p)" || bad "population test p = '$p'"
+cp -r "$work/tc20" "$work/tcbad"
+sed -i '3s/,fitted,/,fited,/; 3s/,flagged,/,fited,/; 3s/,too-short,/,fited,/' "$work/tcbad/per_cell_fits.csv"
+out=$("$bin" compare "$work/tcbad" "$work/bc20" --out "$work/pcmp2" 2>&1); [[ $? -eq 2 && "$out" == *"per_cell_fits.csv:3: column 'status'"* ]] \
+  && ok "compare: a malformed per_cell_fits.csv is named with its line" || bad "compare bad per-cell file: $out"
+out=$("$bin" compare "$work/tc20" "$work/bc20" --out "$work/pcmp3" --statistic median 2>&1); [[ $? -eq 2 && "$out" == *"--statistic"* ]] \
+  && ok "compare: an unknown statistic is rejected" || bad "compare statistic: $out"
+
 # --- TrackMate: the TCells tracks written as a TrackMate XML model file and a spots CSV export
 python3 - "$data/tracks/TCells.csv" "$work" <<'PY'
 import csv, sys

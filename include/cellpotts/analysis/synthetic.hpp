@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "cellpotts/analysis/tracks.hpp"
 
@@ -25,5 +26,8 @@ struct aou_parameters {
 
 /// `tracks` independent tracks; track i uses stream i of `seed`. Polarization = ê.
 [[nodiscard]] track_set generate_aou(const aou_parameters& p, std::size_t tracks, std::uint64_t seed);
+/// A heterogeneous population: cell i has parameters cells[i] (one dt for all) and uses
+/// stream i of `seed`, so a population of equal cells is generate_aou's output exactly.
+[[nodiscard]] track_set generate_aou_population(const std::vector<aou_parameters>& cells, std::uint64_t seed);
 
 }  // namespace cellpotts::analysis

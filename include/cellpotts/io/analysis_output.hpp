@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cellpotts/analysis/pipeline.hpp"
+#include "cellpotts/analysis/population.hpp"
 
 namespace cellpotts::io {
 
@@ -20,5 +21,17 @@ struct analysis_settings {
 /// summary.json and
 /// figures/*.png into `dir` (created). Every file through a temporary file and a rename.
 void write_analysis(const std::filesystem::path& dir, const analysis::pipeline_result& r, const analysis_settings& s);
+
+/// Per-cell fits and their population distribution (docs/analysis.md §12): per_cell_fits.csv
+/// (one row per track: status, D, P, S, naive SEs, Δτ_opt, Δt_opt, flags), population.csv (the
+/// summary of each parameter over the usable cells, and the counts) and
+/// figures/per_cell_{D,P,S,tau_opt}.png (histograms with the median and, when given, the
+/// pooled fit's value marked).
+void write_population(const std::filesystem::path& dir, const analysis::population_result& p, const analysis_settings& s,
+                      const analysis::modified_fit* pooled = nullptr);
+
+/// Reads a per_cell_fits.csv back (for `cellpotts compare`): config_error naming the file and
+/// line on a malformed row. Distributions are recomputed from the rows.
+[[nodiscard]] analysis::population_result read_per_cell_fits(const std::filesystem::path& file);
 
 }  // namespace cellpotts::io

@@ -47,3 +47,39 @@ add_executable(cellpotts_cli cli/main.cpp cli/run_command.cpp cli/analyze_comman
 set_target_properties(cellpotts_cli PROPERTIES OUTPUT_NAME cellpotts RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 cellpotts_configure_target(cellpotts_cli)
 target_link_libraries(cellpotts_cli PRIVATE cellpotts::cellpotts)
+
+# The Python module `cellpotts` (lib/python, pybind11): on when pybind11 and Python's
+# development files are found. Debian's numpy and pytest belong to /usr/bin/python3, so that
+# interpreter is preferred over one earlier in PATH (pyenv, conda); -DPython3_EXECUTABLE=...
+# chooses another.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 CONFIG QUIET)
+if(Python3_FOUND AND pybind11_FOUND)
+  set(_cellpotts_python_default ON)
+else()
+  set(_cellpotts_python_default OFF)
+endif()
+option(CELLPOTTS_WITH_PYTHON "Build the Python module cellpotts (needs pybind11-dev and python3-dev)" ${_cellpotts_python_default})
+if(CELLPOTTS_WITH_PYTHON)
+  if(NOT (Python3_FOUND AND pybind11_FOUND))
+    message(FATAL_ERROR "CELLPOTTS_WITH_PYTHON is on but pybind11 or Python's development files were not found "
+                        "(apt-get install pybind11-dev python3-dev)")
+  endif()
+  set(CELLPOTTS_PYTHON_DIR ${PROJECT_BINARY_DIR}/python CACHE INTERNAL "the importable cellpotts package of this build")
+  set(CELLPOTTS_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "the interpreter the module is built for")
+  pybind11_add_module(cellpotts_python NO_EXTRAS python/module.cpp)  # no LTO: a minute of link time for nothing measurable
+  set_target_properties(cellpotts_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${CELLPOTTS_PYTHON_DIR}/cellpotts)
+  target_link_libraries(cellpotts_python PRIVATE cellpotts::cellpotts)
+  configure_file(python/cellpotts/__init__.py ${CELLPOTTS_PYTHON_DIR}/cellpotts/__init__.py COPYONLY)
+  set(CELLPOTTS_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
+      CACHE STRING "Where `cmake --install` puts the Python package (relative to the prefix)")
+  if(CELLPOTTS_INSTALL)
+    install(DIRECTORY ${CELLPOTTS_PYTHON_DIR}/cellpotts DESTINATION ${CELLPOTTS_PYTHON_INSTALL_DIR} COMPONENT python
+            PATTERN "__pycache__" EXCLUDE)
+  endif()
+  message(STATUS "cellpotts: Python module for ${Python3_EXECUTABLE} (${Python3_VERSION}) in ${CELLPOTTS_PYTHON_DIR}")
+endif()

@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libboost-dev libboost-math-dev catch2 libspdlog-dev libfmt-dev
   libxtensor-dev libtomlplusplus-dev libbenchmark-dev libpng-dev zlib1g-dev
   libplplot-dev plplot-driver-cairo libfftw3-dev libpugixml-dev
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
 )
 
 missing=()

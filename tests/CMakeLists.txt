@@ -68,3 +68,14 @@ set_tests_properties(cli_faults PROPERTIES TIMEOUT 900)
 if(CELLPOTTS_SANITIZE)
   set_tests_properties(cli_run cli_analyze cli_faults PROPERTIES ENVIRONMENT "CELLPOTTS_SANITIZED=1")
 endif()
+
+# The Python module (lib/python) against the C++ API, with Debian's pytest.
+if(TARGET cellpotts_python)
+  add_executable(cellpotts_python_reference python/reference.cpp)
+  cellpotts_configure_target(cellpotts_python_reference)
+  target_link_libraries(cellpotts_python_reference PRIVATE cellpotts::cellpotts)
+  add_test(NAME python_module
+    COMMAND ${CELLPOTTS_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_module PROPERTIES TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${CELLPOTTS_PYTHON_DIR};CELLPOTTS_REFERENCE=$<TARGET_FILE:cellpotts_python_reference>;CELLPOTTS_TEST_DATA=${CELLPOTTS_TEST_DATA};MPLBACKEND=Agg")
+endif()

@@ -345,7 +345,7 @@ void write_population(const std::filesystem::path& dir, const analysis::populati
     if (v.empty()) continue;
     const auto& d = p.of(q);
     plot_spec fig{"Per-cell " + std::string(analysis::to_string(q)) + ": " + std::to_string(v.size()) + " cells", axis,
-                  "cells", log, false, {histogram_series(v, log, "per-cell fits")}, {{d.median, "median"}}, 900, 650};
+                  "cells", log, false, {histogram_series(v, log, "")}, {{d.median, "median"}}, 900, 650};
     if (std::isfinite(pooled_value)) fig.vertical_lines.push_back({pooled_value, "pooled fit"});
     write_plot_png(dir / "figures" / ("per_cell_" + std::string(analysis::to_string(q)) + ".png"), fig);
   }

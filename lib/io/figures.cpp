@@ -39,6 +39,10 @@ void write_plot_png(const std::filesystem::path& path, const plot_spec& spec) {
   if (xmax == xmin) xmax = xmin + 1;
   if (ymax == ymin) ymax = ymin + 1;
   const double px = 0.04 * (xmax - xmin), py = 0.06 * (ymax - ymin);
+  // The legend sits in the top-left corner: raise the top of the y axis by its height, so
+  // that it never covers data. A single unlabelled series needs no legend.
+  const bool legend = spec.series.size() > 1 || (spec.series.size() == 1 && !spec.series.front().label.empty());
+  const double legend_room = legend ? 0.075 * static_cast<double>(spec.series.size()) * (ymax - ymin) : 0.0;
   // PLplot aborts the process when it cannot open its file: make the folder and check first.
   std::error_code ec;
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
@@ -54,17 +58,21 @@ void write_plot_png(const std::filesystem::path& path, const plot_spec& spec) {
     plscol0(15, 0, 0, 0);
     plcol0(15);
     const int axis = (spec.log_x ? 10 : 0) + (spec.log_y ? 20 : 0);
-    plenv(xmin - px, xmax + px, ymin - py, ymax + py, 0, axis);
+    plenv(xmin - px, xmax + px, ymin - py, ymax + py + legend_room, 0, axis);
     pllab(spec.x_label.c_str(), spec.y_label.c_str(), spec.title.c_str());
+    std::vector<double> labelled;  // x of the labels drawn so far: a near one is raised above them
     for (const auto& [v, label] : spec.vertical_lines) {
       const double xv = spec.log_x ? std::log10(v) : v;
       if (!std::isfinite(xv)) continue;
-      PLFLT lx[2] = {xv, xv}, ly[2] = {ymin - py, ymax + py};
+      PLFLT lx[2] = {xv, xv}, ly[2] = {ymin - py, ymax + py + legend_room};
       plcol0(7);
       pllsty(2);
       plline(2, lx, ly);
       pllsty(1);
-      if (!label.empty()) plptex(xv, ymin - 0.5 * py, 0, 1, -0.05, label.c_str());
+      if (label.empty()) continue;
+      const auto near = std::count_if(labelled.begin(), labelled.end(), [&](double x) { return std::abs(x - xv) < 0.03 * (xmax - xmin); });
+      plptex(xv, ymin - 0.5 * py + 0.3 * static_cast<double>(near) * (ymax - ymin), 0, 1, -0.05, label.c_str());
+      labelled.push_back(xv);
     }
     std::vector<PLINT> opt, colours, lstyle, symbols;
     std::vector<PLFLT> widths, scales;
@@ -88,7 +96,7 @@ void write_plot_png(const std::filesystem::path& path, const plot_spec& spec) {
       texts.push_back(s.label.c_str());
       syms.push_back("#(728)");
     }
-    if (!spec.series.empty()) {
+    if (legend) {
       PLFLT lw, lh;
       const auto n = static_cast<PLINT>(spec.series.size());
       plcol0(15);

@@ -49,38 +49,7 @@ out=$("$bin" compare "$work/tc20" "$work/bc20" --out "$work/pcmp3" --statistic m
   && ok "compare: an unknown statistic is rejected" || bad "compare statistic: $out"
 
 # --- TrackMate: the TCells tracks written as a TrackMate XML model file and a spots CSV export
-python3 - "$data/tracks/TCells.csv" "$work" <<'PY'
-import csv, sys
-rows = list(csv.DictReader(open(sys.argv[1])))
-tracks = {}
-for r in rows: tracks.setdefault(r['track_id'], []).append(r)
-w = sys.argv[2]
-with open(f'{w}/tcells.xml', 'w') as f:
-    f.write('<?xml version="1.0" encoding="UTF-8"?>\n<TrackMate version="7.11.1">\n<Model spatialunits="micron" timeunits="sec">\n<AllSpots>\n')
-    sid = 0; ids = {}
-    for tid, pts in tracks.items():
-        for p in pts:
-            ids[(tid, p['t'])] = sid
-            f.write(f'<SpotsInFrame frame="{int(float(p["t"]) / 24)}"><Spot ID="{sid}" POSITION_X="{p["x"]}" POSITION_Y="{p["y"]}" '
-                    f'POSITION_Z="0" POSITION_T="{p["t"]}" FRAME="{int(float(p["t"]) / 24)}"/></SpotsInFrame>\n')
-            sid += 1
-    f.write('</AllSpots>\n<AllTracks>\n')
-    for k, (tid, pts) in enumerate(tracks.items()):
-        f.write(f'<Track name="{tid}" TRACK_ID="{k}">\n')
-        for a, b in zip(pts, pts[1:]):
-            f.write(f'<Edge SPOT_SOURCE_ID="{ids[(tid, a["t"])]}" SPOT_TARGET_ID="{ids[(tid, b["t"])]}"/>\n')
-        f.write('</Track>\n')
-    f.write('</AllTracks>\n</Model>\n<Settings><ImageData frameinterval="24.0"/></Settings>\n</TrackMate>\n')
-with open(f'{w}/tcells_spots.csv', 'w') as f:
-    f.write('LABEL,ID,TRACK_ID,QUALITY,POSITION_X,POSITION_Y,POSITION_Z,POSITION_T,FRAME\n')
-    f.write('Label,Spot ID,Track ID,Quality,X,Y,Z,T,Frame\nLabel,Spot ID,Track ID,Quality,X,Y,Z,T,Frame\n')
-    f.write(',,,(quality),(micron),(micron),(micron),(sec),\n')
-    n = 0
-    for tid, pts in tracks.items():
-        for p in pts:
-            f.write(f'ID{n},{n},{tid},1,{p["x"]},{p["y"]},0,{p["t"]},{int(float(p["t"]) / 24)}\n'); n += 1
-    f.write(f'ID{n},{n},,1,3.0,4.0,0,24,1\n')  # an unlinked spot
-PY
+python3 "$(dirname "$0")/../support/write_trackmate.py" "$data/tracks/TCells.csv" "$work/tcells.xml" "$work/tcells_spots.csv" 24
 for f in tcells.xml tcells_spots.csv; do
   "$bin" --log-level warn analyze --tracks "$work/$f" --bootstrap 0 --out "$work/tm-$f" && \
     cmp -s <(cut -d, -f1,2,4,6,7 "$work/t0/msd.csv") <(cut -d, -f1,2,4,6,7 "$work/tm-$f/msd.csv") \

@@ -1,9 +1,13 @@
 // TrackMate input: the XML model file (spots, edge lists, filtered tracks, units, frame
 // interval; splits and merges cut into linear segments) and the CSV spots export (extra
 // header rows, unlinked spots). The files are written here in TrackMate's format.
+#include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <sstream>
 #include <string>
 
+#include "cellpotts/analysis/pipeline.hpp"
 #include "cellpotts/io/config.hpp"
 #include "cellpotts/io/tracks_csv.hpp"
 #include "cellpotts/io/tracks_trackmate.hpp"
@@ -123,4 +127,90 @@ TEST_CASE("TrackMate CSV spots export: its columns, three extra header rows, unl
   CHECK(set.tracks[0].id == "0");
   CHECK(set.tracks[0].t == std::vector<double>{0, 30, 60});
   CHECK(set.tracks[0].r[2][1] == 1.0);
+}
+
+TEST_CASE("TrackMate XML with a gap and a split analyses exactly like the same segments as CSV", "[io][trackmate]") {
+  // Track 0: frames 0..30 without frame 7 (a gap-closing link 6 -> 8). Track 1: frames 0..15,
+  // then a split into two branches over frames 16..30. Positions: a deterministic wiggle.
+  auto x_of = [](int id, int f) { return 0.7 * f + 3.0 * std::sin(0.37 * f + id); };
+  auto y_of = [](int id, int f) { return 0.2 * f * f / 30.0 + 2.0 * std::cos(0.51 * f + 2 * id); };
+  std::string spots, edges0, edges1;
+  std::string csv = "track_id,t,x,y\n";
+  int next_id = 0;
+  std::vector<std::vector<std::string>> frames(31);
+  auto add_spot = [&](int branch, int f) {
+    const int id = next_id++;
+    frames[static_cast<std::size_t>(f)].push_back(spot(id, f, x_of(branch, f), y_of(branch, f)));
+    return id;
+  };
+  auto csv_row = [&](const std::string& track, int branch, int f) {
+    csv += track + "," + std::to_string(f * 30.0) + "," + std::to_string(x_of(branch, f)) + "," + std::to_string(y_of(branch, f)) + "\n";
+  };
+  int prev = -1;
+  for (int f = 0; f <= 30; ++f) {
+    if (f == 7) continue;
+    const int id = add_spot(0, f);
+    if (prev >= 0) edges0 += edge(prev, id);
+    prev = id;
+    csv_row("Track_0#1", 0, f);
+  }
+  prev = -1;
+  int split = -1;
+  for (int f = 0; f <= 15; ++f) {
+    const int id = add_spot(1, f);
+    if (prev >= 0) edges1 += edge(prev, id);
+    prev = split = id;
+    csv_row("Track_1#1", 1, f);
+  }
+  for (int branch : {2, 3}) {
+    prev = split;
+    for (int f = 16; f <= 30; ++f) {
+      const int id = add_spot(branch, f);
+      edges1 += edge(prev, id);
+      prev = id;
+      csv_row("Track_1#" + std::to_string(branch), branch, f);
+    }
+  }
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    spots += "<SpotsInFrame frame=\"" + std::to_string(f) + "\">\n";
+    for (const auto& s : frames[f]) spots += s;
+    spots += "</SpotsInFrame>\n";
+  }
+  const std::string xml = "<?xml version=\"1.0\"?>\n<TrackMate version=\"7.11.1\">\n<Model spatialunits=\"micron\" timeunits=\"sec\">\n"
+                          "<AllSpots>\n" + spots + "</AllSpots>\n<AllTracks>\n<Track name=\"Track_0\" TRACK_ID=\"0\">\n" + edges0 +
+                          "</Track>\n<Track name=\"Track_1\" TRACK_ID=\"1\">\n" + edges1 + "</Track>\n</AllTracks>\n</Model>\n"
+                          "<Settings><ImageData frameinterval=\"30.0\"/></Settings>\n</TrackMate>\n";
+  io::trackmate_report rep;
+  auto from_xml = io::parse_trackmate_xml(xml, "gap-split.xml", &rep);
+  CHECK(rep.splits == 1);
+  REQUIRE(from_xml.tracks.size() == 4);  // Track_0 whole (gap kept), Track_1 before the split and its two branches
+  const std::string path = "trackmate_gap_split_test.csv";
+  { std::ofstream(path) << csv; }
+  auto from_csv = io::read_tracks_csv(path, {});
+  std::remove(path.c_str());
+  REQUIRE(from_csv.tracks.size() == 4);
+  for (std::size_t k = 0; k < 4; ++k) {
+    INFO(k);
+    CHECK(from_xml.tracks[k].id == from_csv.tracks[k].id);
+    CHECK(from_xml.tracks[k].t == from_csv.tracks[k].t);
+    REQUIRE(from_xml.tracks[k].size() == from_csv.tracks[k].size());
+    for (std::size_t i = 0; i < from_csv.tracks[k].size(); ++i)
+      for (int c = 0; c < 2; ++c)  // both through std::to_string's 6 decimals
+        CHECK(from_xml.tracks[k].r[i][static_cast<std::size_t>(c)] == from_csv.tracks[k].r[i][static_cast<std::size_t>(c)]);
+  }
+  // The whole analysis, gap kept as a time difference: identical numbers.
+  namespace an = cellpotts::analysis;
+  an::pipeline_options o;
+  o.bootstrap = 20;
+  from_xml.dt = from_csv.dt = 30.0;
+  const auto a = an::run_pipeline(from_xml, {}, o), b = an::run_pipeline(from_csv, {}, o);
+  REQUIRE(a.msd.size() == b.msd.size());
+  for (std::size_t i = 0; i < a.msd.size(); ++i) {
+    CHECK(a.msd[i].value == b.msd[i].value);
+    CHECK(a.msd[i].windows == b.msd[i].windows);
+  }
+  CHECK(a.gaps.gaps == 1);
+  CHECK(a.modified.D == b.modified.D);
+  CHECK(a.modified.S == b.modified.S);
+  CHECK(a.ci->S.low == b.ci->S.low);
 }

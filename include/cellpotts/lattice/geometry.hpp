@@ -62,6 +62,9 @@ class geometry {
   /// Number of real sites (Lx·Ly·Lz): the number of copy attempts in one MCS.
   [[nodiscard]] std::size_t site_count() const noexcept { return site_count_; }
   [[nodiscard]] std::size_t storage_size() const noexcept { return storage_size_; }
+  /// Storage step of one site along `axis` (axis 0 is contiguous), and the padded extent.
+  [[nodiscard]] std::int64_t stride(std::size_t axis) const noexcept { return stride_[axis]; }
+  [[nodiscard]] int padded_extent(std::size_t axis) const noexcept { return padded_[axis]; }
 
   /// Storage index of a coordinate in [-halo, extent + halo) on every axis.
   [[nodiscard]] site_index index(const coord<Dim>& c) const noexcept {

@@ -1,0 +1,71 @@
+"""cellpotts: cellular Potts simulations of migrating cells and the analysis of cell trajectories.
+
+The analysis (MSD in every convention, classic and modified Fürth fits with a bootstrap over
+tracks, the optimal interval, speeds, polarization statistics, per-cell fits and permutation
+tests) and the paper's crawling cell, from Python. Every computation is the C++ library's:
+the numbers are those of `cellpotts analyze` and `cellpotts run` for the same input.
+
+    import cellpotts
+    tracks, report = cellpotts.read_trackmate_xml("tracks.xml")
+    result = cellpotts.analyze(tracks, bootstrap=200)
+    result["modified"].S, result["ci"]["S"], result["dt_opt"]
+
+Errors raise cellpotts.AnalysisError / cellpotts.ConfigError (both ValueError) and
+cellpotts.IOError (an OSError), with the library's messages. See docs/python.md.
+"""
+from ._core import (  # noqa: F401
+    AnalysisError,
+    ClassicFit,
+    ConfigError,
+    IOError,
+    ModifiedFit,
+    Population,
+    Simulation,
+    TrackSet,
+    __version__,
+    analyze,
+    fit_classic,
+    fit_modified,
+    generate_aou,
+    mean_speed,
+    msd,
+    optimal_interval,
+    optimal_slope,
+    per_cell_fits,
+    permutation_test,
+    polarization_statistics,
+    power_law_interval,
+    presets,
+    read_trackmate_xml,
+    read_tracks_csv,
+    summarize,
+    theory_msd,
+    theory_slope,
+)
+
+
+def tracks_from_dataframe(df, id="track_id", t="t", pos=("x", "y"), polarization=None, sort=True, dims=0, dt=0.0):
+    """A TrackSet from a pandas DataFrame (or any mapping of column name to array).
+
+    `pos` names 1 to 3 position columns, `polarization` optionally the columns of a
+    per-frame polarization vector. Rows are grouped by `id`; within a track they are sorted
+    by time when `sort` (a repeated time is an error naming the track).
+    """
+    import numpy as np
+
+    def column(name):
+        try:
+            values = df[name]
+        except (KeyError, IndexError) as e:
+            raise ConfigError(f"no column '{name}' in the data frame") from e
+        return np.asarray(values)
+
+    ids = column(id)
+    positions = np.column_stack([column(c).astype(float) for c in pos])
+    pol = None if polarization is None else np.column_stack([column(c).astype(float) for c in polarization])
+    return TrackSet([str(i) for i in ids.tolist()], column(t).astype(float), positions, pol, sort, dims, dt)
+
+
+TrackSet.from_dataframe = staticmethod(tracks_from_dataframe)
+
+__all__ = [name for name in dir() if not name.startswith("_")]

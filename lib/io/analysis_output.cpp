@@ -354,16 +354,20 @@ void write_population(const std::filesystem::path& dir, const analysis::populati
 analysis::population_result read_per_cell_fits(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) throw config_error(file.string() + ": cannot be read (run `cellpotts analyze` on the data set first)");
+  return read_per_cell_fits(in, file.string());
+}
+
+analysis::population_result read_per_cell_fits(std::istream& in, const std::string& source) {
   std::string line;
   if (!std::getline(in, line) || line != per_cell_header)
-    throw config_error(file.string() + ":1: not a per_cell_fits.csv header (expected '" + per_cell_header + "')");
+    throw config_error(source + ":1: not a per_cell_fits.csv header (expected '" + per_cell_header + "')");
   analysis::population_result p;
   std::size_t n = 1;
   const auto header = split_csv_line(per_cell_header);
   while (std::getline(in, line)) {
     ++n;
     if (line.empty()) continue;
-    const std::string where = file.string() + ":" + std::to_string(n);
+    const std::string where = source + ":" + std::to_string(n);
     const auto f = split_csv_line(line);
     if (f.size() != header.size())
       throw config_error(where + ": " + std::to_string(f.size()) + " fields, the header has " + std::to_string(header.size()));

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <istream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -33,5 +34,7 @@ void write_population(const std::filesystem::path& dir, const analysis::populati
 /// Reads a per_cell_fits.csv back (for `cellpotts compare`): config_error naming the file and
 /// line on a malformed row. Distributions are recomputed from the rows.
 [[nodiscard]] analysis::population_result read_per_cell_fits(const std::filesystem::path& file);
+/// The same from a stream; `source` names it in errors.
+[[nodiscard]] analysis::population_result read_per_cell_fits(std::istream& in, const std::string& source);
 
 }  // namespace cellpotts::io

@@ -43,10 +43,27 @@ target_link_libraries(cellpotts PUBLIC cellpotts::core spdlog::spdlog
                                 PRIVATE tomlplusplus::tomlplusplus pugixml::pugixml PNG::PNG Eigen3::Eigen Boost::boost PkgConfig::PLPLOT)
 
 # The command-line driver.
-add_executable(cellpotts_cli cli/main.cpp cli/run_command.cpp cli/analyze_command.cpp cli/batch_command.cpp cli/compare_command.cpp cli/theory_command.cpp)
+add_executable(cellpotts_cli cli/main.cpp cli/run_command.cpp cli/analyze_command.cpp cli/batch_command.cpp cli/batch_mpi.cpp
+  cli/compare_command.cpp cli/theory_command.cpp)
 set_target_properties(cellpotts_cli PROPERTIES OUTPUT_NAME cellpotts RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 cellpotts_configure_target(cellpotts_cli)
 target_link_libraries(cellpotts_cli PRIVATE cellpotts::cellpotts)
+# Sweeps over MPI ranks (`mpirun -np N cellpotts batch ...`, docs/cluster.md): on when an MPI
+# library is found (Debian: libopenmpi-dev).
+# The C API through the CXX component (the project enables no C compiler), without the
+# deprecated C++ bindings.
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI COMPONENTS CXX QUIET)
+option(CELLPOTTS_WITH_MPI "Let cellpotts batch spread its runs over MPI ranks" ${MPI_CXX_FOUND})
+if(CELLPOTTS_WITH_MPI)
+  if(NOT MPI_CXX_FOUND)
+    message(FATAL_ERROR "CELLPOTTS_WITH_MPI is on but no MPI library was found (apt-get install libopenmpi-dev openmpi-bin)")
+  endif()
+  target_link_libraries(cellpotts_cli PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(cellpotts_cli PRIVATE CELLPOTTS_HAVE_MPI)
+  set(CELLPOTTS_MPIEXEC ${MPIEXEC_EXECUTABLE} CACHE INTERNAL "mpirun, for the tests")
+  message(STATUS "cellpotts: batch over MPI (${MPIEXEC_EXECUTABLE})")
+endif()
 
 # The Python module `cellpotts` (lib/python, pybind11): on when pybind11 and Python's
 # development files are found. Debian's numpy and pytest belong to /usr/bin/python3, so that

@@ -9,6 +9,7 @@ packages=(
   libxtensor-dev libtomlplusplus-dev libbenchmark-dev libpng-dev zlib1g-dev
   libplplot-dev plplot-driver-cairo libfftw3-dev libpugixml-dev
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
+  libopenmpi-dev openmpi-bin
 )
 
 missing=()

@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 build_dir=${BUILD_DIR:-build-asan}
 cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCELLPOTTS_SANITIZE=address,undefined \
-  -DCELLPOTTS_BUILD_BENCHMARKS=OFF -DCELLPOTTS_WITH_PYTHON=OFF  # a sanitized module would need libasan preloaded into python
+  -DCELLPOTTS_BUILD_BENCHMARKS=OFF -DCELLPOTTS_WITH_PYTHON=OFF -DCELLPOTTS_WITH_MPI=OFF  # a sanitized module would need libasan preloaded into python
 cmake --build "$build_dir" -j "$(nproc)"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"

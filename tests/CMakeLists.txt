@@ -79,3 +79,9 @@ if(TARGET cellpotts_python)
   set_tests_properties(python_module PROPERTIES TIMEOUT 600
     ENVIRONMENT "PYTHONPATH=${CELLPOTTS_PYTHON_DIR};CELLPOTTS_REFERENCE=$<TARGET_FILE:cellpotts_python_reference>;CELLPOTTS_TEST_DATA=${CELLPOTTS_TEST_DATA};MPLBACKEND=Agg")
 endif()
+
+# Sweeps over MPI ranks and shards (docs/cluster.md).
+if(CELLPOTTS_MPIEXEC)
+  add_test(NAME cli_mpi_batch COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_mpi_batch.sh $<TARGET_FILE:cellpotts_cli> ${CELLPOTTS_MPIEXEC})
+  set_tests_properties(cli_mpi_batch PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+endif()

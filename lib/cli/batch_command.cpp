@@ -1,7 +1,8 @@
-// `cellpotts batch`: many runs (presets × seeds) on many cores. Each run is a child process
-// `cellpotts run …` in OUT/<preset>/seed-<n>; finished runs are skipped and killed ones
-// resumed, so the same command can be repeated until everything is done (or split across
-// machines by giving each a subset of presets or seeds).
+// `cellpotts batch`: many runs (presets × seeds) on many cores. Each run is `cellpotts run …`
+// in OUT/<preset>/seed-<n>; finished runs are skipped and killed ones resumed, so the same
+// command can be repeated until everything is done. Locally every run is a child process;
+// started by mpirun or srun (and built with MPI), the runs are spread over the ranks by
+// lib/cli/batch_mpi.cpp; `--shard i/n` takes every n-th run for job arrays (docs/cluster.md).
 #include <spdlog/spdlog.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -19,6 +20,7 @@
 #include "cellpotts/io/config.hpp"
 #include "cellpotts/io/files.hpp"
 #include "arguments.hpp"
+#include "batch.hpp"
 #include "commands.hpp"
 
 namespace fs = std::filesystem;
@@ -61,10 +63,15 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text) {
 volatile std::sig_atomic_t stop_requested = 0;
 extern "C" void on_stop_signal(int) { stop_requested = 1; }
 
-struct job {
-  std::string name;
-  std::vector<std::string> args;
-};
+// "i/n" with 1 <= i <= n.
+std::pair<std::size_t, std::size_t> parse_shard(const std::string& text) {
+  const auto slash = text.find('/');
+  if (slash == std::string::npos) throw io::config_error("--shard: '" + text + "' is not i/n (e.g. 3/8)");
+  const auto i = parse_count("--shard", text.substr(0, slash)), n = parse_count("--shard", text.substr(slash + 1));
+  if (n < 1 || i < 1 || i > n || n > max_batch_runs)
+    throw io::config_error("--shard: '" + text + "' needs 1 <= i <= n <= " + std::to_string(max_batch_runs));
+  return {static_cast<std::size_t>(i), static_cast<std::size_t>(n)};
+}
 
 }  // namespace
 
@@ -72,6 +79,7 @@ int batch_command(const std::vector<std::string>& args) {
   std::vector<std::string> presets, sets;
   std::vector<std::uint64_t> seeds{1};
   std::string out, mcs;
+  std::pair<std::size_t, std::size_t> shard{1, 1};
   unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
@@ -89,8 +97,9 @@ int batch_command(const std::vector<std::string>& args) {
     }
     else if (a == "--set") sets.push_back(next());
     else if (a == "--out") out = next();
+    else if (a == "--shard") shard = parse_shard(next());
     else throw io::config_error("unknown option '" + a + "' (usage: cellpotts batch --preset NAME... | --all-presets "
-                                "[--seeds 1-10] [--jobs N] [--mcs N] [--set key=value]... --out DIR)");
+                                "[--seeds 1-10] [--jobs N] [--mcs N] [--set key=value]... [--shard i/n] --out DIR)");
   }
   if (out.empty() || presets.empty()) throw io::config_error("cellpotts batch needs --out DIR and --preset NAME (or --all-presets)");
   if (presets.size() * seeds.size() > max_batch_runs)
@@ -101,32 +110,55 @@ int batch_command(const std::vector<std::string>& args) {
     for (const auto& s : sets) io::apply_override(probe, s);
     io::validate(probe);
   }
-  std::vector<job> todo;
-  std::size_t skipped = 0, busy = 0;
-  for (const auto& p : presets)
-    for (auto seed : seeds) {
-      const fs::path dir = fs::path(out) / p / ("seed-" + std::to_string(seed));
-      if (io::folder_lock::held_by_another(dir)) {  // a live run (of another batch) owns it
-        ++busy;
-        spdlog::warn("batch: {} is in use by another process; left to it", dir.string());
-        continue;
+  auto make_plan = [&] {
+    batch_plan plan;
+    std::size_t position = 0;
+    for (const auto& p : presets)
+      for (auto seed : seeds) {
+        // A shard takes every n-th run of the whole list: its runs never change between submissions.
+        if (position++ % shard.second != shard.first - 1) continue;
+        const fs::path dir = fs::path(out) / p / ("seed-" + std::to_string(seed));
+        if (io::folder_lock::held_by_another(dir)) {  // a live run (of another batch) owns it
+          ++plan.busy;
+          spdlog::warn("batch: {} is in use by another process; left to it", dir.string());
+          continue;
+        }
+        if (fs::exists(dir / "trajectory.csv") && !fs::exists(dir / "trajectory.csv.part")) {
+          ++plan.skipped;
+          continue;
+        }
+        batch_job j{p + " seed " + std::to_string(seed), {"--log-level", "warn", "run"}};
+        if (fs::exists(dir / "checkpoint.bin") && fs::exists(dir / "trajectory.csv.part")) {
+          j.args.insert(j.args.end(), {"--resume", dir.string()});
+        } else {
+          if (fs::exists(dir)) fs::remove_all(dir);  // killed before its first checkpoint: start again
+          j.args.insert(j.args.end(), {"--preset", p, "--seed", std::to_string(seed), "--out", dir.string()});
+          if (!mcs.empty()) j.args.insert(j.args.end(), {"--mcs", mcs});
+          for (const auto& s : sets) j.args.insert(j.args.end(), {"--set", s});
+        }
+        plan.todo.push_back(std::move(j));
       }
-      if (fs::exists(dir / "trajectory.csv") && !fs::exists(dir / "trajectory.csv.part")) {
-        ++skipped;
-        continue;
-      }
-      job j{p + " seed " + std::to_string(seed), {"--log-level", "warn", "run"}};
-      if (fs::exists(dir / "checkpoint.bin") && fs::exists(dir / "trajectory.csv.part")) {
-        j.args.insert(j.args.end(), {"--resume", dir.string()});
-      } else {
-        if (fs::exists(dir)) fs::remove_all(dir);  // killed before its first checkpoint: start again
-        j.args.insert(j.args.end(), {"--preset", p, "--seed", std::to_string(seed), "--out", dir.string()});
-        if (!mcs.empty()) j.args.insert(j.args.end(), {"--mcs", mcs});
-        for (const auto& s : sets) j.args.insert(j.args.end(), {"--set", s});
-      }
-      todo.push_back(std::move(j));
-    }
-  spdlog::info("batch: {} runs to do, {} already complete, {} at a time", todo.size(), skipped, jobs);
+    if (shard.second > 1) spdlog::info("batch: shard {}/{}", shard.first, shard.second);
+    return plan;
+  };
+  batch_plan plan;
+  batch_outcome done;
+  if (launched_by_mpi()) {
+    done = run_jobs_mpi([&] { return plan = make_plan(); });
+  } else {
+    plan = make_plan();
+    done = run_jobs_locally(plan, jobs);
+  }
+  if (!done.reporter) return 0;
+  spdlog::info("batch: {} completed, {} stopped by a detachment, {} failed, {} skipped, {} in use elsewhere", done.completed,
+               done.stopped, done.failed, plan.skipped, plan.busy);
+  if (done.interrupted) return 130;
+  return done.failed || plan.busy ? 1 : (done.stopped ? 3 : 0);
+}
+
+batch_outcome run_jobs_locally(const batch_plan& plan, unsigned jobs) {
+  const auto& todo = plan.todo;
+  spdlog::info("batch: {} runs to do, {} already complete, {} at a time", todo.size(), plan.skipped, jobs);
   std::map<pid_t, std::string> running;
   std::size_t next_job = 0, completed = 0, stopped = 0, failed = 0;
   auto reap = [&] {
@@ -159,7 +191,7 @@ int batch_command(const std::vector<std::string>& args) {
       spdlog::warn("batch: interrupted; stopping {} running run(s) (they checkpoint; repeat the command to resume)", running.size());
     }
     if (!stop_requested && next_job < todo.size() && running.size() < jobs) {
-      const job& j = todo[next_job++];
+      const batch_job& j = todo[next_job++];
       std::vector<char*> argv;
       std::string self = "/proc/self/exe";
       argv.push_back(self.data());
@@ -183,10 +215,9 @@ int batch_command(const std::vector<std::string>& args) {
     }
     reap();
   }
-  spdlog::info("batch: {} completed, {} stopped by a detachment, {} failed, {} skipped, {} in use elsewhere", completed, stopped,
-               failed, skipped, busy);
-  if (stop_requested) return 130;
-  return failed || busy ? 1 : (stopped ? 3 : 0);
+  batch_outcome o;
+  o.completed = completed, o.stopped = stopped, o.failed = failed, o.interrupted = stop_requested != 0;
+  return o;
 }
 
 }  // namespace cellpotts::cli

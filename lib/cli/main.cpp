@@ -14,6 +14,7 @@
 #include "cellpotts/io/logging.hpp"
 #include "cellpotts/model/crawling_cell.hpp"
 #include "cellpotts/version.hpp"
+#include "batch.hpp"
 #include "commands.hpp"
 
 namespace cellpotts::cli {
@@ -47,8 +48,9 @@ commands:
 )";
 }
 
-int main(int argc, char** argv) {
-  std::vector<std::string> args(argv + 1, argv + argc);
+namespace cellpotts::cli {
+
+int dispatch(std::vector<std::string> args) {
   std::string level = "info";
   try {
     while (!args.empty() && args[0] == "--log-level") {
@@ -63,12 +65,12 @@ int main(int argc, char** argv) {
     }
     const std::string command = args[0];
     args.erase(args.begin());
-    if (command == "run") return cellpotts::cli::run_command(args);
-    if (command == "presets") return cellpotts::cli::presets_command(args);
-    if (command == "analyze") return cellpotts::cli::analyze_command(args);
-    if (command == "theory") return cellpotts::cli::theory_command(args);
-    if (command == "compare") return cellpotts::cli::compare_command(args);
-    if (command == "batch") return cellpotts::cli::batch_command(args);
+    if (command == "run") return run_command(args);
+    if (command == "presets") return presets_command(args);
+    if (command == "analyze") return analyze_command(args);
+    if (command == "theory") return theory_command(args);
+    if (command == "compare") return compare_command(args);
+    if (command == "batch") return batch_command(args);
     if (command == "version") {
       std::printf("cellpotts %s\n", cellpotts::version_string);
       return 0;
@@ -85,3 +87,7 @@ int main(int argc, char** argv) {
     return io ? 4 : bad_input ? 2 : 1;
   }
 }
+
+}  // namespace cellpotts::cli
+
+int main(int argc, char** argv) { return cellpotts::cli::dispatch({argv + 1, argv + argc}); }

@@ -254,7 +254,10 @@ void apply_table(run_config& c, const toml::table& t, const std::string& prefix,
     if (key == "variant.all") continue;
     if (key == "provenance") {
       if (!node.is_table()) throw config_error(where(source, node) + ": 'provenance' must be a table");
-      continue;  // written by cellpotts for the record; not an input
+      // Written by cellpotts for the record, not an input to the model; the preset's name is
+      // kept, so that a resumed run reports the preset it started from.
+      if (const toml::node* p = node.as_table()->get("preset"); p && p->is_string()) c.preset = *p->value<std::string>();
+      continue;
     }
     if (node.is_table()) {
       apply_table(c, *node.as_table(), key + ".", source);

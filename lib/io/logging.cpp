@@ -13,7 +13,9 @@ void configure_logging(std::string_view level) {
   if (lvl == spdlog::level::off && level != "off")
     throw std::invalid_argument("unknown log level '" + std::string(level) +
                                 "' (allowed: trace, debug, info, warn, error, off)");
-  auto logger = spdlog::stderr_color_mt("cellpotts");
+  // Idempotent: a batch on MPI ranks runs many commands in one process.
+  auto logger = spdlog::get("cellpotts");
+  if (!logger) logger = spdlog::stderr_color_mt("cellpotts");
   spdlog::set_default_logger(logger);
   spdlog::set_pattern("[%H:%M:%S] [%^%l%$] %v");
   spdlog::set_level(lvl);

@@ -26,7 +26,7 @@ namespace cellpotts::cli {
 namespace {
 
 constexpr const char* analyze_usage = R"(usage:
-  cellpotts analyze RUN_DIR... --out DIR [--warmup MCS] [--scale R|auto] [options]
+  cellpotts analyze RUN_DIR... --out DIR [--warmup MCS] [--scale R|auto] [--position cell|body] [options]
   cellpotts analyze --tracks FILE.csv [--id COL] [--time COL] [--pos COL,COL[,COL]]
                     [--polarization COL,COL] [--time-scale X] --out DIR [options]
   cellpotts analyze --tracks FILE.xml [--time-scale X] --out DIR [options]    (TrackMate)
@@ -49,6 +49,8 @@ per-cell fits (per_cell_fits.csv, population.csv, figures/per_cell_*.png):
   --per-cell-window K    fit each track on [0, min(K·P_pooled, a quarter of it)] (4)
   --per-cell-include-flagged   fits with identifiability flags enter the distributions too
 Runs are the tracks: several runs of one parameter set give the bootstrap its samples.
+--position: the point followed in a run: the whole cell's centre of mass (cell, default) or
+that of cytoplasm + nucleus, without the lamellipodium (body).
 )";
 
 std::vector<std::string> split_commas(const std::string& s) {
@@ -70,6 +72,7 @@ int analyze_command(const std::vector<std::string>& args) {
   std::optional<std::string> tracks_file, out, scale_text;
   io::csv_track_columns cols;
   double warmup = 1000;
+  std::string position = "cell";
   double interval = 0;  // 0: inferred from the time steps
   analysis::pipeline_options o;
   bool per_cell = true;
@@ -90,6 +93,10 @@ int analyze_command(const std::vector<std::string>& args) {
     else if (a == "--time-scale") cols.time_scale = parse_number(a, next());
     else if (a == "--warmup") warmup = parse_number(a, next());
     else if (a == "--scale") scale_text = next();
+    else if (a == "--position") {
+      position = next();
+      if (position != "cell" && position != "body") throw io::config_error("--position: '" + position + "' (allowed: cell, body)");
+    }
     else if (a == "--convention") o.msd.convention = analysis::msd_convention_from(next());
     else if (a == "--gap-policy") o.gaps = analysis::gap_policy_from(next());
     else if (a == "--max-lag") o.msd.max_lag = static_cast<std::int64_t>(parse_count_at_most(a, next(), 10000000));
@@ -121,6 +128,7 @@ int analyze_command(const std::vector<std::string>& args) {
   if (!out) throw io::config_error(std::string("--out DIR is required\n") + analyze_usage);
   if (out->empty()) throw io::config_error("--out: empty folder name");
   if (tracks_file && !runs.empty()) throw io::config_error("give either run folders or --tracks FILE, not both");
+  if (tracks_file && position != "cell") throw io::config_error("--position applies to run folders, not to --tracks");
   if (!tracks_file && runs.empty()) throw io::config_error(std::string("nothing to analyze\n") + analyze_usage);
   if (!(o.confidence > 0 && o.confidence < 1)) throw io::config_error("--confidence must be in (0, 1)");
   if (o.msd.max_lag < 0) throw io::config_error("--max-lag must be >= 0");
@@ -171,6 +179,7 @@ int analyze_command(const std::vector<std::string>& args) {
     for (auto k : analysis::all_polarization_kinds) polarized.emplace_back(analysis::to_string(k), analysis::track_set{});
     for (const auto& c : cells) {
       data.tracks.push_back(c.cell);
+      if (position == "body") data.tracks.back().r = c.body;
       std::size_t n = 0;
       for (auto k : analysis::all_polarization_kinds) {
         analysis::track t = c.cell;
@@ -184,7 +193,8 @@ int analyze_command(const std::vector<std::string>& args) {
     settings.emplace_back("runs", std::to_string(runs.size()));
     settings.emplace_back("warmup_mcs", io::json_number(warmup));
     settings.emplace_back("length_scale", io::json_number(scale));
-    settings.emplace_back("position", "\"centre of mass of the whole cell, projected on the substrate plane\"");
+    settings.emplace_back("position", position == "body" ? "\"centre of mass of cytoplasm + nucleus (no lamellipodium), projected on the substrate plane\""
+                                                         : "\"centre of mass of the whole cell, projected on the substrate plane\"");
   }
   data.dt = interval > 0 ? interval : analysis::infer_interval(data);
   for (auto& [name, set] : polarized) set.dt = data.dt, set.dims = data.dims;

@@ -56,4 +56,6 @@ for r in "${radii[@]}"; do
     done
   done
 done
-python3 scripts/reproduction_report.py "$out" "$docs"
+# The interpreter the build found (Debian's, with numpy and matplotlib), else the first python3.
+python=$(sed -n 's/^CELLPOTTS_PYTHON_EXECUTABLE:INTERNAL=//p' build/CMakeCache.txt 2>/dev/null)
+"${python:-python3}" scripts/reproduction_report.py "$out" "$docs"

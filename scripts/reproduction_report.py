@@ -1,0 +1,409 @@
+#!/usr/bin/env python3
+"""The tables and figures of docs/reproduction/ from the output of scripts/reproduce-paper.sh.
+
+usage: reproduction_report.py OUT DOCS
+OUT holds runs/<set>/seed-<n>/ and analysis-{cell,body}/<set>/ (cellpotts analyze outputs);
+DOCS receives README.md (tables, the paper's conclusions checked, costs) and figures/*.png.
+Needs numpy and matplotlib (Debian: python3-numpy python3-matplotlib).
+"""
+import csv
+import glob
+import json
+import math
+import os
+import re
+import sys
+
+import numpy as np
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+# The paper's own numbers (Thomas et al., Physica A 587 (2022) 126511): its text gives S for
+# R15-phi0.30-lambda150 and, in the caption of Fig. 4, dtau_opt for two sets; Fig. 5 gives the
+# power laws fitted to dtau_opt(S) and alpha_opt(S) over all its sets. Table S2 (all sets) is in
+# the supplement, which we do not have.
+PAPER = {
+    "R15-phi0.30-lambda150": {"S": 9.46e-2, "tau_opt": 0.672},
+    "R15-phi0.10-lambda200": {"tau_opt": 0.048},
+}
+TAU_LAW = (1.932, 0.455)            # dtau_opt = a S^b
+ALPHA_LAW = (2.022, 1.115, 0.397)   # alpha_opt = c - d S^e
+KINDS = ["L-N", "L-CN", "C-N", "CN-N", "C-CN"]
+NAME = re.compile(r"R(\d+)-phi([0-9.]+)-lambda(\d+)")
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def num(x):
+    try:
+        return float(x)
+    except (TypeError, ValueError):
+        return math.nan
+
+
+def g3(x):
+    if x is None or not math.isfinite(x):
+        return "–"
+    if x != 0 and (abs(x) < 1e-3 or abs(x) >= 1e4):
+        m, e = f"{x:.2e}".split("e")
+        return f"{m}·10^{int(e)}"
+    if abs(x) >= 1e3:
+        return f"{x:.0f}"
+    return f"{x:.3g}"
+
+
+def ci(lo_hi):
+    return f"[{g3(lo_hi[0])}, {g3(lo_hi[1])}]" if lo_hi else ""
+
+
+class DataSet:
+    def __init__(self, out, name):
+        self.name = name
+        m = NAME.fullmatch(name)
+        self.R, self.phi, self.lam = int(m[1]), float(m[2]), int(m[3])
+        self.dir = os.path.join(out, "analysis-cell", name)
+        self.summary = json.load(open(os.path.join(self.dir, "summary.json")))
+        body = os.path.join(out, "analysis-body", name, "summary.json")
+        self.body = json.load(open(body)) if os.path.exists(body) else None
+        self.runs = []
+        for s in sorted(glob.glob(os.path.join(out, "runs", name, "seed-*", "summary.json"))):
+            self.runs.append(json.load(open(s)))
+        m = self.summary["modified_furth"]
+        self.D, self.P, self.S = m["D"], m["P"], m["S"]
+        b = m.get("bootstrap", {})
+        self.ciD, self.ciP, self.ciS = b.get("D"), b.get("P"), b.get("S")
+        o = self.summary["optimal_interval"]
+        self.tau_opt, self.alpha_opt, self.dt_opt, self.lag_opt = o["tau_opt"], o["alpha_opt"], o["dt_opt"], o["lag_opt"]
+        self.T, self.L = self.summary["natural_units"]["time"], self.summary["natural_units"]["length"]
+        self.speed_opt = self.summary["speed_at_dt_opt"]["mean_speed_natural"]
+        self.pol = self.summary["polarization_at_dt_opt"]
+        self.finished = sum(1 for r in self.runs if r["status"] in ("completed", "stopped: detachment"))
+        self.detached = sum(1 for r in self.runs if r["status"].startswith("stopped"))
+        self.wall = sum(r["wall_seconds"] for r in self.runs)
+        self.mcs = sum(r["mcs_done"] for r in self.runs)
+
+    def table(self, name):
+        return read_csv(os.path.join(self.dir, name))
+
+
+def load(out):
+    sets = []
+    for d in sorted(glob.glob(os.path.join(out, "analysis-cell", "R*"))):
+        name = os.path.basename(d)
+        if NAME.fullmatch(name) and os.path.exists(os.path.join(d, "summary.json")):
+            sets.append(DataSet(out, name))
+    return sets
+
+
+# ----- figures ---------------------------------------------------------------------------------
+
+
+def save(fig, docs, name):
+    os.makedirs(os.path.join(docs, "figures"), exist_ok=True)
+    path = os.path.join(docs, "figures", name)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return f"figures/{name}"
+
+
+def fig_msd_speed(sets, R, docs):
+    """Fig. 3: MSD and <u>_delta in natural units, phi = 0.10, the three lambda_F."""
+    chosen = [s for s in sets if s.R == R and abs(s.phi - 0.10) < 1e-9]
+    if not chosen:
+        return None
+    fig, ax = plt.subplots(1, 2, figsize=(12, 4.8))
+    for s, c in zip(chosen, ["k", "r", "g"]):
+        msd = s.table("msd.csv")
+        x = np.array([num(r["lag_natural"]) for r in msd])
+        y = np.array([num(r["msd_natural"]) for r in msd])
+        model = np.array([num(r["model_modified"]) for r in msd]) / s.L**2
+        classic = np.array([num(r["model_classic"]) for r in msd]) / s.L**2
+        ax[0].loglog(x, y, "o", ms=3, color=c, label=f"λ_F = {s.lam}: measured")
+        ax[0].loglog(x, model, "-", color=c, lw=1, label=f"λ_F = {s.lam}: modified Fürth, S = {g3(s.S)}")
+        ax[0].loglog(x, classic, "--", color="0.6", lw=0.8)
+        ax[0].axvline(s.tau_opt, color=c, ls=":", lw=1)
+        sp = s.table("speed.csv")
+        ax[1].loglog([num(r["delta_natural"]) for r in sp], [num(r["mean_speed_natural"]) for r in sp], "o-", ms=3, color=c,
+                     label=f"λ_F = {s.lam}")
+        ax[1].axvline(s.tau_opt, color=c, ls=":", lw=1)
+    ax[0].set_xlabel("Δτ (units of P)")
+    ax[0].set_ylabel("⟨|Δρ|²⟩ (units of 2DP/(1−S))")
+    ax[0].legend(fontsize=7)
+    ax[0].set_title(f"R = {R}, φ = 0.10: MSD (grey dashed: classic Fürth; dotted: Δτ_opt)", fontsize=9)
+    ax[1].set_xlabel("δ (units of P)")
+    ax[1].set_ylabel("⟨u⟩_δ (natural units)")
+    ax[1].legend(fontsize=8)
+    ax[1].set_title("mean speed over an interval δ", fontsize=9)
+    return save(fig, docs, f"fig3_R{R}.png")
+
+
+def fig_xi(sets, R, docs):
+    """Fig. 4: xi_beta(delta) for CN-N, L-CN, L-N at (0.10, 200) and (0.30, 150)."""
+    wanted = [(0.10, 200, "filled"), (0.30, 150, "open")]
+    fig, ax = plt.subplots(figsize=(7.5, 5))
+    colours = {"CN-N": "g", "L-CN": "b", "L-N": "r"}
+    drew = False
+    for phi, lam, style in wanted:
+        s = next((s for s in sets if s.R == R and abs(s.phi - phi) < 1e-9 and s.lam == lam), None)
+        if not s:
+            continue
+        rows = s.table("polarization.csv")
+        for kind, c in colours.items():
+            pts = [(num(r["delta_natural"]), num(r["xi"])) for r in rows if r["kind"] == kind]
+            if not pts:
+                continue
+            x, y = zip(*pts)
+            ax.semilogx(x, y, "o-" if style == "filled" else "o--", ms=4, color=c, mfc=c if style == "filled" else "none",
+                        label=f"{kind}, φ = {phi:.2f}, λ_F = {lam}")
+            drew = True
+        ax.axvline(s.tau_opt, color="m", ls=":", lw=1.2)
+        ax.annotate(f"Δτ_opt = {g3(s.tau_opt)}", (s.tau_opt, ax.get_ylim()[1]), rotation=90, va="top", fontsize=7, color="m")
+    if not drew:
+        plt.close(fig)
+        return None
+    ax.set_xlabel("δ (units of P)")
+    ax.set_ylabel("ξ = ⟨cos θ⟩ / ⟨|sin θ|⟩")
+    ax.set_title(f"R = {R}: polarization against displacement (magenta: Δτ_opt)", fontsize=9)
+    ax.legend(fontsize=7, loc="best")
+    return save(fig, docs, f"fig4_R{R}.png")
+
+
+def fit_power_laws(S, tau, alpha):
+    """tau = a S^b (log-log line); alpha = c - d S^e (e on a grid, c and d by least squares)."""
+    S, tau, alpha = map(np.asarray, (S, tau, alpha))
+    b, loga = np.polyfit(np.log(S), np.log(tau), 1)
+    best = None
+    for e in np.linspace(0.1, 1.0, 901):
+        A = np.column_stack([np.ones_like(S), -S**e])
+        coef, res, *_ = np.linalg.lstsq(A, alpha, rcond=None)
+        rss = float(np.sum((A @ coef - alpha) ** 2))
+        if best is None or rss < best[0]:
+            best = (rss, coef[0], coef[1], e)
+    return (math.exp(loga), b), (best[1], best[2], best[3])
+
+
+def fig_laws(sets, docs):
+    """Fig. 5: dtau_opt and alpha_opt against S, every set; the paper's laws and ours."""
+    pts = [s for s in sets if s.S > 0]
+    if len(pts) < 3:
+        return None, None
+    S = np.array([s.S for s in pts])
+    tau = np.array([s.tau_opt for s in pts])
+    alpha = np.array([s.alpha_opt for s in pts])
+    (a, b), (c, d, e) = fit_power_laws(S, tau, alpha)
+    grid = np.geomspace(S.min() / 1.5, min(0.99, S.max() * 1.5), 200)
+    fig, ax = plt.subplots(figsize=(7.5, 5))
+    markers = {10: "s", 15: "o", 20: "^"}
+    for R in sorted({s.R for s in pts}):
+        sel = [i for i, s in enumerate(pts) if s.R == R]
+        ax.loglog(S[sel], tau[sel], markers[R], color="m", mfc="none", label=f"Δτ_opt, R = {R}")
+        ax.loglog(S[sel], alpha[sel], markers[R], color="purple", label=f"α_opt, R = {R}")
+    ax.loglog(grid, TAU_LAW[0] * grid ** TAU_LAW[1], "-", color="m", lw=1, label="paper: 1.932 S^0.455")
+    ax.loglog(grid, ALPHA_LAW[0] - ALPHA_LAW[1] * grid ** ALPHA_LAW[2], "-", color="purple", lw=1,
+              label="paper: 2.022 − 1.115 S^0.397")
+    ax.loglog(grid, a * grid**b, "--", color="k", lw=0.8, label=f"ours: {a:.3f} S^{b:.3f}")
+    ax.loglog(grid, c - d * grid**e, ":", color="k", lw=0.8, label=f"ours: {c:.3f} − {d:.3f} S^{e:.3f}")
+    for name, v in PAPER.items():
+        if "S" in v:
+            ax.loglog([v["S"]], [v["tau_opt"]], "*", ms=12, color="orange", label=f"paper, {name}")
+    ax.set_xlabel("S")
+    ax.set_ylabel("Δτ_opt (units of P), α_opt")
+    ax.set_title("Optimal interval and slope against S (one point per parameter set)", fontsize=9)
+    ax.legend(fontsize=7, loc="lower right")
+    return save(fig, docs, "fig5.png"), ((a, b), (c, d, e))
+
+
+def fig_speed_polarization(sets, docs):
+    """Fig. 6: <u> at dt_opt against <|Pi_CN-N|>, one point per set."""
+    fig, ax = plt.subplots(figsize=(7.5, 5))
+    markers = {150: "s", 175: "o", 200: "^"}
+    colours = {0.05: "tab:blue", 0.10: "tab:green", 0.20: "tab:orange", 0.30: "tab:red"}
+    seen = set()
+    for s in sets:
+        p = s.pol.get("CN-N")
+        if not p:
+            continue
+        label = f"φ = {s.phi:.2f}" if s.phi not in seen else None
+        seen.add(s.phi)
+        ax.plot(p["mean_norm"] / s.summary["settings"].get("length_scale", 1.0) if False else p["mean_norm"], s.speed_opt,
+                markers.get(s.lam, "o"), color=colours.get(round(s.phi, 2), "k"), ms=4 + s.R / 5, label=label, mfc="none")
+    for lam, mk in markers.items():
+        ax.plot([], [], mk, color="k", mfc="none", label=f"λ_F = {lam}")
+    ax.set_xlabel("⟨|Π_CN−N|⟩ at Δt_opt (units of R)")
+    ax.set_ylabel("⟨u⟩ at Δt_opt (natural units)")
+    ax.set_title("Speed against polarization, one point per set (marker size: R)", fontsize=9)
+    ax.legend(fontsize=7)
+    return save(fig, docs, "fig6.png")
+
+
+def fig_histograms(sets, R, docs):
+    """Fig. 7: |u| at dt_opt by quartile of |Pi_CN-N|, for the two sets of Fig. 4."""
+    chosen = [s for s in sets if s.R == R and ((abs(s.phi - 0.10) < 1e-9 and s.lam == 200) or (abs(s.phi - 0.30) < 1e-9 and s.lam == 150))]
+    if not chosen:
+        return None
+    fig, ax = plt.subplots(1, len(chosen), figsize=(6 * len(chosen), 4.5), squeeze=False)
+    for a, s in zip(ax[0], chosen):
+        rows = [r for r in s.table("speed_histograms.csv") if r["kind"] == "CN-N"]
+        quartiles = sorted({(num(r["pi_low"]), num(r["pi_high"])) for r in rows})
+        for (lo, hi), c in zip(quartiles, ["tab:blue", "tab:green", "tab:olive", "tab:red"]):
+            q = [r for r in rows if num(r["pi_low"]) == lo and num(r["pi_high"]) == hi]
+            x = [0.5 * (num(r["u_low"]) + num(r["u_high"])) * s.T / s.L for r in q]
+            a.plot(x, [num(r["fraction"]) for r in q], "o-", ms=3, color=c, label=f"|Π| in [{g3(lo)}, {g3(hi)}] R")
+        a.set_xlabel("|u| at Δt_opt (natural units)")
+        a.set_ylabel("fraction of windows")
+        a.set_title(f"R = {R}, φ = {s.phi:.2f}, λ_F = {s.lam}", fontsize=9)
+        a.legend(fontsize=7)
+    return save(fig, docs, f"fig7_R{R}.png")
+
+
+# ----- the paper's conclusions, checked ---------------------------------------------------------
+
+
+def conclusions(sets):
+    lines = []
+    # 1. Which polarization vector predicts displacement best: the largest xi at dt_opt.
+    best = {}
+    for s in sets:
+        xs = {k: s.pol[k]["xi"] for k in KINDS if k in s.pol and math.isfinite(s.pol[k]["xi"])}
+        if xs:
+            k = max(xs, key=xs.get)
+            best[k] = best.get(k, 0) + 1
+    lines.append("1. **Best predictor of displacement** (largest ξ at Δt_opt, sets counted): " +
+                 ", ".join(f"{k}: {best.get(k, 0)}" for k in KINDS) +
+                 ". The paper: Π_C−N / Π_CN−N (same direction); L−N and L−CN weaker.")
+    # 2. dtau_opt from the fit against the delta of maximum xi (CN-N).
+    ratios = []
+    for s in sets:
+        rows = [r for r in s.table("polarization.csv") if r["kind"] == "CN-N" and math.isfinite(num(r["xi"]))]
+        if rows:
+            top = max(rows, key=lambda r: num(r["xi"]))
+            ratios.append((s.name, num(top["delta_natural"]) / s.tau_opt))
+    within = [n for n, r in ratios if 0.5 <= r <= 2]
+    med = float(np.median([r for _, r in ratios])) if ratios else math.nan
+    lines.append(f"2. **Δτ_opt from the modified Fürth fit against the δ where ξ_CN−N peaks**: peak/Δτ_opt median "
+                 f"{g3(med)}; within a factor 2 in {len(within)} of {len(ratios)} sets. The paper: the peak of ξ for Π_CN−N "
+                 "is closest to Δτ_opt, except for the poorly polarized φ = 0.30, λ_F = 150.")
+    # 3. |Pi| as a predictor of speed only for polarized cells.
+    corr = []
+    for s in sets:
+        pts = [(num(r["norm_polarization"]), num(r["speed"])) for r in s.table("speed_polarization.csv") if r["kind"] == "CN-N"]
+        pts = [(a, b) for a, b in pts if math.isfinite(a) and math.isfinite(b)]
+        if len(pts) > 10 and "CN-N" in s.pol:
+            a, b = np.array(pts).T
+            corr.append((s.pol["CN-N"]["mean_norm"], float(np.corrcoef(a, b)[0, 1]), s.name))
+    if corr:
+        corr.sort()
+        half = len(corr) // 2
+        lo = np.mean([c for _, c, _ in corr[:half]]) if half else math.nan
+        hi = np.mean([c for _, c, _ in corr[half:]])
+        lines.append(f"3. **|Π| as a predictor of speed**: correlation of |u| at Δt_opt with |Π_CN−N| over windows, mean "
+                     f"{g3(lo)} over the less polarized half of the sets and {g3(hi)} over the more polarized half "
+                     f"(⟨|Π|⟩ from {g3(corr[0][0])} to {g3(corr[-1][0])} R). The paper: |Π| predicts speed only for polarized cells.")
+    # 4. <u_par> converging while <u> diverges as delta -> 0.
+    grow_u, grow_par = [], []
+    for s in sets:
+        sp = {int(r["lag"]): num(r["mean_speed"]) for r in s.table("speed.csv")}
+        par = {int(r["lag"]): num(r["u_parallel"]) for r in s.table("polarization.csv") if r["kind"] == "CN-N"}
+        if 1 in sp and s.lag_opt in sp and 1 in par and s.lag_opt in par and par[s.lag_opt] > 0:
+            grow_u.append(sp[1] / sp[s.lag_opt])
+            grow_par.append(par[1] / par[s.lag_opt])
+    if grow_u:
+        lines.append(f"4. **δ → 0**: from Δt_opt down to the shortest interval (50 MCS), ⟨u⟩_δ grows by a factor "
+                     f"{g3(float(np.median(grow_u)))} (median over sets; up to {g3(max(grow_u))}), ⟨u∥⟩_δ (Π_CN−N) by "
+                     f"{g3(float(np.median(grow_par)))} (up to {g3(max(grow_par))}). The paper: ⟨u∥⟩ converges, ⟨u⟩ diverges.")
+    return lines
+
+
+# ----- the page ---------------------------------------------------------------------------------
+
+
+def main(out, docs):
+    sets = load(out)
+    if not sets:
+        sys.exit(f"reproduction_report: no analysed set under {out}/analysis-cell")
+    os.makedirs(docs, exist_ok=True)
+    md = ["# The paper at full scale: our numbers beside the paper's", "",
+          "Generated by `scripts/reproduction_report.py` from the output of `scripts/reproduce-paper.sh` "
+          "(every set: its runs of 10⁵ MCS, seeds 1–10, analysed together with `cellpotts analyze RUNS --scale auto "
+          "--warmup 1000 --bootstrap 1000`: positions in units of R, times in MCS; 95 % bootstrap intervals over the runs). "
+          "Do not edit by hand: run the script again.", ""]
+    all_names = [f"R{R}-phi{phi}-lambda{lam}" for R in (10, 15, 20) for phi in ("0.05", "0.10", "0.20", "0.30")
+                 for lam in (150, 175, 200)]
+    have = {s.name for s in sets}
+    missing = [n for n in all_names if n not in have]
+    partial = [s.name for s in sets if s.finished < 10]
+    md += [f"**Sets analysed: {len(sets)} of 36.**" + (f" Not yet run: {', '.join(missing)}." if missing else "") +
+           (f" With fewer than 10 runs: {', '.join(partial)}." if partial else ""), ""]
+    for R in (10, 15, 20):
+        rs = [s for s in sets if s.R == R]
+        if not rs:
+            continue
+        md += [f"## R = {R}", "",
+               "| set (φ, λ_F) | runs (detached) | D [95 %] (R²/MCS) | P [95 %] (MCS) | S [95 %] | S, body centre | Δτ_opt | α_opt | "
+               "⟨\\|Π_CN−N\\|⟩ (R) | σ_θ CN−N | ξ L−N | ξ L−CN | ξ C−N | ξ CN−N | ξ C−CN | ⟨u⟩ at Δt_opt (nat.) | paper |",
+               "|---" * 17 + "|"]
+        for s in rs:
+            paper = PAPER.get(s.name, {})
+            ptxt = ", ".join(f"{k} = {g3(v)}" for k, v in paper.items()) or ""
+            sb = s.body["modified_furth"]["S"] if s.body else math.nan
+            cn = s.pol.get("CN-N", {})
+            md.append(f"| {s.phi:.2f}, {s.lam} | {s.finished} ({s.detached}) | {g3(s.D)} {ci(s.ciD)} | {g3(s.P)} {ci(s.ciP)} | "
+                      f"{g3(s.S)} {ci(s.ciS)} | {g3(sb)} | {g3(s.tau_opt)} | {g3(s.alpha_opt)} | {g3(cn.get('mean_norm'))} | "
+                      f"{g3(cn.get('sd_angle'))} | " + " | ".join(g3(s.pol.get(k, {}).get("xi")) for k in KINDS) +
+                      f" | {g3(s.speed_opt)} | {ptxt} |")
+        md.append("")
+        for f in (fig_msd_speed(sets, R, docs), fig_xi(sets, R, docs), fig_histograms(sets, R, docs)):
+            if f:
+                md.append(f"![{os.path.basename(f)}]({f})")
+        md.append("")
+    md += ["## Across sets", ""]
+    f5, laws = fig_laws(sets, docs)
+    if f5:
+        (a, b), (c, d, e) = laws
+        md += [f"Power laws re-derived from our S values ({len(sets)} sets): Δτ_opt = {a:.3f}·S^{b:.3f} (paper 1.932·S^0.455), "
+               f"α_opt = {c:.3f} − {d:.3f}·S^{e:.3f} (paper 2.022 − 1.115·S^0.397). Both are properties of Eq. 12 over the "
+               "range of S the sets span, so agreement says the S ranges overlap, not that the simulations agree.", "",
+               f"![fig5]({f5})", ""]
+    md += [f"![fig6]({fig_speed_polarization(sets, docs)})", ""]
+    md += ["## The paper's conclusions, with our numbers", ""] + conclusions(sets) + [""]
+    # Where we stand against the paper's own numbers.
+    md += ["## Against the paper's quoted values", "", "| set | quantity | paper | ours [95 %] |", "|---|---|---|---|"]
+    by_name = {s.name: s for s in sets}
+    for name, vals in PAPER.items():
+        s = by_name.get(name)
+        for k, v in vals.items():
+            ours = "not run yet" if not s else (f"{g3(s.S)} {ci(s.ciS)}" if k == "S" else g3(s.tau_opt))
+            md.append(f"| {name} | {k} | {g3(v)} | {ours} |")
+    md.append("")
+    # Costs.
+    md += ["## Cost", "", "| R | sets | runs | CPU time (s) | per run (s) | MCS/s per run |", "|---|---|---|---|---|---|"]
+    total = 0.0
+    longest = 0.0
+    for R in (10, 15, 20):
+        rs = [s for s in sets if s.R == R]
+        if not rs:
+            continue
+        runs = sum(len(s.runs) for s in rs)
+        wall = sum(s.wall for s in rs)
+        mcs = sum(s.mcs for s in rs)
+        total += wall
+        longest = max([longest] + [r["wall_seconds"] for s in rs for r in s.runs])
+        md.append(f"| {R} | {len(rs)} | {runs} | {wall:.0f} | {wall / runs:.1f} | {mcs / wall:.0f} |")
+    md += ["", f"Total CPU time of the runs done: {total / 3600:.2f} h (one run per core; this machine: 2 cores). On a 64-rank "
+           f"MPI job the same runs take about max(total/64, longest run) = {max(total / 64, longest) / 60:.1f} min "
+           "(docs/cluster.md).", ""]
+    with open(os.path.join(docs, "README.md"), "w") as f:
+        f.write("\n".join(md) + "\n")
+    print(f"reproduction_report: {len(sets)} sets -> {docs}/README.md")
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 3:
+        sys.exit(__doc__)
+    main(sys.argv[1], sys.argv[2])

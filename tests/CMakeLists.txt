@@ -10,6 +10,7 @@ add_executable(cellpotts_tests
   lattice/test_xtensor.cpp
   lattice/test_wide_labels.cpp
   hamiltonian/test_energy_conservation.cpp
+  hamiltonian/test_surface.cpp
   mc/test_samplers.cpp
   model/test_crawling_cell.cpp
   pde/test_diffusion_solver.cpp

@@ -11,6 +11,7 @@ add_executable(cellpotts_tests
   lattice/test_wide_labels.cpp
   hamiltonian/test_energy_conservation.cpp
   hamiltonian/test_surface.cpp
+  hamiltonian/test_connectivity.cpp
   mc/test_samplers.cpp
   model/test_crawling_cell.cpp
   pde/test_diffusion_solver.cpp

@@ -14,14 +14,14 @@ using cp::boundary;
 namespace {
 
 template <std::size_t Dim, int Order>
-void check_surface(const cp::coord<Dim>& extent, const std::array<boundary, Dim>& bc, cp::surface_of mode, std::uint64_t seed) {
+void check_surface(const cp::coord<Dim>& extent, const std::array<boundary, Dim>& bc, cp::scope mode, std::uint64_t seed) {
   cp::rng g(seed);
   auto sys = cp::testing::make_random_system<Dim>(extent, bc, g, 0.05, 3);
   auto& lat = sys.lat;
   cp::surface_constraint<Dim, Order> term(lat, mode);
-  const std::size_t keys = mode == cp::surface_of::cell ? 7 : lat.label_count();
+  const std::size_t keys = mode == cp::scope::cell ? 7 : lat.label_count();
   for (std::size_t k = 1; k < keys; ++k) {
-    if (mode == cp::surface_of::compartment && lat.cell_of(static_cast<std::uint16_t>(k)) == cp::environment) continue;
+    if (mode == cp::scope::compartment && lat.cell_of(static_cast<std::uint16_t>(k)) == cp::environment) continue;
     term.set(k, 0.5 + 3.0 * cp::uniform01(g), 40.0 * cp::uniform01(g));
   }
   term.recount(lat);
@@ -92,7 +92,7 @@ TEST_CASE("surface: cell mode counts no face between compartments of one cell", 
   const auto la = lat.add_compartment(cell, a), lb = lat.add_compartment(cell, b);
   lat.set_label(lat.index({3, 3}), la);
   lat.set_label(lat.index({4, 3}), lb);
-  cp::surface_constraint<2, 1> whole(lat, cp::surface_of::cell), parts(lat);
+  cp::surface_constraint<2, 1> whole(lat, cp::scope::cell), parts(lat);
   whole.set(cp::index_of(cell), 1.0, 0.0);
   parts.set(la, 1.0, 0.0);
   parts.set(lb, 1.0, 0.0);
@@ -109,15 +109,15 @@ TEST_CASE("surface: cell mode counts no face between compartments of one cell", 
 
 TEST_CASE("surface: dE equals the change of the total energy", "[hamiltonian][surface][conservation]") {
   SECTION("3D faces, compartments, periodic x y") {
-    check_surface<3, 1>({7, 6, 5}, {boundary::periodic, boundary::periodic, boundary::bounded}, cp::surface_of::compartment, 3);
+    check_surface<3, 1>({7, 6, 5}, {boundary::periodic, boundary::periodic, boundary::bounded}, cp::scope::compartment, 3);
   }
   SECTION("3D order 3 (26 neighbours), cells, bounded") {
-    check_surface<3, 3>({6, 5, 5}, {boundary::bounded, boundary::bounded, boundary::bounded}, cp::surface_of::cell, 4);
+    check_surface<3, 3>({6, 5, 5}, {boundary::bounded, boundary::bounded, boundary::bounded}, cp::scope::cell, 4);
   }
   SECTION("2D faces, cells, periodic") {
-    check_surface<2, 1>({12, 11}, {boundary::periodic, boundary::periodic}, cp::surface_of::cell, 5);
+    check_surface<2, 1>({12, 11}, {boundary::periodic, boundary::periodic}, cp::scope::cell, 5);
   }
   SECTION("2D Moore (Artistoo), compartments, bounded") {
-    check_surface<2, 2>({12, 10}, {boundary::bounded, boundary::bounded}, cp::surface_of::compartment, 6);
+    check_surface<2, 2>({12, 10}, {boundary::bounded, boundary::bounded}, cp::scope::compartment, 6);
   }
 }

@@ -20,16 +20,11 @@
 #include <vector>
 
 #include "cellpotts/hamiltonian/copy_attempt.hpp"
+#include "cellpotts/hamiltonian/scope.hpp"
 #include "cellpotts/lattice/lattice.hpp"
 #include "cellpotts/lattice/stencil.hpp"
 
 namespace cellpotts {
-
-/// What one surface is counted for.
-enum class surface_of : std::uint8_t {
-  compartment,  ///< each label (CC3D: each compartment is a cell of its own)
-  cell,         ///< each cell, all its compartments together (faces between them are inside)
-};
 
 template <std::size_t Dim, int Order = 1>
 class surface_constraint {
@@ -40,7 +35,7 @@ class surface_constraint {
   };
 
   template <class Lattice>
-  explicit surface_constraint(const Lattice& lat, surface_of mode = surface_of::compartment) : mode_(mode) {
+  explicit surface_constraint(const Lattice& lat, scope mode = scope::compartment) : mode_(mode) {
     for (const auto& o : stencil<Dim, Order>) offsets_.push_back(lat.geo().linear_offset(o));
   }
 
@@ -56,7 +51,7 @@ class surface_constraint {
   [[nodiscard]] double lambda(std::size_t key) const noexcept { return key < params_.size() ? params_[key].lambda : 0.0; }
   /// The surface the term holds for `key` (valid after recount()).
   [[nodiscard]] std::int64_t surface(std::size_t key) const noexcept { return key < surface_.size() ? surface_[key] : 0; }
-  [[nodiscard]] surface_of mode() const noexcept { return mode_; }
+  [[nodiscard]] scope mode() const noexcept { return mode_; }
 
   /// Counts every constrained surface from scratch (at the start, and after outside changes).
   template <class Lattice>
@@ -110,8 +105,7 @@ class surface_constraint {
  private:
   template <class Lattice>
   [[nodiscard]] std::size_t key_of(const Lattice& lat, typename Lattice::label_type l) const noexcept {
-    if (lat.cell_of(l) == environment) return 0;
-    return mode_ == surface_of::cell ? index_of(lat.cell_of(l)) : static_cast<std::size_t>(l);
+    return scope_key(lat, l, mode_);
   }
   [[nodiscard]] bool constrained(std::size_t k) const noexcept { return k != 0 && k < params_.size() && params_[k].lambda > 0; }
 
@@ -137,7 +131,7 @@ class surface_constraint {
     return params_[key];
   }
 
-  surface_of mode_;
+  scope mode_;
   std::vector<std::int64_t> offsets_;
   std::vector<parameters> params_;
   std::vector<std::int64_t> surface_;

@@ -1,0 +1,131 @@
+// Connectivity constraint: a hard constraint (an `allowed` veto) that keeps every constrained
+// compartment — or whole cell — connected through faces (4-neighbours in 2D, 6 in 3D).
+//
+// A copy disconnects the set that loses the target site p when p was its only link, and — with
+// copies beyond face neighbours (order ≥ 2) — the set that gains p when p touches it by an edge
+// or a corner only. The rule is local: the copy is allowed when (1) the gaining set has a face
+// neighbour of p and (2) the losing set's face neighbours of p are all
+// connected to one another by face steps through the losing set's sites of p's full
+// neighbourhood (8 sites in 2D, 26 in 3D), p excluded. Then every path that went through p has a detour, so the set stays
+// connected: the veto never lets a connected set split. It is conservative: a copy whose
+// detour runs outside p's neighbourhood (around a hole, say) is vetoed, as in CompuCell3D's
+// local Connectivity plugin (its ConnectivityGlobal flood-fills instead). In 2D it is the
+// classic simple-point test T4(p) ≤ 1 (docs/extending.md). Removing a set's last site is
+// allowed (no neighbour to keep connected). Sets that are already disconnected stay so; the
+// constraint prevents new splits.
+#pragma once
+
+#include <array>
+#include <bit>
+#include <cstdint>
+#include <vector>
+
+#include "cellpotts/hamiltonian/copy_attempt.hpp"
+#include "cellpotts/hamiltonian/scope.hpp"
+#include "cellpotts/lattice/lattice.hpp"
+
+namespace cellpotts {
+
+template <std::size_t Dim>
+class connectivity_constraint {
+  static_assert(Dim == 2 || Dim == 3, "connectivity_constraint: 2D or 3D");
+  static constexpr std::size_t ring = Dim == 2 ? 8 : 26;
+
+ public:
+  template <class Lattice>
+  explicit connectivity_constraint(const Lattice& lat, scope mode = scope::compartment) : mode_(mode) {
+    // p's full neighbourhood, and which of its sites are face neighbours of p and of each other.
+    std::vector<offset<Dim>> around;
+    offset<Dim> o{};
+    auto visit = [&](auto&& self, std::size_t axis) -> void {
+      if (axis == Dim) {
+        bool zero = true;
+        for (auto v : o) zero = zero && v == 0;
+        if (!zero) around.push_back(o);
+        return;
+      }
+      for (int v = -1; v <= 1; ++v) o[axis] = v, self(self, axis + 1);
+    };
+    visit(visit, 0);
+    for (std::size_t i = 0; i < ring; ++i) {
+      offsets_[i] = lat.geo().linear_offset(around[i]);
+      int nonzero = 0;
+      for (auto v : around[i]) nonzero += v != 0;
+      if (nonzero == 1) face_mask_ |= 1u << i;
+      for (std::size_t j = 0; j < ring; ++j) {
+        int diff = 0;
+        for (std::size_t a = 0; a < Dim; ++a) diff += std::abs(around[i][a] - around[j][a]);
+        if (diff == 1) adjacent_[i] |= 1u << j;
+      }
+    }
+  }
+
+  /// Keeps compartment `label` (mode compartment) or cell number `cell` (mode cell) connected.
+  void constrain(std::size_t key) {
+    if (key >= on_.size()) on_.resize(key + 1, 0);
+    on_[key] = 1;
+  }
+  /// Every compartment / cell of `lat` that is not part of the environment.
+  template <class Lattice>
+  void constrain_all(const Lattice& lat) {
+    for (std::size_t l = 0; l < lat.label_count(); ++l) {
+      const auto label = static_cast<typename Lattice::label_type>(l);
+      if (lat.cell_of(label) != environment) constrain(key_of(lat, label));
+    }
+  }
+  [[nodiscard]] bool constrained(std::size_t key) const noexcept { return key != 0 && key < on_.size() && on_[key]; }
+
+  /// No energy: a pure veto.
+  template <class Lattice>
+  [[nodiscard]] double delta(const Lattice&, const copy_attempt<typename Lattice::label_type>&) const noexcept {
+    return 0.0;
+  }
+
+  template <class Lattice>
+  [[nodiscard]] bool allowed(const Lattice& lat, const copy_attempt<typename Lattice::label_type>& a) const noexcept {
+    const std::size_t lose = key_of(lat, a.old_label), gain = key_of(lat, a.new_label);
+    if (lose == gain) return true;
+    const bool keep_lose = constrained(lose), keep_gain = constrained(gain);
+    if (!keep_lose && !keep_gain) return true;
+    std::uint32_t mine = 0, theirs = 0;  // neighbourhood sites of the losing and the gaining set
+    for (std::size_t i = 0; i < ring; ++i) {
+      const auto n = lat[static_cast<site_index>(static_cast<std::int64_t>(a.target) + offsets_[i])];
+      if (n == Lattice::outside) continue;
+      const std::size_t k = key_of(lat, n);
+      if (k == lose) mine |= 1u << i;
+      else if (k == gain) theirs |= 1u << i;
+    }
+    // (1) The source is in the gaining set; if no face neighbour of p is, p would join it by an
+    // edge or a corner only: a separate piece.
+    if (keep_gain && (theirs & face_mask_) == 0) return false;
+    if (!keep_lose) return true;
+    const std::uint32_t faces = mine & face_mask_;
+    if (std::popcount(faces) <= 1) return true;
+    // Grow the component of one face neighbour by face steps inside `mine`; allowed when it
+    // reaches every other face neighbour.
+    std::uint32_t reached = faces & (~faces + 1), frontier = reached;
+    while (frontier) {
+      const int i = std::countr_zero(frontier);
+      frontier &= frontier - 1;
+      const std::uint32_t next = adjacent_[static_cast<std::size_t>(i)] & mine & ~reached;
+      reached |= next;
+      frontier |= next;
+      if ((reached & faces) == faces) return true;
+    }
+    return false;
+  }
+
+ private:
+  template <class Lattice>
+  [[nodiscard]] std::size_t key_of(const Lattice& lat, typename Lattice::label_type l) const noexcept {
+    return scope_key(lat, l, mode_);
+  }
+
+  scope mode_;
+  std::array<std::int64_t, ring> offsets_{};
+  std::array<std::uint32_t, ring> adjacent_{};
+  std::uint32_t face_mask_ = 0;
+  std::vector<std::uint8_t> on_;
+};
+
+}  // namespace cellpotts

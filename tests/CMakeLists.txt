@@ -12,6 +12,7 @@ add_executable(cellpotts_tests
   hamiltonian/test_energy_conservation.cpp
   hamiltonian/test_surface.cpp
   hamiltonian/test_connectivity.cpp
+  hamiltonian/test_chemotaxis.cpp
   mc/test_samplers.cpp
   model/test_crawling_cell.cpp
   pde/test_diffusion_solver.cpp

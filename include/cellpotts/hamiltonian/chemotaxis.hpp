@@ -1,0 +1,100 @@
+// Chemotaxis on a field, by cell type, in CompuCell3D's conventions (its Chemotaxis plugin).
+//
+// For a copy of the source's label onto the target, with c_s, c_t the field at the two sites:
+//   simple             ΔE = λ (c_s − c_t)
+//   saturation         ΔE = λ [c_s/(s + c_s) − c_t/(s + c_t)]         (SaturationCoef s)
+//   saturation_linear  ΔE = λ [c_s/(s·c_s + 1) − c_t/(s·c_t + 1)]     (SaturationLinearCoef s)
+// so λ > 0 makes copies up the gradient cost less: *attraction* to higher concentration, CC3D's
+// sign (Lambda there is λ here). Which cell's parameters apply (CC3D's Algorithm):
+//   regular       the gaining cell's (medium never chemotaxes);
+//   merks         the gaining cell's if it chemotaxes towards the losing one, else the losing
+//                 cell's if it chemotaxes towards the gaining one (the authors' setting);
+//   reciprocated  both.
+// "Towards" is CC3D's ChemotactTowards: a list of types the cell chemotaxes into; empty means
+// every type. Medium is the label `medium` (CC3D's null cell); walls and other environment
+// labels are cells of their type, as in CC3D. No total energy (not conservative).
+//
+// The crawling cell's F-actin protrusion (docs/model.md §5) is this term with λ = −λ_F for the
+// lamellipodium, towards medium, formula simple: algorithm merks in the cc3d variant (extension
+// and retraction), regular in the paper variant (extension only) — field_bias computes the
+// same numbers (tests/hamiltonian/test_chemotaxis.cpp).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <stdexcept>
+#include <vector>
+
+#include "cellpotts/hamiltonian/copy_attempt.hpp"
+#include "cellpotts/lattice/lattice.hpp"
+
+namespace cellpotts {
+
+enum class chemotaxis_formula : std::uint8_t { simple, saturation, saturation_linear };
+enum class chemotaxis_algorithm : std::uint8_t { regular, merks, reciprocated };
+
+struct chemotaxis_parameters {
+  double lambda = 0.0;
+  chemotaxis_formula formula = chemotaxis_formula::simple;
+  double saturation = 0.0;       ///< s of the saturation formulas
+  std::vector<type_id> towards;  ///< ChemotactTowards; empty: every type
+};
+
+template <class Field>
+class chemotaxis {
+ public:
+  chemotaxis(const Field& field, std::size_t type_count, chemotaxis_algorithm algorithm = chemotaxis_algorithm::merks)
+      : field_(&field), algorithm_(algorithm), by_type_(type_count) {}
+
+  /// CC3D's ChemotaxisByType: cells of `type` chemotax with `p`.
+  void set(type_id type, chemotaxis_parameters p) {
+    if (index_of(type) >= by_type_.size()) throw std::out_of_range("chemotaxis: unknown type");
+    if (p.formula != chemotaxis_formula::simple && !(p.saturation >= 0.0))
+      throw std::invalid_argument("chemotaxis: the saturation coefficient must be >= 0");
+    entry e{p, std::vector<std::uint8_t>(by_type_.size(), p.towards.empty() ? 1 : 0), p.lambda != 0.0};
+    for (type_id t : p.towards) e.towards.at(index_of(t)) = 1;
+    by_type_[index_of(type)] = std::move(e);
+  }
+  [[nodiscard]] chemotaxis_algorithm algorithm() const noexcept { return algorithm_; }
+  void rebind(const Field& field) noexcept { field_ = &field; }
+
+  template <class Lattice>
+  [[nodiscard]] double delta(const Lattice& lat, const copy_attempt<typename Lattice::label_type>& a) const noexcept {
+    const bool new_is_cell = a.new_label != Lattice::medium, old_is_cell = a.old_label != Lattice::medium;
+    const std::size_t tn = index_of(lat.type_of(a.new_label)), to = index_of(lat.type_of(a.old_label));
+    const double cs = (*field_)[a.source], ct = (*field_)[a.target];
+    // The gaining cell chemotaxes into the losing one (CC3D's okToChemotact(oldCell, newCell)).
+    const entry* gaining = new_is_cell && by_type_[tn].active && by_type_[tn].towards[to] ? &by_type_[tn] : nullptr;
+    const entry* losing = old_is_cell && by_type_[to].active && by_type_[to].towards[tn] ? &by_type_[to] : nullptr;
+    switch (algorithm_) {
+      case chemotaxis_algorithm::regular: return gaining ? energy(gaining->p, cs, ct) : 0.0;
+      case chemotaxis_algorithm::merks:
+        return gaining ? energy(gaining->p, cs, ct) : losing ? energy(losing->p, cs, ct) : 0.0;
+      case chemotaxis_algorithm::reciprocated:
+        return (gaining ? energy(gaining->p, cs, ct) : 0.0) + (losing ? energy(losing->p, cs, ct) : 0.0);
+    }
+    return 0.0;
+  }
+
+ private:
+  struct entry {
+    chemotaxis_parameters p;
+    std::vector<std::uint8_t> towards;  ///< by type index
+    bool active = false;
+  };
+  [[nodiscard]] static double energy(const chemotaxis_parameters& p, double cs, double ct) noexcept {
+    switch (p.formula) {
+      case chemotaxis_formula::simple: return (cs - ct) * p.lambda;
+      case chemotaxis_formula::saturation: return p.lambda * (cs / (p.saturation + cs) - ct / (p.saturation + ct));
+      case chemotaxis_formula::saturation_linear:
+        return p.lambda * (cs / (p.saturation * cs + 1.0) - ct / (p.saturation * ct + 1.0));
+    }
+    return 0.0;
+  }
+
+  const Field* field_;
+  chemotaxis_algorithm algorithm_;
+  std::vector<entry> by_type_;
+};
+
+}  // namespace cellpotts

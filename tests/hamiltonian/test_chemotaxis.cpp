@@ -1,0 +1,106 @@
+// Chemotaxis in CompuCell3D's conventions: the three formulas and the three algorithms on
+// hand-made copies, the ChemotactTowards lists, and the crawling cell's F-actin protrusion
+// (field_bias) reproduced number for number by the chemotaxis term in both variants.
+#include "cellpotts/hamiltonian/chemotaxis.hpp"
+#include "cellpotts/model/simulation.hpp"
+#include "cellpotts/pde/field.hpp"
+#include "support/catch.hpp"
+#include "support/random_system.hpp"
+
+namespace cp = cellpotts;
+using Catch::Matchers::WithinRel;
+
+namespace {
+
+struct two_cells {
+  cp::lattice<2> lat{cp::geometry<2>({4, 1}, {cp::boundary::bounded, cp::boundary::bounded})};
+  cp::type_id a = lat.add_type("A"), b = lat.add_type("B");
+  std::uint16_t la = lat.add_compartment(lat.new_cell(), a), lb = lat.add_compartment(lat.new_cell(), b);
+  cp::scalar_field<2> c{lat.geo()};
+  two_cells() {
+    // sites x = 0..3: A, A, B, medium; concentrations 1, 2, 5, 7
+    lat.set_label(lat.index({0, 0}), la);
+    lat.set_label(lat.index({1, 0}), la);
+    lat.set_label(lat.index({2, 0}), lb);
+    const double v[] = {1, 2, 5, 7};
+    for (int x = 0; x < 4; ++x) c.at({x, 0}) = v[x];
+  }
+  cp::copy_attempt<std::uint16_t> copy(int from, int to) const {
+    const auto s = lat.index({from, 0}), t = lat.index({to, 0});
+    return {s, t, lat[s], lat[t]};
+  }
+};
+
+}  // namespace
+
+TEST_CASE("chemotaxis: CC3D's formulas (lambda > 0 attracts up the gradient)", "[hamiltonian][chemotaxis]") {
+  two_cells w;
+  cp::chemotaxis<cp::scalar_field<2>> simple(w.c, w.lat.type_count(), cp::chemotaxis_algorithm::regular);
+  simple.set(w.b, {3.0, cp::chemotaxis_formula::simple, 0.0, {}});
+  // B (c = 5) copies into medium (c = 7): lambda (c_s - c_t) = 3 (5 - 7) = -6, favoured.
+  CHECK(simple.delta(w.lat, w.copy(2, 3)) == -6.0);
+  // B copies into A (c = 2): 3 (5 - 2) = 9, disfavoured.
+  CHECK(simple.delta(w.lat, w.copy(2, 1)) == 9.0);
+  // A does not chemotax; medium never does under "regular".
+  CHECK(simple.delta(w.lat, w.copy(1, 2)) == 0.0);
+  CHECK(simple.delta(w.lat, w.copy(3, 2)) == 0.0);
+
+  cp::chemotaxis<cp::scalar_field<2>> sat(w.c, w.lat.type_count(), cp::chemotaxis_algorithm::regular);
+  sat.set(w.b, {3.0, cp::chemotaxis_formula::saturation, 2.0, {}});
+  CHECK_THAT(sat.delta(w.lat, w.copy(2, 3)), WithinRel(3.0 * (5.0 / 7.0 - 7.0 / 9.0), 1e-15));
+  cp::chemotaxis<cp::scalar_field<2>> lin(w.c, w.lat.type_count(), cp::chemotaxis_algorithm::regular);
+  lin.set(w.b, {3.0, cp::chemotaxis_formula::saturation_linear, 0.5, {}});
+  CHECK_THAT(lin.delta(w.lat, w.copy(2, 3)), WithinRel(3.0 * (5.0 / 3.5 - 7.0 / 4.5), 1e-15));
+}
+
+TEST_CASE("chemotaxis: regular, merks and reciprocated; ChemotactTowards", "[hamiltonian][chemotaxis]") {
+  two_cells w;
+  const cp::chemotaxis_parameters b_to_medium{2.0, cp::chemotaxis_formula::simple, 0.0, {cp::medium_type}};
+  const cp::chemotaxis_parameters a_any{5.0, cp::chemotaxis_formula::simple, 0.0, {}};
+  for (auto alg : {cp::chemotaxis_algorithm::regular, cp::chemotaxis_algorithm::merks, cp::chemotaxis_algorithm::reciprocated}) {
+    cp::chemotaxis<cp::scalar_field<2>> t(w.c, w.lat.type_count(), alg);
+    t.set(w.b, b_to_medium);
+    t.set(w.a, a_any);
+    // B into medium: B's lambda (towards medium) in every algorithm: 2 (5 - 7).
+    CHECK(t.delta(w.lat, w.copy(2, 3)) == -4.0);
+    // B into A: not towards A. merks falls back to the losing cell A, which chemotaxes towards any
+    // type: 5 (c_s - c_t) = 5 (5 - 2); reciprocated adds both (B's part is 0); regular gives 0.
+    const double into_a = t.delta(w.lat, w.copy(2, 1));
+    if (alg == cp::chemotaxis_algorithm::regular) CHECK(into_a == 0.0);
+    else CHECK(into_a == 15.0);
+    // Medium into B (retraction of B): medium has no parameters; merks and reciprocated use the
+    // losing B, towards medium: 2 (7 - 5).
+    const double retract = t.delta(w.lat, w.copy(3, 2));
+    if (alg == cp::chemotaxis_algorithm::regular) CHECK(retract == 0.0);
+    else CHECK(retract == 4.0);
+    // A into B: A's (towards any) 5 (2 - 5); reciprocated adds B's, but B is towards medium only.
+    CHECK(t.delta(w.lat, w.copy(1, 2)) == -15.0);
+  }
+}
+
+TEST_CASE("chemotaxis: the crawling cell's F-actin protrusion, number for number", "[hamiltonian][chemotaxis]") {
+  for (bool paper : {false, true}) {
+    INFO((paper ? "paper" : "cc3d") << " variant");
+    cp::model::simulation_params p;
+    p.cell.radius = 8;
+    p.variant.paper_protrusion = paper;
+    cp::model::simulation sim(p, 3);
+    for (int t = 0; t < 60; ++t) sim.step();
+    const auto& lat = sim.lattice();
+    const auto& bias = sim.energy().term<2>();
+    // CC3D: <ChemotaxisByType Type="Lamellipodium" Lambda="-lambda_F" ChemotactTowards="Medium"/>.
+    cp::chemotaxis<cp::model::simulation::field_type> chem(sim.factin(), lat.type_count(),
+                                                          paper ? cp::chemotaxis_algorithm::regular : cp::chemotaxis_algorithm::merks);
+    chem.set(sim.cell().types.lamellipodium, {-p.lambda_factin, cp::chemotaxis_formula::simple, 0.0, {cp::medium_type}});
+    cp::rng g(9);
+    std::size_t nonzero = 0;
+    for (int k = 0; k < 200000; ++k) {
+      cp::copy_attempt<std::uint16_t> a{};
+      if (!cp::testing::random_attempt(lat, g, 1, a)) continue;
+      const double x = bias.delta(lat, a), y = chem.delta(lat, a);
+      if (x != y) FAIL("attempt " << k << ": field_bias " << x << ", chemotaxis " << y);
+      nonzero += x != 0.0;
+    }
+    CHECK(nonzero > 100);
+  }
+}

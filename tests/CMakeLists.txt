@@ -23,7 +23,8 @@ add_executable(cellpotts_tests
   analysis/test_polarization.cpp
   analysis/test_population.cpp
   io/test_checkpoint.cpp
-  io/test_trackmate.cpp)
+  io/test_trackmate.cpp
+  io/test_pif.cpp)
 cellpotts_configure_target(cellpotts_tests)
 target_include_directories(cellpotts_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # Real tracks and outside tools' results on them (provenance: tests/data/README.md).

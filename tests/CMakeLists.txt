@@ -17,6 +17,7 @@ add_executable(cellpotts_tests
   model/test_crawling_cell.cpp
   pde/test_diffusion_solver.cpp
   model/test_simulation.cpp
+  model/test_initializers.cpp
   analysis/test_msd.cpp
   analysis/test_furth.cpp
   analysis/test_synthetic.cpp

@@ -19,6 +19,7 @@
 #include "cellpotts/hamiltonian/interface_energy.hpp"
 #include "cellpotts/hamiltonian/volume_constraint.hpp"
 #include "cellpotts/lattice/lattice.hpp"
+#include "cellpotts/model/initializers.hpp"
 
 namespace cellpotts::model {
 
@@ -68,39 +69,12 @@ cell_sorting<Dim, Label> make_cell_sorting(const cell_sorting_params& p, rng& g)
   s.contact.set_external(noncond, noncond, p.j_noncondensing_noncondensing);
   s.contact.set_external(cond, noncond, p.j_condensing_noncondensing);
 
-  const double centre = p.extent / 2.0, step = p.width + p.gap;
-  const int w = static_cast<int>(p.width);
-  coord<Dim> corner{};
-  // Corners with the last axis outermost; one type drawn per cell, in that order.
-  auto visit = [&](auto&& self, std::size_t axis) -> void {
-    if (axis == static_cast<std::size_t>(-1)) {
-      double r2 = 0;
-      for (std::size_t a = 0; a < Dim; ++a) r2 += (corner[a] - centre) * (corner[a] - centre);
-      if (!(r2 < p.radius * p.radius)) return;
-      const type_id t = uniform_below(g, 2) == 0 ? cond : noncond;
-      const Label l = s.lat.add_compartment(s.lat.new_cell(), t);
-      s.volume.set(l, p.lambda_volume, p.target_volume);
-      ++s.cells;
-      coord<Dim> c{};
-      auto paint = [&](auto&& fill, std::size_t b) -> void {
-        if (b == Dim) {
-          s.lat.set_label(s.lat.index(c), l);
-          return;
-        }
-        for (int k = 0; k < w && corner[b] + k < p.extent; ++k) {
-          c[b] = corner[b] + k;
-          fill(fill, b + 1);
-        }
-      };
-      paint(paint, 0);
-      return;
-    }
-    for (int x = 0; x < p.extent; x = static_cast<int>(x + step)) {
-      corner[axis] = x;
-      self(self, axis - 1);
-    }
-  };
-  visit(visit, Dim - 1);
+  // CompuCell3D's BlobInitializer; one type drawn per cell, the last axis outermost.
+  const blob_layout blob{p.radius, static_cast<int>(p.width), static_cast<int>(p.gap), {cond, noncond}, {}};
+  for (const Label l : blob_initializer(s.lat, blob, g)) {
+    s.volume.set(l, p.lambda_volume, p.target_volume);
+    ++s.cells;
+  }
   return s;
 }
 

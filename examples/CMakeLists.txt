@@ -1,4 +1,4 @@
-foreach(example 010-single-cell 020-custom-term)
+foreach(example 010-single-cell 020-custom-term 040-act-cell-2d)
   add_executable(${example} ${example}.cpp)
   cellpotts_configure_target(${example})
   target_link_libraries(${example} PRIVATE cellpotts::cellpotts)

@@ -13,6 +13,7 @@ add_executable(cellpotts_tests
   hamiltonian/test_surface.cpp
   hamiltonian/test_connectivity.cpp
   hamiltonian/test_chemotaxis.cpp
+  hamiltonian/test_activity.cpp
   mc/test_samplers.cpp
   model/test_crawling_cell.cpp
   pde/test_diffusion_solver.cpp
@@ -89,4 +90,7 @@ endif()
 if(CELLPOTTS_MPIEXEC)
   add_test(NAME cli_mpi_batch COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_mpi_batch.sh $<TARGET_FILE:cellpotts_cli> ${CELLPOTTS_MPIEXEC})
   set_tests_properties(cli_mpi_batch PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+endif()
+if(TARGET 040-act-cell-2d)
+  add_test(NAME example_040-act-cell-2d COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_act_cell.sh $<TARGET_FILE:040-act-cell-2d>)
 endif()

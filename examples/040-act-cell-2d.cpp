@@ -1,0 +1,85 @@
+// A migrating cell in 2D with the Act model (Artistoo's ActivityConstraint), analysed with the
+// analysis module: its track's MSD fitted with the modified Fürth equation.
+//
+// The parameters are those of Artistoo's "ActModel" example: 200×200 torus, T = 20, J(cell,
+// medium) = 20, V = 500 (λ_V = 50), perimeter 340 (λ_P = 2, Moore neighbourhood), λ_act = 200,
+// max_act = 80, geometric mean. With --lambda-act 0 the same cell only jitters.
+//
+// usage: 040-act-cell-2d [--mcs N] [--lambda-act X] [--seed S] [--out track.csv]
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include "cellpotts/analysis/pipeline.hpp"
+#include "cellpotts/hamiltonian/activity_constraint.hpp"
+#include "cellpotts/hamiltonian/hamiltonian.hpp"
+#include "cellpotts/hamiltonian/interface_energy.hpp"
+#include "cellpotts/hamiltonian/surface_constraint.hpp"
+#include "cellpotts/hamiltonian/volume_constraint.hpp"
+#include "cellpotts/mc/metropolis.hpp"
+#include "cellpotts/model/initializers.hpp"
+
+namespace cp = cellpotts;
+
+int main(int argc, char** argv) {
+  long mcs = 4000, seed = 1;
+  double lambda_act = 200;
+  std::string out;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i], v = argv[i + 1];
+    if (a == "--mcs") mcs = std::stol(v);
+    else if (a == "--lambda-act") lambda_act = std::stod(v);
+    else if (a == "--seed") seed = std::stol(v);
+    else if (a == "--out") out = v;
+    else {
+      std::fprintf(stderr, "unknown option %s\n", a.c_str());
+      return 2;
+    }
+  }
+  cp::lattice<2> lat(cp::geometry<2>({200, 200}, {cp::boundary::periodic, cp::boundary::periodic}));
+  const cp::type_id cell_type = lat.add_type("cell");
+  cp::rng g(static_cast<std::uint64_t>(seed));
+  // One square cell of the target area in the middle (a uniform box with one cube).
+  const auto label = cp::model::uniform_initializer(lat, cp::model::uniform_layout<2>{{89, 89}, {111, 111}, 22, 0, {cell_type}}, g).front();
+
+  cp::interface_energy<2, 2> contact(lat.geo(), lat.type_count());
+  contact.set_external(cp::medium_type, cell_type, 20);
+  cp::volume_constraint volume;
+  volume.set(label, 50, 500);
+  cp::surface_constraint<2, 2> perimeter(lat);  // Artistoo's perimeter: Moore neighbourhood
+  perimeter.set(label, 2, 340);
+  perimeter.recount(lat);
+  cp::activity_constraint<2> act(lat, cp::activity_mean::geometric);
+  act.set(cell_type, lambda_act, 80);
+  cp::hamiltonian<cp::interface_energy<2, 2>, cp::volume_constraint, cp::surface_constraint<2, 2>, cp::activity_constraint<2>> h(
+      contact, volume, perimeter, act);
+  cp::metropolis<cp::lattice<2>, decltype(h)> mc(lat, h, 20.0, 2);
+
+  cp::analysis::track tr;
+  tr.id = "act-cell";
+  for (long t = 0; t <= mcs; ++t) {
+    if (t > 0) mc.sweep(g);
+    if (t >= 500 && t % 5 == 0) {  // after a warm-up, every 5 MCS
+      const auto c = lat.center_of_mass(label);
+      tr.t.push_back(static_cast<double>(t));
+      tr.r.push_back({c[0], c[1], 0.0});
+    }
+  }
+  if (!out.empty()) {
+    std::ofstream f(out);
+    f << "track_id,t,x,y\n";
+    for (std::size_t i = 0; i < tr.size(); ++i) f << "1," << tr.t[i] << ',' << tr.r[i][0] << ',' << tr.r[i][1] << '\n';
+  }
+  cp::analysis::track_set set;
+  set.tracks.push_back(tr);
+  set.dt = 5;
+  cp::analysis::pipeline_options o;
+  o.bootstrap = 0;
+  const auto r = cp::analysis::run_pipeline(set, {}, o);
+  const double dx = tr.r.back()[0] - tr.r.front()[0], dy = tr.r.back()[1] - tr.r.front()[1];
+  std::printf("Act cell (lambda_act = %g): volume %lld, net displacement %.1f sites in %ld MCS\n", lambda_act,
+              static_cast<long long>(lat.volume(label)), std::sqrt(dx * dx + dy * dy), mcs - 500);
+  std::printf("modified Fürth: D = %.4g sites^2/MCS, P = %.4g MCS, S = %.4g; dt_opt = %.4g MCS\n", r.modified.D, r.modified.P,
+              r.modified.S, r.dt_opt);
+  return 0;
+}

@@ -1,0 +1,114 @@
+// Active motility: the "Act" model of Niculescu, Textor & de Boer (PLoS Comput Biol 2015), as
+// Artistoo's ActivityConstraint defines it.
+//
+// Every site has an activity in [0, max_act]. A site a cell has just taken gets its type's
+// max_act; after every MCS all activities drop by 1 (not below 0). A(i), the local activity at
+// i, is the mean — geometric or arithmetic — of the activities of i and of its neighbours that
+// belong to the same cell (Moore neighbourhood: Order 2 in 2D, 3 in 3D); A = 0 outside cells.
+//   ΔE = λ_act (A(target) − A(source)) / max_act,
+// with λ_act and max_act of the source's type, or of the target's when the source is medium
+// (a retraction of an active cell). Copies from active into less active sites cost less, which
+// makes protrusions self-reinforcing and cells migrate persistently. Not conservative.
+//
+// The activities are kept per site: after_copy and after_sweep update them (the hooks the
+// Metropolis sweep calls); a change of the lattice made outside the copy leaves the new
+// site's activity as it was.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <vector>
+
+#include "cellpotts/hamiltonian/copy_attempt.hpp"
+#include "cellpotts/hamiltonian/scope.hpp"
+#include "cellpotts/lattice/lattice.hpp"
+#include "cellpotts/lattice/stencil.hpp"
+
+namespace cellpotts {
+
+enum class activity_mean : std::uint8_t { geometric, arithmetic };
+
+template <std::size_t Dim, int Order = (Dim == 2 ? 2 : 3)>
+class activity_constraint {
+ public:
+  struct parameters {
+    double lambda = 0.0;
+    double max_act = 0.0;
+  };
+
+  template <class Lattice>
+  activity_constraint(const Lattice& lat, activity_mean mean = activity_mean::geometric, scope s = scope::compartment)
+      : mean_(mean), scope_(s), by_type_(lat.type_count()), act_(lat.geo().storage_size(), 0.0),
+        listed_(lat.geo().storage_size(), 0) {
+    for (const auto& o : stencil<Dim, Order>) offsets_.push_back(lat.geo().linear_offset(o));
+  }
+
+  /// Artistoo's LAMBDA_ACT and MAX_ACT for cells of `type` (max_act: MCS an activity lasts).
+  void set(type_id type, double lambda, double max_act) {
+    if (!(lambda >= 0.0) || !(max_act >= 0.0)) throw std::invalid_argument("activity_constraint: lambda and max_act must be >= 0");
+    by_type_.at(index_of(type)) = {lambda, max_act};
+  }
+  /// The activity of a (real) site.
+  [[nodiscard]] double activity(site_index s) const noexcept { return act_[s]; }
+
+  template <class Lattice>
+  [[nodiscard]] double delta(const Lattice& lat, const copy_attempt<typename Lattice::label_type>& a) const noexcept {
+    const auto& p = by_type_[index_of(lat.type_of(a.new_label != Lattice::medium ? a.new_label : a.old_label))];
+    if (p.max_act == 0.0 || p.lambda == 0.0) return 0.0;
+    return p.lambda * (local(lat, a.target) - local(lat, a.source)) / p.max_act;
+  }
+
+  template <class Lattice>
+  void after_copy(const Lattice& lat, const copy_attempt<typename Lattice::label_type>& a) {
+    const double v = lat.cell_of(a.new_label) == environment ? 0.0 : by_type_[index_of(lat.type_of(a.new_label))].max_act;
+    act_[a.target] = v;
+    if (v > 0 && !listed_[a.target]) listed_[a.target] = 1, active_.push_back(a.target);
+  }
+
+  template <class Lattice>
+  void after_sweep(const Lattice&) {
+    for (std::size_t i = 0; i < active_.size();) {
+      const site_index s = active_[i];
+      act_[s] = std::max(0.0, act_[s] - 1.0);
+      if (act_[s] > 0.0) {
+        ++i;
+        continue;
+      }
+      listed_[s] = 0;
+      active_[i] = active_.back();
+      active_.pop_back();
+    }
+  }
+
+  /// A(i): the mean activity of i and its same-cell neighbours (0 outside cells).
+  template <class Lattice>
+  [[nodiscard]] double local(const Lattice& lat, site_index i) const noexcept {
+    const auto li = lat[i];
+    const std::size_t key = scope_key(lat, li, scope_);
+    if (key == 0) return 0.0;
+    double sum = act_[i], product = act_[i];
+    int n = 1;
+    for (auto d : offsets_) {
+      const auto j = static_cast<site_index>(static_cast<std::int64_t>(i) + d);
+      const auto lj = lat[j];
+      if (lj == Lattice::outside || scope_key(lat, lj, scope_) != key) continue;
+      const double v = act_[lat.canonical(j)];
+      sum += v, product *= v, ++n;
+    }
+    if (mean_ == activity_mean::arithmetic) return sum / n;
+    return product == 0.0 ? 0.0 : std::pow(product, 1.0 / n);
+  }
+
+ private:
+  activity_mean mean_;
+  scope scope_;
+  std::vector<parameters> by_type_;
+  std::vector<std::int64_t> offsets_;
+  std::vector<double> act_;          ///< by real site (storage index)
+  std::vector<std::uint8_t> listed_;
+  std::vector<site_index> active_;   ///< the sites with activity > 0
+};
+
+}  // namespace cellpotts

@@ -19,6 +19,7 @@ add_executable(cellpotts_tests
   pde/test_diffusion_solver.cpp
   model/test_simulation.cpp
   model/test_initializers.cpp
+  model/test_life_cycle.cpp
   analysis/test_msd.cpp
   analysis/test_furth.cpp
   analysis/test_synthetic.cpp

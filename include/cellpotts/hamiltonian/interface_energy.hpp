@@ -130,24 +130,25 @@ class interface_energy {
     dense_labels_ = 0;  // stale
   }
 
-  /// Rebuilds the label-pair table when labels were added or J changed. Labels never
-  /// change cell or type once created, so the label count is the whole key.
+  /// Rebuilds the label-pair table when labels were added, released or reused (the
+  /// lattice's label version) or J changed.
   template <class Lattice>
   void refresh_dense(const Lattice& lat) const {
     const std::size_t n = lat.label_count();
-    if (n == dense_labels_) return;
+    if (n == dense_labels_ && lat.label_version() == dense_version_) return;
     dense_.resize(n * n);
     for (std::size_t a = 0; a < n; ++a)
       for (std::size_t b = 0; b < n; ++b)
         dense_[a * n + b] = pair(lat, static_cast<typename Lattice::label_type>(a), static_cast<typename Lattice::label_type>(b));
     dense_labels_ = n;
+    dense_version_ = lat.label_version();
   }
 
   /// Rebuilds the per-label type and group tables when labels were added.
   template <class Lattice>
   void refresh_rows(const Lattice& lat) const {
     const std::size_t n = lat.label_count();
-    if (n == row_labels_) return;
+    if (n == row_labels_ && lat.label_version() == row_version_) return;
     type_of_.resize(n);
     group_of_.resize(n);
     for (std::size_t l = 0; l < n; ++l) {
@@ -156,6 +157,7 @@ class interface_energy {
       group_of_[l] = i.cell == environment ? 0x80000000u | static_cast<std::uint32_t>(l) : index_of(i.cell);
     }
     row_labels_ = n;
+    row_version_ = lat.label_version();
   }
 
   std::size_t types_;
@@ -165,10 +167,12 @@ class interface_energy {
   // Cache of J by label pair, filled on first use (a term object serves one sweep at a time).
   mutable std::vector<double> dense_;
   mutable std::size_t dense_labels_ = 0;
+  mutable std::uint64_t dense_version_ = 0;
   // Per-label type index and cluster group, for the many-label path.
   mutable std::vector<std::uint8_t> type_of_;
   mutable std::vector<std::uint32_t> group_of_;
   mutable std::size_t row_labels_ = 0;
+  mutable std::uint64_t row_version_ = 0;
 };
 
 }  // namespace cellpotts

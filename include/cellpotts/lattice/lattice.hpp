@@ -104,15 +104,42 @@ class lattice {
 
   /// A new label: compartment `type` of `cell` (or, with `environment`, a piece of the
   /// surroundings such as a frozen wall). Frozen-ness follows the type.
+  /// A label released by release_compartment() is reused first (the most recent one), so
+  /// that a long run with division and death neither exhausts the label type nor grows the
+  /// per-label tables of the terms.
   Label add_compartment(cell_id cell, type_id type) {
     if (index_of(type) >= types_.size() || type == outside_type)
       throw std::invalid_argument("add_compartment: unknown or reserved type");
+    if (!free_labels_.empty()) {
+      const Label l = free_labels_.back();
+      free_labels_.pop_back();
+      info_[l] = {cell, type, types_[index_of(type)].frozen};
+      ++label_version_;
+      return l;
+    }
     if (info_.size() > std::numeric_limits<Label>::max())
       throw std::length_error("add_compartment: label type too small for this many compartments");
     info_.push_back({cell, type, types_[index_of(type)].frozen});
     stats_.emplace_back();
+    if (tracking_members_) members_.emplace_back();
+    ++label_version_;
     return static_cast<Label>(info_.size() - 1);
   }
+  /// Gives back a label whose volume is 0 (a dead cell's compartment) for add_compartment to
+  /// reuse. Terms keep their per-label parameters: set them again when the label is reused.
+  void release_compartment(Label l) {
+    if (l <= outside || l >= info_.size()) throw std::invalid_argument("release_compartment: bad label");
+    if (stats_[l].volume != 0) throw std::logic_error("release_compartment: the label still has sites");
+    if (info_[l].cell == environment && info_[l].type == medium_type) throw std::logic_error("release_compartment: already free");
+    info_[l] = {environment, medium_type, false};
+    stats_[l] = {};
+    free_labels_.push_back(l);
+    ++label_version_;
+  }
+  /// Changes whenever a label is added, released or reused: the key of terms' per-label caches.
+  [[nodiscard]] std::uint64_t label_version() const noexcept { return label_version_; }
+  /// Labels waiting to be reused.
+  [[nodiscard]] std::size_t free_label_count() const noexcept { return free_labels_.size(); }
   [[nodiscard]] std::size_t label_count() const noexcept { return info_.size(); }
   [[nodiscard]] const label_info& info(Label l) const noexcept { return info_[l]; }
   /// Contiguous per-label records, for hot loops.
@@ -398,6 +425,8 @@ class lattice {
   std::vector<label_info> info_;
   std::vector<compartment_stats<Dim>> stats_;
   std::vector<Label> labels_;
+  std::vector<Label> free_labels_;
+  std::uint64_t label_version_ = 0;
   std::vector<image_type> image_;
   std::vector<site_index> canonical_;
   std::uint32_t last_cell_ = 0;

@@ -1,0 +1,148 @@
+// Division and death: the plane through the centre of mass (random, along the major axis,
+// along the minor axis), across a periodic border, compartmental cells, label recycling over
+// long turnover, and every incremental quantity of the lattice against a recount.
+#include <cmath>
+
+#include "cellpotts/hamiltonian/hamiltonian.hpp"
+#include "cellpotts/hamiltonian/interface_energy.hpp"
+#include "cellpotts/hamiltonian/volume_constraint.hpp"
+#include "cellpotts/mc/metropolis.hpp"
+#include "cellpotts/model/life_cycle.hpp"
+#include "support/catch.hpp"
+#include "support/invariants.hpp"
+
+namespace cp = cellpotts;
+namespace m = cellpotts::model;
+
+namespace {
+
+cp::lattice<2> rectangle(int x0, int w, int h, cp::cell_id& cell, std::uint16_t& label) {
+  cp::lattice<2> lat(cp::geometry<2>({20, 20}, {cp::boundary::periodic, cp::boundary::periodic}));
+  const auto t = lat.add_type("A");
+  cell = lat.new_cell();
+  label = lat.add_compartment(cell, t);
+  for (int x = x0; x < x0 + w; ++x)
+    for (int y = 5; y < 5 + h; ++y) lat.set_label(lat.index({(x + 20) % 20, y}), label);
+  return lat;
+}
+
+}  // namespace
+
+TEST_CASE("division: along and across the major axis of a rectangle", "[model][life-cycle]") {
+  cp::rng g(1);
+  cp::cell_id cell;
+  std::uint16_t label;
+  auto lat = rectangle(4, 10, 4, cell, label);  // 10 × 4: the major axis is x
+  const auto across = m::division_normal(lat, cell, m::division_axis::minor, g);  // cuts the long axis: normal ±x
+  CHECK(std::fabs(std::fabs(across[0]) - 1) < 1e-12);
+  const auto along = m::division_normal(lat, cell, m::division_axis::major, g);  // lengthwise: normal ±y
+  CHECK(std::fabs(std::fabs(along[1]) - 1) < 1e-12);
+  const auto d = m::divide_cell(lat, cell, m::division_axis::minor, g);
+  REQUIRE(d);
+  const auto child = d->compartments.front().second;
+  CHECK(lat.volume(label) == 20);
+  CHECK(lat.volume(child) == 20);
+  CHECK(lat.type_of(child) == lat.type_of(label));
+  CHECK(lat.cell_of(child) == d->daughter);
+  // The halves are the left and right 5 × 4 blocks.
+  const auto left = lat.at({4, 5}), right = lat.at({13, 5});
+  CHECK(left != right);
+  for (int x = 4; x < 9; ++x) CHECK(lat.at({x, 6}) == left);
+  for (int x = 9; x < 14; ++x) CHECK(lat.at({x, 6}) == right);
+  cp::testing::require_invariants(lat);
+}
+
+TEST_CASE("division: a cell across the periodic border is cut by its unwrapped centre", "[model][life-cycle]") {
+  cp::rng g(2);
+  cp::cell_id cell;
+  std::uint16_t label;
+  auto lat = rectangle(15, 10, 4, cell, label);  // x = 15..19 and 0..4: wraps
+  const auto d = m::divide_cell(lat, cell, std::array<double, 2>{1.0, 0.0});
+  REQUIRE(d);
+  CHECK(lat.volume(label) == 20);
+  CHECK(lat.volume(d->compartments.front().second) == 20);
+  CHECK(lat.at({16, 6}) != lat.at({2, 6}));  // the two halves, on either side of the border
+  CHECK(lat.at({16, 6}) == lat.at({19, 6}));
+  CHECK(lat.at({0, 6}) == lat.at({4, 6}));
+  cp::testing::require_invariants(lat);
+}
+
+TEST_CASE("division: a compartmental cell is cut compartment by compartment into a new cell", "[model][life-cycle]") {
+  cp::rng g(3);
+  cp::lattice<3> lat(cp::geometry<3>({12, 12, 8}, {cp::boundary::periodic, cp::boundary::periodic, cp::boundary::bounded}));
+  const auto cyt = lat.add_type("C"), nuc = lat.add_type("N");
+  const auto cell = lat.new_cell();
+  const auto c = lat.add_compartment(cell, cyt), n = lat.add_compartment(cell, nuc);
+  lat.track_members();
+  for (int x = 2; x < 10; ++x)
+    for (int y = 3; y < 9; ++y)
+      for (int z = 0; z < 4; ++z) lat.set_label(lat.index({x, y, z}), (x >= 5 && x < 7 && y >= 5 && y < 7 && z >= 1 && z < 3) ? n : c);
+  const auto before_c = lat.volume(c), before_n = lat.volume(n);
+  const auto d = m::divide_cell(lat, cell, m::division_axis::minor, g);  // across x
+  REQUIRE(d);
+  REQUIRE(d->compartments.size() == 2);
+  for (const auto& [mom, kid] : d->compartments) {
+    CHECK(lat.type_of(kid) == lat.type_of(mom));
+    CHECK(lat.cell_of(kid) == d->daughter);
+    CHECK(lat.volume(mom) + lat.volume(kid) == (mom == c ? before_c : before_n));
+    CHECK(lat.volume(kid) > 0);
+    CHECK(static_cast<std::size_t>(lat.volume(kid)) == lat.members(kid).size());
+  }
+  cp::testing::require_invariants(lat);
+}
+
+TEST_CASE("life cycle: divisions and deaths over a long run recycle labels; everything recounts", "[model][life-cycle]") {
+  cp::rng g(4);
+  cp::lattice<2> lat(cp::geometry<2>({40, 40}, {cp::boundary::periodic, cp::boundary::periodic}));
+  const auto t = lat.add_type("A");
+  lat.track_members();
+  std::vector<cp::cell_id> cells;
+  for (int k = 0; k < 9; ++k) {
+    const auto cell = lat.new_cell();
+    const auto l = lat.add_compartment(cell, t);
+    for (int x = 0; x < 6; ++x)
+      for (int y = 0; y < 6; ++y) lat.set_label(lat.index({4 + 12 * (k % 3) + x, 4 + 12 * (k / 3) + y}), l);
+    cells.push_back(cell);
+  }
+  cp::interface_energy<2, 2> contact(lat.geo(), lat.type_count());
+  contact.set_external(cp::medium_type, t, 10);
+  contact.set_external(t, t, 6);
+  cp::volume_constraint volume;
+  for (std::size_t l = 2; l < lat.label_count(); ++l) volume.set(l, 2, 36);
+  cp::hamiltonian<cp::interface_energy<2, 2>, cp::volume_constraint> h(contact, volume);
+  cp::metropolis<cp::lattice<2>, decltype(h)> mc(lat, h, 8.0, 2);
+  std::size_t divisions = 0, deaths = 0, largest_label_count = 0;
+  for (int round = 0; round < 300; ++round) {
+    for (int s = 0; s < 3; ++s) mc.sweep(g);
+    // Kill one cell at random when there are many, divide one at random otherwise.
+    const auto i = cp::uniform_below(g, cells.size());
+    if (cells.size() > 12) {
+      m::remove_cell(lat, cells[i]);
+      cells.erase(cells.begin() + static_cast<std::ptrdiff_t>(i));
+      ++deaths;
+    } else if (auto d = m::divide_cell(lat, cells[i], m::division_axis::random, g)) {
+      for (const auto& [mom, kid] : d->compartments) h.term<cp::volume_constraint>().set(kid, 2, 36);
+      cells.push_back(d->daughter);
+      ++divisions;
+    }
+    largest_label_count = std::max(largest_label_count, lat.label_count());
+  }
+  CHECK(divisions > 50);
+  CHECK(deaths > 50);
+  CHECK(largest_label_count <= 2 + 14);  // labels are reused: never more than the live cells need
+  cp::testing::require_invariants(lat);
+  for (std::size_t l = 2; l < lat.label_count(); ++l) {
+    const auto label = static_cast<std::uint16_t>(l);
+    CHECK(static_cast<std::size_t>(lat.volume(label)) == lat.members(label).size());
+  }
+  // The interface term's caches follow reused labels: ΔE equals the recount.
+  for (int k = 0; k < 2000; ++k) {
+    const auto s = lat.geo().real_site(cp::uniform_below(g, lat.site_count()));
+    const auto tgt = lat.canonical(static_cast<cp::site_index>(static_cast<std::int64_t>(s) + lat.geo().linear_offset(cp::stencil<2, 1>[cp::uniform_below(g, 4)])));
+    if (lat[s] == lat[tgt]) continue;
+    const cp::copy_attempt<std::uint16_t> a{s, tgt, lat[s], lat[tgt]};
+    const double before = contact.total(lat), predicted = contact.delta(lat, a);
+    lat.copy(s, tgt);
+    REQUIRE(predicted == Approx(contact.total(lat) - before).margin(1e-9));
+  }
+}

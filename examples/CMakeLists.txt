@@ -1,4 +1,4 @@
-foreach(example 010-single-cell 020-custom-term 040-act-cell-2d)
+foreach(example 010-single-cell 020-custom-term 040-act-cell-2d 050-growing-cluster)
   add_executable(${example} ${example}.cpp)
   cellpotts_configure_target(${example})
   target_link_libraries(${example} PRIVATE cellpotts::cellpotts)

@@ -15,3 +15,7 @@ target_link_libraries(bench_analysis PRIVATE cellpotts::cellpotts benchmark::ben
 add_executable(bench_tissue bench_tissue.cpp)
 cellpotts_configure_target(bench_tissue)
 target_link_libraries(bench_tissue PRIVATE cellpotts::core benchmark::benchmark)
+
+add_executable(bench_terms bench_terms.cpp)
+cellpotts_configure_target(bench_terms)
+target_link_libraries(bench_terms PRIVATE cellpotts::core benchmark::benchmark)

@@ -88,12 +88,21 @@ class connectivity_constraint {
     const bool keep_lose = constrained(lose), keep_gain = constrained(gain);
     if (!keep_lose && !keep_gain) return true;
     std::uint32_t mine = 0, theirs = 0;  // neighbourhood sites of the losing and the gaining set
-    for (std::size_t i = 0; i < ring; ++i) {
-      const auto n = lat[static_cast<site_index>(static_cast<std::int64_t>(a.target) + offsets_[i])];
-      if (n == Lattice::outside) continue;
-      const std::size_t k = key_of(lat, n);
-      if (k == lose) mine |= 1u << i;
-      else if (k == gain) theirs |= 1u << i;
+    const auto* site = lat.data() + a.target;
+    if (mode_ == scope::compartment) {  // keys are labels: compare labels
+      for (std::size_t i = 0; i < ring; ++i) {
+        const auto n = site[offsets_[i]];
+        mine |= static_cast<std::uint32_t>(n == a.old_label) << i;
+        theirs |= static_cast<std::uint32_t>(n == a.new_label) << i;
+      }
+    } else {
+      for (std::size_t i = 0; i < ring; ++i) {
+        const auto n = site[offsets_[i]];
+        if (n == Lattice::outside) continue;
+        const std::size_t k = key_of(lat, n);
+        if (k == lose) mine |= 1u << i;
+        else if (k == gain) theirs |= 1u << i;
+      }
     }
     // (1) The source is in the gaining set; if no face neighbour of p is, p would join it by an
     // edge or a corner only: a separate piece.

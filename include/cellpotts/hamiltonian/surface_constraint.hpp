@@ -113,8 +113,23 @@ class surface_constraint {
   [[nodiscard]] std::pair<std::int64_t, std::int64_t> diffs(const Lattice& lat, site_index target, std::size_t gain,
                                                             std::size_t lose) const noexcept {
     std::int64_t dg = 0, dl = 0;
+    const auto* site = lat.data() + target;
+    if (mode_ == scope::compartment) {
+      // Keys are labels here: compare labels, no per-neighbour lookup. (An environment key 0
+      // is never constrained, so its diff, which would differ, is never used.)
+      const auto ln = static_cast<typename Lattice::label_type>(gain), lo = static_cast<typename Lattice::label_type>(lose);
+      int outside = 0, same_new = 0, same_old = 0;
+      for (auto d : offsets_) {
+        const auto n = site[d];
+        outside += n == Lattice::outside;
+        same_new += n == ln;
+        same_old += n == lo;
+      }
+      const auto counted = static_cast<std::int64_t>(offsets_.size()) - outside;
+      return {counted - 2 * same_new, 2 * same_old - counted};
+    }
     for (auto d : offsets_) {
-      const auto n = lat[static_cast<site_index>(static_cast<std::int64_t>(target) + d)];
+      const auto n = site[d];
       if (n == Lattice::outside) continue;
       const std::size_t k = key_of(lat, n);
       dg += k == gain ? -1 : 1;

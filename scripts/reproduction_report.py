@@ -85,6 +85,8 @@ class DataSet:
         self.finished = sum(1 for r in self.runs if r["status"] in ("completed", "stopped: detachment"))
         self.detached = sum(1 for r in self.runs if r["status"].startswith("stopped"))
         self.wall = sum(r["wall_seconds"] for r in self.runs)
+        self.run_dirs = sorted(glob.glob(os.path.join(out, "runs", name, "seed-*")))
+        self.centred = centred_fraction(self.run_dirs, self.R)
         self.mcs = sum(r["mcs_done"] for r in self.runs)
 
     def table(self, name):
@@ -98,6 +100,23 @@ def load(out):
         if NAME.fullmatch(name) and os.path.exists(os.path.join(d, "summary.json")):
             sets.append(DataSet(out, name))
     return sets
+
+
+def centred_fraction(run_dirs, R, warmup=1000, threshold=0.5):
+    """Share of recorded frames after the warm-up in which the lamellipodium's centre lies within
+    threshold·R of the body's (cytoplasm + nucleus) in the substrate plane: a lamellipodium around
+    the body (the ring, or a symmetric spread) rather than a front. NaN without frames."""
+    near = total = 0
+    for d in run_dirs:
+        path = os.path.join(d, "trajectory.csv")
+        if not os.path.exists(path):
+            continue
+        for r in read_csv(path):
+            if num(r["mcs"]) < warmup or not math.isfinite(num(r["x_lamellipodium"])):
+                continue
+            total += 1
+            near += math.hypot(num(r["x_lamellipodium"]) - num(r["x_body"]), num(r["y_lamellipodium"]) - num(r["y_body"])) < threshold * R
+    return near / total if total else math.nan
 
 
 # ----- figures ---------------------------------------------------------------------------------
@@ -320,6 +339,64 @@ def conclusions(sets):
     return lines
 
 
+# ----- what moves S: analysis choices and the paper-vs-code switches ----------------------------
+
+SWITCHES = [("none", "the cc3d variant (default)"), ("internal_cl", "#1 internal J(C,L) = 20"), ("factin_source", "#2 every L site secretes F"),
+            ("protrusion", "#3 extension only"), ("creation", "#4 paper's creation rule"), ("total_volume", "#5 V = 4/3 π R³"),
+            ("lid", "#6 no lid"), ("nucleus", "#7 spherical nucleus"), ("all", "all seven (the paper variant)")]
+CHOICES = [("default", "whole cell, warm-up 1000, window ¼ of a run, relative weights, pooled"), ("body-centre", "cytoplasm + nucleus centre"),
+           ("warmup-10000", "warm-up 10 000 MCS"), ("window-1000", "fit window [0, 1000] MCS"), ("window-10000", "fit window [0, 10 000] MCS"),
+           ("unweighted", "unweighted least squares"), ("per-track-msd", "per-track MSD convention")]
+
+
+def summary_row(path):
+    if not os.path.exists(os.path.join(path, "summary.json")):
+        return None
+    j = json.load(open(os.path.join(path, "summary.json")))
+    m = j["modified_furth"]
+    b = m.get("bootstrap", {})
+    cn = j["polarization_at_dt_opt"].get("CN-N", {})
+    return m["D"], m["P"], m["S"], b.get("S"), cn.get("mean_norm"), j["optimal_interval"]["tau_opt"]
+
+
+def phi_question(out, sets):
+    md = ["## The φ = 0.30 question: what moves S", ""]
+    names = ["R15-phi0.30-lambda150", "R15-phi0.10-lambda200"]
+    have = False
+    rows = ["| set | analysis | D (R²/MCS) | P (MCS) | S [95 %] | ⟨\\|Π_CN−N\\|⟩ | Δτ_opt |", "|---|---|---|---|---|---|---|"]
+    for name in names:
+        for key, label in CHOICES:
+            r = summary_row(os.path.join(out, "choices", name, key))
+            if not r:
+                continue
+            have = True
+            rows.append(f"| {name} | {label} | {g3(r[0])} | {g3(r[1])} | {g3(r[2])} {ci(r[3])} | {g3(r[4])} | {g3(r[5])} |")
+    if have:
+        md += ["(a) **Analysis choices**, on the 10 runs of 10⁵ MCS of the main sweep (`scripts/paper-variants.sh`):", ""] + rows + [""]
+    have = False
+    rows = ["| set | configuration | runs | D (R²/MCS) | P (MCS) | S [95 %] | ⟨\\|Π_CN−N\\|⟩ | L centred |", "|---|---|---|---|---|---|---|---|"]
+    for name in names:
+        R = int(NAME.fullmatch(name)[1])
+        for key, label in SWITCHES:
+            r = summary_row(os.path.join(out, "variants-analysis", key, name))
+            if not r:
+                continue
+            have = True
+            dirs = sorted(glob.glob(os.path.join(out, "variants", key, name, "seed-*")))
+            done = sum(1 for d in dirs if os.path.exists(os.path.join(d, "trajectory.csv")))
+            rows.append(f"| {name} | {label} | {done} | {g3(r[0])} | {g3(r[1])} | {g3(r[2])} {ci(r[3])} | {g3(r[4])} | "
+                        f"{100 * centred_fraction(dirs, R):.0f} % |")
+    if have:
+        md += ["(b) **The paper-vs-code switches**, each on its own (4 runs of 5·10⁴ MCS per configuration; "
+               "`scripts/paper-variants.sh`; 'L centred': share of frames with the lamellipodium's centre within 0.5 R of the "
+               "body's — the ring or a symmetric spread, not a front):", ""] + rows + [""]
+    by_size = [s for s in sets if abs(s.phi - 0.30) < 1e-9 and s.lam == 150]
+    if by_size:
+        md += ["(c) **Size**: φ = 0.30, λ_F = 150 at each R: " +
+               "; ".join(f"R = {s.R}: S = {g3(s.S)} {ci(s.ciS)}, L centred {100 * s.centred:.0f} %" for s in by_size) + ".", ""]
+    return md if len(md) > 2 else []
+
+
 # ----- the page ---------------------------------------------------------------------------------
 
 
@@ -346,8 +423,8 @@ def main(out, docs):
             continue
         md += [f"## R = {R}", "",
                "| set (φ, λ_F) | runs (detached) | D [95 %] (R²/MCS) | P [95 %] (MCS) | S [95 %] | S, body centre | Δτ_opt | α_opt | "
-               "⟨\\|Π_CN−N\\|⟩ (R) | σ_θ CN−N | ξ L−N | ξ L−CN | ξ C−N | ξ CN−N | ξ C−CN | ⟨u⟩ at Δt_opt (nat.) | paper |",
-               "|---" * 17 + "|"]
+               "⟨\\|Π_CN−N\\|⟩ (R) | σ_θ CN−N | ξ L−N | ξ L−CN | ξ C−N | ξ CN−N | ξ C−CN | ⟨u⟩ at Δt_opt (nat.) | L centred | paper |",
+               "|---" * 18 + "|"]
         for s in rs:
             paper = PAPER.get(s.name, {})
             ptxt = ", ".join(f"{k} = {g3(v)}" for k, v in paper.items()) or ""
@@ -356,7 +433,7 @@ def main(out, docs):
             md.append(f"| {s.phi:.2f}, {s.lam} | {s.finished} ({s.detached}) | {g3(s.D)} {ci(s.ciD)} | {g3(s.P)} {ci(s.ciP)} | "
                       f"{g3(s.S)} {ci(s.ciS)} | {g3(sb)} | {g3(s.tau_opt)} | {g3(s.alpha_opt)} | {g3(cn.get('mean_norm'))} | "
                       f"{g3(cn.get('sd_angle'))} | " + " | ".join(g3(s.pol.get(k, {}).get("xi")) for k in KINDS) +
-                      f" | {g3(s.speed_opt)} | {ptxt} |")
+                      f" | {g3(s.speed_opt)} | {100 * s.centred:.0f} % | {ptxt} |")
         md.append("")
         for f in (fig_msd_speed(sets, R, docs), fig_xi(sets, R, docs), fig_histograms(sets, R, docs)):
             if f:
@@ -372,6 +449,7 @@ def main(out, docs):
                f"![fig5]({f5})", ""]
     md += [f"![fig6]({fig_speed_polarization(sets, docs)})", ""]
     md += ["## The paper's conclusions, with our numbers", ""] + conclusions(sets) + [""]
+    md += phi_question(out, sets)
     # Where we stand against the paper's own numbers.
     md += ["## Against the paper's quoted values", "", "| set | quantity | paper | ours [95 %] |", "|---|---|---|---|"]
     by_name = {s.name: s for s in sets}

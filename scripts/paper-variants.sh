@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# What moves S (docs/reproduction/README.md, "The phi = 0.30 question"): at the two R = 15 sets
+# of the paper's Fig. 4, (a) the analysis choices on the main sweep's runs, and (b) each of the
+# seven paper-vs-code switches (variant.*) on its own, all seven together, and none, over
+# SEEDS runs of MCS each; every configuration analysed with bootstrap intervals.
+# Resumable (batches skip finished runs). Run after scripts/reproduce-paper.sh 15.
+#
+# environment: SEEDS=1-4  MCS=50000  JOBS=$(nproc)  OUT=out/paper
+set -euo pipefail
+cd "$(dirname "$0")/.."
+[[ -x build/bin/cellpotts ]] || { scripts/install-deps.sh; scripts/build.sh; }
+bin=build/bin/cellpotts
+seeds=${SEEDS:-1-4}
+mcs=${MCS:-50000}
+jobs=${JOBS:-$(nproc)}
+out=${OUT:-out/paper}
+sets=(R15-phi0.30-lambda150 R15-phi0.10-lambda200)
+analyze() {  # analyze DEST RUN... [options]: only when the runs changed
+  local dest=$1; shift
+  local runs=() opts=()
+  for a in "$@"; do if [[ -d "$a" ]]; then runs+=("$a"); else opts+=("$a"); fi; done
+  ((${#runs[@]} >= 2)) || return 0
+  local stamp="${runs[*]} ${opts[*]}"
+  [[ -s "$dest/summary.json" && "$(cat "$dest/stamp.txt" 2>/dev/null)" == "$stamp" ]] && return 0
+  "$bin" --log-level warn analyze "${runs[@]}" --scale auto --bootstrap 1000 "${opts[@]}" --out "$dest"
+  echo "$stamp" > "$dest/stamp.txt"
+}
+
+# (a) Analysis choices, on the main sweep's 10 runs of 10^5 MCS.
+for s in "${sets[@]}"; do
+  mapfile -t runs < <(find "$out/runs/$s" -mindepth 2 -maxdepth 2 -name trajectory.csv -printf '%h\n' 2>/dev/null | sort -V)
+  ((${#runs[@]} >= 2)) || { echo "paper-variants: run scripts/reproduce-paper.sh 15 first ($s)"; continue; }
+  c="$out/choices/$s"
+  analyze "$c/default" "${runs[@]}" --warmup 1000
+  analyze "$c/body-centre" "${runs[@]}" --warmup 1000 --position body
+  analyze "$c/warmup-10000" "${runs[@]}" --warmup 10000
+  analyze "$c/window-1000" "${runs[@]}" --warmup 1000 --fit-max-lag 1000
+  analyze "$c/window-10000" "${runs[@]}" --warmup 1000 --fit-max-lag 10000
+  analyze "$c/unweighted" "${runs[@]}" --warmup 1000 --fit-weighting none
+  analyze "$c/per-track-msd" "${runs[@]}" --warmup 1000 --convention per-track
+done
+
+# (b) The switches, each on its own.
+for sw in none internal_cl factin_source protrusion creation total_volume lid nucleus all; do
+  opt=()
+  [[ $sw == none ]] || opt=(--set "variant.$sw=paper")
+  args=()
+  for s in "${sets[@]}"; do args+=(--preset "$s"); done
+  "$bin" --log-level warn batch "${args[@]}" --seeds "$seeds" --mcs "$mcs" --jobs "$jobs" "${opt[@]}" --out "$out/variants/$sw" || [[ $? -eq 3 ]]
+  for s in "${sets[@]}"; do
+    mapfile -t runs < <(find "$out/variants/$sw/$s" -mindepth 2 -maxdepth 2 -name trajectory.csv -printf '%h\n' 2>/dev/null | sort -V)
+    analyze "$out/variants-analysis/$sw/$s" "${runs[@]}" --warmup 1000
+  done
+done
+python=$(sed -n 's/^CELLPOTTS_PYTHON_EXECUTABLE:INTERNAL=//p' build/CMakeCache.txt 2>/dev/null)
+"${python:-python3}" scripts/reproduction_report.py "$out" "${DOCS:-docs/reproduction}"

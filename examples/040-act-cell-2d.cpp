@@ -5,7 +5,12 @@
 // medium) = 20, V = 500 (λ_V = 50), perimeter 340 (λ_P = 2, Moore neighbourhood), λ_act = 200,
 // max_act = 80, geometric mean. With --lambda-act 0 the same cell only jitters.
 //
-// usage: 040-act-cell-2d [--mcs N] [--lambda-act X] [--seed S] [--out track.csv]
+// With --model persistence the cell is driven instead by a preferred direction that follows its
+// recent displacement (Artistoo's PersistenceConstraint: λ_dir = --lambda-dir (100), persist
+// 0.7, delta_t 10; area and perimeter constraints as above).
+//
+// usage: 040-act-cell-2d [--model act|persistence] [--mcs N] [--lambda-act X] [--lambda-dir X]
+//                        [--seed S] [--out track.csv]
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -14,6 +19,7 @@
 #include "cellpotts/hamiltonian/activity_constraint.hpp"
 #include "cellpotts/hamiltonian/hamiltonian.hpp"
 #include "cellpotts/hamiltonian/interface_energy.hpp"
+#include "cellpotts/hamiltonian/persistence_constraint.hpp"
 #include "cellpotts/hamiltonian/surface_constraint.hpp"
 #include "cellpotts/hamiltonian/volume_constraint.hpp"
 #include "cellpotts/mc/metropolis.hpp"
@@ -23,12 +29,14 @@ namespace cp = cellpotts;
 
 int main(int argc, char** argv) {
   long mcs = 4000, seed = 1;
-  double lambda_act = 200;
-  std::string out;
+  double lambda_act = 200, lambda_dir = 100;
+  std::string out, model = "act";
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
     if (a == "--mcs") mcs = std::stol(v);
     else if (a == "--lambda-act") lambda_act = std::stod(v);
+    else if (a == "--lambda-dir") lambda_dir = std::stod(v);
+    else if (a == "--model") model = v;
     else if (a == "--seed") seed = std::stol(v);
     else if (a == "--out") out = v;
     else {
@@ -49,10 +57,14 @@ int main(int argc, char** argv) {
   cp::surface_constraint<2, 2> perimeter(lat);  // Artistoo's perimeter: Moore neighbourhood
   perimeter.set(label, 2, 340);
   perimeter.recount(lat);
+  if (model != "act" && model != "persistence") return std::fprintf(stderr, "--model: act or persistence\n"), 2;
   cp::activity_constraint<2> act(lat, cp::activity_mean::geometric);
-  act.set(cell_type, lambda_act, 80);
-  cp::hamiltonian<cp::interface_energy<2, 2>, cp::volume_constraint, cp::surface_constraint<2, 2>, cp::activity_constraint<2>> h(
-      contact, volume, perimeter, act);
+  act.set(cell_type, model == "act" ? lambda_act : 0.0, 80);
+  cp::persistence_constraint<2> persistence(lat, static_cast<std::uint64_t>(seed) + 1);
+  persistence.set(cell_type, {model == "persistence" ? lambda_dir : 0.0, 0.7, 10});
+  cp::hamiltonian<cp::interface_energy<2, 2>, cp::volume_constraint, cp::surface_constraint<2, 2>, cp::activity_constraint<2>,
+                  cp::persistence_constraint<2>>
+      h(contact, volume, perimeter, act, persistence);
   cp::metropolis<cp::lattice<2>, decltype(h)> mc(lat, h, 20.0, 2);
 
   cp::analysis::track tr;
@@ -77,7 +89,7 @@ int main(int argc, char** argv) {
   o.bootstrap = 0;
   const auto r = cp::analysis::run_pipeline(set, {}, o);
   const double dx = tr.r.back()[0] - tr.r.front()[0], dy = tr.r.back()[1] - tr.r.front()[1];
-  std::printf("Act cell (lambda_act = %g): volume %lld, net displacement %.1f sites in %ld MCS\n", lambda_act,
+  std::printf("%s cell (lambda_act = %g, lambda_dir = %g): volume %lld, net displacement %.1f sites in %ld MCS\n", model == "act" ? "Act" : "Persistent", model == "act" ? lambda_act : 0.0, model == "persistence" ? lambda_dir : 0.0,
               static_cast<long long>(lat.volume(label)), std::sqrt(dx * dx + dy * dy), mcs - 500);
   std::printf("modified Fürth: D = %.4g sites^2/MCS, P = %.4g MCS, S = %.4g; dt_opt = %.4g MCS\n", r.modified.D, r.modified.P,
               r.modified.S, r.dt_opt);

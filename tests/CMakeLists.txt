@@ -14,6 +14,7 @@ add_executable(cellpotts_tests
   hamiltonian/test_connectivity.cpp
   hamiltonian/test_chemotaxis.cpp
   hamiltonian/test_activity.cpp
+  hamiltonian/test_persistence.cpp
   mc/test_samplers.cpp
   model/test_crawling_cell.cpp
   pde/test_diffusion_solver.cpp

@@ -13,4 +13,7 @@ awk -v d="$(disp "$active")" 'BEGIN{exit !(d > 200)}' && ok "Act cell migrates (
 awk -v d="$(disp "$still")" 'BEGIN{exit !(d < 40)}' && ok "without activity it jitters ($(disp "$still") sites)" || bad "control displacement"
 awk -v p="$(persistence "$active")" 'BEGIN{exit !(p > 100)}' && ok "persistence time P = $(persistence "$active") MCS" || bad "persistence"
 grep -q "volume 50[0-9]\|volume 49[0-9]" <<< "$active" && ok "volume near its target 500" || bad "volume"
+walker=$("$bin" --model persistence --lambda-dir 100 --mcs 6000 --seed 3) || bad "persistent run"
+echo "$walker"
+awk -v d="$(disp "$walker")" 'BEGIN{exit !(d > 40)}' && ok "a persistent walker migrates too ($(disp "$walker") sites)" || bad "persistent walker"
 finish

@@ -5,6 +5,9 @@
 //   sweep/handwritten/R      the same MCS with the hand-written Hamiltonian (baseline)
 //   energy/generic/R         ns per ΔE evaluation, hamiltonian<contact32, volume_constraint>
 //   energy/handwritten/R     ns per ΔE evaluation, the hand-written loop (baseline)
+//   driver/hand_loop/R       100 MCS in a plain for loop over sweep()
+//   driver/run_until/R       the same 100 MCS through run::run_until with no observer, and with
+//   driver/observers/R       two observers that fire every MCS and do nothing
 #include <benchmark/benchmark.h>
 
 #include <vector>
@@ -12,6 +15,7 @@
 #include "baseline.hpp"
 #include "cellpotts/mc/metropolis.hpp"
 #include "cellpotts/model/crawling_cell.hpp"
+#include "cellpotts/run/driver.hpp"
 
 namespace cp = cellpotts;
 
@@ -124,5 +128,36 @@ BENCHMARK(sweep<cp::uniform_sampler>)->Name("sweep/uniform")->Arg(10)->Arg(15)->
 BENCHMARK(sweep_handwritten)->Name("sweep/handwritten")->Arg(10)->Arg(15)->Arg(20)->Unit(benchmark::kMillisecond);
 BENCHMARK(energy_generic)->Name("energy/generic")->Arg(10)->Arg(15)->Arg(20);
 BENCHMARK(energy_handwritten)->Name("energy/handwritten")->Arg(10)->Arg(15)->Arg(20);
+
+namespace {
+
+// 0: a hand loop; 1: run_until with no observer; 2: run_until with two empty observers.
+template <int Mode>
+void driver(benchmark::State& state) {
+  warmed_cell w(static_cast<double>(state.range(0)));
+  cp::metropolis<cp::model::lattice3, paper_hamiltonian> mc(w.cell.lat, w.h, 100.0);
+  cp::rng g(1);
+  std::uint64_t ticks = 0;
+  for (auto _ : state) {
+    if constexpr (Mode == 0) {
+      for (int t = 0; t < 100; ++t) benchmark::DoNotOptimize(mc.sweep(g));
+    } else {
+      cp::run::sweeper stepper(mc, g);
+      if constexpr (Mode == 1) cp::run::run_until(stepper, 100);
+      else
+        cp::run::run_until(stepper, 100, cp::run::on(cp::run::every{1}, [&](const auto&, std::uint64_t) { ++ticks; }),
+                           cp::run::stop_when([](const auto&, std::uint64_t) { return false; }));
+      benchmark::DoNotOptimize(stepper.counts());
+    }
+  }
+  benchmark::DoNotOptimize(ticks);
+  state.counters["MCS/s"] = benchmark::Counter(100.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+}  // namespace
+
+BENCHMARK(driver<0>)->Name("driver/hand_loop")->Arg(15)->Unit(benchmark::kMillisecond);
+BENCHMARK(driver<1>)->Name("driver/run_until")->Arg(15)->Unit(benchmark::kMillisecond);
+BENCHMARK(driver<2>)->Name("driver/observers")->Arg(15)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

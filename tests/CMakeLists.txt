@@ -27,6 +27,7 @@ add_executable(cellpotts_tests
   analysis/test_polarization.cpp
   analysis/test_population.cpp
   io/test_checkpoint.cpp
+  run/test_driver.cpp
   io/test_trackmate.cpp
   io/test_pif.cpp)
 cellpotts_configure_target(cellpotts_tests)

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cellpotts/io/checkpoint.hpp"
+#include "cellpotts/run/driver.hpp"
 #include "cellpotts/io/config.hpp"
 #include "cellpotts/io/files.hpp"
 #include "cellpotts/io/progress.hpp"
@@ -226,30 +227,32 @@ int run_command(const std::vector<std::string>& args) {
 
   std::string status = "completed";
   bool reported_detachment = sim->first_detachment() > 0;
-  while (sim->mcs() < cfg.mcs) {
-    sim->step();
-    const std::uint64_t t = sim->mcs();
-    if (t % cfg.record_every == 0) trajectory.write(io::trajectory_row(sim->record()));
-    if (cfg.snapshot_every && t % cfg.snapshot_every == 0) snapshot(out, *sim);
-    if (sim->detached_now() && !reported_detachment) {
-      reported_detachment = true;
-      spdlog::warn("MCS {}: the lamellipodium detached (cytoplasm-lamellipodium contact area 0){}", t,
-                   cfg.on_detachment == io::detachment_policy::stop ? "; stopping (on_detachment = \"stop\")" : "");
-      if (cfg.on_detachment == io::detachment_policy::stop) {
-        // No extra row at the detachment MCS: the trajectory stays on its sampling grid
-        // (the event and its MCS are in summary.json).
-        status = "stopped: detachment";
-        break;
-      }
-    }
-    if (cfg.checkpoint_every && t % cfg.checkpoint_every == 0) save_checkpoint();
-    if (interrupted) {
-      save_checkpoint();
-      status = "interrupted";
-      break;
-    }
-    meter.update(t - resumed_at);
-  }
+  // One MCS: the simulation steps, then these observers, in this order (docs/design.md).
+  run::run_until(
+      *sim, cfg.mcs,
+      run::on(run::every{cfg.record_every}, [&](const auto& s, std::uint64_t) { trajectory.write(io::trajectory_row(s.record())); }),
+      run::on(run::every{cfg.snapshot_every}, [&](const auto& s, std::uint64_t) { snapshot(out, s); }),
+      run::on(run::always{},
+              [&](const auto& s, std::uint64_t t) {
+                if (!s.detached_now() || reported_detachment) return run::verdict::proceed;
+                reported_detachment = true;
+                const bool stop = cfg.on_detachment == io::detachment_policy::stop;
+                spdlog::warn("MCS {}: the lamellipodium detached (cytoplasm-lamellipodium contact area 0){}", t,
+                             stop ? "; stopping (on_detachment = \"stop\")" : "");
+                // No extra row at the detachment MCS: the trajectory stays on its sampling grid
+                // (the event and its MCS are in summary.json).
+                if (stop) status = "stopped: detachment";
+                return stop ? run::verdict::stop : run::verdict::proceed;
+              }),
+      run::on(run::every{cfg.checkpoint_every}, [&](const auto&, std::uint64_t) { save_checkpoint(); }),
+      run::on(run::always{},
+              [&](const auto&, std::uint64_t) {
+                if (!interrupted) return run::verdict::proceed;
+                save_checkpoint();
+                status = "interrupted";
+                return run::verdict::stop;
+              }),
+      run::on(run::always{}, [&](const auto&, std::uint64_t t) { meter.update(t - resumed_at); }));
   meter.finish();
   if (status != "interrupted") {
     snapshot(out, *sim);

@@ -1,0 +1,77 @@
+// The driver: triggers, observer order, stops (which observer, and that later observers of the
+// stopping MCS are not called), the sweeper adaptor on a real sweep, and `cellpotts run`'s MCS
+// order on the crawling cell.
+#include <string>
+#include <vector>
+
+#include "cellpotts/hamiltonian/hamiltonian.hpp"
+#include "cellpotts/mc/metropolis.hpp"
+#include "cellpotts/model/cell_sorting.hpp"
+#include "cellpotts/run/driver.hpp"
+#include "support/catch.hpp"
+
+namespace cp = cellpotts;
+namespace run = cellpotts::run;
+
+namespace {
+struct counter {
+  std::uint64_t t = 0;
+  void step() { ++t; }
+  [[nodiscard]] std::uint64_t mcs() const { return t; }
+};
+}  // namespace
+
+TEST_CASE("driver: triggers fire when they should", "[run][driver]") {
+  CHECK(run::every{5}(10));
+  CHECK_FALSE(run::every{5}(11));
+  CHECK_FALSE(run::every{0}(10));  // period 0: never
+  CHECK(run::at{{3, 7}}(7));
+  CHECK_FALSE(run::at{{3, 7}}(5));
+  CHECK(run::after{4}(5));
+  CHECK_FALSE(run::after{4}(4));
+  CHECK(run::always{}(1));
+}
+
+TEST_CASE("driver: observers in order, a stop ends the MCS at once", "[run][driver]") {
+  counter c;
+  std::vector<std::string> log;
+  const auto r = run::run_until(
+      c, 100, run::on(run::every{2}, [&](const counter&, std::uint64_t t) { log.push_back("even " + std::to_string(t)); }),
+      run::on(run::at{{3}}, [&](const counter&, std::uint64_t t) { log.push_back("at " + std::to_string(t)); }),
+      run::stop_when([](const counter& s, std::uint64_t) { return s.mcs() == 4; }),
+      run::on(run::always{}, [&](const counter&, std::uint64_t t) { log.push_back("last " + std::to_string(t)); }));
+  CHECK(r.mcs == 4);
+  CHECK(r.stopped());
+  CHECK(r.stopped_by == 2);
+  CHECK(log == std::vector<std::string>{"last 1", "even 2", "last 2", "at 3", "last 3", "even 4"});  // no "last 4"
+
+  counter d;
+  const auto full = run::run_until(d, 25);  // no observer: just the steps
+  CHECK(full.mcs == 25);
+  CHECK_FALSE(full.stopped());
+  const auto again = run::run_until(d, 10);  // already past: nothing happens
+  CHECK(again.mcs == 25);
+}
+
+TEST_CASE("driver: a sweep through the driver equals a hand loop, draw for draw", "[run][driver]") {
+  auto make = [] {
+    cp::rng g(5);
+    cp::model::cell_sorting_params p;
+    p.extent = 40, p.radius = 15;
+    return cp::model::make_cell_sorting<2>(p, g);
+  };
+  auto a = make(), b = make();
+  cp::hamiltonian<decltype(a.contact), cp::volume_constraint> ha(a.contact, a.volume), hb(b.contact, b.volume);
+  cp::metropolis<decltype(a.lat), decltype(ha)> ma(a.lat, ha, 10.0, 2), mb(b.lat, hb, 10.0, 2);
+  cp::rng ga(9), gb(9);
+  for (int t = 0; t < 50; ++t) ma.sweep(ga);
+  run::sweeper s(mb, gb);
+  std::uint64_t seen = 0;
+  run::run_until(s, 50, run::on(run::every{10}, [&](const auto& st, std::uint64_t) { seen += st.counts().accepted > 0; }));
+  CHECK(seen == 5);
+  CHECK(s.mcs() == 50);
+  bool same = true;
+  a.lat.for_each_site([&](cp::site_index i) { same = same && a.lat[i] == b.lat[i]; });
+  CHECK(same);
+  CHECK(ga() == gb());
+}

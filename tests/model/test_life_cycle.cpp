@@ -5,6 +5,7 @@
 
 #include "cellpotts/hamiltonian/hamiltonian.hpp"
 #include "cellpotts/hamiltonian/interface_energy.hpp"
+#include "cellpotts/hamiltonian/surface_constraint.hpp"
 #include "cellpotts/hamiltonian/volume_constraint.hpp"
 #include "cellpotts/mc/metropolis.hpp"
 #include "cellpotts/model/life_cycle.hpp"
@@ -144,5 +145,50 @@ TEST_CASE("life cycle: divisions and deaths over a long run recycle labels; ever
     const double before = contact.total(lat), predicted = contact.delta(lat, a);
     lat.copy(s, tgt);
     REQUIRE(predicted == Approx(contact.total(lat) - before).margin(1e-9));
+  }
+}
+
+TEST_CASE("life cycle: terms with incremental state follow divisions, deaths and repaints through the notifier",
+          "[model][life-cycle]") {
+  for (bool notify : {true, false}) {
+    INFO((notify ? "with" : "without") << " the notifier");
+    cp::rng g(8);
+    cp::lattice<2> lat(cp::geometry<2>({30, 30}, {cp::boundary::periodic, cp::boundary::periodic}));
+    const auto t = lat.add_type("A");
+    std::vector<cp::cell_id> cells;
+    for (int k = 0; k < 4; ++k) {
+      const auto cell = lat.new_cell();
+      const auto l = lat.add_compartment(cell, t);
+      for (int x = 0; x < 6; ++x)
+        for (int y = 0; y < 6; ++y) lat.set_label(lat.index({3 + 14 * (k % 2) + x, 3 + 14 * (k / 2) + y}), l);
+      cells.push_back(cell);
+    }
+    cp::interface_energy<2, 2> contact(lat.geo(), lat.type_count());
+    contact.set_external(cp::medium_type, t, 10);
+    cp::surface_constraint<2, 1> surface(lat);
+    for (std::size_t l = 2; l < 40; ++l) surface.set(l, 1, 20);  // every label a division may use
+    surface.recount(lat);
+    cp::hamiltonian<cp::interface_energy<2, 2>, cp::surface_constraint<2, 1>> h(contact, surface);
+    cp::metropolis<cp::lattice<2>, decltype(h)> mc(lat, h, 8.0, 2);
+    auto tell = [&](cp::site_index s, std::uint16_t old) {
+      if (notify) h.after_change(lat, s, old);
+    };
+    for (int round = 0; round < 40; ++round) {
+      mc.sweep(g);
+      const auto i = cp::uniform_below(g, cells.size());
+      if (cells.size() > 6) {
+        m::remove_cell(lat, cells[i], tell);
+        cells.erase(cells.begin() + static_cast<std::ptrdiff_t>(i));
+      } else if (auto d = m::divide_cell(lat, cells[i], m::division_axis::random, g, tell)) {
+        cells.push_back(d->daughter);
+      }
+      if (notify) h.repaint(lat, lat.index({0, 0}), round % 2 ? m::labels_of(lat, cells.front()).front() : cp::lattice<2>::medium);
+    }
+    auto fresh = h.term<cp::surface_constraint<2, 1>>();
+    fresh.recount(lat);
+    std::size_t stale = 0;
+    for (std::size_t l = 2; l < 40; ++l) stale += h.term<cp::surface_constraint<2, 1>>().surface(l) != fresh.surface(l);
+    if (notify) CHECK(stale == 0);
+    else CHECK(stale > 0);  // the stale path the notifier closes
   }
 }

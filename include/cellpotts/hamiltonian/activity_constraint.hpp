@@ -11,8 +11,7 @@
 // makes protrusions self-reinforcing and cells migrate persistently. Not conservative.
 //
 // The activities are kept per site: after_copy and after_sweep update them (the hooks the
-// Metropolis sweep calls); a change of the lattice made outside the copy leaves the new
-// site's activity as it was.
+// Metropolis sweep calls), and after_change for changes made outside the copy.
 #pragma once
 
 #include <algorithm>
@@ -65,6 +64,12 @@ class activity_constraint {
     const double v = lat.cell_of(a.new_label) == environment ? 0.0 : by_type_[index_of(lat.type_of(a.new_label))].max_act;
     act_[a.target] = v;
     if (v > 0 && !listed_[a.target]) listed_[a.target] = 1, active_.push_back(a.target);
+  }
+
+  /// A site changed outside the copy (division, a model rule): it takes the new cell's max_act.
+  template <class Lattice>
+  void after_change(const Lattice& lat, site_index s, typename Lattice::label_type old) {
+    after_copy(lat, copy_attempt<typename Lattice::label_type>{s, s, lat[s], old});
   }
 
   template <class Lattice>

@@ -6,6 +6,9 @@
 //   allowed(lattice, attempt) -> bool   a hard constraint: false vetoes the copy outright
 //   after_copy(lattice, attempt)   incremental state of the term, called after an accepted copy
 //   after_sweep(lattice)           called once at the end of every MCS
+//   after_change(lattice, site, old_label)   incremental state, after a change made outside
+//                                  the copy (set_label, convert, division): hamiltonian::
+//                                  after_change calls it; model rules take a notifier
 // A term that reads a field (F-actin, a chemoattractant) holds a pointer to it; the field
 // must outlive the term, and the driver decides when the field is updated (see docs/extending.md).
 #pragma once
@@ -37,6 +40,11 @@ concept HardConstraint = requires(const T& term, const Lattice& lat, const attem
 template <class T, class Lattice>
 concept CopyListener = requires(T& term, const Lattice& lat, const attempt_of<Lattice>& a) {
   term.after_copy(lat, a);
+};
+
+template <class T, class Lattice>
+concept ChangeListener = requires(T& term, const Lattice& lat, site_index s, typename Lattice::label_type old) {
+  term.after_change(lat, s, old);
 };
 
 template <class T, class Lattice>

@@ -41,6 +41,22 @@ class hamiltonian {
     }, terms_);
   }
 
+  /// Site `s` was changed outside the copy (its label was `old`): terms with incremental state update it.
+  template <class Lattice>
+  void after_change(const Lattice& lat, site_index s, typename Lattice::label_type old) {
+    std::apply([&](auto&... t) {
+      ([&] { if constexpr (ChangeListener<Terms, Lattice>) t.after_change(lat, s, old); }(), ...);
+    }, terms_);
+  }
+  /// Paints `label` on `s` (lattice::set_label) and tells the terms.
+  template <class Lattice>
+  void repaint(Lattice& lat, site_index s, typename Lattice::label_type label) {
+    const auto old = lat[s];
+    if (old == label) return;
+    lat.set_label(s, label);
+    after_change(lat, s, old);
+  }
+
   template <class Lattice>
   void after_sweep(const Lattice& lat) {
     std::apply([&](auto&... t) {

@@ -12,7 +12,8 @@
 // gaining k, −1 per neighbour in k and +1 per other neighbour; for the losing k, +1 per
 // neighbour in k and −1 per other. The current S_k are kept incrementally (after_copy); a
 // change of the lattice made outside the Metropolis copy (set_label, convert, assign) must be
-// followed by recount().
+// reported through after_change (hamiltonian::after_change / repaint, the notifier of the
+// model rules) or followed by recount().
 #pragma once
 
 #include <cstdint>
@@ -87,6 +88,12 @@ class surface_constraint {
     const auto [dg, dl] = diffs(lat, a.target, gain, lose);  // the target's neighbours did not change
     if (constrained(gain)) surface_[gain] += dg;
     if (constrained(lose)) surface_[lose] += dl;
+  }
+
+  /// A change outside the copy (the neighbours are as they were): the same update as a copy.
+  template <class Lattice>
+  void after_change(const Lattice& lat, site_index s, typename Lattice::label_type old) noexcept {
+    after_copy(lat, copy_attempt<typename Lattice::label_type>{s, s, lat[s], old});
   }
 
   /// Σ λ (S − S_target)² with every S counted from the lattice (not from the kept values).

@@ -17,18 +17,12 @@
 
 #include "cellpotts/external/xtensor.hpp"
 #include "cellpotts/io/files.hpp"
+#include "cellpotts/io/vti.hpp"
 #include "cellpotts/version.hpp"
 
 namespace cellpotts::io {
 
 namespace {
-
-template <class T>
-void append_block(std::string& data, const std::vector<T>& values) {
-  const std::uint64_t bytes = values.size() * sizeof(T);
-  data.append(reinterpret_cast<const char*>(&bytes), sizeof bytes);
-  data.append(reinterpret_cast<const char*>(values.data()), bytes);
-}
 
 using rgb = std::array<std::uint8_t, 3>;
 
@@ -50,43 +44,8 @@ std::string provenance(const model::simulation& sim) {
 }  // namespace
 
 void write_vti(const std::filesystem::path& path, const model::simulation& sim) {
-  const auto& lat = sim.lattice();
-  const auto& ext = lat.geo().extent();
-  std::vector<std::uint8_t> type;
-  std::vector<std::uint16_t> label;
-  std::vector<double> factin;
-  type.reserve(lat.site_count());
-  lat.for_each_site([&](site_index s) {  // axis 0 fastest: VTK's point order
-    type.push_back(static_cast<std::uint8_t>(index_of(lat.type_of(lat[s]))));
-    label.push_back(lat[s]);
-    factin.push_back(sim.factin()[s]);
-  });
-  std::string data;
-  const std::size_t off_type = 0;
-  append_block(data, type);
-  const std::size_t off_label = data.size();
-  append_block(data, label);
-  const std::size_t off_factin = data.size();
-  append_block(data, factin);
-
-  std::ostringstream xml;
-  xml << "<?xml version=\"1.0\"?>\n<!-- " << provenance(sim) << " -->\n"
-      << "<VTKFile type=\"ImageData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
-      << "  <ImageData WholeExtent=\"0 " << ext[0] - 1 << " 0 " << ext[1] - 1 << " 0 " << ext[2] - 1
-      << "\" Origin=\"0 0 0\" Spacing=\"1 1 1\">\n"
-      << "    <FieldData><DataArray type=\"UInt64\" Name=\"mcs\" NumberOfTuples=\"1\" format=\"ascii\">" << sim.mcs()
-      << "</DataArray></FieldData>\n"
-      << "    <Piece Extent=\"0 " << ext[0] - 1 << " 0 " << ext[1] - 1 << " 0 " << ext[2] - 1 << "\">\n"
-      << "      <PointData Scalars=\"type\">\n"
-      << "        <DataArray type=\"UInt8\" Name=\"type\" format=\"appended\" offset=\"" << off_type << "\"/>\n"
-      << "        <DataArray type=\"UInt16\" Name=\"label\" format=\"appended\" offset=\"" << off_label << "\"/>\n"
-      << "        <DataArray type=\"Float64\" Name=\"factin\" format=\"appended\" offset=\"" << off_factin << "\"/>\n"
-      << "      </PointData>\n    </Piece>\n  </ImageData>\n"
-      << "  <AppendedData encoding=\"raw\">\n   _";
-  std::string out = xml.str();
-  out += data;
-  out += "\n  </AppendedData>\n</VTKFile>\n";
-  write_file_atomically(path, out);
+  const auto& field = sim.factin();
+  write_file_atomically(path, vti_of(sim.lattice(), {{"factin", [&](site_index s) { return field[s]; }}}, sim.mcs(), provenance(sim)));
 }
 
 void write_png(const std::filesystem::path& path, int width, int height, const std::vector<std::uint8_t>& rgb_data,

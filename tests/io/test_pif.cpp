@@ -7,26 +7,12 @@
 #include "cellpotts/io/pif.hpp"
 #include "cellpotts/model/cell_sorting.hpp"
 #include "support/catch.hpp"
+#include "support/same_lattice.hpp"
 
 namespace cp = cellpotts;
 using Catch::Matchers::Contains;
 
 namespace {
-
-// Same partition of the sites, same types, same grouping of compartments into cells.
-template <std::size_t Dim, class Label>
-void require_same(const cp::lattice<Dim, Label>& a, const cp::lattice<Dim, Label>& b) {
-  std::map<Label, Label> forward, backward;
-  std::map<std::uint32_t, std::uint32_t> cells;
-  a.for_each_site([&](cp::site_index s) {
-    const Label x = a[s], y = b[s];
-    REQUIRE(forward.emplace(x, y).first->second == y);
-    REQUIRE(backward.emplace(y, x).first->second == x);
-    REQUIRE(a.type_name(a.type_of(x)) == b.type_name(b.type_of(y)));
-    if (a.cell_of(x) != cp::environment) REQUIRE(cells.emplace(cp::index_of(a.cell_of(x)), cp::index_of(b.cell_of(y))).first->second == cp::index_of(b.cell_of(y)));
-  });
-  for (const auto& [x, y] : forward) REQUIRE(a.volume(x) == b.volume(y));
-}
 
 template <std::size_t Dim>
 cp::lattice<Dim> empty_like(const cp::lattice<Dim>& l) {
@@ -44,7 +30,7 @@ TEST_CASE("PIF: the cell-sorting blob round-trips in 2D and 3D", "[io][pif]") {
   const auto rep = cp::io::read_pif(f2, "blob2d.piff", back2);
   CHECK(rep.cells == 193);
   CHECK(rep.compartments == 193);
-  require_same(s2.lat, back2);
+  cp::testing::require_same_configuration(s2.lat, back2);
 
   cp::model::cell_sorting_params p3 = cp::model::cellsort_3d_params();
   p3.extent = 30, p3.radius = 12;
@@ -53,7 +39,7 @@ TEST_CASE("PIF: the cell-sorting blob round-trips in 2D and 3D", "[io][pif]") {
   cp::io::write_pif(f3, s3.lat);
   auto back3 = empty_like(s3.lat);
   cp::io::read_pif(f3, "blob3d.piff", back3);
-  require_same(s3.lat, back3);
+  cp::testing::require_same_configuration(s3.lat, back3);
   // Written again, the file is the same text.
   std::stringstream again;
   cp::io::write_pif(again, back3);
@@ -77,7 +63,7 @@ TEST_CASE("PIF: compartmental cells use the cluster form and come back as one ce
   const auto rep = cp::io::read_pif(f, "cell.piff", back);
   CHECK(rep.cells == 1);
   CHECK(rep.compartments == 2);
-  require_same(lat, back);
+  cp::testing::require_same_configuration(lat, back);
 }
 
 TEST_CASE("PIF: hand-written files in CompuCell3D's forms", "[io][pif]") {

@@ -1,0 +1,115 @@
+// Cell sorting (Graner & Glazier 1992) written with the public API only: the cellsort_2D blob
+// of two cell types in medium (CompuCell3D's demo: BlobInitializer, J table, T, V, λ), with a
+// surface constraint, run by the driver with observers: every 100 MCS the like–like share of
+// cell–cell contacts is written, and a .vti frame (ParaView: sorting.pvd) and a PNG frame.
+//
+// With the usual J table (Condensing–Condensing 2 < Condensing–NonCondensing 11 < NonCondensing–
+// NonCondensing 16 = Medium–cell 16) the Condensing ("dark") cells gather inside and the
+// NonCondensing ("light") ones envelop them: the like–like share rises from its random start
+// to a plateau, and Condensing cells lose their contact with the medium.
+//
+// usage: 030-cell-sorting-2d [--mcs N] [--seed S] [--out DIR] [--every K] [--surface-lambda X]
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "cellpotts/hamiltonian/hamiltonian.hpp"
+#include "cellpotts/hamiltonian/surface_constraint.hpp"
+#include "cellpotts/io/snapshot.hpp"
+#include "cellpotts/io/vti.hpp"
+#include "cellpotts/mc/metropolis.hpp"
+#include "cellpotts/model/cell_sorting.hpp"
+#include "cellpotts/run/driver.hpp"
+
+namespace cp = cellpotts;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct contacts {
+  double like = 0, unlike = 0, condensing_medium = 0, noncondensing_medium = 0;
+};
+
+// Face contacts between sites of different labels, by the types on both sides.
+template <class Lattice>
+contacts count_contacts(const Lattice& lat, cp::type_id cond) {
+  contacts c;
+  lat.for_each_site([&](cp::site_index s) {
+    for (const auto& o : cp::stencil<2, 1>) {
+      const auto n = lat[static_cast<cp::site_index>(static_cast<std::int64_t>(s) + lat.geo().linear_offset(o))];
+      const auto l = lat[s];
+      if (n == l || n == Lattice::outside) continue;
+      const bool lc = lat.cell_of(l) != cp::environment, nc = lat.cell_of(n) != cp::environment;
+      if (lc && nc) (lat.type_of(l) == lat.type_of(n) ? c.like : c.unlike) += 0.5;  // each pair seen twice
+      else if (lc) (lat.type_of(l) == cond ? c.condensing_medium : c.noncondensing_medium) += 1;
+    }
+  });
+  return c;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  long mcs = 10000, seed = 1, every = 100;
+  double surface_lambda = 0.2;
+  std::string out = "cell-sorting-2d";
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i], v = argv[i + 1];
+    if (a == "--mcs") mcs = std::stol(v);
+    else if (a == "--seed") seed = std::stol(v);
+    else if (a == "--out") out = v;
+    else if (a == "--every") every = std::stol(v);
+    else if (a == "--surface-lambda") surface_lambda = std::stod(v);
+    else return std::fprintf(stderr, "unknown option %s\n", a.c_str()), 2;
+  }
+  cp::rng g(static_cast<std::uint64_t>(seed));
+  auto s = cp::model::make_cell_sorting<2>({}, g);
+  // The surface constraint holds every cell near the perimeter of its initial 5 × 5 square
+  // (Moore neighbourhood, as Artistoo counts it: 76 pairs), so cells stay compact while they move.
+  cp::surface_constraint<2, 2> surface(s.lat);
+  for (std::size_t l = 2; l < s.lat.label_count(); ++l) surface.set(l, surface_lambda, 0);
+  surface.recount(s.lat);
+  for (std::size_t l = 2; l < s.lat.label_count(); ++l) surface.set_target(l, static_cast<double>(surface.surface(l)));
+  cp::hamiltonian<decltype(s.contact), cp::volume_constraint, cp::surface_constraint<2, 2>> h(s.contact, s.volume, surface);
+  cp::metropolis<decltype(s.lat), decltype(h)> mc(s.lat, h, 10.0, 2);
+  cp::run::sweeper stepper(mc, g);
+
+  fs::create_directories(fs::path(out) / "frames");
+  std::ofstream table(fs::path(out) / "contacts.csv");
+  table << "mcs,like_share,condensing_medium,noncondensing_medium\n";
+  std::vector<std::pair<double, std::string>> frames;
+  auto record = [&](const auto&, std::uint64_t t) {
+    const auto c = count_contacts(s.lat, s.condensing);
+    table << t << ',' << c.like / (c.like + c.unlike) << ',' << c.condensing_medium << ',' << c.noncondensing_medium << '\n';
+  };
+  auto frame = [&](const auto&, std::uint64_t t) {
+    const std::string name = "frames/mcs_" + std::to_string(t);
+    std::ofstream(fs::path(out) / (name + ".vti"), std::ios::binary) << cp::io::vti_of(s.lat, {}, t, "cell sorting", {true, true, true});
+    frames.emplace_back(static_cast<double>(t), name + ".vti");
+    // A PNG frame: medium white, Condensing dark, NonCondensing light, cell borders black.
+    const int w = s.lat.geo().extent(0), hgt = s.lat.geo().extent(1), k = 4;
+    std::vector<std::uint8_t> rgb(static_cast<std::size_t>(w * k * hgt * k * 3), 255);
+    for (int y = 0; y < hgt * k; ++y)
+      for (int x = 0; x < w * k; ++x) {
+        const auto l = s.lat.at({x / k, hgt - 1 - y / k});
+        std::array<std::uint8_t, 3> c{255, 255, 255};
+        if (s.lat.cell_of(l) != cp::environment) c = s.lat.type_of(l) == s.condensing ? std::array<std::uint8_t, 3>{60, 60, 140} : std::array<std::uint8_t, 3>{200, 200, 120};
+        const bool border = (x % k == 0 && x / k > 0 && s.lat.at({x / k - 1, hgt - 1 - y / k}) != l) ||
+                            (y % k == 0 && y / k > 0 && s.lat.at({x / k, hgt - y / k}) != l);
+        if (border) c = {0, 0, 0};
+        std::copy(c.begin(), c.end(), rgb.begin() + 3 * (y * w * k + x));
+      }
+    cp::io::write_png(fs::path(out) / (name + ".png"), w * k, hgt * k, rgb, "cellpotts cell sorting, MCS " + std::to_string(t));
+  };
+  record(stepper, 0);
+  frame(stepper, 0);
+  cp::run::run_until(stepper, static_cast<std::uint64_t>(mcs), cp::run::on(cp::run::every{static_cast<std::uint64_t>(every)}, record),
+                     cp::run::on(cp::run::every{static_cast<std::uint64_t>(every) * 10}, frame));
+  std::ofstream(fs::path(out) / "sorting.pvd") << cp::io::pvd_of(frames);
+  const auto c = count_contacts(s.lat, s.condensing);
+  std::printf("cell sorting: %zu cells, %ld MCS; like-like share of cell-cell contacts %.3f; contacts with medium: Condensing %g, NonCondensing %g\n",
+              s.cells, mcs, c.like / (c.like + c.unlike), c.condensing_medium, c.noncondensing_medium);
+  return 0;
+}

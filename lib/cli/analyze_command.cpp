@@ -175,7 +175,20 @@ int analyze_command(const std::vector<std::string>& args) {
     if (scale_text) scale = *scale_text == "auto" ? io::run_radius(runs.front()) : parse_number("--scale", *scale_text);
     if (!(scale > 0)) throw io::config_error("--scale must be > 0");
     std::vector<analysis::compartment_track> cells;
-    for (const auto& r : runs) cells.push_back(io::read_run(r, {warmup, scale}));
+    // A run that ended (detached) before the warm-up was over has no track: it is left out and
+    // counted, as long as two runs remain.
+    std::size_t short_runs = 0;
+    for (const auto& r : runs) {
+      try {
+        cells.push_back(io::read_run(r, {warmup, scale}));
+      } catch (const io::short_run_error& e) {
+        if (runs.size() == 1) throw;
+        spdlog::warn("{} (left out)", e.what());
+        ++short_runs;
+      }
+    }
+    if (cells.empty()) throw io::config_error("every run ended before the warm-up of " + std::to_string(warmup) + " MCS: nothing to analyse");
+    settings.emplace_back("runs_too_short", std::to_string(short_runs));
     for (auto k : analysis::all_polarization_kinds) polarized.emplace_back(analysis::to_string(k), analysis::track_set{});
     for (const auto& c : cells) {
       data.tracks.push_back(c.cell);
@@ -190,7 +203,7 @@ int analyze_command(const std::vector<std::string>& args) {
     data.dims = 2;
     s.time_unit = "MCS";
     s.length_unit = scale == 1.0 ? "sites" : "R";
-    settings.emplace_back("runs", std::to_string(runs.size()));
+    settings.emplace_back("runs", std::to_string(cells.size()));
     settings.emplace_back("warmup_mcs", io::json_number(warmup));
     settings.emplace_back("length_scale", io::json_number(scale));
     settings.emplace_back("position", position == "body" ? "\"centre of mass of cytoplasm + nucleus (no lamellipodium), projected on the substrate plane\""

@@ -70,7 +70,7 @@ analysis::compartment_track read_run_trajectory(std::istream& in, const std::fil
       throw config_error(where + ": a volume is negative or not finite");
   }
   if (c.cell.t.size() < 3)
-    throw config_error(path.string() + ": fewer than 3 rows after the warm-up of " + std::to_string(rr.warmup) + " MCS");
+    throw short_run_error(path.string() + ": fewer than 3 rows after the warm-up of " + std::to_string(rr.warmup) + " MCS");
   return c;
 }
 

@@ -113,6 +113,15 @@ done
 grep -q '^L-N,' "$work/an/R10-phi0.10-lambda200/polarization.csv" && grep -q '^C-CN,' "$work/an/R10-phi0.10-lambda200/polarization.csv" \
   && ok "all five polarization kinds" || bad "polarization kinds"
 grep -q '"length": "R"' "$work/an/R10-phi0.10-lambda200/summary.json" && ok "--scale auto gives lengths in R" || bad "scale auto"
+# A run that ended before the warm-up (an early detachment) is left out and counted.
+"$bin" --log-level warn run --preset R10-phi0.10-lambda200 --seed 9 --mcs 300 --set lattice.lx=48 --set lattice.ly=48 \
+  --set snapshot_every=0 --out "$work/sim/short" || bad "short run"
+"$bin" --log-level warn analyze "$work/sim/R10-phi0.10-lambda200/1" "$work/sim/R10-phi0.10-lambda200/2" "$work/sim/short" \
+  --scale auto --warmup 500 --bootstrap 20 --out "$work/an/with-short" 2>/dev/null \
+  && grep -q '"runs_too_short": 1' "$work/an/with-short/summary.json" && grep -q '"runs": 2' "$work/an/with-short/summary.json" \
+  && ok "a run shorter than the warm-up is left out and counted" || bad "short run left out"
+out=$("$bin" analyze "$work/sim/short" --warmup 500 --out "$work/an/only-short" 2>&1); [[ $? -eq 2 && "$out" == *"fewer than 3 rows after the warm-up"* ]] \
+  && ok "a lone short run is still an error" || bad "lone short run: $out"
 "$bin" --log-level warn compare "$work/an/R10-phi0.10-lambda200" "$work/an/R10-phi0.30-lambda150" --out "$work/cmp" \
   && [[ $(wc -l < "$work/cmp/compare.csv") -eq 3 ]] && [[ -s "$work/cmp/speed_vs_polarization_sets.png" ]] \
   && ok "compare: one row per set and the Fig. 6 plot" || bad "compare"

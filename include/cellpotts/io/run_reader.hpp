@@ -7,12 +7,19 @@
 #include <string>
 
 #include "cellpotts/analysis/polarization.hpp"
+#include "cellpotts/io/config.hpp"
 
 namespace cellpotts::io {
 
 struct run_reading {
   double warmup = 1000;  ///< MCS discarded at the start (the paper: 1000)
   double scale = 1.0;    ///< positions are divided by this (R gives the paper's units)
+};
+
+/// A run too short to analyse (fewer than 3 rows after the warm-up, e.g. it detached early).
+class short_run_error : public config_error {
+ public:
+  using config_error::config_error;
 };
 
 /// One run as a compartment track (times in MCS). config_error naming the file, line and

@@ -21,8 +21,15 @@ analyze() {  # analyze DEST RUN... [options]: only when the runs changed
   for a in "$@"; do if [[ -d "$a" ]]; then runs+=("$a"); else opts+=("$a"); fi; done
   ((${#runs[@]} >= 2)) || return 0
   local stamp="${runs[*]} ${opts[*]}"
-  [[ -s "$dest/summary.json" && "$(cat "$dest/stamp.txt" 2>/dev/null)" == "$stamp" ]] && return 0
-  "$bin" --log-level warn analyze "${runs[@]}" --scale auto --bootstrap 1000 "${opts[@]}" --out "$dest"
+  [[ "$(cat "$dest/stamp.txt" 2>/dev/null)" == "$stamp" ]] && return 0
+  mkdir -p "$dest"
+  # A configuration whose runs detach early may leave too little to fit: recorded, not fatal.
+  if "$bin" --log-level warn analyze "${runs[@]}" --scale auto --bootstrap 1000 "${opts[@]}" --out "$dest" 2> "$dest/analyze.log"; then
+    rm -f "$dest/failed.txt"
+  else
+    tail -1 "$dest/analyze.log" > "$dest/failed.txt"
+    echo "paper-variants: $dest not analysable: $(cat "$dest/failed.txt")"
+  fi
   echo "$stamp" > "$dest/stamp.txt"
 }
 

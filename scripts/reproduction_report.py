@@ -378,13 +378,20 @@ def phi_question(out, sets):
     for name in names:
         R = int(NAME.fullmatch(name)[1])
         for key, label in SWITCHES:
-            r = summary_row(os.path.join(out, "variants-analysis", key, name))
+            dest = os.path.join(out, "variants-analysis", key, name)
+            r = summary_row(dest)
+            dirs = sorted(glob.glob(os.path.join(out, "variants", key, name, "seed-*")))
+            done = sum(1 for d in dirs if os.path.exists(os.path.join(d, "trajectory.csv")))
+            early = sum(1 for d in dirs if os.path.exists(os.path.join(d, "summary.json"))
+                        and json.load(open(os.path.join(d, "summary.json")))["mcs_done"] < 1000)
+            if not r and os.path.exists(os.path.join(dest, "failed.txt")):
+                have = True
+                rows.append(f"| {name} | {label} | {done} ({early} detached before MCS 1000) | – | – | not analysable | – | – |")
+                continue
             if not r:
                 continue
             have = True
-            dirs = sorted(glob.glob(os.path.join(out, "variants", key, name, "seed-*")))
-            done = sum(1 for d in dirs if os.path.exists(os.path.join(d, "trajectory.csv")))
-            rows.append(f"| {name} | {label} | {done} | {g3(r[0])} | {g3(r[1])} | {g3(r[2])} {ci(r[3])} | {g3(r[4])} | "
+            rows.append(f"| {name} | {label} | {done}{f' ({early} detached before MCS 1000)' if early else ''} | {g3(r[0])} | {g3(r[1])} | {g3(r[2])} {ci(r[3])} | {g3(r[4])} | "
                         f"{100 * centred_fraction(dirs, R):.0f} % |")
     if have:
         md += ["(b) **The paper-vs-code switches**, each on its own (4 runs of 5·10⁴ MCS per configuration; "

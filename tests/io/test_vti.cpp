@@ -42,4 +42,12 @@ TEST_CASE("vti: a .pvd time series, and bad files", "[io][vti]") {
   CHECK_THROWS_WITH(cp::io::read_vti_labels(good, "a.vti", other), Contains("a.vti: extent does not match"));
   CHECK_THROWS_WITH(cp::io::read_vti_labels(std::string("<VTKFile/>"), "b.vti", lat), Contains("b.vti: no raw AppendedData"));
   CHECK_THROWS_WITH(cp::io::read_vti_labels(good.substr(0, good.size() - 40), "c.vti", lat), Contains("c.vti: 'label' array has the wrong size"));
+  // Found by fuzz_vti: a cell of the reserved type 1 was an uncaught invalid_argument.
+  cp::lattice<2> one(cp::geometry<2>({5, 5}, {cp::boundary::bounded, cp::boundary::bounded}));
+  const auto c = one.add_compartment(one.new_cell(), one.add_type("A"));
+  one.set_label(one.index({2, 2}), c);
+  std::string bad = cp::io::vti_of(one, {}, 0, "");
+  const auto type_block = bad.find('_', bad.find("<AppendedData")) + 1 + 8;  // the type array's first byte
+  bad[type_block + static_cast<std::size_t>(one.geo().site_count() / 2)] = 1;  // site (2, 2) of 25
+  CHECK_THROWS_WITH(cp::io::read_vti_labels(bad, "d.vti", lat), Contains("d.vti: label 2 has the reserved type 1"));
 }

@@ -179,6 +179,7 @@ std::map<std::uint64_t, Label> read_vti_labels(const std::string& bytes, const s
     ++k;
     if (l == 0) return;
     if (l == 1) fail("a site carries the reserved 'outside' label");
+    if (t == index_of(outside_type)) fail("label " + std::to_string(l) + " has the reserved type 1 (outside)");
     while (lat.type_count() <= t) lat.add_type("type" + std::to_string(lat.type_count()));
     auto [it, fresh] = made.try_emplace(l, Label{});
     if (fresh) it->second = lat.add_compartment(lat.new_cell(), type_id(static_cast<std::uint8_t>(t)));

@@ -8,7 +8,10 @@
 // NonCondensing ("light") ones envelop them: the like–like share rises from its random start
 // to a plateau, and Condensing cells lose their contact with the medium.
 //
-// usage: 030-cell-sorting-2d [--mcs N] [--seed S] [--out DIR] [--every K] [--surface-lambda X]
+// --dim 3 runs the same in 3D: a 40³ lattice, a blob of radius 16 of 5³ cubes (V = 125); the
+// PNG frame is the section through the middle.
+//
+// usage: 030-cell-sorting-2d [--dim 2|3] [--mcs N] [--seed S] [--out DIR] [--every K] [--surface-lambda X]
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -37,7 +40,7 @@ template <class Lattice>
 contacts count_contacts(const Lattice& lat, cp::type_id cond) {
   contacts c;
   lat.for_each_site([&](cp::site_index s) {
-    for (const auto& o : cp::stencil<2, 1>) {
+    for (const auto& o : cp::stencil<Lattice::dimension, 1>) {
       const auto n = lat[static_cast<cp::site_index>(static_cast<std::int64_t>(s) + lat.geo().linear_offset(o))];
       const auto l = lat[s];
       if (n == l || n == Lattice::outside) continue;
@@ -49,31 +52,21 @@ contacts count_contacts(const Lattice& lat, cp::type_id cond) {
   return c;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  long mcs = 10000, seed = 1, every = 100;
-  double surface_lambda = 0.2;
-  std::string out = "cell-sorting-2d";
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i], v = argv[i + 1];
-    if (a == "--mcs") mcs = std::stol(v);
-    else if (a == "--seed") seed = std::stol(v);
-    else if (a == "--out") out = v;
-    else if (a == "--every") every = std::stol(v);
-    else if (a == "--surface-lambda") surface_lambda = std::stod(v);
-    else return std::fprintf(stderr, "unknown option %s\n", a.c_str()), 2;
-  }
+template <std::size_t Dim>
+int run(long mcs, long seed, long every, double surface_lambda, const std::string& out) {
   cp::rng g(static_cast<std::uint64_t>(seed));
-  auto s = cp::model::make_cell_sorting<2>({}, g);
-  // The surface constraint holds every cell near the perimeter of its initial 5 × 5 square
-  // (Moore neighbourhood, as Artistoo counts it: 76 pairs), so cells stay compact while they move.
-  cp::surface_constraint<2, 2> surface(s.lat);
+  cp::model::cell_sorting_params params = Dim == 2 ? cp::model::cell_sorting_params{} : cp::model::cellsort_3d_params();
+  if constexpr (Dim == 3) params.extent = 40, params.radius = 16;
+  auto s = cp::model::make_cell_sorting<Dim>(params, g);
+  // The surface constraint holds every cell near the surface of its initial 5 × 5 square (5³
+  // cube), counted over neighbour order 2 (in 2D the Moore neighbourhood, as Artistoo counts a
+  // perimeter: 76 pairs), so that cells stay compact while they move.
+  cp::surface_constraint<Dim, 2> surface(s.lat);
   for (std::size_t l = 2; l < s.lat.label_count(); ++l) surface.set(l, surface_lambda, 0);
   surface.recount(s.lat);
   for (std::size_t l = 2; l < s.lat.label_count(); ++l) surface.set_target(l, static_cast<double>(surface.surface(l)));
-  cp::hamiltonian<decltype(s.contact), cp::volume_constraint, cp::surface_constraint<2, 2>> h(s.contact, s.volume, surface);
-  cp::metropolis<decltype(s.lat), decltype(h)> mc(s.lat, h, 10.0, 2);
+  cp::hamiltonian<decltype(s.contact), cp::volume_constraint, cp::surface_constraint<Dim, 2>> h(s.contact, s.volume, surface);
+  cp::metropolis<decltype(s.lat), decltype(h)> mc(s.lat, h, params.temperature, params.order);
   cp::run::sweeper stepper(mc, g);
 
   fs::create_directories(fs::path(out) / "frames");
@@ -88,16 +81,23 @@ int main(int argc, char** argv) {
     const std::string name = "frames/mcs_" + std::to_string(t);
     std::ofstream(fs::path(out) / (name + ".vti"), std::ios::binary) << cp::io::vti_of(s.lat, {}, t, "cell sorting", {true, true, true});
     frames.emplace_back(static_cast<double>(t), name + ".vti");
-    // A PNG frame: medium white, Condensing dark, NonCondensing light, cell borders black.
+    // A PNG frame (in 3D the section z = middle): medium white, Condensing dark, NonCondensing
+    // light, cell borders black.
     const int w = s.lat.geo().extent(0), hgt = s.lat.geo().extent(1), k = 4;
+    auto at = [&](int x, int y) {
+      cp::coord<Dim> c{};
+      c[0] = x, c[1] = y;
+      if constexpr (Dim == 3) c[2] = s.lat.geo().extent(2) / 2;
+      return s.lat.at(c);
+    };
     std::vector<std::uint8_t> rgb(static_cast<std::size_t>(w * k * hgt * k * 3), 255);
     for (int y = 0; y < hgt * k; ++y)
       for (int x = 0; x < w * k; ++x) {
-        const auto l = s.lat.at({x / k, hgt - 1 - y / k});
+        const auto l = at(x / k, hgt - 1 - y / k);
         std::array<std::uint8_t, 3> c{255, 255, 255};
         if (s.lat.cell_of(l) != cp::environment) c = s.lat.type_of(l) == s.condensing ? std::array<std::uint8_t, 3>{60, 60, 140} : std::array<std::uint8_t, 3>{200, 200, 120};
-        const bool border = (x % k == 0 && x / k > 0 && s.lat.at({x / k - 1, hgt - 1 - y / k}) != l) ||
-                            (y % k == 0 && y / k > 0 && s.lat.at({x / k, hgt - y / k}) != l);
+        const bool border = (x % k == 0 && x / k > 0 && at(x / k - 1, hgt - 1 - y / k) != l) ||
+                            (y % k == 0 && y / k > 0 && at(x / k, hgt - y / k) != l);
         if (border) c = {0, 0, 0};
         std::copy(c.begin(), c.end(), rgb.begin() + 3 * (y * w * k + x));
       }
@@ -109,7 +109,28 @@ int main(int argc, char** argv) {
                      cp::run::on(cp::run::every{static_cast<std::uint64_t>(every) * 10}, frame));
   std::ofstream(fs::path(out) / "sorting.pvd") << cp::io::pvd_of(frames);
   const auto c = count_contacts(s.lat, s.condensing);
-  std::printf("cell sorting: %zu cells, %ld MCS; like-like share of cell-cell contacts %.3f; contacts with medium: Condensing %g, NonCondensing %g\n",
-              s.cells, mcs, c.like / (c.like + c.unlike), c.condensing_medium, c.noncondensing_medium);
+  std::printf("cell sorting (%zuD): %zu cells, %ld MCS; like-like share of cell-cell contacts %.3f; contacts with medium: Condensing %g, NonCondensing %g\n",
+              Dim, s.cells, mcs, c.like / (c.like + c.unlike), c.condensing_medium, c.noncondensing_medium);
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  long mcs = 10000, seed = 1, every = 100, dim = 2;
+  double surface_lambda = 0.2;
+  std::string out = "cell-sorting";
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i], v = argv[i + 1];
+    if (a == "--mcs") mcs = std::stol(v);
+    else if (a == "--seed") seed = std::stol(v);
+    else if (a == "--out") out = v;
+    else if (a == "--every") every = std::stol(v);
+    else if (a == "--surface-lambda") surface_lambda = std::stod(v);
+    else if (a == "--dim") dim = std::stol(v);
+    else return std::fprintf(stderr, "unknown option %s\n", a.c_str()), 2;
+  }
+  if (dim == 2) return run<2>(mcs, seed, every, surface_lambda, out);
+  if (dim == 3) return run<3>(mcs, seed, every, surface_lambda, out);
+  return std::fprintf(stderr, "--dim: 2 or 3\n"), 2;
 }

@@ -1,5 +1,7 @@
 #include "cellpotts/io/trajectory.hpp"
 
+#include "cellpotts/run/trajectory.hpp"
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -11,31 +13,13 @@
 namespace cellpotts::io {
 
 std::string trajectory_header() {
-  std::string h = "mcs";
-  for (const char* c : trajectory_compartments)
-    for (const char* q : {"V_", "x_", "y_", "z_"}) {
-      h += ',';
-      h += q;
-      h += c;
-    }
-  return h + "\n";
+  return run::trajectory_header<3>({std::begin(trajectory_compartments), std::end(trajectory_compartments)});
 }
 
 std::string trajectory_row(const model::cell_record& r) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%llu", static_cast<unsigned long long>(r.mcs));
-  std::string row = buf;
-  for (const auto* c : {&r.nucleus, &r.cytoplasm, &r.lamellipodium, &r.body, &r.cell}) {
-    std::snprintf(buf, sizeof buf, ",%lld", static_cast<long long>(c->volume));
-    row += buf;
-    for (double x : c->com) {
-      if (std::isnan(x)) std::snprintf(buf, sizeof buf, ",nan");
-      else std::snprintf(buf, sizeof buf, ",%.6f", x);
-      row += buf;
-    }
-  }
-  row += '\n';
-  return row;
+  std::vector<run::group_sample<3>> groups;
+  for (const auto* c : {&r.nucleus, &r.cytoplasm, &r.lamellipodium, &r.body, &r.cell}) groups.push_back({c->volume, c->com});
+  return run::trajectory_row<3>(r.mcs, groups);
 }
 
 trajectory_file::~trajectory_file() {

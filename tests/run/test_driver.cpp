@@ -7,7 +7,10 @@
 #include "cellpotts/hamiltonian/hamiltonian.hpp"
 #include "cellpotts/mc/metropolis.hpp"
 #include "cellpotts/model/cell_sorting.hpp"
+#include "cellpotts/io/trajectory.hpp"
+#include "cellpotts/model/simulation.hpp"
 #include "cellpotts/run/driver.hpp"
+#include "cellpotts/run/trajectory.hpp"
 #include "support/catch.hpp"
 
 namespace cp = cellpotts;
@@ -74,4 +77,35 @@ TEST_CASE("driver: a sweep through the driver equals a hand loop, draw for draw"
   a.lat.for_each_site([&](cp::site_index i) { same = same && a.lat[i] == b.lat[i]; });
   CHECK(same);
   CHECK(ga() == gb());
+}
+
+TEST_CASE("trajectories of named label groups: the crawling cell's rows are a special case", "[run][trajectory]") {
+  cp::model::simulation_params p;
+  p.cell.radius = 6;
+  cp::model::simulation sim(p, 4);
+  const auto& l = sim.cell().labels;
+  run::trajectory_recorder rec(sim.lattice(), run::label_groups<cp::model::lattice3>{
+                                                  {"nucleus", {l.nucleus}}, {"cytoplasm", {l.cytoplasm}},
+                                                  {"lamellipodium", {l.lamellipodium}}, {"body", {l.cytoplasm, l.nucleus}},
+                                                  {"cell", {l.cytoplasm, l.nucleus, l.lamellipodium}}});
+  CHECK(rec.header() == cp::io::trajectory_header());
+  std::string expected;
+  run::run_until(sim, 60, run::on(run::every{20}, [&](const auto& s, std::uint64_t t) {
+    rec.record(t);
+    expected += cp::io::trajectory_row(s.record());
+  }));
+  CHECK(rec.take_rows() == expected);
+
+  // Any lattice: one group per cell of a tissue.
+  cp::rng g(2);
+  cp::model::cell_sorting_params q;
+  q.extent = 30, q.radius = 10;
+  auto t = cp::model::make_cell_sorting<2>(q, g);
+  const auto groups = run::each_cell(t.lat);
+  CHECK(groups.size() == t.cells);
+  run::trajectory_recorder cells(t.lat, groups);
+  cells.record(0);
+  const auto csv = cells.csv();
+  CHECK(csv.rfind("mcs,V_cell1,x_cell1,y_cell1,V_cell2", 0) == 0);
+  CHECK(csv.find("\n0,25,") != std::string::npos);
 }

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The README's second command: install what is missing, build, run the whole test suite
-# (unit tests, the installed-package consumer test, the examples).
+# (unit tests, the installed-package consumer tests, the examples, the CLI end to end, the
+# Python module under pytest, and MPI sweeps under mpirun when MPI is present).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh

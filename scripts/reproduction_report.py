@@ -372,7 +372,7 @@ def phi_question(out, sets):
             have = True
             rows.append(f"| {name} | {label} | {g3(r[0])} | {g3(r[1])} | {g3(r[2])} {ci(r[3])} | {g3(r[4])} | {g3(r[5])} |")
     if have:
-        md += ["(a) **Analysis choices**, on the 10 runs of 10⁵ MCS of the main sweep (`scripts/paper-variants.sh`):", ""] + rows + [""]
+        md += ["(a) **Analysis choices**, on the runs of 10⁵ MCS of the main sweep (as many as are done: the runs column of the R = 15 table) (`scripts/paper-variants.sh`):", ""] + rows + [""]
     have = False
     rows = ["| set | configuration | runs | D (R²/MCS) | P (MCS) | S [95 %] | ⟨\\|Π_CN−N\\|⟩ | L centred |", "|---|---|---|---|---|---|---|---|"]
     for name in names:

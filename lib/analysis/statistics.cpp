@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "cellpotts/analysis/tracks.hpp"
+#include "names.hpp"
 #include "cellpotts/core/random.hpp"
 
 namespace cellpotts::analysis {
@@ -74,10 +75,9 @@ const char* to_string(two_sample_statistic s) noexcept {
 }
 
 two_sample_statistic two_sample_statistic_from(const std::string& name) {
-  for (auto s : {two_sample_statistic::median_difference, two_sample_statistic::mean_difference,
-                 two_sample_statistic::log_mean_ratio})
-    if (name == to_string(s)) return s;
-  throw analysis_error("unknown two-sample statistic '" + name + "' (allowed: median-difference, mean-difference, log-mean-ratio)");
+  return detail::parse_name(name, {two_sample_statistic::median_difference, two_sample_statistic::mean_difference,
+                                   two_sample_statistic::log_mean_ratio},
+                            "two-sample statistic");
 }
 
 double two_sample_value(std::span<const double> a, std::span<const double> b, two_sample_statistic s) {

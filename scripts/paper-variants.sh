@@ -8,6 +8,7 @@
 # environment: SEEDS=1-4  MCS=50000  JOBS=$(nproc)  OUT=out/paper
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/common.sh
 [[ -x build/bin/cellpotts ]] || { scripts/install-deps.sh; scripts/build.sh; }
 bin=build/bin/cellpotts
 seeds=${SEEDS:-1-4}
@@ -35,7 +36,7 @@ analyze() {  # analyze DEST RUN... [options]: only when the runs changed
 
 # (a) Analysis choices, on the main sweep's 10 runs of 10^5 MCS.
 for s in "${sets[@]}"; do
-  mapfile -t runs < <(find "$out/runs/$s" -mindepth 2 -maxdepth 2 -name trajectory.csv -printf '%h\n' 2>/dev/null | sort -V)
+  mapfile -t runs < <(finished_runs "$out/runs/$s")
   ((${#runs[@]} >= 2)) || { echo "paper-variants: run scripts/reproduce-paper.sh 15 first ($s)"; continue; }
   c="$out/choices/$s"
   analyze "$c/default" "${runs[@]}" --warmup 1000
@@ -55,9 +56,8 @@ for sw in none internal_cl factin_source protrusion creation total_volume lid nu
   for s in "${sets[@]}"; do args+=(--preset "$s"); done
   "$bin" --log-level warn batch "${args[@]}" --seeds "$seeds" --mcs "$mcs" --jobs "$jobs" "${opt[@]}" --out "$out/variants/$sw" || [[ $? -eq 3 ]]
   for s in "${sets[@]}"; do
-    mapfile -t runs < <(find "$out/variants/$sw/$s" -mindepth 2 -maxdepth 2 -name trajectory.csv -printf '%h\n' 2>/dev/null | sort -V)
+    mapfile -t runs < <(finished_runs "$out/variants/$sw/$s")
     analyze "$out/variants-analysis/$sw/$s" "${runs[@]}" --warmup 1000
   done
 done
-python=$(sed -n 's/^CELLPOTTS_PYTHON_EXECUTABLE:INTERNAL=//p' build/CMakeCache.txt 2>/dev/null)
-"${python:-python3}" scripts/reproduction_report.py "$out" "${DOCS:-docs/reproduction}"
+"$(build_python)" scripts/reproduction_report.py "$out" "${DOCS:-docs/reproduction}"

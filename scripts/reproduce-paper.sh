@@ -11,6 +11,7 @@
 #   ANALYZE_ONLY=1           skip the batches (analyse and report what is there)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/common.sh
 [[ -x build/bin/cellpotts ]] || { scripts/install-deps.sh; scripts/build.sh; }
 bin=build/bin/cellpotts
 seeds=${SEEDS:-1-10}
@@ -43,7 +44,7 @@ for r in "${radii[@]}"; do
     [[ $code -eq 0 || $code -eq 3 ]] || { echo "reproduce: the R = $r batch exited $code; run the script again to resume" >&2; exit "$code"; }
   fi
   for s in "${sets[@]}"; do
-    mapfile -t done_runs < <(find "$out/runs/$s" -mindepth 2 -maxdepth 2 -name trajectory.csv -printf '%h\n' 2>/dev/null | sort -V)
+    mapfile -t done_runs < <(finished_runs "$out/runs/$s")
     ((${#done_runs[@]} >= 2)) || { echo "reproduce: $s has ${#done_runs[@]} finished runs; not analysed"; continue; }
     for position in cell body; do
       dest="$out/analysis-$position/$s"
@@ -56,6 +57,4 @@ for r in "${radii[@]}"; do
     done
   done
 done
-# The interpreter the build found (Debian's, with numpy and matplotlib), else the first python3.
-python=$(sed -n 's/^CELLPOTTS_PYTHON_EXECUTABLE:INTERNAL=//p' build/CMakeCache.txt 2>/dev/null)
-"${python:-python3}" scripts/reproduction_report.py "$out" "$docs"
+"$(build_python)" scripts/reproduction_report.py "$out" "$docs"

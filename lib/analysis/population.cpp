@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "cellpotts/analysis/theory.hpp"
 
@@ -37,6 +38,20 @@ double value_of(const per_track_fit& f, cell_parameter p) noexcept {
     case cell_parameter::dt_opt: return f.dt_opt;
   }
   return NAN;
+}
+
+void population_result::add(per_track_fit cell) {
+  switch (cell.status) {
+    case per_track_status::fitted: ++fitted; break;
+    case per_track_status::flagged: ++flagged; break;
+    case per_track_status::not_converged: ++not_converged; break;
+    case per_track_status::too_short: ++too_short; break;
+  }
+  cells.push_back(std::move(cell));
+}
+
+void population_result::summarize_cells() {
+  for (auto p : all_cell_parameters) summary[static_cast<std::size_t>(p)] = summarize(values(p));
 }
 
 std::vector<double> population_result::values(cell_parameter p) const {
@@ -135,19 +150,8 @@ population_result fit_per_track(const track_set& s, const per_track_options& o) 
   population_result r;
   r.include_flagged = o.include_flagged;
   if (o.fit_max_lag <= 0 && o.window_persistences > 0) r.reference_persistence = o.reference_persistence > 0 ? o.reference_persistence : pooled_persistence(s, o);
-  for (const auto& tr : s.tracks) {
-    r.cells.push_back(fit_one(tr, s.dims, s.dt, r.reference_persistence, o));
-    switch (r.cells.back().status) {
-      case per_track_status::fitted: ++r.fitted; break;
-      case per_track_status::flagged: ++r.flagged; break;
-      case per_track_status::not_converged: ++r.not_converged; break;
-      case per_track_status::too_short: ++r.too_short; break;
-    }
-  }
-  for (auto p : all_cell_parameters) {
-    const auto v = r.values(p);
-    r.summary[static_cast<std::size_t>(p)] = summarize(v);
-  }
+  for (const auto& tr : s.tracks) r.add(fit_one(tr, s.dims, s.dt, r.reference_persistence, o));
+  r.summarize_cells();
   return r;
 }
 

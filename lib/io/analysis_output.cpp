@@ -394,15 +394,9 @@ analysis::population_result read_per_cell_fits(std::istream& in, const std::stri
     c.tau_opt = number(11), c.dt_opt = number(12), c.fit.rss = number(13);
     c.fit.converged = c.usable(true);
     if (c.status == analysis::per_track_status::flagged) c.fit.flags.push_back(f[15]);
-    p.cells.push_back(c);
-    switch (c.status) {
-      case analysis::per_track_status::fitted: ++p.fitted; break;
-      case analysis::per_track_status::flagged: ++p.flagged; break;
-      case analysis::per_track_status::not_converged: ++p.not_converged; break;
-      case analysis::per_track_status::too_short: ++p.too_short; break;
-    }
+    p.add(std::move(c));
   }
-  for (auto q : analysis::all_cell_parameters) p.summary[static_cast<std::size_t>(q)] = analysis::summarize(p.values(q));
+  p.summarize_cells();
   return p;
 }
 

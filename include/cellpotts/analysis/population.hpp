@@ -70,6 +70,10 @@ struct population_result {
   bool include_flagged = false;
   double reference_persistence = 0;  ///< the P_pool the windows were set from (0: fixed windows)
   std::array<distribution_summary, 5> summary;  ///< indexed like all_cell_parameters
+  /// Appends a cell and counts its status.
+  void add(per_track_fit cell);
+  /// Recomputes `summary` from the cells (after the last add).
+  void summarize_cells();
   /// The values of one parameter over the usable cells (finite only), in cell order.
   [[nodiscard]] std::vector<double> values(cell_parameter p) const;
   [[nodiscard]] const distribution_summary& of(cell_parameter p) const noexcept {

@@ -9,6 +9,7 @@ add_executable(cellpotts_tests
   lattice/test_lattice.cpp
   lattice/test_xtensor.cpp
   lattice/test_wide_labels.cpp
+  lattice/test_neighbour_counts.cpp
   hamiltonian/test_energy_conservation.cpp
   hamiltonian/test_surface.cpp
   hamiltonian/test_connectivity.cpp

@@ -44,7 +44,9 @@ template <class Field>
 class chemotaxis {
  public:
   chemotaxis(const Field& field, std::size_t type_count, chemotaxis_algorithm algorithm = chemotaxis_algorithm::merks)
-      : field_(&field), algorithm_(algorithm), by_type_(type_count) {}
+      : field_(&field), algorithm_(algorithm), types_(type_count), by_type_(type_count) {
+    rebuild_rules();
+  }
 
   /// CC3D's ChemotaxisByType: cells of `type` chemotax with `p`.
   void set(type_id type, chemotaxis_parameters p) {
@@ -54,24 +56,24 @@ class chemotaxis {
     entry e{p, std::vector<std::uint8_t>(by_type_.size(), p.towards.empty() ? 1 : 0), p.lambda != 0.0};
     for (type_id t : p.towards) e.towards.at(index_of(t)) = 1;
     by_type_[index_of(type)] = std::move(e);
+    rebuild_rules();
   }
   [[nodiscard]] chemotaxis_algorithm algorithm() const noexcept { return algorithm_; }
   void rebind(const Field& field) noexcept { field_ = &field; }
 
   template <class Lattice>
   [[nodiscard]] double delta(const Lattice& lat, const copy_attempt<typename Lattice::label_type>& a) const noexcept {
+    const rule& r = rules_[index_of(lat.type_of(a.new_label)) * types_ + index_of(lat.type_of(a.old_label))];
+    if (!r.has_gaining && !r.has_losing) return 0.0;
+    // Medium (the label, CC3D's null cell) never chemotaxes.
     const bool new_is_cell = a.new_label != Lattice::medium, old_is_cell = a.old_label != Lattice::medium;
-    const std::size_t tn = index_of(lat.type_of(a.new_label)), to = index_of(lat.type_of(a.old_label));
     const double cs = (*field_)[a.source], ct = (*field_)[a.target];
-    // The gaining cell chemotaxes into the losing one (CC3D's okToChemotact(oldCell, newCell)).
-    const entry* gaining = new_is_cell && by_type_[tn].active && by_type_[tn].towards[to] ? &by_type_[tn] : nullptr;
-    const entry* losing = old_is_cell && by_type_[to].active && by_type_[to].towards[tn] ? &by_type_[to] : nullptr;
+    const bool g = r.has_gaining && new_is_cell, l = r.has_losing && old_is_cell;
     switch (algorithm_) {
-      case chemotaxis_algorithm::regular: return gaining ? energy(gaining->p, cs, ct) : 0.0;
-      case chemotaxis_algorithm::merks:
-        return gaining ? energy(gaining->p, cs, ct) : losing ? energy(losing->p, cs, ct) : 0.0;
+      case chemotaxis_algorithm::regular: return g ? energy(r.gaining, cs, ct) : 0.0;
+      case chemotaxis_algorithm::merks: return g ? energy(r.gaining, cs, ct) : l ? energy(r.losing, cs, ct) : 0.0;
       case chemotaxis_algorithm::reciprocated:
-        return (gaining ? energy(gaining->p, cs, ct) : 0.0) + (losing ? energy(losing->p, cs, ct) : 0.0);
+        return (g ? energy(r.gaining, cs, ct) : 0.0) + (l ? energy(r.losing, cs, ct) : 0.0);
     }
     return 0.0;
   }
@@ -82,7 +84,30 @@ class chemotaxis {
     std::vector<std::uint8_t> towards;  ///< by type index
     bool active = false;
   };
-  [[nodiscard]] static double energy(const chemotaxis_parameters& p, double cs, double ct) noexcept {
+  /// What applies to a copy of one (new type, old type) pair: the gaining type's parameters
+  /// if it chemotaxes into the old type, the losing type's if it chemotaxes into the new one
+  /// (by the algorithm), flattened once in set() so that ΔE reads one entry.
+  struct kernel {
+    double lambda = 0.0, saturation = 0.0;
+    chemotaxis_formula formula = chemotaxis_formula::simple;
+  };
+  struct rule {
+    kernel gaining, losing;
+    bool has_gaining = false, has_losing = false;
+  };
+  void rebuild_rules() {
+    rules_.assign(types_ * types_, rule{});
+    for (std::size_t tn = 0; tn < types_; ++tn)
+      for (std::size_t to = 0; to < types_; ++to) {
+        rule& r = rules_[tn * types_ + to];
+        const auto of = [](const chemotaxis_parameters& p) { return kernel{p.lambda, p.saturation, p.formula}; };
+        r.has_gaining = by_type_[tn].active && by_type_[tn].towards[to];
+        r.has_losing = algorithm_ != chemotaxis_algorithm::regular && by_type_[to].active && by_type_[to].towards[tn];
+        if (r.has_gaining) r.gaining = of(by_type_[tn].p);
+        if (r.has_losing) r.losing = of(by_type_[to].p);
+      }
+  }
+  [[nodiscard]] static double energy(const kernel& p, double cs, double ct) noexcept {
     switch (p.formula) {
       case chemotaxis_formula::simple: return (cs - ct) * p.lambda;
       case chemotaxis_formula::saturation: return p.lambda * (cs / (p.saturation + cs) - ct / (p.saturation + ct));
@@ -94,7 +119,9 @@ class chemotaxis {
 
   const Field* field_;
   chemotaxis_algorithm algorithm_;
+  std::size_t types_;
   std::vector<entry> by_type_;
+  std::vector<rule> rules_;  ///< by new type × old type
 };
 
 }  // namespace cellpotts

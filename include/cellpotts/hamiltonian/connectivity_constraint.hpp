@@ -58,6 +58,9 @@ class connectivity_constraint {
         if (diff == 1) adjacent_[i] |= 1u << j;
       }
     }
+    if constexpr (Dim == 2)  // the same answer for each of the 256 neighbourhoods, looked up
+      for (std::uint32_t mine = 0; mine < 256; ++mine)
+        if (face_neighbours_connected(mine)) keeps_connected_[mine >> 5] |= 1u << (mine & 31);
   }
 
   /// Keeps compartment `label` (mode compartment) or cell number `cell` (mode cell) connected.
@@ -90,6 +93,7 @@ class connectivity_constraint {
     std::uint32_t mine = 0, theirs = 0;  // neighbourhood sites of the losing and the gaining set
     const auto* site = lat.data() + a.target;
     if (mode_ == scope::compartment) {  // keys are labels: compare labels
+#pragma GCC unroll 26
       for (std::size_t i = 0; i < ring; ++i) {
         const auto n = site[offsets_[i]];
         mine |= static_cast<std::uint32_t>(n == a.old_label) << i;
@@ -108,10 +112,16 @@ class connectivity_constraint {
     // edge or a corner only: a separate piece.
     if (keep_gain && (theirs & face_mask_) == 0) return false;
     if (!keep_lose) return true;
+    if constexpr (Dim == 2) return (keeps_connected_[mine >> 5] >> (mine & 31)) & 1u;  // 8 bits: a table
+    else return face_neighbours_connected(mine);
+  }
+
+ private:
+  /// The losing set's face neighbours of p are connected by face steps through `mine` (its
+  /// sites of p's neighbourhood): grow the component of one of them, done when it reaches all.
+  [[nodiscard]] bool face_neighbours_connected(std::uint32_t mine) const noexcept {
     const std::uint32_t faces = mine & face_mask_;
     if (std::popcount(faces) <= 1) return true;
-    // Grow the component of one face neighbour by face steps inside `mine`; allowed when it
-    // reaches every other face neighbour.
     std::uint32_t reached = faces & (~faces + 1), frontier = reached;
     while (frontier) {
       const int i = std::countr_zero(frontier);
@@ -124,7 +134,6 @@ class connectivity_constraint {
     return false;
   }
 
- private:
   template <class Lattice>
   [[nodiscard]] std::size_t key_of(const Lattice& lat, typename Lattice::label_type l) const noexcept {
     return scope_key(lat, l, mode_);
@@ -134,6 +143,7 @@ class connectivity_constraint {
   std::array<std::int64_t, ring> offsets_{};
   std::array<std::uint32_t, ring> adjacent_{};
   std::uint32_t face_mask_ = 0;
+  std::array<std::uint32_t, 8> keeps_connected_{};  ///< 2D: face_neighbours_connected of each 8-bit set
   std::vector<std::uint8_t> on_;
 };
 

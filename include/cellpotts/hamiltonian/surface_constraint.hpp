@@ -16,6 +16,7 @@
 // model rules) or followed by recount().
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <stdexcept>
 #include <vector>
@@ -23,6 +24,7 @@
 #include "cellpotts/hamiltonian/copy_attempt.hpp"
 #include "cellpotts/hamiltonian/scope.hpp"
 #include "cellpotts/lattice/lattice.hpp"
+#include "cellpotts/lattice/neighbour_counts.hpp"
 #include "cellpotts/lattice/stencil.hpp"
 
 namespace cellpotts {
@@ -30,64 +32,65 @@ namespace cellpotts {
 template <std::size_t Dim, int Order = 1>
 class surface_constraint {
  public:
-  struct parameters {
-    double lambda = 0.0;
-    double target = 0.0;
-  };
 
   template <class Lattice>
-  explicit surface_constraint(const Lattice& lat, scope mode = scope::compartment) : mode_(mode) {
-    for (const auto& o : stencil<Dim, Order>) offsets_.push_back(lat.geo().linear_offset(o));
-  }
+  explicit surface_constraint(const Lattice& lat, scope mode = scope::compartment)
+      : mode_(mode), offsets_(lat.geo().linear_offsets(stencil<Dim, Order>)), count_(lat.geo()) {}
 
   /// Constrains compartment `label` (mode compartment) or cell number `cell` (mode cell).
   void set(std::size_t key, double lambda, double target) {
     if (!(lambda >= 0.0)) throw std::invalid_argument("surface_constraint: lambda must be >= 0");
     if (key == 0) throw std::invalid_argument("surface_constraint: key 0 (medium / the environment) has no surface");
-    if (key >= params_.size()) params_.resize(key + 1), surface_.resize(key + 1, 0);
-    params_[key] = {lambda, target};
+    if (key >= keys_.size()) keys_.resize(key + 1);
+    slot_labels_ = 0;  // stale
+    keys_[key].lambda = lambda;
+    keys_[key].target = target;
+    keys_[key].refresh();
   }
-  void set_target(std::size_t key, double target) { at(key).target = target; }
-  [[nodiscard]] double target(std::size_t key) const noexcept { return key < params_.size() ? params_[key].target : 0.0; }
-  [[nodiscard]] double lambda(std::size_t key) const noexcept { return key < params_.size() ? params_[key].lambda : 0.0; }
+  void set_target(std::size_t key, double target) {
+    at(key).target = target;
+    at(key).refresh();
+  }
+  [[nodiscard]] double target(std::size_t key) const noexcept { return key < keys_.size() ? keys_[key].target : 0.0; }
+  [[nodiscard]] double lambda(std::size_t key) const noexcept { return key < keys_.size() ? keys_[key].lambda : 0.0; }
   /// The surface the term holds for `key` (valid after recount()).
-  [[nodiscard]] std::int64_t surface(std::size_t key) const noexcept { return key < surface_.size() ? surface_[key] : 0; }
+  [[nodiscard]] std::int64_t surface(std::size_t key) const noexcept { return key < keys_.size() ? keys_[key].surface : 0; }
   [[nodiscard]] scope mode() const noexcept { return mode_; }
 
   /// Counts every constrained surface from scratch (at the start, and after outside changes).
   template <class Lattice>
   void recount(const Lattice& lat) {
-    std::fill(surface_.begin(), surface_.end(), 0);
+    for (auto& k : keys_) k.surface = 0;
     lat.for_each_site([&](site_index s) {
       const std::size_t k = key_of(lat, lat[s]);
-      if (k == 0 || k >= surface_.size()) return;
+      if (k == 0 || k >= keys_.size()) return;
       for (auto d : offsets_) {
         const auto n = lat[static_cast<site_index>(static_cast<std::int64_t>(s) + d)];
-        if (n != Lattice::outside && key_of(lat, n) != k) ++surface_[k];
+        if (n != Lattice::outside && key_of(lat, n) != k) ++keys_[k].surface;
       }
     });
+    for (auto& k : keys_) k.refresh();
   }
 
   template <class Lattice>
   [[nodiscard]] double delta(const Lattice& lat, const copy_attempt<typename Lattice::label_type>& a) const noexcept {
-    const std::size_t gain = key_of(lat, a.new_label), lose = key_of(lat, a.old_label);
-    if (gain == lose) return 0.0;  // compartments of one cell, counted as one
-    const bool g = constrained(gain), l = constrained(lose);
-    if (!g && !l) return 0.0;
-    const auto [dg, dl] = diffs(lat, a.target, gain, lose);
-    double e = 0.0;
-    if (g) e += change(params_[gain], surface_[gain], dg);
-    if (l) e += change(params_[lose], surface_[lose], dl);
-    return e;
+    // The constrained key of each side, 0 when unconstrained (medium, walls, λ = 0): keys_[0]
+    // has λ = slope = 0, so both sides are summed without a branch on which is constrained
+    // (a copy between a cell and medium is as likely as one between two cells).
+    refresh_slots(lat);
+    const std::uint32_t gain = slot_[a.new_label], lose = slot_[a.old_label];
+    if ((gain | lose) == 0 || gain == lose) return 0.0;  // nothing constrained, or one cell
+    const auto [dg, dl] = diffs(lat, a.target, gain, lose, a.new_label, a.old_label);
+    return keys_[gain].change(dg) + keys_[lose].change(dl);
   }
 
   template <class Lattice>
   void after_copy(const Lattice& lat, const copy_attempt<typename Lattice::label_type>& a) noexcept {
     const std::size_t gain = key_of(lat, a.new_label), lose = key_of(lat, a.old_label);
     if (gain == lose || (!constrained(gain) && !constrained(lose))) return;
-    const auto [dg, dl] = diffs(lat, a.target, gain, lose);  // the target's neighbours did not change
-    if (constrained(gain)) surface_[gain] += dg;
-    if (constrained(lose)) surface_[lose] += dl;
+    const auto [dg, dl] = diffs(lat, a.target, gain, lose, a.new_label, a.old_label);  // the target's neighbours did not change
+    if (constrained(gain)) keys_[gain].add(dg);
+    if (constrained(lose)) keys_[lose].add(dl);
   }
 
   /// A change outside the copy (the neighbours are as they were): the same update as a copy.
@@ -102,9 +105,9 @@ class surface_constraint {
     surface_constraint fresh = *this;
     fresh.recount(lat);
     double e = 0.0;
-    for (std::size_t k = 1; k < params_.size(); ++k) {
-      const double ds = static_cast<double>(fresh.surface_[k]) - params_[k].target;
-      e += params_[k].lambda * ds * ds;
+    for (std::size_t k = 1; k < keys_.size(); ++k) {
+      const double ds = static_cast<double>(fresh.keys_[k].surface) - keys_[k].target;
+      e += keys_[k].lambda * ds * ds;
     }
     return e;
   }
@@ -114,24 +117,19 @@ class surface_constraint {
   [[nodiscard]] std::size_t key_of(const Lattice& lat, typename Lattice::label_type l) const noexcept {
     return scope_key(lat, l, mode_);
   }
-  [[nodiscard]] bool constrained(std::size_t k) const noexcept { return k != 0 && k < params_.size() && params_[k].lambda > 0; }
+  [[nodiscard]] bool constrained(std::size_t k) const noexcept { return k != 0 && k < keys_.size() && keys_[k].lambda > 0; }
 
   template <class Lattice>
   [[nodiscard]] std::pair<std::int64_t, std::int64_t> diffs(const Lattice& lat, site_index target, std::size_t gain,
-                                                            std::size_t lose) const noexcept {
+                                                            std::size_t lose, typename Lattice::label_type ln,
+                                                            typename Lattice::label_type lo) const noexcept {
     std::int64_t dg = 0, dl = 0;
     const auto* site = lat.data() + target;
     if (mode_ == scope::compartment) {
-      // Keys are labels here: compare labels, no per-neighbour lookup. (An environment key 0
-      // is never constrained, so its diff, which would differ, is never used.)
-      const auto ln = static_cast<typename Lattice::label_type>(gain), lo = static_cast<typename Lattice::label_type>(lose);
-      int outside = 0, same_new = 0, same_old = 0;
-      for (auto d : offsets_) {
-        const auto n = site[d];
-        outside += n == Lattice::outside;
-        same_new += n == ln;
-        same_old += n == lo;
-      }
+      // Keys are labels here: compare labels, no per-neighbour lookup. (The diff of an
+      // unconstrained side, which would differ for the environment, is never used.)
+      const auto n = count_(site, Lattice::outside, ln, lo);
+      const int outside = n.a, same_new = n.b, same_old = n.c;
       const auto counted = static_cast<std::int64_t>(offsets_.size()) - outside;
       return {counted - 2 * same_new, 2 * same_old - counted};
     }
@@ -144,19 +142,47 @@ class surface_constraint {
     }
     return {dg, dl};
   }
-  [[nodiscard]] static double change(const parameters& p, std::int64_t s, std::int64_t d) noexcept {
-    const double dd = static_cast<double>(d);
-    return p.lambda * (dd * dd + 2.0 * dd * (static_cast<double>(s) - p.target));
+  /// One constrained compartment or cell: its parameters, its surface, and the energy's slope
+  /// 2λ(S − S_target), kept with S so that ΔE = λ d² + 2λ d (S − S_target) is d (λ d + slope).
+  struct key_state {
+    double lambda = 0.0, target = 0.0, slope = 0.0;
+    std::int64_t surface = 0;
+    void refresh() noexcept { slope = 2.0 * lambda * (static_cast<double>(surface) - target); }
+    void add(std::int64_t d) noexcept {
+      surface += d;
+      refresh();
+    }
+    [[nodiscard]] double change(std::int64_t d) const noexcept {
+      const double dd = static_cast<double>(d);
+      return dd * (lambda * dd + slope);
+    }
+  };
+  template <class Lattice>
+  void refresh_slots(const Lattice& lat) const {
+    const std::size_t n = lat.label_count();
+    if (n == slot_labels_ && lat.label_version() == slot_version_) return;
+    slot_.resize(n);
+    for (std::size_t l = 0; l < n; ++l) {
+      const std::size_t k = key_of(lat, static_cast<typename Lattice::label_type>(l));
+      slot_[l] = constrained(k) ? static_cast<std::uint32_t>(k) : 0;
+    }
+    slot_labels_ = n;
+    slot_version_ = lat.label_version();
   }
-  parameters& at(std::size_t key) {
-    if (key >= params_.size()) throw std::out_of_range("surface_constraint: key has no constraint");
-    return params_[key];
+  key_state& at(std::size_t key) {
+    if (key >= keys_.size()) throw std::out_of_range("surface_constraint: key has no constraint");
+    return keys_[key];
   }
 
   scope mode_;
-  std::vector<std::int64_t> offsets_;
-  std::vector<parameters> params_;
-  std::vector<std::int64_t> surface_;
+  std::array<std::int32_t, stencil<Dim, Order>.size()> offsets_;  // fixed size: the walk unrolls
+  neighbour_counter<Dim, Order> count_;
+  std::vector<key_state> keys_ = std::vector<key_state>(1);  ///< by key (label or cell number); [0]: none
+  // Per label: its key if constrained, else 0; rebuilt when labels change (the lattice's
+  // label version) or a constraint is set.
+  mutable std::vector<std::uint32_t> slot_;
+  mutable std::size_t slot_labels_ = 0;
+  mutable std::uint64_t slot_version_ = 0;
 };
 
 }  // namespace cellpotts

@@ -1,10 +1,14 @@
-// The sites that can change, each with its weight: the number of its copy directions that
-// lead to an inside, unfrozen, differently labelled neighbour (the non-null attempts it can
-// source). Sites are kept in buckets by weight, so that O(1) insert/erase, uniform sampling
-// over the sites and sampling proportional to the weight are all available.
+// The sites that can change, each with the set of its live copy directions — those that lead
+// to an inside, unfrozen, differently labelled neighbour (the non-null attempts it can
+// source) — as a bit mask in stencil order; its weight is their number. Sites are kept in
+// buckets by weight, so that O(1) insert/erase, uniform sampling over the sites and sampling
+// proportional to the weight are all available; a sampled pair's direction is a bit of the
+// mask its bucket entry carries, found without looking at the neighbours.
 #pragma once
 
 #include <array>
+#include <bit>
+#include <utility>
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
@@ -23,33 +27,32 @@ class boundary_set {
   explicit boundary_set(std::size_t universe) : weight_(universe, 0), position_(universe, 0) {}
 
   [[nodiscard]] int weight(site_index s) const noexcept { return weight_[s]; }
+  /// The live copy directions of s (bit k: stencil direction k).
+  [[nodiscard]] std::uint32_t directions(site_index s) const noexcept {
+    return weight_[s] ? buckets_[weight_[s]][position_[s]].mask : 0;
+  }
   [[nodiscard]] bool contains(site_index s) const noexcept { return weight_[s] != 0; }
   [[nodiscard]] std::size_t size() const noexcept { return size_; }
   [[nodiscard]] bool empty() const noexcept { return size_ == 0; }
   /// Σ weights: the number of non-null (site, direction) pairs.
   [[nodiscard]] std::uint64_t total_weight() const noexcept { return total_; }
 
-  /// Sets the weight of s (0 removes it).
-  void assign(site_index s, int w) {
+  /// Sets the live directions of s (0 removes it); `w` is their number.
+  void assign(site_index s, std::uint32_t mask, int w) {
     const int old = weight_[s];
-    if (old == w) return;
-    if (old) {
-      auto& b = buckets_[old];
-      const std::uint32_t p = position_[s];
-      b[p] = b.back();
-      position_[b[p]] = p;
-      b.pop_back();
-      --size_;
-      total_ -= static_cast<std::uint64_t>(old);
+    if (old == w) {
+      if (w) buckets_[w][position_[s]].mask = mask;
+      return;
     }
-    weight_[s] = static_cast<std::uint8_t>(w);
-    if (w) {
-      if (w > max_weight) throw std::invalid_argument("boundary_set: weight too large");
-      position_[s] = static_cast<std::uint32_t>(buckets_[w].size());
-      buckets_[w].push_back(s);
-      ++size_;
-      total_ += static_cast<std::uint64_t>(w);
-    }
+    move(s, old, w, mask);
+  }
+  /// Marks direction k of s live or not (the neighbour it leads to changed).
+  void set_direction(site_index s, int k, bool live) {
+    const int old = weight_[s];
+    const std::uint32_t bit = std::uint32_t{1} << k;
+    const std::uint32_t mask = old ? buckets_[old][position_[s]].mask : 0;
+    if (((mask & bit) != 0) == live) return;
+    move(s, old, live ? old + 1 : old - 1, mask ^ bit);
   }
 
   /// A site, uniformly among the members.
@@ -57,19 +60,25 @@ class boundary_set {
   [[nodiscard]] site_index sample(Generator& g) const noexcept {
     std::uint64_t r = uniform_below(g, size_);
     for (int w = 1;; ++w) {
-      if (r < buckets_[w].size()) return buckets_[w][r];
+      if (r < buckets_[w].size()) return buckets_[w][r].site;
       r -= buckets_[w].size();
     }
   }
 
   /// A site with probability weight/total_weight(), and which of its non-null directions
-  /// (0 ≤ rank < weight) to take: a uniform draw over the non-null pairs.
+  /// (the rank-th, 0 ≤ rank < weight, in stencil order) to take: a uniform draw over the
+  /// non-null pairs. The direction is returned as its stencil index.
   template <class Generator>
   [[nodiscard]] std::pair<site_index, int> sample_pair(Generator& g) const noexcept {
     std::uint64_t r = uniform_below(g, total_);
     for (int w = 1;; ++w) {
       const std::uint64_t span = static_cast<std::uint64_t>(w) * buckets_[w].size();
-      if (r < span) return {buckets_[w][r / static_cast<std::uint64_t>(w)], static_cast<int>(r % static_cast<std::uint64_t>(w))};
+      if (r < span) {
+        const entry& e = buckets_[w][r / static_cast<std::uint64_t>(w)];
+        std::uint32_t m = e.mask;
+        for (auto rank = r % static_cast<std::uint64_t>(w); rank; --rank) m &= m - 1;
+        return {e.site, std::countr_zero(m)};
+      }
       r -= span;
     }
   }
@@ -79,13 +88,14 @@ class boundary_set {
   [[nodiscard]] std::vector<site_index> items() const {
     std::vector<site_index> out;
     out.reserve(size_);
-    for (const auto& b : buckets_) out.insert(out.end(), b.begin(), b.end());
+    for (const auto& b : buckets_)
+      for (const entry& e : b) out.push_back(e.site);
     return out;
   }
 
   void clear() noexcept {
     for (auto& b : buckets_) {
-      for (site_index s : b) weight_[s] = 0;
+      for (const entry& e : b) weight_[e.site] = 0;
       b.clear();
     }
     size_ = 0;
@@ -93,9 +103,35 @@ class boundary_set {
   }
 
  private:
+  /// A member as its bucket holds it: the site and its live directions, so that drawing a
+  /// pair reads one compact record (the buckets stay in cache; the per-site arrays need not).
+  struct entry {
+    site_index site;
+    std::uint32_t mask;
+  };
+  /// Moves s from the bucket of weight `old` to that of weight `w` (0: none) with `mask`.
+  void move(site_index s, int old, int w, std::uint32_t mask) {
+    if (old) {
+      auto& b = buckets_[old];
+      const std::uint32_t p = position_[s];
+      b[p] = b.back();
+      position_[b[p].site] = p;
+      b.pop_back();
+      --size_;
+      total_ -= static_cast<std::uint64_t>(old);
+    }
+    weight_[s] = static_cast<std::uint8_t>(w);
+    if (w) {
+      position_[s] = static_cast<std::uint32_t>(buckets_[w].size());
+      buckets_[w].push_back({s, mask});
+      ++size_;
+      total_ += static_cast<std::uint64_t>(w);
+    }
+  }
+
   std::vector<std::uint8_t> weight_;
   std::vector<std::uint32_t> position_;
-  std::array<std::vector<site_index>, max_weight + 1> buckets_;
+  std::array<std::vector<entry>, max_weight + 1> buckets_;
   std::size_t size_ = 0;
   std::uint64_t total_ = 0;
 };

@@ -269,9 +269,13 @@ class lattice {
     if (st.empty()) throw std::invalid_argument("track_boundary: order must be 1..4");
     copy_offsets_.clear();
     for (const auto& o : st) copy_offsets_.push_back(static_cast<std::int32_t>(geo_.linear_offset(o)));
+    opposite_.assign(st.size(), 0);
+    for (std::size_t k = 0; k < st.size(); ++k)
+      for (std::size_t j = 0; j < st.size(); ++j)
+        if (copy_offsets_[j] == -copy_offsets_[k]) opposite_[k] = static_cast<int>(j);
     boundary_ = boundary_set(geo_.storage_size());
     tracking_ = true;
-    for_each_site([&](site_index s) { boundary_.assign(s, copy_weight(s)); });
+    for_each_site([&](site_index s) { assign_directions(s); });
   }
   [[nodiscard]] bool tracks_boundary() const noexcept { return tracking_; }
   /// Stops keeping the boundary set (a sampler that does not need it saves the bookkeeping).
@@ -294,7 +298,7 @@ class lattice {
       seen[s] = true;
     }
     boundary_.clear();
-    for (site_index s : items) boundary_.assign(s, copy_weight(s));
+    for (site_index s : items) assign_directions(s);
   }
   [[nodiscard]] int boundary_order() const noexcept {
     for (int k = 1; k <= max_stencil_order; ++k)
@@ -305,7 +309,22 @@ class lattice {
   /// Reference definition of the boundary weight (what the tracked set must equal): the
   /// number of copy directions from s that are not null (0 for a frozen s).
   [[nodiscard]] int copy_weight(site_index s) const noexcept { return copy_weight(s, copy_offsets_); }
-  /// The same for any set of copy directions (linear offsets), tracked or not.
+  /// The same as a mask of the tracked copy directions (bit k: direction k is not null) and
+  /// their number.
+  [[nodiscard]] std::pair<std::uint32_t, int> copy_directions(site_index s) const noexcept {
+    const Label l = labels_[s];
+    if (info_[l].frozen) return {0, 0};
+    std::uint32_t m = 0;
+    int w = 0;
+    for (std::size_t k = 0; k < copy_offsets_.size(); ++k) {
+      const Label n = labels_[static_cast<site_index>(static_cast<std::int64_t>(s) + copy_offsets_[k])];
+      const bool live = n != l && !info_[n].frozen;
+      m |= static_cast<std::uint32_t>(live) << k;
+      w += live;
+    }
+    return {m, w};
+  }
+  /// The weight for any set of copy directions (linear offsets), tracked or not.
   template <class Offsets>
   [[nodiscard]] int copy_weight(site_index s, const Offsets& offsets) const noexcept {
     const Label l = labels_[s];
@@ -363,19 +382,24 @@ class lattice {
       add_member(s, new_label);
     }
     if (tracking_) {
-      // The weights that can change: s's own (recounted), and those of the sites that reach
-      // s (the copy stencil is symmetric, so they are s's copy neighbours), each of which
-      // changes only through its one direction towards s.
-      boundary_.assign(s, copy_weight(s));
+      // The directions that can change: s's own (recounted), and those of the sites that
+      // reach s (the copy stencil is symmetric, so they are s's copy neighbours), each only
+      // in its one direction towards s.
+      assign_directions(s);
       const bool was_open = !info_[old_label].frozen, is_open = !info_[new_label].frozen;
-      for (std::int32_t d : copy_offsets_) {
-        const site_index nb = canonical_[static_cast<site_index>(static_cast<std::int64_t>(s) + d)];
+      for (std::size_t k = 0; k < copy_offsets_.size(); ++k) {
+        const site_index nb = canonical_[static_cast<site_index>(static_cast<std::int64_t>(s) + copy_offsets_[k])];
         const Label u = labels_[nb];
-        if (info_[u].frozen) continue;  // outside and frozen sites have weight 0
-        const int was_live = was_open && old_label != u, is_live = is_open && new_label != u;
-        if (was_live != is_live) boundary_.assign(nb, boundary_.weight(nb) + is_live - was_live);
+        if (info_[u].frozen) continue;  // outside and frozen sites have no live direction
+        const bool was_live = was_open && old_label != u, is_live = is_open && new_label != u;
+        if (was_live != is_live) boundary_.set_direction(nb, opposite_[k], is_live);
       }
     }
+  }
+
+  void assign_directions(site_index s) {
+    const auto [mask, weight] = copy_directions(s);
+    boundary_.assign(s, mask, weight);
   }
 
   void add_member(site_index s, Label l) {
@@ -435,6 +459,7 @@ class lattice {
   std::vector<std::vector<site_index>> members_;
   std::vector<std::uint32_t> member_pos_;
   std::vector<std::int32_t> copy_offsets_;
+  std::vector<int> opposite_;  ///< copy direction k's reverse, by index
   boundary_set boundary_;
 };
 

@@ -102,23 +102,12 @@ struct pair_sampler {
     const auto& b = lat.boundary_sites();
     gaps_.prepare(lat.site_count() * lat.copy_offsets().size());
     gaps_.run(lat.site_count(), g, [&] { return b.total_weight(); }, [&] {
-      const auto [source, rank] = b.sample_pair(g);
-      visit_pair(source, nth_live_direction(lat, source, rank));
+      const auto [source, direction] = b.sample_pair(g);
+      visit_pair(source, static_cast<std::size_t>(direction));
     });
   }
 
  private:
-  /// Index of the rank-th non-null copy direction of s (in stencil order).
-  template <class Lattice>
-  static std::size_t nth_live_direction(const Lattice& lat, site_index s, int rank) noexcept {
-    const auto l = lat[s];
-    const auto& offsets = lat.copy_offsets();
-    for (std::size_t k = 0;; ++k) {
-      const auto m = lat[static_cast<site_index>(static_cast<std::int64_t>(s) + offsets[k])];
-      if (m != l && !lat.frozen(m) && rank-- == 0) return k;
-    }
-  }
-
   geometric_gaps gaps_;
 };
 

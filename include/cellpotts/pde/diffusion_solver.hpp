@@ -61,7 +61,7 @@ class diffusion_solver {
       : p_(std::move(p)), region_(region), negligible_(negligible),
         faces_(geo.linear_offsets(stencil<Dim, 1>)), next_(geo.storage_size(), 0.0),
         edge_(geo.storage_size(), 0), bits_((geo.storage_size() + 63) / 64, 0), live_bits_(bits_.size(), 0),
-        real_bits_(bits_.size(), 0), fresh_bits_(bits_.size(), 0), stale_bits_(bits_.size(), 0),
+        real_bits_(bits_.size(), 0), edge_bits_(bits_.size(), 0), fresh_bits_(bits_.size(), 0), stale_bits_(bits_.size(), 0),
         source_rate_(geo.storage_size(), 0.0) {
     if (!(p_.diffusion >= 0.0)) throw std::invalid_argument("diffusion solver: D must be >= 0");
     if (!(p_.decay >= 0.0 && p_.decay <= 1.0)) throw std::invalid_argument("diffusion solver: decay must be in [0, 1]");
@@ -85,7 +85,7 @@ class diffusion_solver {
         if (c[a] == geo.extent(a) - 1) bits |= static_cast<std::uint8_t>(1u << (2 * a + 1));
       }
       edge_[s] = bits;
-      if (bits) edge_sites_.push_back(s);
+      if (bits) edge_sites_.push_back(s), set_bit(edge_bits_, s);
       set_bit(real_bits_, s);
     }
     for (std::size_t a = 0; a < Dim; ++a)
@@ -234,19 +234,33 @@ class diffusion_solver {
     // already secreted and cut at `negligible`; the two buffers are swapped at the end.
     std::size_t updated_sites = 0;
     std::size_t new_lo = bits_.size(), new_hi = 0;
-    for (std::size_t w = lo; w <= hi; ++w)
-      for (std::uint64_t word = bits_[w] & real_bits_[w]; word; word &= word - 1) {
-        const auto c = static_cast<site_index>(w * 64 + static_cast<std::size_t>(std::countr_zero(word)));
+    double* out = next_.data();
+    for (std::size_t w = lo; w <= hi; ++w) {
+      const std::uint64_t word = bits_[w] & real_bits_[w];
+      if (!word) continue;
+      std::uint64_t live = 0;  // the word's new live set, stored whole
+      for (std::uint64_t rest = word; rest; rest &= rest - 1) {
+        const int bit = std::countr_zero(rest);
+        const auto c = static_cast<site_index>(w * 64 + static_cast<std::size_t>(bit));
         const double v = updated(cur, c, d, k) + source_rate_[c];
-        const bool live = std::fabs(v) > negligible_;
-        write(next_, c, live ? v : 0.0);
+        const bool keep = std::fabs(v) > negligible_;
+        out[c] = keep ? v : 0.0;
+        live |= static_cast<std::uint64_t>(keep) << bit;
         ++updated_sites;
-        if (!live) continue;
-        set_bit(fresh_bits_, c);
-        new_lo = std::min<std::size_t>(new_lo, c >> 6);
-        new_hi = std::max<std::size_t>(new_hi, c >> 6);
-        if (edge_[c] & periodic_edges_) edge_live_.push_back(c);
       }
+      fresh_bits_[w] = live;
+      if (live) {
+        new_lo = std::min(new_lo, w);
+        new_hi = std::max(new_hi, w);
+      }
+      // The few sites on an edge: their face halos, and the periodic ones' neighbours next time.
+      for (std::uint64_t e = word & edge_bits_[w]; e; e &= e - 1) {
+        const int bit = std::countr_zero(e);
+        const auto c = static_cast<site_index>(w * 64 + static_cast<std::size_t>(bit));
+        write(next_, c, out[c]);
+        if ((live >> bit & 1u) && (edge_[c] & periodic_edges_)) edge_live_.push_back(c);
+      }
+    }
     for (const auto& src : source_sites_) source_rate_[src.first] = 0.0;
     // The other buffer still holds the values of two substeps ago where they were not
     // candidates now: set those to 0, so that it is exactly 0 off the live set.
@@ -317,6 +331,7 @@ class diffusion_solver {
   std::vector<std::uint64_t> bits_;       ///< candidates of the current substep
   std::vector<std::uint64_t> live_bits_;  ///< sites with |F| > negligible (and this step's sources)
   std::vector<std::uint64_t> real_bits_;  ///< real sites (halo sites are never updated)
+  std::vector<std::uint64_t> edge_bits_;  ///< real sites on an edge (their face halos mirror them)
   std::vector<std::uint64_t> fresh_bits_; ///< live set being built by the current substep
   std::vector<std::uint64_t> stale_bits_; ///< nonzero sites of the second buffer (restricted)
   std::size_t stale_lo_ = 1, stale_hi_ = 0;

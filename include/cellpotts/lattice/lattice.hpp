@@ -77,10 +77,15 @@ class lattice {
     labels_.assign(geo.storage_size(), outside);
     image_.assign(geo.storage_size(), image_type{});
     canonical_.resize(geo.storage_size());
+    seam_bits_.assign(geo.storage_size() / 64 + 1, 0);
     for (site_index s = 0; s < geo.storage_size(); ++s) {
       const coord<Dim> c = geo.coordinate(s);
       const coord<Dim> w = geo.wrap(c);
       canonical_[s] = geo.inside(w) ? geo.index(w) : s;
+      bool seam = false;  // a stencil neighbour of s may be a periodic halo site
+      for (std::size_t a = 0; a < Dim; ++a)
+        seam |= geo.periodic(a) && (c[a] < stencil_reach || c[a] >= geo.extent(a) - stencil_reach);
+      if (seam) seam_bits_[s >> 6] |= std::uint64_t{1} << (s & 63);
     }
     for_each_site([&](site_index s) { write(s, medium); });
     stats_[medium].volume = static_cast<std::int64_t>(geo.site_count());
@@ -160,6 +165,13 @@ class lattice {
   /// The real site a (possibly halo) storage index stands for; halo beyond a bounded axis
   /// maps to itself and holds `outside`.
   [[nodiscard]] site_index canonical(site_index s) const noexcept { return canonical_[s]; }
+  /// The real site at linear offset d (|d| within the stencil reach) of real site s: s + d,
+  /// mapped through canonical() only near a periodic edge (a bit per site, so the large
+  /// canonical table stays out of the cache for the many sites away from the seams).
+  [[nodiscard]] site_index neighbour(site_index s, std::int32_t d) const noexcept {
+    const auto n = static_cast<site_index>(static_cast<std::int64_t>(s) + d);
+    return (seam_bits_[s >> 6] >> (s & 63) & 1u) ? canonical_[n] : n;
+  }
   [[nodiscard]] Label operator[](site_index s) const noexcept { return labels_[s]; }
   [[nodiscard]] Label at(const coord<Dim>& c) const noexcept { return labels_[geo_.index(c)]; }
   /// The padded label array (halo included), for hot loops.
@@ -388,7 +400,7 @@ class lattice {
       assign_directions(s);
       const bool was_open = !info_[old_label].frozen, is_open = !info_[new_label].frozen;
       for (std::size_t k = 0; k < copy_offsets_.size(); ++k) {
-        const site_index nb = canonical_[static_cast<site_index>(static_cast<std::int64_t>(s) + copy_offsets_[k])];
+        const site_index nb = neighbour(s, copy_offsets_[k]);
         const Label u = labels_[nb];
         if (info_[u].frozen) continue;  // outside and frozen sites have no live direction
         const bool was_live = was_open && old_label != u, is_live = is_open && new_label != u;
@@ -453,6 +465,7 @@ class lattice {
   std::uint64_t label_version_ = 0;
   std::vector<image_type> image_;
   std::vector<site_index> canonical_;
+  std::vector<std::uint64_t> seam_bits_;  ///< sites within stencil reach of a periodic edge
   std::uint32_t last_cell_ = 0;
   bool tracking_ = false;
   bool tracking_members_ = false;

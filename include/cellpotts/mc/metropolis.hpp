@@ -90,7 +90,7 @@ class metropolis {
     const label_type src = lat_[source];
     if (!KnownLive && lat_.frozen(src)) return;
     const auto d = copy_offsets_[direction];
-    const site_index target = lat_.canonical(static_cast<site_index>(static_cast<std::int64_t>(source) + d));
+    const site_index target = lat_.neighbour(source, d);
     const label_type tgt = lat_[target];
     if (!KnownLive && (tgt == src || lat_.frozen(tgt))) return;
     const copy_attempt<label_type> a{source, target, src, tgt};

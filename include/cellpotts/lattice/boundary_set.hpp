@@ -55,6 +55,19 @@ class boundary_set {
     move(s, old, live ? old + 1 : old - 1, mask ^ bit);
   }
 
+  /// Direction k of s turns live (`live`) or null; it must currently be the other way (the
+  /// caller knows from the labels). No test of the mask: the lattice's update path.
+  void flip_direction(site_index s, int k, bool live) {
+    const int old = weight_[s];
+    const std::uint32_t mask = old ? buckets_[old][position_[s]].mask : 0;
+    move(s, old, live ? old + 1 : old - 1, mask ^ (std::uint32_t{1} << k));
+  }
+  /// Hints that s's record is about to be updated.
+  void prefetch(site_index s) const noexcept {
+    __builtin_prefetch(&weight_[s]);
+    __builtin_prefetch(&position_[s]);
+  }
+
   /// A site, uniformly among the members.
   template <class Generator>
   [[nodiscard]] site_index sample(Generator& g) const noexcept {

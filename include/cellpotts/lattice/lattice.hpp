@@ -170,8 +170,10 @@ class lattice {
   /// canonical table stays out of the cache for the many sites away from the seams).
   [[nodiscard]] site_index neighbour(site_index s, std::int32_t d) const noexcept {
     const auto n = static_cast<site_index>(static_cast<std::int64_t>(s) + d);
-    return (seam_bits_[s >> 6] >> (s & 63) & 1u) ? canonical_[n] : n;
+    return near_seam(s) ? canonical_[n] : n;
   }
+  /// True when a stencil neighbour of s may lie across a periodic edge.
+  [[nodiscard]] bool near_seam(site_index s) const noexcept { return seam_bits_[s >> 6] >> (s & 63) & 1u; }
   [[nodiscard]] Label operator[](site_index s) const noexcept { return labels_[s]; }
   [[nodiscard]] Label at(const coord<Dim>& c) const noexcept { return labels_[geo_.index(c)]; }
   /// The padded label array (halo included), for hot loops.
@@ -244,14 +246,17 @@ class lattice {
   /// Copies the label of real site `source` onto its neighbour, real site `target`
   /// (the Potts copy). The target takes the image nearest to the source's.
   void copy(site_index source, site_index target) {
-    const coord<Dim> ct = geo_.coordinate(target), cs = geo_.coordinate(source);
+    const coord<Dim> ct = geo_.coordinate(target);
     // Neighbours: per periodic axis the target's image differs from the source's by the
-    // wrap between them (−1, 0 or +1), no division needed.
+    // wrap between them (−1, 0 or +1), no division needed; away from the seams, by nothing.
     image_type img = image_[source];
-    for (std::size_t a = 0; a < Dim; ++a) {
-      if (!geo_.periodic(a)) continue;
-      const int half = geo_.extent(a) / 2, d = ct[a] - cs[a];
-      img[a] = static_cast<std::int16_t>(img[a] + (d < -half) - (d > half));
+    if (near_seam(source)) {
+      const coord<Dim> cs = geo_.coordinate(source);
+      for (std::size_t a = 0; a < Dim; ++a) {
+        if (!geo_.periodic(a)) continue;
+        const int half = geo_.extent(a) / 2, d = ct[a] - cs[a];
+        img[a] = static_cast<std::int16_t>(img[a] + (d < -half) - (d > half));
+      }
     }
     move_site(target, labels_[target], labels_[source], img, ct);
   }
@@ -397,15 +402,25 @@ class lattice {
       // The directions that can change: s's own (recounted), and those of the sites that
       // reach s (the copy stencil is symmetric, so they are s's copy neighbours), each only
       // in its one direction towards s.
-      assign_directions(s);
+      // First find the neighbours whose direction flips (labels only) and start loading
+      // their records, then update them: the records' loads overlap.
       const bool was_open = !info_[old_label].frozen, is_open = !info_[new_label].frozen;
+      std::array<site_index, boundary_set::max_weight> flips;
+      std::array<std::uint8_t, boundary_set::max_weight> flip_k, flip_live;
+      std::size_t n = 0;
       for (std::size_t k = 0; k < copy_offsets_.size(); ++k) {
         const site_index nb = neighbour(s, copy_offsets_[k]);
         const Label u = labels_[nb];
-        if (info_[u].frozen) continue;  // outside and frozen sites have no live direction
+        // Outside and frozen sites have no live direction.
         const bool was_live = was_open && old_label != u, is_live = is_open && new_label != u;
-        if (was_live != is_live) boundary_.set_direction(nb, opposite_[k], is_live);
+        flips[n] = nb;
+        flip_k[n] = static_cast<std::uint8_t>(opposite_[k]);
+        flip_live[n] = is_live;
+        n += was_live != is_live && !info_[u].frozen;
+        boundary_.prefetch(nb);
       }
+      assign_directions(s);
+      for (std::size_t i = 0; i < n; ++i) boundary_.flip_direction(flips[i], flip_k[i], flip_live[i]);
     }
   }
 

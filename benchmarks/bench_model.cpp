@@ -7,6 +7,8 @@
 //   model/uniform          uniform sampler + restricted PDE
 //   model/baseline         uniform sampler + full-lattice PDE (the reference paths)
 //   pde/restricted, pde/full   one PDE step alone, on the warmed cell
+//   model/R10, model/R20, model/R20_200   the default at R = 10 (80×80×21) and R = 20 on its
+//                          two lattices (160×160×42, and 200×200×42 as the paper's φ ≥ 0.2 sets)
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -20,8 +22,11 @@ namespace m = cellpotts::model;
 
 namespace {
 
-std::unique_ptr<m::simulation> warmed(m::sampler_kind sampler, cp::solve_region region) {
+std::unique_ptr<m::simulation> warmed(m::sampler_kind sampler, cp::solve_region region, double radius = 15.0,
+                                      int lateral = 0) {
   m::simulation_params p;  // R = 15, phi = 0.10, lambda_F = 200, cc3d
+  p.cell.radius = radius;
+  if (lateral) p.cell.lx = p.cell.ly = lateral;
   p.sampler = sampler;
   p.pde_region = region;
   auto sim = std::make_unique<m::simulation>(p, 2024);
@@ -29,8 +34,9 @@ std::unique_ptr<m::simulation> warmed(m::sampler_kind sampler, cp::solve_region 
   return sim;
 }
 
-void model(benchmark::State& state, m::sampler_kind sampler, cp::solve_region region) {
-  auto sim = warmed(sampler, region);
+void model(benchmark::State& state, m::sampler_kind sampler, cp::solve_region region, double radius = 15.0,
+           int lateral = 0) {
+  auto sim = warmed(sampler, region, radius, lateral);
   std::size_t bytes = 0;
   for (auto _ : state) {
     sim->step();
@@ -56,6 +62,9 @@ BENCHMARK_CAPTURE(model, boundary, m::sampler_kind::boundary, cp::solve_region::
 BENCHMARK_CAPTURE(model, full_pde, m::sampler_kind::pairs, cp::solve_region::full)->Name("model/full_pde")->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK_CAPTURE(model, uniform, m::sampler_kind::uniform, cp::solve_region::restricted)->Name("model/uniform")->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK_CAPTURE(model, baseline, m::sampler_kind::uniform, cp::solve_region::full)->Name("model/baseline")->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK_CAPTURE(model, R10, m::sampler_kind::pairs, cp::solve_region::restricted, 10.0, 0)->Name("model/R10")->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK_CAPTURE(model, R20, m::sampler_kind::pairs, cp::solve_region::restricted, 20.0, 0)->Name("model/R20")->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK_CAPTURE(model, R20_200, m::sampler_kind::pairs, cp::solve_region::restricted, 20.0, 200)->Name("model/R20_200")->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK_CAPTURE(pde_step, restricted, cp::solve_region::restricted)->Name("pde/restricted")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(pde_step, full, cp::solve_region::full)->Name("pde/full")->Unit(benchmark::kMicrosecond);
 

@@ -20,6 +20,7 @@ add_executable(cellpotts_tests
   model/test_crawling_cell.cpp
   pde/test_diffusion_solver.cpp
   model/test_simulation.cpp
+  model/test_crawling_rules.cpp
   model/test_initializers.cpp
   model/test_life_cycle.cpp
   analysis/test_msd.cpp

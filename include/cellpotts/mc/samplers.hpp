@@ -170,4 +170,34 @@ class auto_sampler {
   std::uint64_t since_review_ = 0;
 };
 
+/// One of the three exact samplers, chosen at run time once (a model's configuration), so
+/// that a model holds one sweep object whatever its sampler. Never changes its choice.
+class chosen_sampler {
+ public:
+  enum class kind : std::uint8_t { pairs, boundary, uniform };
+  static constexpr bool needs_boundary = false;  // decided at run time: uses_boundary()
+
+  explicit chosen_sampler(kind k = kind::pairs) : kind_(k) {}
+  template <class Lattice>
+  void choose(const Lattice&, const std::vector<std::int32_t>&) noexcept {}
+  template <class Lattice>
+  bool review(const Lattice&, const std::vector<std::int32_t>&) noexcept { return false; }
+  [[nodiscard]] bool uses_boundary() const noexcept { return kind_ != kind::uniform; }
+  [[nodiscard]] kind chosen() const noexcept { return kind_; }
+
+  template <class Lattice, class Generator, class VisitSite, class VisitPair>
+  void sweep(const Lattice& lat, Generator& g, VisitSite&& visit_site, VisitPair&& visit_pair) {
+    switch (kind_) {
+      case kind::pairs: pairs_.sweep(lat, g, visit_site, visit_pair); return;
+      case kind::boundary: boundary_.sweep(lat, g, visit_site, visit_pair); return;
+      case kind::uniform: uniform_sampler{}.sweep(lat, g, visit_site, visit_pair); return;
+    }
+  }
+
+ private:
+  kind kind_;
+  pair_sampler pairs_;
+  boundary_sampler boundary_;
+};
+
 }  // namespace cellpotts

@@ -1,6 +1,8 @@
-// The crawling cell, complete (docs/model.md): the set-up of crawling_cell.hpp, the F-actin
-// field and its solver, the protrusion term, lamellipodium creation, and the order of one
-// MCS: copy sweep → PDE step → lamellipodium creation → (recording, by the driver).
+// The crawling cell, complete (docs/model.md): a short assembly of the set-up of
+// crawling_cell.hpp, one copy sweep (the sampler chosen once), the F-actin field with the
+// protrusion term, and the model rules of crawling_rules.hpp. The order of one MCS is step():
+// copy sweep → F-actin update → lamellipodium creation → detachment check → (recording, by
+// the driver).
 //
 // Header-only, standard library only. A simulation holds references between its own
 // members (the sweep to the lattice, the protrusion term to the field), so it is neither
@@ -21,6 +23,7 @@
 #include "cellpotts/hamiltonian/field_bias.hpp"
 #include "cellpotts/mc/metropolis.hpp"
 #include "cellpotts/model/crawling_cell.hpp"
+#include "cellpotts/model/crawling_rules.hpp"
 #include "cellpotts/pde/diffusion_solver.hpp"
 
 namespace cellpotts::model {
@@ -86,11 +89,14 @@ class simulation {
 
   simulation(const simulation_params& p, std::uint64_t seed)
       : p_(with_variant_setup(p)), cell_(make_crawling_cell(p_.cell)), field_(cell_.lat.geo()),
-        h_(cell_.contact, cell_.volume, make_protrusion()), sweep_pairs_(cell_.lat, h_, p_.temperature, p_.copy_order),
-        sweep_boundary_(cell_.lat, h_, p_.temperature, p_.copy_order),
-        sweep_uniform_(cell_.lat, h_, p_.temperature, p_.copy_order), pde_(cell_.lat.geo(), pde_parameters(), p_.pde_region, p_.pde_negligible),
-        rng_(seed) {
+        h_(cell_.contact, cell_.volume, make_protrusion()),
+        sweep_(cell_.lat, h_, p_.temperature, p_.copy_order, chosen_sampler(sampler_of(p_.sampler))),
+        factin_(diffusion_solver<3>(cell_.lat.geo(), pde_parameters(), p_.pde_region, p_.pde_negligible), field_),
+        creation_(cell_.labels, p_.cell.phi, p_.creation_prefactor, p_.variant.paper_creation),
+        detachment_(cell_.lat, cell_.labels, p_.detachment_after), rng_(seed) {
     if (!(p_.cell.phi > 0.0 && p_.cell.phi < 1.0)) throw std::invalid_argument("phi must be in (0, 1)");
+    // The boundary set is kept for every sampler: checkpoints store its order.
+    if (!cell_.lat.tracks_boundary()) cell_.lat.track_boundary(p_.copy_order);
     cell_.lat.track_members();
     if (p_.variant.paper_creation) {
       // Paper rule: the lamellipodium's share is its own target from the start.
@@ -102,20 +108,15 @@ class simulation {
   simulation(const simulation&) = delete;
   simulation& operator=(const simulation&) = delete;
 
-  /// One MCS: copy sweep → PDE step → lamellipodium creation → detachment check.
+  /// One MCS: copy sweep → F-actin update → lamellipodium creation → detachment check.
   void step() {
-    switch (p_.sampler) {
-      case sampler_kind::pairs: counts_ += sweep_pairs_.sweep(rng_); break;
-      case sampler_kind::boundary: counts_ += sweep_boundary_.sweep(rng_); break;
-      case sampler_kind::uniform: counts_ += sweep_uniform_.sweep(rng_); break;
-    }
-    pde_.step(cell_.lat, field_);
+    counts_ += sweep_.sweep(rng_);
+    rule_context<hamiltonian_type> ctx{cell_.lat, h_, rng_, mcs_};
+    factin_.apply(ctx);
     if (field_solved_) field_solved_(*this);
-    if (p_.variant.paper_creation) create_lamellipodium_paper();
-    else create_lamellipodium_cc3d();
-    ++mcs_;
-    detached_now_ = mcs_ > p_.detachment_after && !touches_cytoplasm();
-    if (detached_now_ && first_detachment_ == 0) first_detachment_ = mcs_;
+    creation_.apply(ctx);
+    ctx.mcs = ++mcs_;
+    detachment_.apply(ctx);
   }
 
   /// Observer called inside every MCS right after the PDE step (before lamellipodium
@@ -130,29 +131,15 @@ class simulation {
   }
 
   /// Face bonds between cytoplasm and lamellipodium sites (0: the lamellipodium is detached).
-  [[nodiscard]] std::int64_t contact_cl() const {
-    const auto& lat = cell_.lat;
-    std::int64_t n = 0;
-    for (site_index s : lat.members(cell_.labels.lamellipodium))
-      for (auto d : face_offsets_) n += lat[static_cast<site_index>(static_cast<std::int64_t>(s) + d)] == cell_.labels.cytoplasm;
-    return n;
-  }
-
-  /// True when some lamellipodium site has a cytoplasm face neighbour (contact_cl() > 0),
-  /// found without counting them all.
-  [[nodiscard]] bool touches_cytoplasm() const {
-    const auto& lat = cell_.lat;
-    for (site_index s : lat.members(cell_.labels.lamellipodium))
-      for (auto d : face_offsets_)
-        if (lat[static_cast<site_index>(static_cast<std::int64_t>(s) + d)] == cell_.labels.cytoplasm) return true;
-    return false;
-  }
+  [[nodiscard]] std::int64_t contact_cl() const { return detachment_.contact_cl(cell_.lat); }
+  /// True when some lamellipodium site has a cytoplasm face neighbour (contact_cl() > 0).
+  [[nodiscard]] bool touches_cytoplasm() const { return detachment_.touches_cytoplasm(cell_.lat); }
 
   [[nodiscard]] std::uint64_t mcs() const noexcept { return mcs_; }
-  [[nodiscard]] bool detached_now() const noexcept { return detached_now_; }
+  [[nodiscard]] bool detached_now() const noexcept { return detachment_.detached_now(); }
   /// MCS of the first detachment, 0 if none.
-  [[nodiscard]] std::uint64_t first_detachment() const noexcept { return first_detachment_; }
-  [[nodiscard]] bool creation_finished() const noexcept { return creation_finished_; }
+  [[nodiscard]] std::uint64_t first_detachment() const noexcept { return detachment_.first_detachment(); }
+  [[nodiscard]] bool creation_finished() const noexcept { return creation_.finished(); }
   [[nodiscard]] const sweep_counts& counts() const noexcept { return counts_; }
   [[nodiscard]] const simulation_params& params() const noexcept { return p_; }
   /// The set-up record: lattice, types, labels, cell id, total target. Its `contact` and
@@ -163,7 +150,7 @@ class simulation {
   [[nodiscard]] const field_type& factin() const noexcept { return field_; }
   [[nodiscard]] const hamiltonian_type& energy() const noexcept { return h_; }
   [[nodiscard]] const volume_constraint& volume() const noexcept { return h_.term<volume_constraint>(); }
-  [[nodiscard]] const diffusion_solver<3>& pde() const noexcept { return pde_; }
+  [[nodiscard]] const diffusion_solver<3>& pde() const noexcept { return factin_.solver(); }
   [[nodiscard]] const rng& generator() const noexcept { return rng_; }
 
   // ----- state for checkpoints (io/checkpoint) ----------------------------------------
@@ -180,7 +167,7 @@ class simulation {
   };
 
   [[nodiscard]] state save() const {
-    state s{mcs_, first_detachment_, creation_finished_, detached_now_, counts_, rng_.state(), {}, {}, {}, {}, {}};
+    state s{mcs_, first_detachment(), creation_finished(), detached_now(), counts_, rng_.state(), {}, {}, {}, {}, {}};
     const auto& l = cell_.labels;
     s.targets = {volume().target(l.cytoplasm), volume().target(l.nucleus), volume().target(l.lamellipodium)};
     const auto& lat = cell_.lat;
@@ -229,9 +216,8 @@ class simulation {
     mutable_volume().set_target(l.nucleus, s.targets[1]);
     mutable_volume().set_target(l.lamellipodium, s.targets[2]);
     mcs_ = s.mcs;
-    first_detachment_ = s.first_detachment;
-    creation_finished_ = s.creation_finished;
-    detached_now_ = s.detached_now;
+    detachment_.restore(s.detached_now, s.first_detachment);
+    creation_.set_finished(s.creation_finished);
     counts_ = s.counts;
     rng_.set_state(s.generator);
   }
@@ -258,6 +244,15 @@ class simulation {
 
   volume_constraint& mutable_volume() noexcept { return h_.term<volume_constraint>(); }
 
+  static chosen_sampler::kind sampler_of(sampler_kind k) noexcept {
+    switch (k) {
+      case sampler_kind::pairs: return chosen_sampler::kind::pairs;
+      case sampler_kind::boundary: return chosen_sampler::kind::boundary;
+      case sampler_kind::uniform: break;
+    }
+    return chosen_sampler::kind::uniform;
+  }
+
   compartment_record of(std::span<const lattice3::label_type> ls) const {
     std::int64_t v = 0;
     for (auto l : ls) v += cell_.lat.volume(l);
@@ -268,85 +263,17 @@ class simulation {
     return {v, cell_.lat.center_of_mass(ls)};
   }
 
-  /// Cytoplasm sites touching the substrate, in a canonical order then shuffled.
-  std::vector<site_index>& shuffled_floor_cytoplasm() {
-    floor_sites_.clear();
-    for (site_index s : cell_.lat.members(cell_.labels.cytoplasm))
-      if (cell_.lat.coordinate(s)[2] == 1) floor_sites_.push_back(s);
-    std::sort(floor_sites_.begin(), floor_sites_.end());  // independent of member-list order
-    for (std::size_t i = floor_sites_.size(); i > 1; --i)
-      std::swap(floor_sites_[i - 1], floor_sites_[uniform_below(rng_, i)]);
-    return floor_sites_;
-  }
-
-  /// docs/model.md §6, cc3d rule.
-  void create_lamellipodium_cc3d() {
-    if (creation_finished_) return;
-    const auto& l = cell_.labels;
-    auto& vol = mutable_volume();
-    auto probability = [&] {
-      const double vt_total = vol.target(l.cytoplasm) + vol.target(l.nucleus) + vol.target(l.lamellipodium);
-      return p_.creation_prefactor * (1.0 - vol.target(l.lamellipodium) / (p_.cell.phi * vt_total));
-    };
-    double p = probability();
-    if (p <= 0.0) {
-      creation_finished_ = true;
-      return;
-    }
-    for (site_index s : shuffled_floor_cytoplasm()) {
-      if (!(uniform01(rng_) < p)) continue;
-      if (cell_.lat.volume(l.lamellipodium) == 0) {
-        // (Re-)creation: a vanished lamellipodium's target returns to the cytoplasm first,
-        // so the total target volume is conserved; then 1.5 moves as on first creation.
-        const double stale = vol.target(l.lamellipodium);
-        vol.set_target(l.cytoplasm, vol.target(l.cytoplasm) + stale - 1.5);
-        vol.set_target(l.lamellipodium, 1.5);
-      } else {
-        vol.set_target(l.cytoplasm, vol.target(l.cytoplasm) - 1.0);
-        vol.set_target(l.lamellipodium, vol.target(l.lamellipodium) + 1.0);
-      }
-      cell_.lat.convert(s, l.lamellipodium);
-      p = probability();
-      if (p <= 0.0) {
-        creation_finished_ = true;
-        return;
-      }
-    }
-  }
-
-  /// docs/model.md §6, paper rule: p = prefactor (1 − V_L / V_L,target), current volume; targets fixed.
-  void create_lamellipodium_paper() {
-    const auto& l = cell_.labels;
-    const double target = volume().target(l.lamellipodium);
-    auto probability = [&] {
-      return p_.creation_prefactor * (1.0 - static_cast<double>(cell_.lat.volume(l.lamellipodium)) / target);
-    };
-    double p = probability();
-    if (p <= 0.0) return;
-    for (site_index s : shuffled_floor_cytoplasm()) {
-      if (!(uniform01(rng_) < p)) continue;
-      cell_.lat.convert(s, l.lamellipodium);
-      p = probability();
-      if (p <= 0.0) return;
-    }
-  }
-
   simulation_params p_;
   crawling_cell cell_;
   field_type field_;
   hamiltonian_type h_;
-  metropolis<lattice3, hamiltonian_type, pair_sampler> sweep_pairs_;
-  metropolis<lattice3, hamiltonian_type, boundary_sampler> sweep_boundary_;
-  metropolis<lattice3, hamiltonian_type, uniform_sampler> sweep_uniform_;
-  diffusion_solver<3> pde_;
+  metropolis<lattice3, hamiltonian_type, chosen_sampler> sweep_;
+  factin_update factin_;
+  lamellipodium_creation creation_;
+  detachment_check detachment_;
   rng rng_;
   sweep_counts counts_{};
   std::uint64_t mcs_ = 0;
-  std::uint64_t first_detachment_ = 0;
-  bool creation_finished_ = false;
-  bool detached_now_ = false;
-  std::vector<site_index> floor_sites_;
-  std::array<std::int32_t, 6> face_offsets_ = cell_.lat.geo().linear_offsets(stencil<3, 1>);
   std::function<void(const simulation&)> field_solved_;
 };
 

@@ -243,3 +243,28 @@ TEST_CASE("auto sampler: pairs on a cell in medium (same stream as the pair samp
   CHECK_FALSE(sys.lat.tracks_boundary());
   for (int t = 0; t < 5; ++t) mc_dense.sweep(g);
 }
+
+TEST_CASE("chosen sampler: each kind gives exactly the stream of the sampler it names", "[mc][sampler]") {
+  auto same_as = [](auto fixed, cp::chosen_sampler::kind k) {
+    auto a = make_blob();
+    auto b = make_blob();
+    cp::metropolis<cp::lattice<3>, decltype(a.h), cp::chosen_sampler> chosen(a.lat, a.h, 6.0, 1, cp::chosen_sampler(k));
+    cp::metropolis<cp::lattice<3>, decltype(b.h), decltype(fixed)> named(b.lat, b.h, 6.0, 1, fixed);
+    CHECK(a.lat.tracks_boundary() == (k != cp::chosen_sampler::kind::uniform));
+    cp::rng ga(5), gb(5);
+    std::uint64_t accepted = 0;
+    for (int t = 0; t < 20; ++t) {
+      const auto ca = chosen.sweep(ga), cb = named.sweep(gb);
+      CHECK(ca.accepted == cb.accepted);
+      CHECK(ca.evaluated == cb.evaluated);
+      accepted += ca.accepted;
+    }
+    CHECK(accepted > 0);
+    std::size_t differ = 0;
+    a.lat.for_each_site([&](cp::site_index s) { differ += a.lat[s] != b.lat[s]; });
+    CHECK(differ == 0);
+  };
+  same_as(cp::pair_sampler{}, cp::chosen_sampler::kind::pairs);
+  same_as(cp::boundary_sampler{}, cp::chosen_sampler::kind::boundary);
+  same_as(cp::uniform_sampler{}, cp::chosen_sampler::kind::uniform);
+}

@@ -20,6 +20,7 @@
 
 #include "cellpotts/hamiltonian/hamiltonian.hpp"
 #include "cellpotts/hamiltonian/surface_constraint.hpp"
+#include "cellpotts/io/lattice_image.hpp"
 #include "cellpotts/io/snapshot.hpp"
 #include "cellpotts/io/vti.hpp"
 #include "cellpotts/mc/metropolis.hpp"
@@ -81,27 +82,9 @@ int run(long mcs, long seed, long every, double surface_lambda, const std::strin
     const std::string name = "frames/mcs_" + std::to_string(t);
     std::ofstream(fs::path(out) / (name + ".vti"), std::ios::binary) << cp::io::vti_of(s.lat, {}, t, "cell sorting", {true, true, true});
     frames.emplace_back(static_cast<double>(t), name + ".vti");
-    // A PNG frame (in 3D the section z = middle): medium white, Condensing dark, NonCondensing
-    // light, cell borders black.
-    const int w = s.lat.geo().extent(0), hgt = s.lat.geo().extent(1), k = 4;
-    auto at = [&](int x, int y) {
-      cp::coord<Dim> c{};
-      c[0] = x, c[1] = y;
-      if constexpr (Dim == 3) c[2] = s.lat.geo().extent(2) / 2;
-      return s.lat.at(c);
-    };
-    std::vector<std::uint8_t> rgb(static_cast<std::size_t>(w * k * hgt * k * 3), 255);
-    for (int y = 0; y < hgt * k; ++y)
-      for (int x = 0; x < w * k; ++x) {
-        const auto l = at(x / k, hgt - 1 - y / k);
-        std::array<std::uint8_t, 3> c{255, 255, 255};
-        if (s.lat.cell_of(l) != cp::environment) c = s.lat.type_of(l) == s.condensing ? std::array<std::uint8_t, 3>{60, 60, 140} : std::array<std::uint8_t, 3>{200, 200, 120};
-        const bool border = (x % k == 0 && x / k > 0 && at(x / k - 1, hgt - 1 - y / k) != l) ||
-                            (y % k == 0 && y / k > 0 && at(x / k, hgt - y / k) != l);
-        if (border) c = {0, 0, 0};
-        std::copy(c.begin(), c.end(), rgb.begin() + 3 * (y * w * k + x));
-      }
-    cp::io::write_png(fs::path(out) / (name + ".png"), w * k, hgt * k, rgb, "cellpotts cell sorting, MCS " + std::to_string(t));
+    // A PNG frame (in 3D the section z = middle), coloured by type, cell borders, a legend.
+    const auto img = cp::io::render(s.lat, {cp::io::view_kind::frame, -1, cp::io::colour_mode::type, 4, true, true});
+    cp::io::write_png(fs::path(out) / (name + ".png"), img.width, img.height, img.pixels, "cellpotts cell sorting, MCS " + std::to_string(t));
   };
   record(stepper, 0);
   frame(stepper, 0);

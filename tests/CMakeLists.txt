@@ -32,7 +32,8 @@ add_executable(cellpotts_tests
   run/test_driver.cpp
   io/test_trackmate.cpp
   io/test_pif.cpp
-  io/test_vti.cpp)
+  io/test_vti.cpp
+  io/test_lattice_image.cpp)
 cellpotts_configure_target(cellpotts_tests)
 target_include_directories(cellpotts_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # Real tracks and outside tools' results on them (provenance: tests/data/README.md).

@@ -85,17 +85,18 @@ class surface_constraint {
   }
 
   template <class Lattice>
-  void after_copy(const Lattice& lat, const copy_attempt<typename Lattice::label_type>& a) noexcept {
-    const std::size_t gain = key_of(lat, a.new_label), lose = key_of(lat, a.old_label);
-    if (gain == lose || (!constrained(gain) && !constrained(lose))) return;
+  void after_copy(const Lattice& lat, const copy_attempt<typename Lattice::label_type>& a) {
+    refresh_slots(lat);
+    const std::uint32_t gain = slot_[a.new_label], lose = slot_[a.old_label];
+    if ((gain | lose) == 0 || gain == lose) return;
     const auto [dg, dl] = diffs(lat, a.target, gain, lose, a.new_label, a.old_label);  // the target's neighbours did not change
-    if (constrained(gain)) keys_[gain].add(dg);
-    if (constrained(lose)) keys_[lose].add(dl);
+    if (gain) keys_[gain].add(dg);
+    if (lose) keys_[lose].add(dl);
   }
 
   /// A change outside the copy (the neighbours are as they were): the same update as a copy.
   template <class Lattice>
-  void after_change(const Lattice& lat, site_index s, typename Lattice::label_type old) noexcept {
+  void after_change(const Lattice& lat, site_index s, typename Lattice::label_type old) {
     after_copy(lat, copy_attempt<typename Lattice::label_type>{s, s, lat[s], old});
   }
 

@@ -8,10 +8,9 @@
 
 #include <array>
 #include <bit>
-#include <utility>
 #include <cstddef>
 #include <cstdint>
-#include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "cellpotts/core/random.hpp"
@@ -27,10 +26,6 @@ class boundary_set {
   explicit boundary_set(std::size_t universe) : weight_(universe, 0), position_(universe, 0) {}
 
   [[nodiscard]] int weight(site_index s) const noexcept { return weight_[s]; }
-  /// The live copy directions of s (bit k: stencil direction k).
-  [[nodiscard]] std::uint32_t directions(site_index s) const noexcept {
-    return weight_[s] ? buckets_[weight_[s]][position_[s]].mask : 0;
-  }
   [[nodiscard]] bool contains(site_index s) const noexcept { return weight_[s] != 0; }
   [[nodiscard]] std::size_t size() const noexcept { return size_; }
   [[nodiscard]] bool empty() const noexcept { return size_ == 0; }
@@ -46,15 +41,6 @@ class boundary_set {
     }
     move(s, old, w, mask);
   }
-  /// Marks direction k of s live or not (the neighbour it leads to changed).
-  void set_direction(site_index s, int k, bool live) {
-    const int old = weight_[s];
-    const std::uint32_t bit = std::uint32_t{1} << k;
-    const std::uint32_t mask = old ? buckets_[old][position_[s]].mask : 0;
-    if (((mask & bit) != 0) == live) return;
-    move(s, old, live ? old + 1 : old - 1, mask ^ bit);
-  }
-
   /// Direction k of s turns live (`live`) or null; it must currently be the other way (the
   /// caller knows from the labels). No test of the mask: the lattice's update path.
   void flip_direction(site_index s, int k, bool live) {

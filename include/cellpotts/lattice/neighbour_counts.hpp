@@ -47,6 +47,7 @@ class neighbour_counter {
     if constexpr (!boxed) return;
     // One row per distinct (y[, z]) offset, in stencil order of first appearance; lane k of
     // a row stands for x = −1 + k.
+    std::array<std::uint8_t, max_rows + 1> row_lanes{};  // + 1: the mask loop reads rows in pairs
     for (const auto& o : offsets) {
       offset<Dim> r = o;
       r[0] = -1;
@@ -54,14 +55,14 @@ class neighbour_counter {
       std::size_t i = 0;
       while (i < rows_ && row_base_[i] != base) ++i;
       if (i == rows_) row_base_[rows_++] = base;
-      row_lanes_[i] |= static_cast<std::uint8_t>(1u << (o[0] + 1));
+      row_lanes[i] |= static_cast<std::uint8_t>(1u << (o[0] + 1));
     }
 #if defined(__SSE2__)
     for (std::size_t p = 0; p < (max_rows + 1) / 2; ++p) {
       alignas(16) std::array<std::uint16_t, 8> lanes{};
       for (int k = 0; k < 4; ++k) {
-        if (2 * p < rows_ && (row_lanes_[2 * p] >> k & 1u)) lanes[k] = 0xFFFF;
-        if (2 * p + 1 < rows_ && (row_lanes_[2 * p + 1] >> k & 1u)) lanes[4 + k] = 0xFFFF;
+        if (2 * p < rows_ && (row_lanes[2 * p] >> k & 1u)) lanes[k] = 0xFFFF;
+        if (2 * p + 1 < rows_ && (row_lanes[2 * p + 1] >> k & 1u)) lanes[4 + k] = 0xFFFF;
       }
       lane_masks_[p] = _mm_load_si128(reinterpret_cast<const __m128i*>(lanes.data()));
     }
@@ -124,7 +125,6 @@ class neighbour_counter {
 
   std::array<std::int32_t, offsets.size()> linear_;
   std::array<std::int32_t, max_rows> row_base_{};
-  std::array<std::uint8_t, max_rows> row_lanes_{};
   std::size_t rows_ = 0;
 };
 

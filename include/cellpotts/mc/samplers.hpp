@@ -183,7 +183,6 @@ class chosen_sampler {
   template <class Lattice>
   bool review(const Lattice&, const std::vector<std::int32_t>&) noexcept { return false; }
   [[nodiscard]] bool uses_boundary() const noexcept { return kind_ != kind::uniform; }
-  [[nodiscard]] kind chosen() const noexcept { return kind_; }
 
   template <class Lattice, class Generator, class VisitSite, class VisitPair>
   void sweep(const Lattice& lat, Generator& g, VisitSite&& visit_site, VisitPair&& visit_pair) {

@@ -9,7 +9,6 @@
 // copyable nor movable: create it in place or behind a pointer.
 #pragma once
 
-#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -52,7 +51,7 @@ struct model_variant {
 };
 
 /// pairs: non-null (site, direction) pairs (the default); boundary: boundary sites; uniform: the reference.
-enum class sampler_kind : std::uint8_t { pairs, boundary, uniform };
+using sampler_kind = chosen_sampler::kind;
 
 struct simulation_params {
   crawling_cell_params cell{};
@@ -90,7 +89,7 @@ class simulation {
   simulation(const simulation_params& p, std::uint64_t seed)
       : p_(with_variant_setup(p)), cell_(make_crawling_cell(p_.cell)), field_(cell_.lat.geo()),
         h_(cell_.contact, cell_.volume, make_protrusion()),
-        sweep_(cell_.lat, h_, p_.temperature, p_.copy_order, chosen_sampler(sampler_of(p_.sampler))),
+        sweep_(cell_.lat, h_, p_.temperature, p_.copy_order, chosen_sampler(p_.sampler)),
         factin_(diffusion_solver<3>(cell_.lat.geo(), pde_parameters(), p_.pde_region, p_.pde_negligible), field_),
         creation_(cell_.labels, p_.cell.phi, p_.creation_prefactor, p_.variant.paper_creation),
         detachment_(cell_.lat, cell_.labels, p_.detachment_after), rng_(seed) {
@@ -243,15 +242,6 @@ class simulation {
   }
 
   volume_constraint& mutable_volume() noexcept { return h_.term<volume_constraint>(); }
-
-  static chosen_sampler::kind sampler_of(sampler_kind k) noexcept {
-    switch (k) {
-      case sampler_kind::pairs: return chosen_sampler::kind::pairs;
-      case sampler_kind::boundary: return chosen_sampler::kind::boundary;
-      case sampler_kind::uniform: break;
-    }
-    return chosen_sampler::kind::uniform;
-  }
 
   compartment_record of(std::span<const lattice3::label_type> ls) const {
     std::int64_t v = 0;

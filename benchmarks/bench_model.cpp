@@ -14,7 +14,7 @@
 #include <memory>
 #include <string>
 
-#include "cellpotts/io/trajectory.hpp"
+#include "cellpotts/model/crawling_output.hpp"
 #include "cellpotts/model/simulation.hpp"
 
 namespace cp = cellpotts;
@@ -40,7 +40,7 @@ void model(benchmark::State& state, m::sampler_kind sampler, cp::solve_region re
   std::size_t bytes = 0;
   for (auto _ : state) {
     sim->step();
-    if (sim->mcs() % 10 == 0) bytes += cp::io::trajectory_row(sim->record()).size();
+    if (sim->mcs() % 10 == 0) bytes += cp::model::trajectory_row(sim->record()).size();
   }
   benchmark::DoNotOptimize(bytes);
   state.counters["MCS/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);

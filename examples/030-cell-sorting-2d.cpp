@@ -11,17 +11,27 @@
 // --dim 3 runs the same in 3D: a 40³ lattice, a blob of radius 16 of 5³ cubes (V = 125); the
 // PNG frame is the section through the middle.
 //
+// Every --checkpoint-every MCS the whole state goes to DIR/checkpoint.bin through the generic
+// checkpoint sections (io/model_state.hpp); after a kill, `--resume DIR` continues the run and
+// its outputs are those of an uninterrupted one, byte for byte.
+//
 // usage: 030-cell-sorting-2d [--dim 2|3] [--mcs N] [--seed S] [--out DIR] [--every K] [--surface-lambda X]
+//                            [--checkpoint-every K]
+//        030-cell-sorting-2d --resume DIR
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
+#include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "cellpotts/hamiltonian/hamiltonian.hpp"
 #include "cellpotts/hamiltonian/surface_constraint.hpp"
+#include "cellpotts/io/files.hpp"
 #include "cellpotts/io/lattice_image.hpp"
-#include "cellpotts/io/snapshot.hpp"
+#include "cellpotts/io/model_state.hpp"
+#include "cellpotts/io/png.hpp"
+#include "cellpotts/io/trajectory.hpp"
 #include "cellpotts/io/vti.hpp"
 #include "cellpotts/mc/metropolis.hpp"
 #include "cellpotts/model/cell_sorting.hpp"
@@ -53,9 +63,40 @@ contacts count_contacts(const Lattice& lat, cp::type_id cond) {
   return c;
 }
 
+struct options {
+  long dim = 2, mcs = 10000, seed = 1, every = 100, checkpoint_every = 1000;
+  double surface_lambda = 0.2;
+  std::string out = "cell-sorting";
+};
+
+// What the run writes besides the model's state: where contacts.csv stood, the frames so far,
+// and the options (a resumed run takes them from here).
+struct output_state {
+  std::uint64_t table_bytes = 0, table_hash = cp::io::content_hash_basis;
+  std::vector<std::uint64_t> frames;
+};
+
 template <std::size_t Dim>
-int run(long mcs, long seed, long every, double surface_lambda, const std::string& out) {
-  cp::rng g(static_cast<std::uint64_t>(seed));
+int run(options opt, bool resume) {
+  const fs::path out = opt.out, checkpoint = out / "checkpoint.bin";
+  const cp::io::folder_lock lock(out);  // one process per output folder
+  const std::string model_name = "cell-sorting-" + std::to_string(Dim) + "d";
+  std::optional<cp::io::checkpoint_archive> saved;
+  output_state state;
+  if (resume) {
+    saved = cp::io::read_checkpoint(checkpoint, model_name);
+    auto r = saved->read("example");
+    opt.mcs = r.get<long>(), opt.seed = r.get<long>(), opt.every = r.get<long>(), opt.checkpoint_every = r.get<long>();
+    opt.surface_lambda = r.get<double>();
+    state.table_bytes = r.get<std::uint64_t>(), state.table_hash = r.get<std::uint64_t>();
+    state.frames = r.get_vector<std::uint64_t>();
+    r.finish();
+  } else if (fs::exists(checkpoint) || fs::exists(out / "contacts.csv")) {
+    throw cp::io::io_error(out.string() + ": already holds a run (--resume " + out.string() + " continues it)");
+  }
+
+  // The model, built from the options alone; a resumed run then loads its state over it.
+  cp::rng g(static_cast<std::uint64_t>(opt.seed));
   cp::model::cell_sorting_params params = Dim == 2 ? cp::model::cell_sorting_params{} : cp::model::cellsort_3d_params();
   if constexpr (Dim == 3) params.extent = 40, params.radius = 16;
   auto s = cp::model::make_cell_sorting<Dim>(params, g);
@@ -63,57 +104,108 @@ int run(long mcs, long seed, long every, double surface_lambda, const std::strin
   // cube), counted over neighbour order 2 (in 2D the Moore neighbourhood, as Artistoo counts a
   // perimeter: 76 pairs), so that cells stay compact while they move.
   cp::surface_constraint<Dim, 2> surface(s.lat);
-  for (std::size_t l = 2; l < s.lat.label_count(); ++l) surface.set(l, surface_lambda, 0);
+  for (std::size_t l = 2; l < s.lat.label_count(); ++l) surface.set(l, opt.surface_lambda, 0);
   surface.recount(s.lat);
   for (std::size_t l = 2; l < s.lat.label_count(); ++l) surface.set_target(l, static_cast<double>(surface.surface(l)));
   cp::hamiltonian<decltype(s.contact), cp::volume_constraint, cp::surface_constraint<Dim, 2>> h(s.contact, s.volume, surface);
   cp::metropolis<decltype(s.lat), decltype(h)> mc(s.lat, h, params.temperature, params.order);
-  cp::run::sweeper stepper(mc, g);
+  std::uint64_t start = 0;
+  cp::sweep_counts counts{};
+  if (saved) {  // the order of io/model_state.hpp: sweep, lattice, terms, then the rest
+    cp::io::load_sweep(*saved, mc);
+    cp::io::load_lattice(*saved, s.lat);
+    cp::io::load_terms(*saved, h, s.lat);
+    cp::io::load_generator(*saved, "rng", g);
+    std::tie(start, counts) = cp::io::load_counters<cp::sweep_counts>(*saved);
+  }
+  cp::run::sweeper stepper(mc, g, start);
 
-  fs::create_directories(fs::path(out) / "frames");
-  std::ofstream table(fs::path(out) / "contacts.csv");
-  table << "mcs,like_share,condensing_medium,noncondensing_medium\n";
-  std::vector<std::pair<double, std::string>> frames;
+  fs::create_directories(out / "frames");
+  cp::io::trajectory_file table(out / "contacts.csv.part");
   auto record = [&](const auto&, std::uint64_t t) {
     const auto c = count_contacts(s.lat, s.condensing);
-    table << t << ',' << c.like / (c.like + c.unlike) << ',' << c.condensing_medium << ',' << c.noncondensing_medium << '\n';
+    char row[160];
+    std::snprintf(row, sizeof row, "%llu,%g,%g,%g\n", static_cast<unsigned long long>(t), c.like / (c.like + c.unlike),
+                  c.condensing_medium, c.noncondensing_medium);
+    table.write(row);
   };
   auto frame = [&](const auto&, std::uint64_t t) {
     const std::string name = "frames/mcs_" + std::to_string(t);
-    std::ofstream(fs::path(out) / (name + ".vti"), std::ios::binary) << cp::io::vti_of(s.lat, {}, t, "cell sorting", {true, true, true});
-    frames.emplace_back(static_cast<double>(t), name + ".vti");
+    cp::io::write_file_atomically(out / (name + ".vti"), cp::io::vti_of(s.lat, {}, t, "cell sorting", {true, true, true}));
+    state.frames.push_back(t);
     // A PNG frame (in 3D the section z = middle), coloured by type, cell borders, a legend.
     const auto img = cp::io::render(s.lat, {cp::io::view_kind::frame, -1, cp::io::colour_mode::type, 4, true, true});
-    cp::io::write_png(fs::path(out) / (name + ".png"), img.width, img.height, img.pixels, "cellpotts cell sorting, MCS " + std::to_string(t));
+    cp::io::write_png(out / (name + ".png"), img.width, img.height, img.pixels, "cellpotts cell sorting, MCS " + std::to_string(t));
   };
-  record(stepper, 0);
-  frame(stepper, 0);
-  cp::run::run_until(stepper, static_cast<std::uint64_t>(mcs), cp::run::on(cp::run::every{static_cast<std::uint64_t>(every)}, record),
-                     cp::run::on(cp::run::every{static_cast<std::uint64_t>(every) * 10}, frame));
-  std::ofstream(fs::path(out) / "sorting.pvd") << cp::io::pvd_of(frames);
+  // A checkpoint: the table's rows on disk first, then the state that continues after them.
+  auto save = [&](const auto&, std::uint64_t t) {
+    table.sync();
+    cp::io::checkpoint_archive a(model_name);
+    cp::io::save_sweep(a, mc);
+    cp::io::save_lattice(a, s.lat);
+    cp::io::save_terms(a, h, s.lat);
+    cp::io::save_generator(a, "rng", g);
+    auto total = counts;
+    total += stepper.counts();
+    cp::io::save_counters(a, t, total);
+    auto& w = a.add("example");
+    w.put(opt.mcs), w.put(opt.seed), w.put(opt.every), w.put(opt.checkpoint_every), w.put(opt.surface_lambda);
+    w.put(table.bytes()), w.put(table.hash());
+    w.put_vector(state.frames);
+    cp::io::write_checkpoint(checkpoint, a);
+  };
+  if (saved) {
+    table.resume(state.table_bytes, state.table_hash);
+  } else {
+    table.start();
+    table.write("mcs,like_share,condensing_medium,noncondensing_medium\n");
+    record(stepper, 0);
+    frame(stepper, 0);
+  }
+  const auto k = static_cast<std::uint64_t>(opt.every);
+  cp::run::run_until(stepper, static_cast<std::uint64_t>(opt.mcs), cp::run::on(cp::run::every{k}, record),
+                     cp::run::on(cp::run::every{k * 10}, frame),
+                     cp::run::on(cp::run::every{static_cast<std::uint64_t>(opt.checkpoint_every)}, save));
+  std::vector<std::pair<double, std::string>> series;
+  for (const auto t : state.frames) series.emplace_back(static_cast<double>(t), "frames/mcs_" + std::to_string(t) + ".vti");
+  cp::io::write_file_atomically(out / "sorting.pvd", cp::io::pvd_of(series));
+  table.finish(out / "contacts.csv");
   const auto c = count_contacts(s.lat, s.condensing);
-  std::printf("cell sorting (%zuD): %zu cells, %ld MCS; like-like share of cell-cell contacts %.3f; contacts with medium: Condensing %g, NonCondensing %g\n",
-              Dim, s.cells, mcs, c.like / (c.like + c.unlike), c.condensing_medium, c.noncondensing_medium);
+  std::printf("cell sorting (%zuD): %zu cells, %ld MCS%s; like-like share of cell-cell contacts %.3f; contacts with medium: Condensing %g, NonCondensing %g\n",
+              Dim, s.cells, opt.mcs, resume ? (" (resumed at MCS " + std::to_string(start) + ")").c_str() : "",
+              c.like / (c.like + c.unlike), c.condensing_medium, c.noncondensing_medium);
   return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  long mcs = 10000, seed = 1, every = 100, dim = 2;
-  double surface_lambda = 0.2;
-  std::string out = "cell-sorting";
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i], v = argv[i + 1];
-    if (a == "--mcs") mcs = std::stol(v);
-    else if (a == "--seed") seed = std::stol(v);
-    else if (a == "--out") out = v;
-    else if (a == "--every") every = std::stol(v);
-    else if (a == "--surface-lambda") surface_lambda = std::stod(v);
-    else if (a == "--dim") dim = std::stol(v);
-    else return std::fprintf(stderr, "unknown option %s\n", a.c_str()), 2;
+  options opt;
+  std::optional<std::string> resume;
+  try {
+    for (int i = 1; i + 1 < argc; i += 2) {
+      const std::string a = argv[i], v = argv[i + 1];
+      if (a == "--mcs") opt.mcs = std::stol(v);
+      else if (a == "--seed") opt.seed = std::stol(v);
+      else if (a == "--out") opt.out = v;
+      else if (a == "--every") opt.every = std::stol(v);
+      else if (a == "--checkpoint-every") opt.checkpoint_every = std::stol(v);
+      else if (a == "--surface-lambda") opt.surface_lambda = std::stod(v);
+      else if (a == "--dim") opt.dim = std::stol(v);
+      else if (a == "--resume") resume = v;
+      else return std::fprintf(stderr, "unknown option %s\n", a.c_str()), 2;
+    }
+    if (opt.mcs < 0 || opt.every < 1 || opt.checkpoint_every < 1) return std::fprintf(stderr, "--mcs >= 0, --every and --checkpoint-every >= 1\n"), 2;
+    if (resume) {
+      // The folder's checkpoint says which dimension and options the run had.
+      opt.out = *resume;
+      const auto a = cp::io::read_checkpoint(fs::path(*resume) / "checkpoint.bin");
+      opt.dim = a.model() == "cell-sorting-3d" ? 3 : 2;
+    }
+    if (opt.dim == 2) return run<2>(opt, resume.has_value());
+    if (opt.dim == 3) return run<3>(opt, resume.has_value());
+    return std::fprintf(stderr, "--dim: 2 or 3\n"), 2;
+  } catch (const std::exception& e) {
+    return std::fprintf(stderr, "030-cell-sorting-2d: %s\n", e.what()), 1;
   }
-  if (dim == 2) return run<2>(mcs, seed, every, surface_lambda, out);
-  if (dim == 3) return run<3>(mcs, seed, every, surface_lambda, out);
-  return std::fprintf(stderr, "--dim: 2 or 3\n"), 2;
 }

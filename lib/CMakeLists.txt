@@ -22,15 +22,16 @@ add_library(cellpotts
   io/tracks_csv.cpp
   io/tracks_trackmate.cpp
   io/checkpoint.cpp
-  io/config.cpp
   io/figures.cpp
   io/files.cpp
   io/analysis_output.cpp
   io/logging.cpp
   io/progress.cpp
   io/run_reader.cpp
-  io/snapshot.cpp
-  io/trajectory.cpp)
+  io/png.cpp
+  io/trajectory.cpp
+  model/crawling_output.cpp
+  model/run_config.cpp)
 add_library(cellpotts::cellpotts ALIAS cellpotts)
 set_target_properties(cellpotts PROPERTIES EXPORT_NAME cellpotts POSITION_INDEPENDENT_CODE ON)
 cellpotts_configure_target(cellpotts)

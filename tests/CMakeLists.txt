@@ -29,6 +29,7 @@ add_executable(cellpotts_tests
   analysis/test_polarization.cpp
   analysis/test_population.cpp
   io/test_checkpoint.cpp
+  io/test_model_state.cpp
   run/test_driver.cpp
   io/test_trackmate.cpp
   io/test_pif.cpp

@@ -11,7 +11,7 @@
 #include "cellpotts/analysis/pipeline.hpp"
 #include "cellpotts/analysis/population.hpp"
 #include "cellpotts/io/analysis_output.hpp"
-#include "cellpotts/io/config.hpp"
+#include "cellpotts/io/files.hpp"
 #include "cellpotts/io/files.hpp"
 #include "cellpotts/io/run_reader.hpp"
 #include "cellpotts/io/tracks_csv.hpp"

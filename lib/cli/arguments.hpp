@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string>
 
-#include "cellpotts/io/config.hpp"
+#include "cellpotts/io/files.hpp"
 
 namespace cellpotts::cli {
 

@@ -17,7 +17,7 @@
 #include <thread>
 #include <vector>
 
-#include "cellpotts/io/config.hpp"
+#include "cellpotts/model/run_config.hpp"
 #include "cellpotts/io/files.hpp"
 #include "arguments.hpp"
 #include "batch.hpp"
@@ -38,7 +38,7 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text) {
   std::string item;
   auto number = [](const std::string& s) {
     const auto v = parse_count("--seeds", s);
-    io::check_count("seed", v, "--seeds");  // the range a config.toml can hold
+    model::check_count("seed", v, "--seeds");  // the range a config.toml can hold
     return v;
   };
   while (std::getline(ss, item, ',')) {
@@ -88,12 +88,12 @@ int batch_command(const std::vector<std::string>& args) {
       return args[++i];
     };
     if (a == "--preset") presets.push_back(next());
-    else if (a == "--all-presets") presets = io::preset_names();
+    else if (a == "--all-presets") presets = model::preset_names();
     else if (a == "--seeds") seeds = parse_seeds(next());
     else if (a == "--jobs") jobs = static_cast<unsigned>(std::max<std::uint64_t>(1, parse_count(a, next())));
     else if (a == "--mcs") {
       mcs = next();
-      io::check_count("mcs", parse_count(a, mcs), "--mcs");
+      model::check_count("mcs", parse_count(a, mcs), "--mcs");
     }
     else if (a == "--set") sets.push_back(next());
     else if (a == "--out") out = next();
@@ -105,10 +105,10 @@ int batch_command(const std::vector<std::string>& args) {
   if (presets.size() * seeds.size() > max_batch_runs)
     throw io::config_error("batch: " + std::to_string(presets.size() * seeds.size()) + " runs, more than " + std::to_string(max_batch_runs));
   for (const auto& p : presets) {  // every combination is valid before any child starts
-    io::run_config probe = io::default_config();
-    io::apply_preset(probe, p);
-    for (const auto& s : sets) io::apply_override(probe, s);
-    io::validate(probe);
+    model::run_config probe = model::default_config();
+    model::apply_preset(probe, p);
+    for (const auto& s : sets) model::apply_override(probe, s);
+    model::validate(probe);
   }
   auto make_plan = [&] {
     batch_plan plan;

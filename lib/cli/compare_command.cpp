@@ -13,7 +13,7 @@
 
 #include "cellpotts/analysis/population.hpp"
 #include "cellpotts/io/analysis_output.hpp"
-#include "cellpotts/io/config.hpp"
+#include "cellpotts/io/files.hpp"
 #include "cellpotts/io/figures.hpp"
 #include "cellpotts/io/files.hpp"
 #include "cellpotts/io/tracks_csv.hpp"

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "cellpotts/analysis/tracks.hpp"
-#include "cellpotts/io/config.hpp"
+#include "cellpotts/model/run_config.hpp"
 #include "cellpotts/io/files.hpp"
 #include "cellpotts/io/logging.hpp"
 #include "cellpotts/model/crawling_cell.hpp"
@@ -21,9 +21,9 @@ namespace cellpotts::cli {
 
 int presets_command(const std::vector<std::string>&) {
   std::printf("%-24s %-6s %-6s %-8s %s\n", "preset", "R", "phi", "lambda_F", "lattice");
-  for (const auto& name : io::preset_names()) {
-    io::run_config c = io::default_config();
-    io::apply_preset(c, name);
+  for (const auto& name : model::preset_names()) {
+    model::run_config c = model::default_config();
+    model::apply_preset(c, name);
     const auto e = model::paper_extent(c.model.cell.radius, c.model.cell.phi);
     std::printf("%-24s %-6g %-6.2f %-8g %dx%dx%d\n", name.c_str(), c.model.cell.radius, c.model.cell.phi,
                 c.model.lambda_factin, e[0], e[1], e[2]);

@@ -8,13 +8,12 @@
 #include <string>
 #include <vector>
 
-#include "cellpotts/io/checkpoint.hpp"
 #include "cellpotts/run/driver.hpp"
-#include "cellpotts/io/config.hpp"
+#include "cellpotts/model/run_config.hpp"
 #include "cellpotts/io/files.hpp"
 #include "cellpotts/io/progress.hpp"
-#include "cellpotts/io/snapshot.hpp"
 #include "cellpotts/io/trajectory.hpp"
+#include "cellpotts/model/crawling_output.hpp"
 #include "cellpotts/version.hpp"
 #include "arguments.hpp"
 #include "commands.hpp"
@@ -46,9 +45,9 @@ struct run_options {
 };
 
 /// Applies --seed and --mcs through the schema, so that config.toml can hold them.
-void apply_counts(io::run_config& cfg, const run_options& o) {
-  if (o.seed) io::set_count(cfg, "seed", *o.seed, "--seed");
-  if (o.mcs) io::set_count(cfg, "mcs", *o.mcs, "--mcs");
+void apply_counts(model::run_config& cfg, const run_options& o) {
+  if (o.seed) model::set_count(cfg, "seed", *o.seed, "--seed");
+  if (o.mcs) model::set_count(cfg, "mcs", *o.mcs, "--mcs");
 }
 
 run_options parse(const std::vector<std::string>& args) {
@@ -90,11 +89,11 @@ struct run_outputs {
 void snapshot(const run_outputs& out, const model::simulation& sim) {
   char name[64];
   std::snprintf(name, sizeof name, "mcs_%09llu", static_cast<unsigned long long>(sim.mcs()));
-  io::write_vti(out.snapshots() / (std::string(name) + ".vti"), sim);
-  io::write_snapshot_png(out.snapshots() / (std::string(name) + ".png"), sim);
+  model::write_vti(out.snapshots() / (std::string(name) + ".vti"), sim);
+  model::write_snapshot_png(out.snapshots() / (std::string(name) + ".png"), sim);
 }
 
-std::string summary_json(const io::run_config& cfg, const model::simulation& sim, const std::string& status,
+std::string summary_json(const model::run_config& cfg, const model::simulation& sim, const std::string& status,
                          double wall, double wall_this_session, std::uint64_t resumed_from) {
   const auto& c = sim.counts();
   const auto r = sim.record();
@@ -141,13 +140,13 @@ int run_command(const std::vector<std::string>& args) {
     return 0;
   }
   if (!args.empty() && args[0] == "--help-keys") {
-    std::fputs(io::describe_keys().c_str(), stdout);
+    std::fputs(model::describe_keys().c_str(), stdout);
     return 0;
   }
   const run_options opt = parse(args);
   run_outputs out;
-  io::run_config cfg = io::default_config();
-  std::optional<io::checkpoint> resume_from;
+  model::run_config cfg = model::default_config();
+  std::optional<model::run_checkpoint> resume_from;
   std::optional<io::folder_lock> lock;  // held for the whole run: one process per folder
 
   if (opt.resume) {
@@ -157,20 +156,20 @@ int run_command(const std::vector<std::string>& args) {
     lock.emplace(out.dir);
     if (fs::exists(out.trajectory()) && !fs::exists(out.trajectory_part()))
       throw io::config_error(out.dir.string() + ": this run is already complete (trajectory.csv exists)");
-    io::apply_file(cfg, out.config().string());
+    model::apply_file(cfg, out.config().string());
     if (!fs::exists(out.checkpoint()))
       throw io::config_error(out.dir.string() + ": no checkpoint.bin to resume from (the run was killed before its first checkpoint)");
-    resume_from = io::read_checkpoint(out.checkpoint());
-    if (resume_from->config_toml != io::read_file(out.config()))
+    resume_from = model::read_run_checkpoint(out.checkpoint());
+    if (resume_from->position.config_toml != io::read_file(out.config()))
       throw io::config_error(out.config().string() + ": changed since the checkpoint was written");
     apply_counts(cfg, opt);
   } else {
     out.dir = *opt.out;
-    if (opt.preset) io::apply_preset(cfg, *opt.preset);
-    if (opt.config_path) io::apply_file(cfg, *opt.config_path);
-    for (const auto& s : opt.sets) io::apply_override(cfg, s);
+    if (opt.preset) model::apply_preset(cfg, *opt.preset);
+    if (opt.config_path) model::apply_file(cfg, *opt.config_path);
+    for (const auto& s : opt.sets) model::apply_override(cfg, s);
     apply_counts(cfg, opt);
-    io::validate(cfg);
+    model::validate(cfg);
   }
 
   // Built before anything is written, so that a model that cannot be made leaves nothing.
@@ -187,7 +186,7 @@ int run_command(const std::vector<std::string>& args) {
       throw io::config_error(out.dir.string() + ": already holds a run (use --resume, or another --out)");
   }
   if (const auto n = io::remove_stale_temporaries(out.dir)) spdlog::info("removed {} temporary file(s) left by a killed run", n);
-  if (!opt.resume) io::write_file_atomically(out.config(), io::to_toml(cfg));
+  if (!opt.resume) io::write_file_atomically(out.config(), model::to_toml(cfg));
   std::error_code ec;
   fs::create_directories(out.snapshots(), ec);
   if (ec) throw io::io_error(out.snapshots().string() + ": cannot create the folder: " + ec.message());
@@ -202,18 +201,14 @@ int run_command(const std::vector<std::string>& args) {
   double wall_before = 0.0;
   std::uint64_t resumed_at = 0;
   if (resume_from) {
-    try {
-      sim->restore(resume_from->state);
-    } catch (const std::invalid_argument& e) {
-      throw io::io_error(out.checkpoint().string() + ": " + e.what());
-    }
-    trajectory.resume(resume_from->trajectory_bytes, resume_from->trajectory_hash);
-    wall_before = resume_from->wall_seconds;
+    sim->restore(resume_from->state);
+    trajectory.resume(resume_from->position.trajectory_bytes, resume_from->position.trajectory_hash);
+    wall_before = resume_from->position.wall_seconds;
     resumed_at = sim->mcs();
     spdlog::info("resumed at MCS {}", resumed_at);
   } else {
     trajectory.start();
-    trajectory.write(io::trajectory_header() + io::trajectory_row(sim->record()));
+    trajectory.write(model::trajectory_header() + model::trajectory_row(sim->record()));
   }
 
   std::signal(SIGINT, on_signal);
@@ -221,8 +216,8 @@ int run_command(const std::vector<std::string>& args) {
   io::progress_meter meter(cfg.mcs > sim->mcs() ? cfg.mcs - sim->mcs() : 0);
   auto save_checkpoint = [&] {
     trajectory.sync();  // the rows the checkpoint counts are on disk before it is
-    io::write_checkpoint(out.checkpoint(), {sim->save(), trajectory.bytes(), trajectory.hash(),
-                                            wall_before + meter.elapsed_seconds(), config_text});
+    model::write_run_checkpoint(out.checkpoint(), *sim,
+                                {trajectory.bytes(), trajectory.hash(), wall_before + meter.elapsed_seconds(), config_text});
   };
 
   std::string status = "completed";
@@ -230,13 +225,13 @@ int run_command(const std::vector<std::string>& args) {
   // One MCS: the simulation steps, then these observers, in this order (docs/design.md).
   run::run_until(
       *sim, cfg.mcs,
-      run::on(run::every{cfg.record_every}, [&](const auto& s, std::uint64_t) { trajectory.write(io::trajectory_row(s.record())); }),
+      run::on(run::every{cfg.record_every}, [&](const auto& s, std::uint64_t) { trajectory.write(model::trajectory_row(s.record())); }),
       run::on(run::every{cfg.snapshot_every}, [&](const auto& s, std::uint64_t) { snapshot(out, s); }),
       run::on(run::always{},
               [&](const auto& s, std::uint64_t t) {
                 if (!s.detached_now() || reported_detachment) return run::verdict::proceed;
                 reported_detachment = true;
-                const bool stop = cfg.on_detachment == io::detachment_policy::stop;
+                const bool stop = cfg.on_detachment == model::detachment_policy::stop;
                 spdlog::warn("MCS {}: the lamellipodium detached (cytoplasm-lamellipodium contact area 0){}", t,
                              stop ? "; stopping (on_detachment = \"stop\")" : "");
                 // No extra row at the detachment MCS: the trajectory stays on its sampling grid

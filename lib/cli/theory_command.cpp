@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "cellpotts/analysis/theory.hpp"
-#include "cellpotts/io/config.hpp"
+#include "cellpotts/io/files.hpp"
 #include "arguments.hpp"
 #include "commands.hpp"
 

@@ -8,7 +8,7 @@
 
 #include "cellpotts/analysis/theory.hpp"
 #include "cellpotts/io/figures.hpp"
-#include "cellpotts/io/config.hpp"
+#include "cellpotts/io/files.hpp"
 #include "cellpotts/io/files.hpp"
 #include "cellpotts/io/tracks_csv.hpp"
 #include "cellpotts/version.hpp"

@@ -10,7 +10,7 @@
 #include <limits>
 
 #include "cellpotts/io/files.hpp"
-#include "cellpotts/io/snapshot.hpp"
+#include "cellpotts/io/png.hpp"
 
 namespace cellpotts::io {
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <fstream>
 
-#include "cellpotts/io/config.hpp"
+#include "cellpotts/model/run_config.hpp"
 #include "cellpotts/io/tracks_csv.hpp"
 
 namespace cellpotts::io {
@@ -75,8 +75,8 @@ analysis::compartment_track read_run_trajectory(std::istream& in, const std::fil
 }
 
 double run_radius(const std::filesystem::path& dir) {
-  run_config cfg = default_config();
-  apply_file(cfg, (dir / "config.toml").string());
+  model::run_config cfg = model::default_config();
+  model::apply_file(cfg, (dir / "config.toml").string());
   return cfg.model.cell.radius;
 }
 

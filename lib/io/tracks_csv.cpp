@@ -5,7 +5,7 @@
 #include <fstream>
 #include <map>
 
-#include "cellpotts/io/config.hpp"
+#include "cellpotts/io/files.hpp"
 #include "cellpotts/io/tracks_trackmate.hpp"
 
 namespace cellpotts::io {

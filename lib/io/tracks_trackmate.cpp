@@ -9,7 +9,7 @@
 #include <set>
 #include <vector>
 
-#include "cellpotts/io/config.hpp"
+#include "cellpotts/io/files.hpp"
 #include "cellpotts/io/files.hpp"
 #include "cellpotts/io/tracks_csv.hpp"
 

@@ -1,7 +1,5 @@
 #include "cellpotts/io/trajectory.hpp"
 
-#include "cellpotts/run/trajectory.hpp"
-
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -11,16 +9,6 @@
 #include <cstring>
 
 namespace cellpotts::io {
-
-std::string trajectory_header() {
-  return run::trajectory_header<3>({std::begin(trajectory_compartments), std::end(trajectory_compartments)});
-}
-
-std::string trajectory_row(const model::cell_record& r) {
-  std::vector<run::group_sample<3>> groups;
-  for (const auto* c : {&r.nucleus, &r.cytoplasm, &r.lamellipodium, &r.body, &r.cell}) groups.push_back({c->volume, c->com});
-  return run::trajectory_row<3>(r.mcs, groups);
-}
 
 trajectory_file::~trajectory_file() {
   if (fd_ >= 0) ::close(fd_);

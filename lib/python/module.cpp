@@ -23,8 +23,8 @@
 #include "cellpotts/analysis/statistics.hpp"
 #include "cellpotts/analysis/synthetic.hpp"
 #include "cellpotts/analysis/theory.hpp"
-#include "cellpotts/io/checkpoint.hpp"
-#include "cellpotts/io/config.hpp"
+#include "cellpotts/model/crawling_output.hpp"
+#include "cellpotts/model/run_config.hpp"
 #include "cellpotts/io/files.hpp"
 #include "cellpotts/io/tracks_csv.hpp"
 #include "cellpotts/io/tracks_trackmate.hpp"
@@ -211,17 +211,17 @@ py::dict summary_dict(const a::distribution_summary& d) {
 // ----- the simulation -------------------------------------------------------------------------
 
 struct py_simulation {
-  io::run_config config;
+  cellpotts::model::run_config config;
   std::unique_ptr<cellpotts::model::simulation> sim;
 
   py_simulation(const py::object& preset, const py::object& config_file, const std::vector<std::string>& overrides,
                 std::uint64_t seed)
-      : config(io::default_config()) {
-    if (!preset.is_none()) io::apply_preset(config, preset.cast<std::string>());
-    if (!config_file.is_none()) io::apply_file(config, config_file.cast<std::string>());
-    for (const auto& s : overrides) io::apply_override(config, s);
-    io::set_count(config, "seed", seed, "Simulation(seed=...)");
-    io::validate(config);
+      : config(cellpotts::model::default_config()) {
+    if (!preset.is_none()) cellpotts::model::apply_preset(config, preset.cast<std::string>());
+    if (!config_file.is_none()) cellpotts::model::apply_file(config, config_file.cast<std::string>());
+    for (const auto& s : overrides) cellpotts::model::apply_override(config, s);
+    cellpotts::model::set_count(config, "seed", seed, "Simulation(seed=...)");
+    cellpotts::model::validate(config);
     sim = std::make_unique<cellpotts::model::simulation>(config.model, config.seed);
   }
 
@@ -525,7 +525,7 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("detached", [](const py_simulation& s) { return s.sim->detached_now(); })
       .def_property_readonly("first_detachment", [](const py_simulation& s) { return s.sim->first_detachment(); })
       .def_property_readonly("seed", [](const py_simulation& s) { return s.config.seed; })
-      .def_property_readonly("config_toml", [](const py_simulation& s) { return io::to_toml(s.config); })
+      .def_property_readonly("config_toml", [](const py_simulation& s) { return cellpotts::model::to_toml(s.config); })
       .def("record",
            [](const py_simulation& s) {
              const auto r = s.sim->record();
@@ -554,24 +554,20 @@ PYBIND11_MODULE(_core, m) {
                              })
       .def("save",
            [](const py_simulation& s, const std::string& path) {
-             io::write_checkpoint(path, {s.sim->save(), 0, 0, 0.0, io::to_toml(s.config)});
+             cellpotts::model::write_run_checkpoint(path, *s.sim, {0, io::content_hash_basis, 0.0, cellpotts::model::to_toml(s.config)});
            },
            "path"_a, "Write a checkpoint (the format of `cellpotts run`), atomically.")
       .def_static(
           "load",
           [](const std::string& path) {
-            const auto c = io::read_checkpoint(path);
+            const auto c = cellpotts::model::read_run_checkpoint(path);
             auto s = std::make_unique<py_simulation>(py::none(), py::none(), std::vector<std::string>{}, 1);
-            io::apply_toml(s->config, c.config_toml, path);
-            io::validate(s->config);
+            cellpotts::model::apply_toml(s->config, c.position.config_toml, path);
+            cellpotts::model::validate(s->config);
             s->sim = std::make_unique<cellpotts::model::simulation>(s->config.model, s->config.seed);
-            try {
-              s->sim->restore(c.state);
-            } catch (const std::invalid_argument& e) {
-              throw io::io_error(path + ": " + e.what());
-            }
+            s->sim->restore(c.state);
             return s;
           },
           "path"_a, "A simulation restored from a checkpoint: it continues exactly as the saved one would have.");
-  m.def("presets", &io::preset_names, "The paper's 36 parameter sets, by name.");
+  m.def("presets", &cellpotts::model::preset_names, "The paper's 36 parameter sets, by name.");
 }

@@ -1,5 +1,5 @@
-// libFuzzer harness: a checkpoint file, as `cellpotts run --resume` reads it, restored into the
-// model it was written for (the seed corpus: a small cell, tests/fuzz/corpus/checkpoint).
+// libFuzzer harness: a checkpoint file (io/checkpoint.hpp, sections of io/model_state.hpp and the
+// crawling cell's), restored into the model it was written for (the seed corpus: a small cell, tests/fuzz/corpus/checkpoint).
 // Inputs whose first byte is odd get a valid checksum appended by the harness, so that the
 // fuzzer also reaches the field checks behind the checksum. Any outcome but success,
 // io_error or invalid_argument is a finding.
@@ -10,6 +10,7 @@
 
 #include "cellpotts/io/checkpoint.hpp"
 #include "cellpotts/io/files.hpp"
+#include "cellpotts/model/simulation.hpp"
 
 namespace {
 cellpotts::model::simulation_params corpus_model() {
@@ -29,9 +30,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     bytes.append(reinterpret_cast<const char*>(&h), 8);
   }
   try {
-    const auto c = cellpotts::io::parse_checkpoint(bytes, "fuzz.bin");
+    const auto a = cellpotts::io::checkpoint_archive::decode(bytes, "fuzz.bin", cellpotts::model::simulation::checkpoint_model);
     cellpotts::model::simulation sim(corpus_model(), 1);
-    sim.restore(c.state);
+    sim.restore(a);
     sim.step();
   } catch (const cellpotts::io::io_error&) {
   } catch (const std::invalid_argument&) {

@@ -5,20 +5,20 @@
 #include <cstdint>
 #include <string_view>
 
-#include "cellpotts/io/config.hpp"
+#include "cellpotts/model/run_config.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
-  cellpotts::io::run_config c = cellpotts::io::default_config();
+  cellpotts::cellpotts::model::run_config c = cellpotts::cellpotts::model::default_config();
   try {
-    cellpotts::io::apply_toml(c, text, "fuzz.toml");
-    cellpotts::io::validate(c);
+    cellpotts::cellpotts::model::apply_toml(c, text, "fuzz.toml");
+    cellpotts::cellpotts::model::validate(c);
   } catch (const cellpotts::io::config_error&) {
     return 0;
   }
   // An accepted config must survive its own resolved form (what config.toml holds).
-  cellpotts::io::run_config again = cellpotts::io::default_config();
-  cellpotts::io::apply_toml(again, cellpotts::io::to_toml(c), "resolved.toml");
-  if (cellpotts::io::to_toml(again) != cellpotts::io::to_toml(c)) __builtin_trap();
+  cellpotts::cellpotts::model::run_config again = cellpotts::cellpotts::model::default_config();
+  cellpotts::cellpotts::model::apply_toml(again, cellpotts::cellpotts::model::to_toml(c), "resolved.toml");
+  if (cellpotts::cellpotts::model::to_toml(again) != cellpotts::cellpotts::model::to_toml(c)) __builtin_trap();
   return 0;
 }

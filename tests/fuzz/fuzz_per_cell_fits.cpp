@@ -8,7 +8,7 @@
 #include <string>
 
 #include "cellpotts/io/analysis_output.hpp"
-#include "cellpotts/io/config.hpp"
+#include "cellpotts/io/files.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::istringstream in(std::string(reinterpret_cast<const char*>(data), size));

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "cellpotts/analysis/tracks.hpp"
-#include "cellpotts/io/config.hpp"
+#include "cellpotts/io/files.hpp"
 #include "cellpotts/io/tracks_csv.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

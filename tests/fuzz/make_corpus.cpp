@@ -2,8 +2,7 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "cellpotts/io/checkpoint.hpp"
-#include "cellpotts/io/files.hpp"
+#include "cellpotts/model/crawling_output.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) return 2;
@@ -12,6 +11,6 @@ int main(int argc, char** argv) {
   p.cell.lx = p.cell.ly = 12;
   cellpotts::model::simulation sim(p, 5);
   for (int t = 0; t < 30; ++t) sim.step();
-  cellpotts::io::write_checkpoint(argv[1], {sim.save(), 0, cellpotts::io::content_hash_basis, 0.0, "seed = 5\n"});
+  cellpotts::model::write_run_checkpoint(argv[1], sim, {0, cellpotts::io::content_hash_basis, 0.0, "seed = 5\n"});
   return 0;
 }

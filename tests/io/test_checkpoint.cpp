@@ -1,18 +1,22 @@
-// Checkpoints: a state round-trips exactly; a file whose checksum is valid but whose content
-// is inconsistent is refused on load (read_checkpoint) or on restore, never accepted,
-// crashed on or hung on (docs/reliability.md).
+// Checkpoints of the crawling cell (the generic sections of io/model_state.hpp plus its own):
+// a state round-trips exactly; a file whose checksum is valid but whose content is
+// inconsistent is refused on load, never accepted, crashed on or hung on
+// (docs/reliability.md). The damage is done byte by byte at the documented layout of each
+// section, so the test also pins that layout.
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <functional>
-#include <cstring>
 #include <string>
 
 #include <unistd.h>
 
 #include "cellpotts/io/checkpoint.hpp"
 #include "cellpotts/io/files.hpp"
+#include "cellpotts/model/crawling_output.hpp"
 #include "support/catch.hpp"
 
+namespace cp = cellpotts;
 namespace m = cellpotts::model;
 namespace io = cellpotts::io;
 namespace fs = std::filesystem;
@@ -32,12 +36,31 @@ struct scratch {
   ~scratch() { fs::remove_all(dir); }
 };
 
-/// Writes `c` (with a valid checksum), reads it back and restores it into a fresh model.
-void load(const fs::path& path, const io::checkpoint& c) {
-  io::write_checkpoint(path, c);
-  const auto back = io::read_checkpoint(path);
-  m::simulation fresh(small_cell(), 1);
-  fresh.restore(back.state);
+/// A copy of `a` with section `name`'s bytes changed by `change` (or the section left out).
+io::checkpoint_archive with_section(const io::checkpoint_archive& a, const std::string& name,
+                                    const std::function<void(std::string&)>& change, bool drop = false) {
+  io::checkpoint_archive b(a.model());
+  for (const auto& n : a.section_names()) {
+    std::string bytes = a.raw(n);
+    if (n == name) {
+      if (drop) continue;
+      change(bytes);
+    }
+    b.add(n).put_bytes(bytes);
+  }
+  return b;
+}
+
+template <class T>
+void poke(std::string& bytes, std::size_t at, T v) {
+  REQUIRE(at + sizeof v <= bytes.size());
+  std::memcpy(bytes.data() + at, &v, sizeof v);
+}
+template <class T>
+T peek(const std::string& bytes, std::size_t at) {
+  T v;
+  std::memcpy(&v, bytes.data() + at, sizeof v);
+  return v;
 }
 
 }  // namespace
@@ -46,94 +69,159 @@ TEST_CASE("checkpoint: a saved state restores to an identical continuation", "[i
   scratch s;
   m::simulation a(small_cell(), 7);
   for (int t = 0; t < 40; ++t) a.step();
-  io::write_checkpoint(s.dir / "c.bin", {a.save(), 123, 456, 1.5, "seed = 7\n"});
-  const auto back = io::read_checkpoint(s.dir / "c.bin");
-  CHECK(back.trajectory_bytes == 123);
-  CHECK(back.trajectory_hash == 456);
-  CHECK(back.config_toml == "seed = 7\n");
+  m::write_run_checkpoint(s.dir / "c.bin", a, {123, 456, 1.5, "seed = 7\n"});
+  const auto back = m::read_run_checkpoint(s.dir / "c.bin");
+  CHECK(back.position.trajectory_bytes == 123);
+  CHECK(back.position.trajectory_hash == 456);
+  CHECK(back.position.wall_seconds == 1.5);
+  CHECK(back.position.config_toml == "seed = 7\n");
   m::simulation b(small_cell(), 1);
   b.restore(back.state);
   for (int t = 0; t < 40; ++t) a.step(), b.step();
-  CHECK(a.save().labels == b.save().labels);
-  CHECK(a.save().field == b.save().field);
-  CHECK(a.save().generator == b.save().generator);
+  io::checkpoint_archive sa(m::simulation::checkpoint_model), sb(m::simulation::checkpoint_model);
+  a.save(sa);
+  b.save(sb);
+  CHECK(sa.encode() == sb.encode());  // every section, byte for byte
+  CHECK(a.generator() == b.generator());
 }
 
 TEST_CASE("checkpoint: inconsistent contents with a valid checksum are refused", "[io][checkpoint]") {
   scratch s;
   m::simulation sim(small_cell(), 3);
   for (int t = 0; t < 30; ++t) sim.step();
-  const io::checkpoint good{sim.save(), 0, io::content_hash_basis, 0.0, ""};
+  io::checkpoint_archive good(m::simulation::checkpoint_model);
+  sim.save(good);
+  good.add("run").put_bytes(std::string(24, '\0') + std::string(8, '\0'));  // bytes, hash, wall, empty config
   const auto& lat = sim.lattice();
+  const std::size_t n = lat.site_count();
+  // "lattice": u32 dim, u32 label size, 3 × i32 extent, labels (u64 n, n × u16), images (u64 n, n × 3 × i16)
+  const std::size_t labels_at = 4 + 4 + 12 + 8, images_at = labels_at + 2 * n + 8;
   const std::size_t floor_site = 0;  // geometry order: the first real site is (0, 0, 0), substrate
-  REQUIRE(lat.frozen(good.state.labels[floor_site]));
-  std::size_t mid = 0;  // a non-frozen site
-  while (lat.frozen(good.state.labels[mid])) ++mid;
+  REQUIRE(lat.frozen(lat[lat.index({0, 0, 0})]));
+  std::size_t mid = 0;  // a cytoplasm site
+  while (lat[lat.geo().real_site(mid)] != sim.cell().labels.cytoplasm) ++mid;
+  const auto label_at = [&](std::size_t k) { return lat[lat.geo().real_site(k)]; };
+  const std::size_t cytoplasm = sim.cell().labels.cytoplasm;
 
-  const std::vector<std::pair<std::string, std::function<void(io::checkpoint&)>>> damage = {
-      {"an all-zero generator state", [](io::checkpoint& c) { c.state.generator = {}; }},
-      {"empty site vectors", [](io::checkpoint& c) { c.state.labels.clear(), c.state.images.clear(), c.state.field.clear(); }},
-      {"a labels vector one short", [](io::checkpoint& c) { c.state.labels.pop_back(); }},
-      {"all vectors one short", [](io::checkpoint& c) { c.state.labels.pop_back(), c.state.images.pop_back(), c.state.field.pop_back(); }},
-      {"a label outside the table", [&](io::checkpoint& c) { c.state.labels[mid] = 200; }},
-      {"the reserved outside label", [&](io::checkpoint& c) { c.state.labels[mid] = m::lattice3::outside; }},
-      {"a substrate site overwritten", [&](io::checkpoint& c) { c.state.labels[floor_site] = c.state.labels[mid]; }},
-      {"a substrate label in the bulk", [&](io::checkpoint& c) { c.state.labels[mid] = c.state.labels[floor_site]; }},
-      {"an image on the bounded z axis", [&](io::checkpoint& c) { c.state.images[mid][2] = 1; }},
-      {"a boundary index out of range", [](io::checkpoint& c) { c.state.boundary_order.front() = 1u << 30; }},
-      {"a duplicated boundary index", [](io::checkpoint& c) { c.state.boundary_order[1] = c.state.boundary_order[0]; }},
-      {"a boundary list one short", [](io::checkpoint& c) { c.state.boundary_order.pop_back(); }},
-      {"a negative target", [](io::checkpoint& c) { c.state.targets[0] = -5; }},
-      {"a NaN target", [](io::checkpoint& c) { c.state.targets[1] = std::nan(""); }},
-      {"targets that do not add up", [](io::checkpoint& c) { c.state.targets[0] += 10; }},
-      {"a NaN in the field", [&](io::checkpoint& c) { c.state.field[mid] = std::nan(""); }},
-      {"a negative field value", [&](io::checkpoint& c) { c.state.field[mid] = -1; }},
-      {"counters out of order", [](io::checkpoint& c) { c.state.counts.accepted = c.state.counts.attempts + 1; }},
-      {"a detachment after the current MCS", [](io::checkpoint& c) { c.state.first_detachment = c.state.mcs + 1; }},
-      {"a negative wall time", [](io::checkpoint& c) { c.wall_seconds = -1; }},
+  using change = std::function<void(std::string&)>;
+  struct damage {
+    std::string what, section;
+    change f;
+    bool drop = false;
   };
-  load(s.dir / "good.bin", good);  // the undamaged state loads
-  for (const auto& [what, change] : damage) {
-    INFO(what);
-    io::checkpoint bad = good;
-    change(bad);
-    bool refused = false;
+  const std::vector<damage> damages = {
+      {"a label outside the table", "lattice", [&](std::string& b) { poke<std::uint16_t>(b, labels_at + 2 * mid, 200); }},
+      {"the reserved outside label", "lattice", [&](std::string& b) { poke<std::uint16_t>(b, labels_at + 2 * mid, 1); }},
+      {"a substrate site overwritten", "lattice", [&](std::string& b) { poke<std::uint16_t>(b, labels_at + 2 * floor_site, label_at(mid)); }},
+      {"a substrate label in the bulk", "lattice", [&](std::string& b) { poke<std::uint16_t>(b, labels_at + 2 * mid, label_at(floor_site)); }},
+      {"an image on the bounded z axis", "lattice", [&](std::string& b) { poke<std::int16_t>(b, images_at + 6 * mid + 4, 1); }},
+      {"another extent", "lattice", [&](std::string& b) { poke<std::int32_t>(b, 8, 25); }},
+      {"another label type", "lattice", [&](std::string& b) { poke<std::uint32_t>(b, 4, 4); }},
+      {"a labels vector one short", "lattice", [&](std::string& b) { poke<std::uint64_t>(b, labels_at - 8, n - 1); }},
+      {"a vector of 2^61 elements", "lattice", [&](std::string& b) { poke<std::uint64_t>(b, labels_at - 8, 1ULL << 61); }},
+      {"the lattice section cut short", "lattice", [&](std::string& b) { b.resize(b.size() / 2); }},
+      {"trailing bytes in the lattice section", "lattice", [&](std::string& b) { b += "x"; }},
+      // "labels": u32 type count, cells (u64 k, k × u32), types (u64 k, k × u8), frozen (u64 k, k × u8), free, last cell
+      {"another number of types", "labels", [&](std::string& b) { poke<std::uint32_t>(b, 0, 9); }},
+      {"a frozen flag of 2", "labels", [&](std::string& b) {
+         const auto k = peek<std::uint64_t>(b, 4);
+         poke<std::uint8_t>(b, 4 + 8 + 4 * k + 8 + k + 8 + 2, 2);
+       }},
+      {"an unknown type", "labels", [&](std::string& b) {
+         const auto k = peek<std::uint64_t>(b, 4);
+         poke<std::uint8_t>(b, 4 + 8 + 4 * k + 8 + 2, 200);
+       }},
+      {"a boundary index out of range", "boundary", [](std::string& b) { poke<std::uint32_t>(b, 8, 1u << 30); }},
+      {"a duplicated boundary index", "boundary", [](std::string& b) { poke<std::uint32_t>(b, 12, peek<std::uint32_t>(b, 8)); }},
+      {"a boundary list one short", "boundary", [](std::string& b) {
+         poke<std::uint64_t>(b, 0, peek<std::uint64_t>(b, 0) - 1);
+         b.resize(b.size() - 4);
+       }},
+      {"members of two labels swapped", "members", [&](std::string& b) {
+         // label 0 (medium) comes first: its first member and the last entry (another label)
+         const auto first = peek<std::uint32_t>(b, 8), last = peek<std::uint32_t>(b, b.size() - 4);
+         poke<std::uint32_t>(b, 8, last);
+         poke<std::uint32_t>(b, b.size() - 4, first);
+       }},
+      // "term.1" (the volume constraint): u64 k, k × (λ, target)
+      {"a negative target", "term.1", [&](std::string& b) { poke<double>(b, 8 + 16 * cytoplasm + 8, -5.0); }},
+      {"a NaN target", "term.1", [&](std::string& b) { poke<double>(b, 8 + 16 * cytoplasm + 8, std::nan("")); }},
+      {"targets that do not add up", "term.1", [&](std::string& b) { poke<double>(b, 8 + 16 * cytoplasm + 8, peek<double>(b, 8 + 16 * cytoplasm + 8) + 10); }},
+      {"a negative lambda", "term.1", [&](std::string& b) { poke<double>(b, 8 + 16 * cytoplasm, -1.0); }},
+      {"a NaN in the field", "field.factin", [&](std::string& b) { poke<double>(b, 8 + 8 * mid, std::nan("")); }},
+      {"a negative field value", "field.factin", [&](std::string& b) { poke<double>(b, 8 + 8 * mid, -1.0); }},
+      {"a field one short", "field.factin", [&](std::string& b) {
+         poke<std::uint64_t>(b, 0, n - 1);
+         b.resize(b.size() - 8);
+       }},
+      {"an all-zero generator state", "rng", [](std::string& b) { b.assign(32, '\0'); }},
+      // "counters": u64 mcs, attempts, evaluated, accepted
+      {"counters out of order", "counters", [](std::string& b) { poke<std::uint64_t>(b, 24, peek<std::uint64_t>(b, 8) + 1); }},
+      {"a detachment after the current MCS", "crawling", [](std::string& b) { poke<std::uint64_t>(b, 0, 1000); }},
+      {"a flag of 7", "crawling", [](std::string& b) { poke<std::uint8_t>(b, 8, 7); }},
+      {"another copy order", "sweep", [](std::string& b) { poke<std::int32_t>(b, 8, 2); }},
+      {"a zero temperature", "sweep", [](std::string& b) { poke<double>(b, 0, 0.0); }},
+      {"a negative wall time", "run", [](std::string& b) { poke<double>(b, 16, -1.0); }},
+      {"no generator", "rng", {}, true},
+      {"no boundary order", "boundary", {}, true},
+      {"no lattice", "lattice", {}, true},
+  };
+  auto load = [&](const io::checkpoint_archive& a) {
+    io::write_checkpoint(s.dir / "c.bin", a);
+    const auto c = m::read_run_checkpoint(s.dir / "c.bin");
+    m::simulation fresh(small_cell(), 1);
+    fresh.restore(c.state);
+  };
+  load(good);  // the undamaged state loads
+  for (const auto& d : damages) {
+    INFO(d.what);
+    std::string message;
     try {
-      load(s.dir / "bad.bin", bad);
-    } catch (const io::io_error&) {
-      refused = true;
-    } catch (const std::invalid_argument&) {
-      refused = true;
+      load(with_section(good, d.section, d.f, d.drop));
+    } catch (const io::io_error& e) {
+      message = e.what();
     }
-    CHECK(refused);
+    CHECK(message.find("c.bin") != std::string::npos);  // refused, naming the file
   }
 }
 
-TEST_CASE("checkpoint: truncated, corrupted or absurdly long files are refused without allocating", "[io][checkpoint]") {
+TEST_CASE("checkpoint: truncated, corrupted, foreign or old files are refused", "[io][checkpoint]") {
   scratch s;
   m::simulation sim(small_cell(), 3);
-  io::write_checkpoint(s.dir / "c.bin", {sim.save(), 0, 0, 0.0, "x"});
+  m::write_run_checkpoint(s.dir / "c.bin", sim, {0, 0, 0.0, "x"});
   const std::string bytes = io::read_file(s.dir / "c.bin");
-  auto refused = [&](const std::string& content) {
+  auto refusal = [&](const std::string& content) -> std::string {
     io::write_file_atomically(s.dir / "d.bin", content);
     try {
-      (void)io::read_checkpoint(s.dir / "d.bin");
-    } catch (const io::io_error&) {
-      return true;
+      (void)m::read_run_checkpoint(s.dir / "d.bin");
+    } catch (const io::io_error& e) {
+      return e.what();
     }
-    return false;
+    return "";
   };
-  CHECK(refused(bytes.substr(0, bytes.size() / 2)));
-  CHECK(refused(""));
+  auto with_checksum = [](std::string b) {
+    b.resize(b.size() - 8);
+    const std::uint64_t h = io::content_hash(b);
+    b.append(reinterpret_cast<const char*>(&h), 8);
+    return b;
+  };
+  CHECK(refusal(bytes.substr(0, bytes.size() / 2)).find("d.bin") != std::string::npos);
+  CHECK(refusal("").find("not a cellpotts checkpoint") != std::string::npos);
   std::string flipped = bytes;
   flipped[flipped.size() / 2] ^= 0x10;
-  CHECK(refused(flipped));
-  // A vector length of 2^61 behind a recomputed (valid) checksum: refused before allocating.
-  std::string huge = bytes.substr(0, bytes.size() - 8);
-  const std::size_t labels_length_at = 8 + 8 + 8 + 1 + 1 + sizeof(cellpotts::sweep_counts) + 32 + 24;
-  const std::uint64_t n = 1ULL << 61;
-  std::memcpy(huge.data() + labels_length_at, &n, 8);
-  const std::uint64_t h = io::content_hash(huge);
-  huge.append(reinterpret_cast<const char*>(&h), 8);
-  CHECK(refused(huge));
+  CHECK(refusal(flipped).find("checksum") != std::string::npos);
+  // The format of earlier versions: refused with a message that says what to do.
+  std::string old = bytes;
+  old[7] = '2';
+  CHECK(refusal(with_checksum(old)).find("format 02") != std::string::npos);
+  // Another model's checkpoint.
+  io::checkpoint_archive other("cell-sorting-2d");
+  other.add("lattice").put(1);
+  CHECK(refusal(other.encode()).find("cell-sorting-2d") != std::string::npos);
+  // A section count of 2^40 behind a valid checksum: refused, nothing allocated for it.
+  std::string many = bytes;
+  const std::size_t count_at = 8 + 8 + std::strlen(m::simulation::checkpoint_model);
+  const std::uint64_t huge = 1ULL << 40;
+  std::memcpy(many.data() + count_at, &huge, 8);
+  CHECK(refusal(with_checksum(many)).find("truncated") != std::string::npos);
 }

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "cellpotts/analysis/pipeline.hpp"
-#include "cellpotts/io/config.hpp"
+#include "cellpotts/io/files.hpp"
 #include "cellpotts/io/tracks_csv.hpp"
 #include "cellpotts/io/tracks_trackmate.hpp"
 #include "support/catch.hpp"

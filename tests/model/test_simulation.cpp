@@ -158,9 +158,10 @@ TEST_CASE("simulation: same seed, same run; another seed, another run", "[model]
 TEST_CASE("simulation: saving and restoring the state continues the run exactly", "[model][simulation][checkpoint]") {
   m::simulation a(params(8), 21);
   for (int t = 0; t < 150; ++t) a.step();
-  const auto saved = a.save();
+  cp::io::checkpoint_archive saved(m::simulation::checkpoint_model);
+  a.save(saved);
   m::simulation b(params(8), 999);  // a different seed: everything must come from the state
-  b.restore(saved);
+  b.restore(cp::io::checkpoint_archive::decode(saved.encode(), "in memory"));
   cp::testing::require_invariants(b.lattice());
   for (int t = 0; t < 200; ++t) {
     a.step();

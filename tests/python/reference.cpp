@@ -10,7 +10,7 @@
 #include "cellpotts/analysis/population.hpp"
 #include "cellpotts/analysis/statistics.hpp"
 #include "cellpotts/analysis/theory.hpp"
-#include "cellpotts/io/config.hpp"
+#include "cellpotts/model/run_config.hpp"
 #include "cellpotts/io/tracks_csv.hpp"
 #include "cellpotts/model/simulation.hpp"
 
@@ -86,10 +86,10 @@ int main(int argc, char** argv) {
   numbers("permutation", {exact.observed, exact.p_value, static_cast<double>(exact.permutations), mc.p_value});
   number("optimal_interval", a::theory::optimal_interval(0.0946));
 
-  io::run_config cfg = io::default_config();
-  io::apply_preset(cfg, "R10-phi0.10-lambda200");
-  io::apply_override(cfg, "lattice.lx=48");
-  io::apply_override(cfg, "lattice.ly=48");
+  cellpotts::model::run_config cfg = cellpotts::model::default_config();
+  cellpotts::model::apply_preset(cfg, "R10-phi0.10-lambda200");
+  cellpotts::model::apply_override(cfg, "lattice.lx=48");
+  cellpotts::model::apply_override(cfg, "lattice.ly=48");
   cfg.seed = 3;
   cellpotts::model::simulation sim(cfg.model, cfg.seed);
   for (int i = 0; i < 30; ++i) sim.step();

@@ -7,7 +7,7 @@
 #include "cellpotts/hamiltonian/hamiltonian.hpp"
 #include "cellpotts/mc/metropolis.hpp"
 #include "cellpotts/model/cell_sorting.hpp"
-#include "cellpotts/io/trajectory.hpp"
+#include "cellpotts/model/crawling_output.hpp"
 #include "cellpotts/model/simulation.hpp"
 #include "cellpotts/run/driver.hpp"
 #include "cellpotts/run/trajectory.hpp"
@@ -88,11 +88,11 @@ TEST_CASE("trajectories of named label groups: the crawling cell's rows are a sp
                                                   {"nucleus", {l.nucleus}}, {"cytoplasm", {l.cytoplasm}},
                                                   {"lamellipodium", {l.lamellipodium}}, {"body", {l.cytoplasm, l.nucleus}},
                                                   {"cell", {l.cytoplasm, l.nucleus, l.lamellipodium}}});
-  CHECK(rec.header() == cp::io::trajectory_header());
+  CHECK(rec.header() == cp::model::trajectory_header());
   std::string expected;
   run::run_until(sim, 60, run::on(run::every{20}, [&](const auto& s, std::uint64_t t) {
     rec.record(t);
-    expected += cp::io::trajectory_row(s.record());
+    expected += cp::model::trajectory_row(s.record());
   }));
   CHECK(rec.take_rows() == expected);
 
@@ -108,4 +108,25 @@ TEST_CASE("trajectories of named label groups: the crawling cell's rows are a sp
   const auto csv = cells.csv();
   CHECK(csv.rfind("mcs,V_cell1,x_cell1,y_cell1,V_cell2", 0) == 0);
   CHECK(csv.find("\n0,25,") != std::string::npos);
+}
+
+TEST_CASE("trajectories with surfaces: face bonds to outside the group, members or scan alike", "[run][trajectory]") {
+  cp::lattice<2> lat(cp::geometry<2>({12, 12}, {cp::boundary::bounded, cp::boundary::periodic}));
+  const auto t = lat.add_type("cell");
+  const auto a = lat.add_compartment(lat.new_cell(), t), b = lat.add_compartment(lat.new_cell(), t);
+  for (int x = 4; x < 7; ++x)
+    for (int y = 4; y < 7; ++y) lat.set_label(lat.index({x, y}), a);  // a 3 × 3 square: 12 bonds
+  for (int y = 4; y < 7; ++y) lat.set_label(lat.index({7, y}), b);    // a 1 × 3 bar touching it
+  lat.set_label(lat.index({0, 0}), b);                                // and a site at the bounded edge x = 0
+  const cp::run::label_groups<cp::lattice<2>> groups = {{"a", {a}}, {"b", {b}}, {"ab", {a, b}}};
+  for (const bool members : {false, true}) {
+    if (members) lat.track_members();
+    cp::run::trajectory_recorder rec(lat, groups, true);
+    rec.record(3);
+    // a: 12 bonds (3 of them to b); b: the bar 8 (3 to a) + the edge site 3 (x = -1 is outside);
+    // a + b: 12 − 3 + 8 − 3 + 3 = 17.
+    CHECK(rec.csv() ==
+          "mcs,V_a,x_a,y_a,S_a,V_b,x_b,y_b,S_b,V_ab,x_ab,y_ab,S_ab\n"
+          "3,9,5.000000,5.000000,12,4,5.250000,3.750000,11,13,5.076923,4.615385,17\n");
+  }
 }

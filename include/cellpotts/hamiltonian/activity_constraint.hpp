@@ -106,6 +106,33 @@ class activity_constraint {
     return product == 0.0 ? 0.0 : std::pow(product, 1.0 / n);
   }
 
+  // ----- checkpoints (io/model_state.hpp): the activities and the order of the active list ---
+  template <class Writer>
+  void save_state(Writer& w) const {
+    std::vector<double> values;
+    for (site_index s : active_) values.push_back(act_[s]);
+    w.put_vector(active_);
+    w.put_vector(values);
+  }
+  template <class Reader, class Lattice>
+  void load_state(Reader& r, const Lattice& lat) {
+    const auto active = r.template get_vector<site_index>();
+    const auto values = r.template get_vector<double>();
+    if (active.size() != values.size()) throw std::invalid_argument("activity_constraint: sites and activities differ in number");
+    std::vector<std::uint8_t> listed(listed_.size(), 0);
+    for (std::size_t i = 0; i < active.size(); ++i) {
+      const site_index s = active[i];
+      if (s >= listed.size() || lat.canonical(s) != s || lat[s] == Lattice::outside || listed[s])
+        throw std::invalid_argument("activity_constraint: an active site is not a real site, or repeated");
+      if (!(values[i] >= 0.0) || !std::isfinite(values[i])) throw std::invalid_argument("activity_constraint: an activity is negative or not finite");
+      listed[s] = 1;
+    }
+    std::fill(act_.begin(), act_.end(), 0.0);
+    for (std::size_t i = 0; i < active.size(); ++i) act_[active[i]] = values[i];
+    listed_ = std::move(listed);
+    active_ = active;
+  }
+
  private:
   activity_mean mean_;
   scope scope_;

@@ -68,6 +68,7 @@ class hamiltonian {
   template <class Lattice>
   static constexpr bool has_constraints = (HardConstraint<Terms, Lattice> || ...);
 
+  static constexpr std::size_t term_count = sizeof...(Terms);
   template <std::size_t I>
   [[nodiscard]] auto& term() noexcept { return std::get<I>(terms_); }
   template <std::size_t I>

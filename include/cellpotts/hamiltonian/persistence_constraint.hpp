@@ -109,6 +109,38 @@ class persistence_constraint {
     }
   }
 
+  // ----- checkpoints (io/model_state.hpp): directions, histories and the generator ---------
+  template <class Writer>
+  void save_state(Writer& w) const {
+    w.put(static_cast<std::uint64_t>(cells_.size()));
+    for (const auto& [key, c] : cells_) {
+      w.put(static_cast<std::uint64_t>(key));
+      w.put(c.b);
+      w.put_vector(std::vector<vector>(c.history.begin(), c.history.end()));
+    }
+    w.put(g_.state());
+  }
+  template <class Reader, class Lattice>
+  void load_state(Reader& r, const Lattice&) {
+    std::map<std::size_t, cell_state> cells;
+    const auto n = r.template get<std::uint64_t>();
+    for (std::uint64_t i = 0; i < n; ++i) {
+      const auto key = r.template get<std::uint64_t>();
+      cell_state c;
+      c.b = r.template get<vector>();
+      const auto h = r.template get_vector<vector>();
+      c.history.assign(h.begin(), h.end());
+      for (double x : c.b)
+        if (!std::isfinite(x)) throw std::invalid_argument("persistence_constraint: a direction is not finite");
+      if (key == 0 || !cells.emplace(key, std::move(c)).second)
+        throw std::invalid_argument("persistence_constraint: a cell key is 0 or repeated");
+    }
+    const auto g = r.template get<rng::state_type>();
+    if (g == rng::state_type{}) throw std::invalid_argument("persistence_constraint: the generator state is all zero");
+    cells_ = std::move(cells);
+    g_.set_state(g);
+  }
+
  private:
   struct cell_state {
     vector b{};

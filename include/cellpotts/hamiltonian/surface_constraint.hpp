@@ -17,6 +17,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <stdexcept>
 #include <vector>
@@ -56,6 +57,30 @@ class surface_constraint {
   /// The surface the term holds for `key` (valid after recount()).
   [[nodiscard]] std::int64_t surface(std::size_t key) const noexcept { return key < keys_.size() ? keys_[key].surface : 0; }
   [[nodiscard]] scope mode() const noexcept { return mode_; }
+
+  // ----- checkpoints (io/model_state.hpp): λ and target per key; surfaces are recounted -----
+  template <class Writer>
+  void save_state(Writer& w) const {
+    std::vector<double> p;
+    for (const auto& k : keys_) p.push_back(k.lambda), p.push_back(k.target);
+    w.put(static_cast<std::uint8_t>(mode_));
+    w.put_vector(p);
+  }
+  template <class Reader, class Lattice>
+  void load_state(Reader& r, const Lattice& lat) {
+    if (r.template get<std::uint8_t>() != static_cast<std::uint8_t>(mode_))
+      throw std::invalid_argument("surface_constraint: saved with another scope");
+    const auto p = r.template get_vector<double>();
+    if (p.size() < 2 || p.size() % 2 != 0 || p[0] != 0.0 || p[1] != 0.0)
+      throw std::invalid_argument("surface_constraint: a malformed table of keys");
+    for (std::size_t i = 0; i < p.size(); i += 2)
+      if (!(p[i] >= 0.0) || !std::isfinite(p[i]) || !std::isfinite(p[i + 1]))
+        throw std::invalid_argument("surface_constraint: a lambda or target is negative or not finite");
+    keys_.assign(p.size() / 2, {});
+    for (std::size_t i = 0; i < keys_.size(); ++i) keys_[i].lambda = p[2 * i], keys_[i].target = p[2 * i + 1];
+    slot_labels_ = 0;  // stale
+    recount(lat);
+  }
 
   /// Counts every constrained surface from scratch (at the start, and after outside changes).
   template <class Lattice>

@@ -5,6 +5,7 @@
 // Targets may change during a run (lamellipodium creation moves volume between targets).
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <stdexcept>
 #include <vector>
@@ -56,6 +57,20 @@ class volume_constraint {
       e += params_[l].lambda * dv * dv;
     }
     return e;
+  }
+
+  // ----- checkpoints (io/model_state.hpp): what changes during a run ------------------
+  template <class Writer>
+  void save_state(Writer& w) const {
+    w.put_vector(params_);
+  }
+  template <class Reader, class Lattice>
+  void load_state(Reader& r, const Lattice&) {
+    auto p = r.template get_vector<parameters>();
+    for (const auto& x : p)
+      if (!(x.lambda >= 0.0) || !std::isfinite(x.lambda) || !std::isfinite(x.target))
+        throw std::invalid_argument("volume_constraint: a lambda or target is negative or not finite");
+    params_ = std::move(p);
   }
 
  private:

@@ -1,31 +1,191 @@
-// Checkpoints of `cellpotts run`: the complete state of a simulation (lattice, field,
-// targets, counters, random-generator state, boundary-set order) plus what the driver needs
-// to continue its outputs byte for byte. Binary, versioned, checksummed, written atomically.
+// Checkpoints of any model: a file of named sections of bytes (the lattice, the label table,
+// each field, each term's state, the generator, the counters, and whatever a model or driver
+// adds), tagged with the model's name, versioned, checksummed, written atomically.
+// io/model_state.hpp fills and reads the sections every CPM has; a model adds its own
+// (docs/design.md lists the users). Like Boost.Serialization's archives, a piece of
+// state is written through `put` / `put_vector` and read back in the same order; unlike them,
+// every read is bounds-checked and every error names the file and the section.
+//
+// File layout (format 03, little-endian, sizes as u64):
+//   "CPCKPT03" · model name (size, bytes) · section count (u64) ·
+//   per section: name (size, bytes), payload (size, bytes) · FNV-1a of all preceding bytes (u64)
 #pragma once
 
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <string_view>
+#include <type_traits>
+#include <vector>
 
-#include "cellpotts/model/simulation.hpp"
+#include "cellpotts/io/files.hpp"
 
 namespace cellpotts::io {
 
-struct checkpoint {
-  model::simulation::state state;
-  std::uint64_t trajectory_bytes = 0;  ///< size of the trajectory file when the state was taken
-  std::uint64_t trajectory_hash = 0;   ///< content_hash of those bytes
-  double wall_seconds = 0.0;           ///< run time spent before the state was taken
-  std::string config_toml;             ///< the resolved configuration of the run
+inline constexpr char checkpoint_magic[8] = {'C', 'P', 'C', 'K', 'P', 'T', '0', '3'};
+
+/// Appends plain data to a section.
+class byte_writer {
+ public:
+  template <class T>
+    requires std::is_trivially_copyable_v<T>
+  void put(const T& v) {
+    bytes_.append(reinterpret_cast<const char*>(&v), sizeof v);
+  }
+  template <class T>
+    requires std::is_trivially_copyable_v<T>
+  void put_vector(const std::vector<T>& v) {
+    put(static_cast<std::uint64_t>(v.size()));
+    if (!v.empty()) bytes_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+  }
+  void put_string(std::string_view s) {
+    put(static_cast<std::uint64_t>(s.size()));
+    bytes_ += s;
+  }
+  /// Raw bytes, no size before them.
+  void put_bytes(std::string_view s) { bytes_ += s; }
+  [[nodiscard]] const std::string& bytes() const noexcept { return bytes_; }
+
+ private:
+  std::string bytes_;
 };
 
-void write_checkpoint(const std::filesystem::path& path, const checkpoint& c);
-/// io_error naming the file when it is missing, truncated, corrupt, of another version, or
-/// when a field is out of its range (the state's consistency with a lattice is checked by
-/// model::simulation::restore).
-[[nodiscard]] checkpoint read_checkpoint(const std::filesystem::path& path);
-/// The same from the bytes of a checkpoint file; `path` names it in errors.
-[[nodiscard]] checkpoint parse_checkpoint(std::string_view bytes, const std::filesystem::path& path);
+/// Reads a section back; any read past its end is an io_error naming file and section,
+/// and a vector is never allocated longer than the bytes that remain.
+class byte_reader {
+ public:
+  byte_reader(std::string_view data, std::string where) : data_(data), where_(std::move(where)) {}
+  template <class T>
+    requires std::is_trivially_copyable_v<T>
+  T get() {
+    need(sizeof(T));
+    T v;
+    std::memcpy(&v, data_.data() + pos_, sizeof v);
+    pos_ += sizeof v;
+    return v;
+  }
+  template <class T>
+    requires std::is_trivially_copyable_v<T>
+  std::vector<T> get_vector() {
+    const auto n = get<std::uint64_t>();
+    if (n > (data_.size() - pos_) / sizeof(T)) fail("truncated (a vector longer than the section)");
+    std::vector<T> v(n);
+    if (n > 0) std::memcpy(v.data(), data_.data() + pos_, n * sizeof(T));  // an empty vector's data() may be null
+    pos_ += n * sizeof(T);
+    return v;
+  }
+  std::string get_string() {
+    const auto n = get<std::uint64_t>();
+    need(n);
+    std::string s(data_.substr(pos_, n));
+    pos_ += n;
+    return s;
+  }
+  /// io_error when bytes are left over (a section of another layout).
+  void finish() const {
+    if (pos_ != data_.size()) fail("has trailing data");
+  }
+  [[noreturn]] void fail(const std::string& what) const { throw io_error(where_ + ": " + what); }
+  [[nodiscard]] const std::string& where() const noexcept { return where_; }
+
+ private:
+  void need(std::size_t n) const {
+    if (n > data_.size() - pos_) fail("truncated");
+  }
+  std::string_view data_;
+  std::string where_;
+  std::size_t pos_ = 0;
+};
+
+/// The sections of one checkpoint.
+class checkpoint_archive {
+ public:
+  /// `model` names what wrote it (e.g. "cell-sorting-2d"): a reader checks it.
+  explicit checkpoint_archive(std::string model, std::filesystem::path source = {})
+      : model_(std::move(model)), source_(std::move(source)) {}
+
+  /// A new section (io_error if the name is taken).
+  byte_writer& add(const std::string& name) {
+    if (sections_.count(name)) throw io_error("checkpoint: section '" + name + "' written twice");
+    order_.push_back(name);
+    return sections_[name];
+  }
+  [[nodiscard]] bool has(const std::string& name) const { return sections_.count(name) != 0; }
+  /// A reader of section `name`; io_error naming the file when it is missing.
+  [[nodiscard]] byte_reader read(const std::string& name) const {
+    const auto it = sections_.find(name);
+    if (it == sections_.end()) throw io_error(where() + ": checkpoint has no section '" + name + "'");
+    return byte_reader(it->second.bytes(), where() + ": checkpoint section '" + name + "'");
+  }
+  /// The bytes of section `name` (io_error when missing), e.g. for tools that copy sections.
+  [[nodiscard]] const std::string& raw(const std::string& name) const {
+    const auto it = sections_.find(name);
+    if (it == sections_.end()) throw io_error(where() + ": checkpoint has no section '" + name + "'");
+    return it->second.bytes();
+  }
+  [[nodiscard]] const std::string& model() const noexcept { return model_; }
+  [[nodiscard]] const std::filesystem::path& source() const noexcept { return source_; }
+  [[nodiscard]] std::string where() const { return source_.empty() ? std::string("checkpoint") : source_.string(); }
+  [[nodiscard]] const std::vector<std::string>& section_names() const noexcept { return order_; }
+
+  /// The file's bytes (sections in the order they were added).
+  [[nodiscard]] std::string encode() const {
+    byte_writer w;
+    std::string out(checkpoint_magic, sizeof checkpoint_magic);
+    w.put_string(model_);
+    w.put(static_cast<std::uint64_t>(order_.size()));
+    for (const auto& name : order_) {
+      w.put_string(name);
+      w.put_string(sections_.at(name).bytes());
+    }
+    out += w.bytes();
+    const std::uint64_t h = content_hash(out);
+    out.append(reinterpret_cast<const char*>(&h), sizeof h);
+    return out;
+  }
+
+  /// Parses a file's bytes; `path` names it in errors. io_error when it is not a checkpoint,
+  /// of another format version, corrupt (checksum), malformed, or written by another model
+  /// than `expected_model` (empty: any).
+  [[nodiscard]] static checkpoint_archive decode(std::string_view data, const std::filesystem::path& path,
+                                                 std::string_view expected_model = {}) {
+    const std::string file = path.string();
+    if (data.size() >= 8 && std::memcmp(data.data(), "CPCKPT", 6) == 0 && std::memcmp(data.data(), checkpoint_magic, 8) != 0)
+      throw io_error(file + ": a checkpoint of format " + std::string(data.substr(6, 2)) +
+                     " (an older cellpotts); this version reads format 03: remove it and start the run again");
+    if (data.size() < sizeof checkpoint_magic + 8 || std::memcmp(data.data(), checkpoint_magic, sizeof checkpoint_magic) != 0)
+      throw io_error(file + ": not a cellpotts checkpoint");
+    std::uint64_t stored;
+    std::memcpy(&stored, data.data() + data.size() - 8, 8);
+    if (stored != content_hash(data.substr(0, data.size() - 8)))
+      throw io_error(file + ": checkpoint checksum mismatch (corrupt file)");
+    byte_reader r(data.substr(sizeof checkpoint_magic, data.size() - 8 - sizeof checkpoint_magic), file);
+    checkpoint_archive a(r.get_string(), path);
+    if (!expected_model.empty() && a.model_ != expected_model)
+      throw io_error(file + ": a checkpoint of model '" + a.model_ + "', not of '" + std::string(expected_model) + "'");
+    const auto n = r.get<std::uint64_t>();
+    for (std::uint64_t i = 0; i < n; ++i) {
+      const std::string name = r.get_string();
+      if (a.has(name)) r.fail("section '" + name + "' appears twice");
+      a.order_.push_back(name);
+      a.sections_[name].put_bytes(r.get_string());
+    }
+    r.finish();
+    return a;
+  }
+
+ private:
+  std::string model_;
+  std::filesystem::path source_;
+  std::vector<std::string> order_;
+  std::map<std::string, byte_writer> sections_;
+};
+
+/// Writes the archive atomically (temporary file, fsync, rename).
+void write_checkpoint(const std::filesystem::path& path, const checkpoint_archive& a);
+/// Reads and checks a checkpoint file (see checkpoint_archive::decode).
+[[nodiscard]] checkpoint_archive read_checkpoint(const std::filesystem::path& path, std::string_view expected_model = {});
 
 }  // namespace cellpotts::io

@@ -15,6 +15,13 @@ class io_error : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Bad input from a user: a configuration key or value, a malformed line of a tracks file.
+/// The message names the source (file, line, column or key).
+class config_error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// Writes `content` to `path` through a temporary file in the same folder (`NAME.tmpPID`),
 /// fsync of the file, a rename and an fsync of the folder: after a crash the file is
 /// either the old one or the new one, never a prefix. io_error on any failure (the

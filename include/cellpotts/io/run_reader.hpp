@@ -7,7 +7,7 @@
 #include <string>
 
 #include "cellpotts/analysis/polarization.hpp"
-#include "cellpotts/io/config.hpp"
+#include "cellpotts/io/files.hpp"
 
 namespace cellpotts::io {
 

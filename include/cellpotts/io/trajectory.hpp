@@ -1,6 +1,7 @@
-// trajectory.csv of a run: `mcs`, then V_, x_, y_, z_ for nucleus, cytoplasm,
-// lamellipodium, body (cytoplasm + nucleus) and cell (all three); unwrapped centres of mass
-// in lattice units; `nan` for an empty compartment.
+// A time series written as a run goes (a trajectory, a table of contacts): appended to, with
+// its length and a running content hash, so that a checkpoint can name the exact prefix it
+// belongs to and a resumed run cuts the file back there. Rows of named label groups:
+// run/trajectory.hpp.
 #pragma once
 
 #include <cstdint>
@@ -10,18 +11,9 @@
 
 #include "cellpotts/io/files.hpp"
 
-#include "cellpotts/model/simulation.hpp"
-
 namespace cellpotts::io {
 
-inline constexpr const char* trajectory_compartments[] = {"nucleus", "cytoplasm", "lamellipodium", "body", "cell"};
-
-[[nodiscard]] std::string trajectory_header();
-[[nodiscard]] std::string trajectory_row(const model::cell_record& r);
-
-/// The growing trajectory of a run (`trajectory.csv.part`): appended to, with its length and
-/// a running content hash, so that a checkpoint names exactly the prefix it belongs to and a
-/// resume can verify it. Any write failure is an io_error naming the file.
+/// A growing file (e.g. `trajectory.csv.part`); any write failure is an io_error naming it.
 class trajectory_file {
  public:
   explicit trajectory_file(std::filesystem::path path) : path_(std::move(path)) {}

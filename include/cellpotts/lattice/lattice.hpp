@@ -145,6 +145,10 @@ class lattice {
   [[nodiscard]] std::uint64_t label_version() const noexcept { return label_version_; }
   /// Labels waiting to be reused.
   [[nodiscard]] std::size_t free_label_count() const noexcept { return free_labels_.size(); }
+  /// Labels waiting to be reused, in reuse order (the last is taken first).
+  [[nodiscard]] const std::vector<Label>& free_labels() const noexcept { return free_labels_; }
+  /// The highest cell number handed out by new_cell().
+  [[nodiscard]] std::uint32_t last_cell() const noexcept { return last_cell_; }
   [[nodiscard]] std::size_t label_count() const noexcept { return info_.size(); }
   [[nodiscard]] const label_info& info(Label l) const noexcept { return info_[l]; }
   /// Contiguous per-label records, for hot loops.
@@ -259,6 +263,93 @@ class lattice {
       }
     }
     move_site(target, labels_[target], labels_[source], img, ct);
+  }
+
+  // ----- a saved state (checkpoints) -----------------------------------------------------
+  /// Replaces the label table and every real site by a saved state: `info` per label, the
+  /// labels waiting for reuse, the last cell number, and per real site (geometry order) its
+  /// label and image. Volumes, centres, members and the boundary set are rebuilt from them;
+  /// restore_member_order() and restore_boundary_order() then give back the saved orders.
+  /// Types are configuration: they must be registered already. Everything is checked
+  /// before anything changes; std::invalid_argument names what does not fit.
+  void restore(std::vector<label_info> info, std::vector<Label> free, std::uint32_t last_cell,
+               std::span<const Label> labels, std::span<const image_type> images) {
+    auto invalid = [](const std::string& what) { throw std::invalid_argument(what); };
+    if (info.size() < 2 || info.size() - 1 > std::numeric_limits<Label>::max())
+      invalid("a label table of " + std::to_string(info.size()) + " labels");
+    if (info[medium].cell != environment || info[medium].type != medium_type || info[medium].frozen ||
+        info[outside].cell != environment || info[outside].type != outside_type || !info[outside].frozen)
+      invalid("the reserved labels medium and outside are changed");
+    for (std::size_t l = 2; l < info.size(); ++l) {
+      const auto& i = info[l];
+      if (index_of(i.type) >= types_.size() || i.type == outside_type) invalid("label " + std::to_string(l) + " has an unknown type");
+      if (i.frozen != types_[index_of(i.type)].frozen) invalid("label " + std::to_string(l) + " is frozen unlike its type");
+      if (index_of(i.cell) > last_cell) invalid("label " + std::to_string(l) + " has a cell number above the last one");
+    }
+    std::vector<std::uint8_t> is_free(info.size(), 0);
+    for (const Label l : free) {
+      if (l <= outside || l >= info.size() || is_free[l] || info[l].cell != environment || info[l].type != medium_type)
+        invalid("the list of labels waiting for reuse");
+      is_free[l] = 1;
+    }
+    if (labels.size() != site_count() || images.size() != site_count())
+      invalid("it holds " + std::to_string(labels.size()) + " labels and " + std::to_string(images.size()) +
+              " images, the lattice " + std::to_string(site_count()) + " sites");
+    for (std::size_t k = 0; k < labels.size(); ++k) {
+      if (labels[k] == outside || labels[k] >= info.size() || is_free[labels[k]]) invalid("site " + std::to_string(k) + " has a label outside the table");
+      for (std::size_t a = 0; a < Dim; ++a)
+        if (!geo_.periodic(a) && images[k][a] != 0) invalid("site " + std::to_string(k) + " has an image offset on a bounded axis");
+    }
+    info_ = std::move(info);
+    free_labels_ = std::move(free);
+    last_cell_ = last_cell;
+    ++label_version_;
+    stats_.assign(info_.size(), {});
+    std::size_t k = 0;
+    for_each_site([&](site_index s) {
+      const coord<Dim> c = geo_.coordinate(s);
+      write(s, labels[k], c);
+      image_[s] = images[k];
+      auto& st = stats_[labels[k]];
+      ++st.volume;
+      const auto u = unwrapped_at(c, images[k]);
+      for (std::size_t a = 0; a < Dim; ++a) st.sum[a] += u[a];
+      ++k;
+    });
+    if (tracking_members_) track_members();
+    if (tracking_) {
+      boundary_ = boundary_set(geo_.storage_size());
+      for_each_site([&](site_index s) { assign_directions(s); });
+    }
+  }
+  /// The per-label lists of members (label 0 first), concatenated: what restore_member_order takes.
+  [[nodiscard]] std::vector<site_index> member_order() const {
+    std::vector<site_index> out;
+    out.reserve(site_count());
+    for (const auto& m : members_) out.insert(out.end(), m.begin(), m.end());
+    return out;
+  }
+  /// Gives every label's member list a saved order; `order` must hold exactly the current
+  /// members, label by label (std::invalid_argument otherwise).
+  void restore_member_order(std::span<const site_index> order) {
+    if (!tracking_members_ || order.size() != site_count()) throw std::invalid_argument("restore_member_order: not the current members");
+    std::vector<std::uint8_t> seen(geo_.storage_size(), 0);
+    std::size_t at = 0;
+    for (std::size_t l = 0; l < members_.size(); ++l) {
+      const std::size_t n = members_[l].size();
+      for (std::size_t i = at; i < at + n; ++i) {
+        const site_index s = order[i];
+        if (s >= geo_.storage_size() || seen[s] || labels_[s] != l || canonical_[s] != s)
+          throw std::invalid_argument("restore_member_order: not the current members of label " + std::to_string(l));
+        seen[s] = 1;
+      }
+      at += n;
+    }
+    at = 0;
+    for (auto& m : members_) {
+      for (std::size_t i = 0; i < m.size(); ++i) m[i] = order[at + i], member_pos_[m[i]] = static_cast<std::uint32_t>(i);
+      at += m.size();
+    }
   }
 
   // ----- the sites of each label ---------------------------------------------------------

@@ -105,6 +105,26 @@ class metropolis {
     ++c.accepted;
   }
 
+  /// Checkpoints (io/model_state.hpp): the temperature and the sampler's state. Load it
+  /// before the lattice: the lattice's boundary set is then kept or not as when saved.
+  template <class Writer>
+  void save_state(Writer& w) const {
+    w.put(temperature_);
+    w.put(static_cast<std::int32_t>(copy_order_));
+    if constexpr (stateful_sampler<Writer>) sampler_.save_state(w);
+  }
+  template <class Reader>
+  void load_state(Reader& r) {
+    const auto t = r.template get<double>();
+    if (r.template get<std::int32_t>() != copy_order_) throw std::invalid_argument("metropolis: saved with another copy order");
+    set_temperature(t);
+    if constexpr (requires { sampler_.load_state(r); }) sampler_.load_state(r);
+    if constexpr (adaptive) {
+      if (sampler_.uses_boundary() && !(lat_.tracks_boundary() && lat_.boundary_order() == copy_order_)) lat_.track_boundary(copy_order_);
+      else if (!sampler_.uses_boundary() && lat_.tracks_boundary()) lat_.stop_tracking_boundary();
+    }
+  }
+
   [[nodiscard]] Lattice& lattice() noexcept { return lat_; }
   [[nodiscard]] Hamiltonian& energy() noexcept { return h_; }
   [[nodiscard]] const Sampler& sampler() const noexcept { return sampler_; }
@@ -114,6 +134,8 @@ class metropolis {
     s.choose(l, o);
     s.review(l, o);
   };
+  template <class Writer>
+  static constexpr bool stateful_sampler = requires(const Sampler& s, Writer& w) { s.save_state(w); };
   Lattice& lat_;
   Hamiltonian& h_;
   Sampler sampler_;

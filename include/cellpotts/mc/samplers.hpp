@@ -146,6 +146,21 @@ class auto_sampler {
   [[nodiscard]] bool uses_boundary() const noexcept { return !uniform_; }
   [[nodiscard]] bool chose_uniform() const noexcept { return uniform_; }
 
+  /// Checkpoints: the choice and the MCS since the last review.
+  template <class Writer>
+  void save_state(Writer& w) const {
+    w.put(static_cast<std::uint8_t>(uniform_));
+    w.put(since_review_);
+  }
+  template <class Reader>
+  void load_state(Reader& r) {
+    const auto u = r.template get<std::uint8_t>();
+    const auto since = r.template get<std::uint64_t>();
+    if (u > 1 || since >= review_every) throw std::invalid_argument("auto_sampler: a choice or review count out of range");
+    uniform_ = u == 1;
+    since_review_ = since;
+  }
+
   template <class Lattice, class Generator, class VisitSite, class VisitPair>
   void sweep(const Lattice& lat, Generator& g, VisitSite&& visit_site, VisitPair&& visit_pair) {
     if (uniform_) uniform_sampler{}.sweep(lat, g, visit_site, visit_pair);

@@ -20,6 +20,7 @@
 
 #include "cellpotts/core/random.hpp"
 #include "cellpotts/hamiltonian/field_bias.hpp"
+#include "cellpotts/io/model_state.hpp"
 #include "cellpotts/mc/metropolis.hpp"
 #include "cellpotts/model/crawling_cell.hpp"
 #include "cellpotts/model/crawling_rules.hpp"
@@ -152,76 +153,89 @@ class simulation {
   [[nodiscard]] const diffusion_solver<3>& pde() const noexcept { return factin_.solver(); }
   [[nodiscard]] const rng& generator() const noexcept { return rng_; }
 
-  // ----- state for checkpoints (io/checkpoint) ----------------------------------------
-  struct state {
-    std::uint64_t mcs = 0, first_detachment = 0;
-    bool creation_finished = false, detached_now = false;
-    sweep_counts counts{};
-    rng::state_type generator{};
-    std::array<double, 3> targets{};  ///< cytoplasm, nucleus, lamellipodium
-    std::vector<lattice3::label_type> labels;      ///< real sites in geometry order
-    std::vector<lattice3::image_type> images;      ///< real sites in geometry order
-    std::vector<double> field;                     ///< real sites in geometry order
-    std::vector<site_index> boundary_order;
-  };
+  // ----- checkpoints (io/model_state.hpp) ------------------------------------------------
+  /// The name its checkpoints carry.
+  static constexpr const char* checkpoint_model = "crawling-cell";
 
-  [[nodiscard]] state save() const {
-    state s{mcs_, first_detachment(), creation_finished(), detached_now(), counts_, rng_.state(), {}, {}, {}, {}, {}};
-    const auto& l = cell_.labels;
-    s.targets = {volume().target(l.cytoplasm), volume().target(l.nucleus), volume().target(l.lamellipodium)};
-    const auto& lat = cell_.lat;
-    s.labels.reserve(lat.site_count());
-    lat.for_each_site([&](site_index i) {
-      s.labels.push_back(lat[i]);
-      s.images.push_back(lat.image(i));
-      s.field.push_back(field_[i]);
-    });
-    s.boundary_order = lat.boundary_sites().items();
-    return s;
+  /// Adds the whole dynamic state to `a`: the generic sections (lattice, label table, member
+  /// and boundary orders, the terms' state, the F-actin field, the generator, the counters)
+  /// and "crawling" (the rules' state).
+  void save(io::checkpoint_archive& a) const {
+    io::save_sweep(a, sweep_);
+    io::save_lattice(a, cell_.lat);
+    io::save_terms(a, h_, cell_.lat);
+    io::save_field(a, "field.factin", cell_.lat, field_);
+    io::save_generator(a, "rng", rng_);
+    io::save_counters(a, mcs_, counts_);
+    auto& w = a.add("crawling");
+    w.put(first_detachment());
+    w.put(static_cast<std::uint8_t>(creation_finished()));
+    w.put(static_cast<std::uint8_t>(detached_now()));
   }
 
-  /// Restores a saved state onto this freshly built simulation. Every field is checked
-  /// against the model first (sizes, labels, frozen planes, images on bounded axes, targets,
-  /// the boundary-set order); a state that
-  /// does not fit is std::invalid_argument naming what is wrong.
-  void restore(const state& s) {
-    auto& lat = cell_.lat;
-    const auto& geo = lat.geo();
-    auto invalid = [](const std::string& what) { throw std::invalid_argument("checkpoint does not fit this model: " + what); };
-    if (s.labels.size() != lat.site_count() || s.images.size() != lat.site_count() || s.field.size() != lat.site_count())
-      invalid("it holds " + std::to_string(s.labels.size()) + " sites, the lattice " + std::to_string(lat.site_count()));
-    double total = 0, saved_total = 0;
-    for (auto l : {cell_.labels.cytoplasm, cell_.labels.nucleus, cell_.labels.lamellipodium}) total += volume().target(l);
-    for (double t : s.targets) saved_total += t;
-    if (!(std::fabs(saved_total - total) <= 1e-9 * total)) invalid("its target volumes do not add up to the model's total");
-    std::size_t k = 0;
-    lat.for_each_site([&](site_index i) {
-      const auto l = s.labels[k];
-      if (l >= lat.label_count() || l == lattice3::outside) invalid("a label outside the label table");
-      if ((lat.frozen(lat[i]) || lat.frozen(l)) && l != lat[i]) invalid("a frozen site (substrate or lid) differs");
-      for (std::size_t a = 0; a < 3; ++a)
-        if (!geo.periodic(a) && s.images[k][a] != 0) invalid("an image offset on a bounded axis");
-      ++k;
-    });
-    k = 0;
-    lat.for_each_site([&](site_index i) {
-      lat.assign(i, s.labels[k], s.images[k]);
-      field_[i] = s.field[k];
-      ++k;
-    });
-    lat.restore_boundary_order(s.boundary_order);
+  /// Restores a saved state onto this freshly built simulation (same configuration). Every
+  /// section is checked against the model (sizes, labels, frozen planes, images on bounded
+  /// axes, targets adding up to the model's total, orders, counters); what does not fit is
+  /// an io_error naming the file and section. After an error the simulation is unusable.
+  void restore(const io::checkpoint_archive& a) {
+    if (a.model() != checkpoint_model) throw io::io_error(a.where() + ": a checkpoint of model '" + a.model() + "', not of the crawling cell");
     const auto& l = cell_.labels;
-    mutable_volume().set_target(l.cytoplasm, s.targets[0]);
-    mutable_volume().set_target(l.nucleus, s.targets[1]);
-    mutable_volume().set_target(l.lamellipodium, s.targets[2]);
-    mcs_ = s.mcs;
-    detachment_.restore(s.detached_now, s.first_detachment);
-    creation_.set_finished(s.creation_finished);
-    counts_ = s.counts;
-    rng_.set_state(s.generator);
+    auto& lat = cell_.lat;
+    double total = 0;
+    for (auto x : {l.cytoplasm, l.nucleus, l.lamellipodium}) total += volume().target(x);
+    // This model adds no labels and never moves a frozen site (substrate, lid): a checkpoint
+    // that does is not of this configuration.
+    const auto table_before = label_table();
+    const auto frozen_before = frozen_sites();
+    io::load_sweep(a, sweep_);
+    io::load_lattice(a, lat);
+    if (label_table() != table_before) throw io::io_error(a.where() + ": checkpoint does not fit this model: its label table differs");
+    if (frozen_sites() != frozen_before) throw io::io_error(a.where() + ": checkpoint does not fit this model: a frozen site (substrate or lid) differs");
+    io::load_terms(a, h_, lat);
+    double saved = 0;
+    for (auto x : {l.cytoplasm, l.nucleus, l.lamellipodium}) {
+      const double t = volume().target(x);
+      if (!(t >= 0)) throw io::io_error(a.where() + ": checkpoint is inconsistent: a target volume is negative");
+      saved += t;
+    }
+    if (!(std::fabs(saved - total) <= 1e-9 * total))
+      throw io::io_error(a.where() + ": checkpoint does not fit this model: its target volumes do not add up to the model's total");
+    io::load_field(a, "field.factin", lat, field_);
+    lat.for_each_site([&](site_index i) {
+      if (field_[i] < 0) throw io::io_error(a.where() + ": checkpoint section 'field.factin': an F-actin value is negative");
+    });
+    const auto [mcs, counts] = io::load_counters<sweep_counts>(a);
+    if (!(counts.accepted <= counts.evaluated && counts.evaluated <= counts.attempts))
+      throw io::io_error(a.where() + ": checkpoint section 'counters': out of order (accepted <= evaluated <= attempts)");
+    auto r = a.read("crawling");
+    const auto first = r.get<std::uint64_t>();
+    const auto finished = r.get<std::uint8_t>(), detached = r.get<std::uint8_t>();
+    r.finish();
+    if (first > mcs || finished > 1 || detached > 1) r.fail("inconsistent (a detachment after the current MCS, or a flag neither 0 nor 1)");
+    io::load_generator(a, "rng", rng_);
+    mcs_ = mcs;
+    counts_ = counts;
+    detachment_.restore(detached != 0, first);
+    creation_.set_finished(finished != 0);
   }
 
  private:
+  std::vector<std::array<std::uint32_t, 3>> label_table() const {
+    std::vector<std::array<std::uint32_t, 3>> t;
+    for (std::size_t x = 0; x < cell_.lat.label_count(); ++x) {
+      const auto& i = cell_.lat.info(static_cast<lattice3::label_type>(x));
+      t.push_back({index_of(i.cell), static_cast<std::uint32_t>(index_of(i.type)), i.frozen});
+    }
+    return t;
+  }
+  std::vector<std::pair<site_index, lattice3::label_type>> frozen_sites() const {
+    std::vector<std::pair<site_index, lattice3::label_type>> f;
+    cell_.lat.for_each_site([&](site_index i) {
+      if (cell_.lat.frozen(cell_.lat[i])) f.emplace_back(i, cell_.lat[i]);
+    });
+    return f;
+  }
+
   static simulation_params with_variant_setup(simulation_params p) {
     p.cell.variant = p.variant.setup;
     return p;

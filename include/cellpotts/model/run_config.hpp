@@ -3,7 +3,7 @@
 // Read from TOML; overridden by `--set key=value` (value in TOML syntax); written back
 // resolved (every key, with provenance) into the run's config.toml. An unknown key, a
 // wrong type or an out-of-range value is a config_error naming the source, the key, the
-// value and what is allowed.
+// value and what is allowed (io::config_error).
 #pragma once
 
 #include <cstdint>
@@ -12,19 +12,15 @@
 #include <string_view>
 #include <vector>
 
+#include "cellpotts/io/files.hpp"
 #include "cellpotts/model/simulation.hpp"
 
-namespace cellpotts::io {
-
-class config_error : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+namespace cellpotts::model {
 
 enum class detachment_policy : std::uint8_t { stop, go_on };
 
 struct run_config {
-  model::simulation_params model{};
+  simulation_params model{};
   std::uint64_t seed = 1;
   std::uint64_t mcs = 100000;
   std::uint64_t record_every = 50;      ///< trajectory row every k MCS (and at MCS 0)
@@ -64,4 +60,4 @@ void validate(const run_config& c);
 /// Every known key with its type, default and allowed range, one per line.
 [[nodiscard]] std::string describe_keys();
 
-}  // namespace cellpotts::io
+}  // namespace cellpotts::model

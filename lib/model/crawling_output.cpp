@@ -1,13 +1,9 @@
-#include "cellpotts/io/snapshot.hpp"
-
-#include <png.h>
+#include "cellpotts/model/crawling_output.hpp"
 
 #include <array>
 #include <cmath>
-#include <cstring>
-#include <cstdio>
-#include <sstream>
 #include <string>
+#include <vector>
 
 #include <xtensor/xbuilder.hpp>
 #include <xtensor/xmath.hpp>
@@ -17,16 +13,18 @@
 
 #include "cellpotts/external/xtensor.hpp"
 #include "cellpotts/io/files.hpp"
+#include "cellpotts/io/png.hpp"
 #include "cellpotts/io/vti.hpp"
+#include "cellpotts/run/trajectory.hpp"
 #include "cellpotts/version.hpp"
 
-namespace cellpotts::io {
+namespace cellpotts::model {
 
 namespace {
 
 using rgb = std::array<std::uint8_t, 3>;
 
-rgb colour_of(const model::simulation& sim, model::lattice3::label_type l) {
+rgb colour_of(const simulation& sim, lattice3::label_type l) {
   const auto& lab = sim.cell().labels;
   if (l == lab.lamellipodium) return {60, 170, 60};    // green, as in the paper
   if (l == lab.cytoplasm) return {70, 110, 200};       // blue
@@ -36,60 +34,29 @@ rgb colour_of(const model::simulation& sim, model::lattice3::label_type l) {
   return {255, 255, 255};
 }
 
-std::string provenance(const model::simulation& sim) {
+std::string provenance(const simulation& sim) {
   return std::string("cellpotts ") + version_string + ", variant " + sim.params().variant.name() + ", MCS " +
          std::to_string(sim.mcs());
 }
 
 }  // namespace
 
-void write_vti(const std::filesystem::path& path, const model::simulation& sim) {
+std::string trajectory_header() {
+  return run::trajectory_header<3>({std::begin(trajectory_compartments), std::end(trajectory_compartments)});
+}
+
+std::string trajectory_row(const cell_record& r) {
+  std::vector<run::group_sample<3>> groups;
+  for (const auto* c : {&r.nucleus, &r.cytoplasm, &r.lamellipodium, &r.body, &r.cell}) groups.push_back({c->volume, c->com});
+  return run::trajectory_row<3>(r.mcs, groups);
+}
+
+void write_vti(const std::filesystem::path& path, const simulation& sim) {
   const auto& field = sim.factin();
-  write_file_atomically(path, vti_of(sim.lattice(), {{"factin", [&](site_index s) { return field[s]; }}}, sim.mcs(), provenance(sim)));
+  io::write_file_atomically(path, io::vti_of(sim.lattice(), {{"factin", [&](site_index s) { return field[s]; }}}, sim.mcs(), provenance(sim)));
 }
 
-void write_png(const std::filesystem::path& path, int width, int height, const std::vector<std::uint8_t>& rgb_data,
-               const std::string& comment) {
-  // Encoded in memory, then written like every other file (atomically, with fsync).
-  std::string encoded;
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
-  png_infop info = png ? png_create_info_struct(png) : nullptr;
-  if (!png || !info || setjmp(png_jmpbuf(png))) {
-    png_destroy_write_struct(&png, &info);
-    throw io_error(path.string() + ": PNG encoding failed");
-  }
-  png_set_write_fn(
-      png, &encoded,
-      [](png_structp p, png_bytep data, png_size_t n) {
-        static_cast<std::string*>(png_get_io_ptr(p))->append(reinterpret_cast<const char*>(data), n);
-      },
-      [](png_structp) {});
-  png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8, PNG_COLOR_TYPE_RGB,
-               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  png_text text{};
-  std::string key = "Comment";
-  if (!comment.empty()) {
-    text.compression = PNG_TEXT_COMPRESSION_NONE;
-    text.key = key.data();
-    text.text = const_cast<char*>(comment.c_str());
-    png_set_text(png, info, &text, 1);
-  }
-  png_write_info(png, info);
-  for (int y = 0; y < height; ++y)
-    png_write_row(png, const_cast<png_bytep>(rgb_data.data() + static_cast<std::size_t>(y) * width * 3));
-  png_write_end(png, nullptr);
-  png_destroy_write_struct(&png, &info);
-  write_file_atomically(path, encoded);
-}
-
-bool is_complete_png(std::string_view bytes) {
-  static constexpr unsigned char signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  static constexpr unsigned char iend[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xae, 0x42, 0x60, 0x82};
-  return bytes.size() >= 20 && std::memcmp(bytes.data(), signature, 8) == 0 &&
-         std::memcmp(bytes.data() + bytes.size() - 12, iend, 12) == 0;
-}
-
-void write_snapshot_png(const std::filesystem::path& path, const model::simulation& sim, int scale) {
+void write_snapshot_png(const std::filesystem::path& path, const simulation& sim, int scale) {
   const auto& lat = sim.lattice();
   const auto& ext = lat.geo().extent();
   const int lx = ext[0], ly = ext[1], lz = ext[2], gap = 4;
@@ -126,7 +93,31 @@ void write_snapshot_png(const std::filesystem::path& path, const model::simulati
   const int wy = wrap(ly / 2 + sy, ly);
   for (int z = 0; z < lz; ++z)
     for (int x = 0; x < lx; ++x) put(x, ly + gap + (lz - 1 - z), colour_of(sim, lat.at({wrap(x + sx, lx), wy, z})));
-  write_png(path, width, height, img, provenance(sim));
+  io::write_png(path, width, height, img, provenance(sim));
 }
 
-}  // namespace cellpotts::io
+
+void write_run_checkpoint(const std::filesystem::path& path, const simulation& sim, const run_position& at) {
+  io::checkpoint_archive a(simulation::checkpoint_model);
+  sim.save(a);
+  auto& w = a.add("run");
+  w.put(at.trajectory_bytes);
+  w.put(at.trajectory_hash);
+  w.put(at.wall_seconds);
+  w.put_string(at.config_toml);
+  io::write_checkpoint(path, a);
+}
+
+run_checkpoint read_run_checkpoint(const std::filesystem::path& path) {
+  run_checkpoint c{io::read_checkpoint(path, simulation::checkpoint_model), {}};
+  auto r = c.state.read("run");
+  c.position.trajectory_bytes = r.get<std::uint64_t>();
+  c.position.trajectory_hash = r.get<std::uint64_t>();
+  c.position.wall_seconds = r.get<double>();
+  c.position.config_toml = r.get_string();
+  r.finish();
+  if (!std::isfinite(c.position.wall_seconds) || c.position.wall_seconds < 0) r.fail("wall time is negative or not finite");
+  return c;
+}
+
+}  // namespace cellpotts::model

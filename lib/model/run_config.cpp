@@ -1,4 +1,4 @@
-#include "cellpotts/io/config.hpp"
+#include "cellpotts/model/run_config.hpp"
 
 #include <toml++/toml.h>
 
@@ -16,7 +16,9 @@
 
 #include "cellpotts/version.hpp"
 
-namespace cellpotts::io {
+namespace cellpotts::model {
+
+using namespace cellpotts::io;
 
 namespace {
 
@@ -482,4 +484,4 @@ std::string describe_keys() {
   return os.str();
 }
 
-}  // namespace cellpotts::io
+}  // namespace cellpotts::model

@@ -1,0 +1,230 @@
+// The checkpoint sections every CPM has, for any lattice<Dim, Label>, any hamiltonian<...>
+// and any fields — header-only, so a model of one's own checkpoints with a few calls:
+//
+//   io::checkpoint_archive a("my-model");
+//   io::save_sweep(a, mc);                    // "sweep": temperature, the sampler's state
+//   io::save_lattice(a, lat);                 // "lattice", "labels", "members", "boundary"
+//   io::save_terms(a, h);                     // "term.<i>" for every term with state
+//   io::save_field(a, "field.chemokine", lat, c);
+//   io::save_generator(a, "rng", g);
+//   io::save_counters(a, mcs, counts);        // "counters"
+//   io::write_checkpoint(path, a);
+//   ...  and the same with load_* after building the model afresh from its configuration,
+//   load_sweep first (it decides whether the lattice keeps a boundary set), then
+//   load_lattice, then load_terms (terms that recount count the restored sites).
+//
+// What is saved is what changes during a run; what is configuration (types, J tables, the
+// lattice's extent, the copy order) is rebuilt by the model and only checked against. A term
+// has state when it has save_state(Writer&) and load_state(Reader&, const Lattice&)
+// (volume, surface, persistence, activity constraints); terms without (contact energy,
+// chemotaxis, connectivity, field bias) hold nothing a run changes. Every load checks what it
+// reads against the model before changing anything it cannot undo, and names file and
+// section in its io_error.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "cellpotts/core/random.hpp"
+#include "cellpotts/io/checkpoint.hpp"
+#include "cellpotts/lattice/lattice.hpp"
+
+namespace cellpotts::io {
+
+template <class Term, class Lattice>
+concept StatefulTerm = requires(const Term& ct, Term& t, byte_writer& w, byte_reader& r, const Lattice& lat) {
+  ct.save_state(w);
+  t.load_state(r, lat);
+};
+
+namespace detail {
+/// Runs `f`, turning a model's std::invalid_argument into an io_error naming the section.
+template <class F>
+void checked(const byte_reader& r, F&& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    r.fail(std::string("does not fit this model: ") + e.what());
+  } catch (const std::length_error& e) {
+    r.fail(std::string("does not fit this model: ") + e.what());
+  }
+}
+}  // namespace detail
+
+// ----- the lattice: sites, label table, member and boundary orders -----------------------------
+template <std::size_t Dim, class Label>
+void save_lattice(checkpoint_archive& a, const lattice<Dim, Label>& lat) {
+  auto& w = a.add("lattice");
+  w.put(static_cast<std::uint32_t>(Dim));
+  w.put(static_cast<std::uint32_t>(sizeof(Label)));
+  for (std::size_t d = 0; d < Dim; ++d) w.put(static_cast<std::int32_t>(lat.geo().extent(d)));
+  std::vector<Label> labels;
+  std::vector<typename lattice<Dim, Label>::image_type> images;
+  labels.reserve(lat.site_count());
+  images.reserve(lat.site_count());
+  lat.for_each_site([&](site_index s) {
+    labels.push_back(lat[s]);
+    images.push_back(lat.image(s));
+  });
+  w.put_vector(labels);
+  w.put_vector(images);
+
+  auto& t = a.add("labels");
+  // Field by field (label_info has padding, whose bytes would make files differ).
+  std::vector<std::uint32_t> cells;
+  std::vector<std::uint8_t> types, frozen;
+  for (std::size_t l = 0; l < lat.label_count(); ++l) {
+    const auto& i = lat.info(static_cast<Label>(l));
+    cells.push_back(index_of(i.cell));
+    types.push_back(static_cast<std::uint8_t>(index_of(i.type)));
+    frozen.push_back(i.frozen ? 1 : 0);
+  }
+  t.put(static_cast<std::uint32_t>(lat.type_count()));
+  t.put_vector(cells);
+  t.put_vector(types);
+  t.put_vector(frozen);
+  t.put_vector(lat.free_labels());
+  t.put(lat.last_cell());
+
+  if (lat.tracks_members()) a.add("members").put_vector(lat.member_order());
+  if (lat.tracks_boundary()) a.add("boundary").put_vector(lat.boundary_sites().items());
+}
+
+/// Restores onto a lattice built by the model's set-up (same geometry, types registered,
+/// members and boundary tracked as when saved).
+template <std::size_t Dim, class Label>
+void load_lattice(const checkpoint_archive& a, lattice<Dim, Label>& lat) {
+  using image_type = typename lattice<Dim, Label>::image_type;
+  auto r = a.read("lattice");
+  if (r.template get<std::uint32_t>() != Dim || r.template get<std::uint32_t>() != sizeof(Label))
+    r.fail("a lattice of another dimension or label type");
+  for (std::size_t d = 0; d < Dim; ++d)
+    if (r.template get<std::int32_t>() != lat.geo().extent(d)) r.fail("a lattice of another extent");
+  const auto labels = r.template get_vector<Label>();
+  const auto images = r.template get_vector<image_type>();
+  r.finish();
+
+  auto t = a.read("labels");
+  if (t.template get<std::uint32_t>() != lat.type_count()) t.fail("another number of cell types");
+  const auto cells = t.template get_vector<std::uint32_t>();
+  const auto types = t.template get_vector<std::uint8_t>();
+  const auto frozen = t.template get_vector<std::uint8_t>();
+  auto free = t.template get_vector<Label>();
+  const auto last_cell = t.template get<std::uint32_t>();
+  t.finish();
+  if (types.size() != cells.size() || frozen.size() != cells.size()) t.fail("per-label tables differ in length");
+  std::vector<label_info> info;
+  for (std::size_t l = 0; l < cells.size(); ++l) {
+    if (frozen[l] > 1) t.fail("a frozen flag that is neither 0 nor 1");
+    info.push_back({cell_id(cells[l]), type_id(types[l]), frozen[l] == 1});
+  }
+  detail::checked(t, [&] { lat.restore(std::move(info), std::move(free), last_cell, labels, images); });
+
+  if (lat.tracks_members() != a.has("members")) r.fail("saved with member lists " + std::string(a.has("members") ? "" : "not ") + "tracked");
+  if (lat.tracks_members()) {
+    auto m = a.read("members");
+    const auto order = m.template get_vector<site_index>();
+    m.finish();
+    detail::checked(m, [&] { lat.restore_member_order(order); });
+  }
+  if (lat.tracks_boundary() != a.has("boundary")) r.fail("saved with the boundary set " + std::string(a.has("boundary") ? "" : "not ") + "tracked");
+  if (lat.tracks_boundary()) {
+    auto b = a.read("boundary");
+    const auto order = b.template get_vector<site_index>();
+    b.finish();
+    detail::checked(b, [&] { lat.restore_boundary_order(order); });
+  }
+}
+
+// ----- the sweep: temperature and sampler (load it before the lattice) ------------------------
+template <class Sweep>
+void save_sweep(checkpoint_archive& a, const Sweep& sweep) {
+  sweep.save_state(a.add("sweep"));
+}
+template <class Sweep>
+void load_sweep(const checkpoint_archive& a, Sweep& sweep) {
+  auto r = a.read("sweep");
+  detail::checked(r, [&] { sweep.load_state(r); });
+  r.finish();
+}
+
+// ----- the terms' state --------------------------------------------------------------------
+template <class Hamiltonian, class Lattice>
+void save_terms(checkpoint_archive& a, const Hamiltonian& h, const Lattice&) {
+  [&]<std::size_t... I>(std::index_sequence<I...>) {
+    ([&] {
+      using term = std::decay_t<decltype(h.template term<I>())>;
+      if constexpr (StatefulTerm<term, Lattice>) h.template term<I>().save_state(a.add("term." + std::to_string(I)));
+    }(), ...);
+  }(std::make_index_sequence<Hamiltonian::term_count>{});
+}
+
+/// Call after load_lattice: terms that recount (the surface constraint) count the restored sites.
+template <class Hamiltonian, class Lattice>
+void load_terms(const checkpoint_archive& a, Hamiltonian& h, const Lattice& lat) {
+  [&]<std::size_t... I>(std::index_sequence<I...>) {
+    ([&] {
+      using term = std::decay_t<decltype(h.template term<I>())>;
+      const std::string name = "term." + std::to_string(I);
+      if constexpr (StatefulTerm<term, Lattice>) {
+        auto r = a.read(name);
+        detail::checked(r, [&] { h.template term<I>().load_state(r, lat); });
+        r.finish();
+      } else if (a.has(name)) {
+        throw io_error(a.where() + ": checkpoint section '" + name + "' holds state for a term that has none here (another model?)");
+      }
+    }(), ...);
+  }(std::make_index_sequence<Hamiltonian::term_count>{});
+}
+
+// ----- fields, generators, counters --------------------------------------------------------
+/// A field's values at the real sites (geometry order); halos are the solver's to refill.
+template <class Lattice, class Field>
+void save_field(checkpoint_archive& a, const std::string& name, const Lattice& lat, const Field& f) {
+  std::vector<double> v;
+  v.reserve(lat.site_count());
+  lat.for_each_site([&](site_index s) { v.push_back(f[s]); });
+  a.add(name).put_vector(v);
+}
+template <class Lattice, class Field>
+void load_field(const checkpoint_archive& a, const std::string& name, const Lattice& lat, Field& f) {
+  auto r = a.read(name);
+  const auto v = r.template get_vector<double>();
+  r.finish();
+  if (v.size() != lat.site_count()) r.fail("holds " + std::to_string(v.size()) + " values for " + std::to_string(lat.site_count()) + " sites");
+  for (double x : v)
+    if (!std::isfinite(x)) r.fail("a value is not finite");
+  std::size_t k = 0;
+  lat.for_each_site([&](site_index s) { f[s] = v[k++]; });
+}
+
+inline void save_generator(checkpoint_archive& a, const std::string& name, const rng& g) { a.add(name).put(g.state()); }
+inline void load_generator(const checkpoint_archive& a, const std::string& name, rng& g) {
+  auto r = a.read(name);
+  const auto s = r.get<rng::state_type>();
+  r.finish();
+  if (s == rng::state_type{}) r.fail("the generator state is all zero");
+  g.set_state(s);
+}
+
+/// The MCS count and the sweep's counters (any trivially copyable counter type).
+template <class Counts>
+void save_counters(checkpoint_archive& a, std::uint64_t mcs, const Counts& counts) {
+  auto& w = a.add("counters");
+  w.put(mcs);
+  w.put(counts);
+}
+template <class Counts>
+std::pair<std::uint64_t, Counts> load_counters(const checkpoint_archive& a) {
+  auto r = a.read("counters");
+  const auto mcs = r.get<std::uint64_t>();
+  const auto counts = r.get<Counts>();
+  r.finish();
+  return {mcs, counts};
+}
+
+}  // namespace cellpotts::io

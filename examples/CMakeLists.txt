@@ -1,4 +1,4 @@
-foreach(example 010-single-cell 020-custom-term 030-cell-sorting-2d 040-act-cell-2d 050-growing-cluster)
+foreach(example 010-single-cell 020-custom-term 030-cell-sorting-2d 040-act-cell-2d 050-growing-cluster 060-custom-driver)
   add_executable(${example} ${example}.cpp)
   cellpotts_configure_target(${example})
   target_link_libraries(${example} PRIVATE cellpotts::cellpotts)

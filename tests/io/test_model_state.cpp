@@ -65,23 +65,21 @@ struct tissue {
     counts += mc.sweep(g);
     ++mcs;
     // Events that change the label table: a division every 7 MCS, a death every 11.
-    auto notify = [&](cp::site_index site, auto old) { h.after_change(s.lat, site, old); };
     if (mcs % 7 == 0) {
       const cp::cell_id c{static_cast<std::uint32_t>(1 + mcs % 13)};
       if (!cp::model::labels_of(s.lat, c).empty())
-        if (const auto d = cp::model::divide_cell(s.lat, c, cp::model::division_axis::random, g, notify); d && ++divisions)
+        if (const auto d = cp::model::divide_cell(s.lat, c, cp::model::division_axis::random, g); d && ++divisions)
           for (const auto& [mother, daughter] : d->compartments) {
             h.term<cp::volume_constraint>().set(daughter, 2, 25);
             h.term<cp::surface_constraint<2, 2>>().set(daughter, 0.2, 76);
-            h.term<cp::surface_constraint<2, 2>>().recount(s.lat);
+            h.term<cp::surface_constraint<2, 2>>().recount(s.lat);  // a newly constrained label: count it
           }
     }
     if (mcs % 11 == 0) {
       const cp::cell_id c{static_cast<std::uint32_t>(2 + mcs % 17)};
       if (!cp::model::labels_of(s.lat, c).empty()) {
-        cp::model::remove_cell(s.lat, c, notify);
+        cp::model::remove_cell(s.lat, c);
         ++deaths;
-        h.term<cp::surface_constraint<2, 2>>().recount(s.lat);
       }
     }
   }

@@ -42,6 +42,7 @@ struct fresh_cell {
         }())),
         energy(cell.volume, change_log{}) {
     cell.lat.track_members();
+    energy.attach(cell.lat);  // what a sweep does: the rules' conversions reach the terms
   }
   m::rule_context<energy_type> context(std::uint64_t mcs = 0) { return {cell.lat, energy, g, mcs}; }
   double target(m::lattice3::label_type l) { return energy.term<cp::volume_constraint>().target(l); }

@@ -148,10 +148,10 @@ TEST_CASE("life cycle: divisions and deaths over a long run recycle labels; ever
   }
 }
 
-TEST_CASE("life cycle: terms with incremental state follow divisions, deaths and repaints through the notifier",
+TEST_CASE("life cycle: terms with incremental state follow divisions, deaths and paints through the lattice's listener",
           "[model][life-cycle]") {
   for (bool notify : {true, false}) {
-    INFO((notify ? "with" : "without") << " the notifier");
+    INFO((notify ? "with" : "without") << " the listener the sweep attaches");
     cp::rng g(8);
     cp::lattice<2> lat(cp::geometry<2>({30, 30}, {cp::boundary::periodic, cp::boundary::periodic}));
     const auto t = lat.add_type("A");
@@ -170,25 +170,24 @@ TEST_CASE("life cycle: terms with incremental state follow divisions, deaths and
     surface.recount(lat);
     cp::hamiltonian<cp::interface_energy<2, 2>, cp::surface_constraint<2, 1>> h(contact, surface);
     cp::metropolis<cp::lattice<2>, decltype(h)> mc(lat, h, 8.0, 2);
-    auto tell = [&](cp::site_index s, std::uint16_t old) {
-      if (notify) h.after_change(lat, s, old);
-    };
+    REQUIRE(lat.has_change_listener());  // the sweep attached its Hamiltonian
+    if (!notify) lat.set_change_listener(nullptr);
     for (int round = 0; round < 40; ++round) {
       mc.sweep(g);
       const auto i = cp::uniform_below(g, cells.size());
       if (cells.size() > 6) {
-        m::remove_cell(lat, cells[i], tell);
+        m::remove_cell(lat, cells[i]);
         cells.erase(cells.begin() + static_cast<std::ptrdiff_t>(i));
-      } else if (auto d = m::divide_cell(lat, cells[i], m::division_axis::random, g, tell)) {
+      } else if (auto d = m::divide_cell(lat, cells[i], m::division_axis::random, g)) {
         cells.push_back(d->daughter);
       }
-      if (notify) h.repaint(lat, lat.index({0, 0}), round % 2 ? m::labels_of(lat, cells.front()).front() : cp::lattice<2>::medium);
+      lat.set_label(lat.index({0, 0}), round % 2 ? m::labels_of(lat, cells.front()).front() : cp::lattice<2>::medium);
     }
     auto fresh = h.term<cp::surface_constraint<2, 1>>();
     fresh.recount(lat);
     std::size_t stale = 0;
     for (std::size_t l = 2; l < 40; ++l) stale += h.term<cp::surface_constraint<2, 1>>().surface(l) != fresh.surface(l);
     if (notify) CHECK(stale == 0);
-    else CHECK(stale > 0);  // the stale path the notifier closes
+    else CHECK(stale > 0);  // the stale path the listener closes
   }
 }

@@ -7,8 +7,8 @@
 //   after_copy(lattice, attempt)   incremental state of the term, called after an accepted copy
 //   after_sweep(lattice)           called once at the end of every MCS
 //   after_change(lattice, site, old_label)   incremental state, after a change made outside
-//                                  the copy (set_label, convert, division): hamiltonian::
-//                                  after_change calls it; model rules take a notifier
+//                                  the copy (set_label, convert, assign, division): the
+//                                  lattice's listener (hamiltonian::attach) calls it
 // A term that reads a field (F-actin, a chemoattractant) holds a pointer to it; the field
 // must outlive the term, and the driver decides when the field is updated (see docs/extending.md).
 #pragma once

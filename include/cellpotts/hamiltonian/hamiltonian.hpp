@@ -48,13 +48,14 @@ class hamiltonian {
       ([&] { if constexpr (ChangeListener<Terms, Lattice>) t.after_change(lat, s, old); }(), ...);
     }, terms_);
   }
-  /// Paints `label` on `s` (lattice::set_label) and tells the terms.
+  /// Wires `lat`'s changes made outside the copy (set_label, convert, assign) to
+  /// after_change, so that no term with incremental state goes stale (a no-op when no term
+  /// listens). metropolis does it for its lattice; this object must then stay where it is
+  /// (not moved or destroyed) while the lattice changes.
   template <class Lattice>
-  void repaint(Lattice& lat, site_index s, typename Lattice::label_type label) {
-    const auto old = lat[s];
-    if (old == label) return;
-    lat.set_label(s, label);
-    after_change(lat, s, old);
+  void attach(Lattice& lat) {
+    if constexpr ((ChangeListener<Terms, Lattice> || ...))
+      lat.set_change_listener([this, &lat](site_index s, typename Lattice::label_type old) { after_change(lat, s, old); });
   }
 
   template <class Lattice>

@@ -11,9 +11,9 @@
 // ΔS of a copy depends only on the target's neighbours (CC3D's getNewOldSurfaceDiffs): for the
 // gaining k, −1 per neighbour in k and +1 per other neighbour; for the losing k, +1 per
 // neighbour in k and −1 per other. The current S_k are kept incrementally (after_copy); a
-// change of the lattice made outside the Metropolis copy (set_label, convert, assign) must be
-// reported through after_change (hamiltonian::after_change / repaint, the notifier of the
-// model rules) or followed by recount().
+// change of the lattice made outside the Metropolis copy (set_label, convert, assign) reaches
+// after_change through the lattice's listener (hamiltonian::attach, which a sweep does); a
+// lattice without one must be followed by recount().
 #pragma once
 
 #include <array>

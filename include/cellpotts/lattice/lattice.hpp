@@ -18,6 +18,7 @@
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <span>
 #include <stdexcept>
@@ -217,6 +218,16 @@ class lattice {
     return com;
   }
 
+  // ----- changes made outside the copy ----------------------------------------------------
+  /// Called as f(site, old_label) after set_label, convert or assign changed a site — not
+  /// after copy (the sweep tells the terms itself) nor restore (terms load their own state).
+  /// hamiltonian::attach sets it (metropolis does so for its lattice and Hamiltonian), so that
+  /// a term with incremental state cannot go stale whichever way a site is changed. A copied
+  /// or moved-from lattice starts without one (it would refer to the original).
+  using change_listener = std::function<void(site_index, Label)>;
+  void set_change_listener(change_listener f) { listener_.f = std::move(f); }
+  [[nodiscard]] bool has_change_listener() const noexcept { return static_cast<bool>(listener_.f); }
+
   /// Paints label `l` onto real site `s` (set-up and model rules such as conversions).
   /// The site takes the periodic image nearest to l's current centre of mass.
   void set_label(site_index s, Label l) {
@@ -231,20 +242,26 @@ class lattice {
       img = nearest_image(geo_.coordinate(s), near);
     }
     move_site(s, old, l, img);
+    if (listener_.f) listener_.f(s, old);
   }
 
   /// Changes the label of real site `s` keeping its periodic image: a compartment switch
   /// inside one cell (e.g. cytoplasm to lamellipodium), where the site does not move.
   void convert(site_index s, Label l) {
     if (l == outside || l >= info_.size()) throw std::invalid_argument("convert: bad label");
-    if (labels_[s] != l) move_site(s, labels_[s], l, image_[s]);
+    const Label old = labels_[s];
+    if (old == l) return;
+    move_site(s, old, l, image_[s]);
+    if (listener_.f) listener_.f(s, old);
   }
 
   /// Places label `l` on real site `s` at an explicit periodic image (restoring a saved
   /// state). Every invariant is kept.
   void assign(site_index s, Label l, const image_type& img) {
     if (l == outside || l >= info_.size()) throw std::invalid_argument("assign: bad label");
-    move_site(s, labels_[s], l, img);
+    const Label old = labels_[s];
+    move_site(s, old, l, img);
+    if (listener_.f && old != l) listener_.f(s, old);
   }
 
   /// Copies the label of real site `source` onto its neighbour, real site `target`
@@ -562,7 +579,17 @@ class lattice {
     }
   }
 
+  // A listener refers to one lattice object: copies and moves start without one; assignment
+  // keeps the target's own.
+  struct listener_slot {
+    change_listener f;
+    listener_slot() = default;
+    listener_slot(const listener_slot&) noexcept {}
+    listener_slot& operator=(const listener_slot&) noexcept { return *this; }
+  };
+
   geometry<Dim> geo_;
+  listener_slot listener_;
   std::vector<type_record> types_;
   std::vector<label_info> info_;
   std::vector<compartment_stats<Dim>> stats_;

@@ -50,6 +50,7 @@ class metropolis {
       boundary = sampler_.uses_boundary();
     }
     if (boundary && (!lat.tracks_boundary() || lat.boundary_order() != copy_order)) lat.track_boundary(copy_order);
+    if constexpr (requires { h.attach(lat); }) h.attach(lat);  // changes outside the sweep reach the terms
   }
 
   void set_temperature(double t) {

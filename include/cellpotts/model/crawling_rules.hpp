@@ -89,9 +89,7 @@ class lamellipodium_creation {
 
   template <class Context>
   void convert(Context& c, site_index s) {
-    const auto old = c.lat[s];
-    c.lat.convert(s, labels_.lamellipodium);
-    c.energy.after_change(c.lat, s, old);
+    c.lat.convert(s, labels_.lamellipodium);  // the terms hear of it through the lattice's listener
   }
 
   template <class Context>

@@ -12,8 +12,8 @@
 // returned beside the mother's so that the caller sets their terms (targets, λ): the usual
 // choice is the mother's values, with volume targets halved for both.
 // Removal paints a cell's sites with medium and releases its labels (lattice::release_compartment).
-// Both take a notifier called as notify(site, old_label) after every site they change, so that
-// terms with incremental state follow: pass [&](auto s, auto old) { h.after_change(lat, s, old); }.
+// Terms with incremental state follow every site they change through the lattice's change
+// listener (hamiltonian::attach; a metropolis sweep sets it).
 #pragma once
 
 #include <array>
@@ -51,12 +51,6 @@ std::vector<typename Lattice::label_type> labels_of(const Lattice& lat, cell_id 
     if (lat.cell_of(static_cast<typename Lattice::label_type>(l)) == c) out.push_back(static_cast<typename Lattice::label_type>(l));
   return out;
 }
-
-/// The notifier that tells nobody.
-struct no_notify {
-  template <class Label>
-  void operator()(site_index, Label) const noexcept {}
-};
 
 namespace detail {
 
@@ -157,10 +151,9 @@ std::array<double, Lattice::dimension> division_normal(const Lattice& lat, cell_
 
 /// Divides cell `c` by the plane through its centre of mass with normal `n`. Nothing changes
 /// (and nullopt is returned) when one side would be empty.
-template <class Lattice, class Notify = no_notify>
+template <class Lattice>
 std::optional<division<typename Lattice::label_type>> divide_cell(Lattice& lat, cell_id c,
-                                                                  const std::array<double, Lattice::dimension>& n,
-                                                                  Notify&& notify = {}) {
+                                                                  const std::array<double, Lattice::dimension>& n) {
   using Label = typename Lattice::label_type;
   constexpr std::size_t Dim = Lattice::dimension;
   const auto ls = labels_of(lat, c);
@@ -183,26 +176,20 @@ std::optional<division<typename Lattice::label_type>> divide_cell(Lattice& lat, 
     for (const auto& [m, x] : d.compartments)
       if (m == l) to = x;
     lat.convert(s, to);  // the site keeps its periodic image
-    notify(s, l);
   }
   return d;
 }
 
-template <class Lattice, class Notify = no_notify>
-std::optional<division<typename Lattice::label_type>> divide_cell(Lattice& lat, cell_id c, division_axis axis, rng& g,
-                                                                  Notify&& notify = {}) {
-  return divide_cell(lat, c, division_normal(lat, c, axis, g), std::forward<Notify>(notify));
+template <class Lattice>
+std::optional<division<typename Lattice::label_type>> divide_cell(Lattice& lat, cell_id c, division_axis axis, rng& g) {
+  return divide_cell(lat, c, division_normal(lat, c, axis, g));
 }
 
 /// Death: every site of cell `c` becomes medium and its labels are released for reuse.
-template <class Lattice, class Notify = no_notify>
-void remove_cell(Lattice& lat, cell_id c, Notify&& notify = {}) {
+template <class Lattice>
+void remove_cell(Lattice& lat, cell_id c) {
   const auto ls = labels_of(lat, c);
-  for (site_index s : detail::sites_of(lat, ls)) {
-    const auto old = lat[s];
-    lat.set_label(s, Lattice::medium);
-    notify(s, old);
-  }
+  for (site_index s : detail::sites_of(lat, ls)) lat.set_label(s, Lattice::medium);
   for (auto l : ls) lat.release_compartment(l);
 }
 

@@ -30,6 +30,18 @@ TEST_CASE("geometry: storage indices and coordinates round-trip", "[lattice]") {
     REQUIRE(c[1] == static_cast<int>(s / 9 % 10) - 2);
     REQUIRE(c[2] == static_cast<int>(s / 90) - 2);
   }
+  // real_site (wide multiplies) against the plain definition, extents of 1 and large ones too.
+  auto plain = [](const auto& g, std::size_t k) {
+    cp::coord<3> c{};
+    for (std::size_t a = 0; a < 3; ++a) c[a] = static_cast<int>(k % g.extent(a)), k /= g.extent(a);
+    return g.index(c);
+  };
+  for (const cp::coord<3> e : {cp::coord<3>{1, 7, 1}, cp::coord<3>{13, 1, 3}, cp::coord<3>{1, 1, 9}, cp::coord<3>{997, 1009, 3}}) {
+    const cp::geometry<3> g(e, {boundary::bounded, boundary::bounded, boundary::bounded});
+    const std::size_t step = g.site_count() > 100000 ? 7919 : 1;
+    for (std::size_t k = 0; k < g.site_count(); k += step) REQUIRE(g.real_site(k) == plain(g, k));
+    REQUIRE(g.real_site(g.site_count() - 1) == plain(g, g.site_count() - 1));
+  }
   CHECK_THROWS_AS(cp::geometry<2>({3, 8}, {boundary::periodic, boundary::bounded}), std::invalid_argument);
   CHECK_THROWS_AS(cp::geometry<2>({0, 8}, {boundary::bounded, boundary::bounded}), std::invalid_argument);
 }

@@ -71,23 +71,26 @@ class interface_energy {
     }
     // Many labels (tissues): J rows per type, read through per-label type and cell tables.
     // `group` is the cell id for a cell's labels and a per-label id for the environment's,
-    // so that group(m) == group(new) means "same cluster" (internal J, or 0 for the label
-    // itself); selects instead of branches, as neighbours of a boundary site are mixed.
+    // so that group(m) == group(new) means "same cluster". Each type's row block holds its
+    // external J, its internal J and zeros; the block is chosen by index arithmetic
+    // ((same cluster) + (same label)), not by branches, which a boundary site's mixed
+    // neighbours would mispredict.
     refresh_rows(lat);
     const std::uint8_t* ty = type_of_.data();
     const std::uint32_t* grp = group_of_.data();
-    const std::size_t tn = type_of_[a.new_label] * types_, to = type_of_[a.old_label] * types_;
-    const double *en = external_.data() + tn, *in = internal_.data() + tn;
-    const double *eo = external_.data() + to, *io = internal_.data() + to;
+    const std::size_t block = 3 * types_;
+    const double* rn = rows_.data() + type_of_[a.new_label] * block;
+    const double* ro = rows_.data() + type_of_[a.old_label] * block;
     const std::uint32_t gn = grp[a.new_label], go = grp[a.old_label];
+    const auto ln = a.new_label, lo = a.old_label;
     double e = 0.0;
 #pragma GCC unroll 32
     for (std::int32_t d : linear_) {
       const auto m = site[d];
       const std::size_t t = ty[m];
       const std::uint32_t g = grp[m];
-      const double jn = g == gn ? (m == a.new_label ? 0.0 : in[t]) : en[t];
-      const double jo = g == go ? (m == a.old_label ? 0.0 : io[t]) : eo[t];
+      const double jn = rn[t + types_ * (static_cast<std::size_t>(g == gn) + static_cast<std::size_t>(m == ln))];
+      const double jo = ro[t + types_ * (static_cast<std::size_t>(g == go) + static_cast<std::size_t>(m == lo))];
       e += jn - jo;
     }
     return e;
@@ -128,6 +131,12 @@ class interface_energy {
     table[cell(a, b)] = j;
     table[cell(b, a)] = j;
     dense_labels_ = 0;  // stale
+    rows_.assign(3 * types_ * types_, 0.0);
+    for (std::size_t x = 0; x < types_; ++x)
+      for (std::size_t y = 0; y < types_; ++y) {
+        rows_[3 * types_ * x + y] = external_[x * types_ + y];
+        rows_[3 * types_ * x + types_ + y] = internal_[x * types_ + y];
+      }
   }
 
   /// Rebuilds the label-pair table when labels were added, released or reused (the
@@ -163,6 +172,7 @@ class interface_energy {
   std::size_t types_;
   std::vector<double> external_;
   std::vector<double> internal_;
+  std::vector<double> rows_ = std::vector<double>(3 * types_ * types_, 0.0);  ///< per type: external, internal, zero rows
   std::array<std::int32_t, offsets.size()> linear_;
   // Cache of J by label pair, filled on first use (a term object serves one sweep at a time).
   mutable std::vector<double> dense_;

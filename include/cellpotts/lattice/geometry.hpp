@@ -41,6 +41,7 @@ class geometry {
                                     std::to_string(2 * halo));
       padded_[a] = extent[a] + 2 * halo;
       divide_[a] = divisor(static_cast<std::uint32_t>(padded_[a]));
+      if (extent[a] > 1) real_divide_[a] = divisor(static_cast<std::uint32_t>(extent[a]));
       storage *= static_cast<std::uint64_t>(padded_[a]);
       real *= static_cast<std::uint64_t>(extent[a]);
     }
@@ -86,13 +87,17 @@ class geometry {
   }
 
   /// Storage index of the k-th real site, k in [0, site_count()), axis 0 fastest.
+  /// (The uniform sampler calls it on every attempt: one wide multiply per axis but the
+  /// last, no division; equal to the plain k % extent, k / extent by construction.)
   [[nodiscard]] site_index real_site(std::size_t k) const noexcept {
-    coord<Dim> c{};
-    for (std::size_t a = 0; a < Dim; ++a) {
-      c[a] = static_cast<int>(k % static_cast<std::size_t>(extent_[a]));
-      k /= static_cast<std::size_t>(extent_[a]);
+    std::int64_t i = 0;
+    auto rest = static_cast<std::uint32_t>(k);
+    for (std::size_t a = 0; a + 1 < Dim; ++a) {
+      const std::uint32_t q = extent_[a] == 1 ? rest : real_divide_[a](rest);
+      i += static_cast<std::int64_t>(rest - q * static_cast<std::uint32_t>(extent_[a]) + halo) * stride_[a];
+      rest = q;
     }
-    return index(c);
+    return static_cast<site_index>(i + static_cast<std::int64_t>(rest + halo) * stride_[Dim - 1]);
   }
 
   [[nodiscard]] bool inside(const coord<Dim>& c) const noexcept {
@@ -136,7 +141,8 @@ class geometry {
   };
 
   coord<Dim> extent_{};
-  std::array<divisor, Dim> divide_{};
+  std::array<divisor, Dim> divide_{};       ///< by the padded extents
+  std::array<divisor, Dim> real_divide_{};  ///< by the extents (unused for an extent of 1)
   coord<Dim> padded_{};
   std::array<std::int64_t, Dim> stride_{};
   std::array<boundary, Dim> bc_{};

@@ -19,6 +19,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 
 # The paper's own numbers (Thomas et al., Physica A 587 (2022) 126511): its text gives S for
 # R15-phi0.30-lambda150 and, in the caption of Fig. 4, dtau_opt for two sets; Fig. 5 gives the
@@ -159,6 +160,10 @@ def fig_msd_speed(sets, R, docs):
     ax[1].set_ylabel("⟨u⟩_δ (natural units)")
     ax[1].legend(fontsize=8)
     ax[1].set_title("mean speed over an interval δ", fontsize=9)
+    # A speed axis often spans less than a decade: label 1, 2, 5 of every decade, not only powers of ten.
+    ax[1].yaxis.set_major_locator(matplotlib.ticker.LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+    ax[1].yaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{v:g}"))
+    ax[1].yaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     return save(fig, docs, f"fig3_R{R}.png")
 
 

@@ -177,6 +177,11 @@ def fig_xi(sets, R, docs):
         s = next((s for s in sets if s.R == R and abs(s.phi - phi) < 1e-9 and s.lam == lam), None)
         if not s:
             continue
+        if not (num(s.P) >= 1.0):
+            # A fit whose persistence time collapsed (P < 1 MCS: the cell does not move
+            # persistently) has no meaningful δ/P axis: say so instead of drawing at δ/P ~ 10^12.
+            ax.plot([], [], " ", label=f"φ = {phi:.2f}, λ_F = {lam}: not drawn (fitted P = {g3(num(s.P))} MCS)")
+            continue
         rows = s.table("polarization.csv")
         for kind, c in colours.items():
             pts = [(num(r["delta_natural"]), num(r["xi"])) for r in rows if r["kind"] == kind]

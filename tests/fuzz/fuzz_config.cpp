@@ -9,16 +9,16 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
-  cellpotts::cellpotts::model::run_config c = cellpotts::cellpotts::model::default_config();
+  cellpotts::model::run_config c = cellpotts::model::default_config();
   try {
-    cellpotts::cellpotts::model::apply_toml(c, text, "fuzz.toml");
-    cellpotts::cellpotts::model::validate(c);
+    cellpotts::model::apply_toml(c, text, "fuzz.toml");
+    cellpotts::model::validate(c);
   } catch (const cellpotts::io::config_error&) {
     return 0;
   }
   // An accepted config must survive its own resolved form (what config.toml holds).
-  cellpotts::cellpotts::model::run_config again = cellpotts::cellpotts::model::default_config();
-  cellpotts::cellpotts::model::apply_toml(again, cellpotts::cellpotts::model::to_toml(c), "resolved.toml");
-  if (cellpotts::cellpotts::model::to_toml(again) != cellpotts::cellpotts::model::to_toml(c)) __builtin_trap();
+  cellpotts::model::run_config again = cellpotts::model::default_config();
+  cellpotts::model::apply_toml(again, cellpotts::model::to_toml(c), "resolved.toml");
+  if (cellpotts::model::to_toml(again) != cellpotts::model::to_toml(c)) __builtin_trap();
   return 0;
 }

@@ -53,6 +53,17 @@ void checked(const byte_reader& r, F&& f) {
     r.fail(std::string("does not fit this model: ") + e.what());
   }
 }
+/// An order section ("members", "boundary") is there exactly when the lattice keeps that order.
+template <class Restore>
+void load_order(const checkpoint_archive& a, const std::string& name, const std::string& what, bool kept,
+                const byte_reader& lattice_section, Restore&& restore) {
+  if (kept != a.has(name)) lattice_section.fail("saved with " + what + (a.has(name) ? "" : " not") + " tracked");
+  if (!kept) return;
+  auto r = a.read(name);
+  const auto order = r.template get_vector<site_index>();
+  r.finish();
+  checked(r, [&] { restore(order); });
+}
 }  // namespace detail
 
 // ----- the lattice: sites, label table, member and boundary orders -----------------------------
@@ -124,20 +135,8 @@ void load_lattice(const checkpoint_archive& a, lattice<Dim, Label>& lat) {
   }
   detail::checked(t, [&] { lat.restore(std::move(info), std::move(free), last_cell, labels, images); });
 
-  if (lat.tracks_members() != a.has("members")) r.fail("saved with member lists " + std::string(a.has("members") ? "" : "not ") + "tracked");
-  if (lat.tracks_members()) {
-    auto m = a.read("members");
-    const auto order = m.template get_vector<site_index>();
-    m.finish();
-    detail::checked(m, [&] { lat.restore_member_order(order); });
-  }
-  if (lat.tracks_boundary() != a.has("boundary")) r.fail("saved with the boundary set " + std::string(a.has("boundary") ? "" : "not ") + "tracked");
-  if (lat.tracks_boundary()) {
-    auto b = a.read("boundary");
-    const auto order = b.template get_vector<site_index>();
-    b.finish();
-    detail::checked(b, [&] { lat.restore_boundary_order(order); });
-  }
+  detail::load_order(a, "members", "member lists", lat.tracks_members(), r, [&](const auto& o) { lat.restore_member_order(o); });
+  detail::load_order(a, "boundary", "the boundary set", lat.tracks_boundary(), r, [&](const auto& o) { lat.restore_boundary_order(o); });
 }
 
 // ----- the sweep: temperature and sampler (load it before the lattice) ------------------------

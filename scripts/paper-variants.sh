@@ -5,12 +5,13 @@
 # SEEDS runs of MCS each; every configuration analysed with bootstrap intervals.
 # Resumable (batches skip finished runs). Run after scripts/reproduce-paper.sh 15.
 #
-# environment: SEEDS=1-4  MCS=50000  JOBS=$(nproc)  OUT=out/paper
+# environment: SEEDS=1-4  MCS=50000  JOBS=$(nproc)  OUT=out/paper  DOCS=docs/reproduction
+#              CELLPOTTS_BIN=PATH (default build/bin/cellpotts)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/common.sh
-[[ -x build/bin/cellpotts ]] || { scripts/install-deps.sh; scripts/build.sh; }
-bin=build/bin/cellpotts
+bin=${CELLPOTTS_BIN:-build/bin/cellpotts}
+[[ -x "$bin" ]] || { scripts/install-deps.sh; scripts/build.sh; }
 seeds=${SEEDS:-1-4}
 mcs=${MCS:-50000}
 jobs=${JOBS:-$(nproc)}

@@ -9,11 +9,13 @@
 #   SEEDS=1-10  MCS=100000  JOBS=$(nproc)  OUT=out/paper  DOCS=docs/reproduction
 #   LAUNCH="mpirun -np 64"   run the batches over MPI ranks instead of JOBS local processes
 #   ANALYZE_ONLY=1           skip the batches (analyse and report what is there)
+#   CELLPOTTS_BIN=PATH       the cellpotts binary to run (default build/bin/cellpotts), e.g. a copy
+#                            kept for a long sweep while the tree is rebuilt
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/common.sh
-[[ -x build/bin/cellpotts ]] || { scripts/install-deps.sh; scripts/build.sh; }
-bin=build/bin/cellpotts
+bin=${CELLPOTTS_BIN:-build/bin/cellpotts}
+[[ -x "$bin" ]] || { scripts/install-deps.sh; scripts/build.sh; }
 seeds=${SEEDS:-1-10}
 mcs=${MCS:-100000}
 jobs=${JOBS:-$(nproc)}

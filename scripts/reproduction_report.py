@@ -3,7 +3,9 @@
 
 usage: reproduction_report.py OUT DOCS
 OUT holds runs/<set>/seed-<n>/ and analysis-{cell,body}/<set>/ (cellpotts analyze outputs);
-DOCS receives README.md (tables, the paper's conclusions checked, costs) and figures/*.png.
+each analysed set is condensed into DOCS/data/<set>.json (the store, committed), and DOCS
+receives README.md (tables, the paper's conclusions checked, costs) and figures/*.png, drawn
+from the store alone. OUT = "-" renders the store without collecting.
 Needs numpy and matplotlib (Debian: python3-numpy python3-matplotlib).
 """
 import csv
@@ -62,51 +64,49 @@ def ci(lo_hi):
     return f"[{g3(lo_hi[0])}, {g3(lo_hi[1])}]" if lo_hi else ""
 
 
-class DataSet:
-    def __init__(self, out, name):
-        self.name = name
-        m = NAME.fullmatch(name)
-        self.R, self.phi, self.lam = int(m[1]), float(m[2]), int(m[3])
-        self.dir = os.path.join(out, "analysis-cell", name)
-        self.summary = json.load(open(os.path.join(self.dir, "summary.json")))
-        body = os.path.join(out, "analysis-body", name, "summary.json")
-        self.body = json.load(open(body)) if os.path.exists(body) else None
-        self.runs = []
-        for s in sorted(glob.glob(os.path.join(out, "runs", name, "seed-*", "summary.json"))):
-            self.runs.append(json.load(open(s)))
-        m = self.summary["modified_furth"]
-        self.D, self.P, self.S = m["D"], m["P"], m["S"]
-        b = m.get("bootstrap", {})
-        self.ciD, self.ciP, self.ciS = b.get("D"), b.get("P"), b.get("S")
-        o = self.summary["optimal_interval"]
-        self.tau_opt, self.alpha_opt, self.dt_opt, self.lag_opt = o["tau_opt"], o["alpha_opt"], o["dt_opt"], o["lag_opt"]
-        self.T, self.L = self.summary["natural_units"]["time"], self.summary["natural_units"]["length"]
-        self.speed_opt = self.summary["speed_at_dt_opt"]["mean_speed_natural"]
-        self.pol = self.summary["polarization_at_dt_opt"]
-        self.finished = sum(1 for r in self.runs if r["status"] in ("completed", "stopped: detachment"))
-        self.detached = sum(1 for r in self.runs if r["status"].startswith("stopped"))
-        self.wall = sum(r["wall_seconds"] for r in self.runs)
-        self.run_dirs = sorted(glob.glob(os.path.join(out, "runs", name, "seed-*")))
-        self.centred = centred_fraction(self.run_dirs, self.R)
-        self.mcs = sum(r["mcs_done"] for r in self.runs)
+# ----- the store: per-set results kept in the repository -----------------------------------------
+#
+# Raw runs (about 0.4-2 MB of trajectory per run) stay outside the repository; what the tables and
+# figures need from a set's runs and its analyses is condensed into STORE/<set>.json (~30 kB), which
+# is committed. A later sitting on another machine re-runs only the sets it needs and renders the
+# page from the store, so a sweep accumulates across machines and sittings.
 
-    def table(self, name):
-        return read_csv(os.path.join(self.dir, name))
+STORE_FORMAT = 1
+MSD_POINTS = 160  # log-spaced lags kept of a set's MSD (the figures draw ~100)
 
 
-def load(out):
-    sets = []
-    for d in sorted(glob.glob(os.path.join(out, "analysis-cell", "R*"))):
-        name = os.path.basename(d)
-        if NAME.fullmatch(name) and os.path.exists(os.path.join(d, "summary.json")):
-            sets.append(DataSet(out, name))
-    return sets
+def thin_log(rows, points):
+    """The rows at about `points` log-spaced lags (always the first and the last)."""
+    if len(rows) <= points:
+        return rows
+    keep = sorted({int(round(x)) for x in np.geomspace(1, len(rows), points)})
+    return [rows[k - 1] for k in keep]
 
 
-def centred_fraction(run_dirs, R, warmup=1000, threshold=0.5):
-    """Share of recorded frames after the warm-up in which the lamellipodium's centre lies within
+def compact(x):
+    """A CSV field as a number with 7 significant digits (plenty for tables and figures), else as is."""
+    v = num(x)
+    return float(f"{v:.7g}") if math.isfinite(v) else x
+
+
+def columns(rows, names, where=None):
+    """Selected columns of CSV rows, stored column-wise ({"columns": [...], "rows": [[...], ...]})."""
+    return {"columns": names, "rows": [[compact(r[k]) for k in names] for r in rows if where is None or where(r)]}
+
+
+def correlation(rows, kind):
+    pts = [(num(r["norm_polarization"]), num(r["speed"])) for r in rows if r["kind"] == kind]
+    pts = [(a, b) for a, b in pts if math.isfinite(a) and math.isfinite(b)]
+    if len(pts) <= 10:
+        return {"n": len(pts), "r": None}
+    a, b = np.array(pts).T
+    return {"n": len(pts), "r": float(np.corrcoef(a, b)[0, 1])}
+
+
+def centred_counts(run_dirs, R, warmup=1000, threshold=0.5):
+    """Frames after the warm-up, and those in which the lamellipodium's centre lies within
     threshold·R of the body's (cytoplasm + nucleus) in the substrate plane: a lamellipodium around
-    the body (the ring, or a symmetric spread) rather than a front. NaN without frames."""
+    the body (the ring, or a symmetric spread) rather than a front."""
     near = total = 0
     for d in run_dirs:
         path = os.path.join(d, "trajectory.csv")
@@ -117,7 +117,116 @@ def centred_fraction(run_dirs, R, warmup=1000, threshold=0.5):
                 continue
             total += 1
             near += math.hypot(num(r["x_lamellipodium"]) - num(r["x_body"]), num(r["y_lamellipodium"]) - num(r["y_body"])) < threshold * R
-    return near / total if total else math.nan
+    return {"near": near, "total": total}
+
+
+def run_records(run_dirs):
+    out = []
+    for d in run_dirs:
+        path = os.path.join(d, "summary.json")
+        if os.path.exists(path):
+            j = json.load(open(path))
+            out.append({k: j[k] for k in ("seed", "status", "mcs_done", "wall_seconds")})
+    return out
+
+
+def condense(out, name):
+    """The store record of one set from OUT's runs/<set>/ and analysis-{cell,body}/<set>/."""
+    R = int(NAME.fullmatch(name)[1])
+    cell = os.path.join(out, "analysis-cell", name)
+    table = lambda f: read_csv(os.path.join(cell, f))  # noqa: E731
+    body = os.path.join(out, "analysis-body", name, "summary.json")
+    run_dirs = sorted(glob.glob(os.path.join(out, "runs", name, "seed-*")))
+    speed_polarization = table("speed_polarization.csv")
+    return {
+        "format": STORE_FORMAT, "set": name,
+        "analysed_runs": [os.path.basename(x) for x in open(os.path.join(cell, "runs.txt")).read().split()] if os.path.exists(os.path.join(cell, "runs.txt")) else [],
+        "runs": run_records(run_dirs),
+        "centred": centred_counts(run_dirs, R),
+        "summary": json.load(open(os.path.join(cell, "summary.json"))),
+        "body_summary": json.load(open(body)) if os.path.exists(body) else None,
+        "tables": {
+            "msd.csv": columns(thin_log(table("msd.csv"), MSD_POINTS), ["lag", "lag_natural", "msd_natural", "model_modified", "model_classic"]),
+            "speed.csv": columns(table("speed.csv"), ["lag", "delta_natural", "mean_speed", "mean_speed_natural"]),
+            "polarization.csv": columns(table("polarization.csv"), ["kind", "lag", "delta_natural", "xi", "u_parallel"]),
+            "speed_histograms.csv": columns(table("speed_histograms.csv"), ["kind", "pi_low", "pi_high", "u_low", "u_high", "fraction"],
+                                            lambda r: r["kind"] == "CN-N"),
+        },
+        "speed_polarization_correlation": {k: correlation(speed_polarization, k) for k in KINDS},
+    }
+
+
+def write_json(path, record):
+    """Atomically: a reader never sees half a record."""
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    tmp = path + ".tmp"
+    with open(tmp, "w") as f:
+        json.dump(record, f, indent=None, separators=(",", ":"), sort_keys=True)
+        f.write("\n")
+    os.replace(tmp, path)
+
+
+def finished(record):
+    return sum(1 for r in record["runs"] if r["status"] in ("completed", "stopped: detachment"))
+
+
+def collect(out, store):
+    """Condenses every analysed set of OUT into STORE. A stored set is replaced only by one with at
+    least as many finished runs (a partial re-run elsewhere never overwrites a complete set)."""
+    changed = 0
+    for d in sorted(glob.glob(os.path.join(out, "analysis-cell", "R*"))):
+        name = os.path.basename(d)
+        if not (NAME.fullmatch(name) and os.path.exists(os.path.join(d, "summary.json"))):
+            continue
+        record = condense(out, name)
+        path = os.path.join(store, name + ".json")
+        if os.path.exists(path) and finished(json.load(open(path))) > finished(record):
+            print(f"reproduction_report: keeping the stored {name} (more runs than {out})")
+            continue
+        write_json(path, record)
+        changed += 1
+    changed += collect_phi_question(out, store)
+    return changed
+
+
+class DataSet:
+    def __init__(self, record):
+        self.name = name = record["set"]
+        m = NAME.fullmatch(name)
+        self.R, self.phi, self.lam = int(m[1]), float(m[2]), int(m[3])
+        self.record = record
+        self.summary = record["summary"]
+        self.body = record["body_summary"]
+        self.runs = record["runs"]
+        m = self.summary["modified_furth"]
+        self.D, self.P, self.S = m["D"], m["P"], m["S"]
+        b = m.get("bootstrap", {})
+        self.ciD, self.ciP, self.ciS = b.get("D"), b.get("P"), b.get("S")
+        o = self.summary["optimal_interval"]
+        self.tau_opt, self.alpha_opt, self.dt_opt, self.lag_opt = o["tau_opt"], o["alpha_opt"], o["dt_opt"], o["lag_opt"]
+        self.T, self.L = self.summary["natural_units"]["time"], self.summary["natural_units"]["length"]
+        self.speed_opt = self.summary["speed_at_dt_opt"]["mean_speed_natural"]
+        self.pol = self.summary["polarization_at_dt_opt"]
+        self.finished = finished(record)
+        self.detached = sum(1 for r in self.runs if r["status"].startswith("stopped"))
+        self.wall = sum(r["wall_seconds"] for r in self.runs)
+        c = record["centred"]
+        self.centred = c["near"] / c["total"] if c["total"] else math.nan
+        self.mcs = sum(r["mcs_done"] for r in self.runs)
+
+    def table(self, name):
+        t = self.record["tables"][name]
+        return [dict(zip(t["columns"], row)) for row in t["rows"]]
+
+
+def load(store):
+    sets = []
+    for path in sorted(glob.glob(os.path.join(store, "R*.json"))):
+        record = json.load(open(path))
+        if record.get("format") != STORE_FORMAT:
+            sys.exit(f"reproduction_report: {path}: store format {record.get('format')}, this script reads {STORE_FORMAT}")
+        sets.append(DataSet(record))
+    return sets
 
 
 # ----- figures ---------------------------------------------------------------------------------
@@ -321,11 +430,9 @@ def conclusions(sets):
     # 3. |Pi| as a predictor of speed only for polarized cells.
     corr = []
     for s in sets:
-        pts = [(num(r["norm_polarization"]), num(r["speed"])) for r in s.table("speed_polarization.csv") if r["kind"] == "CN-N"]
-        pts = [(a, b) for a, b in pts if math.isfinite(a) and math.isfinite(b)]
-        if len(pts) > 10 and "CN-N" in s.pol:
-            a, b = np.array(pts).T
-            corr.append((s.pol["CN-N"]["mean_norm"], float(np.corrcoef(a, b)[0, 1]), s.name))
+        c = s.record["speed_polarization_correlation"]["CN-N"]
+        if c["r"] is not None and "CN-N" in s.pol:
+            corr.append((s.pol["CN-N"]["mean_norm"], c["r"], s.name))
     if corr:
         corr.sort()
         half = len(corr) // 2
@@ -359,6 +466,9 @@ CHOICES = [("default", "whole cell, warm-up 1000, window ¼ of a run, relative w
            ("unweighted", "unweighted least squares"), ("per-track-msd", "per-track MSD convention")]
 
 
+PHI_SETS = ["R15-phi0.30-lambda150", "R15-phi0.10-lambda200"]
+
+
 def summary_row(path):
     if not os.path.exists(os.path.join(path, "summary.json")):
         return None
@@ -366,17 +476,52 @@ def summary_row(path):
     m = j["modified_furth"]
     b = m.get("bootstrap", {})
     cn = j["polarization_at_dt_opt"].get("CN-N", {})
-    return m["D"], m["P"], m["S"], b.get("S"), cn.get("mean_norm"), j["optimal_interval"]["tau_opt"]
+    return [m["D"], m["P"], m["S"], b.get("S"), cn.get("mean_norm"), j["optimal_interval"]["tau_opt"]]
 
 
-def phi_question(out, sets):
+def collect_phi_question(out, store):
+    """scripts/paper-variants.sh's analyses under OUT into STORE/phi-question.json (merged: entries
+    OUT does not have are kept)."""
+    path = os.path.join(store, "phi-question.json")
+    record = json.load(open(path)) if os.path.exists(path) else {"format": STORE_FORMAT, "choices": {}, "variants": {}}
+    changed = False
+    for name in PHI_SETS:
+        R = int(NAME.fullmatch(name)[1])
+        for key, _ in CHOICES:
+            r = summary_row(os.path.join(out, "choices", name, key))
+            if r:
+                record["choices"].setdefault(name, {})[key] = r
+                changed = True
+        for key, _ in SWITCHES:
+            dest = os.path.join(out, "variants-analysis", key, name)
+            r = summary_row(dest)
+            failed = os.path.exists(os.path.join(dest, "failed.txt"))
+            if not (r or failed):
+                continue
+            dirs = sorted(glob.glob(os.path.join(out, "variants", key, name, "seed-*")))
+            runs = run_records(dirs)
+            c = centred_counts(dirs, R)
+            record["variants"].setdefault(name, {})[key] = {
+                "row": r, "failed": failed and not r,
+                "done": sum(1 for d in dirs if os.path.exists(os.path.join(d, "trajectory.csv"))),
+                "early": sum(1 for x in runs if x["mcs_done"] < 1000),
+                "centred": c["near"] / c["total"] if c["total"] else None,
+                "runs": runs}
+            changed = True
+    if changed:
+        write_json(path, record)
+    return int(changed)
+
+
+def phi_question(store, sets):
     md = ["## The φ = 0.30 question: what moves S", ""]
-    names = ["R15-phi0.30-lambda150", "R15-phi0.10-lambda200"]
+    path = os.path.join(store, "phi-question.json")
+    record = json.load(open(path)) if os.path.exists(path) else {"choices": {}, "variants": {}}
     have = False
     rows = ["| set | analysis | D (R²/MCS) | P (MCS) | S [95 %] | ⟨\\|Π_CN−N\\|⟩ | Δτ_opt |", "|---|---|---|---|---|---|---|"]
-    for name in names:
+    for name in PHI_SETS:
         for key, label in CHOICES:
-            r = summary_row(os.path.join(out, "choices", name, key))
+            r = record["choices"].get(name, {}).get(key)
             if not r:
                 continue
             have = True
@@ -385,24 +530,19 @@ def phi_question(out, sets):
         md += ["(a) **Analysis choices**, on the runs of 10⁵ MCS of the main sweep (as many as are done: the runs column of the R = 15 table) (`scripts/paper-variants.sh`):", ""] + rows + [""]
     have = False
     rows = ["| set | configuration | runs | D (R²/MCS) | P (MCS) | S [95 %] | ⟨\\|Π_CN−N\\|⟩ | L centred |", "|---|---|---|---|---|---|---|---|"]
-    for name in names:
-        R = int(NAME.fullmatch(name)[1])
+    for name in PHI_SETS:
         for key, label in SWITCHES:
-            dest = os.path.join(out, "variants-analysis", key, name)
-            r = summary_row(dest)
-            dirs = sorted(glob.glob(os.path.join(out, "variants", key, name, "seed-*")))
-            done = sum(1 for d in dirs if os.path.exists(os.path.join(d, "trajectory.csv")))
-            early = sum(1 for d in dirs if os.path.exists(os.path.join(d, "summary.json"))
-                        and json.load(open(os.path.join(d, "summary.json")))["mcs_done"] < 1000)
-            if not r and os.path.exists(os.path.join(dest, "failed.txt")):
-                have = True
-                rows.append(f"| {name} | {label} | {done} ({early} detached before MCS 1000) | – | – | not analysable | – | – |")
-                continue
-            if not r:
+            v = record["variants"].get(name, {}).get(key)
+            if not v:
                 continue
             have = True
+            done, early, r = v["done"], v["early"], v["row"]
+            if v["failed"]:
+                rows.append(f"| {name} | {label} | {done} ({early} detached before MCS 1000) | – | – | not analysable | – | – |")
+                continue
+            centred = f"{100 * v['centred']:.0f} %" if v["centred"] is not None else "–"
             rows.append(f"| {name} | {label} | {done}{f' ({early} detached before MCS 1000)' if early else ''} | {g3(r[0])} | {g3(r[1])} | {g3(r[2])} {ci(r[3])} | {g3(r[4])} | "
-                        f"{100 * centred_fraction(dirs, R):.0f} % |")
+                        f"{centred} |")
     if have:
         md += ["(b) **The paper-vs-code switches**, each on its own (4 runs of 5·10⁴ MCS per configuration; "
                "`scripts/paper-variants.sh`; 'L centred': share of frames with the lamellipodium's centre within 0.5 R of the "
@@ -418,12 +558,16 @@ def phi_question(out, sets):
 
 
 def main(out, docs):
-    sets = load(out)
+    store = os.path.join(docs, "data")
+    if out != "-":
+        print(f"reproduction_report: {collect(out, store)} records from {out} -> {store}")
+    sets = load(store)
     if not sets:
-        sys.exit(f"reproduction_report: no analysed set under {out}/analysis-cell")
+        sys.exit(f"reproduction_report: no set in {store} (and none analysed under {out}/analysis-cell)")
     os.makedirs(docs, exist_ok=True)
     md = ["# The paper at full scale: our numbers beside the paper's", "",
-          "Generated by `scripts/reproduction_report.py` from the output of `scripts/reproduce-paper.sh` "
+          "Generated by `scripts/reproduction_report.py` from the per-set results in `data/` (written there from the "
+          "output of `scripts/reproduce-paper.sh`) "
           "(every set: its runs of 10⁵ MCS, seeds 1–10, analysed together with `cellpotts analyze RUNS --scale auto "
           "--warmup 1000 --bootstrap 1000`: positions in units of R, times in MCS; 95 % bootstrap intervals over the runs). "
           "Do not edit by hand: run the script again.", ""]
@@ -466,7 +610,7 @@ def main(out, docs):
                f"![fig5]({f5})", ""]
     md += [f"![fig6]({fig_speed_polarization(sets, docs)})", ""]
     md += ["## The paper's conclusions, with our numbers", ""] + conclusions(sets) + [""]
-    md += phi_question(out, sets)
+    md += phi_question(store, sets)
     # Where we stand against the paper's own numbers.
     md += ["## Against the paper's quoted values", "", "| set | quantity | paper | ours [95 %] |", "|---|---|---|---|"]
     by_name = {s.name: s for s in sets}

@@ -31,6 +31,7 @@ PAPER = {
     "R15-phi0.30-lambda150": {"S": 9.46e-2, "tau_opt": 0.672},
     "R15-phi0.10-lambda200": {"tau_opt": 0.048},
 }
+QUANTITY = {"S": "S", "tau_opt": "Δτ_opt"}
 TAU_LAW = (1.932, 0.455)            # dtau_opt = a S^b
 ALPHA_LAW = (2.022, 1.115, 0.397)   # alpha_opt = c - d S^e
 KINDS = ["L-N", "L-CN", "C-N", "CN-N", "C-CN"]
@@ -404,7 +405,9 @@ def fig_histograms(sets, R, docs):
 
 
 def conclusions(sets):
-    lines = []
+    """The four conclusions checked: (lines for the page, [(conclusion, ours in brief, agrees)]).
+    Agreement is a stated rule, printed beside each verdict."""
+    lines, verdicts = [], []
     # 1. Which polarization vector predicts displacement best: the largest xi at dt_opt.
     best = {}
     for s in sets:
@@ -415,6 +418,11 @@ def conclusions(sets):
     lines.append("1. **Best predictor of displacement** (largest ξ at Δt_opt, sets counted): " +
                  ", ".join(f"{k}: {best.get(k, 0)}" for k in KINDS) +
                  ". The paper: Π_C−N / Π_CN−N (same direction); L−N and L−CN weaker.")
+    body_best = sum(best.get(k, 0) for k in ("C-N", "CN-N", "C-CN"))  # one direction when the nucleus is the body's centre
+    counted = sum(best.values())
+    top = max(best, key=best.get) if best else "–"
+    verdicts.append(("Π_CN−N (= Π_C−N) predicts displacement best", f"{top} in {best.get(top, 0)} of {counted} sets; "
+                     f"the C/CN−N direction in {body_best}", "most sets pick the C/CN−N direction", body_best * 2 > counted))
     # 2. dtau_opt from the fit against the delta of maximum xi (CN-N).
     ratios = []
     for s in sets:
@@ -427,6 +435,8 @@ def conclusions(sets):
     lines.append(f"2. **Δτ_opt from the modified Fürth fit against the δ where ξ_CN−N peaks**: peak/Δτ_opt median "
                  f"{g3(med)}; within a factor 2 in {len(within)} of {len(ratios)} sets. The paper: the peak of ξ for Π_CN−N "
                  "is closest to Δτ_opt, except for the poorly polarized φ = 0.30, λ_F = 150.")
+    verdicts.append(("Δτ_opt (modified Fürth) is where ξ_CN−N peaks", f"within a factor 2 in {len(within)} of {len(ratios)} sets",
+                     "within a factor 2 in most sets", len(within) * 2 > len(ratios)))
     # 3. |Pi| as a predictor of speed only for polarized cells.
     corr = []
     for s in sets:
@@ -441,6 +451,8 @@ def conclusions(sets):
         lines.append(f"3. **|Π| as a predictor of speed**: correlation of |u| at Δt_opt with |Π_CN−N| over windows, mean "
                      f"{g3(lo)} over the less polarized half of the sets and {g3(hi)} over the more polarized half "
                      f"(⟨|Π|⟩ from {g3(corr[0][0])} to {g3(corr[-1][0])} R). The paper: |Π| predicts speed only for polarized cells.")
+        verdicts.append(("\\|Π\\| predicts speed only for polarized cells", f"correlation {g3(lo)} (less polarized half) vs {g3(hi)} (more)",
+                         "larger in the more polarized half", hi > lo))
     # 4. <u_par> converging while <u> diverges as delta -> 0.
     grow_u, grow_par = [], []
     for s in sets:
@@ -453,7 +465,32 @@ def conclusions(sets):
         lines.append(f"4. **δ → 0**: from Δt_opt down to the shortest interval (50 MCS), ⟨u⟩_δ grows by a factor "
                      f"{g3(float(np.median(grow_u)))} (median over sets; up to {g3(max(grow_u))}), ⟨u∥⟩_δ (Π_CN−N) by "
                      f"{g3(float(np.median(grow_par)))} (up to {g3(max(grow_par))}). The paper: ⟨u∥⟩ converges, ⟨u⟩ diverges.")
-    return lines
+        mu, mp = float(np.median(grow_u)), float(np.median(grow_par))
+        verdicts.append(("⟨u∥⟩_δ converges while ⟨u⟩_δ diverges as δ → 0", f"×{g3(mp)} against ×{g3(mu)} (medians)",
+                         "⟨u∥⟩ grows < 20 % and less than ⟨u⟩", mp < 1.2 and mp < mu))
+    return lines, verdicts
+
+
+def at_a_glance(sets, verdicts):
+    """The first table of the page: each of the paper's claims and quoted values, ours, agree or not."""
+    md = ["## At a glance", "", "| the paper says | ours | agrees? (rule) |", "|---|---|---|"]
+    by_name = {s.name: s for s in sets}
+    for name, vals in PAPER.items():
+        s = by_name.get(name)
+        for k, v in vals.items():
+            if not s:
+                md.append(f"| {name}: {QUANTITY[k]} = {g3(v)} | not run yet | – |")
+            elif k == "S":
+                lo, hi = s.ciS or (math.nan, math.nan)
+                md.append(f"| {name}: S = {g3(v)} | {g3(s.S)} {ci(s.ciS)} | {'**yes**' if lo <= v <= hi else '**no**'} "
+                          "(inside our 95 % interval) |")
+            else:
+                r = s.tau_opt / v
+                md.append(f"| {name}: Δτ_opt = {g3(v)} | {g3(s.tau_opt)} (×{r:.2f}) | {'**yes**' if 2 / 3 <= r <= 1.5 else '**no**'} "
+                          "(within a factor 1.5) |")
+    for claim, ours, rule, agrees in verdicts:
+        md.append(f"| {claim} | {ours} | {'**yes**' if agrees else '**no**'} ({rule}) |")
+    return md + [""]
 
 
 # ----- what moves S: analysis choices and the paper-vs-code switches ----------------------------
@@ -578,6 +615,8 @@ def main(out, docs):
     partial = [s.name for s in sets if s.finished < 10]
     md += [f"**Sets analysed: {len(sets)} of 36.**" + (f" Not yet run: {', '.join(missing)}." if missing else "") +
            (f" With fewer than 10 runs: {', '.join(partial)}." if partial else ""), ""]
+    lines, verdicts = conclusions(sets)
+    md += at_a_glance(sets, verdicts)
     for R in (10, 15, 20):
         rs = [s for s in sets if s.R == R]
         if not rs:
@@ -609,7 +648,7 @@ def main(out, docs):
                "range of S the sets span, so agreement says the S ranges overlap, not that the simulations agree.", "",
                f"![fig5]({f5})", ""]
     md += [f"![fig6]({fig_speed_polarization(sets, docs)})", ""]
-    md += ["## The paper's conclusions, with our numbers", ""] + conclusions(sets) + [""]
+    md += ["## The paper's conclusions, with our numbers", ""] + lines + [""]
     md += phi_question(store, sets)
     # Where we stand against the paper's own numbers.
     md += ["## Against the paper's quoted values", "", "| set | quantity | paper | ours [95 %] |", "|---|---|---|---|"]

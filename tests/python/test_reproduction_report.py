@@ -111,5 +111,8 @@ def test_page_from_the_store_alone(report, tmp_path):
     report.main("-", docs)
     assert open(os.path.join(docs, "README.md")).read() == first
     assert "| 0.10, 200 | 3 (1) |" in first and "67 %" in first
+    # At a glance: xi_CN-N peaks at delta = 3/80 P, a fifth of dtau_opt = 0.2: not within a factor 2.
+    assert "| Δτ_opt (modified Fürth) is where ξ_CN−N peaks | within a factor 2 in 0 of 1 sets | **no**" in first
+    assert "| R15-phi0.30-lambda150: S = 0.0946 | not run yet | – |" in first
     assert os.path.getsize(os.path.join(docs, "figures", "fig3_R10.png")) > 10000
     assert not math.isnan(report.load(os.path.join(docs, "data"))[0].centred)

@@ -7,6 +7,7 @@
 #
 # environment: SEEDS=1-4  MCS=50000  JOBS=$(nproc)  OUT=out/paper  DOCS=docs/reproduction
 #              CELLPOTTS_BIN=PATH (default build/bin/cellpotts)
+#              CHOICES_ONLY=1: only (a), the analyses of the main sweep's runs (minutes, no runs)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/common.sh
@@ -50,7 +51,8 @@ for s in "${sets[@]}"; do
 done
 
 # (b) The switches, each on its own.
-for sw in none internal_cl factin_source protrusion creation total_volume lid nucleus all; do
+[[ -n "${CHOICES_ONLY:-}" ]] && sw_list=() || sw_list=(none internal_cl factin_source protrusion creation total_volume lid nucleus all)
+for sw in "${sw_list[@]}"; do
   opt=()
   [[ $sw == none ]] || opt=(--set "variant.$sw=paper")
   args=()

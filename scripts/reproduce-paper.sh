@@ -36,12 +36,7 @@ seed_count() {
   echo "$n"
 }
 # Runs of SET in the store that finished MCS MCS (or stopped at a detachment); 0 when it is not there.
-stored_runs() {
-  local f="$docs/data/$1.json"
-  [[ -s $f ]] || { echo 0; return; }
-  "$py" -c 'import json, sys; r = json.load(open(sys.argv[1]))
-print(sum(x["status"] == "stopped: detachment" or (x["status"] == "completed" and x["mcs_done"] >= int(sys.argv[2])) for x in r["runs"]))' "$f" "$mcs"
-}
+stored_runs() { "$py" scripts/reproduction_report.py --finished "$docs" "$1" "$mcs"; }
 ((${#radii[@]})) || radii=(10 15 20)
 mkdir -p "$out"
 timing="$out/timing.csv"

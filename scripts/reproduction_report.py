@@ -6,6 +6,7 @@ OUT holds runs/<set>/seed-<n>/ and analysis-{cell,body}/<set>/ (cellpotts analyz
 each analysed set is condensed into DOCS/data/<set>.json (the store, committed), and DOCS
 receives README.md (tables, the paper's conclusions checked, costs) and figures/*.png, drawn
 from the store alone. OUT = "-" renders the store without collecting.
+       reproduction_report.py --finished DOCS SET MCS   prints the stored set's finished runs
 Needs numpy and matplotlib (Debian: python3-numpy python3-matplotlib).
 """
 import csv
@@ -167,8 +168,15 @@ def write_json(path, record):
     os.replace(tmp, path)
 
 
-def finished(record):
-    return sum(1 for r in record["runs"] if r["status"] in ("completed", "stopped: detachment"))
+def finished(record, mcs=0):
+    """Runs of a stored set that completed (at least `mcs` MCS) or stopped at a detachment."""
+    return sum(1 for r in record["runs"]
+               if r["status"] == "stopped: detachment" or (r["status"] == "completed" and r["mcs_done"] >= mcs))
+
+
+def share(counts):
+    """near/total of centred_counts, None without frames."""
+    return counts["near"] / counts["total"] if counts["total"] else None
 
 
 def collect(out, store):
@@ -211,8 +219,8 @@ class DataSet:
         self.finished = finished(record)
         self.detached = sum(1 for r in self.runs if r["status"].startswith("stopped"))
         self.wall = sum(r["wall_seconds"] for r in self.runs)
-        c = record["centred"]
-        self.centred = c["near"] / c["total"] if c["total"] else math.nan
+        c = share(record["centred"])
+        self.centred = math.nan if c is None else c
         self.mcs = sum(r["mcs_done"] for r in self.runs)
 
     def table(self, name):
@@ -537,12 +545,11 @@ def collect_phi_question(out, store):
                 continue
             dirs = sorted(glob.glob(os.path.join(out, "variants", key, name, "seed-*")))
             runs = run_records(dirs)
-            c = centred_counts(dirs, R)
             record["variants"].setdefault(name, {})[key] = {
                 "row": r, "failed": failed and not r,
                 "done": sum(1 for d in dirs if os.path.exists(os.path.join(d, "trajectory.csv"))),
                 "early": sum(1 for x in runs if x["mcs_done"] < 1000),
-                "centred": c["near"] / c["total"] if c["total"] else None,
+                "centred": share(centred_counts(dirs, R)),
                 "runs": runs}
             changed = True
     if changed:
@@ -682,6 +689,10 @@ def main(out, docs):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 3:
+    if len(sys.argv) == 5 and sys.argv[1] == "--finished":  # --finished DOCS SET MCS: for reproduce-paper.sh
+        path = os.path.join(sys.argv[2], "data", sys.argv[3] + ".json")
+        print(finished(json.load(open(path)), int(sys.argv[4])) if os.path.exists(path) else 0)
+    elif len(sys.argv) == 3:
+        main(sys.argv[1], sys.argv[2])
+    else:
         sys.exit(__doc__)
-    main(sys.argv[1], sys.argv[2])

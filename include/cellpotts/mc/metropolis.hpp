@@ -13,6 +13,7 @@
 #include "cellpotts/core/random.hpp"
 #include "cellpotts/hamiltonian/concepts.hpp"
 #include "cellpotts/lattice/stencil.hpp"
+#include "cellpotts/mc/acceptance.hpp"
 #include "cellpotts/mc/samplers.hpp"
 
 namespace cellpotts {
@@ -100,7 +101,7 @@ class metropolis {
     }
     ++c.evaluated;
     const double de = h_.delta(lat_, a);
-    if (de > 0.0 && !(uniform01(g) < std::exp(-de / temperature_))) return;
+    if (de > 0.0 && !accepts_uphill(de / temperature_, uniform01(g))) return;
     lat_.copy(source, target);
     h_.after_copy(lat_, a);
     ++c.accepted;

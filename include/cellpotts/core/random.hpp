@@ -97,22 +97,19 @@ constexpr wide_product multiply_wide(std::uint64_t a, std::uint64_t b) noexcept 
 }  // namespace detail
 
 namespace detail {
-// The rare branch of uniform_below (probability < n / 2^64), kept out of line so that the
-// common one inlines into the sweeps that call it twice per attempt.
-template <class Generator>
-[[gnu::noinline]] constexpr std::uint64_t uniform_below_rejecting(Generator& g, std::uint64_t n, wide_product m) noexcept {
-  const std::uint64_t threshold = (0 - n) % n;
-  while (m.lo < threshold) m = multiply_wide(g(), n);
-  return m.hi;
-}
+// The rare branch's threshold of uniform_below (a 64-bit division), kept out of line. It takes
+// no generator, so a generator held in registers by an inlined sweep stays there.
+[[gnu::noinline]] constexpr std::uint64_t rejection_threshold(std::uint64_t n) noexcept { return (0 - n) % n; }
 }  // namespace detail
 
 /// Exactly uniform integer in [0, n), n > 0 (Lemire's multiply-and-reject method).
 template <class Generator>
 [[nodiscard, gnu::always_inline]] constexpr inline std::uint64_t uniform_below(Generator& g, std::uint64_t n) noexcept {
-  const auto m = detail::multiply_wide(g(), n);
-  if (m.lo < n) [[unlikely]]
-    return detail::uniform_below_rejecting(g, n, m);
+  auto m = detail::multiply_wide(g(), n);
+  if (m.lo < n) [[unlikely]] {  // probability < n / 2^64
+    const std::uint64_t threshold = detail::rejection_threshold(n);
+    while (m.lo < threshold) m = detail::multiply_wide(g(), n);
+  }
   return m.hi;
 }
 

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
+#include <type_traits>
 #include <vector>
 
 #include "cellpotts/core/random.hpp"
@@ -64,9 +65,15 @@ class metropolis {
   template <class Generator>
   sweep_counts sweep(Generator& g) {
     sweep_counts c;
-    sampler_.sweep(
-        lat_, g, [&](site_index source) { attempt(source, g, c); },
-        [&](site_index source, std::size_t direction) { attempt_along<true>(source, direction, g, c); });
+    if constexpr (std::is_trivially_copyable_v<Generator>) {
+      // The sweep draws from a copy that no pointer can reach, so its state stays in
+      // registers instead of being reloaded after every store to the lattice.
+      Generator local = g;
+      sweep_with(local, c);
+      g = local;
+    } else {
+      sweep_with(g, c);
+    }
     c.attempts = lat_.site_count();
     h_.after_sweep(lat_);
     if constexpr (adaptive) {
@@ -136,6 +143,12 @@ class metropolis {
     s.choose(l, o);
     s.review(l, o);
   };
+  template <class Generator>
+  void sweep_with(Generator& g, sweep_counts& c) {
+    sampler_.sweep(
+        lat_, g, [&](site_index source) { attempt(source, g, c); },
+        [&](site_index source, std::size_t direction) { attempt_along<true>(source, direction, g, c); });
+  }
   template <class Writer>
   static constexpr bool stateful_sampler = requires(const Sampler& s, Writer& w) { s.save_state(w); };
   Lattice& lat_;

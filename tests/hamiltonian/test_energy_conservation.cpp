@@ -19,7 +19,7 @@ constexpr int copies_per_lattice = 10000;
 
 template <std::size_t Dim, int Order>
 void check_conservation(const cp::coord<Dim>& extent, const std::array<boundary, Dim>& bc, std::uint64_t seed,
-                        int extra_cells = 0) {
+                        int extra_cells = 0, bool churn = false) {
   cp::rng g(seed);
   auto sys = cp::testing::make_random_system<Dim>(extent, bc, g, 0.05, extra_cells);
   auto& lat = sys.lat;
@@ -47,6 +47,21 @@ void check_conservation(const cp::coord<Dim>& extent, const std::array<boundary,
     // a random site keeps every kind of neighbourhood in play.
     const auto s = lat.geo().real_site(cp::uniform_below(g, lat.site_count()));
     lat.set_label(s, sys.labels[cp::uniform_below(g, sys.labels.size())]);
+    // Churn: cells are born (a new label, or a released one reused with another cell and
+    // type) and die, as division and death do; the terms' per-label caches must follow.
+    if (churn && done % 50 == 49) {
+      const auto dying = sys.labels[cp::uniform_below(g, sys.labels.size() - 2)];  // compartments come first
+      lat.for_each_site([&](cp::site_index x) { if (lat[x] == dying) lat.set_label(x, lat.medium); });
+      lat.release_compartment(dying);
+      const auto type = sys.types[2 + cp::uniform_below(g, sys.types.size() - 2)];
+      const auto born = lat.add_compartment(lat.new_cell(), type);  // reuses `dying`
+      lat.set_label(lat.geo().real_site(cp::uniform_below(g, lat.site_count())), born);
+      if (done % 100 == 99) {  // and a label never seen before
+        const auto fresh = lat.add_compartment(lat.new_cell(), type);
+        lat.set_label(lat.geo().real_site(cp::uniform_below(g, lat.site_count())), fresh);
+        sys.labels.insert(sys.labels.end() - 2, fresh);
+      }
+    }
     e_contact = contact.total(lat);
     e_volume = volume.total(lat);
   }
@@ -77,10 +92,16 @@ TEST_CASE("3D: dE equals the change of the total energy", "[hamiltonian][conserv
 }
 
 TEST_CASE("many cells: dE equals the change of the total energy beyond the dense J table", "[hamiltonian][conservation]") {
-  constexpr int extra = 140;
+  constexpr int extra = 240;
   static_assert(extra > static_cast<int>(cp::interface_energy<3, 4>::max_dense_labels));
   check_conservation<3, 4>({9, 8, 6}, {boundary::periodic, boundary::periodic, boundary::bounded}, 71, extra);
   check_conservation<2, 4>({14, 12}, {boundary::periodic, boundary::bounded}, 72, extra);
+}
+
+TEST_CASE("cells born and dying: the dense J table follows added, released and reused labels", "[hamiltonian][conservation]") {
+  // 150 labels: the dense table, past the old 128 limit; 200 new labels cross its row stride.
+  check_conservation<3, 2>({9, 8, 6}, {boundary::periodic, boundary::periodic, boundary::bounded}, 73, 140, true);
+  check_conservation<2, 4>({14, 12}, {boundary::periodic, boundary::bounded}, 74, 10, true);
 }
 
 TEST_CASE("2D: dE equals the change of the total energy", "[hamiltonian][conservation]") {

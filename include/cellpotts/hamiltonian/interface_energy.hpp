@@ -12,10 +12,12 @@
 // cliff in cost, and no limit on the number of labels).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "cellpotts/hamiltonian/copy_attempt.hpp"
@@ -29,8 +31,9 @@ class interface_energy {
  public:
   static constexpr auto offsets = stencil<Dim, Order>;
   static constexpr int order = Order;
-  /// Up to this many labels ΔE reads a dense label-pair table (at most 128² doubles).
-  static constexpr std::size_t max_dense_labels = 128;
+  /// Up to this many labels ΔE reads a dense label-pair table: at most 224² doubles (392 KB,
+  /// within a core's L2), one load per neighbour; beyond, per-type rows (several loads).
+  static constexpr std::size_t max_dense_labels = 224;
 
   /// `type_count` must cover every type of the lattice (lattice::type_count()).
   interface_energy(const geometry<Dim>& geo, std::size_t type_count)
@@ -59,8 +62,8 @@ class interface_energy {
     if (lat.label_count() <= max_dense_labels) {
       // Few labels (the paper has 6): a dense label-pair table, one load per neighbour.
       refresh_dense(lat);
-      const double* jn = dense_.data() + a.new_label * dense_labels_;
-      const double* jo = dense_.data() + a.old_label * dense_labels_;
+      const double* jn = dense_.data() + a.new_label * dense_stride_;
+      const double* jo = dense_.data() + a.old_label * dense_stride_;
       double e = 0.0;
 #pragma GCC unroll 32
       for (std::int32_t d : linear_) {
@@ -139,16 +142,36 @@ class interface_energy {
       }
   }
 
-  /// Rebuilds the label-pair table when labels were added, released or reused (the
-  /// lattice's label version) or J changed.
+  /// Keeps the label-pair table current when labels were added, released or reused (the
+  /// lattice's label version) or J changed. Labels added or changed (division, death, reuse)
+  /// refresh only their own row and column, so a tissue that divides often does not pay n²
+  /// per division; J changes and growth past the row stride rebuild the table.
   template <class Lattice>
   void refresh_dense(const Lattice& lat) const {
     const std::size_t n = lat.label_count();
     if (n == dense_labels_ && lat.label_version() == dense_version_) return;
-    dense_.resize(n * n);
-    for (std::size_t a = 0; a < n; ++a)
-      for (std::size_t b = 0; b < n; ++b)
-        dense_[a * n + b] = pair(lat, static_cast<typename Lattice::label_type>(a), static_cast<typename Lattice::label_type>(b));
+    using label = typename Lattice::label_type;
+    const auto fill = [&](std::size_t x) {  // row and column of label x
+      for (std::size_t b = 0; b < n; ++b) {
+        dense_[x * dense_stride_ + b] = pair(lat, static_cast<label>(x), static_cast<label>(b));
+        dense_[b * dense_stride_ + x] = pair(lat, static_cast<label>(b), static_cast<label>(x));
+      }
+    };
+    const bool rebuild = dense_labels_ == 0 || n < dense_labels_ || n > dense_stride_;
+    if (rebuild) {
+      dense_stride_ = std::min(max_dense_labels, std::max<std::size_t>(n + n / 2, 16));
+      dense_.assign(dense_stride_ * dense_stride_, 0.0);
+      dense_info_.clear();
+    }
+    const std::size_t known = dense_info_.size();
+    dense_info_.resize(n);
+    for (std::size_t x = 0; x < n; ++x) {
+      const auto& i = lat.info(static_cast<label>(x));
+      const std::pair<std::uint32_t, std::uint32_t> key{index_of(i.cell), static_cast<std::uint32_t>(index_of(i.type))};
+      if (x < known && dense_info_[x] == key) continue;
+      dense_info_[x] = key;
+      fill(x);
+    }
     dense_labels_ = n;
     dense_version_ = lat.label_version();
   }
@@ -176,8 +199,10 @@ class interface_energy {
   std::array<std::int32_t, offsets.size()> linear_;
   // Cache of J by label pair, filled on first use (a term object serves one sweep at a time).
   mutable std::vector<double> dense_;
-  mutable std::size_t dense_labels_ = 0;
+  mutable std::size_t dense_labels_ = 0;  ///< labels the table covers (0: stale)
+  mutable std::size_t dense_stride_ = 0;  ///< row length, ≥ dense_labels_
   mutable std::uint64_t dense_version_ = 0;
+  mutable std::vector<std::pair<std::uint32_t, std::uint32_t>> dense_info_;  ///< (cell, type) of each covered label
   // Per-label type index and cluster group, for the many-label path.
   mutable std::vector<std::uint8_t> type_of_;
   mutable std::vector<std::uint32_t> group_of_;

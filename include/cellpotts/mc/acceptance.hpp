@@ -1,24 +1,40 @@
-// The Metropolis acceptance of an uphill copy, u < exp(−x) for x = ΔE/T > 0, decided without
-// the exponential whenever a cheap bound settles it. The answer is the reference's for every
-// (x, u), so trajectories do not change; only the cost does.
+// The Metropolis acceptance of an uphill copy, u < exp(−ΔE/T) for ΔE > 0, decided without the
+// division and the exponential whenever a cheap bound settles it. The answer is the
+// reference's for every (ΔE, T, u), so trajectories do not change; only the cost does.
 #pragma once
 
 #include <cmath>
 
 namespace cellpotts {
 
-/// The definition: accept when the uniform draw u ∈ [0, 1) falls below exp(−x).
-[[nodiscard]] inline bool accepts_uphill_reference(double x, double u) noexcept { return u < std::exp(-x); }
+/// The definition: accept when the uniform draw u ∈ [0, 1) falls below exp(−ΔE/T).
+[[nodiscard]] inline bool accepts_uphill_reference(double de, double temperature, double u) noexcept {
+  return u < std::exp(-de / temperature);
+}
 
 /// Same answer as accepts_uphill_reference. For x > 0, e^x exceeds its Taylor polynomial
 /// q(x) = 1 + x + x²/2 + x³/6 + x⁴/24 + x⁵/120, so exp(−x) < 1/q(x): a draw with u·q(x) ≥ 1 + 10⁻¹²
-/// is above exp(−x) however the terms round (a few ulp, and libm's exp within 1 ulp, are far
-/// inside the 10⁻¹² margin) and is rejected at once. Only the rest pays for std::exp. Most
-/// uphill attempts of a cold tissue are rejected (x ≈ 2 ⇒ 86 % of draws take the short path).
-[[nodiscard]] inline bool accepts_uphill(double x, double u) noexcept {
-  const double q = 1.0 + x * (1.0 + x * (0.5 + x * (1.0 / 6.0 + x * (1.0 / 24.0 + x * (1.0 / 120.0)))));
-  if (u * q >= 1.0 + 1e-12) return false;  // u = 0 with q = ∞ gives NaN: falls through, exact
-  return accepts_uphill_reference(x, u);
-}
+/// lies above exp(−x) and is rejected at once. The margin covers every rounding on the way:
+/// x taken as ΔE·(1/T) instead of ΔE/T (2 ulp, and d ln q / d ln x ≤ 5, so ≤ 10 ulp in q), the
+/// terms of q (a few ulp), libm's exp (< 1 ulp) — all below 10⁻¹⁴. Only the rest pays for the
+/// division and std::exp: in a cold tissue (x ≈ 2) 86 % of uphill draws take the short path.
+class uphill_acceptance {
+ public:
+  explicit uphill_acceptance(double temperature = 1.0) noexcept
+      : temperature_(temperature), inverse_(1.0 / temperature) {}
+  [[nodiscard]] double temperature() const noexcept { return temperature_; }
+
+  [[nodiscard]] bool operator()(double de, double u) const noexcept {
+    const double x = de * inverse_;
+    const double x2 = x * x;  // Estrin's scheme: three levels instead of Horner's five
+    const double q = (1.0 + x) + x2 * ((0.5 + x * (1.0 / 6.0)) + x2 * (1.0 / 24.0 + x * (1.0 / 120.0)));
+    if (u * q >= 1.0 + 1e-12) return false;  // u = 0 with q = ∞ gives NaN: falls through, exact
+    return accepts_uphill_reference(de, temperature_, u);
+  }
+
+ private:
+  double temperature_;
+  double inverse_;
+};
 
 }  // namespace cellpotts

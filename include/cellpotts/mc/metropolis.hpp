@@ -57,9 +57,9 @@ class metropolis {
 
   void set_temperature(double t) {
     if (!(t > 0.0)) throw std::invalid_argument("metropolis: temperature must be > 0");
-    temperature_ = t;
+    accept_uphill_ = uphill_acceptance(t);
   }
-  [[nodiscard]] double temperature() const noexcept { return temperature_; }
+  [[nodiscard]] double temperature() const noexcept { return accept_uphill_.temperature(); }
 
   /// One Monte Carlo step: N = Lx·Ly·Lz attempts, then the terms' after_sweep hooks.
   template <class Generator>
@@ -108,7 +108,7 @@ class metropolis {
     }
     ++c.evaluated;
     const double de = h_.delta(lat_, a);
-    if (de > 0.0 && !accepts_uphill(de / temperature_, uniform01(g))) return;
+    if (de > 0.0 && !accept_uphill_(de, uniform01(g))) return;
     lat_.copy(source, target);
     h_.after_copy(lat_, a);
     ++c.accepted;
@@ -118,7 +118,7 @@ class metropolis {
   /// before the lattice: the lattice's boundary set is then kept or not as when saved.
   template <class Writer>
   void save_state(Writer& w) const {
-    w.put(temperature_);
+    w.put(temperature());
     w.put(static_cast<std::int32_t>(copy_order_));
     if constexpr (stateful_sampler<Writer>) sampler_.save_state(w);
   }
@@ -155,7 +155,7 @@ class metropolis {
   Hamiltonian& h_;
   Sampler sampler_;
   int copy_order_ = 1;
-  double temperature_ = 1.0;
+  uphill_acceptance accept_uphill_;
   std::vector<std::int32_t> copy_offsets_;
 };
 

@@ -268,3 +268,21 @@ TEST_CASE("chosen sampler: each kind gives exactly the stream of the sampler it 
   same_as(cp::boundary_sampler{}, cp::chosen_sampler::kind::boundary);
   same_as(cp::uniform_sampler{}, cp::chosen_sampler::kind::uniform);
 }
+
+TEST_CASE("geometric gaps: the cached 1/log(1 - p) is the one of the size asked for, also when sizes collide in the cache", "[mc][sampler]") {
+  cp::geometric_gaps gaps;
+  const std::size_t slots = 18'000'000;  // a 100³ lattice's (site, direction) pairs
+  gaps.prepare(slots);
+  cp::rng g(5), twin(5);
+  int differ = 0;
+  for (int i = 0; i < 20'000; ++i) {
+    // Sizes 4 096 apart share a cache entry; alternate them, and wander as a boundary does.
+    const std::size_t hits = 1'000'000 + static_cast<std::size_t>(i % 7) * 4096 + static_cast<std::size_t>(i / 7);
+    const std::uint64_t got = gaps(g, hits);
+    const double inv_log_q = 1.0 / std::log1p(-static_cast<double>(hits) / static_cast<double>(slots));
+    const double k = std::floor(std::log(cp::uniform01_open_low(twin)) * inv_log_q);
+    differ += got != static_cast<std::uint64_t>(k);
+  }
+  CHECK(differ == 0);
+  CHECK(gaps(g, slots) == 0);  // every attempt hits
+}

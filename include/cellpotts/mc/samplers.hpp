@@ -42,22 +42,24 @@ struct uniform_sampler {
 
 /// Geometric(|B|/N) by inversion, floor(log U / log(1 − |B|/N)), with 1/log(1 − |B|/N)
 /// remembered per |B|: |B| moves at nearly every accepted copy but within a narrow range,
-/// so the table stays hot and log1p is computed once per size.
+/// so a small direct-mapped cache (4 096 sizes, 64 KB) stays hot and log1p is computed once
+/// per size. (A table over every possible size would take 8 bytes per (site, direction)
+/// pair: 144 MB for a 100³ lattice with 18 directions.)
 class geometric_gaps {
  public:
   /// Gaps for hits among `slots` equally likely outcomes per attempt (N sites, or K·N pairs).
   void prepare(std::size_t slots) {
     if (slots == sites_) return;
     sites_ = slots;
-    inv_log_q_.assign(slots + 1, 0.0);  // 0: not computed yet (a real value is always < 0)
+    cache_.assign(cache_size, entry{});
   }
   /// Null attempts before the next hit, when `hits` of the slots are hits.
   template <class Generator>
   std::uint64_t operator()(Generator& g, std::size_t hits) noexcept {
     if (hits >= sites_) return 0;  // p = 1: every attempt hits
-    double& c = inv_log_q_[hits];
-    if (c == 0.0) c = 1.0 / std::log1p(-static_cast<double>(hits) / static_cast<double>(sites_));
-    const double k = std::floor(std::log(uniform01_open_low(g)) * c);
+    entry& e = cache_[hits & (cache_size - 1)];
+    if (e.hits != hits) e = {hits, 1.0 / std::log1p(-static_cast<double>(hits) / static_cast<double>(sites_))};
+    const double k = std::floor(std::log(uniform01_open_low(g)) * e.inv_log_q);
     return k < 9.0e18 ? static_cast<std::uint64_t>(k) : std::uint64_t{9'000'000'000'000'000'000ULL};
   }
 
@@ -78,8 +80,13 @@ class geometric_gaps {
   }
 
  private:
+  static constexpr std::size_t cache_size = 4096;
+  struct entry {
+    std::size_t hits = ~std::size_t{0};  ///< the size this entry holds (none at first)
+    double inv_log_q = 0.0;
+  };
   std::size_t sites_ = 0;
-  std::vector<double> inv_log_q_;
+  std::vector<entry> cache_;
 };
 
 struct boundary_sampler {

@@ -309,8 +309,8 @@ def fig_xi(sets, R, docs):
             ax.semilogx(x, y, "o-" if style == "filled" else "o--", ms=4, color=c, mfc=c if style == "filled" else "none",
                         label=f"{kind}, φ = {phi:.2f}, λ_F = {lam}")
             drew = True
-        ax.axvline(s.tau_opt, color="m", ls=":", lw=1.2)
-        ax.annotate(f"Δτ_opt = {g3(s.tau_opt)}", (s.tau_opt, ax.get_ylim()[1]), rotation=90, va="top", fontsize=7, color="m")
+        # The value goes in the legend: a label beside the line would sit on the curves' peak.
+        ax.axvline(s.tau_opt, color="m", ls=":", lw=1.2, label=f"Δτ_opt = {g3(s.tau_opt)}, φ = {phi:.2f}, λ_F = {lam}")
     if not drew:
         plt.close(fig)
         return None

@@ -404,7 +404,9 @@ def fig_histograms(sets, R, docs):
             a.plot(x, [num(r["fraction"]) for r in q], "o-", ms=3, color=c, label=f"|Π| in [{g3(lo)}, {g3(hi)}] R")
         a.set_xlabel("|u| at Δt_opt (natural units)")
         a.set_ylabel("fraction of windows")
-        a.set_title(f"R = {R}, φ = {s.phi:.2f}, λ_F = {s.lam}", fontsize=9)
+        # As in Fig. 4: with a collapsed P the natural speed unit L/T means nothing; say so.
+        degenerate = "" if num(s.P) >= 1.0 else f"\nfit degenerate (P = {g3(num(s.P))} MCS): an immobile cell, no speed unit"
+        a.set_title(f"R = {R}, φ = {s.phi:.2f}, λ_F = {s.lam}{degenerate}", fontsize=9)
         a.legend(fontsize=7)
     return save(fig, docs, f"fig7_R{R}.png")
 

@@ -99,7 +99,8 @@ TEST_CASE("many cells: dE equals the change of the total energy beyond the dense
 }
 
 TEST_CASE("cells born and dying: the dense J table follows added, released and reused labels", "[hamiltonian][conservation]") {
-  // 150 labels: the dense table, past the old 128 limit; 200 new labels cross its row stride.
+  // 3D: 150 labels (the dense table, past the old 128 limit), 100 new ones carry it past 224 to
+  // the per-type rows; 2D: 19 labels, the new ones cross the dense table's row stride.
   check_conservation<3, 2>({9, 8, 6}, {boundary::periodic, boundary::periodic, boundary::bounded}, 73, 140, true);
   check_conservation<2, 4>({14, 12}, {boundary::periodic, boundary::bounded}, 74, 10, true);
 }

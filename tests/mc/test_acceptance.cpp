@@ -12,10 +12,6 @@ namespace cp = cellpotts;
 
 namespace {
 
-double q_of(double x) {  // the Taylor polynomial of e^x the short cut multiplies by
-  return 1.0 + x * (1.0 + x * (0.5 + x * (1.0 / 6.0 + x * (1.0 / 24.0 + x * (1.0 / 120.0)))));
-}
-
 // Draws of the generator's grid (multiples of 2^-53 in [0, 1)) within `ulps` steps of v,
 // and the doubles right beside v.
 template <class F>
@@ -38,7 +34,7 @@ TEST_CASE("uphill_acceptance gives the reference's answer for every draw", "[mc]
   auto check = [&](double de, double t, double u) {
     ++checked;
     if (cp::uphill_acceptance(t)(de, u) != cp::accepts_uphill_reference(de, t, u)) ++mismatches;
-    if (u * q_of(de / t) >= 1.0 + 1e-12) ++short_cuts;
+    if (cp::uphill_acceptance(t).rejects_at_once(de, u)) ++short_cuts;
   };
   // ΔE/T over 12 decades at temperatures over 6 (T = 10 and 100 are the demos' and the paper's).
   auto draw = [&](double& de, double& t) {
@@ -58,7 +54,7 @@ TEST_CASE("uphill_acceptance gives the reference's answer for every draw", "[mc]
       double de, t;
       draw(de, t);
       around(std::exp(-de / t), 3, [&](double u) { check(de, t, u); });
-      around((1.0 + 1e-12) / q_of(de / t), 3, [&](double u) { check(de, t, u); });
+      around((1.0 + cp::uphill_acceptance::margin) / cp::uphill_acceptance::taylor_bound(de / t), 3, [&](double u) { check(de, t, u); });
     }
     CHECK(checked > 2'000'000);
   }

@@ -25,11 +25,17 @@ class uphill_acceptance {
   [[nodiscard]] double temperature() const noexcept { return temperature_; }
 
   [[nodiscard]] bool operator()(double de, double u) const noexcept {
-    const double x = de * inverse_;
-    const double x2 = x * x;  // Estrin's scheme: three levels instead of Horner's five
-    const double q = (1.0 + x) + x2 * ((0.5 + x * (1.0 / 6.0)) + x2 * (1.0 / 24.0 + x * (1.0 / 120.0)));
-    if (u * q >= 1.0 + 1e-12) return false;  // u = 0 with q = ∞ gives NaN: falls through, exact
+    if (rejects_at_once(de, u)) return false;
     return accepts_uphill_reference(de, temperature_, u);
+  }
+
+  /// The short cut alone: true when u·q(ΔE/T) ≥ 1 + margin (u = 0 with q = ∞ gives NaN: false).
+  [[nodiscard]] bool rejects_at_once(double de, double u) const noexcept { return u * taylor_bound(de * inverse_) >= 1.0 + margin; }
+  static constexpr double margin = 1e-12;
+  /// q(x) by Estrin's scheme: three levels instead of Horner's five.
+  [[nodiscard]] static double taylor_bound(double x) noexcept {
+    const double x2 = x * x;
+    return (1.0 + x) + x2 * ((0.5 + x * (1.0 / 6.0)) + x2 * (1.0 / 24.0 + x * (1.0 / 120.0)));
   }
 
  private:

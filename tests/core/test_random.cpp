@@ -1,4 +1,6 @@
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "cellpotts/core/random.hpp"
@@ -36,6 +38,43 @@ TEST_CASE("uniform_below is uniform and in range", "[random]") {
   for (double c : count) chi2 += (c - draws / bins) * (c - draws / bins) / (draws / bins);
   CHECK(chi2 < 22.5);  // chi-square with 6 dof: P(> 22.5) = 0.001
   for (int i = 0; i < 1000; ++i) REQUIRE(cp::uniform_below(g, 1) == 0);
+}
+
+TEST_CASE("uniform_digits: the digits of uniform_below over their product, from the same draws", "[random]") {
+  // The oracle is uniform_below(g, n) itself: its result, cut into mixed-radix digits by
+  // division, must be what uniform_digits returns, and both must consume the same draws.
+  // {3, 5, 2^59} rejects one draw in 16 (2^64 mod n = 2^60), so the rare branch is exercised.
+  auto check = [](const auto& radix, int draws, std::uint64_t seed) {
+    std::uint64_t n = 1;
+    for (auto r : radix) n *= r;
+    cp::rng a(seed), b(seed);
+    int mismatches = 0;
+    for (int i = 0; i < draws; ++i) {
+      auto m = cp::uniform_below(a, n);
+      const auto d = cp::uniform_digits(b, radix, n);
+      for (std::size_t k = radix.size(); k-- > 0;) {
+        mismatches += d[k] != m % radix[k];
+        m /= radix[k];
+      }
+      mismatches += !(a == b);
+    }
+    return mismatches;
+  };
+  CHECK(check(std::array<std::uint64_t, 3>{100, 100, 8}, 200000, 1) == 0);
+  CHECK(check(std::array<std::uint64_t, 4>{120, 120, 31, 18}, 200000, 2) == 0);
+  CHECK(check(std::array<std::uint64_t, 3>{3, 5, std::uint64_t{1} << 59}, 200000, 3) == 0);
+  CHECK(check(std::array<std::uint64_t, 2>{1, 7}, 1000, 4) == 0);
+  // Jointly uniform: chi-square over the 60 cells of {3, 4, 5}.
+  cp::rng g(9);
+  constexpr int cells = 60, draws = 120000;
+  std::vector<double> count(cells, 0);
+  for (int i = 0; i < draws; ++i) {
+    const auto d = cp::uniform_digits(g, std::array<std::uint64_t, 3>{3, 4, 5}, 60);
+    count[(d[0] * 4 + d[1]) * 5 + d[2]] += 1;
+  }
+  double chi2 = 0;
+  for (double c : count) chi2 += (c - draws / cells) * (c - draws / cells) / (draws / cells);
+  CHECK(chi2 < 104.0);  // chi-square with 59 dof: P(> 104) < 0.001
 }
 
 TEST_CASE("uniform01 is in [0, 1) and uniform01_open_low in (0, 1]", "[random]") {

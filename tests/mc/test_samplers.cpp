@@ -9,6 +9,7 @@
 //    (Bonferroni: 6 statistics, family rate 6e-4 for a random seed; the seeds are fixed).
 // The pair sampler is held to the same two tests.
 #include <boost/math/distributions/students_t.hpp>
+#include <array>
 #include <cmath>
 #include <map>
 #include <vector>
@@ -114,13 +115,19 @@ TEST_CASE("boundary sampler: hits per MCS follow Binomial(N, |B|/N)", "[mc][samp
   std::uint64_t outside_hits = 0;
   for (int t = 0; t < mcs; ++t) {
     double hits = 0;
-    cp::boundary_sampler{}.sweep(
-        sys.lat, g,
-        [&](cp::site_index s) {
-          hits += 1;
-          outside_hits += !sys.lat.boundary_sites().contains(s);
-        },
-        [](cp::site_index, std::size_t) {});
+    struct {
+      double& hits;
+      std::uint64_t& outside_hits;
+      const cp::lattice<3>& lat;
+      std::size_t directions() const { return 6; }
+      void site(cp::site_index s) {
+        hits += 1;
+        outside_hits += !lat.boundary_sites().contains(s);
+      }
+      void pair(cp::site_index, std::size_t) { FAIL("the boundary sampler draws sites"); }
+      void live_pair(cp::site_index, std::size_t) { FAIL("the boundary sampler draws sites"); }
+    } visit{hits, outside_hits, sys.lat};
+    cp::boundary_sampler{}.sweep(sys.lat, g, visit);
     sum += hits;
     sum2 += hits * hits;
   }
@@ -149,14 +156,23 @@ TEST_CASE("pair sampler: non-null attempts per MCS follow Binomial(N, W/(6N)), e
   cp::pair_sampler sampler;
   for (int t = 0; t < mcs; ++t) {
     double hits = 0;
-    sampler.sweep(
-        sys.lat, g, [](cp::site_index) {},
-        [&](cp::site_index s, std::size_t d) {
-          hits += 1;
-          const auto m = sys.lat[sys.lat.canonical(static_cast<cp::site_index>(s + faces[d]))];
-          null_pairs += m == sys.lat[s] || sys.lat.frozen(m);
-          per_pair[{s, d}] += 1;
-        });
+    struct {
+      double& hits;
+      std::uint64_t& null_pairs;
+      std::map<std::pair<cp::site_index, std::size_t>, double>& per_pair;
+      const cp::lattice<3>& lat;
+      const std::array<std::int32_t, 6>& faces;
+      std::size_t directions() const { return 6; }
+      void site(cp::site_index) { FAIL("the pair sampler draws live pairs"); }
+      void pair(cp::site_index, std::size_t) { FAIL("the pair sampler draws live pairs"); }
+      void live_pair(cp::site_index s, std::size_t d) {
+        hits += 1;
+        const auto m = lat[lat.canonical(static_cast<cp::site_index>(s + faces[d]))];
+        null_pairs += m == lat[s] || lat.frozen(m);
+        per_pair[{s, d}] += 1;
+      }
+    } visit{hits, null_pairs, per_pair, sys.lat, faces};
+    sampler.sweep(sys.lat, g, visit);
     sum += hits;
     sum2 += hits * hits;
   }
@@ -173,17 +189,36 @@ TEST_CASE("pair sampler: non-null attempts per MCS follow Binomial(N, W/(6N)), e
   CHECK(std::fabs(chi2 - dof) < 5 * std::sqrt(2 * dof));
 }
 
-TEST_CASE("uniform sampler: every site equally likely", "[mc][sampler]") {
+TEST_CASE("uniform sampler: N attempts per MCS, every (real site, direction) pair equally likely", "[mc][sampler]") {
   auto sys = make_blob();
-  std::vector<double> count(sys.lat.geo().storage_size(), 0.0);
+  constexpr std::size_t k = 6;
+  std::vector<double> count(sys.lat.geo().storage_size() * k, 0.0);
+  std::uint64_t attempts = 0, halo = 0;
+  struct {
+    std::vector<double>& count;
+    std::uint64_t &attempts, &halo;
+    const cp::lattice<3>& lat;
+    std::size_t directions() const { return k; }
+    void site(cp::site_index) { FAIL("the uniform sampler draws pairs"); }
+    void pair(cp::site_index s, std::size_t d) {
+      ++attempts;
+      halo += !lat.geo().inside(lat.geo().coordinate(s)) || d >= k;
+      count[s * k + d] += 1;
+    }
+    void live_pair(cp::site_index, std::size_t) { FAIL("the uniform sampler cannot know a pair is live"); }
+  } visit{count, attempts, halo, sys.lat};
   cp::rng g(4);
-  for (int t = 0; t < 200; ++t)
-    cp::uniform_sampler{}.sweep(sys.lat, g, [&](cp::site_index s) { count[s] += 1; }, [](cp::site_index, std::size_t) {});
-  // Chi-square over the real sites: mean N - 1, sd sqrt(2(N - 1)).
-  const double n = static_cast<double>(sys.lat.site_count()), expected = 200.0;
+  constexpr int mcs = 200;
+  for (int t = 0; t < mcs; ++t) cp::uniform_sampler{}.sweep(sys.lat, g, visit);
+  CHECK(attempts == mcs * sys.lat.site_count());
+  CHECK(halo == 0);
+  // Chi-square over the K·N pairs: mean K·N - 1, sd sqrt(2(K·N - 1)).
+  const double pairs = static_cast<double>(k * sys.lat.site_count()), expected = mcs / static_cast<double>(k);
   double chi2 = 0;
-  sys.lat.for_each_site([&](cp::site_index s) { chi2 += (count[s] - expected) * (count[s] - expected) / expected; });
-  CHECK(std::fabs(chi2 - (n - 1)) < 5 * std::sqrt(2 * (n - 1)));
+  sys.lat.for_each_site([&](cp::site_index s) {
+    for (std::size_t d = 0; d < k; ++d) chi2 += (count[s * k + d] - expected) * (count[s * k + d] - expected) / expected;
+  });
+  CHECK(std::fabs(chi2 - (pairs - 1)) < 5 * std::sqrt(2 * (pairs - 1)));
 }
 
 TEST_CASE("boundary and pair samplers give dynamics indistinguishable from the uniform sampler", "[mc][sampler]") {

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 
@@ -111,6 +112,31 @@ template <class Generator>
     while (m.lo < threshold) m = detail::multiply_wide(g(), n);
   }
   return m.hi;
+}
+
+/// Exactly uniform and independent digits d_i in [0, radix[i]) from one draw: Lemire's
+/// method over the product n = Π radix[i] (which must be < 2^64), whose result
+/// m = d_0·(n/radix[0]) + … + d_{K−1} is read digit by digit from the successive low words
+/// (x·r_0 = d_0·2^64 + f_1, f_1·r_1 = d_1·2^64 + f_2, …, so no division), the last low word
+/// f_K = x·n mod 2^64 deciding the rare rejection exactly as in uniform_below(g, n).
+template <std::size_t K, class Generator>
+[[nodiscard, gnu::always_inline]] constexpr inline std::array<std::uint64_t, K> uniform_digits(
+    Generator& g, const std::array<std::uint64_t, K>& radix, std::uint64_t n) noexcept {
+  std::array<std::uint64_t, K> d{};
+  auto read = [&](std::uint64_t f) {
+    for (std::size_t i = 0; i < K; ++i) {
+      const auto m = detail::multiply_wide(f, radix[i]);
+      d[i] = m.hi;
+      f = m.lo;
+    }
+    return f;
+  };
+  std::uint64_t f = read(g());
+  if (f < n) [[unlikely]] {  // probability < n / 2^64
+    const std::uint64_t threshold = detail::rejection_threshold(n);
+    while (f < threshold) f = read(g());
+  }
+  return d;
 }
 
 /// Number of failures before the first success of Bernoulli(p) trials, p in (0, 1].

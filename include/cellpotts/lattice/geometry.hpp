@@ -87,8 +87,8 @@ class geometry {
   }
 
   /// Storage index of the k-th real site, k in [0, site_count()), axis 0 fastest.
-  /// (The uniform sampler calls it on every attempt: one wide multiply per axis but the
-  /// last, no division; equal to the plain k % extent, k / extent by construction.)
+  /// (One wide multiply per axis but the last, no division; equal to the plain k % extent,
+  /// k / extent by construction.)
   [[nodiscard]] site_index real_site(std::size_t k) const noexcept {
     std::int64_t i = 0;
     auto rest = static_cast<std::uint32_t>(k);

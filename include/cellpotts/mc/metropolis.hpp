@@ -1,7 +1,8 @@
 // The Metropolis copy dynamics, with CompuCell3D's semantics (docs/model.md §4): one attempt
-// takes a source site; skips it if frozen; draws one of the copy stencil's offsets uniformly
-// as the target; skips if the target is outside, frozen, or carries the source's label;
-// otherwise accepts with probability min(1, exp(−ΔE/T)). Skipped attempts count.
+// takes a uniform source site and one of the copy stencil's offsets uniformly as the target
+// (the sampler draws them together or one after the other); skips if the source is frozen,
+// or the target outside, frozen, or carrying the source's label; otherwise accepts with
+// probability min(1, exp(−ΔE/T)). Skipped attempts count.
 #pragma once
 
 #include <cmath>
@@ -97,11 +98,10 @@ class metropolis {
   template <bool KnownLive = false, class Generator>
   void attempt_along(site_index source, std::size_t direction, Generator& g, sweep_counts& c) {
     const label_type src = lat_[source];
-    if (!KnownLive && lat_.frozen(src)) return;
-    const auto d = copy_offsets_[direction];
-    const site_index target = lat_.neighbour(source, d);
+    const site_index target = lat_.neighbour(source, copy_offsets_[direction]);
     const label_type tgt = lat_[target];
-    if (!KnownLive && (tgt == src || lat_.frozen(tgt))) return;
+    // The common null first (same label: most attempts in a tissue), the label table after.
+    if (!KnownLive && (tgt == src || lat_.frozen(src) || lat_.frozen(tgt))) return;
     const copy_attempt<label_type> a{source, target, src, tgt};
     if constexpr (Hamiltonian::template has_constraints<Lattice>) {
       if (!h_.allowed(lat_, a)) return;
@@ -145,9 +145,16 @@ class metropolis {
   };
   template <class Generator>
   void sweep_with(Generator& g, sweep_counts& c) {
-    sampler_.sweep(
-        lat_, g, [&](site_index source) { attempt(source, g, c); },
-        [&](site_index source, std::size_t direction) { attempt_along<true>(source, direction, g, c); });
+    struct visitor {  // the sampler's view of this step (samplers.hpp)
+      metropolis& m;
+      Generator& g;
+      sweep_counts& c;
+      [[nodiscard]] std::size_t directions() const noexcept { return m.copy_offsets_.size(); }
+      void site(site_index source) { m.attempt(source, g, c); }
+      void pair(site_index source, std::size_t direction) { m.attempt_along(source, direction, g, c); }
+      void live_pair(site_index source, std::size_t direction) { m.template attempt_along<true>(source, direction, g, c); }
+    };
+    sampler_.sweep(lat_, g, visitor{*this, g, c});
   }
   template <class Writer>
   static constexpr bool stateful_sampler = requires(const Sampler& s, Writer& w) { s.save_state(w); };

@@ -1,11 +1,15 @@
 // Where the copy attempts of one MCS come from. Both samplers produce, in distribution,
 // the same sequence of Lx·Ly·Lz attempts (CompuCell3D's metropolisFast):
 //
-// Each sampler calls visit_site(source) for an attempt whose direction the Metropolis step
-// still has to draw, or visit_pair(source, offset_index) for an attempt fully drawn.
+// A sampler's sweep(lat, g, visit) hands each attempt to `visit`, which offers
+//   visit.directions()                 K, the number of copy directions;
+//   visit.site(source)                 an attempt whose direction the Metropolis step draws;
+//   visit.pair(source, direction)      an attempt fully drawn (direction: a stencil index);
+//   visit.live_pair(source, direction) one fully drawn and known not to be null.
 //
-// uniform_sampler  — the reference: every attempt draws its source uniformly among all real
-//                    sites, frozen ones included (they are skipped by the attempt).
+// uniform_sampler  — the reference: every attempt is a uniform (site, direction) pair over
+//                    all N real sites, frozen ones included (the attempt skips them), and
+//                    all K directions, drawn with one random number (uniform_digits).
 // boundary_sampler — draws only sources that can change the lattice (the lattice's tracked
 //                    boundary set B). Of N iid uniform draws, the ones landing in B are a
 //                    Bernoulli(|B|/N) thinning, so the number of null attempts before the
@@ -21,8 +25,9 @@
 //                    default: about 70 % of boundary-sampler hits are null on the paper's cell.
 #pragma once
 
-#include <cstddef>
+#include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -33,10 +38,21 @@ namespace cellpotts {
 
 struct uniform_sampler {
   static constexpr bool needs_boundary = false;
-  template <class Lattice, class Generator, class VisitSite, class VisitPair>
-  void sweep(const Lattice& lat, Generator& g, VisitSite&& visit_site, VisitPair&&) const {
+  template <class Lattice, class Generator, class Visit>
+  void sweep(const Lattice& lat, Generator& g, Visit&& visit) const {
+    constexpr std::size_t dim = Lattice::dimension;
+    const auto& geo = lat.geo();
+    std::array<std::uint64_t, dim + 1> radix{};  // the coordinates, axis 0 first, then the direction
+    for (std::size_t a = 0; a < dim; ++a) radix[a] = static_cast<std::uint64_t>(geo.extent(a));
+    radix[dim] = visit.directions();
     const std::size_t n = lat.site_count();
-    for (std::size_t i = 0; i < n; ++i) visit_site(lat.geo().real_site(uniform_below(g, n)));
+    const std::uint64_t pairs = static_cast<std::uint64_t>(n) * radix[dim];
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto d = uniform_digits(g, radix, pairs);
+      coord<dim> c{};
+      for (std::size_t a = 0; a < dim; ++a) c[a] = static_cast<int>(d[a]);
+      visit.pair(geo.index(c), static_cast<std::size_t>(d[dim]));
+    }
   }
 };
 
@@ -91,11 +107,11 @@ class geometric_gaps {
 
 struct boundary_sampler {
   static constexpr bool needs_boundary = true;
-  template <class Lattice, class Generator, class VisitSite, class VisitPair>
-  void sweep(const Lattice& lat, Generator& g, VisitSite&& visit_site, VisitPair&&) {
+  template <class Lattice, class Generator, class Visit>
+  void sweep(const Lattice& lat, Generator& g, Visit&& visit) {
     const auto& b = lat.boundary_sites();
     gaps_.prepare(lat.site_count());
-    gaps_.run(lat.site_count(), g, [&] { return b.size(); }, [&] { visit_site(b.sample(g)); });
+    gaps_.run(lat.site_count(), g, [&] { return b.size(); }, [&] { visit.site(b.sample(g)); });
   }
 
  private:
@@ -104,13 +120,13 @@ struct boundary_sampler {
 
 struct pair_sampler {
   static constexpr bool needs_boundary = true;
-  template <class Lattice, class Generator, class VisitSite, class VisitPair>
-  void sweep(const Lattice& lat, Generator& g, VisitSite&&, VisitPair&& visit_pair) {
+  template <class Lattice, class Generator, class Visit>
+  void sweep(const Lattice& lat, Generator& g, Visit&& visit) {
     const auto& b = lat.boundary_sites();
     gaps_.prepare(lat.site_count() * lat.copy_offsets().size());
     gaps_.run(lat.site_count(), g, [&] { return b.total_weight(); }, [&] {
       const auto [source, direction] = b.sample_pair(g);
-      visit_pair(source, static_cast<std::size_t>(direction));
+      visit.live_pair(source, static_cast<std::size_t>(direction));
     });
   }
 
@@ -168,10 +184,10 @@ class auto_sampler {
     since_review_ = since;
   }
 
-  template <class Lattice, class Generator, class VisitSite, class VisitPair>
-  void sweep(const Lattice& lat, Generator& g, VisitSite&& visit_site, VisitPair&& visit_pair) {
-    if (uniform_) uniform_sampler{}.sweep(lat, g, visit_site, visit_pair);
-    else pairs_.sweep(lat, g, visit_site, visit_pair);
+  template <class Lattice, class Generator, class Visit>
+  void sweep(const Lattice& lat, Generator& g, Visit&& visit) {
+    if (uniform_) uniform_sampler{}.sweep(lat, g, visit);
+    else pairs_.sweep(lat, g, visit);
   }
 
  private:
@@ -206,12 +222,12 @@ class chosen_sampler {
   bool review(const Lattice&, const std::vector<std::int32_t>&) noexcept { return false; }
   [[nodiscard]] bool uses_boundary() const noexcept { return kind_ != kind::uniform; }
 
-  template <class Lattice, class Generator, class VisitSite, class VisitPair>
-  void sweep(const Lattice& lat, Generator& g, VisitSite&& visit_site, VisitPair&& visit_pair) {
+  template <class Lattice, class Generator, class Visit>
+  void sweep(const Lattice& lat, Generator& g, Visit&& visit) {
     switch (kind_) {
-      case kind::pairs: pairs_.sweep(lat, g, visit_site, visit_pair); return;
-      case kind::boundary: boundary_.sweep(lat, g, visit_site, visit_pair); return;
-      case kind::uniform: uniform_sampler{}.sweep(lat, g, visit_site, visit_pair); return;
+      case kind::pairs: pairs_.sweep(lat, g, visit); return;
+      case kind::boundary: boundary_.sweep(lat, g, visit); return;
+      case kind::uniform: uniform_sampler{}.sweep(lat, g, visit); return;
     }
   }
 

@@ -136,9 +136,10 @@ struct pair_sampler {
 
 /// Chooses between the two exact samplers from the share of non-null (site, direction)
 /// pairs W/(K·N): the pair sampler while that share is small (a few cells in medium: ~0.5 %
-/// on the paper's cell; a 3D tissue: ~10 %), the uniform one above `dense_share` (a dense 2D
-/// tissue: ~18 %), where keeping and drawing from the weighted boundary set costs more than
-/// the null attempts it avoids. It decides when the sweep is set up and reviews the choice
+/// on the paper's cell), the uniform one above `dense_share` (tissues: cellsort_3D ~10 %,
+/// cellsort_2D ~17 %), where keeping and drawing from the weighted boundary set costs more
+/// than the null attempts it avoids (the measured break-even is near 6 % in 2D and in 3D:
+/// docs/benchmarks.md). It decides when the sweep is set up and reviews the choice
 /// every `review_every` MCS (with 10 % hysteresis); the sweep then starts or stops the
 /// lattice's boundary set. Every MCS is N exact attempts either way, and deciding uses no
 /// random numbers, so while it stays with the pair sampler the random stream is the pair
@@ -146,7 +147,7 @@ struct pair_sampler {
 class auto_sampler {
  public:
   static constexpr bool needs_boundary = false;  // decided at run time: uses_boundary()
-  static constexpr double dense_share = 0.15;
+  static constexpr double dense_share = 0.06;
   static constexpr std::uint64_t review_every = 50;
 
   /// Decides from the lattice as it is now; `copy_offsets` are the copy directions.

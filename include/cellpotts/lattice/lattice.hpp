@@ -77,6 +77,7 @@ class lattice {
     stats_.resize(2);
     labels_.assign(geo.storage_size(), outside);
     image_.assign(geo.storage_size(), image_type{});
+    for (std::size_t a = 0; a < Dim; ++a) periodic_ |= geo.periodic(a);
     canonical_.resize(geo.storage_size());
     seam_bits_.assign(geo.storage_size() / 64 + 1, 0);
     for (site_index s = 0; s < geo.storage_size(); ++s) {
@@ -259,6 +260,8 @@ class lattice {
   /// state). Every invariant is kept.
   void assign(site_index s, Label l, const image_type& img) {
     if (l == outside || l >= info_.size()) throw std::invalid_argument("assign: bad label");
+    for (std::size_t a = 0; a < Dim; ++a)
+      if (!geo_.periodic(a) && img[a] != 0) throw std::invalid_argument("assign: an image offset on a bounded axis");
     const Label old = labels_[s];
     move_site(s, old, l, img);
     if (listener_.f && old != l) listener_.f(s, old);
@@ -270,7 +273,7 @@ class lattice {
     const coord<Dim> ct = geo_.coordinate(target);
     // Neighbours: per periodic axis the target's image differs from the source's by the
     // wrap between them (−1, 0 or +1), no division needed; away from the seams, by nothing.
-    image_type img = image_[source];
+    image_type img = periodic_ ? image_[source] : image_type{};  // all 0 without a periodic axis
     if (near_seam(source)) {
       const coord<Dim> cs = geo_.coordinate(source);
       for (std::size_t a = 0; a < Dim; ++a) {
@@ -492,11 +495,13 @@ class lattice {
     move_site(s, old_label, new_label, img, geo_.coordinate(s));
   }
   void move_site(site_index s, Label old_label, Label new_label, const image_type& img, const coord<Dim>& c) {
-    const auto before = unwrapped_at(c, image_[s]);
+    // Without a periodic axis every image is 0 (and an image on a bounded axis is refused),
+    // so the per-site image array, the largest one, is neither read nor written.
+    const auto before = unwrapped_at(c, periodic_ ? image_[s] : image_type{});
     auto& o = stats_[old_label];
     --o.volume;
     for (std::size_t a = 0; a < Dim; ++a) o.sum[a] -= before[a];
-    image_[s] = img;
+    if (periodic_) image_[s] = img;
     const auto after = unwrapped_at(c, img);
     auto& n = stats_[new_label];
     ++n.volume;
@@ -599,6 +604,7 @@ class lattice {
   std::vector<image_type> image_;
   std::vector<site_index> canonical_;
   std::vector<std::uint64_t> seam_bits_;  ///< sites within stencil reach of a periodic edge
+  bool periodic_ = false;                 ///< some axis is periodic (else every image is 0)
   std::uint32_t last_cell_ = 0;
   bool tracking_ = false;
   bool tracking_members_ = false;

@@ -5,11 +5,14 @@
 //   visit.directions()                 K, the number of copy directions;
 //   visit.site(source)                 an attempt whose direction the Metropolis step draws;
 //   visit.pair(source, direction)      an attempt fully drawn (direction: a stencil index);
-//   visit.live_pair(source, direction) one fully drawn and known not to be null.
+//   visit.live_pair(source, direction) one fully drawn and known not to be null;
+//   visit.prefetch(source, direction)  optional: an attempt to come, whose data may be loaded.
 //
 // uniform_sampler  — the reference: every attempt is a uniform (site, direction) pair over
 //                    all N real sites, frozen ones included (the attempt skips them), and
-//                    all K directions, drawn with one random number (uniform_digits).
+//                    all K directions, drawn with one random number (uniform_digits);
+//                    on a lattice beyond the caches, 256 attempts at a time, the labels
+//                    of later ones loaded ahead.
 // boundary_sampler — draws only sources that can change the lattice (the lattice's tracked
 //                    boundary set B). Of N iid uniform draws, the ones landing in B are a
 //                    Bernoulli(|B|/N) thinning, so the number of null attempts before the
@@ -29,6 +32,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "cellpotts/core/random.hpp"
@@ -40,18 +44,77 @@ struct uniform_sampler {
   static constexpr bool needs_boundary = false;
   template <class Lattice, class Generator, class Visit>
   void sweep(const Lattice& lat, Generator& g, Visit&& visit) const {
+    if (lat.geo().storage_size() * sizeof(typename Lattice::label_type) <= cached_labels) plain(lat, g, visit);
+    else blocked(lat, g, visit);
+  }
+  /// Labels up to this size (bytes) are taken to stay in cache, where blocks cost more than
+  /// they save (cellsort_2D: 21 KB); larger ones (cellsort_3D: 2 MB) are sampled in blocks.
+  static constexpr std::size_t cached_labels = 512 * 1024;
+  static constexpr std::size_t block = 256, ahead = 16;
+
+ private:
+  /// The digits drawn: the coordinates, axis 0 first, then the direction.
+  template <class Lattice, class Visit>
+  static std::array<std::uint64_t, Lattice::dimension + 1> radices(const Lattice& lat, const Visit& visit) {
+    std::array<std::uint64_t, Lattice::dimension + 1> radix{};
+    for (std::size_t a = 0; a < Lattice::dimension; ++a) radix[a] = static_cast<std::uint64_t>(lat.geo().extent(a));
+    radix[Lattice::dimension] = visit.directions();
+    return radix;
+  }
+  template <std::size_t Dim, std::size_t K>
+  static site_index site_of(const geometry<Dim>& geo, const std::array<std::uint64_t, K>& d) noexcept {
+    coord<Dim> c{};
+    for (std::size_t a = 0; a < Dim; ++a) c[a] = static_cast<int>(d[a]);
+    return geo.index(c);
+  }
+
+  template <class Lattice, class Generator, class Visit>
+  [[gnu::always_inline]] static void plain(const Lattice& lat, Generator& g, Visit& visit) {
     constexpr std::size_t dim = Lattice::dimension;
-    const auto& geo = lat.geo();
-    std::array<std::uint64_t, dim + 1> radix{};  // the coordinates, axis 0 first, then the direction
-    for (std::size_t a = 0; a < dim; ++a) radix[a] = static_cast<std::uint64_t>(geo.extent(a));
-    radix[dim] = visit.directions();
+    const auto radix = radices(lat, visit);
     const std::size_t n = lat.site_count();
     const std::uint64_t pairs = static_cast<std::uint64_t>(n) * radix[dim];
     for (std::size_t i = 0; i < n; ++i) {
       const auto d = uniform_digits(g, radix, pairs);
-      coord<dim> c{};
-      for (std::size_t a = 0; a < dim; ++a) c[a] = static_cast<int>(d[a]);
-      visit.pair(geo.index(c), static_cast<std::size_t>(d[dim]));
+      visit.pair(site_of(lat.geo(), d), static_cast<std::size_t>(d[dim]));
+    }
+  }
+
+  /// Labels beyond the caches, where a random site's loads would miss: the pairs do not
+  /// depend on the lattice, so a block of them is drawn before any is visited, and each
+  /// visit starts loading the labels of the one `ahead` of it. (The acceptance draws of a
+  /// block then follow its pair draws: another stream than plain()'s.)
+  // Out of line, so that the plain loop keeps its registers; hence its own copy of the generator.
+  template <class Lattice, class Generator, class Visit>
+  [[gnu::noinline]] static void blocked(const Lattice& lat, Generator& g, Visit& visit) {
+    if constexpr (std::is_trivially_copyable_v<Generator>) {
+      Generator local = g;  // held in registers: no pointer reaches it (see metropolis::sweep)
+      blocked_with(lat, local, visit);
+      g = local;
+    } else {
+      blocked_with(lat, g, visit);
+    }
+  }
+  template <class Lattice, class Generator, class Visit>
+  [[gnu::always_inline]] static void blocked_with(const Lattice& lat, Generator& g, Visit& visit) {
+    constexpr std::size_t dim = Lattice::dimension;
+    const auto radix = radices(lat, visit);
+    const std::size_t n = lat.site_count();
+    const std::uint64_t pairs = static_cast<std::uint64_t>(n) * radix[dim];
+    std::array<site_index, block> source;
+    std::array<std::uint8_t, block> direction;
+    for (std::size_t done = 0; done < n; done += block) {
+      const std::size_t m = n - done < block ? n - done : block;
+      for (std::size_t i = 0; i < m; ++i) {
+        const auto d = uniform_digits(g, radix, pairs);
+        source[i] = site_of(lat.geo(), d);
+        direction[i] = static_cast<std::uint8_t>(d[dim]);
+      }
+      for (std::size_t i = 0; i < m; ++i) {
+        if constexpr (requires { visit.prefetch(source[i], std::size_t{}); })
+          if (i + ahead < m) visit.prefetch(source[i + ahead], direction[i + ahead]);
+        visit.pair(source[i], direction[i]);
+      }
     }
   }
 };

@@ -221,22 +221,20 @@ TEST_CASE("uniform sampler: N attempts per MCS, every (real site, direction) pai
   CHECK(std::fabs(chi2 - (pairs - 1)) < 5 * std::sqrt(2 * (pairs - 1)));
 }
 
-TEST_CASE("uniform sampler on a lattice beyond the caches: the same pairs in blocks, each prefetched 16 attempts ahead",
-          "[mc][sampler]") {
+TEST_CASE("uniform sampler on a lattice beyond the caches: the same pairs, drawn in blocks", "[mc][sampler]") {
   // 70×70×70 labels take 1 MB: the blocked path. Without acceptance draws in between, its
   // attempts must be exactly the plain sequence of uniform_digits draws over (x, y, z, K).
   cp::lattice<3> lat(cp::geometry<3>({70, 70, 70}, {boundary::periodic, boundary::periodic, boundary::bounded}));
   REQUIRE(lat.geo().storage_size() * sizeof(std::uint16_t) > cp::uniform_sampler::cached_labels);
   constexpr std::size_t k = 18;
-  std::vector<std::pair<cp::site_index, std::size_t>> visited, prefetched;
+  std::vector<std::pair<cp::site_index, std::size_t>> visited;
   struct {
-    std::vector<std::pair<cp::site_index, std::size_t>>&visited, &prefetched;
+    std::vector<std::pair<cp::site_index, std::size_t>>& visited;
     std::size_t directions() const { return k; }
     void site(cp::site_index) { FAIL("the uniform sampler draws pairs"); }
     void pair(cp::site_index s, std::size_t d) { visited.emplace_back(s, d); }
     void live_pair(cp::site_index, std::size_t) { FAIL("the uniform sampler cannot know a pair is live"); }
-    void prefetch(cp::site_index s, std::size_t d) { prefetched.emplace_back(s, d); }
-  } visit{visited, prefetched};
+  } visit{visited};
   cp::rng g(6), h(6);
   cp::uniform_sampler{}.sweep(lat, g, visit);
   const std::size_t n = lat.site_count();
@@ -249,12 +247,6 @@ TEST_CASE("uniform sampler on a lattice beyond the caches: the same pairs in blo
   }
   CHECK(differ == 0);
   CHECK(g == h);
-  // Prefetches: every attempt but the first `ahead` of each block, in order.
-  constexpr std::size_t block = cp::uniform_sampler::block, ahead = cp::uniform_sampler::ahead;
-  std::vector<std::pair<cp::site_index, std::size_t>> expected;
-  for (std::size_t i = 0; i < n; ++i)
-    if (i % block >= ahead) expected.push_back(visited[i]);
-  CHECK(prefetched == expected);
 }
 
 TEST_CASE("boundary and pair samplers give dynamics indistinguishable from the uniform sampler", "[mc][sampler]") {

@@ -153,10 +153,6 @@ class metropolis {
       void site(site_index source) { m.attempt(source, g, c); }
       void pair(site_index source, std::size_t direction) { m.attempt_along(source, direction, g, c); }
       void live_pair(site_index source, std::size_t direction) { m.template attempt_along<true>(source, direction, g, c); }
-      void prefetch(site_index source, std::size_t direction) const noexcept {
-        __builtin_prefetch(m.lat_.data() + source);  // a hint only: a halo address is harmless
-        __builtin_prefetch(m.lat_.data() + static_cast<std::int64_t>(source) + m.copy_offsets_[direction]);
-      }
     };
     sampler_.sweep(lat_, g, visitor{*this, g, c});
   }

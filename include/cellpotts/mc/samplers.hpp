@@ -5,14 +5,12 @@
 //   visit.directions()                 K, the number of copy directions;
 //   visit.site(source)                 an attempt whose direction the Metropolis step draws;
 //   visit.pair(source, direction)      an attempt fully drawn (direction: a stencil index);
-//   visit.live_pair(source, direction) one fully drawn and known not to be null;
-//   visit.prefetch(source, direction)  optional: an attempt to come, whose data may be loaded.
+//   visit.live_pair(source, direction) one fully drawn and known not to be null.
 //
 // uniform_sampler  — the reference: every attempt is a uniform (site, direction) pair over
 //                    all N real sites, frozen ones included (the attempt skips them), and
 //                    all K directions, drawn with one random number (uniform_digits);
-//                    on a lattice beyond the caches, 256 attempts at a time, the labels
-//                    of later ones loaded ahead.
+//                    on a lattice beyond the caches, 256 attempts at a time.
 // boundary_sampler — draws only sources that can change the lattice (the lattice's tracked
 //                    boundary set B). Of N iid uniform draws, the ones landing in B are a
 //                    Bernoulli(|B|/N) thinning, so the number of null attempts before the
@@ -50,7 +48,7 @@ struct uniform_sampler {
   /// Labels up to this size (bytes) are taken to stay in cache, where blocks cost more than
   /// they save (cellsort_2D: 21 KB); larger ones (cellsort_3D: 2 MB) are sampled in blocks.
   static constexpr std::size_t cached_labels = 512 * 1024;
-  static constexpr std::size_t block = 256, ahead = 16;
+  static constexpr std::size_t block = 256;
 
  private:
   /// The digits drawn: the coordinates, axis 0 first, then the direction.
@@ -80,11 +78,11 @@ struct uniform_sampler {
     }
   }
 
-  /// Labels beyond the caches, where a random site's loads would miss: the pairs do not
-  /// depend on the lattice, so a block of them is drawn before any is visited, and each
-  /// visit starts loading the labels of the one `ahead` of it. (The acceptance draws of a
-  /// block then follow its pair draws: another stream than plain()'s.)
-  // Out of line, so that the plain loop keeps its registers; hence its own copy of the generator.
+  /// Labels beyond the caches, where a random site's loads miss: the pairs do not depend on
+  /// the lattice, so a block of them is drawn before any is visited, and the visits' label
+  /// loads overlap instead of waiting behind the generator. (The acceptance draws of a block
+  /// then follow its pair draws: another stream than plain()'s.) Out of line, so that the
+  /// plain loop keeps its registers; hence its own register copy of the generator.
   template <class Lattice, class Generator, class Visit>
   [[gnu::noinline]] static void blocked(const Lattice& lat, Generator& g, Visit& visit) {
     if constexpr (std::is_trivially_copyable_v<Generator>) {
@@ -110,11 +108,7 @@ struct uniform_sampler {
         source[i] = site_of(lat.geo(), d);
         direction[i] = static_cast<std::uint8_t>(d[dim]);
       }
-      for (std::size_t i = 0; i < m; ++i) {
-        if constexpr (requires { visit.prefetch(source[i], std::size_t{}); })
-          if (i + ahead < m) visit.prefetch(source[i + ahead], direction[i + ahead]);
-        visit.pair(source[i], direction[i]);
-      }
+      for (std::size_t i = 0; i < m; ++i) visit.pair(source[i], direction[i]);
     }
   }
 };

@@ -178,8 +178,9 @@ class lattice {
     const auto n = static_cast<site_index>(static_cast<std::int64_t>(s) + d);
     return near_seam(s) ? canonical_[n] : n;
   }
-  /// True when a stencil neighbour of s may lie across a periodic edge.
-  [[nodiscard]] bool near_seam(site_index s) const noexcept { return seam_bits_[s >> 6] >> (s & 63) & 1u; }
+  /// True when a stencil neighbour of s may lie across a periodic edge (never without a
+  /// periodic axis: then not even the bit is loaded).
+  [[nodiscard]] bool near_seam(site_index s) const noexcept { return periodic_ && (seam_bits_[s >> 6] >> (s & 63) & 1u); }
   [[nodiscard]] Label operator[](site_index s) const noexcept { return labels_[s]; }
   [[nodiscard]] Label at(const coord<Dim>& c) const noexcept { return labels_[geo_.index(c)]; }
   /// The padded label array (halo included), for hot loops.

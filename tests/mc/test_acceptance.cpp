@@ -1,6 +1,6 @@
 // The short-cut acceptance test against its definition u < exp(−ΔE/T): the same answer for
-// every draw, including the draws next to exp(−ΔE/T) and next to the short cut's own
-// threshold, where a wrong bound or a margin too thin would show.
+// every draw, including the draws next to exp(−ΔE/T) and next to the two short cuts' own
+// thresholds, where a wrong bound or a margin too thin would show.
 #include <cmath>
 #include <limits>
 
@@ -30,11 +30,14 @@ void around(double v, int ulps, F&& f) {
 
 TEST_CASE("uphill_acceptance gives the reference's answer for every draw", "[mc][acceptance]") {
   cp::rng g(2026);
-  long mismatches = 0, short_cuts = 0, checked = 0;
+  long mismatches = 0, short_cuts = 0, short_accepts = 0, checked = 0;
   auto check = [&](double de, double t, double u) {
     ++checked;
-    if (cp::uphill_acceptance(t)(de, u) != cp::accepts_uphill_reference(de, t, u)) ++mismatches;
-    if (cp::uphill_acceptance(t).rejects_at_once(de, u)) ++short_cuts;
+    const cp::uphill_acceptance accept(t);
+    if (accept(de, u) != cp::accepts_uphill_reference(de, t, u)) ++mismatches;
+    if (accept.rejects_at_once(de, u)) ++short_cuts;
+    if (accept.accepts_at_once(de, u)) ++short_accepts;
+    if (accept.accepts_at_once(de, u) && accept.rejects_at_once(de, u)) ++mismatches;
   };
   // ΔE/T over 12 decades at temperatures over 6 (T = 10 and 100 are the demos' and the paper's).
   auto draw = [&](double& de, double& t) {
@@ -47,14 +50,17 @@ TEST_CASE("uphill_acceptance gives the reference's answer for every draw", "[mc]
       draw(de, t);
       check(de, t, cp::uniform01(g));
     }
-    CHECK(short_cuts > 200'000);  // the short cut is taken (27 % of these draws)
+    CHECK(short_cuts > 200'000);     // rejected at once: 27 % of these draws
+    CHECK(short_accepts > 600'000);  // accepted at once: 73 % of them
   }
   SECTION("draws next to exp(-dE/T) and next to the short cut's threshold") {
     for (int i = 0; i < 200'000; ++i) {
       double de, t;
       draw(de, t);
       around(std::exp(-de / t), 3, [&](double u) { check(de, t, u); });
-      around((1.0 + cp::uphill_acceptance::margin) / cp::uphill_acceptance::taylor_bound(de / t), 3, [&](double u) { check(de, t, u); });
+      const double x = de / t, q = cp::uphill_acceptance::taylor_bound(x);
+      around((1.0 + cp::uphill_acceptance::margin) / q, 3, [&](double u) { check(de, t, u); });
+      around(cp::uphill_acceptance::lower_factor(x) * (1.0 - cp::uphill_acceptance::margin) / q, 3, [&](double u) { check(de, t, u); });
     }
     CHECK(checked > 2'000'000);
   }

@@ -247,6 +247,18 @@ class lattice {
     if (listener_.f) listener_.f(s, old);
   }
 
+  /// A hint that copy(source, target) may follow: starts loading the per-site records it
+  /// touches beyond the labels (the images, the target's member position), which on a large
+  /// lattice are out of cache while the energy of the attempt is computed. (The target's
+  /// boundary-set record too measured slower.)
+  void prefetch_copy(site_index source, site_index target) const noexcept {
+    if (periodic_) {
+      __builtin_prefetch(&image_[source]);
+      __builtin_prefetch(&image_[target]);
+    }
+    if (tracking_members_) __builtin_prefetch(&member_pos_[target]);
+  }
+
   /// Changes the label of real site `s` keeping its periodic image: a compartment switch
   /// inside one cell (e.g. cytoplasm to lamellipodium), where the site does not move.
   void convert(site_index s, Label l) {

@@ -102,6 +102,7 @@ class metropolis {
     const label_type tgt = lat_[target];
     // The common null first (same label: most attempts in a tissue), the label table after.
     if (!KnownLive && (tgt == src || lat_.frozen(src) || lat_.frozen(tgt))) return;
+    lat_.prefetch_copy(source, target);  // loads that overlap with the energy's
     const copy_attempt<label_type> a{source, target, src, tgt};
     if constexpr (Hamiltonian::template has_constraints<Lattice>) {
       if (!h_.allowed(lat_, a)) return;

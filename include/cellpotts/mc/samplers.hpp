@@ -30,7 +30,6 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <type_traits>
 #include <vector>
 
 #include "cellpotts/core/random.hpp"
@@ -85,13 +84,7 @@ struct uniform_sampler {
   /// plain loop keeps its registers; hence its own register copy of the generator.
   template <class Lattice, class Generator, class Visit>
   [[gnu::noinline]] static void blocked(const Lattice& lat, Generator& g, Visit& visit) {
-    if constexpr (std::is_trivially_copyable_v<Generator>) {
-      Generator local = g;  // held in registers: no pointer reaches it (see metropolis::sweep)
-      blocked_with(lat, local, visit);
-      g = local;
-    } else {
-      blocked_with(lat, g, visit);
-    }
+    with_register_copy(g, [&](auto& local) { blocked_with(lat, local, visit); });
   }
   template <class Lattice, class Generator, class Visit>
   [[gnu::always_inline]] static void blocked_with(const Lattice& lat, Generator& g, Visit& visit) {

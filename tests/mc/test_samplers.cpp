@@ -9,6 +9,7 @@
 //    (Bonferroni: 6 statistics, family rate 6e-4 for a random seed; the seeds are fixed).
 // The pair sampler is held to the same two tests.
 #include <boost/math/distributions/students_t.hpp>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
@@ -245,6 +246,44 @@ TEST_CASE("uniform sampler on a lattice beyond the caches: the same pairs, drawn
     differ += visited[i] != std::pair{lat.geo().index({static_cast<int>(d[0]), static_cast<int>(d[1]), static_cast<int>(d[2])}),
                                       static_cast<std::size_t>(d[3])};
   }
+  CHECK(differ == 0);
+  CHECK(g == h);
+}
+
+TEST_CASE("uniform sampler in blocks: the visits' own draws follow their block's pair draws in one stream",
+          "[mc][sampler]") {
+  // A visitor that draws from the generator it was given, as the Metropolis step does for its
+  // acceptance test: the stream must be [256 pair draws, the block's visit draws], block after
+  // block — no number used twice (a sampler drawing its pairs from a copy of the generator
+  // would hand the visits the pair draws' numbers again).
+  cp::lattice<3> lat(cp::geometry<3>({70, 70, 70}, {boundary::periodic, boundary::periodic, boundary::bounded}));
+  constexpr std::size_t k = 6;
+  cp::rng g(21), h(21);
+  std::vector<std::uint64_t> drawn;
+  struct {
+    cp::rng& g;
+    std::vector<std::uint64_t>& drawn;
+    std::size_t directions() const { return k; }
+    void site(cp::site_index) { FAIL("the uniform sampler draws pairs"); }
+    void pair(cp::site_index s, std::size_t) {
+      if (s % 3 == 0) drawn.push_back(g());  // every third attempt draws, like an uphill copy
+    }
+    void live_pair(cp::site_index, std::size_t) { FAIL("the uniform sampler cannot know a pair is live"); }
+  } visit{g, drawn};
+  cp::uniform_sampler{}.sweep(lat, g, visit);
+  const std::size_t n = lat.site_count(), block = cp::uniform_sampler::block;
+  std::size_t differ = 0, at = 0;
+  for (std::size_t done = 0; done < n; done += block) {
+    const std::size_t m = std::min(block, n - done);
+    std::vector<cp::site_index> sites;
+    for (std::size_t i = 0; i < m; ++i) {
+      const auto d = cp::uniform_digits(h, std::array<std::uint64_t, 4>{70, 70, 70, k}, n * k);
+      sites.push_back(lat.geo().index({static_cast<int>(d[0]), static_cast<int>(d[1]), static_cast<int>(d[2])}));
+    }
+    for (const auto s : sites)
+      if (s % 3 == 0) differ += at >= drawn.size() || drawn[at++] != h();
+  }
+  CHECK(at == drawn.size());
   CHECK(differ == 0);
   CHECK(g == h);
 }

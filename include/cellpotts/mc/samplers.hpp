@@ -81,13 +81,10 @@ struct uniform_sampler {
   /// the lattice, so a block of them is drawn before any is visited, and the visits' label
   /// loads overlap instead of waiting behind the generator. (The acceptance draws of a block
   /// then follow its pair draws: another stream than plain()'s.) Out of line, so that the
-  /// plain loop keeps its registers; hence its own register copy of the generator.
+  /// plain loop keeps its registers. It draws from `g` itself, never from a copy: the visits
+  /// draw their acceptance numbers from the same generator object.
   template <class Lattice, class Generator, class Visit>
   [[gnu::noinline]] static void blocked(const Lattice& lat, Generator& g, Visit& visit) {
-    with_register_copy(g, [&](auto& local) { blocked_with(lat, local, visit); });
-  }
-  template <class Lattice, class Generator, class Visit>
-  [[gnu::always_inline]] static void blocked_with(const Lattice& lat, Generator& g, Visit& visit) {
     constexpr std::size_t dim = Lattice::dimension;
     const auto radix = radices(lat, visit);
     const std::size_t n = lat.site_count();

@@ -222,69 +222,49 @@ TEST_CASE("uniform sampler: N attempts per MCS, every (real site, direction) pai
   CHECK(std::fabs(chi2 - (pairs - 1)) < 5 * std::sqrt(2 * (pairs - 1)));
 }
 
-TEST_CASE("uniform sampler on a lattice beyond the caches: the same pairs, drawn in blocks", "[mc][sampler]") {
-  // 70×70×70 labels take 1 MB: the blocked path. Without acceptance draws in between, its
-  // attempts must be exactly the plain sequence of uniform_digits draws over (x, y, z, K).
+TEST_CASE("uniform sampler on a lattice beyond the caches: the plain pairs, in blocks, and the visits' own draws after them",
+          "[mc][sampler]") {
+  // 70×70×70 labels take 1 MB: the blocked path. Its attempts must be exactly the plain sequence
+  // of uniform_digits draws over (x, y, z, K), and a visitor that draws from the generator it
+  // was given, as the Metropolis step does for its acceptance test, must see one stream:
+  // [256 pair draws, the block's visit draws], block after block — no number used twice (a
+  // sampler drawing its pairs from a copy of the generator would hand the visits the pair
+  // draws' numbers again).
   cp::lattice<3> lat(cp::geometry<3>({70, 70, 70}, {boundary::periodic, boundary::periodic, boundary::bounded}));
   REQUIRE(lat.geo().storage_size() * sizeof(std::uint16_t) > cp::uniform_sampler::cached_labels);
   constexpr std::size_t k = 18;
-  std::vector<std::pair<cp::site_index, std::size_t>> visited;
-  struct {
-    std::vector<std::pair<cp::site_index, std::size_t>>& visited;
-    std::size_t directions() const { return k; }
-    void site(cp::site_index) { FAIL("the uniform sampler draws pairs"); }
-    void pair(cp::site_index s, std::size_t d) { visited.emplace_back(s, d); }
-    void live_pair(cp::site_index, std::size_t) { FAIL("the uniform sampler cannot know a pair is live"); }
-  } visit{visited};
   cp::rng g(6), h(6);
-  cp::uniform_sampler{}.sweep(lat, g, visit);
-  const std::size_t n = lat.site_count();
-  REQUIRE(visited.size() == n);
-  std::size_t differ = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto d = cp::uniform_digits(h, std::array<std::uint64_t, 4>{70, 70, 70, k}, n * k);
-    differ += visited[i] != std::pair{lat.geo().index({static_cast<int>(d[0]), static_cast<int>(d[1]), static_cast<int>(d[2])}),
-                                      static_cast<std::size_t>(d[3])};
-  }
-  CHECK(differ == 0);
-  CHECK(g == h);
-}
-
-TEST_CASE("uniform sampler in blocks: the visits' own draws follow their block's pair draws in one stream",
-          "[mc][sampler]") {
-  // A visitor that draws from the generator it was given, as the Metropolis step does for its
-  // acceptance test: the stream must be [256 pair draws, the block's visit draws], block after
-  // block — no number used twice (a sampler drawing its pairs from a copy of the generator
-  // would hand the visits the pair draws' numbers again).
-  cp::lattice<3> lat(cp::geometry<3>({70, 70, 70}, {boundary::periodic, boundary::periodic, boundary::bounded}));
-  constexpr std::size_t k = 6;
-  cp::rng g(21), h(21);
+  std::vector<std::pair<cp::site_index, std::size_t>> visited;
   std::vector<std::uint64_t> drawn;
   struct {
     cp::rng& g;
+    std::vector<std::pair<cp::site_index, std::size_t>>& visited;
     std::vector<std::uint64_t>& drawn;
     std::size_t directions() const { return k; }
     void site(cp::site_index) { FAIL("the uniform sampler draws pairs"); }
-    void pair(cp::site_index s, std::size_t) {
+    void pair(cp::site_index s, std::size_t d) {
+      visited.emplace_back(s, d);
       if (s % 3 == 0) drawn.push_back(g());  // every third attempt draws, like an uphill copy
     }
     void live_pair(cp::site_index, std::size_t) { FAIL("the uniform sampler cannot know a pair is live"); }
-  } visit{g, drawn};
+  } visit{g, visited, drawn};
   cp::uniform_sampler{}.sweep(lat, g, visit);
   const std::size_t n = lat.site_count(), block = cp::uniform_sampler::block;
-  std::size_t differ = 0, at = 0;
+  REQUIRE(visited.size() == n);
+  std::size_t differ = 0, draws_differ = 0, at = 0;
   for (std::size_t done = 0; done < n; done += block) {
     const std::size_t m = std::min(block, n - done);
-    std::vector<cp::site_index> sites;
-    for (std::size_t i = 0; i < m; ++i) {
+    for (std::size_t i = done; i < done + m; ++i) {
       const auto d = cp::uniform_digits(h, std::array<std::uint64_t, 4>{70, 70, 70, k}, n * k);
-      sites.push_back(lat.geo().index({static_cast<int>(d[0]), static_cast<int>(d[1]), static_cast<int>(d[2])}));
+      differ += visited[i] != std::pair{lat.geo().index({static_cast<int>(d[0]), static_cast<int>(d[1]), static_cast<int>(d[2])}),
+                                        static_cast<std::size_t>(d[3])};
     }
-    for (const auto s : sites)
-      if (s % 3 == 0) differ += at >= drawn.size() || drawn[at++] != h();
+    for (std::size_t i = done; i < done + m; ++i)
+      if (visited[i].first % 3 == 0) draws_differ += at >= drawn.size() || drawn[at++] != h();
   }
-  CHECK(at == drawn.size());
   CHECK(differ == 0);
+  CHECK(at == drawn.size());
+  CHECK(draws_differ == 0);
   CHECK(g == h);
 }
 

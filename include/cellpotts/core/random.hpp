@@ -8,7 +8,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
-#include <type_traits>
 
 namespace cellpotts {
 
@@ -138,20 +137,6 @@ template <std::size_t K, class Generator>
     while (f < threshold) f = read(g());
   }
   return d;
-}
-
-/// Calls f(h) where h is a local copy of g, written back afterwards, when the generator is
-/// trivially copyable (else f(g)): a hot loop that draws from a copy no pointer can reach
-/// keeps its state in registers instead of reloading it after every store to memory.
-template <class Generator, class F>
-[[gnu::always_inline]] inline void with_register_copy(Generator& g, F&& f) {
-  if constexpr (std::is_trivially_copyable_v<Generator>) {
-    Generator local = g;
-    f(local);
-    g = local;
-  } else {
-    f(g);
-  }
 }
 
 /// Number of failures before the first success of Bernoulli(p) trials, p in (0, 1].

@@ -29,29 +29,29 @@ class uphill_acceptance {
   [[nodiscard]] double temperature() const noexcept { return temperature_; }
 
   [[nodiscard]] bool operator()(double de, double u) const noexcept {
-    const double x = de * inverse_, uq = u * taylor_bound(x);
-    if (uq >= 1.0 + margin) return false;
-    if (uq < lower_factor(x) * (1.0 - margin)) return true;
+    // x and u·q(x) are computed once: the two short cuts inline to the same expressions.
+    if (rejects_at_once(de, u)) return false;
+    if (accepts_at_once(de, u)) return true;
     return accepts_uphill_reference(de, temperature_, u);
-  }
-  [[nodiscard]] bool accepts_at_once(double de, double u) const noexcept {
-    const double x = de * inverse_;
-    return u * taylor_bound(x) < lower_factor(x) * (1.0 - margin);
-  }
-  /// 1 − x⁶/720: exp(−x) ≥ lower_factor(x)/q(x).
-  [[nodiscard]] static double lower_factor(double x) noexcept {
-    const double x2 = x * x;
-    return 1.0 - x2 * x2 * x2 * (1.0 / 720.0);
   }
 
   /// The short cuts alone: true when u·q(ΔE/T) ≥ 1 + margin (u = 0 with q = ∞ gives NaN:
   /// false), and when u·q(ΔE/T) < (1 − (ΔE/T)⁶/720)·(1 − margin).
   [[nodiscard]] bool rejects_at_once(double de, double u) const noexcept { return u * taylor_bound(de * inverse_) >= 1.0 + margin; }
+  [[nodiscard]] bool accepts_at_once(double de, double u) const noexcept {
+    const double x = de * inverse_;
+    return u * taylor_bound(x) < lower_factor(x) * (1.0 - margin);
+  }
   static constexpr double margin = 1e-12;
   /// q(x) by Estrin's scheme: three levels instead of Horner's five.
   [[nodiscard]] static double taylor_bound(double x) noexcept {
     const double x2 = x * x;
     return (1.0 + x) + x2 * ((0.5 + x * (1.0 / 6.0)) + x2 * (1.0 / 24.0 + x * (1.0 / 120.0)));
+  }
+  /// 1 − x⁶/720: exp(−x) ≥ lower_factor(x)/q(x).
+  [[nodiscard]] static double lower_factor(double x) noexcept {
+    const double x2 = x * x;
+    return 1.0 - x2 * x2 * x2 * (1.0 / 720.0);
   }
 
  private:

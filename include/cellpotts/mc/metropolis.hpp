@@ -66,7 +66,15 @@ class metropolis {
   template <class Generator>
   sweep_counts sweep(Generator& g) {
     sweep_counts c;
-    with_register_copy(g, [&](auto& local) { sweep_with(local, c); });  // not reloaded after every store to the lattice
+    if constexpr (std::is_trivially_copyable_v<Generator>) {
+      // The sweep draws from a copy that no pointer can reach, so its state stays in
+      // registers instead of being reloaded after every store to the lattice.
+      Generator local = g;
+      sweep_with(local, c);
+      g = local;
+    } else {
+      sweep_with(g, c);
+    }
     c.attempts = lat_.site_count();
     h_.after_sweep(lat_);
     if constexpr (adaptive) {

@@ -41,8 +41,14 @@ struct uniform_sampler {
   static constexpr bool needs_boundary = false;
   template <class Lattice, class Generator, class Visit>
   void sweep(const Lattice& lat, Generator& g, Visit&& visit) const {
-    if (lat.geo().storage_size() * sizeof(typename Lattice::label_type) <= cached_labels) plain(lat, g, visit);
-    else blocked(lat, g, visit);
+    // The digits drawn: the coordinates, axis 0 first, then the direction.
+    constexpr std::size_t dim = Lattice::dimension;
+    std::array<std::uint64_t, dim + 1> radix{};
+    for (std::size_t a = 0; a < dim; ++a) radix[a] = static_cast<std::uint64_t>(lat.geo().extent(a));
+    radix[dim] = visit.directions();
+    const std::uint64_t pairs = static_cast<std::uint64_t>(lat.site_count()) * radix[dim];
+    if (lat.geo().storage_size() * sizeof(typename Lattice::label_type) <= cached_labels) plain(lat, g, visit, radix, pairs);
+    else blocked(lat, g, visit, radix, pairs);
   }
   /// Labels up to this size (bytes) are taken to stay in cache, where blocks cost more than
   /// they save (cellsort_2D: 21 KB); larger ones (cellsort_3D: 2 MB) are sampled in blocks.
@@ -50,14 +56,6 @@ struct uniform_sampler {
   static constexpr std::size_t block = 256;
 
  private:
-  /// The digits drawn: the coordinates, axis 0 first, then the direction.
-  template <class Lattice, class Visit>
-  static std::array<std::uint64_t, Lattice::dimension + 1> radices(const Lattice& lat, const Visit& visit) {
-    std::array<std::uint64_t, Lattice::dimension + 1> radix{};
-    for (std::size_t a = 0; a < Lattice::dimension; ++a) radix[a] = static_cast<std::uint64_t>(lat.geo().extent(a));
-    radix[Lattice::dimension] = visit.directions();
-    return radix;
-  }
   template <std::size_t Dim, std::size_t K>
   static site_index site_of(const geometry<Dim>& geo, const std::array<std::uint64_t, K>& d) noexcept {
     coord<Dim> c{};
@@ -65,15 +63,12 @@ struct uniform_sampler {
     return geo.index(c);
   }
 
-  template <class Lattice, class Generator, class Visit>
-  [[gnu::always_inline]] static void plain(const Lattice& lat, Generator& g, Visit& visit) {
-    constexpr std::size_t dim = Lattice::dimension;
-    const auto radix = radices(lat, visit);
-    const std::size_t n = lat.site_count();
-    const std::uint64_t pairs = static_cast<std::uint64_t>(n) * radix[dim];
-    for (std::size_t i = 0; i < n; ++i) {
+  template <class Lattice, class Generator, class Visit, std::size_t K>
+  [[gnu::always_inline]] static void plain(const Lattice& lat, Generator& g, Visit& visit,
+                                           const std::array<std::uint64_t, K>& radix, std::uint64_t pairs) {
+    for (std::size_t i = 0, n = lat.site_count(); i < n; ++i) {
       const auto d = uniform_digits(g, radix, pairs);
-      visit.pair(site_of(lat.geo(), d), static_cast<std::size_t>(d[dim]));
+      visit.pair(site_of(lat.geo(), d), static_cast<std::size_t>(d[K - 1]));
     }
   }
 
@@ -83,20 +78,17 @@ struct uniform_sampler {
   /// then follow its pair draws: another stream than plain()'s.) Out of line, so that the
   /// plain loop keeps its registers. It draws from `g` itself, never from a copy: the visits
   /// draw their acceptance numbers from the same generator object.
-  template <class Lattice, class Generator, class Visit>
-  [[gnu::noinline]] static void blocked(const Lattice& lat, Generator& g, Visit& visit) {
-    constexpr std::size_t dim = Lattice::dimension;
-    const auto radix = radices(lat, visit);
-    const std::size_t n = lat.site_count();
-    const std::uint64_t pairs = static_cast<std::uint64_t>(n) * radix[dim];
+  template <class Lattice, class Generator, class Visit, std::size_t K>
+  [[gnu::noinline]] static void blocked(const Lattice& lat, Generator& g, Visit& visit,
+                                        const std::array<std::uint64_t, K>& radix, std::uint64_t pairs) {
     std::array<site_index, block> source;
     std::array<std::uint8_t, block> direction;
-    for (std::size_t done = 0; done < n; done += block) {
+    for (std::size_t done = 0, n = lat.site_count(); done < n; done += block) {
       const std::size_t m = n - done < block ? n - done : block;
       for (std::size_t i = 0; i < m; ++i) {
         const auto d = uniform_digits(g, radix, pairs);
         source[i] = site_of(lat.geo(), d);
-        direction[i] = static_cast<std::uint8_t>(d[dim]);
+        direction[i] = static_cast<std::uint8_t>(d[K - 1]);
       }
       for (std::size_t i = 0; i < m; ++i) visit.pair(source[i], direction[i]);
     }

@@ -53,7 +53,7 @@ TEST_CASE("uphill_acceptance gives the reference's answer for every draw", "[mc]
     CHECK(short_cuts > 200'000);     // rejected at once: 27 % of these draws
     CHECK(short_accepts > 600'000);  // accepted at once: 73 % of them
   }
-  SECTION("draws next to exp(-dE/T) and next to the short cut's threshold") {
+  SECTION("draws next to exp(-dE/T) and next to the short cuts' thresholds") {
     for (int i = 0; i < 200'000; ++i) {
       double de, t;
       draw(de, t);

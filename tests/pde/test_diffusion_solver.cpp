@@ -1,6 +1,7 @@
 // The forward-Euler diffusion solver against exact discrete solutions: the decay of a
 // Fourier mode, mass conservation, the steady state of a point source (by discrete Fourier
 // sum), the convergence order, and the restricted region against the full one.
+#include <bit>
 #include <cmath>
 #include <numbers>
 
@@ -179,4 +180,66 @@ TEST_CASE("the restricted region equals the full solve under moving sources", "[
   }
   CHECK(worst < 1e-12);
   CHECK(updated < lat.site_count());
+}
+
+TEST_CASE("every restricted substep equals the full-lattice update cut at negligible, bit for bit", "[pde][restricted]") {
+  // The full solve is the reference: from the same field, one substep of it with values of
+  // size <= negligible set to 0 must be the restricted substep exactly, at every real site,
+  // while a wandering, blinking ball of sources moves the live set across the periodic
+  // seams and the bounded edges (and sometimes lets it die out).
+  using bcs = std::array<boundary, 3>;
+  for (const bcs& bc : {bcs{boundary::periodic, boundary::periodic, boundary::bounded},
+                        bcs{boundary::bounded, boundary::periodic, boundary::periodic},
+                        bcs{boundary::bounded, boundary::bounded, boundary::bounded}}) {
+    auto lat = medium_lattice({22, 17, 9}, bc);
+    const auto src_type = lat.add_type("source");
+    const auto src = lat.add_compartment(lat.new_cell(), src_type);
+    const cp::diffusion_parameters p{0.12, 0.3, {{src_type, 0.9, std::nullopt}}};
+    const double negligible = 1e-7;  // large enough that the live set has a moving fringe
+    cp::diffusion_solver<3> full(lat.geo(), p, cp::solve_region::full);
+    cp::diffusion_solver<3> restricted(lat.geo(), p, cp::solve_region::restricted, negligible);
+    REQUIRE(restricted.substeps() == 1);
+    cp::scalar_field<3> fr(lat.geo());
+    cp::rng g(21);
+    std::size_t mismatches = 0, halo_mismatches = 0, cut = 0, emptied = 0;
+    for (int t = 0; t < 400; ++t) {
+      const double cx = 0.41 * t, cy = 9.0 + 0.23 * t;
+      const bool on = t % 130 < 30;  // the sources switch off for a while: the field dies out
+      for (int z = 0; z < 9; ++z)
+        for (int y = 0; y < 17; ++y)
+          for (int x = 0; x < 22; ++x) {
+            const double dx = std::remainder(x - cx, 22.0), dy = std::remainder(y - cy, 17.0);
+            const double r2 = dx * dx + dy * dy + (z - 2) * (z - 2);
+            const auto s = lat.index({x, y, z});
+            if (on && r2 < 5.0 && cp::uniform01(g) < 0.8) lat.set_label(s, src);
+            else if (lat[s] == src) lat.set_label(s, cp::lattice<3>::medium);
+          }
+      cp::scalar_field<3> ff = fr;  // the same field, halos included
+      full.step(lat, ff);
+      restricted.step(lat, fr);
+      lat.for_each_site([&](cp::site_index s) {
+        const double want = std::fabs(ff[s]) <= negligible ? 0.0 : ff[s];
+        cut += want != ff[s];
+        mismatches += std::bit_cast<std::uint64_t>(want) != std::bit_cast<std::uint64_t>(fr[s]);
+        // Face halos mirror their real site (the wrapped value, or the edge value itself).
+        const auto c = lat.geo().coordinate(s);
+        for (std::size_t a = 0; a < 3; ++a)
+          for (int side : {-1, 1}) {
+            cp::coord<3> n = c;
+            n[a] += side;
+            if (n[a] >= 0 && n[a] < lat.geo().extent(a)) continue;
+            cp::coord<3> mirrored = c;
+            if (bc[a] == boundary::periodic) mirrored[a] = (n[a] + lat.geo().extent(a)) % lat.geo().extent(a);
+            halo_mismatches += std::bit_cast<std::uint64_t>(fr[lat.geo().index(n)]) !=
+                               std::bit_cast<std::uint64_t>(fr[lat.geo().index(mirrored)]);
+          }
+      });
+      emptied += restricted.last_updated() == 0;
+    }
+    INFO("boundaries " << static_cast<int>(bc[0]) << static_cast<int>(bc[1]) << static_cast<int>(bc[2]));
+    CHECK(mismatches == 0);
+    CHECK(halo_mismatches == 0);
+    CHECK(cut > 1000);     // the cut did act
+    CHECK(emptied > 0);    // and the field did die out between bursts
+  }
 }

@@ -10,10 +10,13 @@
 // another given type (the F-actin source: lamellipodium touching the substrate).
 //
 // Two regions, one kernel. `full` updates every site (the reference). `restricted` updates
-// only the sites where F can be non-negligible: the sites with |F| > `negligible`, the
-// sources, and their face neighbours; everything else is exactly 0 and stays 0, and a site
-// whose |F| falls to `negligible` or below is set to 0. The two agree to within a small
-// multiple of `negligible` (default 1e-15; tested to 1e-12 on the real model).
+// only where F can be non-negligible: the sites with |F| > `negligible`, the sources, and
+// their face neighbours, found row by row along axis 0 as one span per row (the span's other
+// sites are 0 with 0 neighbours, so they compute to exactly 0); everything else is exactly 0
+// and stays 0, and a site whose |F| falls to `negligible` or below is set to 0. Each
+// restricted substep is the full one with that cut, bit for bit (tested); over many steps
+// the two agree to within a small multiple of `negligible` (default 1e-15; tested to 1e-12
+// on the real model).
 //
 // Face halos of the field are kept valid (wrapped value on periodic axes, the edge value on
 // bounded ones), so the Laplacian is branch-free. Changing the field by hand between steps
@@ -26,6 +29,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -60,9 +64,7 @@ class diffusion_solver {
                    double negligible = 1e-15)
       : p_(std::move(p)), region_(region), negligible_(negligible),
         faces_(geo.linear_offsets(stencil<Dim, 1>)), next_(geo.storage_size(), 0.0),
-        edge_(geo.storage_size(), 0), bits_((geo.storage_size() + 63) / 64, 0), live_bits_(bits_.size(), 0),
-        real_bits_(bits_.size(), 0), edge_bits_(bits_.size(), 0), fresh_bits_(bits_.size(), 0), stale_bits_(bits_.size(), 0),
-        source_rate_(geo.storage_size(), 0.0) {
+        edge_(geo.storage_size(), 0), source_rate_(geo.storage_size(), 0.0), geo_(geo) {
     if (!(p_.diffusion >= 0.0)) throw std::invalid_argument("diffusion solver: D must be >= 0");
     if (!(p_.decay >= 0.0 && p_.decay <= 1.0)) throw std::invalid_argument("diffusion solver: decay must be in [0, 1]");
     if (!(negligible_ >= 0.0)) throw std::invalid_argument("diffusion solver: negligible must be >= 0");
@@ -85,14 +87,43 @@ class diffusion_solver {
         if (c[a] == geo.extent(a) - 1) bits |= static_cast<std::uint8_t>(1u << (2 * a + 1));
       }
       edge_[s] = bits;
-      if (bits) edge_sites_.push_back(s), set_bit(edge_bits_, s);
-      set_bit(real_bits_, s);
+      if (bits) edge_sites_.push_back(s);
     }
-    for (std::size_t a = 0; a < Dim; ++a)
-      if (geo.periodic(a)) periodic_edges_ |= static_cast<std::uint8_t>(3u << (2 * a));
-    std::int64_t widest = 0;
-    for (std::int32_t off : faces_) widest = std::max<std::int64_t>(widest, off > 0 ? off : -off);
-    reach_words_ = static_cast<std::size_t>(widest / 64 + 2);
+    // Rows along axis 0, numbered by their other coordinates (axis 1 fastest), with their
+    // face-neighbour rows: wrapped on a periodic axis, none beyond a bounded edge.
+    std::size_t rows = 1;
+    for (std::size_t a = 1; a < Dim; ++a) rows *= static_cast<std::size_t>(geo.extent(a));
+    row_start_.resize(rows);
+    row_mirrors_.resize(rows);
+    row_neighbours_.resize(rows);
+    for (std::size_t r = 0; r < rows; ++r) {
+      coord<Dim> c{};
+      std::size_t rest = r;
+      for (std::size_t a = 1; a < Dim; ++a) {
+        c[a] = static_cast<int>(rest % static_cast<std::size_t>(geo.extent(a)));
+        rest /= static_cast<std::size_t>(geo.extent(a));
+      }
+      row_start_[r] = geo.index(c);
+      std::size_t unit = 1;  // the row number's step along axis a
+      for (std::size_t a = 1; a < Dim; ++a) {
+        const int l = geo.extent(a);
+        // A row on an edge of axis a is mirrored whole into the halo row beyond it.
+        row_mirrors_[r][2 * (a - 1)] = c[a] == 0 ? mirror_[2 * a] : 0;
+        row_mirrors_[r][2 * (a - 1) + 1] = c[a] == l - 1 ? mirror_[2 * a + 1] : 0;
+        for (int side = 0; side < 2; ++side) {
+          const int to = c[a] + (side ? 1 : -1);
+          std::int64_t q = -1;
+          if (to >= 0 && to < l) q = static_cast<std::int64_t>(r) + (side ? 1 : -1) * static_cast<std::int64_t>(unit);
+          else if (geo.periodic(a) && l > 1) q = static_cast<std::int64_t>(r) + (side ? 1 - l : l - 1) * static_cast<std::int64_t>(unit);
+          row_neighbours_[r][2 * (a - 1) + static_cast<std::size_t>(side)] = static_cast<std::int32_t>(q);
+        }
+        unit *= static_cast<std::size_t>(l);
+      }
+    }
+    live_.resize(rows);
+    fresh_.resize(rows);
+    stale_.resize(rows);
+    candidates_.resize(rows);
   }
 
   [[nodiscard]] int substeps() const noexcept { return substeps_; }
@@ -106,7 +137,7 @@ class diffusion_solver {
   /// One MCS of the PDE on `f`, with the sources read from `lat` (which must track members).
   template <class Lattice>
   void step(const Lattice& lat, scalar_field<Dim>& f) {
-    if (&f.values() != primed_for_ || !primed_) prime(lat, f);
+    if (&f.values() != primed_for_ || !primed_) prime(f);
     collect_sources(lat);
     const double d = p_.diffusion / substeps_, k = p_.decay / substeps_;
     for (int n = 0; n < substeps_; ++n) {
@@ -119,30 +150,34 @@ class diffusion_solver {
   [[nodiscard]] const std::vector<std::pair<site_index, double>>& sources() const noexcept { return source_sites_; }
 
  private:
-  template <class Lattice>
-  void prime(const Lattice& lat, scalar_field<Dim>& f) {
+  /// Sites x = lo … hi (empty when lo > hi); also used for ranges of row numbers.
+  struct span {
+    std::int32_t lo = std::numeric_limits<std::int32_t>::max(), hi = std::numeric_limits<std::int32_t>::min();
+    [[nodiscard]] bool empty() const noexcept { return lo > hi; }
+    void cover(std::int32_t a, std::int32_t b) noexcept {
+      lo = std::min(lo, a);
+      hi = std::max(hi, b);
+    }
+  };
+
+  void prime(scalar_field<Dim>& f) {
     std::vector<double>& cur = f.values();
     for (site_index s : edge_sites_) write(cur, s, cur[s]);
-    std::fill(live_bits_.begin(), live_bits_.end(), 0);
-    std::fill(stale_bits_.begin(), stale_bits_.end(), 0);
-    std::fill(fresh_bits_.begin(), fresh_bits_.end(), 0);
+    for (auto* spans : {&live_, &fresh_, &stale_, &candidates_}) std::fill(spans->begin(), spans->end(), span{});
     std::fill(next_.begin(), next_.end(), 0.0);  // the second buffer: exactly 0 off the live set
-    edge_live_.clear();
-    live_lo_ = live_bits_.size();
-    live_hi_ = 0;
-    stale_lo_ = 1;
-    stale_hi_ = 0;
-    lat.for_each_site([&](site_index s) {
-      if (std::fabs(cur[s]) <= negligible_) {
-        // The restricted solve's rule from the start: otherwise a tiny value left here
-        // would sit in a buffer that no later substep updates or clears.
-        if (region_ == solve_region::restricted && cur[s] != 0.0) write(cur, s, 0.0);
-        return;
+    live_rows_ = stale_rows_ = span{};
+    for (std::size_t r = 0; r < row_start_.size(); ++r)
+      for (int x = 0; x < geo_.extent(0); ++x) {
+        const site_index s = row_start_[r] + static_cast<site_index>(x);
+        if (std::fabs(cur[s]) <= negligible_) {
+          // The restricted solve's rule from the start: otherwise a tiny value left here
+          // would sit in a buffer that no later substep updates or clears.
+          if (region_ == solve_region::restricted && cur[s] != 0.0) write(cur, s, 0.0);
+          continue;
+        }
+        live_[r].cover(x, x);
+        live_rows_.cover(static_cast<std::int32_t>(r), static_cast<std::int32_t>(r));
       }
-      set_bit(live_bits_, s);
-      note_word(s);
-      if (edge_[s] & periodic_edges_) edge_live_.push_back(s);
-    });
     primed_ = true;
     primed_for_ = &f.values();
   }
@@ -172,12 +207,54 @@ class diffusion_solver {
 
   /// F + D·Laplacian − k·F at one real site, reading current values (halos valid).
   double updated(const std::vector<double>& cur, site_index s, double d, double k) const noexcept {
-    const double* p = cur.data() + s;
+    return updated(cur.data() + s, faces_, d, k);
+  }
+  static double updated(const double* p, const std::array<std::int32_t, 2 * Dim>& faces, double d, double k) noexcept {
     const double fs = *p;
     double sum = 0.0;
 #pragma GCC unroll 6
-    for (std::int32_t off : faces_) sum += p[off];
+    for (std::int32_t off : faces) sum += p[off];
     return fs + d * (sum - static_cast<double>(2 * Dim) * fs) - k * fs;
+  }
+
+  /// updated() + this substep's secretion, cut at `negligible`, into `out` for the sites
+  /// x = lo..hi of row r: consecutive sites, a loop the compiler vectorises (each site's
+  /// arithmetic in updated()'s order, so the values are those of a site-by-site loop).
+  /// Returns the kept sites' span: a kept value is never 0 (its size exceeds `negligible`).
+  span update_row(const std::vector<double>& cur, std::size_t r, span c, double d, double k) noexcept {
+    const site_index base = row_start_[r];
+    const double* p = cur.data() + base;
+    const double* rate = source_rate_.data() + base;
+    double* o = next_.data() + base;
+    const auto faces = faces_;
+    const double cut = negligible_;
+    for (std::int32_t x = c.lo; x <= c.hi; ++x) {
+      const double v = updated(p + x, faces, d, k) + rate[x];
+      o[x] = std::fabs(v) > cut ? v : 0.0;
+    }
+    store_halos(r, c);
+    span kept = c;
+    while (kept.lo <= kept.hi && o[kept.lo] == 0.0) ++kept.lo;
+    while (kept.hi >= kept.lo && o[kept.hi] == 0.0) --kept.hi;
+    return kept.empty() ? span{} : kept;
+  }
+  /// Sets sites x = lo..hi of row r in the second buffer to 0 (halos too).
+  void clear_row(std::size_t r, std::int32_t lo, std::int32_t hi) noexcept {
+    if (lo > hi) return;
+    double* o = next_.data() + row_start_[r];
+    std::fill(o + lo, o + hi + 1, 0.0);
+    store_halos(r, {lo, hi});
+  }
+  /// Copies the second buffer's values of row r's sites in `c` into the face halos that
+  /// mirror them: the whole span into the halo row beyond an edge of another axis, and the
+  /// row's end sites into their halos along axis 0.
+  void store_halos(std::size_t r, span c) noexcept {
+    double* row = next_.data() + row_start_[r];
+    for (std::int32_t m : row_mirrors_[r])
+      if (m) std::copy(row + c.lo, row + c.hi + 1, row + m + c.lo);
+    const std::int32_t last = geo_.extent(0) - 1;
+    if (c.lo == 0) row[mirror_[0]] = row[0];
+    if (c.hi == last) row[last + mirror_[1]] = row[last];
   }
 
   /// Stores v at real site s and in the face halos that mirror it.
@@ -204,105 +281,87 @@ class diffusion_solver {
   }
 
   template <class Lattice>
-  void restricted_substep(const Lattice& lat, scalar_field<Dim>& f, double d, double k) {
+  void restricted_substep(const Lattice&, scalar_field<Dim>& f, double d, double k) {
     const std::vector<double>& cur = f.values();
-    // Candidates = (live sites ∪ sources) and their face neighbours: a dilation of the live
-    // bitmap by the face offsets, done word-wise over the storage index. Neighbours across a
-    // periodic edge land in the halo; those few are marked at their real site instead, and
-    // halo bits are masked off.
+    // Candidates = (live sites ∪ sources) and their face neighbours, row by row along
+    // axis 0: each row's span of possibly nonzero sites, one site wider (the whole row when
+    // that wraps a periodic axis 0), and the spans of its face-neighbour rows. A candidate
+    // span may hold sites that are none; their value and all six neighbours' are exactly 0,
+    // so they compute to exactly +0 — what not updating them would leave.
     for (const auto& [src, rate] : source_sites_) {
-      set_bit(live_bits_, src);
-      note_word(src);
       source_rate_[src] += rate / substeps_;
-      if (edge_[src] & periodic_edges_) edge_live_.push_back(src);
+      const coord<Dim> c = geo_.coordinate(src);
+      const std::int32_t r = row_of(c);
+      live_[static_cast<std::size_t>(r)].cover(c[0], c[0]);
+      live_rows_.cover(r, r);
     }
-    if (live_lo_ > live_hi_) {
+    if (live_rows_.empty()) {
       last_updated_ = 0;
       return;
     }
-    const std::size_t lo = live_lo_ > reach_words_ ? live_lo_ - reach_words_ : 0;
-    const std::size_t hi = std::min(bits_.size() - 1, live_hi_ + reach_words_);
-    for (std::size_t w = lo; w <= hi; ++w) bits_[w] = live_bits_[w];
-    for (std::int32_t off : faces_) dilate(off, lo, hi);
-    for (site_index s : edge_live_)
-      for (std::int32_t off : faces_) {
-        const site_index n = lat.canonical(static_cast<site_index>(static_cast<std::int64_t>(s) + off));
-        if (lat[n] != Lattice::outside) set_bit(bits_, n);
+    const std::int32_t last = geo_.extent(0) - 1;
+    span candidate_rows;
+    for (std::int32_t r = live_rows_.lo; r <= live_rows_.hi; ++r) {
+      const span live = live_[static_cast<std::size_t>(r)];
+      if (live.empty()) continue;
+      span wide{live.lo - 1, live.hi + 1};
+      if (wide.lo < 0 || wide.hi > last) {
+        if (geo_.periodic(0)) wide = {0, last};
+        else wide = {std::max(wide.lo, 0), std::min(wide.hi, last)};
       }
-    edge_live_.clear();
+      candidates_[static_cast<std::size_t>(r)].cover(wide.lo, wide.hi);
+      candidate_rows.cover(r, r);
+      for (std::int32_t q : row_neighbours_[static_cast<std::size_t>(r)]) {
+        if (q < 0) continue;
+        candidates_[static_cast<std::size_t>(q)].cover(live.lo, live.hi);
+        candidate_rows.cover(q, q);
+      }
+    }
     // One pass: the new value of every candidate goes straight into the other buffer,
     // already secreted and cut at `negligible`; the two buffers are swapped at the end.
+    // That buffer still holds the values of two substeps ago: those outside the candidates
+    // are set to 0, so that it is exactly 0 off the new live set.
     std::size_t updated_sites = 0;
-    std::size_t new_lo = bits_.size(), new_hi = 0;
-    double* out = next_.data();
-    for (std::size_t w = lo; w <= hi; ++w) {
-      const std::uint64_t word = bits_[w] & real_bits_[w];
-      if (!word) continue;
-      std::uint64_t live = 0;  // the word's new live set, stored whole
-      for (std::uint64_t rest = word; rest; rest &= rest - 1) {
-        const int bit = std::countr_zero(rest);
-        const auto c = static_cast<site_index>(w * 64 + static_cast<std::size_t>(bit));
-        const double v = updated(cur, c, d, k) + source_rate_[c];
-        const bool keep = std::fabs(v) > negligible_;
-        out[c] = keep ? v : 0.0;
-        live |= static_cast<std::uint64_t>(keep) << bit;
-        ++updated_sites;
+    span fresh_rows;
+    for (std::int32_t r = candidate_rows.lo; r <= candidate_rows.hi; ++r) {
+      const auto row = static_cast<std::size_t>(r);
+      span& c = candidates_[row];
+      if (c.empty()) continue;
+      const span kept = update_row(cur, row, c, d, k);
+      updated_sites += static_cast<std::size_t>(c.hi - c.lo + 1);
+      if (!kept.empty()) {
+        fresh_[row] = kept;
+        fresh_rows.cover(r, r);
       }
-      fresh_bits_[w] = live;
-      if (live) {
-        new_lo = std::min(new_lo, w);
-        new_hi = std::max(new_hi, w);
+      span& old = stale_[row];
+      if (!old.empty()) {
+        clear_row(row, old.lo, std::min(old.hi, c.lo - 1));
+        clear_row(row, std::max(old.lo, c.hi + 1), old.hi);
+        old = span{};
       }
-      // The few sites on an edge: their face halos, and the periodic ones' neighbours next time.
-      for (std::uint64_t e = word & edge_bits_[w]; e; e &= e - 1) {
-        const int bit = std::countr_zero(e);
-        const auto c = static_cast<site_index>(w * 64 + static_cast<std::size_t>(bit));
-        write(next_, c, out[c]);
-        if ((live >> bit & 1u) && (edge_[c] & periodic_edges_)) edge_live_.push_back(c);
-      }
+      c = span{};
+    }
+    for (std::int32_t r = stale_rows_.lo; r <= stale_rows_.hi; ++r) {
+      span& old = stale_[static_cast<std::size_t>(r)];
+      if (old.empty()) continue;
+      clear_row(static_cast<std::size_t>(r), old.lo, old.hi);
+      old = span{};
     }
     for (const auto& src : source_sites_) source_rate_[src.first] = 0.0;
-    // The other buffer still holds the values of two substeps ago where they were not
-    // candidates now: set those to 0, so that it is exactly 0 off the live set.
-    for (std::size_t w = stale_lo_; w <= stale_hi_ && w < bits_.size(); ++w) {
-      const std::uint64_t inside = (w >= lo && w <= hi) ? bits_[w] : 0;
-      for (std::uint64_t word = stale_bits_[w] & ~inside & real_bits_[w]; word; word &= word - 1)
-        write(next_, static_cast<site_index>(w * 64 + static_cast<std::size_t>(std::countr_zero(word))), 0.0);
-      stale_bits_[w] = 0;
-    }
-    // Rotate: the input's nonzero set becomes the stale set of the buffer it turns into.
-    std::swap(stale_bits_, live_bits_);
-    stale_lo_ = live_lo_;
-    stale_hi_ = live_hi_;
-    std::swap(live_bits_, fresh_bits_);
-    live_lo_ = new_lo;
-    live_hi_ = new_hi;
+    // Rotate: the input's nonzero spans become the stale spans of the buffer it turns into.
+    std::swap(stale_, live_);
+    stale_rows_ = live_rows_;
+    std::swap(live_, fresh_);
+    live_rows_ = fresh_rows;
     f.swap_storage(next_);
     last_updated_ = updated_sites;
   }
 
-  static void set_bit(std::vector<std::uint64_t>& b, site_index s) noexcept { b[s >> 6] |= std::uint64_t{1} << (s & 63); }
-  void note_word(site_index s) noexcept {
-    live_lo_ = std::min<std::size_t>(live_lo_, s >> 6);
-    live_hi_ = std::max<std::size_t>(live_hi_, s >> 6);
-  }
-
-  /// bits_ |= live_bits_ shifted by `off` sites (site s live → s + off a candidate), words lo..hi.
-  void dilate(std::int32_t off, std::size_t lo, std::size_t hi) noexcept {
-    const std::size_t n = bits_.size();
-    const std::size_t q = static_cast<std::size_t>(off > 0 ? off : -off) / 64;
-    const unsigned r = static_cast<unsigned>((off > 0 ? off : -off) % 64);
-    for (std::size_t w = lo; w <= hi; ++w) {
-      std::uint64_t v = 0;
-      if (off > 0) {
-        if (w >= q) v |= live_bits_[w - q] << r;
-        if (r && w >= q + 1) v |= live_bits_[w - q - 1] >> (64 - r);
-      } else {
-        if (w + q < n) v |= live_bits_[w + q] >> r;
-        if (r && w + q + 1 < n) v |= live_bits_[w + q + 1] << (64 - r);
-      }
-      bits_[w] |= v;
-    }
+  /// The row (along axis 0) of a real coordinate.
+  [[nodiscard]] std::int32_t row_of(const coord<Dim>& c) const noexcept {
+    std::int32_t r = 0;
+    for (std::size_t a = Dim; a-- > 1;) r = r * geo_.extent(a) + c[a];
+    return r;
   }
 
   /// Calls row(index of (0, y, z, …)) for every row of real sites along axis 0.
@@ -328,18 +387,19 @@ class diffusion_solver {
   std::array<std::int32_t, 2 * Dim> mirror_{};
   std::vector<site_index> edge_sites_;
   const std::vector<double>* primed_for_ = nullptr;
-  std::vector<std::uint64_t> bits_;       ///< candidates of the current substep
-  std::vector<std::uint64_t> live_bits_;  ///< sites with |F| > negligible (and this step's sources)
-  std::vector<std::uint64_t> real_bits_;  ///< real sites (halo sites are never updated)
-  std::vector<std::uint64_t> edge_bits_;  ///< real sites on an edge (their face halos mirror them)
-  std::vector<std::uint64_t> fresh_bits_; ///< live set being built by the current substep
-  std::vector<std::uint64_t> stale_bits_; ///< nonzero sites of the second buffer (restricted)
-  std::size_t stale_lo_ = 1, stale_hi_ = 0;
   std::vector<double> source_rate_;       ///< secretion per substep at each source site, else 0
-  std::vector<site_index> edge_live_;     ///< live sites on a periodic edge
-  std::size_t live_lo_ = 1, live_hi_ = 0; ///< word range holding live bits (empty when lo > hi)
-  std::size_t reach_words_ = 1;           ///< words a face offset can shift a bit by, plus one
-  std::uint8_t periodic_edges_ = 0;       ///< edge_ bits of the periodic axes
+  geometry<Dim> geo_;
+  // The restricted region, by rows along axis 0 (row r holds the sites row_start_[r] + x,
+  // x = 0 … extent(0) − 1). Each span covers every nonzero site of its row (it may cover
+  // zeros too); a range of row numbers covers every row with a non-empty span.
+  std::vector<site_index> row_start_;
+  std::vector<std::array<std::int32_t, 2 * (Dim - 1)>> row_mirrors_;  ///< offsets to the halo rows mirroring it (0: none)
+  std::vector<std::array<std::int32_t, 2 * (Dim - 1)>> row_neighbours_;  ///< face-neighbour rows (−1: none)
+  std::vector<span> live_;                ///< the field's nonzero sites (and this substep's sources)
+  std::vector<span> fresh_;               ///< the new live set, built by the current substep
+  std::vector<span> stale_;               ///< the second buffer's nonzero sites
+  std::vector<span> candidates_;          ///< the current substep's candidates (empty between substeps)
+  span live_rows_, stale_rows_;
   std::vector<std::pair<site_index, double>> source_sites_;
   std::size_t last_updated_ = 0;
 };

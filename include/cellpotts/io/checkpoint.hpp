@@ -18,6 +18,7 @@
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "cellpotts/io/files.hpp"
@@ -47,6 +48,9 @@ class byte_writer {
   /// Raw bytes, no size before them.
   void put_bytes(std::string_view s) { bytes_ += s; }
   [[nodiscard]] const std::string& bytes() const noexcept { return bytes_; }
+  void reserve(std::size_t n) { bytes_.reserve(n); }
+  /// The bytes, moved out.
+  [[nodiscard]] std::string take() && noexcept { return std::move(bytes_); }
 
  private:
   std::string bytes_;
@@ -132,18 +136,23 @@ class checkpoint_archive {
 
   /// The file's bytes (sections in the order they were added).
   [[nodiscard]] std::string encode() const {
+    // Into one buffer of the file's exact size: the checkpoint of a large lattice is tens of
+    // MB, and a growing buffer plus a copy of it would hold it three to four times at once.
+    constexpr std::size_t size_field = sizeof(std::uint64_t);
+    std::size_t size = sizeof checkpoint_magic + size_field + model_.size() + size_field + size_field;
+    for (const auto& name : order_) size += 2 * size_field + name.size() + sections_.at(name).bytes().size();
     byte_writer w;
-    std::string out(checkpoint_magic, sizeof checkpoint_magic);
+    w.reserve(size);
+    w.put_bytes({checkpoint_magic, sizeof checkpoint_magic});
     w.put_string(model_);
     w.put(static_cast<std::uint64_t>(order_.size()));
     for (const auto& name : order_) {
       w.put_string(name);
       w.put_string(sections_.at(name).bytes());
     }
-    out += w.bytes();
-    const std::uint64_t h = content_hash(out);
-    out.append(reinterpret_cast<const char*>(&h), sizeof h);
-    return out;
+    const std::uint64_t h = content_hash(w.bytes());
+    w.put(h);
+    return std::move(w).take();
   }
 
   /// Parses a file's bytes; `path` names it in errors. io_error when it is not a checkpoint,

@@ -15,6 +15,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -52,27 +53,37 @@ std::string vti_of(const lattice<Dim, Label>& lat, const std::vector<vti_field>&
                    const std::string& comment, vti_arrays arrays = {}) {
   static_assert(Dim == 2 || Dim == 3);
   const auto& ext = lat.geo().extent();
+  // The file is built in one buffer of its final size (the snapshot of a large lattice is
+  // tens of MB): the arrays' sizes give their offsets before any of them is copied.
+  const std::size_t n = lat.site_count();
   std::vector<std::uint8_t> type;
   std::vector<Label> label;
   std::vector<std::uint32_t> cell;
   std::vector<std::vector<double>> values(fields.size());
+  if (arrays.type) type.reserve(n);
+  if (arrays.label) label.reserve(n);
+  if (arrays.cell) cell.reserve(n);
+  for (auto& v : values) v.reserve(n);
   lat.for_each_site([&](site_index s) {
     if (arrays.type) type.push_back(static_cast<std::uint8_t>(index_of(lat.type_of(lat[s]))));
     if (arrays.label) label.push_back(lat[s]);
     if (arrays.cell) cell.push_back(index_of(lat.cell_of(lat[s])));
     for (std::size_t f = 0; f < fields.size(); ++f) values[f].push_back(fields[f].value(s));
   });
-  std::string data, entries;
-  auto add = [&](const auto& v, const std::string& name) {
+  auto each_array = [&](auto&& visit) {  // in the file's order
+    if (arrays.type) visit(type, "type");
+    if (arrays.label) visit(label, "label");
+    if (arrays.cell) visit(cell, "cell");
+    for (std::size_t f = 0; f < fields.size(); ++f) visit(values[f], fields[f].name);
+  };
+  std::string entries;
+  std::uint64_t offset = 0;
+  each_array([&](const auto& v, const std::string& name) {
     using T = typename std::decay_t<decltype(v)>::value_type;
     entries += std::string("        <DataArray type=\"") + detail::vtk_type<T>() + "\" Name=\"" + name +
-               "\" format=\"appended\" offset=\"" + std::to_string(data.size()) + "\"/>\n";
-    detail::append_block(data, v);
-  };
-  if (arrays.type) add(type, "type");
-  if (arrays.label) add(label, "label");
-  if (arrays.cell) add(cell, "cell");
-  for (std::size_t f = 0; f < fields.size(); ++f) add(values[f], fields[f].name);
+               "\" format=\"appended\" offset=\"" + std::to_string(offset) + "\"/>\n";
+    offset += sizeof(std::uint64_t) + v.size() * sizeof(T);
+  });
   const int z = Dim == 3 ? ext[2] - 1 : 0;
   std::ostringstream xml;
   xml << "<?xml version=\"1.0\"?>\n<!-- " << comment << " -->\n"
@@ -85,9 +96,11 @@ std::string vti_of(const lattice<Dim, Label>& lat, const std::vector<vti_field>&
       << "      <PointData Scalars=\"" << (arrays.type ? "type" : arrays.label ? "label" : "cell") << "\">\n"
       << entries << "      </PointData>\n    </Piece>\n  </ImageData>\n"
       << "  <AppendedData encoding=\"raw\">\n   _";
+  constexpr std::string_view trailer = "\n  </AppendedData>\n</VTKFile>\n";
   std::string out = xml.str();
-  out += data;
-  out += "\n  </AppendedData>\n</VTKFile>\n";
+  out.reserve(out.size() + offset + trailer.size());
+  each_array([&](const auto& v, const std::string&) { detail::append_block(out, v); });
+  out += trailer;
   return out;
 }
 

@@ -64,7 +64,7 @@ class diffusion_solver {
                    double negligible = 1e-15)
       : p_(std::move(p)), region_(region), negligible_(negligible),
         faces_(geo.linear_offsets(stencil<Dim, 1>)), next_(geo.storage_size(), 0.0),
-        edge_(geo.storage_size(), 0), source_rate_(geo.storage_size(), 0.0), geo_(geo) {
+        edge_(geo.storage_size(), 0), geo_(geo) {
     if (!(p_.diffusion >= 0.0)) throw std::invalid_argument("diffusion solver: D must be >= 0");
     if (!(p_.decay >= 0.0 && p_.decay <= 1.0)) throw std::invalid_argument("diffusion solver: decay must be in [0, 1]");
     if (!(negligible_ >= 0.0)) throw std::invalid_argument("diffusion solver: negligible must be >= 0");
@@ -139,6 +139,7 @@ class diffusion_solver {
   void step(const Lattice& lat, scalar_field<Dim>& f) {
     if (&f.values() != primed_for_ || !primed_) prime(f);
     collect_sources(lat);
+    if (region_ == solve_region::restricted) gather_secretion();
     const double d = p_.diffusion / substeps_, k = p_.decay / substeps_;
     for (int n = 0; n < substeps_; ++n) {
       if (region_ == solve_region::full) full_substep(lat, f, d, k);
@@ -198,6 +199,24 @@ class diffusion_solver {
     }
   }
 
+  /// The sources with their row, x and total secretion per substep: the rates of a site
+  /// named by several secretions are added in the order they were collected.
+  void gather_secretion() {
+    secreting_.clear();
+    for (const auto& [s, rate] : source_sites_) {
+      const coord<Dim> c = geo_.coordinate(s);
+      secreting_.push_back({s, row_of(c), c[0], rate / substeps_});
+    }
+    if (p_.sources.size() < 2) return;  // one secretion: a site is a member of one label only
+    std::stable_sort(secreting_.begin(), secreting_.end(), [](const secreting& a, const secreting& b) { return a.site < b.site; });
+    std::size_t out = 0;
+    for (std::size_t i = 0; i < secreting_.size(); ++i) {
+      if (out > 0 && secreting_[out - 1].site == secreting_[i].site) secreting_[out - 1].rate += secreting_[i].rate;
+      else secreting_[out++] = secreting_[i];
+    }
+    secreting_.resize(out);
+  }
+
   template <class Lattice>
   bool touches(const Lattice& lat, site_index s, type_id t) const noexcept {
     for (std::int32_t d : faces_)
@@ -217,21 +236,21 @@ class diffusion_solver {
     return fs + d * (sum - static_cast<double>(2 * Dim) * fs) - k * fs;
   }
 
-  /// updated() + this substep's secretion, cut at `negligible`, into `out` for the sites
-  /// x = lo..hi of row r: consecutive sites, a loop the compiler vectorises (each site's
-  /// arithmetic in updated()'s order, so the values are those of a site-by-site loop).
-  /// Returns the kept sites' span: a kept value is never 0 (its size exceeds `negligible`).
+  /// The restricted region's cut: values of size `negligible` or less become 0.
+  [[nodiscard]] static double cut(double v, double negligible) noexcept { return std::fabs(v) > negligible ? v : 0.0; }
+
+  /// updated(), cut at `negligible`, into the second buffer for the sites x = lo..hi of row
+  /// r: consecutive sites, a loop the compiler vectorises (each site's arithmetic in
+  /// updated()'s order, so the values are those of a site-by-site loop). Sources are redone
+  /// with their secretion afterwards. Returns the kept sites' span: a kept value is never 0
+  /// (its size exceeds `negligible`).
   span update_row(const std::vector<double>& cur, std::size_t r, span c, double d, double k) noexcept {
     const site_index base = row_start_[r];
     const double* p = cur.data() + base;
-    const double* rate = source_rate_.data() + base;
     double* o = next_.data() + base;
     const auto faces = faces_;
-    const double cut = negligible_;
-    for (std::int32_t x = c.lo; x <= c.hi; ++x) {
-      const double v = updated(p + x, faces, d, k) + rate[x];
-      o[x] = std::fabs(v) > cut ? v : 0.0;
-    }
+    const double level = negligible_;
+    for (std::int32_t x = c.lo; x <= c.hi; ++x) o[x] = cut(updated(p + x, faces, d, k), level);
     store_halos(r, c);
     span kept = c;
     while (kept.lo <= kept.hi && o[kept.lo] == 0.0) ++kept.lo;
@@ -288,12 +307,9 @@ class diffusion_solver {
     // that wraps a periodic axis 0), and the spans of its face-neighbour rows. A candidate
     // span may hold sites that are none; their value and all six neighbours' are exactly 0,
     // so they compute to exactly +0 — what not updating them would leave.
-    for (const auto& [src, rate] : source_sites_) {
-      source_rate_[src] += rate / substeps_;
-      const coord<Dim> c = geo_.coordinate(src);
-      const std::int32_t r = row_of(c);
-      live_[static_cast<std::size_t>(r)].cover(c[0], c[0]);
-      live_rows_.cover(r, r);
+    for (const secreting& src : secreting_) {
+      live_[static_cast<std::size_t>(src.row)].cover(src.x, src.x);
+      live_rows_.cover(src.row, src.row);
     }
     if (live_rows_.empty()) {
       last_updated_ = 0;
@@ -347,7 +363,16 @@ class diffusion_solver {
       clear_row(static_cast<std::size_t>(r), old.lo, old.hi);
       old = span{};
     }
-    for (const auto& src : source_sites_) source_rate_[src.first] = 0.0;
+    // The sources again, now with their secretion: F + D·Laplacian − k·F + k_s, then the cut
+    // (a site without secretion adds nothing: v + 0 is v, and a −0 is cut to 0 anyway).
+    for (const secreting& src : secreting_) {
+      const double v = cut(updated(cur, src.site, d, k) + src.rate, negligible_);
+      write(next_, src.site, v);
+      if (v != 0.0) {
+        fresh_[static_cast<std::size_t>(src.row)].cover(src.x, src.x);
+        fresh_rows.cover(src.row, src.row);
+      }
+    }
     // Rotate: the input's nonzero spans become the stale spans of the buffer it turns into.
     std::swap(stale_, live_);
     stale_rows_ = live_rows_;
@@ -387,7 +412,12 @@ class diffusion_solver {
   std::array<std::int32_t, 2 * Dim> mirror_{};
   std::vector<site_index> edge_sites_;
   const std::vector<double>* primed_for_ = nullptr;
-  std::vector<double> source_rate_;       ///< secretion per substep at each source site, else 0
+  struct secreting {
+    site_index site;
+    std::int32_t row, x;
+    double rate;  ///< per substep
+  };
+  std::vector<secreting> secreting_;      ///< the restricted region's sources (gather_secretion)
   geometry<Dim> geo_;
   // The restricted region, by rows along axis 0 (row r holds the sites row_start_[r] + x,
   // x = 0 … extent(0) − 1). Each span covers every nonzero site of its row (it may cover

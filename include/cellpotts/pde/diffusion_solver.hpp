@@ -143,7 +143,7 @@ class diffusion_solver {
     const double d = p_.diffusion / substeps_, k = p_.decay / substeps_;
     for (int n = 0; n < substeps_; ++n) {
       if (region_ == solve_region::full) full_substep(lat, f, d, k);
-      else restricted_substep(lat, f, d, k);
+      else restricted_substep(f, d, k);
     }
   }
 
@@ -299,8 +299,7 @@ class diffusion_solver {
     last_updated_ = geo.site_count();
   }
 
-  template <class Lattice>
-  void restricted_substep(const Lattice&, scalar_field<Dim>& f, double d, double k) {
+  void restricted_substep(scalar_field<Dim>& f, double d, double k) {
     const std::vector<double>& cur = f.values();
     // Candidates = (live sites ∪ sources) and their face neighbours, row by row along
     // axis 0: each row's span of possibly nonzero sites, one site wider (the whole row when
@@ -333,10 +332,10 @@ class diffusion_solver {
         candidate_rows.cover(q, q);
       }
     }
-    // One pass: the new value of every candidate goes straight into the other buffer,
-    // already secreted and cut at `negligible`; the two buffers are swapped at the end.
-    // That buffer still holds the values of two substeps ago: those outside the candidates
-    // are set to 0, so that it is exactly 0 off the new live set.
+    // One pass: the new value of every candidate goes straight into the other buffer, cut at
+    // `negligible` (the sources get their secretion below); the two buffers are swapped at
+    // the end. That buffer still holds the values of two substeps ago: those outside the
+    // candidates are set to 0, so that it is exactly 0 off the new live set.
     std::size_t updated_sites = 0;
     span fresh_rows;
     for (std::int32_t r = candidate_rows.lo; r <= candidate_rows.hi; ++r) {

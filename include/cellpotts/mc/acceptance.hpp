@@ -28,7 +28,7 @@ class uphill_acceptance {
       : temperature_(temperature), inverse_(1.0 / temperature) {}
   [[nodiscard]] double temperature() const noexcept { return temperature_; }
 
-  [[nodiscard]] bool operator()(double de, double u) const noexcept {
+  [[nodiscard, gnu::always_inline]] bool operator()(double de, double u) const noexcept {
     // x and u·q(x) are computed once: the two short cuts inline to the same expressions.
     if (rejects_at_once(de, u)) return false;
     if (accepts_at_once(de, u)) return true;

@@ -20,6 +20,20 @@ cp::lattice<3> medium_lattice(const cp::coord<3>& ext, const std::array<boundary
   lat.track_members();
   return lat;
 }
+/// Sites within sqrt(r2) of (cx, cy, cz) — distances wrapped on x and y — become `src`
+/// with probability 0.8 while `on`; the other sites of `src` return to medium.
+void place_source_ball(cp::lattice<3>& lat, cp::lattice<3>::label_type src, double cx, double cy, double cz, double r2,
+                       bool on, cp::rng& g) {
+  const auto& ext = lat.geo().extent();
+  for (int z = 0; z < ext[2]; ++z)
+    for (int y = 0; y < ext[1]; ++y)
+      for (int x = 0; x < ext[0]; ++x) {
+        const double dx = std::remainder(x - cx, ext[0]), dy = std::remainder(y - cy, ext[1]);
+        const auto s = lat.index({x, y, z});
+        if (on && dx * dx + dy * dy + (z - cz) * (z - cz) < r2 && cp::uniform01(g) < 0.8) lat.set_label(s, src);
+        else if (lat[s] == src) lat.set_label(s, cp::lattice<3>::medium);
+      }
+}
 double max_abs_difference(const cp::lattice<3>& lat, const cp::scalar_field<3>& a, const cp::scalar_field<3>& b) {
   double worst = 0.0;
   lat.for_each_site([&](cp::site_index s) { worst = std::fmax(worst, std::fabs(a[s] - b[s])); });
@@ -163,16 +177,7 @@ TEST_CASE("the restricted region equals the full solve under moving sources", "[
   std::size_t updated = 0;
   for (int t = 0; t < 300; ++t) {
     // A ball of sources that wanders across the periodic x edge, with random holes.
-    const double cx = 0.35 * t;
-    for (int z = 0; z < 8; ++z)
-      for (int y = 0; y < 18; ++y)
-        for (int x = 0; x < 20; ++x) {
-          double dx = std::remainder(x - cx, 20.0);
-          const double r2 = dx * dx + (y - 9) * (y - 9) + (z - 3) * (z - 3);
-          const auto s = lat.index({x, y, z});
-          if (r2 < 6.0 && cp::uniform01(g) < 0.8) lat.set_label(s, src);
-          else if (lat[s] == src) lat.set_label(s, cp::lattice<3>::medium);
-        }
+    place_source_ball(lat, src, 0.35 * t, 9.0, 3.0, 6.0, true, g);
     full.step(lat, ff);
     restricted.step(lat, fr);
     worst = std::fmax(worst, max_abs_difference(lat, ff, fr));
@@ -203,17 +208,8 @@ TEST_CASE("every restricted substep equals the full-lattice update cut at neglig
     cp::rng g(21);
     std::size_t mismatches = 0, halo_mismatches = 0, cut = 0, emptied = 0;
     for (int t = 0; t < 400; ++t) {
-      const double cx = 0.41 * t, cy = 9.0 + 0.23 * t;
       const bool on = t % 130 < 30;  // the sources switch off for a while: the field dies out
-      for (int z = 0; z < 9; ++z)
-        for (int y = 0; y < 17; ++y)
-          for (int x = 0; x < 22; ++x) {
-            const double dx = std::remainder(x - cx, 22.0), dy = std::remainder(y - cy, 17.0);
-            const double r2 = dx * dx + dy * dy + (z - 2) * (z - 2);
-            const auto s = lat.index({x, y, z});
-            if (on && r2 < 5.0 && cp::uniform01(g) < 0.8) lat.set_label(s, src);
-            else if (lat[s] == src) lat.set_label(s, cp::lattice<3>::medium);
-          }
+      place_source_ball(lat, src, 0.41 * t, 9.0 + 0.23 * t, 2.0, 5.0, on, g);
       cp::scalar_field<3> ff = fr;  // the same field, halos included
       full.step(lat, ff);
       restricted.step(lat, fr);

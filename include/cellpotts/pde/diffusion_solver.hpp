@@ -167,18 +167,20 @@ class diffusion_solver {
     for (auto* spans : {&live_, &fresh_, &stale_, &candidates_}) std::fill(spans->begin(), spans->end(), span{});
     std::fill(next_.begin(), next_.end(), 0.0);  // the second buffer: exactly 0 off the live set
     live_rows_ = stale_rows_ = span{};
-    for (std::size_t r = 0; r < row_start_.size(); ++r)
-      for (int x = 0; x < geo_.extent(0); ++x) {
-        const site_index s = row_start_[r] + static_cast<site_index>(x);
-        if (std::fabs(cur[s]) <= negligible_) {
-          // The restricted solve's rule from the start: otherwise a tiny value left here
-          // would sit in a buffer that no later substep updates or clears.
-          if (region_ == solve_region::restricted && cur[s] != 0.0) write(cur, s, 0.0);
-          continue;
+    if (region_ == solve_region::restricted) {  // the full region keeps no spans
+      for (std::size_t r = 0; r < row_start_.size(); ++r)
+        for (int x = 0; x < geo_.extent(0); ++x) {
+          const site_index s = row_start_[r] + static_cast<site_index>(x);
+          if (std::fabs(cur[s]) <= negligible_) {
+            // The restricted solve's rule from the start: otherwise a tiny value left here
+            // would sit in a buffer that no later substep updates or clears.
+            if (cur[s] != 0.0) write(cur, s, 0.0);
+            continue;
+          }
+          live_[r].cover(x, x);
+          live_rows_.cover(static_cast<std::int32_t>(r), static_cast<std::int32_t>(r));
         }
-        live_[r].cover(x, x);
-        live_rows_.cover(static_cast<std::int32_t>(r), static_cast<std::int32_t>(r));
-      }
+    }
     primed_ = true;
     primed_for_ = &f.values();
   }

@@ -2,6 +2,7 @@
 // E(after) − E(before) computed by brute force, over >= 10^4 random copies per lattice, on
 // random lattices with several cells and compartments, periodic and bounded axes, every
 // stencil order, in 2D and 3D.
+#include <array>
 #include <cmath>
 #include <string>
 
@@ -109,6 +110,67 @@ TEST_CASE("2D: dE equals the change of the total energy", "[hamiltonian][conserv
   SECTION("periodic") { check_all_orders<2>({9, 7}, {boundary::periodic, boundary::periodic}, 41); }
   SECTION("mixed") { check_all_orders<2>({8, 9}, {boundary::periodic, boundary::bounded}, 51); }
   SECTION("bounded") { check_all_orders<2>({7, 8}, {boundary::bounded, boundary::bounded}, 61); }
+}
+
+TEST_CASE("interface energy: with small dyadic J, ΔE summed in four parts is the stencil-order sum, bit for bit",
+          "[hamiltonian]") {
+  // The oracle sums J(new, n) − J(old, n) over the stencil in its order, as CC3D does. With
+  // every J a multiple of 1/4 (the tissues' integers), ΔE's four partial sums must give the
+  // same double; with random J they would not (the test shows the order then matters), and
+  // ΔE must keep the stencil order.
+  for (const int extra : {0, 240}) {  // the dense J table and the per-type rows
+    cp::rng g(91 + static_cast<std::uint64_t>(extra));
+    auto sys = cp::testing::make_random_system<3>({9, 8, 6}, {boundary::periodic, boundary::periodic, boundary::bounded}, g, 0.05, extra);
+    cp::interface_energy<3, 4> dyadic(sys.lat.geo(), sys.lat.type_count()), random(sys.lat.geo(), sys.lat.type_count());
+    for (cp::type_id x : sys.types)
+      for (cp::type_id y : sys.types) {
+        if (cp::index_of(y) < cp::index_of(x)) continue;
+        dyadic.set_external(x, y, static_cast<double>(cp::uniform_below(g, 400)) / 4.0 - 30.0);
+        dyadic.set_internal(x, y, static_cast<double>(cp::uniform_below(g, 400)) / 4.0 - 30.0);
+        random.set_external(x, y, -10.0 + 60.0 * cp::uniform01(g));
+        random.set_internal(x, y, -10.0 + 60.0 * cp::uniform01(g));
+      }
+    REQUIRE(dyadic.sums_in_any_order());
+    REQUIRE_FALSE(random.sums_in_any_order());
+    const auto offsets = sys.lat.geo().linear_offsets(cp::interface_energy<3, 4>::offsets);
+    const auto in_order = [&](const auto& e, const cp::copy_attempt<std::uint16_t>& a, int parts) {
+      std::array<double, 4> part{};
+      for (std::size_t i = 0; i < offsets.size(); ++i) {
+        const auto n = sys.lat.data()[static_cast<std::int64_t>(a.target) + offsets[i]];
+        part[i % static_cast<std::size_t>(parts)] += e.pair(sys.lat, a.new_label, n) - e.pair(sys.lat, a.old_label, n);
+      }
+      return parts == 1 ? part[0] : (part[0] + part[1]) + (part[2] + part[3]);
+    };
+    int differ_dyadic = 0, differ_random = 0, reordered_random = 0, reordered_dyadic = 0;
+    for (int k = 0; k < 5000; ++k) {
+      cp::copy_attempt<std::uint16_t> a{};
+      REQUIRE(cp::testing::random_attempt(sys.lat, g, 2, a));
+      differ_dyadic += dyadic.delta(sys.lat, a) != in_order(dyadic, a, 1);
+      differ_random += random.delta(sys.lat, a) != in_order(random, a, 1);
+      reordered_dyadic += in_order(dyadic, a, 4) != in_order(dyadic, a, 1);
+      reordered_random += in_order(random, a, 4) != in_order(random, a, 1);
+    }
+    INFO("extra cells " << extra << ": random J summed in four parts differ in " << reordered_random << " of 5000");
+    CHECK(differ_dyadic == 0);
+    CHECK(differ_random == 0);
+    CHECK(reordered_dyadic == 0);
+    CHECK(reordered_random > 500);
+  }
+  // What counts as small and dyadic.
+  cp::lattice<2> lat(cp::geometry<2>({6, 6}, {boundary::periodic, boundary::periodic}));
+  const auto t = lat.add_type("cell");
+  cp::interface_energy<2, 2> e(lat.geo(), lat.type_count());
+  CHECK(e.sums_in_any_order());  // every J 0
+  e.set_external(cp::medium_type, t, 40.0 / 3.0);
+  CHECK_FALSE(e.sums_in_any_order());
+  e.set_external(cp::medium_type, t, -0.0);
+  CHECK(e.sums_in_any_order());
+  e.set_internal(t, t, 0x1p-17);
+  CHECK_FALSE(e.sums_in_any_order());
+  e.set_internal(t, t, 65536.0);
+  CHECK(e.sums_in_any_order());
+  e.set_internal(t, t, 65536.5);
+  CHECK_FALSE(e.sums_in_any_order());
 }
 
 TEST_CASE("interface energy: one site in medium has the analytic energy", "[hamiltonian]") {

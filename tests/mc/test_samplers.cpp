@@ -20,6 +20,7 @@
 #include "cellpotts/hamiltonian/volume_constraint.hpp"
 #include "cellpotts/lattice/lattice.hpp"
 #include "cellpotts/mc/metropolis.hpp"
+#include "cellpotts/model/cell_sorting.hpp"
 #include "support/catch.hpp"
 #include "support/random_system.hpp"
 
@@ -266,6 +267,76 @@ TEST_CASE("uniform sampler on a lattice beyond the caches: the plain pairs, in b
   CHECK(at == drawn.size());
   CHECK(draws_differ == 0);
   CHECK(g == h);
+}
+
+namespace {
+
+/// The reference for the blocked sweep's visits (samplers.hpp, visit_block): the uniform
+/// sampler with a visitor that reports no copies, so that it visits every attempt in turn.
+struct every_attempt_uniform {
+  static constexpr bool needs_boundary = false;
+  template <class Lattice, class Generator, class Visit>
+  void sweep(const Lattice& lat, Generator& g, Visit&& visit) const {
+    struct each {
+      Visit& v;
+      std::size_t directions() const { return v.directions(); }
+      void pair(cp::site_index s, std::size_t d) { v.pair(s, d); }
+    } e{visit};
+    cp::uniform_sampler{}.sweep(lat, g, e);
+  }
+};
+
+/// `mcs` sweeps of two copies of one lattice, by the uniform sampler and by the reference;
+/// the number of sites whose labels differ at the end (and that the runs agree in every count).
+template <class Lattice, class Hamiltonian>
+std::size_t blocked_against_every_attempt(const Lattice& start, const Hamiltonian& h, double temperature, int order, int mcs,
+                                          std::uint64_t seed) {
+  Lattice a = start, b = start;
+  Hamiltonian ha = h, hb = h;
+  cp::metropolis<Lattice, Hamiltonian, cp::uniform_sampler> fast(a, ha, temperature, order);
+  cp::metropolis<Lattice, Hamiltonian, every_attempt_uniform> reference(b, hb, temperature, order);
+  cp::rng ga(seed), gb(seed);
+  std::uint64_t accepted = 0;
+  for (int t = 0; t < mcs; ++t) {
+    const auto ca = fast.sweep(ga), cb = reference.sweep(gb);
+    CHECK(ca.evaluated == cb.evaluated);
+    CHECK(ca.accepted == cb.accepted);
+    accepted += cb.accepted;
+  }
+  CHECK(ga == gb);
+  CHECK(accepted > 10 * a.site_count() / 100);  // copies enough for later attempts of a block to read copied sites
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < a.geo().storage_size(); ++i) differ += a.data()[i] != b.data()[i];
+  return differ;
+}
+
+}  // namespace
+
+TEST_CASE("uniform sampler beyond the caches: visiting the attempts flagged live is visiting every attempt",
+          "[mc][sampler]") {
+  // The blocked path reads a block's labels first and visits only the attempts not null
+  // then, plus those a copy of the block made live again: the same lattice, counts and
+  // generator as visiting all, bit for bit. A tissue (bounded, integer J, the many-label
+  // ΔE) and a random lattice (periodic seams, frozen walls, random J and volumes).
+  SECTION("cellsort_3D on 70³") {
+    cp::model::cell_sorting_params p = cp::model::cellsort_3d_params();
+    p.extent = 70;
+    p.radius = 28;
+    cp::rng g(8);
+    auto s = cp::model::make_cell_sorting<3>(p, g);
+    REQUIRE(s.lat.geo().storage_size() * sizeof(std::uint16_t) > cp::uniform_sampler::cached_labels);
+    REQUIRE(s.lat.label_count() > cp::interface_energy<3, 2>::max_dense_labels);
+    const cp::hamiltonian<cp::interface_energy<3, 2>, cp::volume_constraint> h{s.contact, s.volume};
+    CHECK(blocked_against_every_attempt(s.lat, h, p.temperature, p.order, 12, 21) == 0);
+  }
+  SECTION("a random lattice of 72³, periodic in x and y, with walls") {
+    cp::rng g(9);
+    auto sys = cp::testing::make_random_system<3>({72, 72, 72}, {boundary::periodic, boundary::periodic, boundary::bounded}, g);
+    REQUIRE(sys.lat.geo().storage_size() * sizeof(std::uint16_t) > cp::uniform_sampler::cached_labels);
+    const cp::hamiltonian<cp::interface_energy<3, 2>, cp::volume_constraint> h{cp::testing::random_contact<3, 2>(sys, g),
+                                                                              cp::testing::random_volume(sys, g)};
+    CHECK(blocked_against_every_attempt(sys.lat, h, 8.0, 2, 3, 22) == 0);
+  }
 }
 
 TEST_CASE("boundary and pair samplers give dynamics indistinguishable from the uniform sampler", "[mc][sampler]") {

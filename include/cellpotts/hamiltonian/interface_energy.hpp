@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
@@ -45,6 +46,9 @@ class interface_energy {
   [[nodiscard]] double external(type_id a, type_id b) const { return external_[cell(a, b)]; }
   [[nodiscard]] double internal(type_id a, type_id b) const { return internal_[cell(a, b)]; }
 
+  /// True when ΔE may sum its bonds in any order (every J a small dyadic number: see sum_bonds).
+  [[nodiscard]] bool sums_in_any_order() const noexcept { return any_order_; }
+
   /// J between two labels.
   template <class Lattice>
   [[nodiscard]] double pair(const Lattice& lat, typename Lattice::label_type a,
@@ -64,13 +68,11 @@ class interface_energy {
       refresh_dense(lat);
       const double* jn = dense_.data() + a.new_label * dense_stride_;
       const double* jo = dense_.data() + a.old_label * dense_stride_;
-      double e = 0.0;
-#pragma GCC unroll 32
-      for (std::int32_t d : linear_) {
+      const auto bond = [&](std::int32_t d) {
         const auto m = site[d];
-        e += jn[m] - jo[m];
-      }
-      return e;
+        return jn[m] - jo[m];
+      };
+      return any_order_ ? sum_bonds<true>(bond) : sum_bonds<false>(bond);
     }
     // Many labels (tissues): J rows per type, read through per-label type and cell tables.
     // `group` is the cell id for a cell's labels and a per-label id for the environment's,
@@ -86,17 +88,15 @@ class interface_energy {
     const double* ro = rows_.data() + type_of_[a.old_label] * block;
     const std::uint32_t gn = grp[a.new_label], go = grp[a.old_label];
     const auto ln = a.new_label, lo = a.old_label;
-    double e = 0.0;
-#pragma GCC unroll 32
-    for (std::int32_t d : linear_) {
+    const auto bond = [&](std::int32_t d) {
       const auto m = site[d];
       const std::size_t t = ty[m];
       const std::uint32_t g = grp[m];
       const double jn = rn[t + types_ * (static_cast<std::size_t>(g == gn) + static_cast<std::size_t>(m == ln))];
       const double jo = ro[t + types_ * (static_cast<std::size_t>(g == go) + static_cast<std::size_t>(m == lo))];
-      e += jn - jo;
-    }
-    return e;
+      return jn - jo;
+    };
+    return any_order_ ? sum_bonds<true>(bond) : sum_bonds<false>(bond);
   }
 
   /// Brute-force total over every bond of the lattice (the oracle for delta()).
@@ -128,11 +128,47 @@ class interface_energy {
     if (index_of(a) >= types_ || index_of(b) >= types_) throw std::out_of_range("interface_energy: type out of range");
     return index_of(a) * types_ + index_of(b);
   }
+  /// Σ over the stencil of bond(d), in stencil order; or, when every J is a small dyadic
+  /// number (any_order_), in four interleaved partial sums, which is the same double: every
+  /// partial sum of such terms is exactly representable, so both orders give the exact sum.
+  /// (Both start from +0, so neither can return −0.) Four chains of additions instead of one
+  /// dependent chain: the latency of the sum, not its loads, bounds a tissue's ΔE.
+  template <bool AnyOrder, class Bond>
+  [[nodiscard, gnu::always_inline]] double sum_bonds(Bond&& bond) const noexcept {
+    if constexpr (AnyOrder) {
+      std::array<double, 4> part{};
+#pragma GCC unroll 32
+      for (std::size_t i = 0; i < linear_.size(); ++i) part[i % 4] += bond(linear_[i]);
+      return (part[0] + part[1]) + (part[2] + part[3]);
+    } else {
+      double e = 0.0;
+#pragma GCC unroll 32
+      for (std::int32_t d : linear_) e += bond(d);
+      return e;
+    }
+  }
+  /// True when every J is k·2^−dyadic_bits with |J| ≤ 2^dyadic_bits (integers, halves, …, the
+  /// tissue demos' 2, 11, 16): then any sum of up to 2·max_bonds differences of them is a
+  /// multiple of 2^−16 below 2^24 in magnitude, 40 significant bits, exact in a double.
+  static constexpr int dyadic_bits = 16;
+  static constexpr std::size_t max_bonds = 64;
+  static_assert(offsets.size() <= max_bonds);
+  [[nodiscard]] bool all_small_dyadic() const noexcept {
+    const auto dyadic = [](double j) {
+      const double scaled = j * 0x1p16;  // exact: a power of two
+      return std::fabs(j) <= 0x1p16 && scaled == std::trunc(scaled);
+    };
+    return std::all_of(external_.begin(), external_.end(), dyadic) && std::all_of(internal_.begin(), internal_.end(), dyadic);
+  }
+
   void set(std::vector<double>& table, type_id a, type_id b, double j) {
     if (a == outside_type || b == outside_type)
       throw std::invalid_argument("interface_energy: the outside type has no interface energy");
+    j += 0.0;  // −0 → +0 (one zero: the partial sums' argument needs no sign of zero)
     table[cell(a, b)] = j;
     table[cell(b, a)] = j;
+    any_order_ = all_small_dyadic();
+
     dense_labels_ = 0;  // stale
     rows_.assign(3 * types_ * types_, 0.0);
     for (std::size_t x = 0; x < types_; ++x)
@@ -197,6 +233,7 @@ class interface_energy {
   std::vector<double> internal_;
   std::vector<double> rows_ = std::vector<double>(3 * types_ * types_, 0.0);  ///< per type: external, internal, zero rows
   std::array<std::int32_t, offsets.size()> linear_;
+  bool any_order_ = true;  ///< all_small_dyadic(): every J is 0 at construction
   // Cache of J by label pair, filled on first use (a term object serves one sweep at a time).
   mutable std::vector<double> dense_;
   mutable std::size_t dense_labels_ = 0;  ///< labels the table covers (0: stale)

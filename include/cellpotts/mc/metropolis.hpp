@@ -5,6 +5,7 @@
 // probability min(1, exp(−ΔE/T)). Skipped attempts count.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -47,6 +48,11 @@ class metropolis {
     if (st.empty()) throw std::invalid_argument("metropolis: copy order must be 1..4");
     for (const auto& o : st) copy_offsets_.push_back(static_cast<std::int32_t>(lat.geo().linear_offset(o)));
     copy_order_ = copy_order;
+    for (auto o : st) {  // the rows (axis 0 fastest) the copy stencil reaches: a target's neighbourhood
+      o[0] = 0;
+      const auto r = static_cast<std::int32_t>(lat.geo().linear_offset(o));
+      if (std::find(rows_.begin(), rows_.end(), r) == rows_.end()) rows_.push_back(r);
+    }
     bool boundary = Sampler::needs_boundary;
     if constexpr (adaptive) {
       sampler_.choose(lat, copy_offsets_);  // a sampler that decides from the lattice (auto_sampler)
@@ -95,24 +101,26 @@ class metropolis {
 
   /// One copy attempt from `source` along copy direction `direction` (stencil index).
   /// `KnownLive`: the sampler guarantees the pair is not null (skips re-checking it).
+  /// True when the target took the source's label (the copy's only change to the lattice).
   template <bool KnownLive = false, class Generator>
-  void attempt_along(site_index source, std::size_t direction, Generator& g, sweep_counts& c) {
+  bool attempt_along(site_index source, std::size_t direction, Generator& g, sweep_counts& c) {
     const label_type src = lat_[source];
     const site_index target = lat_.neighbour(source, copy_offsets_[direction]);
     const label_type tgt = lat_[target];
     // The common null first (same label: most attempts in a tissue), the label table after.
-    if (!KnownLive && (tgt == src || lat_.frozen(src) || lat_.frozen(tgt))) return;
+    if (!KnownLive && (tgt == src || lat_.frozen(src) || lat_.frozen(tgt))) return false;
     lat_.prefetch_copy(source, target);  // loads that overlap with the energy's
     const copy_attempt<label_type> a{source, target, src, tgt};
     if constexpr (Hamiltonian::template has_constraints<Lattice>) {
-      if (!h_.allowed(lat_, a)) return;
+      if (!h_.allowed(lat_, a)) return false;
     }
     ++c.evaluated;
     const double de = h_.delta(lat_, a);
-    if (de > 0.0 && !accept_uphill_(de, uniform01(g))) return;
+    if (de > 0.0 && !accept_uphill_(de, uniform01(g))) return false;
     lat_.copy(source, target);
     h_.after_copy(lat_, a);
     ++c.accepted;
+    return true;
   }
 
   /// Checkpoints (io/model_state.hpp): the temperature and the sampler's state. Load it
@@ -152,7 +160,21 @@ class metropolis {
       sweep_counts& c;
       [[nodiscard]] std::size_t directions() const noexcept { return m.copy_offsets_.size(); }
       void site(site_index source) { m.attempt(source, g, c); }
-      void pair(site_index source, std::size_t direction) { m.attempt_along(source, direction, g, c); }
+      bool pair(site_index source, std::size_t direction) { return m.attempt_along(source, direction, g, c); }
+      [[nodiscard]] site_index target(site_index source, std::size_t direction) const noexcept {
+        return m.lat_.neighbour(source, m.copy_offsets_[direction]);
+      }
+      /// A hint: the labels pair(source, direction) will read (s + d: a halo index near a seam).
+      void prefetch(site_index source, std::size_t direction) const noexcept {
+        const auto* labels = m.lat_.data();
+        __builtin_prefetch(labels + source);
+        __builtin_prefetch(labels + static_cast<std::int64_t>(source) + m.copy_offsets_[direction]);
+      }
+      /// A hint: the sites the energy of a copy onto `target` will read.
+      void prefetch_around(site_index target) const noexcept {
+        const auto* t = m.lat_.data() + target;
+        for (std::int32_t r : m.rows_) __builtin_prefetch(t + r);
+      }
       void live_pair(site_index source, std::size_t direction) { m.template attempt_along<true>(source, direction, g, c); }
     };
     sampler_.sweep(lat_, g, visitor{*this, g, c});
@@ -165,6 +187,7 @@ class metropolis {
   int copy_order_ = 1;
   uphill_acceptance accept_uphill_;
   std::vector<std::int32_t> copy_offsets_;
+  std::vector<std::int32_t> rows_;  ///< linear offsets of the rows around a site the stencil reaches (0 included)
 };
 
 }  // namespace cellpotts

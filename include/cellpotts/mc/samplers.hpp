@@ -26,10 +26,14 @@
 //                    default: about 70 % of boundary-sampler hits are null on the paper's cell.
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <bit>
+#include <concepts>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "cellpotts/core/random.hpp"
@@ -72,6 +76,48 @@ struct uniform_sampler {
     }
   }
 
+  /// The pairs of one block, each one's labels requested as soon as it is drawn (the block's
+  /// visits then find them loaded). The generator is held in a local copy meanwhile, so that
+  /// its state stays in registers across the block's stores.
+  template <class Lattice, class Generator, class Visit, std::size_t K>
+  [[gnu::always_inline]] static void draw_block(const Lattice& lat, Generator& g, Visit& visit, const std::array<std::uint64_t, K>& radix,
+                                                std::uint64_t pairs, std::array<site_index, block>& source,
+                                                std::array<std::uint8_t, block>& direction, std::size_t m) {
+    auto draw = [&](auto& from) {
+      for (std::size_t i = 0; i < m; ++i) {
+        const auto d = uniform_digits(from, radix, pairs);
+        source[i] = site_of(lat.geo(), d);
+        direction[i] = static_cast<std::uint8_t>(d[K - 1]);
+        if constexpr (requires { visit.prefetch(source[i], direction[i]); }) visit.prefetch(source[i], direction[i]);
+      }
+    };
+    if constexpr (std::is_trivially_copyable_v<Generator>) {
+      Generator local = g;
+      draw(local);
+      g = local;
+    } else {
+      draw(g);
+    }
+  }
+
+  /// A filter for "does an attempt after the i-th of this block read site s?": per hashed
+  /// site, the block and index of the last attempt that read a site of that hash. False
+  /// answers are exact; true ones may be another site's (then the block is searched).
+  class last_reader {
+   public:
+    void next_block() noexcept { stamp_ += block; }  // stamps of older blocks never match
+    void note(site_index s, std::size_t i) noexcept { slot_[s & (slots - 1)] = stamp_ + static_cast<std::uint32_t>(i); }
+    [[nodiscard]] bool maybe_after(site_index s, std::size_t i) const noexcept {
+      const std::uint32_t e = slot_[s & (slots - 1)];
+      return e - stamp_ < block && e - stamp_ > i;
+    }
+
+   private:
+    static constexpr std::size_t slots = 4096;
+    std::uint32_t stamp_ = 0;
+    std::array<std::uint32_t, slots> slot_{};
+  };
+
   /// Labels beyond the caches, where a random site's loads miss: the pairs do not depend on
   /// the lattice, so a block of them is drawn before any is visited, and the visits' label
   /// loads overlap instead of waiting behind the generator. (The acceptance draws of a block
@@ -83,14 +129,58 @@ struct uniform_sampler {
                                         const std::array<std::uint64_t, K>& radix, std::uint64_t pairs) {
     std::array<site_index, block> source;
     std::array<std::uint8_t, block> direction;
+    last_reader readers;
     for (std::size_t done = 0, n = lat.site_count(); done < n; done += block) {
       const std::size_t m = n - done < block ? n - done : block;
-      for (std::size_t i = 0; i < m; ++i) {
-        const auto d = uniform_digits(g, radix, pairs);
-        source[i] = site_of(lat.geo(), d);
-        direction[i] = static_cast<std::uint8_t>(d[K - 1]);
+      draw_block(lat, g, visit, radix, pairs, source, direction, m);
+      if constexpr (requires { { visit.pair(source[0], direction[0]) } -> std::same_as<bool>; visit.target(source[0], direction[0]); })
+        visit_block(lat, visit, source, direction, m, readers);
+      else
+        for (std::size_t i = 0; i < m; ++i) visit.pair(source[i], direction[i]);
+    }
+  }
+
+  /// The visits of one block, for a visitor that reports copies: the labels of all its
+  /// attempts are read first in one branch-free pass (their loads overlap instead of each
+  /// waiting behind a mispredicted null branch), which flags the attempts that are not null
+  /// now and starts loading the neighbourhoods of those; then the flagged ones are visited
+  /// in order. A copy changes one site's label (its target), so it flags every later
+  /// attempt of the block that reads that site: no attempt that is live at its turn is
+  /// passed over, and a flagged one that has become null is rejected by the visit's own
+  /// check. Null attempts draw nothing, so the visits, and their random numbers, are those
+  /// of visiting every attempt in turn.
+  template <class Lattice, class Visit>
+  static void visit_block(const Lattice& lat, Visit& visit, const std::array<site_index, block>& source,
+                          const std::array<std::uint8_t, block>& direction, std::size_t m, last_reader& readers) {
+    std::array<site_index, block> target;
+    std::array<std::uint64_t, block / 64> live{};
+    const auto* labels = lat.data();
+    readers.next_block();
+    for (std::size_t i = 0; i < m; ++i) {
+      target[i] = visit.target(source[i], direction[i]);
+      live[i / 64] |= std::uint64_t{labels[source[i]] != labels[target[i]]} << (i % 64);
+      readers.note(source[i], i);
+      readers.note(target[i], i);
+    }
+    const std::size_t words = (m + 63) / 64;
+    if constexpr (requires { visit.prefetch_around(target[0]); })
+      for (std::size_t w = 0; w < words; ++w)
+        for (std::uint64_t bits = live[w]; bits != 0; bits &= bits - 1) visit.prefetch_around(target[64 * w + static_cast<std::size_t>(std::countr_zero(bits))]);
+    for (std::size_t w = 0; w < words; ++w) {
+      while (live[w] != 0) {
+        const std::size_t i = 64 * w + static_cast<std::size_t>(std::countr_zero(live[w]));
+        live[w] &= live[w] - 1;
+        if (!visit.pair(source[i], direction[i])) continue;
+        const site_index t = target[i];
+        if (!readers.maybe_after(t, i)) continue;  // (nearly always: no later attempt reads t)
+        for (std::size_t j = i + 1; j < m;) {  // the later attempts that read t, a word at a time
+          const std::size_t end = std::min(m, (j / 64 + 1) * 64);
+          std::uint64_t reads = 0;
+          for (std::size_t k = j; k < end; ++k) reads |= static_cast<std::uint64_t>((source[k] == t) | (target[k] == t)) << (k % 64);
+          live[j / 64] |= reads;
+          j = end;
+        }
       }
-      for (std::size_t i = 0; i < m; ++i) visit.pair(source[i], direction[i]);
     }
   }
 };

@@ -115,9 +115,10 @@ TEST_CASE("2D: dE equals the change of the total energy", "[hamiltonian][conserv
 TEST_CASE("interface energy: with small dyadic J, ΔE summed in four parts is the stencil-order sum, bit for bit",
           "[hamiltonian]") {
   // The oracle sums J(new, n) − J(old, n) over the stencil in its order, as CC3D does. With
-  // every J a multiple of 1/4 (the tissues' integers), ΔE's four partial sums must give the
-  // same double; with random J they would not (the test shows the order then matters), and
-  // ΔE must keep the stencil order.
+  // every J a multiple of 1/4 (the tissues' integers), four partial sums (the many-label
+  // ΔE's) give the same double; with random J they would not (the test shows the order then
+  // matters), and ΔE must keep the stencil order. Both J tables: the dense one (no extra
+  // cells) always sums in order.
   for (const int extra : {0, 240}) {  // the dense J table and the per-type rows
     cp::rng g(91 + static_cast<std::uint64_t>(extra));
     auto sys = cp::testing::make_random_system<3>({9, 8, 6}, {boundary::periodic, boundary::periodic, boundary::bounded}, g, 0.05, extra);

@@ -289,7 +289,7 @@ struct every_attempt_uniform {
 /// `mcs` sweeps of two copies of one lattice, by the uniform sampler and by the reference;
 /// the number of sites whose labels differ at the end (and that the runs agree in every count).
 template <class Lattice, class Hamiltonian>
-std::size_t blocked_against_every_attempt(const Lattice& start, const Hamiltonian& h, double temperature, int order, int mcs,
+std::size_t uniform_against_every_attempt(const Lattice& start, const Hamiltonian& h, double temperature, int order, int mcs,
                                           std::uint64_t seed) {
   Lattice a = start, b = start;
   Hamiltonian ha = h, hb = h;
@@ -312,12 +312,12 @@ std::size_t blocked_against_every_attempt(const Lattice& start, const Hamiltonia
 
 }  // namespace
 
-TEST_CASE("uniform sampler beyond the caches: visiting the attempts flagged live is visiting every attempt",
-          "[mc][sampler]") {
+TEST_CASE("uniform sampler: visiting only the attempts not null is visiting every attempt", "[mc][sampler]") {
   // The blocked path reads a block's labels first and visits only the attempts not null
-  // then, plus those a copy of the block made live again: the same lattice, counts and
-  // generator as visiting all, bit for bit. A tissue (bounded, integer J, the many-label
-  // ΔE) and a random lattice (periodic seams, frozen walls, random J and volumes).
+  // then, plus those a copy of the block made live again; the plain loop passes over
+  // same-label attempts before visiting. Either way: the same lattice, counts and generator
+  // as visiting all, bit for bit. Tissues (bounded, integer J, both ΔE tables) and a random
+  // lattice (periodic seams, frozen walls, random J and volumes).
   SECTION("cellsort_3D on 70³") {
     cp::model::cell_sorting_params p = cp::model::cellsort_3d_params();
     p.extent = 70;
@@ -327,7 +327,15 @@ TEST_CASE("uniform sampler beyond the caches: visiting the attempts flagged live
     REQUIRE(s.lat.geo().storage_size() * sizeof(std::uint16_t) > cp::uniform_sampler::cached_labels);
     REQUIRE(s.lat.label_count() > cp::interface_energy<3, 2>::max_dense_labels);
     const cp::hamiltonian<cp::interface_energy<3, 2>, cp::volume_constraint> h{s.contact, s.volume};
-    CHECK(blocked_against_every_attempt(s.lat, h, p.temperature, p.order, 12, 21) == 0);
+    CHECK(uniform_against_every_attempt(s.lat, h, p.temperature, p.order, 12, 21) == 0);
+  }
+  SECTION("cellsort_2D (labels in cache: the plain loop, which passes over same-label attempts itself)") {
+    cp::model::cell_sorting_params p;
+    cp::rng g(10);
+    auto s = cp::model::make_cell_sorting<2>(p, g);
+    REQUIRE(s.lat.geo().storage_size() * sizeof(std::uint16_t) <= cp::uniform_sampler::cached_labels);
+    const cp::hamiltonian<cp::interface_energy<2, 2>, cp::volume_constraint> h{s.contact, s.volume};
+    CHECK(uniform_against_every_attempt(s.lat, h, p.temperature, p.order, 60, 23) == 0);
   }
   SECTION("a random lattice of 72³, periodic in x and y, with walls") {
     cp::rng g(9);
@@ -335,7 +343,7 @@ TEST_CASE("uniform sampler beyond the caches: visiting the attempts flagged live
     REQUIRE(sys.lat.geo().storage_size() * sizeof(std::uint16_t) > cp::uniform_sampler::cached_labels);
     const cp::hamiltonian<cp::interface_energy<3, 2>, cp::volume_constraint> h{cp::testing::random_contact<3, 2>(sys, g),
                                                                               cp::testing::random_volume(sys, g)};
-    CHECK(blocked_against_every_attempt(sys.lat, h, 8.0, 2, 3, 22) == 0);
+    CHECK(uniform_against_every_attempt(sys.lat, h, 8.0, 2, 3, 22) == 0);
   }
 }
 

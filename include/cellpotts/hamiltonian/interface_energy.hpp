@@ -46,7 +46,8 @@ class interface_energy {
   [[nodiscard]] double external(type_id a, type_id b) const { return external_[cell(a, b)]; }
   [[nodiscard]] double internal(type_id a, type_id b) const { return internal_[cell(a, b)]; }
 
-  /// True when ΔE may sum its bonds in any order (every J a small dyadic number: see sum_bonds).
+  /// True when ΔE may sum its bonds in any order (every J a small dyadic number: see
+  /// sum_bonds); the many-label path then does.
   [[nodiscard]] bool sums_in_any_order() const noexcept { return any_order_; }
 
   /// J between two labels.
@@ -72,7 +73,9 @@ class interface_energy {
         const auto m = site[d];
         return jn[m] - jo[m];
       };
-      return any_order_ ? sum_bonds<true>(bond) : sum_bonds<false>(bond);
+      // In stencil order whatever J: a second, reordered copy of this loop cost the paper's
+      // cell (6 labels) 3–7 % for 2 % on cellsort_2D.
+      return sum_bonds<false>(bond);
     }
     // Many labels (tissues): J rows per type, read through per-label type and cell tables.
     // `group` is the cell id for a cell's labels and a per-label id for the environment's,

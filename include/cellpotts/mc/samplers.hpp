@@ -70,9 +70,27 @@ struct uniform_sampler {
   template <class Lattice, class Generator, class Visit, std::size_t K>
   [[gnu::always_inline]] static void plain(const Lattice& lat, Generator& g, Visit& visit,
                                            const std::array<std::uint64_t, K>& radix, std::uint64_t pairs) {
-    for (std::size_t i = 0, n = lat.site_count(); i < n; ++i) {
-      const auto d = uniform_digits(g, radix, pairs);
-      visit.pair(site_of(lat.geo(), d), static_cast<std::size_t>(d[K - 1]));
+    if constexpr (std::is_trivially_copyable_v<Generator> && requires(site_index s, std::size_t k) { visit.target(s, k); }) {
+      // Same-label attempts (most, in a tissue) are passed over here, with the generator in
+      // a local copy that stays in registers; the visit (which may draw) sees the real one.
+      // A null attempt draws nothing and changes nothing, so the run is unchanged.
+      const auto* labels = lat.data();
+      Generator local = g;
+      for (std::size_t i = 0, n = lat.site_count(); i < n; ++i) {
+        const auto d = uniform_digits(local, radix, pairs);
+        const site_index source = site_of(lat.geo(), d);
+        const auto direction = static_cast<std::size_t>(d[K - 1]);
+        if (labels[source] == labels[visit.target(source, direction)]) continue;
+        g = local;
+        visit.pair(source, direction);
+        local = g;
+      }
+      g = local;
+    } else {
+      for (std::size_t i = 0, n = lat.site_count(); i < n; ++i) {
+        const auto d = uniform_digits(g, radix, pairs);
+        visit.pair(site_of(lat.geo(), d), static_cast<std::size_t>(d[K - 1]));
+      }
     }
   }
 

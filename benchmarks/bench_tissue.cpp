@@ -5,8 +5,14 @@
 //   tissue/2d/<sampler>, tissue/3d/<sampler>
 //     MCS/s, attempts/s, ns per evaluated attempt (whole sweep time / evaluations),
 //     evaluated and accepted attempts per MCS
+//   floor/2d/<part>, floor/3d/<part>
+//     the uniform sweep's draws, and draws + null test, alone (floor_part)
+//   energy/2d, energy/3d
+//     ns per ΔE of random valid attempts
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <array>
 #include <vector>
 
 #include "cellpotts/hamiltonian/hamiltonian.hpp"
@@ -79,8 +85,63 @@ void energy(benchmark::State& state) {
                                                  benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
+/// Floors of the uniform sweep's parts on the warmed tissue, one MCS of N attempts each:
+///   floor/<d>/draws      the N (site, direction) draws alone;
+///   floor/<d>/null_test  the draws and the null test (two label loads each), in blocks of 256
+///                        with each pair's labels requested as it is drawn — the sampler's
+///                        own pattern for lattices beyond the caches, without any visit.
+/// What the sweep takes beyond these is the evaluated attempts' work (docs/benchmarks.md).
+template <std::size_t Dim, bool NullTest>
+void floor_part(benchmark::State& state) {
+  demo<Dim> d;
+  auto& [g, p, s, h] = d;
+  using lattice_type = typename demo<Dim>::lattice_type;
+  {
+    cp::metropolis<lattice_type, decltype(h), cp::uniform_sampler> mc(s.lat, h, p.temperature, p.order);
+    for (int t = 0; t < 20; ++t) mc.sweep(g);
+  }
+  const auto& lat = s.lat;
+  const auto offsets = lat.geo().linear_offsets(cp::stencil<Dim, 2>);
+  std::array<std::uint64_t, Dim + 1> radix{};
+  for (std::size_t a = 0; a < Dim; ++a) radix[a] = static_cast<std::uint64_t>(lat.geo().extent(a));
+  radix[Dim] = offsets.size();
+  const std::uint64_t pairs = lat.site_count() * offsets.size();
+  const auto* labels = lat.data();
+  constexpr std::size_t block = cp::uniform_sampler::block;
+  std::array<cp::site_index, block> source{}, target{};
+  cp::rng local = g;  // in registers, as the sampler's draws
+  for (auto _ : state) {
+    std::uint64_t live = 0;
+    for (std::size_t done = 0, n = lat.site_count(); done < n; done += block) {
+      const std::size_t m = std::min(block, n - done);
+      for (std::size_t i = 0; i < m; ++i) {
+        const auto digits = cp::uniform_digits(local, radix, pairs);
+        cp::coord<Dim> c{};
+        for (std::size_t a = 0; a < Dim; ++a) c[a] = static_cast<int>(digits[a]);
+        source[i] = lat.geo().index(c);
+        target[i] = static_cast<cp::site_index>(static_cast<std::int64_t>(source[i]) + offsets[digits[Dim]]);
+        if constexpr (NullTest) {
+          __builtin_prefetch(labels + source[i]);
+          __builtin_prefetch(labels + target[i]);
+        }
+      }
+      if constexpr (NullTest)
+        for (std::size_t i = 0; i < m; ++i) live += labels[source[i]] != labels[target[i]];
+      else
+        for (std::size_t i = 0; i < m; ++i) live += source[i] ^ target[i];
+    }
+    benchmark::DoNotOptimize(live);
+  }
+  state.counters["ns/attempt"] = benchmark::Counter(static_cast<double>(state.iterations()) * static_cast<double>(lat.site_count()),
+                                                    benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 }  // namespace
 
+BENCHMARK(floor_part<2, false>)->Name("floor/2d/draws")->Unit(benchmark::kMicrosecond);
+BENCHMARK(floor_part<2, true>)->Name("floor/2d/null_test")->Unit(benchmark::kMicrosecond);
+BENCHMARK(floor_part<3, false>)->Name("floor/3d/draws")->Unit(benchmark::kMillisecond);
+BENCHMARK(floor_part<3, true>)->Name("floor/3d/null_test")->Unit(benchmark::kMillisecond);
 BENCHMARK(energy<2>)->Name("energy/2d");
 BENCHMARK(energy<3>)->Name("energy/3d");
 BENCHMARK(tissue<2, cp::pair_sampler>)->Name("tissue/2d/pairs")->Unit(benchmark::kMicrosecond);

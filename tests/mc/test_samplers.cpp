@@ -13,6 +13,7 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <type_traits>
 #include <vector>
 
 #include "cellpotts/hamiltonian/hamiltonian.hpp"
@@ -379,6 +380,44 @@ TEST_CASE("same seed, same lattice; different seed, different lattice", "[mc][re
   };
   CHECK(run(77) == run(77));
   CHECK(run(77) != run(78));
+}
+
+TEST_CASE("auto sampler: the live share counted by rows is the sum of the copy weights", "[mc][sampler]") {
+  const auto by_weights = [](const auto& lat, const std::vector<std::int32_t>& offsets) {
+    std::uint64_t live = 0;
+    lat.for_each_site([&](cp::site_index s) { live += static_cast<std::uint64_t>(lat.copy_weight(s, offsets)); });
+    return static_cast<double>(live) / (static_cast<double>(lat.site_count()) * static_cast<double>(offsets.size()));
+  };
+  const auto offsets_of = [](const auto& lat, int order) {
+    std::vector<std::int32_t> o;
+    for (const auto& c : cp::stencil_of_order<std::remove_cvref_t<decltype(lat)>::dimension>(order))
+      o.push_back(static_cast<std::int32_t>(lat.geo().linear_offset(c)));
+    return o;
+  };
+  cp::rng g(12);
+  {  // tissues on bounded lattices: the row count
+    auto s2 = cp::model::make_cell_sorting<2>(cp::model::cell_sorting_params{}, g);
+    cp::model::cell_sorting_params p = cp::model::cellsort_3d_params();
+    p.extent = 30;
+    p.radius = 12;
+    auto s3 = cp::model::make_cell_sorting<3>(p, g);
+    for (int order = 1; order <= 4; ++order) {
+      const double a = cp::auto_sampler::live_share(s2.lat, offsets_of(s2.lat, order));
+      CHECK(a == by_weights(s2.lat, offsets_of(s2.lat, order)));
+      CHECK(a > 0.01);
+      CHECK(cp::auto_sampler::live_share(s3.lat, offsets_of(s3.lat, order)) == by_weights(s3.lat, offsets_of(s3.lat, order)));
+    }
+  }
+  for (const bool wall : {false, true}) {  // periodic seams; a frozen wall takes the weights' loop
+    cp::lattice<3> lat(cp::geometry<3>({9, 7, 6}, {boundary::periodic, boundary::periodic, boundary::bounded}));
+    const auto t = lat.add_type("cell");
+    std::vector<std::uint16_t> labels{cp::lattice<3>::medium};
+    for (int k = 0; k < 5; ++k) labels.push_back(lat.add_compartment(lat.new_cell(), t));
+    if (wall) labels.push_back(lat.add_compartment(cp::environment, lat.add_type("wall", true)));
+    lat.for_each_site([&](cp::site_index s) { lat.set_label(s, labels[cp::uniform_below(g, labels.size())]); });
+    for (int order = 1; order <= 4; ++order)
+      CHECK(cp::auto_sampler::live_share(lat, offsets_of(lat, order)) == by_weights(lat, offsets_of(lat, order)));
+  }
 }
 
 TEST_CASE("auto sampler: pairs on a cell in medium (same stream as the pair sampler), uniform on a dense tissue",

@@ -338,13 +338,35 @@ class auto_sampler {
     else pairs_.sweep(lat, g, visit);
   }
 
- private:
+  /// The share of non-null (site, direction) pairs: Σ lattice::copy_weight / (K·N). Without
+  /// frozen labels (but `outside`) a pair is live when its labels differ and the target is
+  /// not outside, counted a row at a time in a loop GCC vectorises (cellsort_3D: the review
+  /// every 50 MCS took 0.4 ms per MCS as a loop over copy_weight); the same integer either way.
   template <class Lattice>
   static double live_share(const Lattice& lat, const std::vector<std::int32_t>& copy_offsets) {
+    using label = typename Lattice::label_type;
+    bool frozen = false;
+    for (std::size_t l = Lattice::outside + 1; l < lat.label_count(); ++l) frozen |= lat.frozen(static_cast<label>(l));
     std::uint64_t live = 0;
-    lat.for_each_site([&](site_index s) { live += static_cast<std::uint64_t>(lat.copy_weight(s, copy_offsets)); });
+    if (frozen) {
+      lat.for_each_site([&](site_index s) { live += static_cast<std::uint64_t>(lat.copy_weight(s, copy_offsets)); });
+      return share_of(live, lat, copy_offsets);
+    }
+    const label* labels = lat.data();
+    const std::size_t row = static_cast<std::size_t>(lat.geo().extent(0));
+    for (std::size_t k = 0; k < lat.site_count(); k += row) {
+      const label* a = labels + lat.geo().real_site(k);  // a row along axis 0 (contiguous)
+      for (std::int32_t d : copy_offsets) {
+        const label* b = a + d;
+        std::uint32_t in_row = 0;
+        for (std::size_t x = 0; x < row; ++x) in_row += static_cast<std::uint32_t>((a[x] != b[x]) & (b[x] != Lattice::outside));
+        live += in_row;
+      }
+    }
     return share_of(live, lat, copy_offsets);
   }
+
+ private:
   /// `live` non-null pairs as a share of all K·N (site, direction) pairs.
   template <class Lattice>
   static double share_of(std::uint64_t live, const Lattice& lat, const std::vector<std::int32_t>& copy_offsets) {

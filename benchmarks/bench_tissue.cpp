@@ -32,6 +32,13 @@ struct demo {
   cp::model::cell_sorting_params p = Dim == 2 ? cp::model::cell_sorting_params{} : cp::model::cellsort_3d_params();
   tissue_type s = cp::model::make_cell_sorting<Dim>(p, g);
   cp::hamiltonian<typename tissue_type::contact_type, cp::volume_constraint> h{s.contact, s.volume};
+
+  /// The benchmarks' warm-up: 20 MCS with `Sampler`.
+  template <class Sampler>
+  void warm_up() {
+    cp::metropolis<lattice_type, decltype(h), Sampler> mc(s.lat, h, p.temperature, p.order);
+    for (int t = 0; t < 20; ++t) mc.sweep(g);
+  }
 };
 
 template <std::size_t Dim, class Sampler>
@@ -62,12 +69,9 @@ void tissue(benchmark::State& state) {
 template <std::size_t Dim>
 void energy(benchmark::State& state) {
   demo<Dim> d;
+  d.template warm_up<cp::pair_sampler>();
   auto& [g, p, s, h] = d;
   using lattice_type = typename demo<Dim>::lattice_type;
-  {
-    cp::metropolis<lattice_type, decltype(h), cp::pair_sampler> mc(s.lat, h, p.temperature, p.order);
-    for (int t = 0; t < 20; ++t) mc.sweep(g);
-  }
   const auto offsets = s.lat.geo().linear_offsets(cp::stencil<Dim, 2>);
   std::vector<cp::copy_attempt<typename lattice_type::label_type>> attempts;
   while (attempts.size() < 4096) {
@@ -94,12 +98,8 @@ void energy(benchmark::State& state) {
 template <std::size_t Dim, bool NullTest>
 void floor_part(benchmark::State& state) {
   demo<Dim> d;
+  d.template warm_up<cp::uniform_sampler>();
   auto& [g, p, s, h] = d;
-  using lattice_type = typename demo<Dim>::lattice_type;
-  {
-    cp::metropolis<lattice_type, decltype(h), cp::uniform_sampler> mc(s.lat, h, p.temperature, p.order);
-    for (int t = 0; t < 20; ++t) mc.sweep(g);
-  }
   const auto& lat = s.lat;
   const auto offsets = lat.geo().linear_offsets(cp::stencil<Dim, 2>);
   std::array<std::uint64_t, Dim + 1> radix{};

@@ -29,8 +29,8 @@
 #include <algorithm>
 #include <array>
 #include <bit>
-#include <concepts>
 #include <cmath>
+#include <concepts>
 #include <cstddef>
 #include <cstdint>
 #include <type_traits>
@@ -140,8 +140,8 @@ struct uniform_sampler {
   /// the lattice, so a block of them is drawn before any is visited, and the visits' label
   /// loads overlap instead of waiting behind the generator. (The acceptance draws of a block
   /// then follow its pair draws: another stream than plain()'s.) Out of line, so that the
-  /// plain loop keeps its registers. It draws from `g` itself, never from a copy: the visits
-  /// draw their acceptance numbers from the same generator object.
+  /// plain loop keeps its registers. The visits draw their acceptance numbers from `g`
+  /// itself, so a block's draws (from a local copy) hand the generator back before any visit.
   template <class Lattice, class Generator, class Visit, std::size_t K>
   [[gnu::noinline]] static void blocked(const Lattice& lat, Generator& g, Visit& visit,
                                         const std::array<std::uint64_t, K>& radix, std::uint64_t pairs) {

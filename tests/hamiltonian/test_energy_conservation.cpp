@@ -118,10 +118,23 @@ TEST_CASE("interface energy: with small dyadic J, ΔE summed in four parts is th
   // every J a multiple of 1/4 (the tissues' integers), four partial sums (the many-label
   // ΔE's) give the same double; with random J they would not (the test shows the order then
   // matters), and ΔE must keep the stencil order. Both J tables: the dense one (no extra
-  // cells) always sums in order.
-  for (const int extra : {0, 240}) {  // the dense J table and the per-type rows
-    cp::rng g(91 + static_cast<std::uint64_t>(extra));
-    auto sys = cp::testing::make_random_system<3>({9, 8, 6}, {boundary::periodic, boundary::periodic, boundary::bounded}, g, 0.05, extra);
+  // cells) always sums in order; the per-type rows with cells of several compartments, and
+  // with one label per cell (where ΔE reads no cluster groups).
+  const std::array<boundary, 3> bc{boundary::periodic, boundary::periodic, boundary::bounded};
+  for (const int variant : {0, 1, 2}) {
+    cp::rng g(91 + static_cast<std::uint64_t>(variant));
+    auto sys = variant < 2 ? cp::testing::make_random_system<3>({9, 8, 6}, bc, g, 0.05, variant == 0 ? 0 : 240)
+                           : cp::testing::random_system<3>{cp::lattice<3>(cp::geometry<3>({9, 8, 6}, bc)), {}, {}};
+    if (variant == 2) {  // 260 one-label cells of two types, a frozen wall, medium
+      auto& lat = sys.lat;
+      const auto wall = lat.add_type("wall", true), a = lat.add_type("A"), b = lat.add_type("B");
+      sys.types = {cp::medium_type, wall, a, b};
+      for (int k = 0; k < 260; ++k) sys.labels.push_back(lat.add_compartment(lat.new_cell(), k % 2 ? a : b));
+      sys.labels.push_back(cp::lattice<3>::medium);
+      sys.labels.push_back(lat.add_compartment(cp::environment, wall));
+      lat.for_each_site([&](cp::site_index s) { lat.set_label(s, sys.labels[cp::uniform_below(g, sys.labels.size())]); });
+    }
+    REQUIRE((variant == 0) == (sys.lat.label_count() <= cp::interface_energy<3, 4>::max_dense_labels));
     cp::interface_energy<3, 4> dyadic(sys.lat.geo(), sys.lat.type_count()), random(sys.lat.geo(), sys.lat.type_count());
     for (cp::type_id x : sys.types)
       for (cp::type_id y : sys.types) {
@@ -151,7 +164,7 @@ TEST_CASE("interface energy: with small dyadic J, ΔE summed in four parts is th
       reordered_dyadic += in_order(dyadic, a, 4) != in_order(dyadic, a, 1);
       reordered_random += in_order(random, a, 4) != in_order(random, a, 1);
     }
-    INFO("extra cells " << extra << ": random J summed in four parts differ in " << reordered_random << " of 5000");
+    INFO("lattice " << variant << ": random J summed in four parts differ in " << reordered_random << " of 5000");
     CHECK(differ_dyadic == 0);
     CHECK(differ_random == 0);
     CHECK(reordered_dyadic == 0);

@@ -91,6 +91,16 @@ class interface_energy {
     const double* ro = rows_.data() + type_of_[a.old_label] * block;
     const std::uint32_t gn = grp[a.new_label], go = grp[a.old_label];
     const auto ln = a.new_label, lo = a.old_label;
+    if (groups_are_labels_) {
+      // Every cell has one label (cellsort): same cluster ⇔ same label, no group loads.
+      const std::size_t same = 2 * types_;
+      const auto bond = [&](std::int32_t d) {
+        const auto m = site[d];
+        const std::size_t t = ty[m];
+        return rn[t + same * static_cast<std::size_t>(m == ln)] - ro[t + same * static_cast<std::size_t>(m == lo)];
+      };
+      return any_order_ ? sum_bonds<true>(bond) : sum_bonds<false>(bond);
+    }
     const auto bond = [&](std::int32_t d) {
       const auto m = site[d];
       const std::size_t t = ty[m];
@@ -226,6 +236,9 @@ class interface_energy {
       type_of_[l] = static_cast<std::uint8_t>(index_of(i.type));
       group_of_[l] = i.cell == environment ? 0x80000000u | static_cast<std::uint32_t>(l) : index_of(i.cell);
     }
+    std::vector<std::uint32_t> groups = group_of_;
+    std::sort(groups.begin(), groups.end());
+    groups_are_labels_ = std::adjacent_find(groups.begin(), groups.end()) == groups.end();
     row_labels_ = n;
     row_version_ = lat.label_version();
   }
@@ -245,6 +258,7 @@ class interface_energy {
   // Per-label type index and cluster group, for the many-label path.
   mutable std::vector<std::uint8_t> type_of_;
   mutable std::vector<std::uint32_t> group_of_;
+  mutable bool groups_are_labels_ = false;  ///< no two labels in one cluster (then the group table is not read)
   mutable std::size_t row_labels_ = 0;
   mutable std::uint64_t row_version_ = 0;
 };

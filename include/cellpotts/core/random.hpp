@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 
 namespace cellpotts {
 
@@ -65,6 +66,20 @@ class rng {
   }
   state_type s_{};
 };
+
+/// Calls f(local) with a copy of `g` that no pointer can reach, then stores it back: the
+/// copy's state stays in registers across f's stores instead of being reloaded after each.
+/// A generator that is not trivially copyable is passed as it is.
+template <class Generator, class F>
+[[gnu::always_inline]] inline void with_local_copy(Generator& g, F&& f) {
+  if constexpr (std::is_trivially_copyable_v<Generator>) {
+    Generator local = g;
+    f(local);
+    g = local;
+  } else {
+    f(g);
+  }
+}
 
 /// Uniform double in [0, 1) with 53 random bits.
 template <class Generator>

@@ -160,16 +160,16 @@ class interface_energy {
       return e;
     }
   }
-  /// True when every J is k·2^−dyadic_bits with |J| ≤ 2^dyadic_bits (integers, halves, …, the
-  /// tissue demos' 2, 11, 16): then any sum of up to 2·max_bonds differences of them is a
+  /// True when every J is k/dyadic_scale with |J| ≤ dyadic_scale = 2^16 (integers, halves, …,
+  /// the tissue demos' 2, 11, 16): then any sum of up to 2·max_bonds differences of them is a
   /// multiple of 2^−16 below 2^24 in magnitude, 40 significant bits, exact in a double.
-  static constexpr int dyadic_bits = 16;
+  static constexpr double dyadic_scale = 0x1p16;
   static constexpr std::size_t max_bonds = 64;
   static_assert(offsets.size() <= max_bonds);
   [[nodiscard]] bool all_small_dyadic() const noexcept {
     const auto dyadic = [](double j) {
-      const double scaled = j * 0x1p16;  // exact: a power of two
-      return std::fabs(j) <= 0x1p16 && scaled == std::trunc(scaled);
+      const double scaled = j * dyadic_scale;  // exact: a power of two
+      return std::fabs(j) <= dyadic_scale && scaled == std::trunc(scaled);
     };
     return std::all_of(external_.begin(), external_.end(), dyadic) && std::all_of(internal_.begin(), internal_.end(), dyadic);
   }

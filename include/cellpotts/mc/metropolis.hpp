@@ -10,7 +10,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
-#include <type_traits>
 #include <vector>
 
 #include "cellpotts/core/random.hpp"
@@ -72,15 +71,9 @@ class metropolis {
   template <class Generator>
   sweep_counts sweep(Generator& g) {
     sweep_counts c;
-    if constexpr (std::is_trivially_copyable_v<Generator>) {
-      // The sweep draws from a copy that no pointer can reach, so its state stays in
-      // registers instead of being reloaded after every store to the lattice.
-      Generator local = g;
-      sweep_with(local, c);
-      g = local;
-    } else {
-      sweep_with(g, c);
-    }
+    // The sweep draws from a copy that no pointer can reach: its state stays in registers
+    // instead of being reloaded after every store to the lattice.
+    with_local_copy(g, [&](Generator& local) { sweep_with(local, c); });
     c.attempts = lat_.site_count();
     h_.after_sweep(lat_);
     if constexpr (adaptive) {
@@ -105,7 +98,7 @@ class metropolis {
   template <bool KnownLive = false, class Generator>
   bool attempt_along(site_index source, std::size_t direction, Generator& g, sweep_counts& c) {
     const label_type src = lat_[source];
-    const site_index target = lat_.neighbour(source, copy_offsets_[direction]);
+    const site_index target = target_of(source, direction);
     const label_type tgt = lat_[target];
     // The common null first (same label: most attempts in a tissue), the label table after.
     if (!KnownLive && (tgt == src || lat_.frozen(src) || lat_.frozen(tgt))) return false;
@@ -161,9 +154,7 @@ class metropolis {
       [[nodiscard]] std::size_t directions() const noexcept { return m.copy_offsets_.size(); }
       void site(site_index source) { m.attempt(source, g, c); }
       bool pair(site_index source, std::size_t direction) { return m.attempt_along(source, direction, g, c); }
-      [[nodiscard]] site_index target(site_index source, std::size_t direction) const noexcept {
-        return m.lat_.neighbour(source, m.copy_offsets_[direction]);
-      }
+      [[nodiscard]] site_index target(site_index source, std::size_t direction) const noexcept { return m.target_of(source, direction); }
       /// A hint: the labels pair(source, direction) will read (s + d: a halo index near a seam).
       void prefetch(site_index source, std::size_t direction) const noexcept {
         const auto* labels = m.lat_.data();
@@ -178,6 +169,10 @@ class metropolis {
       void live_pair(site_index source, std::size_t direction) { m.template attempt_along<true>(source, direction, g, c); }
     };
     sampler_.sweep(lat_, g, visitor{*this, g, c});
+  }
+  /// The target of a copy from `source` along copy direction `direction`.
+  [[nodiscard]] site_index target_of(site_index source, std::size_t direction) const noexcept {
+    return lat_.neighbour(source, copy_offsets_[direction]);
   }
   template <class Writer>
   static constexpr bool stateful_sampler = requires(const Sampler& s, Writer& w) { s.save_state(w); };

@@ -101,21 +101,14 @@ struct uniform_sampler {
   [[gnu::always_inline]] static void draw_block(const Lattice& lat, Generator& g, Visit& visit, const std::array<std::uint64_t, K>& radix,
                                                 std::uint64_t pairs, std::array<site_index, block>& source,
                                                 std::array<std::uint8_t, block>& direction, std::size_t m) {
-    auto draw = [&](auto& from) {
+    with_local_copy(g, [&](Generator& from) {
       for (std::size_t i = 0; i < m; ++i) {
         const auto d = uniform_digits(from, radix, pairs);
         source[i] = site_of(lat.geo(), d);
         direction[i] = static_cast<std::uint8_t>(d[K - 1]);
         if constexpr (requires { visit.prefetch(source[i], direction[i]); }) visit.prefetch(source[i], direction[i]);
       }
-    };
-    if constexpr (std::is_trivially_copyable_v<Generator>) {
-      Generator local = g;
-      draw(local);
-      g = local;
-    } else {
-      draw(g);
-    }
+    });
   }
 
   /// A filter for "does an attempt after the i-th of this block read site s?": per hashed

@@ -102,10 +102,7 @@ void floor_part(benchmark::State& state) {
   auto& [g, p, s, h] = d;
   const auto& lat = s.lat;
   const auto offsets = lat.geo().linear_offsets(cp::stencil<Dim, 2>);
-  std::array<std::uint64_t, Dim + 1> radix{};
-  for (std::size_t a = 0; a < Dim; ++a) radix[a] = static_cast<std::uint64_t>(lat.geo().extent(a));
-  radix[Dim] = offsets.size();
-  const std::uint64_t pairs = lat.site_count() * offsets.size();
+  const cp::uniform_pair_draw<Dim> draw(lat.geo(), offsets.size());
   const auto* labels = lat.data();
   constexpr std::size_t block = cp::uniform_sampler::block;
   std::array<cp::site_index, block> source{}, target{};
@@ -115,11 +112,9 @@ void floor_part(benchmark::State& state) {
     for (std::size_t done = 0, n = lat.site_count(); done < n; done += block) {
       const std::size_t m = std::min(block, n - done);
       for (std::size_t i = 0; i < m; ++i) {
-        const auto digits = cp::uniform_digits(local, radix, pairs);
-        cp::coord<Dim> c{};
-        for (std::size_t a = 0; a < Dim; ++a) c[a] = static_cast<int>(digits[a]);
-        source[i] = lat.geo().index(c);
-        target[i] = static_cast<cp::site_index>(static_cast<std::int64_t>(source[i]) + offsets[digits[Dim]]);
+        const auto [site, direction] = draw(local);
+        source[i] = site;
+        target[i] = static_cast<cp::site_index>(static_cast<std::int64_t>(site) + offsets[direction]);
         if constexpr (NullTest) {
           __builtin_prefetch(labels + source[i]);
           __builtin_prefetch(labels + target[i]);

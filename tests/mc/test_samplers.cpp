@@ -224,6 +224,44 @@ TEST_CASE("uniform sampler: N attempts per MCS, every (real site, direction) pai
   CHECK(std::fabs(chi2 - (pairs - 1)) < 5 * std::sqrt(2 * (pairs - 1)));
 }
 
+namespace {
+
+/// The reference for uniform_pair_draw: uniform_digits over every axis and the direction, and
+/// the storage index from the coordinate. Counts the pairs that differ from the draw's and
+/// whether the two generators end equal.
+template <std::size_t Dim>
+std::size_t pair_draw_against_digits(const cp::geometry<Dim>& geo, std::uint64_t directions, int draws, std::uint64_t seed) {
+  std::array<std::uint64_t, Dim + 1> radix{};
+  for (std::size_t a = 0; a < Dim; ++a) radix[a] = static_cast<std::uint64_t>(geo.extent(a));
+  radix[Dim] = directions;
+  const cp::uniform_pair_draw<Dim> draw(geo, directions);
+  REQUIRE(draw.pairs() == geo.site_count() * directions);
+  cp::rng a(seed), b(seed);
+  std::size_t differ = 0;
+  for (int i = 0; i < draws; ++i) {
+    const auto d = cp::uniform_digits(b, radix, geo.site_count() * directions);
+    cp::coord<Dim> c{};
+    for (std::size_t k = 0; k < Dim; ++k) c[k] = static_cast<int>(d[k]);
+    differ += draw(a) != std::pair{geo.index(c), static_cast<std::size_t>(d[Dim])};
+  }
+  return differ + (a == b ? 0 : 1);
+}
+
+}  // namespace
+
+TEST_CASE("uniform pair draw: the pairs of the digits over every axis, with one random number each", "[mc][sampler]") {
+  // The draw reads the axes beyond the first as one digit (a row) and takes the row's storage
+  // index from a table (3D) or a multiply (2D): the same pairs, and the same generator after.
+  // {7, 5, 3}: L1·L2 = 15 rows of unequal extents (a row order with the axes swapped fails).
+  CHECK(pair_draw_against_digits(cp::geometry<3>({100, 100, 100}, {boundary::bounded, boundary::bounded, boundary::bounded}), 18, 200000, 1) == 0);
+  CHECK(pair_draw_against_digits(cp::geometry<3>({7, 5, 3}, {boundary::periodic, boundary::bounded, boundary::bounded}), 26, 100000, 2) == 0);
+  CHECK(pair_draw_against_digits(cp::geometry<3>({120, 120, 31}, {boundary::periodic, boundary::periodic, boundary::bounded}), 6, 200000, 3) == 0);
+  CHECK(pair_draw_against_digits(cp::geometry<3>({9, 1, 11}, {boundary::periodic, boundary::bounded, boundary::periodic}), 18, 50000, 4) == 0);
+  CHECK(pair_draw_against_digits(cp::geometry<2>({100, 100}, {boundary::bounded, boundary::bounded}), 8, 200000, 5) == 0);
+  CHECK(pair_draw_against_digits(cp::geometry<2>({13, 6}, {boundary::periodic, boundary::bounded}), 20, 50000, 6) == 0);
+  CHECK(pair_draw_against_digits(cp::geometry<1>({17}, {boundary::periodic}), 2, 10000, 7) == 0);
+}
+
 TEST_CASE("uniform sampler on a lattice beyond the caches: the plain pairs, in blocks, and the visits' own draws after them",
           "[mc][sampler]") {
   // 70×70×70 labels take 1 MB: the blocked path. Its attempts must be exactly the plain sequence

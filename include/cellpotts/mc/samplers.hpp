@@ -34,6 +34,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "cellpotts/core/random.hpp"
@@ -41,18 +42,63 @@
 
 namespace cellpotts {
 
+/// Uniform (real site, direction) pairs, one random number each: the digits (x, y, z, k) of
+/// uniform_digits over the radices (L0, L1, L2, K), axis 0 first (2D: (x, y, k)). They are
+/// read as (x, r, k) over (L0, L1·L2, K), where r = y·L2 + z numbers the rows along axis 0:
+/// the same digits with one wide multiply fewer (f·L1 = y·2^64 + f′ and f′·L2 = z·2^64 + f″
+/// give f·(L1·L2) = (y·L2 + z)·2^64 + f″), and the row's first storage index comes from a
+/// table instead of two multiplies by the strides (cellsort_3D: 0.94× for the sweep).
+template <std::size_t Dim>
+class uniform_pair_draw {
+ public:
+  uniform_pair_draw(const geometry<Dim>& geo, std::uint64_t directions)
+      : radix_{static_cast<std::uint64_t>(geo.extent(0)), 1, directions}, pairs_(geo.site_count() * directions) {
+    if constexpr (Dim > 1) {
+      for (std::size_t a = 1; a < Dim; ++a) radix_[1] *= static_cast<std::uint64_t>(geo.extent(a));
+      if constexpr (Dim == 2) {
+        stride_ = geo.stride(1);
+        first_ = geo.index({0, 0});
+      } else {
+        rows_.resize(radix_[1]);
+        coord<Dim> c{};  // the rows in the order of r: the last axis fastest
+        for (site_index& row : rows_) {
+          row = geo.index(c);
+          for (std::size_t a = Dim - 1; a > 0 && ++c[a] == geo.extent(a); --a) c[a] = 0;
+        }
+      }
+    } else {
+      first_ = geo.index({0});
+    }
+  }
+  /// The next pair: the source's storage index and the direction's stencil index.
+  template <class Generator>
+  [[nodiscard, gnu::always_inline]] std::pair<site_index, std::size_t> operator()(Generator& g) const noexcept {
+    const auto d = uniform_digits(g, radix_, pairs_);
+    return {row_start(d[1]) + static_cast<site_index>(d[0]), static_cast<std::size_t>(d[2])};
+  }
+  /// The number of (site, direction) pairs.
+  [[nodiscard]] std::uint64_t pairs() const noexcept { return pairs_; }
+
+ private:
+  [[nodiscard, gnu::always_inline]] site_index row_start(std::uint64_t r) const noexcept {
+    if constexpr (Dim == 2) return first_ + static_cast<site_index>(r * static_cast<std::uint64_t>(stride_));
+    else if constexpr (Dim > 2) return rows_[r];
+    else return first_;
+  }
+  std::array<std::uint64_t, 3> radix_;
+  std::uint64_t pairs_;
+  site_index first_ = 0;
+  std::int64_t stride_ = 0;
+  std::vector<site_index> rows_;  ///< 3D: the storage index of each row's site x = 0
+};
+
 struct uniform_sampler {
   static constexpr bool needs_boundary = false;
   template <class Lattice, class Generator, class Visit>
   void sweep(const Lattice& lat, Generator& g, Visit&& visit) const {
-    // The digits drawn: the coordinates, axis 0 first, then the direction.
-    constexpr std::size_t dim = Lattice::dimension;
-    std::array<std::uint64_t, dim + 1> radix{};
-    for (std::size_t a = 0; a < dim; ++a) radix[a] = static_cast<std::uint64_t>(lat.geo().extent(a));
-    radix[dim] = visit.directions();
-    const std::uint64_t pairs = static_cast<std::uint64_t>(lat.site_count()) * radix[dim];
-    if (lat.geo().storage_size() * sizeof(typename Lattice::label_type) <= cached_labels) plain(lat, g, visit, radix, pairs);
-    else blocked(lat, g, visit, radix, pairs);
+    const uniform_pair_draw<Lattice::dimension> draw(lat.geo(), visit.directions());
+    if (lat.geo().storage_size() * sizeof(typename Lattice::label_type) <= cached_labels) plain(lat, g, visit, draw);
+    else blocked(lat, g, visit, draw);
   }
   /// Labels up to this size (bytes) are taken to stay in cache, where blocks cost more than
   /// they save (cellsort_2D: 21 KB); larger ones (cellsort_3D: 2 MB) are sampled in blocks.
@@ -60,16 +106,8 @@ struct uniform_sampler {
   static constexpr std::size_t block = 256;
 
  private:
-  template <std::size_t Dim, std::size_t K>
-  static site_index site_of(const geometry<Dim>& geo, const std::array<std::uint64_t, K>& d) noexcept {
-    coord<Dim> c{};
-    for (std::size_t a = 0; a < Dim; ++a) c[a] = static_cast<int>(d[a]);
-    return geo.index(c);
-  }
-
-  template <class Lattice, class Generator, class Visit, std::size_t K>
-  [[gnu::always_inline]] static void plain(const Lattice& lat, Generator& g, Visit& visit,
-                                           const std::array<std::uint64_t, K>& radix, std::uint64_t pairs) {
+  template <class Lattice, class Generator, class Visit, class Draw>
+  [[gnu::always_inline]] static void plain(const Lattice& lat, Generator& g, Visit& visit, const Draw& draw) {
     if constexpr (std::is_trivially_copyable_v<Generator> && requires(site_index s, std::size_t k) { visit.target(s, k); }) {
       // Same-label attempts (most, in a tissue) are passed over here, with the generator in
       // a local copy that stays in registers; the visit (which may draw) sees the real one.
@@ -77,9 +115,7 @@ struct uniform_sampler {
       const auto* labels = lat.data();
       Generator local = g;
       for (std::size_t i = 0, n = lat.site_count(); i < n; ++i) {
-        const auto d = uniform_digits(local, radix, pairs);
-        const site_index source = site_of(lat.geo(), d);
-        const auto direction = static_cast<std::size_t>(d[K - 1]);
+        const auto [source, direction] = draw(local);
         if (labels[source] == labels[visit.target(source, direction)]) continue;
         g = local;
         visit.pair(source, direction);
@@ -88,8 +124,8 @@ struct uniform_sampler {
       g = local;
     } else {
       for (std::size_t i = 0, n = lat.site_count(); i < n; ++i) {
-        const auto d = uniform_digits(g, radix, pairs);
-        visit.pair(site_of(lat.geo(), d), static_cast<std::size_t>(d[K - 1]));
+        const auto [source, direction] = draw(g);
+        visit.pair(source, direction);
       }
     }
   }
@@ -97,15 +133,14 @@ struct uniform_sampler {
   /// The pairs of one block, each one's labels requested as soon as it is drawn (the block's
   /// visits then find them loaded). The generator is held in a local copy meanwhile, so that
   /// its state stays in registers across the block's stores.
-  template <class Lattice, class Generator, class Visit, std::size_t K>
-  [[gnu::always_inline]] static void draw_block(const Lattice& lat, Generator& g, Visit& visit, const std::array<std::uint64_t, K>& radix,
-                                                std::uint64_t pairs, std::array<site_index, block>& source,
+  template <class Generator, class Visit, class Draw>
+  [[gnu::always_inline]] static void draw_block(Generator& g, Visit& visit, const Draw& draw, std::array<site_index, block>& source,
                                                 std::array<std::uint8_t, block>& direction, std::size_t m) {
     with_local_copy(g, [&](Generator& from) {
       for (std::size_t i = 0; i < m; ++i) {
-        const auto d = uniform_digits(from, radix, pairs);
-        source[i] = site_of(lat.geo(), d);
-        direction[i] = static_cast<std::uint8_t>(d[K - 1]);
+        const auto [s, d] = draw(from);
+        source[i] = s;
+        direction[i] = static_cast<std::uint8_t>(d);
         if constexpr (requires { visit.prefetch(source[i], direction[i]); }) visit.prefetch(source[i], direction[i]);
       }
     });
@@ -135,15 +170,14 @@ struct uniform_sampler {
   /// then follow its pair draws: another stream than plain()'s.) Out of line, so that the
   /// plain loop keeps its registers. The visits draw their acceptance numbers from `g`
   /// itself, so a block's draws (from a local copy) hand the generator back before any visit.
-  template <class Lattice, class Generator, class Visit, std::size_t K>
-  [[gnu::noinline]] static void blocked(const Lattice& lat, Generator& g, Visit& visit,
-                                        const std::array<std::uint64_t, K>& radix, std::uint64_t pairs) {
+  template <class Lattice, class Generator, class Visit, class Draw>
+  [[gnu::noinline]] static void blocked(const Lattice& lat, Generator& g, Visit& visit, const Draw& draw) {
     std::array<site_index, block> source;
     std::array<std::uint8_t, block> direction;
     last_reader readers;
     for (std::size_t done = 0, n = lat.site_count(); done < n; done += block) {
       const std::size_t m = n - done < block ? n - done : block;
-      draw_block(lat, g, visit, radix, pairs, source, direction, m);
+      draw_block(g, visit, draw, source, direction, m);
       if constexpr (requires { { visit.pair(source[0], direction[0]) } -> std::same_as<bool>; visit.target(source[0], direction[0]); })
         visit_block(lat, visit, source, direction, m, readers);
       else

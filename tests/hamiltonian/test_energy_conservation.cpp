@@ -117,25 +117,28 @@ TEST_CASE("interface energy: with small dyadic J, ΔE summed in four parts is th
   // The oracle sums J(new, n) − J(old, n) over the stencil in its order, as CC3D does. With
   // every J a multiple of 1/4 (the tissues' integers), four partial sums (the many-label
   // ΔE's) give the same double; with random J they would not (the test shows the order then
-  // matters), and ΔE must keep the stencil order. Both J tables: the dense one (no extra
-  // cells) always sums in order; the per-type rows with cells of several compartments, and
-  // with one label per cell (where ΔE reads no cluster groups).
+  // matters), and ΔE must keep the stencil order. Every J table: the dense one (no extra
+  // cells) always sums in order; the per-type rows with cells of several compartments; the
+  // differences per type pair with one label per cell (where ΔE reads no cluster groups); the
+  // rows again for one-label cells of more types than the differences cover.
+  using energy = cp::interface_energy<3, 4>;
   const std::array<boundary, 3> bc{boundary::periodic, boundary::periodic, boundary::bounded};
-  for (const int variant : {0, 1, 2}) {
+  for (const int variant : {0, 1, 2, 3}) {
     cp::rng g(91 + static_cast<std::uint64_t>(variant));
     auto sys = variant < 2 ? cp::testing::make_random_system<3>({9, 8, 6}, bc, g, 0.05, variant == 0 ? 0 : 240)
                            : cp::testing::random_system<3>{cp::lattice<3>(cp::geometry<3>({9, 8, 6}, bc)), {}, {}};
-    if (variant == 2) {  // 260 one-label cells of two types, a frozen wall, medium
+    if (variant >= 2) {  // 260 one-label cells of two types (variant 3: 20), a frozen wall, medium
       auto& lat = sys.lat;
-      const auto wall = lat.add_type("wall", true), a = lat.add_type("A"), b = lat.add_type("B");
-      sys.types = {cp::medium_type, wall, a, b};
-      for (int k = 0; k < 260; ++k) sys.labels.push_back(lat.add_compartment(lat.new_cell(), k % 2 ? a : b));
+      sys.types = {cp::medium_type, lat.add_type("wall", true)};
+      for (int k = 0; k < (variant == 2 ? 2 : 20); ++k) sys.types.push_back(lat.add_type("T" + std::to_string(k)));
+      for (std::size_t k = 0; k < 260; ++k) sys.labels.push_back(lat.add_compartment(lat.new_cell(), sys.types[2 + k % (sys.types.size() - 2)]));
       sys.labels.push_back(cp::lattice<3>::medium);
-      sys.labels.push_back(lat.add_compartment(cp::environment, wall));
+      sys.labels.push_back(lat.add_compartment(cp::environment, sys.types[1]));
       lat.for_each_site([&](cp::site_index s) { lat.set_label(s, sys.labels[cp::uniform_below(g, sys.labels.size())]); });
     }
-    REQUIRE((variant == 0) == (sys.lat.label_count() <= cp::interface_energy<3, 4>::max_dense_labels));
-    cp::interface_energy<3, 4> dyadic(sys.lat.geo(), sys.lat.type_count()), random(sys.lat.geo(), sys.lat.type_count());
+    REQUIRE((variant == 0) == (sys.lat.label_count() <= energy::max_dense_labels));
+    REQUIRE((variant == 3) == (sys.lat.type_count() > energy::max_difference_types));
+    energy dyadic(sys.lat.geo(), sys.lat.type_count()), random(sys.lat.geo(), sys.lat.type_count());
     for (cp::type_id x : sys.types)
       for (cp::type_id y : sys.types) {
         if (cp::index_of(y) < cp::index_of(x)) continue;
@@ -146,7 +149,7 @@ TEST_CASE("interface energy: with small dyadic J, ΔE summed in four parts is th
       }
     REQUIRE(dyadic.sums_in_any_order());
     REQUIRE_FALSE(random.sums_in_any_order());
-    const auto offsets = sys.lat.geo().linear_offsets(cp::interface_energy<3, 4>::offsets);
+    const auto offsets = sys.lat.geo().linear_offsets(energy::offsets);
     const auto in_order = [&](const auto& e, const cp::copy_attempt<std::uint16_t>& a, int parts) {
       std::array<double, 4> part{};
       for (std::size_t i = 0; i < offsets.size(); ++i) {

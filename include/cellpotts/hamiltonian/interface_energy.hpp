@@ -8,8 +8,9 @@
 // J(new, n) − J(old, n). Each bond is counted once; sites beyond a bounded axis hold the
 // reserved `outside` label, whose J is zero, so they contribute nothing; frozen sites count.
 // J is set per type pair; the hot path reads it per label pair from a dense cache (few
-// labels) or from per-type rows through per-label type and cell tables (many cells: no
-// cliff in cost, and no limit on the number of labels).
+// labels), or, through per-label type and cell tables, from a table of J differences per
+// pair of types (many one-label cells, up to 16 types) or from per-type rows: no cliff in
+// cost, and no limit on the number of labels.
 #pragma once
 
 #include <algorithm>
@@ -33,8 +34,12 @@ class interface_energy {
   static constexpr auto offsets = stencil<Dim, Order>;
   static constexpr int order = Order;
   /// Up to this many labels ΔE reads a dense label-pair table: at most 224² doubles (392 KB,
-  /// within a core's L2), one load per neighbour; beyond, per-type rows (several loads).
+  /// within a core's L2), one load per neighbour; beyond, per-type tables (below).
   static constexpr std::size_t max_dense_labels = 224;
+  /// Beyond, in a tissue of one-label cells with up to this many types, ΔE reads one
+  /// precomputed J difference per bond (9·16³ doubles at most, 288 KB, of which one ΔE reads
+  /// 9·types); otherwise two J per bond from per-type rows.
+  static constexpr std::size_t max_difference_types = 16;
 
   /// `type_count` must cover every type of the lattice (lattice::type_count()).
   interface_energy(const geometry<Dim>& geo, std::size_t type_count)
@@ -77,37 +82,40 @@ class interface_energy {
       // cell (6 labels) 3–7 % for 2 % on cellsort_2D.
       return sum_bonds<false>(bond);
     }
-    // Many labels (tissues): J rows per type, read through per-label type and cell tables.
+    // Many labels (tissues): J per type, read through per-label type and cell tables.
     // `group` is the cell id for a cell's labels and a per-label id for the environment's,
-    // so that group(m) == group(new) means "same cluster". Each type's row block holds its
-    // external J, its internal J and zeros; the block is chosen by index arithmetic
-    // ((same cluster) + (same label)), not by branches, which a boundary site's mixed
-    // neighbours would mispredict.
+    // so that group(m) == group(new) means "same cluster". A neighbour's relation to a label
+    // is 0 (another cluster), 1 (same cluster, another label) or 2 (same label), computed by
+    // arithmetic, not by branches, which a boundary site's mixed neighbours would mispredict.
     refresh_rows(lat);
     const std::uint8_t* ty = type_of_.data();
-    const std::uint32_t* grp = group_of_.data();
-    const std::size_t block = 3 * types_;
-    const double* rn = rows_.data() + type_of_[a.new_label] * block;
-    const double* ro = rows_.data() + type_of_[a.old_label] * block;
-    const std::uint32_t gn = grp[a.new_label], go = grp[a.old_label];
     const auto ln = a.new_label, lo = a.old_label;
-    if (groups_are_labels_) {
-      // Every cell has one label (cellsort): same cluster ⇔ same label, no group loads.
-      const std::size_t same = 2 * types_;
+    if (groups_are_labels_ && !differences_.empty()) {
+      // Every cell has one label (cellsort): same cluster ⇔ same label, so m's relation to a
+      // label is 2 (m is it) or 0, and J(new, m) − J(old, m) is read, precomputed, from the
+      // block of this (type new, type old) pair: one load per bond, no group loads. (The
+      // block's unused relation 1 keeps a layout that measured faster than a packed one:
+      // cellsort_3D 0.83 against 0.99 of the commit before, ΔE alone 0.73 against 0.97.)
+      const double* dr = differences_.data() + (ty[ln] * types_ + ty[lo]) * 9 * types_;
       const auto bond = [&](std::int32_t d) {
         const auto m = site[d];
-        const std::size_t t = ty[m];
-        return rn[t + same * static_cast<std::size_t>(m == ln)] - ro[t + same * static_cast<std::size_t>(m == lo)];
+        return dr[9 * std::size_t{ty[m]} + 3 * 2 * static_cast<std::size_t>(m == ln) + 2 * static_cast<std::size_t>(m == lo)];
       };
       return any_order_ ? sum_bonds<true>(bond) : sum_bonds<false>(bond);
     }
+    // Otherwise each type's row block holds its external J, its internal J and zeros, by relation.
+    const std::uint32_t* grp = group_of_.data();
+    const std::uint32_t gn = grp[ln], go = grp[lo];
+    const auto relation = [](bool same_cluster, bool same_label) {
+      return static_cast<std::size_t>(same_cluster) + static_cast<std::size_t>(same_label);
+    };
+    const double* rn = rows_.data() + ty[ln] * 3 * types_;
+    const double* ro = rows_.data() + ty[lo] * 3 * types_;
     const auto bond = [&](std::int32_t d) {
       const auto m = site[d];
       const std::size_t t = ty[m];
       const std::uint32_t g = grp[m];
-      const double jn = rn[t + types_ * (static_cast<std::size_t>(g == gn) + static_cast<std::size_t>(m == ln))];
-      const double jo = ro[t + types_ * (static_cast<std::size_t>(g == go) + static_cast<std::size_t>(m == lo))];
-      return jn - jo;
+      return rn[t + types_ * relation(g == gn, m == ln)] - ro[t + types_ * relation(g == go, m == lo)];
     };
     return any_order_ ? sum_bonds<true>(bond) : sum_bonds<false>(bond);
   }
@@ -188,6 +196,16 @@ class interface_energy {
         rows_[3 * types_ * x + y] = external_[x * types_ + y];
         rows_[3 * types_ * x + types_ + y] = internal_[x * types_ + y];
       }
+    if (types_ > max_difference_types) return;
+    // The same subtraction of the same two J as the rows path makes: the same double per bond.
+    differences_.assign(9 * types_ * types_ * types_, 0.0);
+    for (std::size_t x = 0; x < types_; ++x)
+      for (std::size_t y = 0; y < types_; ++y)
+        for (std::size_t t = 0; t < types_; ++t)
+          for (std::size_t rn = 0; rn < 3; ++rn)
+            for (std::size_t ro = 0; ro < 3; ++ro)
+              differences_[(x * types_ + y) * 9 * types_ + 9 * t + 3 * rn + ro] =
+                  rows_[3 * types_ * x + types_ * rn + t] - rows_[3 * types_ * y + types_ * ro + t];
   }
 
   /// Keeps the label-pair table current when labels were added, released or reused (the
@@ -196,8 +214,13 @@ class interface_energy {
   /// per division; J changes and growth past the row stride rebuild the table.
   template <class Lattice>
   void refresh_dense(const Lattice& lat) const {
+    if (lat.label_count() != dense_labels_ || lat.label_version() != dense_version_) rebuild_dense(lat);
+  }
+  // Out of line: the rebuilds are rare, and kept out of delta() they leave its registers and
+  // its code layout to the hot path.
+  template <class Lattice>
+  [[gnu::noinline, gnu::cold]] void rebuild_dense(const Lattice& lat) const {
     const std::size_t n = lat.label_count();
-    if (n == dense_labels_ && lat.label_version() == dense_version_) return;
     using label = typename Lattice::label_type;
     const auto fill = [&](std::size_t x) {  // row and column of label x
       for (std::size_t b = 0; b < n; ++b) {
@@ -227,8 +250,11 @@ class interface_energy {
   /// Rebuilds the per-label type and group tables when labels were added.
   template <class Lattice>
   void refresh_rows(const Lattice& lat) const {
+    if (lat.label_count() != row_labels_ || lat.label_version() != row_version_) rebuild_rows(lat);
+  }
+  template <class Lattice>
+  [[gnu::noinline, gnu::cold]] void rebuild_rows(const Lattice& lat) const {
     const std::size_t n = lat.label_count();
-    if (n == row_labels_ && lat.label_version() == row_version_) return;
     type_of_.resize(n);
     group_of_.resize(n);
     for (std::size_t l = 0; l < n; ++l) {
@@ -247,6 +273,9 @@ class interface_energy {
   std::vector<double> external_;
   std::vector<double> internal_;
   std::vector<double> rows_ = std::vector<double>(3 * types_ * types_, 0.0);  ///< per type: external, internal, zero rows
+  /// Up to max_difference_types: per (type new, type old), per type t and relations (rn, ro)
+  /// of m to new and old, rows_[new][rn][t] − rows_[old][ro][t] (9·types³ doubles).
+  std::vector<double> differences_ = std::vector<double>(types_ <= max_difference_types ? 9 * types_ * types_ * types_ : 0, 0.0);
   std::array<std::int32_t, offsets.size()> linear_;
   bool any_order_ = true;  ///< all_small_dyadic(): every J is 0 at construction
   // Cache of J by label pair, filled on first use (a term object serves one sweep at a time).

@@ -46,8 +46,9 @@ namespace cellpotts {
 /// uniform_digits over the radices (L0, L1, L2, K), axis 0 first (2D: (x, y, k)). They are
 /// read as (x, r, k) over (L0, L1·L2, K), where r = y·L2 + z numbers the rows along axis 0:
 /// the same digits with one wide multiply fewer (f·L1 = y·2^64 + f′ and f′·L2 = z·2^64 + f″
-/// give f·(L1·L2) = (y·L2 + z)·2^64 + f″), and the row's first storage index comes from a
-/// table instead of two multiplies by the strides (cellsort_3D: 0.94× for the sweep).
+/// give f·(L1·L2) = (y·L2 + z)·2^64 + f″), and in 3D the row's first storage index comes
+/// from a table (L1·L2 entries, built per sweep) instead of two multiplies by the strides
+/// (cellsort_3D: 0.95× for the sweep, 0.64× for the draws alone).
 template <std::size_t Dim>
 class uniform_pair_draw {
  public:

@@ -13,7 +13,7 @@
 #include <array>
 #include <cmath>
 #include <map>
-#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "cellpotts/hamiltonian/hamiltonian.hpp"
@@ -226,24 +226,28 @@ TEST_CASE("uniform sampler: N attempts per MCS, every (real site, direction) pai
 
 namespace {
 
-/// The reference for uniform_pair_draw: uniform_digits over every axis and the direction, and
-/// the storage index from the coordinate. Counts the pairs that differ from the draw's and
-/// whether the two generators end equal.
+/// The reference uniform (site, direction) pair: uniform_digits over every axis and the
+/// direction, the storage index from the coordinate.
 template <std::size_t Dim>
-std::size_t pair_draw_against_digits(const cp::geometry<Dim>& geo, std::uint64_t directions, int draws, std::uint64_t seed) {
+std::pair<cp::site_index, std::size_t> reference_pair(const cp::geometry<Dim>& geo, std::uint64_t directions, cp::rng& g) {
   std::array<std::uint64_t, Dim + 1> radix{};
   for (std::size_t a = 0; a < Dim; ++a) radix[a] = static_cast<std::uint64_t>(geo.extent(a));
   radix[Dim] = directions;
+  const auto d = cp::uniform_digits(g, radix, geo.site_count() * directions);
+  cp::coord<Dim> c{};
+  for (std::size_t k = 0; k < Dim; ++k) c[k] = static_cast<int>(d[k]);
+  return {geo.index(c), static_cast<std::size_t>(d[Dim])};
+}
+
+/// uniform_pair_draw against reference_pair: the pairs that differ, plus 1 if the two
+/// generators end apart.
+template <std::size_t Dim>
+std::size_t pair_draw_against_digits(const cp::geometry<Dim>& geo, std::uint64_t directions, int draws, std::uint64_t seed) {
   const cp::uniform_pair_draw<Dim> draw(geo, directions);
   REQUIRE(draw.pairs() == geo.site_count() * directions);
   cp::rng a(seed), b(seed);
   std::size_t differ = 0;
-  for (int i = 0; i < draws; ++i) {
-    const auto d = cp::uniform_digits(b, radix, geo.site_count() * directions);
-    cp::coord<Dim> c{};
-    for (std::size_t k = 0; k < Dim; ++k) c[k] = static_cast<int>(d[k]);
-    differ += draw(a) != std::pair{geo.index(c), static_cast<std::size_t>(d[Dim])};
-  }
+  for (int i = 0; i < draws; ++i) differ += draw(a) != reference_pair(geo, directions, b);
   return differ + (a == b ? 0 : 1);
 }
 
@@ -294,11 +298,7 @@ TEST_CASE("uniform sampler on a lattice beyond the caches: the plain pairs, in b
   std::size_t differ = 0, draws_differ = 0, at = 0;
   for (std::size_t done = 0; done < n; done += block) {
     const std::size_t m = std::min(block, n - done);
-    for (std::size_t i = done; i < done + m; ++i) {
-      const auto d = cp::uniform_digits(h, std::array<std::uint64_t, 4>{70, 70, 70, k}, n * k);
-      differ += visited[i] != std::pair{lat.geo().index({static_cast<int>(d[0]), static_cast<int>(d[1]), static_cast<int>(d[2])}),
-                                        static_cast<std::size_t>(d[3])};
-    }
+    for (std::size_t i = done; i < done + m; ++i) differ += visited[i] != reference_pair(lat.geo(), k, h);
     for (std::size_t i = done; i < done + m; ++i)
       if (visited[i].first % 3 == 0) draws_differ += at >= drawn.size() || drawn[at++] != h();
   }

@@ -54,21 +54,17 @@ class uniform_pair_draw {
  public:
   uniform_pair_draw(const geometry<Dim>& geo, std::uint64_t directions)
       : radix_{static_cast<std::uint64_t>(geo.extent(0)), 1, directions}, pairs_(geo.site_count() * directions) {
-    if constexpr (Dim > 1) {
-      for (std::size_t a = 1; a < Dim; ++a) radix_[1] *= static_cast<std::uint64_t>(geo.extent(a));
-      if constexpr (Dim == 2) {
-        stride_ = geo.stride(1);
-        first_ = geo.index({0, 0});
-      } else {
-        rows_.resize(radix_[1]);
-        coord<Dim> c{};  // the rows in the order of r: the last axis fastest
-        for (site_index& row : rows_) {
-          row = geo.index(c);
-          for (std::size_t a = Dim - 1; a > 0 && ++c[a] == geo.extent(a); --a) c[a] = 0;
-        }
-      }
+    for (std::size_t a = 1; a < Dim; ++a) radix_[1] *= static_cast<std::uint64_t>(geo.extent(a));
+    if constexpr (Dim <= 2) {
+      first_ = geo.index(coord<Dim>{});
+      if constexpr (Dim == 2) stride_ = geo.stride(1);
     } else {
-      first_ = geo.index({0});
+      rows_.resize(radix_[1]);
+      coord<Dim> c{};  // the rows in the order of r: the last axis fastest
+      for (site_index& row : rows_) {
+        row = geo.index(c);
+        for (std::size_t a = Dim - 1; a > 0 && ++c[a] == geo.extent(a); --a) c[a] = 0;
+      }
     }
   }
   /// The next pair: the source's storage index and the direction's stencil index.
@@ -88,8 +84,8 @@ class uniform_pair_draw {
   }
   std::array<std::uint64_t, 3> radix_;
   std::uint64_t pairs_;
-  site_index first_ = 0;
-  std::int64_t stride_ = 0;
+  site_index first_ = 0;          ///< 1D, 2D: the storage index of site 0
+  std::int64_t stride_ = 0;       ///< 2D: the storage step from one row to the next
   std::vector<site_index> rows_;  ///< 3D: the storage index of each row's site x = 0
 };
 

@@ -26,6 +26,10 @@ if(CELLPOTTS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPE
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+option(CELLPOTTS_ASSERTIONS "Check what is too hot to check always (labels and sites in the sweep): CELLPOTTS_ASSERT aborts" OFF)
+if(CELLPOTTS_ASSERTIONS OR CELLPOTTS_SANITIZE OR CMAKE_BUILD_TYPE STREQUAL "Debug")
+  add_compile_definitions(CELLPOTTS_ASSERTIONS)
+endif()
 if(CELLPOTTS_SANITIZE)
   # Whole build, so that the header-only engine is instrumented wherever it is compiled.
   add_compile_options(-fsanitize=${CELLPOTTS_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)

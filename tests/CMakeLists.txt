@@ -35,7 +35,8 @@ add_executable(cellpotts_tests
   io/test_trackmate.cpp
   io/test_pif.cpp
   io/test_vti.cpp
-  io/test_lattice_image.cpp)
+  io/test_lattice_image.cpp
+  api/test_misuse.cpp)
 cellpotts_configure_target(cellpotts_tests)
 target_include_directories(cellpotts_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # Real tracks and outside tools' results on them (provenance: tests/data/README.md).
@@ -43,6 +44,14 @@ set(CELLPOTTS_TEST_DATA "${CMAKE_CURRENT_SOURCE_DIR}/data")
 target_compile_definitions(cellpotts_tests PRIVATE CELLPOTTS_TEST_DATA="${CELLPOTTS_TEST_DATA}")
 target_link_libraries(cellpotts_tests PRIVATE cellpotts::cellpotts cellpotts::xtensor Catch2::Catch2 Boost::boost)
 catch_discover_tests(cellpotts_tests)
+
+# The engine's debug-mode checks (CELLPOTTS_ASSERT), on in this executable whatever the build.
+add_executable(cellpotts_assertion_tests api/test_assertions.cpp)
+cellpotts_configure_target(cellpotts_assertion_tests)
+target_include_directories(cellpotts_assertion_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(cellpotts_assertion_tests PRIVATE CELLPOTTS_ASSERTIONS)
+target_link_libraries(cellpotts_assertion_tests PRIVATE cellpotts::core Catch2::Catch2)
+catch_discover_tests(cellpotts_assertion_tests)
 
 # The package as users consume it (tests/consumer/run_consumer_test.cmake): the installed
 # full package; cellpotts configured and installed core-only with every third-party package

@@ -12,8 +12,8 @@
 #include <sstream>
 #include <variant>
 
-#include <sys/resource.h>
 
+#include "cellpotts/core/memory.hpp"
 #include "cellpotts/version.hpp"
 
 namespace cellpotts::model {
@@ -345,21 +345,6 @@ void check_nesting(std::string_view text, std::string_view source) {
 /// per stored site (labels, images, two field buffers, boundary set, member lists), halo
 /// of 2 included, rounded up.
 double run_memory_bytes(double lx, double ly, double lz) { return 140.0 * (lx + 4) * (ly + 4) * (lz + 4) + 64e6; }
-
-/// Memory this process may still use: MemAvailable, or the address-space limit if lower.
-double available_memory_bytes() {
-  double avail = std::numeric_limits<double>::infinity();
-  if (std::FILE* f = std::fopen("/proc/meminfo", "r")) {
-    char name[64];
-    unsigned long long kb = 0;
-    while (std::fscanf(f, "%63s %llu kB", name, &kb) == 2)
-      if (std::string_view(name) == "MemAvailable:") avail = static_cast<double>(kb) * 1024.0;
-    std::fclose(f);
-  }
-  rlimit lim{};
-  if (::getrlimit(RLIMIT_AS, &lim) == 0 && lim.rlim_cur != RLIM_INFINITY) avail = std::min(avail, static_cast<double>(lim.rlim_cur));
-  return avail;
-}
 
 }  // namespace
 

@@ -20,6 +20,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "cellpotts/core/checks.hpp"
 #include "cellpotts/hamiltonian/copy_attempt.hpp"
 #include "cellpotts/hamiltonian/scope.hpp"
 #include "cellpotts/lattice/lattice.hpp"
@@ -44,9 +45,20 @@ class activity_constraint {
     for (const auto& o : stencil<Dim, Order>) offsets_.push_back(lat.geo().linear_offset(o));
   }
 
+  /// Sized for the lattice's types and sites when built: metropolis checks they still fit.
+  template <class Lattice>
+  void check(const Lattice& lat) const {
+    if (lat.type_count() > by_type_.size())
+      invalid_parameter("activity_constraint", "type_count", std::to_string(by_type_.size()),
+                        "at least the lattice's " + std::to_string(lat.type_count()) + " types (build the term after adding every type)");
+    if (lat.geo().storage_size() != act_.size())
+      invalid_parameter("activity_constraint", "geometry", std::to_string(act_.size()) + " storage sites", "the lattice's, " + lat.geo().describe());
+  }
+
   /// Artistoo's LAMBDA_ACT and MAX_ACT for cells of `type` (max_act: MCS an activity lasts).
   void set(type_id type, double lambda, double max_act) {
-    if (!(lambda >= 0.0) || !(max_act >= 0.0)) throw std::invalid_argument("activity_constraint: lambda and max_act must be >= 0");
+    require_non_negative("activity_constraint", "lambda", lambda);
+    require_non_negative("activity_constraint", "max_act", max_act);
     by_type_.at(index_of(type)) = {lambda, max_act};
   }
   /// The activity of a (real) site.

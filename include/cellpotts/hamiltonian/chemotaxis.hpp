@@ -25,6 +25,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "cellpotts/core/checks.hpp"
 #include "cellpotts/hamiltonian/copy_attempt.hpp"
 #include "cellpotts/lattice/lattice.hpp"
 
@@ -51,14 +52,22 @@ class chemotaxis {
   /// CC3D's ChemotaxisByType: cells of `type` chemotax with `p`.
   void set(type_id type, chemotaxis_parameters p) {
     if (index_of(type) >= by_type_.size()) throw std::out_of_range("chemotaxis: unknown type");
-    if (p.formula != chemotaxis_formula::simple && !(p.saturation >= 0.0))
-      throw std::invalid_argument("chemotaxis: the saturation coefficient must be >= 0");
+    require_finite("chemotaxis", "lambda", p.lambda);
+    if (p.formula != chemotaxis_formula::simple) require_non_negative("chemotaxis", "saturation", p.saturation);
+    for (type_id t : p.towards)
+      if (index_of(t) >= by_type_.size()) invalid_parameter("chemotaxis", "towards", std::to_string(index_of(t)), "a type below type_count");
     entry e{p, std::vector<std::uint8_t>(by_type_.size(), p.towards.empty() ? 1 : 0), p.lambda != 0.0};
     for (type_id t : p.towards) e.towards.at(index_of(t)) = 1;
     by_type_[index_of(type)] = std::move(e);
     rebuild_rules();
   }
   [[nodiscard]] chemotaxis_algorithm algorithm() const noexcept { return algorithm_; }
+  /// Every type of the lattice must have a rule (metropolis checks it).
+  template <class Lattice>
+  void check(const Lattice& lat) const {
+    if (lat.type_count() > types_)
+      invalid_parameter("chemotaxis", "type_count", std::to_string(types_), "at least the lattice's " + std::to_string(lat.type_count()) + " types");
+  }
   void rebind(const Field& field) noexcept { field_ = &field; }
 
   template <class Lattice>

@@ -9,6 +9,9 @@
 //   after_change(lattice, site, old_label)   incremental state, after a change made outside
 //                                  the copy (set_label, convert, assign, division): the
 //                                  lattice's listener (hamiltonian::attach) calls it
+//   check(lattice)                 throws std::invalid_argument when the term does not fit the
+//                                  lattice (types, geometry, labels): metropolis calls it when
+//                                  it is assembled and whenever the lattice's types or labels change
 // A term that reads a field (F-actin, a chemoattractant) holds a pointer to it; the field
 // must outlive the term, and the driver decides when the field is updated (see docs/extending.md).
 #pragma once
@@ -47,6 +50,8 @@ concept ChangeListener = requires(T& term, const Lattice& lat, site_index s, typ
   term.after_change(lat, s, old);
 };
 
+template <class T, class Lattice>
+concept CheckedTerm = requires(const T& term, const Lattice& lat) { term.check(lat); };
 template <class T, class Lattice>
 concept SweepListener = requires(T& term, const Lattice& lat) { term.after_sweep(lat); };
 

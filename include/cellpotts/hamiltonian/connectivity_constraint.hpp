@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "cellpotts/core/checks.hpp"
 #include "cellpotts/hamiltonian/copy_attempt.hpp"
 #include "cellpotts/hamiltonian/scope.hpp"
 #include "cellpotts/lattice/lattice.hpp"
@@ -32,8 +33,13 @@ class connectivity_constraint {
   static constexpr std::size_t ring = Dim == 2 ? 8 : 26;
 
  public:
+  /// Built for one lattice's geometry (its stencil offsets): metropolis checks it is this one.
   template <class Lattice>
-  explicit connectivity_constraint(const Lattice& lat, scope mode = scope::compartment) : mode_(mode) {
+  void check(const Lattice& lat) const {
+    if (!(lat.geo() == geo_)) invalid_parameter("connectivity_constraint", "geometry", geo_.describe(), "the lattice's, " + lat.geo().describe());
+  }
+  template <class Lattice>
+  explicit connectivity_constraint(const Lattice& lat, scope mode = scope::compartment) : mode_(mode), geo_(lat.geo()) {
     // p's full neighbourhood, and which of its sites are face neighbours of p and of each other.
     std::vector<offset<Dim>> around;
     offset<Dim> o{};
@@ -145,6 +151,7 @@ class connectivity_constraint {
   std::uint32_t face_mask_ = 0;
   std::array<std::uint32_t, 8> keeps_connected_{};  ///< 2D: face_neighbours_connected of each 8-bit set
   std::vector<std::uint8_t> on_;
+  geometry<Dim> geo_;  ///< what the neighbourhood offsets were laid out for
 };
 
 }  // namespace cellpotts

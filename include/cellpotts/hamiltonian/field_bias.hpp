@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "cellpotts/core/checks.hpp"
 #include "cellpotts/hamiltonian/copy_attempt.hpp"
 #include "cellpotts/lattice/lattice.hpp"
 
@@ -24,14 +25,21 @@ template <class Field>
 class field_bias {
  public:
   field_bias(const Field& field, double lambda, std::size_t type_count)
-      : field_(&field), lambda_(lambda), types_(type_count), enabled_(type_count * type_count, 0) {}
+      : field_(&field), lambda_(require_finite("field_bias", "lambda", lambda)), types_(type_count),
+        enabled_(type_count * type_count, 0) {}
 
   /// Applies the bias to copies where a site of `old_type` becomes `new_type`.
   void enable(type_id new_type, type_id old_type) { enabled_.at(index_of(new_type) * types_ + index_of(old_type)) = 1; }
   [[nodiscard]] bool enabled(type_id new_type, type_id old_type) const {
     return enabled_.at(index_of(new_type) * types_ + index_of(old_type)) != 0;
   }
-  void set_lambda(double lambda) noexcept { lambda_ = lambda; }
+  void set_lambda(double lambda) { lambda_ = require_finite("field_bias", "lambda", lambda); }
+  /// Every type of the lattice must have a row (metropolis checks it).
+  template <class Lattice>
+  void check(const Lattice& lat) const {
+    if (lat.type_count() > types_)
+      invalid_parameter("field_bias", "type_count", std::to_string(types_), "at least the lattice's " + std::to_string(lat.type_count()) + " types");
+  }
   [[nodiscard]] double lambda() const noexcept { return lambda_; }
   void rebind(const Field& field) noexcept { field_ = &field; }
 

@@ -10,11 +10,22 @@
 
 namespace cellpotts {
 
+/// Holds its own copies of the terms (taken by value, as std::tuple does): change a term
+/// after assembly through term<I>() or term<T>(), not through the object passed in.
 template <class... Terms>
 class hamiltonian {
  public:
   hamiltonian() = default;
   explicit hamiltonian(Terms... terms) : terms_(std::move(terms)...) {}
+
+  /// Throws std::invalid_argument, naming the term and what is wrong, when a term does not
+  /// fit `lat` (a J table for fewer types, a term built for another geometry, …).
+  template <class Lattice>
+  void check(const Lattice& lat) const {
+    std::apply([&](const auto&... t) {
+      ([&] { if constexpr (CheckedTerm<Terms, Lattice>) t.check(lat); }(), ...);
+    }, terms_);
+  }
 
   template <class Lattice>
   [[nodiscard]] double delta(const Lattice& lat, const attempt_of<Lattice>& a) const {

@@ -22,6 +22,7 @@
 #include <utility>
 #include <vector>
 
+#include "cellpotts/core/checks.hpp"
 #include "cellpotts/hamiltonian/copy_attempt.hpp"
 #include "cellpotts/lattice/lattice.hpp"
 #include "cellpotts/lattice/stencil.hpp"
@@ -43,8 +44,21 @@ class interface_energy {
 
   /// `type_count` must cover every type of the lattice (lattice::type_count()).
   interface_energy(const geometry<Dim>& geo, std::size_t type_count)
-      : types_(type_count), external_(type_count * type_count, 0.0), internal_(type_count * type_count, 0.0),
-        linear_(geo.linear_offsets(offsets)) {}
+      : types_(require_types(type_count)), external_(type_count * type_count, 0.0), internal_(type_count * type_count, 0.0),
+        linear_(geo.linear_offsets(offsets)), geo_(geo) {}
+
+  /// The table must cover every type of the lattice and be laid out for its geometry
+  /// (metropolis checks it when it is assembled and whenever the lattice's types change).
+  template <class Lattice>
+  void check(const Lattice& lat) const {
+    if (lat.type_count() > types_)
+      invalid_parameter("interface_energy", "type_count", std::to_string(types_),
+                        "at least the lattice's " + std::to_string(lat.type_count()) +
+                            " types (a type added after the J table was built needs a new table)");
+    if (!(lat.geo() == geo_))
+      invalid_parameter("interface_energy", "geometry", geo_.describe(), "the lattice's, " + lat.geo().describe());
+  }
+  [[nodiscard]] std::size_t type_count() const noexcept { return types_; }
 
   void set_external(type_id a, type_id b, double j) { set(external_, a, b, j); }
   void set_internal(type_id a, type_id b, double j) { set(internal_, a, b, j); }
@@ -185,6 +199,7 @@ class interface_energy {
   void set(std::vector<double>& table, type_id a, type_id b, double j) {
     if (a == outside_type || b == outside_type)
       throw std::invalid_argument("interface_energy: the outside type has no interface energy");
+    require_finite("interface_energy", "J", j);
     j += 0.0;  // −0 → +0 (one zero: the partial sums' argument needs no sign of zero)
     table[cell(a, b)] = j;
     table[cell(b, a)] = j;
@@ -269,6 +284,12 @@ class interface_energy {
     row_version_ = lat.label_version();
   }
 
+  static std::size_t require_types(std::size_t n) {
+    // medium and outside at least; type ids are 8-bit.
+    if (n < 2 || n > 256) invalid_parameter("interface_energy", "type_count", std::to_string(n), "2 to 256 (lattice::type_count())");
+    return n;
+  }
+
   std::size_t types_;
   std::vector<double> external_;
   std::vector<double> internal_;
@@ -277,6 +298,7 @@ class interface_energy {
   /// of m to new and old, rows_[new][rn][t] − rows_[old][ro][t] (9·types³ doubles).
   std::vector<double> differences_ = std::vector<double>(types_ <= max_difference_types ? 9 * types_ * types_ * types_ : 0, 0.0);
   std::array<std::int32_t, offsets.size()> linear_;
+  geometry<Dim> geo_;  ///< what linear_ was laid out for
   bool any_order_ = true;  ///< all_small_dyadic(): every J is 0 at construction
   // Cache of J by label pair, filled on first use (a term object serves one sweep at a time).
   mutable std::vector<double> dense_;

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "cellpotts/core/random.hpp"
+#include "cellpotts/core/checks.hpp"
 #include "cellpotts/hamiltonian/copy_attempt.hpp"
 #include "cellpotts/hamiltonian/scope.hpp"
 #include "cellpotts/lattice/lattice.hpp"
@@ -37,9 +38,18 @@ class persistence_constraint {
   persistence_constraint(const Lattice& lat, std::uint64_t seed, scope s = scope::compartment)
       : scope_(s), by_type_(lat.type_count()), g_(seed) {}
 
+  /// Sized for the lattice's types and sites when built: metropolis checks they still fit.
+  template <class Lattice>
+  void check(const Lattice& lat) const {
+    if (lat.type_count() > by_type_.size())
+      invalid_parameter("persistence_constraint", "type_count", std::to_string(by_type_.size()),
+                        "at least the lattice's " + std::to_string(lat.type_count()) + " types (build the term after adding every type)");
+  }
+
   void set(type_id type, parameters p) {
-    if (!(p.lambda >= 0.0) || !(p.persist >= 0.0 && p.persist <= 1.0) || p.delta_t < 2)
-      throw std::invalid_argument("persistence_constraint: need lambda >= 0, 0 <= persist <= 1, delta_t >= 2");
+    require_non_negative("persistence_constraint", "lambda", p.lambda);
+    require_in("persistence_constraint", "persist", p.persist, 0.0, 1.0);
+    if (p.delta_t < 2) invalid_parameter("persistence_constraint", "delta_t", std::to_string(p.delta_t), "an integer >= 2");
     by_type_.at(index_of(type)) = p;
   }
   /// The preferred direction of `key` (a label, or a cell number with scope::cell); zero if none yet.

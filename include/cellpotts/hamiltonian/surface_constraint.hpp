@@ -22,6 +22,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "cellpotts/core/checks.hpp"
 #include "cellpotts/hamiltonian/copy_attempt.hpp"
 #include "cellpotts/hamiltonian/scope.hpp"
 #include "cellpotts/lattice/lattice.hpp"
@@ -36,11 +37,18 @@ class surface_constraint {
 
   template <class Lattice>
   explicit surface_constraint(const Lattice& lat, scope mode = scope::compartment)
-      : mode_(mode), offsets_(lat.geo().linear_offsets(stencil<Dim, Order>)), count_(lat.geo()) {}
+      : mode_(mode), offsets_(lat.geo().linear_offsets(stencil<Dim, Order>)), count_(lat.geo()), geo_(lat.geo()) {}
+  /// Built for one lattice's geometry (its stencil offsets): metropolis checks it is this one.
+  template <class Lattice>
+  void check(const Lattice& lat) const {
+    if (!(lat.geo() == geo_)) invalid_parameter("surface_constraint", "geometry", geo_.describe(), "the lattice's, " + lat.geo().describe());
+  }
+
 
   /// Constrains compartment `label` (mode compartment) or cell number `cell` (mode cell).
   void set(std::size_t key, double lambda, double target) {
-    if (!(lambda >= 0.0)) throw std::invalid_argument("surface_constraint: lambda must be >= 0");
+    require_non_negative("surface_constraint", "lambda", lambda);
+    require_non_negative("surface_constraint", "target", target);
     if (key == 0) throw std::invalid_argument("surface_constraint: key 0 (medium / the environment) has no surface");
     if (key >= keys_.size()) keys_.resize(key + 1);
     slot_labels_ = 0;  // stale
@@ -49,6 +57,7 @@ class surface_constraint {
     keys_[key].refresh();
   }
   void set_target(std::size_t key, double target) {
+    require_non_negative("surface_constraint", "target", target);
     at(key).target = target;
     at(key).refresh();
   }
@@ -203,6 +212,7 @@ class surface_constraint {
   scope mode_;
   std::array<std::int32_t, stencil<Dim, Order>.size()> offsets_;  // fixed size: the walk unrolls
   neighbour_counter<Dim, Order> count_;
+  geometry<Dim> geo_;
   std::vector<key_state> keys_ = std::vector<key_state>(1);  ///< by key (label or cell number); [0]: none
   // Per label: its key if constrained, else 0; rebuilt when labels change (the lattice's
   // label version) or a constraint is set.

@@ -8,8 +8,10 @@
 #include <cmath>
 #include <cstddef>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
+#include "cellpotts/core/checks.hpp"
 #include "cellpotts/hamiltonian/copy_attempt.hpp"
 
 namespace cellpotts {
@@ -22,12 +24,26 @@ class volume_constraint {
   };
 
   /// Constrains label `l` (any label type converts) to `target` with strength `lambda`.
+  /// Both finite and >= 0 (CompuCell3D's VolumePlugin: LambdaVolume, TargetVolume).
   void set(std::size_t label, double lambda, double target) {
-    if (lambda < 0.0) throw std::invalid_argument("volume_constraint: lambda must be >= 0");
+    require_non_negative("volume_constraint", "lambda", lambda);
+    require_non_negative("volume_constraint", "target", target);
+    if (label > max_label) invalid_parameter("volume_constraint", "label", std::to_string(label), "a label of the lattice");
     if (label >= params_.size()) params_.resize(label + 1);
     params_[label] = {lambda, target};
   }
-  void set_target(std::size_t label, double target) { at(label).target = target; }
+  void set_target(std::size_t label, double target) {
+    require_non_negative("volume_constraint", "target", target);
+    at(label).target = target;
+  }
+  /// Every constrained label must be one of the lattice's (metropolis checks it when it is
+  /// assembled and whenever the lattice's labels change).
+  template <class Lattice>
+  void check(const Lattice& lat) const {
+    if (params_.size() > lat.label_count())
+      invalid_parameter("volume_constraint", "label", std::to_string(params_.size() - 1),
+                        "a label of the lattice (it has " + std::to_string(lat.label_count()) + ")");
+  }
   [[nodiscard]] double target(std::size_t label) const noexcept {
     return label < params_.size() ? params_[label].target : 0.0;
   }
@@ -51,6 +67,7 @@ class volume_constraint {
 
   template <class Lattice>
   [[nodiscard]] double total(const Lattice& lat) const {
+    check(lat);
     double e = 0.0;
     for (std::size_t l = 0; l < params_.size(); ++l) {
       const double dv = static_cast<double>(lat.volume(static_cast<typename Lattice::label_type>(l))) - params_[l].target;
@@ -68,12 +85,13 @@ class volume_constraint {
   void load_state(Reader& r, const Lattice&) {
     auto p = r.template get_vector<parameters>();
     for (const auto& x : p)
-      if (!(x.lambda >= 0.0) || !std::isfinite(x.lambda) || !std::isfinite(x.target))
+      if (!(x.lambda >= 0.0 && x.target >= 0.0) || !std::isfinite(x.lambda) || !std::isfinite(x.target))
         throw std::invalid_argument("volume_constraint: a lambda or target is negative or not finite");
     params_ = std::move(p);
   }
 
  private:
+  static constexpr std::size_t max_label = 0xffffffffu;  ///< the widest label type's range
   parameters& at(std::size_t label) {
     if (label >= params_.size()) throw std::out_of_range("volume_constraint: label has no constraint");
     return params_[label];

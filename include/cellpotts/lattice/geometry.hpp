@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "cellpotts/core/checks.hpp"
 #include "cellpotts/core/random.hpp"  // detail::multiply_wide
 #include "cellpotts/lattice/stencil.hpp"
 
@@ -29,28 +30,58 @@ template <std::size_t Dim>
 class geometry {
  public:
   static constexpr int halo = stencil_reach;
+  /// The smallest extent of a periodic axis: its halo copies on both sides must not overlap.
+  static constexpr int min_periodic_extent = 2 * stencil_reach + 1;
+  /// Storage indices are 32-bit (site_index); one is kept free.
+  static constexpr std::uint64_t max_storage = (std::uint64_t{1} << 31) - 1;
 
   geometry() = default;
   geometry(const coord<Dim>& extent, const std::array<boundary, Dim>& bc)
       : extent_(extent), bc_(bc) {
     std::uint64_t storage = 1, real = 1;
     for (std::size_t a = 0; a < Dim; ++a) {
-      if (extent[a] < 1) throw std::invalid_argument("lattice extent must be >= 1 on every axis");
-      if (bc[a] == boundary::periodic && extent[a] < 2 * halo)
-        throw std::invalid_argument("a periodic axis needs an extent >= " +
-                                    std::to_string(2 * halo));
+      const std::string axis = "extent[" + std::to_string(a) + "]";
+      if (extent[a] < 1) invalid_parameter("geometry", axis, std::to_string(extent[a]), "an integer >= 1");
+      // The lattice's halo copies of a periodic axis must not overlap: 2·reach + 1 sites.
+      if (bc[a] == boundary::periodic && extent[a] < min_periodic_extent)
+        invalid_parameter("geometry", axis, std::to_string(extent[a]),
+                          "an integer >= " + std::to_string(min_periodic_extent) + " on a periodic axis");
+      if (static_cast<std::uint64_t>(extent[a]) + 2 * halo > max_storage)
+        invalid_parameter("geometry", axis, std::to_string(extent[a]), "at most 2^31 - 1 storage sites in all");
       padded_[a] = extent[a] + 2 * halo;
       divide_[a] = divisor(static_cast<std::uint32_t>(padded_[a]));
       if (extent[a] > 1) real_divide_[a] = divisor(static_cast<std::uint32_t>(extent[a]));
+      // Each factor is < 2^31 and the product so far is < 2^31: no wrap-around in 64 bits.
       storage *= static_cast<std::uint64_t>(padded_[a]);
       real *= static_cast<std::uint64_t>(extent[a]);
+      if (storage > max_storage) {
+        std::string e;
+        for (std::size_t b = 0; b < Dim; ++b) {
+          if (b) e += 'x';
+          e += std::to_string(extent[b]);
+        }
+        throw std::invalid_argument("geometry: lattice too large: " + e + " needs more than 2^31 - 1 storage sites "
+                                    "(the extents plus a halo of " + std::to_string(halo) + " on every side)");
+      }
     }
-    if (storage >= (std::uint64_t{1} << 31)) throw std::invalid_argument("lattice too large");
     // Row-major with axis 0 fastest: stride[0] = 1.
     stride_[0] = 1;
     for (std::size_t a = 1; a < Dim; ++a) stride_[a] = stride_[a - 1] * padded_[a - 1];
     storage_size_ = static_cast<std::size_t>(storage);
     site_count_ = static_cast<std::size_t>(real);
+  }
+
+  /// Same extents and boundaries (the storage layout follows from them).
+  friend bool operator==(const geometry& a, const geometry& b) noexcept { return a.extent_ == b.extent_ && a.bc_ == b.bc_; }
+  /// "120x120x31 (periodic, periodic, bounded)", for messages.
+  [[nodiscard]] std::string describe() const {
+    std::string e, b;
+    for (std::size_t a = 0; a < Dim; ++a) {
+      if (a) e += 'x', b += ", ";
+      e += std::to_string(extent_[a]);
+      b += periodic(a) ? "periodic" : "bounded";
+    }
+    return e + " (" + b + ")";
   }
 
   [[nodiscard]] const coord<Dim>& extent() const noexcept { return extent_; }

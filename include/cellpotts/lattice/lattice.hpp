@@ -25,6 +25,8 @@
 #include <string>
 #include <vector>
 
+#include "cellpotts/core/checks.hpp"
+#include "cellpotts/core/memory.hpp"
 #include "cellpotts/lattice/geometry.hpp"
 #include "cellpotts/lattice/boundary_set.hpp"
 #include "cellpotts/lattice/stencil.hpp"
@@ -66,20 +68,32 @@ class lattice {
   static constexpr Label medium = 0;
   static constexpr Label outside = 1;
 
+  /// Bytes of the per-site arrays a lattice of this geometry allocates (labels, periodic
+  /// images, the canonical-site table, the seam bits), members and boundary set not included.
+  [[nodiscard]] static std::uint64_t bytes_needed(const geometry<Dim>& geo) noexcept {
+    return static_cast<std::uint64_t>(geo.storage_size()) * (sizeof(Label) + sizeof(image_type) + sizeof(site_index)) +
+           geo.storage_size() / 8 + 8;
+  }
+
   explicit lattice(const geometry<Dim>& geo) : geo_(geo) {
-    for (std::size_t a = 0; a < Dim; ++a)
-      if (geo.periodic(a) && geo.extent(a) < 2 * stencil_reach + 1)
-        throw std::invalid_argument("a periodic axis of a lattice needs an extent >= 5");
     types_.push_back({"medium", false});
     types_.push_back({"outside", true});
     info_.push_back({environment, medium_type, false});
     info_.push_back({environment, outside_type, true});
     stats_.resize(2);
-    labels_.assign(geo.storage_size(), outside);
-    image_.assign(geo.storage_size(), image_type{});
+    try {
+      labels_.assign(geo.storage_size(), outside);
+      image_.assign(geo.storage_size(), image_type{});
+      canonical_.resize(geo.storage_size());
+      seam_bits_.assign(geo.storage_size() / 64 + 1, 0);
+    } catch (const std::bad_alloc&) {
+      throw std::length_error("lattice: " + geo.describe() + " needs " + std::to_string(bytes_needed(geo) >> 20) +
+                              " MiB for its per-site arrays (" +
+                              std::to_string(sizeof(Label) + sizeof(image_type) + sizeof(site_index)) +
+                              " bytes per storage site, halo included); the allocation failed with " +
+                              available_memory_text() + " available");
+    }
     for (std::size_t a = 0; a < Dim; ++a) periodic_ |= geo.periodic(a);
-    canonical_.resize(geo.storage_size());
-    seam_bits_.assign(geo.storage_size() / 64 + 1, 0);
     for (site_index s = 0; s < geo.storage_size(); ++s) {
       const coord<Dim> c = geo.coordinate(s);
       const coord<Dim> w = geo.wrap(c);
@@ -152,12 +166,20 @@ class lattice {
   /// The highest cell number handed out by new_cell().
   [[nodiscard]] std::uint32_t last_cell() const noexcept { return last_cell_; }
   [[nodiscard]] std::size_t label_count() const noexcept { return info_.size(); }
-  [[nodiscard]] const label_info& info(Label l) const noexcept { return info_[l]; }
+  [[nodiscard]] const label_info& info(Label l) const noexcept {
+    require_label(l);
+    return info_[l]; }
   /// Contiguous per-label records, for hot loops.
   [[nodiscard]] const label_info* info_data() const noexcept { return info_.data(); }
-  [[nodiscard]] bool frozen(Label l) const noexcept { return info_[l].frozen; }
-  [[nodiscard]] cell_id cell_of(Label l) const noexcept { return info_[l].cell; }
-  [[nodiscard]] type_id type_of(Label l) const noexcept { return info_[l].type; }
+  [[nodiscard]] bool frozen(Label l) const noexcept {
+    require_label(l);
+    return info_[l].frozen; }
+  [[nodiscard]] cell_id cell_of(Label l) const noexcept {
+    require_label(l);
+    return info_[l].cell; }
+  [[nodiscard]] type_id type_of(Label l) const noexcept {
+    require_label(l);
+    return info_[l].type; }
   /// True when a and b are different compartments of one cell (the internal J applies).
   [[nodiscard]] bool same_cluster(Label a, Label b) const noexcept {
     return info_[a].cell == info_[b].cell && info_[a].cell != environment;
@@ -181,7 +203,10 @@ class lattice {
   /// True when a stencil neighbour of s may lie across a periodic edge (never without a
   /// periodic axis: then not even the bit is loaded).
   [[nodiscard]] bool near_seam(site_index s) const noexcept { return periodic_ && (seam_bits_[s >> 6] >> (s & 63) & 1u); }
-  [[nodiscard]] Label operator[](site_index s) const noexcept { return labels_[s]; }
+  [[nodiscard]] Label operator[](site_index s) const noexcept {
+    CELLPOTTS_ASSERT(s < labels_.size(), "a storage index of this lattice");
+    return labels_[s];
+  }
   [[nodiscard]] Label at(const coord<Dim>& c) const noexcept { return labels_[geo_.index(c)]; }
   /// The padded label array (halo included), for hot loops.
   [[nodiscard]] const Label* data() const noexcept { return labels_.data(); }
@@ -199,8 +224,12 @@ class lattice {
   }
 
   // ----- invariants ------------------------------------------------------------------
-  [[nodiscard]] const compartment_stats<Dim>& stats(Label l) const noexcept { return stats_[l]; }
-  [[nodiscard]] std::int64_t volume(Label l) const noexcept { return stats_[l].volume; }
+  [[nodiscard]] const compartment_stats<Dim>& stats(Label l) const noexcept {
+    require_label(l);
+    return stats_[l]; }
+  [[nodiscard]] std::int64_t volume(Label l) const noexcept {
+    require_label(l);
+    return stats_[l].volume; }
 
   /// Unwrapped centre of mass of one label (NaN-free: an empty label gives the origin).
   [[nodiscard]] std::array<double, Dim> center_of_mass(Label l) const noexcept {
@@ -233,6 +262,7 @@ class lattice {
   /// Paints label `l` onto real site `s` (set-up and model rules such as conversions).
   /// The site takes the periodic image nearest to l's current centre of mass.
   void set_label(site_index s, Label l) {
+    require_real_site("set_label", s);
     if (l == outside || l >= info_.size()) throw std::invalid_argument("set_label: bad label");
     const Label old = labels_[s];
     if (old == l) return;
@@ -262,6 +292,7 @@ class lattice {
   /// Changes the label of real site `s` keeping its periodic image: a compartment switch
   /// inside one cell (e.g. cytoplasm to lamellipodium), where the site does not move.
   void convert(site_index s, Label l) {
+    require_real_site("convert", s);
     if (l == outside || l >= info_.size()) throw std::invalid_argument("convert: bad label");
     const Label old = labels_[s];
     if (old == l) return;
@@ -272,6 +303,7 @@ class lattice {
   /// Places label `l` on real site `s` at an explicit periodic image (restoring a saved
   /// state). Every invariant is kept.
   void assign(site_index s, Label l, const image_type& img) {
+    require_real_site("assign", s);
     if (l == outside || l >= info_.size()) throw std::invalid_argument("assign: bad label");
     for (std::size_t a = 0; a < Dim; ++a)
       if (!geo_.periodic(a) && img[a] != 0) throw std::invalid_argument("assign: an image offset on a bounded axis");
@@ -480,6 +512,14 @@ class lattice {
   [[nodiscard]] bool can_change(site_index s) const noexcept { return copy_weight(s) > 0; }
 
  private:
+  /// Model rules and set-up pass storage indices: one that is no real site is an error.
+  void require_real_site(const char* what, site_index s) const {
+    if (s >= geo_.storage_size() || canonical_[s] != s || labels_[s] == outside)
+      throw std::invalid_argument(std::string("lattice::") + what + ": site " + std::to_string(s) +
+                                  " is not a real site of this " + geo_.describe() + " lattice (storage indices: geometry::index)");
+  }
+  void require_label([[maybe_unused]] Label l) const noexcept { CELLPOTTS_ASSERT(l < info_.size(), "a label of this lattice"); }
+
   struct type_record {
     std::string name;
     bool frozen;

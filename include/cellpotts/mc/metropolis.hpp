@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "cellpotts/core/checks.hpp"
 #include "cellpotts/core/random.hpp"
 #include "cellpotts/hamiltonian/concepts.hpp"
 #include "cellpotts/lattice/stencil.hpp"
@@ -43,6 +44,7 @@ class metropolis {
   metropolis(Lattice& lat, Hamiltonian& h, double temperature, int copy_order = 1, Sampler sampler = {})
       : lat_(lat), h_(h), sampler_(sampler) {
     set_temperature(temperature);
+    check_terms();
     const auto st = stencil_of_order<Lattice::dimension>(copy_order);
     if (st.empty()) throw std::invalid_argument("metropolis: copy order must be 1..4");
     for (const auto& o : st) copy_offsets_.push_back(static_cast<std::int32_t>(lat.geo().linear_offset(o)));
@@ -62,7 +64,7 @@ class metropolis {
   }
 
   void set_temperature(double t) {
-    if (!(t > 0.0)) throw std::invalid_argument("metropolis: temperature must be > 0");
+    require_positive("metropolis", "temperature", t);
     accept_uphill_ = uphill_acceptance(t);
   }
   [[nodiscard]] double temperature() const noexcept { return accept_uphill_.temperature(); }
@@ -70,6 +72,7 @@ class metropolis {
   /// One Monte Carlo step: N = Lx·Ly·Lz attempts, then the terms' after_sweep hooks.
   template <class Generator>
   sweep_counts sweep(Generator& g) {
+    if (lat_.type_count() != checked_types_ || lat_.label_version() != checked_labels_) check_terms();
     sweep_counts c;
     // The sweep draws from a copy that no pointer can reach: its state stays in registers
     // instead of being reloaded after every store to the lattice.
@@ -109,7 +112,9 @@ class metropolis {
     }
     ++c.evaluated;
     const double de = h_.delta(lat_, a);
-    if (de > 0.0 && !accept_uphill_(de, uniform01(g))) return false;
+    // Written so that a NaN ΔE (a term's bug: parameters are checked where they enter) is a
+    // rejection: NaN fails `de <= 0` and every comparison of the acceptance test.
+    if (!(de <= 0.0) && !accept_uphill_(de, uniform01(g))) return false;
     lat_.copy(source, target);
     h_.after_copy(lat_, a);
     ++c.accepted;
@@ -141,6 +146,13 @@ class metropolis {
   [[nodiscard]] const Sampler& sampler() const noexcept { return sampler_; }
 
  private:
+  /// The terms fit the lattice (hamiltonian::check); again whenever its types or labels
+  /// changed, at the start of a sweep (a type added after a J table was built, a division).
+  void check_terms() {
+    if constexpr (requires { h_.check(lat_); }) h_.check(lat_);
+    checked_types_ = lat_.type_count();
+    checked_labels_ = lat_.label_version();
+  }
   static constexpr bool adaptive = requires(Sampler& s, const Lattice& l, const std::vector<std::int32_t>& o) {
     s.choose(l, o);
     s.review(l, o);
@@ -182,6 +194,8 @@ class metropolis {
   int copy_order_ = 1;
   uphill_acceptance accept_uphill_;
   std::vector<std::int32_t> copy_offsets_;
+  std::size_t checked_types_ = 0;
+  std::uint64_t checked_labels_ = 0;
   std::vector<std::int32_t> rows_;  ///< linear offsets of the rows around a site the stencil reaches (0 included)
 };
 

@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "cellpotts/core/checks.hpp"
 #include "cellpotts/core/random.hpp"
 #include "cellpotts/lattice/lattice.hpp"
 
@@ -62,7 +63,9 @@ typename Lattice::label_type new_cell_of(Lattice& lat, const std::vector<type_id
 
 inline void check(const std::vector<type_id>& types, double width, double gap) {
   if (types.empty()) throw std::invalid_argument("initializer: no cell type given");
-  if (!(width >= 1) || !(gap >= 0)) throw std::invalid_argument("initializer: width must be >= 1 and gap >= 0");
+  if (!(width >= 1) || !(gap >= 0))
+    throw std::invalid_argument("initializer: width = " + format_value(width) + ", gap = " + format_value(gap) +
+                                " are not allowed: width >= 1 and gap >= 0");
 }
 
 }  // namespace detail
@@ -84,6 +87,9 @@ std::vector<typename Lattice::label_type> blob_initializer(Lattice& lat, const b
   if (centre.empty())
     for (std::size_t a = 0; a < Dim; ++a) centre.push_back(extent[a] / 2.0);
   if (centre.size() != Dim) throw std::invalid_argument("blob_initializer: the centre needs one coordinate per axis");
+  require_positive("blob_initializer", "radius", b.radius);
+  for (std::size_t a = 0; a < Dim; ++a)  // CompuCell3D's BlobInitializer: a Center on the lattice
+    require_in("blob_initializer", "centre[" + std::to_string(a) + "]", centre[a], 0.0, extent[a] - 1.0);
   std::vector<typename Lattice::label_type> made;
   detail::for_each_corner<Dim>(coord<Dim>{}, extent, b.width + b.gap, [&](const coord<Dim>& corner) {
     double r2 = 0;
@@ -93,6 +99,9 @@ std::vector<typename Lattice::label_type> blob_initializer(Lattice& lat, const b
     detail::paint_cube(lat, corner, b.width, extent, l);
     made.push_back(l);
   });
+  if (made.empty())
+    invalid_parameter("blob_initializer", "radius", b.radius,
+                      "one that holds a cell corner (corners every width + gap = " + std::to_string(b.width + b.gap) + " sites)");
   return made;
 }
 

@@ -1,7 +1,7 @@
 // Reaction–diffusion of one field on the Potts lattice with CompuCell3D's DiffusionSolverFE
 // semantics (docs/model.md §5):
 //   explicit forward Euler, dt = dx = 1, 7-point (2·Dim-point) Laplacian;
-//   n = max(1, ceil(D / 0.14)) substeps per call, with D, the decay and the secretion
+//   n = max(1, ceil(D / D_max)) substeps per call (D_max: 0.14 in 3D, 0.23 in 2D, as CC3D), with D, the decay and the secretion
 //   rates divided by n; in every substep
 //     1. diffusion + decay:  F ← F + D (Σ_faces F_n − 2·Dim·F) − k_d F
 //     2. secretion:          F ← F + k_s on the source sites;
@@ -33,8 +33,10 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "cellpotts/core/checks.hpp"
 #include "cellpotts/lattice/lattice.hpp"
 #include "cellpotts/lattice/stencil.hpp"
 #include "cellpotts/pde/field.hpp"
@@ -51,8 +53,10 @@ struct diffusion_parameters {
   double diffusion = 0.0;
   double decay = 0.0;
   std::vector<secretion> sources;
-  /// CompuCell3D's stability bound for the explicit 3D solver: larger D is substepped.
-  double max_stable_diffusion = 0.14;
+  /// The largest D of one substep: larger D is substepped. Unset: CompuCell3D's
+  /// DiffusionSolverFE bound on a square lattice, 0.23 in 2D and 0.14 in 3D; if set, it must
+  /// lie in (0, 1/(2·Dim)], the explicit scheme's stability limit.
+  std::optional<double> max_stable_diffusion = std::nullopt;
 };
 
 enum class solve_region : std::uint8_t { full, restricted };
@@ -60,15 +64,32 @@ enum class solve_region : std::uint8_t { full, restricted };
 template <std::size_t Dim>
 class diffusion_solver {
  public:
+  /// CompuCell3D's DiffusionSolverFE on a square lattice: maxStableDiffConstant.
+  static constexpr double cc3d_max_stable_diffusion = Dim == 3 ? 0.14 : 0.23;
+  /// Substeps per MCS beyond which D is refused rather than run for ever.
+  static constexpr double max_substeps = 1e6;
+
   diffusion_solver(const geometry<Dim>& geo, diffusion_parameters p, solve_region region = solve_region::full,
                    double negligible = 1e-15)
       : p_(std::move(p)), region_(region), negligible_(negligible),
         faces_(geo.linear_offsets(stencil<Dim, 1>)), next_(geo.storage_size(), 0.0),
         edge_(geo.storage_size(), 0), geo_(geo) {
-    if (!(p_.diffusion >= 0.0)) throw std::invalid_argument("diffusion solver: D must be >= 0");
-    if (!(p_.decay >= 0.0 && p_.decay <= 1.0)) throw std::invalid_argument("diffusion solver: decay must be in [0, 1]");
-    if (!(negligible_ >= 0.0)) throw std::invalid_argument("diffusion solver: negligible must be >= 0");
-    substeps_ = std::max(1, static_cast<int>(std::ceil(p_.diffusion / p_.max_stable_diffusion)));
+    constexpr std::string_view piece = "diffusion_solver";
+    require_non_negative(piece, "diffusion", p_.diffusion);
+    require_in(piece, "decay", p_.decay, 0.0, 1.0);
+    require_non_negative(piece, "negligible", negligible_);
+    for (const secretion& src : p_.sources) {
+      require_finite(piece, "secretion rate", src.rate);
+      if (src.type == outside_type) invalid_parameter(piece, "secretion type", "outside", "a type of the lattice's cells or medium");
+    }
+    const double bound = p_.max_stable_diffusion.value_or(cc3d_max_stable_diffusion);
+    require_in(piece, "max_stable_diffusion", bound, std::nextafter(0.0, 1.0), 1.0 / (2 * Dim));
+    const double n = std::ceil(p_.diffusion / bound);
+    if (!(n <= max_substeps))
+      invalid_parameter(piece, "diffusion", p_.diffusion,
+                        "at most " + format_value(max_substeps * bound) + " (D / max_stable_diffusion = " + format_value(n) +
+                            " substeps per MCS; at most " + format_value(max_substeps) + ")");
+    substeps_ = std::max(1, static_cast<int>(n));
     // Face halos hold what the Laplacian must see beyond an edge: the wrapped value on a
     // periodic axis, the edge site's own value on a bounded one (no flux).
     for (std::size_t a = 0; a < Dim; ++a) {

@@ -64,8 +64,10 @@ analysis::track_set parse_trackmate_xml(std::string_view text, const std::string
   trackmate_report rep;
   rep.spatial_units = model.attribute("spatialunits").value();
   rep.time_units = model.attribute("timeunits").value();
-  if (const auto image = root.child("Settings").child("ImageData"); image && image.attribute("frameinterval"))
-    rep.frame_interval = number_attribute(image, "frameinterval", source);
+  // TrackMate's writer (TmXmlKeys.IMAGE_TIME_INTERVAL_ATTRIBUTE_NAME) names the frame interval
+  // "timeinterval", in the Model's timeunits.
+  if (const auto image = root.child("Settings").child("ImageData"); image && image.attribute("timeinterval"))
+    rep.frame_interval = number_attribute(image, "timeinterval", source);
 
   std::map<long long, spot> spots;
   for (const auto frame : model.child("AllSpots").children("SpotsInFrame"))

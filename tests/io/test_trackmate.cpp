@@ -42,7 +42,7 @@ std::string model_file() {
   s += "<Track name=\"Track_2\" TRACK_ID=\"2\" NUMBER_SPOTS=\"2\">\n" + edge(20, 21) + "</Track>\n";
   s += "</AllTracks>\n<FilteredTracks>\n<TrackID TRACK_ID=\"0\" />\n<TrackID TRACK_ID=\"1\" />\n</FilteredTracks>\n</Model>\n";
   s += "<Settings>\n<ImageData filename=\"cells.tif\" folder=\"\" width=\"512\" height=\"512\" nslices=\"1\" nframes=\"4\" "
-       "pixelwidth=\"0.65\" pixelheight=\"0.65\" voxeldepth=\"1.0\" timeinterval=\"30.0\" frameinterval=\"30.0\" />\n</Settings>\n";
+       "pixelwidth=\"0.65\" pixelheight=\"0.65\" voxeldepth=\"1.0\" timeinterval=\"30.0\" />\n</Settings>\n";
   return s + "</TrackMate>\n";
 }
 
@@ -70,6 +70,24 @@ TEST_CASE("TrackMate XML: spots, edges, filtered tracks, units; a split is cut i
   CHECK(set.tracks[2].id == "Track_1#3");
   CHECK(set.tracks[2].t == std::vector<double>{60, 90});
   CHECK(set.tracks[2].r[1][1] == 52.0);
+}
+
+// tests/data/tracks/trackmate7_two_cells.xml: every element TrackMate 7's TmXmlWriter writes
+// (Log, FeatureDeclarations, the Spot features, Edge features, Settings with its ImageData,
+// detector, tracker and analyzers, GUIState, DisplaySettings), the interval as it writes it:
+// ImageData@timeinterval (TmXmlKeys.IMAGE_TIME_INTERVAL_ATTRIBUTE_NAME), no frameinterval.
+TEST_CASE("TrackMate XML as TrackMate 7 writes it: the frame interval from ImageData@timeinterval", "[io][trackmate]") {
+  io::trackmate_report rep;
+  const auto set = io::read_trackmate_xml(std::string(CELLPOTTS_TEST_DATA) + "/tracks/trackmate7_two_cells.xml", &rep);
+  CHECK(rep.frame_interval == 30.0);
+  CHECK(rep.spatial_units == "micron");
+  CHECK(rep.time_units == "sec");
+  CHECK(rep.spots == 8);
+  CHECK(rep.tracks == 2);
+  REQUIRE(set.tracks.size() == 2);
+  CHECK(set.tracks[0].t == std::vector<double>{0, 30, 60, 90});
+  CHECK(set.tracks[1].r[2][0] == 58.0);
+  CHECK(set.tracks[1].r[2][1] == 43.5);
 }
 
 TEST_CASE("TrackMate XML: a merge is cut too; without FilteredTracks every track is read", "[io][trackmate]") {
@@ -179,7 +197,7 @@ TEST_CASE("TrackMate XML with a gap and a split analyses exactly like the same s
   const std::string xml = "<?xml version=\"1.0\"?>\n<TrackMate version=\"7.11.1\">\n<Model spatialunits=\"micron\" timeunits=\"sec\">\n"
                           "<AllSpots>\n" + spots + "</AllSpots>\n<AllTracks>\n<Track name=\"Track_0\" TRACK_ID=\"0\">\n" + edges0 +
                           "</Track>\n<Track name=\"Track_1\" TRACK_ID=\"1\">\n" + edges1 + "</Track>\n</AllTracks>\n</Model>\n"
-                          "<Settings><ImageData frameinterval=\"30.0\"/></Settings>\n</TrackMate>\n";
+                          "<Settings><ImageData timeinterval=\"30.0\"/></Settings>\n</TrackMate>\n";
   io::trackmate_report rep;
   auto from_xml = io::parse_trackmate_xml(xml, "gap-split.xml", &rep);
   CHECK(rep.splits == 1);

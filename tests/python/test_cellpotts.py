@@ -160,7 +160,7 @@ def test_trackmate_xml(tmp_path):
     xml.write_text('<?xml version="1.0"?><TrackMate version="7.11.1"><Model spatialunits="micron" timeunits="min">'
                    f'<AllSpots>{spots}</AllSpots><AllTracks><Track name="T0" TRACK_ID="0">{edges}</Track></AllTracks>'
                    '<FilteredTracks><TrackID TRACK_ID="0"/></FilteredTracks></Model>'
-                   '<Settings><ImageData frameinterval="2.0"/></Settings></TrackMate>')
+                   '<Settings><ImageData timeinterval="2.0"/></Settings></TrackMate>')
     tracks, report = cellpotts.read_trackmate_xml(str(xml))
     assert len(tracks) == 1 and report["spots"] == 12 and report["time_units"] == "min"
     track = tracks[0]

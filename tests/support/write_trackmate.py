@@ -36,7 +36,7 @@ def main(tracks_csv, xml_path, spots_path, frame_interval):
             for a, b in zip(pts, pts[1:]):
                 f.write(f'<Edge SPOT_SOURCE_ID="{ids[(tid, a["t"])]}" SPOT_TARGET_ID="{ids[(tid, b["t"])]}"/>\n')
             f.write("</Track>\n")
-        f.write(f'</AllTracks>\n</Model>\n<Settings><ImageData frameinterval="{frame_interval}"/></Settings>\n</TrackMate>\n')
+        f.write(f'</AllTracks>\n</Model>\n<Settings><ImageData timeinterval="{frame_interval}"/></Settings>\n</TrackMate>\n')
     with open(spots_path, "w") as f:
         f.write("LABEL,ID,TRACK_ID,QUALITY,POSITION_X,POSITION_Y,POSITION_Z,POSITION_T,FRAME\n")
         f.write("Label,Spot ID,Track ID,Quality,X,Y,Z,T,Frame\nLabel,Spot ID,Track ID,Quality,X,Y,Z,T,Frame\n")

@@ -23,7 +23,7 @@ namespace cellpotts::io {
 
 struct trackmate_report {
   std::string spatial_units, time_units;  ///< from the file (Model@spatialunits, @timeunits)
-  double frame_interval = 0.0;            ///< Settings/ImageData@frameinterval (0: absent)
+  double frame_interval = 0.0;            ///< Settings/ImageData@timeinterval, as TrackMate writes it (0: absent)
   std::size_t spots = 0;                  ///< spots in the file
   std::size_t tracks = 0;                 ///< tracks read (filtered ones if listed)
   std::size_t segments = 0;               ///< linear segments made from them

@@ -12,5 +12,5 @@
 </AllTracks>
 <FilteredTracks><TrackID TRACK_ID="0"/></FilteredTracks>
 </Model>
-<Settings><ImageData filename="cells.tif" frameinterval="30.0"/></Settings>
+<Settings><ImageData filename="cells.tif" timeinterval="30.0"/></Settings>
 </TrackMate>

@@ -88,7 +88,7 @@ struct tissue {
     io::checkpoint_archive a("test-tissue");
     io::save_sweep(a, mc);
     io::save_lattice(a, s.lat);
-    io::save_terms(a, h, s.lat);
+    io::save_terms(a, h);  // as the header documents it
     io::save_generator(a, "rng", g);
     io::save_counters(a, mcs, counts);
     return a;

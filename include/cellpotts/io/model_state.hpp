@@ -152,14 +152,21 @@ void load_sweep(const checkpoint_archive& a, Sweep& sweep) {
 }
 
 // ----- the terms' state --------------------------------------------------------------------
-template <class Hamiltonian, class Lattice>
-void save_terms(checkpoint_archive& a, const Hamiltonian& h, const Lattice&) {
+/// Saves "term.<i>" for every term with save_state(Writer&) (what load_terms reads back).
+template <class Hamiltonian>
+void save_terms(checkpoint_archive& a, const Hamiltonian& h) {
   [&]<std::size_t... I>(std::index_sequence<I...>) {
     ([&] {
       using term = std::decay_t<decltype(h.template term<I>())>;
-      if constexpr (StatefulTerm<term, Lattice>) h.template term<I>().save_state(a.add("term." + std::to_string(I)));
+      if constexpr (requires(const term& t, byte_writer& w) { t.save_state(w); })
+        h.template term<I>().save_state(a.add("term." + std::to_string(I)));
     }(), ...);
   }(std::make_index_sequence<Hamiltonian::term_count>{});
+}
+/// The same; the lattice is not needed to save (kept for the calls that pass it).
+template <class Hamiltonian, class Lattice>
+void save_terms(checkpoint_archive& a, const Hamiltonian& h, const Lattice&) {
+  save_terms(a, h);
 }
 
 /// Call after load_lattice: terms that recount (the surface constraint) count the restored sites.

@@ -10,7 +10,12 @@ set(CELLPOTTS_INSTALLED_COMPONENTS core)
 
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/cellpotts DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${PROJECT_BINARY_DIR}/include/cellpotts/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/cellpotts)
-install(FILES ${PROJECT_SOURCE_DIR}/LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/cellpotts)
+install(FILES ${PROJECT_SOURCE_DIR}/LICENSE ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/cellpotts)
+# The documentation, and the examples as a project that builds against this installation alone
+# (examples/CMakeLists.txt; starter/ is the one to copy). tests/consumer builds them from here.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/cellpotts)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cellpotts/examples
+        PATTERN "__pycache__" EXCLUDE)
 
 install(TARGETS cellpotts_core EXPORT cellpotts-core-targets INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT cellpotts-core-targets NAMESPACE cellpotts:: DESTINATION ${config_dir})

@@ -13,8 +13,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <optional>
 #include <string>
 #include <string_view>
+
+#include "command_line.hpp"
 
 namespace cp = cellpotts;
 
@@ -27,25 +30,13 @@ struct options {
   std::string sampler = "pairs";
 };
 
-double parse_number(std::string_view key, const char* text) {
-  char* end = nullptr;
-  const double v = std::strtod(text, &end);
-  if (end == text || *end != '\0') throw std::invalid_argument(std::string(key) + ": not a number: '" + text + "'");
-  return v;
-}
-
-options parse(int argc, char** argv) {
+/// The options, or nothing when the program should stop (--help, a bad command line: `code`).
+std::optional<options> parse(int argc, char** argv, int& code) {
   options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    if (i + 1 >= argc) throw std::invalid_argument("missing value after " + std::string(a));
-    const char* v = argv[++i];
-    if (a == "--radius") o.radius = parse_number(a, v);
-    else if (a == "--mcs") o.mcs = static_cast<std::uint64_t>(parse_number(a, v));
-    else if (a == "--seed") o.seed = static_cast<std::uint64_t>(parse_number(a, v));
-    else if (a == "--sampler") o.sampler = v;
-    else throw std::invalid_argument("unknown option " + std::string(a));
-  }
+  example::command_line cl("010-single-cell", "the paper's cell, contact and volume terms only, timed");
+  cl.option("--radius", o.radius, "cell radius R").option("--mcs", o.mcs, "Monte Carlo steps").option("--seed", o.seed, "random seed")
+      .option("--sampler", o.sampler, "pairs, boundary or uniform");
+  if (!cl.parse(argc, argv)) return code = cl.exit_code(), std::nullopt;
   if (o.sampler != "pairs" && o.sampler != "boundary" && o.sampler != "uniform")
     throw std::invalid_argument("--sampler: '" + o.sampler + "' (allowed: pairs, boundary, uniform)");
   return o;
@@ -90,7 +81,10 @@ void run(const options& o) {
 int main(int argc, char** argv) {
   try {
     cp::io::configure_logging("info");
-    const options o = parse(argc, argv);
+    int code = 0;
+    const auto parsed = parse(argc, argv, code);
+    if (!parsed) return code;
+    const options& o = *parsed;
     if (o.sampler == "pairs") run<cp::pair_sampler>(o);
     else if (o.sampler == "boundary") run<cp::boundary_sampler>(o);
     else run<cp::uniform_sampler>(o);

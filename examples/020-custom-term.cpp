@@ -8,6 +8,7 @@
 #include <cellpotts/core/random.hpp>
 #include <cellpotts/mc/metropolis.hpp>
 #include <cellpotts/model/crawling_cell.hpp>
+#include <cellpotts/testing/conformance.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -56,23 +57,10 @@ int main() {
   const double z1 = lat.center_of_mass(cell.labels.cytoplasm)[2];
   std::printf("cytoplasm height: %.2f -> %.2f after 300 MCS with gravity\n", z0, z1);
 
-  // Check the new term the way the test suite checks the built-in ones.
-  double worst = 0.0;
-  double before = h.total(lat);
-  for (int k = 0; k < 2000; ++k) {
-    const auto& b = lat.boundary_sites();
-    const cp::site_index s = b.sample(g);
-    const auto& st = cp::stencil<3, 1>;
-    const auto o = st[cp::uniform_below(g, st.size())];
-    const cp::site_index t = lat.canonical(static_cast<cp::site_index>(s + lat.geo().linear_offset(o)));
-    if (lat[t] == lat[s] || lat.frozen(lat[t])) continue;
-    const cp::copy_attempt<cp::model::lattice3::label_type> a{s, t, lat[s], lat[t]};
-    const double predicted = h.delta(lat, a);
-    lat.copy(s, t);
-    const double after = h.total(lat);
-    worst = std::fmax(worst, std::fabs(predicted - (after - before)));
-    before = after;
-  }
-  std::printf("largest |dE - (E_after - E_before)| over 2000 copies: %.3g\n", worst);
-  return worst < 1e-6 ? 0 : 1;
+  // Check the new term the way the test suite checks the built-in ones (the installed kit:
+  // ΔE against the change of the totals over random copies).
+  const auto check = cp::testing::check_energy_differences(h, lat, g, 2000, 1);
+  const double worst = check.copies == 2000 ? check.worst : 1.0;
+  std::printf("largest |dE - (E_after - E_before)| / (1 + |E|) over %zu copies: %.3g\n", check.copies, worst);
+  return worst < 1e-12 ? 0 : 1;
 }

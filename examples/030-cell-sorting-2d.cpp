@@ -36,6 +36,7 @@
 #include "cellpotts/mc/metropolis.hpp"
 #include "cellpotts/model/cell_sorting.hpp"
 #include "cellpotts/run/driver.hpp"
+#include "command_line.hpp"
 
 namespace cp = cellpotts;
 namespace fs = std::filesystem;
@@ -83,6 +84,10 @@ int run(options opt, bool resume) {
   const std::string model_name = "cell-sorting-" + std::to_string(Dim) + "d";
   std::optional<cp::io::checkpoint_archive> saved;
   output_state state;
+  if (resume && fs::exists(out / "contacts.csv")) {  // finished: contacts.csv is written last
+    std::printf("%s: the run is complete; nothing to resume\n", out.string().c_str());
+    return 0;
+  }
   if (resume) {
     saved = cp::io::read_checkpoint(checkpoint, model_name);
     auto r = saved->read("example");
@@ -183,18 +188,15 @@ int main(int argc, char** argv) {
   options opt;
   std::optional<std::string> resume;
   try {
-    for (int i = 1; i + 1 < argc; i += 2) {
-      const std::string a = argv[i], v = argv[i + 1];
-      if (a == "--mcs") opt.mcs = std::stol(v);
-      else if (a == "--seed") opt.seed = std::stol(v);
-      else if (a == "--out") opt.out = v;
-      else if (a == "--every") opt.every = std::stol(v);
-      else if (a == "--checkpoint-every") opt.checkpoint_every = std::stol(v);
-      else if (a == "--surface-lambda") opt.surface_lambda = std::stod(v);
-      else if (a == "--dim") opt.dim = std::stol(v);
-      else if (a == "--resume") resume = v;
-      else return std::fprintf(stderr, "unknown option %s\n", a.c_str()), 2;
-    }
+    std::string resume_dir;
+    example::command_line cl("030-cell-sorting-2d", "Graner-Glazier cell sorting (CompuCell3D's cellsort demo), resumable");
+    cl.option("--dim", opt.dim, "2 or 3").option("--mcs", opt.mcs, "Monte Carlo steps").option("--seed", opt.seed, "random seed")
+        .option("--out", opt.out, "output folder").option("--every", opt.every, "a contacts row every K MCS (a frame every 10 K)")
+        .option("--surface-lambda", opt.surface_lambda, "lambda of the surface constraint")
+        .option("--checkpoint-every", opt.checkpoint_every, "a checkpoint every K MCS")
+        .option("--resume", resume_dir, "continue the run in this folder");
+    if (!cl.parse(argc, argv)) return cl.exit_code();
+    if (!resume_dir.empty()) resume = resume_dir;
     if (opt.mcs < 0 || opt.every < 1 || opt.checkpoint_every < 1) return std::fprintf(stderr, "--mcs >= 0, --every and --checkpoint-every >= 1\n"), 2;
     if (resume) {
       // The folder's checkpoint says which dimension and options the run had.

@@ -1,16 +1,22 @@
 // A migrating cell in 2D with the Act model (Artistoo's ActivityConstraint), analysed with the
 // analysis module: its track's MSD fitted with the modified Fürth equation.
 //
-// The parameters are those of Artistoo's "ActModel" example: 200×200 torus, T = 20, J(cell,
-// medium) = 20, V = 500 (λ_V = 50), perimeter 340 (λ_P = 2, Moore neighbourhood), λ_act = 200,
-// max_act = 80, geometric mean. With --lambda-act 0 the same cell only jitters.
+// The parameters are those of Artistoo 1.2.0's examples/node/run-ActModel.js: a 200×200 torus,
+// T = 10, J(cell, medium) = 10, V = 500 with LAMBDA_V = 5, P = 260 with LAMBDA_P = 2 (Moore
+// neighbourhood), LAMBDA_ACT = 300, MAX_ACT = 30, ACT_MEAN geometric, one cell, a burn-in of
+// 500 MCS. Artistoo's conventions are set here one by one (cellpotts' defaults differ): Moore
+// copy neighbourhood (copy order 2), J and perimeter over Moore neighbours. One difference
+// stays: Artistoo's MCS draws its attempts from the border pixels until the running sum of
+// 1/|border| reaches 1; ours is Lx·Ly uniform attempts — the same attempts per border site on
+// average, not the same stream. With --lambda-act 0 the same cell only jitters.
 //
 // With --model persistence the cell is driven instead by a preferred direction that follows its
-// recent displacement (Artistoo's PersistenceConstraint: λ_dir = --lambda-dir (100), persist
-// 0.7, delta_t 10; area and perimeter constraints as above).
+// recent displacement (Artistoo's PersistenceConstraint with the values of its
+// CollectiveMigration example: LAMBDA_DIR = --lambda-dir (100), PERSIST 0.7, and DELTA_T 10, its default; area
+// and perimeter constraints as above).
 //
 // usage: 040-act-cell-2d [--model act|persistence] [--mcs N] [--lambda-act X] [--lambda-dir X]
-//                        [--seed S] [--out track.csv]
+//                        [--seed S] [--out track.csv]     (--help lists them)
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -24,26 +30,24 @@
 #include "cellpotts/hamiltonian/volume_constraint.hpp"
 #include "cellpotts/mc/metropolis.hpp"
 #include "cellpotts/model/initializers.hpp"
+#include "command_line.hpp"
 
 namespace cp = cellpotts;
 
 int main(int argc, char** argv) {
   long mcs = 4000, seed = 1;
-  double lambda_act = 200, lambda_dir = 100;
+  double lambda_act = 300, lambda_dir = 100;
   std::string out, model = "act";
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i], v = argv[i + 1];
-    if (a == "--mcs") mcs = std::stol(v);
-    else if (a == "--lambda-act") lambda_act = std::stod(v);
-    else if (a == "--lambda-dir") lambda_dir = std::stod(v);
-    else if (a == "--model") model = v;
-    else if (a == "--seed") seed = std::stol(v);
-    else if (a == "--out") out = v;
-    else {
-      std::fprintf(stderr, "unknown option %s\n", a.c_str());
-      return 2;
-    }
-  }
+  example::command_line cl("040-act-cell-2d", "a migrating Act cell in 2D (Artistoo 1.2.0's ActModel), its MSD fitted");
+  cl.option("--model", model, "act or persistence")
+      .option("--mcs", mcs, "Monte Carlo steps (the track starts after 500)")
+      .option("--lambda-act", lambda_act, "Artistoo's LAMBDA_ACT")
+      .option("--lambda-dir", lambda_dir, "Artistoo's LAMBDA_DIR (--model persistence)")
+      .option("--seed", seed, "random seed")
+      .option("--out", out, "write the track as CSV here");
+  if (!cl.parse(argc, argv)) return cl.exit_code();
+  if (model != "act" && model != "persistence") return std::fprintf(stderr, "--model: act or persistence\n"), 2;
+  if (mcs < 1000) return std::fprintf(stderr, "--mcs: at least 1000 (500 of warm-up, then the track)\n"), 2;
   cp::lattice<2> lat(cp::geometry<2>({200, 200}, {cp::boundary::periodic, cp::boundary::periodic}));
   const cp::type_id cell_type = lat.add_type("cell");
   cp::rng g(static_cast<std::uint64_t>(seed));
@@ -51,21 +55,20 @@ int main(int argc, char** argv) {
   const auto label = cp::model::uniform_initializer(lat, cp::model::uniform_layout<2>{{89, 89}, {111, 111}, 22, 0, {cell_type}}, g).front();
 
   cp::interface_energy<2, 2> contact(lat.geo(), lat.type_count());
-  contact.set_external(cp::medium_type, cell_type, 20);
+  contact.set_external(cp::medium_type, cell_type, 10);
   cp::volume_constraint volume;
-  volume.set(label, 50, 500);
+  volume.set(label, 5, 500);
   cp::surface_constraint<2, 2> perimeter(lat);  // Artistoo's perimeter: Moore neighbourhood
-  perimeter.set(label, 2, 340);
+  perimeter.set(label, 2, 260);
   perimeter.recount(lat);
-  if (model != "act" && model != "persistence") return std::fprintf(stderr, "--model: act or persistence\n"), 2;
   cp::activity_constraint<2> act(lat, cp::activity_mean::geometric);
-  act.set(cell_type, model == "act" ? lambda_act : 0.0, 80);
+  act.set(cell_type, model == "act" ? lambda_act : 0.0, 30);
   cp::persistence_constraint<2> persistence(lat, static_cast<std::uint64_t>(seed) + 1);
   persistence.set(cell_type, {model == "persistence" ? lambda_dir : 0.0, 0.7, 10});
   cp::hamiltonian<cp::interface_energy<2, 2>, cp::volume_constraint, cp::surface_constraint<2, 2>, cp::activity_constraint<2>,
                   cp::persistence_constraint<2>>
       h(contact, volume, perimeter, act, persistence);
-  cp::metropolis<cp::lattice<2>, decltype(h)> mc(lat, h, 20.0, 2);
+  cp::metropolis<cp::lattice<2>, decltype(h)> mc(lat, h, 10.0, 2);
 
   cp::analysis::track tr;
   tr.id = "act-cell";

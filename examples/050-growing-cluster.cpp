@@ -14,6 +14,7 @@
 #include "cellpotts/mc/metropolis.hpp"
 #include "cellpotts/model/initializers.hpp"
 #include "cellpotts/model/life_cycle.hpp"
+#include "command_line.hpp"
 
 namespace cp = cellpotts;
 namespace m = cellpotts::model;
@@ -21,13 +22,10 @@ namespace m = cellpotts::model;
 int main(int argc, char** argv) {
   long mcs = 1500, seed = 1;
   double rate = 0.1;  // target volume per MCS
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i], v = argv[i + 1];
-    if (a == "--mcs") mcs = std::stol(v);
-    else if (a == "--rate") rate = std::stod(v);
-    else if (a == "--seed") seed = std::stol(v);
-    else return std::fprintf(stderr, "unknown option %s\n", a.c_str()), 2;
-  }
+  example::command_line cl("050-growing-cluster", "a growing, dividing cluster of cells in 2D");
+  cl.option("--mcs", mcs, "Monte Carlo steps").option("--rate", rate, "target volume added per MCS").option("--seed", seed, "random seed");
+  if (!cl.parse(argc, argv)) return cl.exit_code();
+  if (mcs < 0 || !(rate >= 0)) return std::fprintf(stderr, "--mcs >= 0, --rate >= 0\n"), 2;
   constexpr double v0 = 36;
   cp::lattice<2> lat(cp::geometry<2>({120, 120}, {cp::boundary::periodic, cp::boundary::periodic}));
   const auto type = lat.add_type("cell");

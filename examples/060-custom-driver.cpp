@@ -16,19 +16,17 @@
 #include <cellpotts/run/driver.hpp>
 #include <cellpotts/run/trajectory.hpp>
 
+#include "command_line.hpp"
+
 namespace cp = cellpotts;
 
 int main(int argc, char** argv) {
   long mcs = 2000, every = 100, seed = 1;
   double radius = 10;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i], v = argv[i + 1];
-    if (a == "--mcs") mcs = std::stol(v);
-    else if (a == "--every") every = std::stol(v);
-    else if (a == "--seed") seed = std::stol(v);
-    else if (a == "--radius") radius = std::stod(v);
-    else return std::fprintf(stderr, "unknown option %s\n", a.c_str()), 2;
-  }
+  example::command_line cl("060-custom-driver", "the paper's cell under a driver of one's own (run::run_until)");
+  cl.option("--mcs", mcs, "Monte Carlo steps").option("--every", every, "a row every K MCS").option("--seed", seed, "random seed")
+      .option("--radius", radius, "cell radius R");
+  if (!cl.parse(argc, argv)) return cl.exit_code();
   if (mcs < 0 || every < 1) return std::fprintf(stderr, "--mcs >= 0, --every >= 1\n"), 2;
 
   cp::model::simulation_params p;

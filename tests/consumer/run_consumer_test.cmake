@@ -39,6 +39,19 @@ if(MODE STREQUAL "full")
   consumer(${WORK_DIR}/prefix ${WORK_DIR}/build OFF)
   # The same full installation, asked for the core only with every other package disabled.
   consumer(${WORK_DIR}/prefix ${WORK_DIR}/build-core-only ON)
+  # The installed docs, and the installed examples built from the installation alone.
+  foreach(f share/doc/cellpotts/README.md share/doc/cellpotts/design.md share/doc/cellpotts/extending.md
+            share/cellpotts/examples/CMakeLists.txt share/cellpotts/examples/starter/my_model.cpp)
+    if(NOT EXISTS ${WORK_DIR}/prefix/${f})
+      message(FATAL_ERROR "the installation lacks ${f}")
+    endif()
+  endforeach()
+  run(${CMAKE_COMMAND} -S ${WORK_DIR}/prefix/share/cellpotts/examples -B ${WORK_DIR}/build-examples
+      -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix -DCMAKE_BUILD_TYPE=Release)
+  run(${CMAKE_COMMAND} --build ${WORK_DIR}/build-examples -j 2)
+  run(${WORK_DIR}/build-examples/starter/my_model)
+  run(${WORK_DIR}/build-examples/010-single-cell --radius 6 --mcs 20)
+  run(${WORK_DIR}/build-examples/030-cell-sorting-2d --help)
 elseif(MODE STREQUAL "core-only")
   run(${CMAKE_COMMAND} -S ${PROJECT_DIR} -B ${WORK_DIR}/cellpotts -DCMAKE_BUILD_TYPE=Release
       -DCELLPOTTS_BUILD_LIBRARY=OFF -DCELLPOTTS_WITH_XTENSOR=OFF -DCELLPOTTS_INSTALL=ON ${disabled})

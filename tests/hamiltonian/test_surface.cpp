@@ -29,12 +29,7 @@ void check_surface(const cp::coord<Dim>& extent, const std::array<boundary, Dim>
   for (int done = 0; done < 4000; ++done) {
     cp::copy_attempt<std::uint16_t> a{};
     REQUIRE(cp::testing::random_attempt(lat, g, 1 + static_cast<int>(cp::uniform_below(g, 2)), a));
-    const double predicted = term.delta(lat, a);
-    lat.copy(a.source, a.target);
-    term.after_copy(lat, a);
-    const double after = term.total(lat);
-    worst = std::fmax(worst, std::fabs(predicted - (after - before)) / (1.0 + std::fabs(after)));
-    before = after;
+    worst = std::fmax(worst, cp::testing::energy_difference_error(term, lat, a, before));
     if (done % 97 == 0) {  // repaint a site (outside the copy dynamics): the term is recounted
       const auto s = lat.geo().real_site(cp::uniform_below(g, lat.site_count()));
       lat.set_label(s, sys.labels[cp::uniform_below(g, sys.labels.size())]);

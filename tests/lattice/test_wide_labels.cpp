@@ -7,6 +7,7 @@
 #include "cellpotts/hamiltonian/interface_energy.hpp"
 #include "cellpotts/hamiltonian/volume_constraint.hpp"
 #include "cellpotts/mc/metropolis.hpp"
+#include "cellpotts/testing/conformance.hpp"
 #include "support/catch.hpp"
 #include "support/invariants.hpp"
 
@@ -38,18 +39,9 @@ TEST_CASE("32-bit labels: 70 000 cells, exact ΔE, invariants after sweeps", "[l
   contact.set_external(a, b, 5);
   cp::hamiltonian<decltype(contact), cp::volume_constraint> h(contact, volume);
   // ΔE against the brute-force totals for copies anywhere.
-  const auto faces = lat.geo().linear_offsets(cp::stencil<2, 2>);
-  double worst = 0;
-  for (int k = 0; k < 20; ++k) {
-    const auto s = lat.geo().real_site(cp::uniform_below(g, lat.site_count()));
-    const auto t = lat.canonical(static_cast<cp::site_index>(static_cast<std::int64_t>(s) + faces[cp::uniform_below(g, faces.size())]));
-    if (lat[s] == lat[t]) continue;
-    const double before = contact.total(lat) + volume.total(lat);
-    const double de = h.delta(lat, {s, t, lat[s], lat[t]});
-    lat.copy(s, t);
-    worst = std::fmax(worst, std::fabs(contact.total(lat) + volume.total(lat) - before - de));
-  }
-  CHECK(worst < 1e-6);
+  const auto check = cp::testing::check_energy_differences(h, lat, g, 20);
+  CHECK(check.copies == 20);
+  CHECK(check.worst < 1e-12);
   cp::metropolis<lattice_type, decltype(h)> mc(lat, h, 5.0, 2);
   std::uint64_t accepted = 0;
   for (int t = 0; t < 5; ++t) accepted += mc.sweep(g).accepted;

@@ -9,6 +9,7 @@
 #include "cellpotts/hamiltonian/volume_constraint.hpp"
 #include "cellpotts/mc/metropolis.hpp"
 #include "cellpotts/model/life_cycle.hpp"
+#include "cellpotts/testing/conformance.hpp"
 #include "support/catch.hpp"
 #include "support/invariants.hpp"
 
@@ -137,15 +138,9 @@ TEST_CASE("life cycle: divisions and deaths over a long run recycle labels; ever
     CHECK(static_cast<std::size_t>(lat.volume(label)) == lat.members(label).size());
   }
   // The interface term's caches follow reused labels: ΔE equals the recount.
-  for (int k = 0; k < 2000; ++k) {
-    const auto s = lat.geo().real_site(cp::uniform_below(g, lat.site_count()));
-    const auto tgt = lat.canonical(static_cast<cp::site_index>(static_cast<std::int64_t>(s) + lat.geo().linear_offset(cp::stencil<2, 1>[cp::uniform_below(g, 4)])));
-    if (lat[s] == lat[tgt]) continue;
-    const cp::copy_attempt<std::uint16_t> a{s, tgt, lat[s], lat[tgt]};
-    const double before = contact.total(lat), predicted = contact.delta(lat, a);
-    lat.copy(s, tgt);
-    REQUIRE(predicted == Approx(contact.total(lat) - before).margin(1e-9));
-  }
+  const auto check = cp::testing::check_energy_differences(contact, lat, g, 2000, 1);
+  CHECK(check.copies == 2000);
+  CHECK(check.worst < 1e-12);
 }
 
 TEST_CASE("life cycle: terms with incremental state follow divisions, deaths and paints through the lattice's listener",

@@ -10,6 +10,7 @@
 #include "cellpotts/hamiltonian/interface_energy.hpp"
 #include "cellpotts/hamiltonian/volume_constraint.hpp"
 #include "cellpotts/lattice/lattice.hpp"
+#include "cellpotts/testing/conformance.hpp"
 
 namespace cellpotts::testing {
 
@@ -68,20 +69,6 @@ volume_constraint random_volume(const random_system<Dim>& sys, rng& g) {
   return v;
 }
 
-/// A random copy attempt between a real site and one of its neighbours of order `order`
-/// that would change the lattice, or false after many tries.
-template <class Lattice>
-bool random_attempt(const Lattice& lat, rng& g, int order, copy_attempt<typename Lattice::label_type>& out) {
-  const auto st = stencil_of_order<Lattice::dimension>(order);
-  for (int tries = 0; tries < 1000; ++tries) {
-    const site_index s = lat.geo().real_site(uniform_below(g, lat.site_count()));
-    const auto d = lat.geo().linear_offset(st[uniform_below(g, st.size())]);
-    const site_index t = lat.canonical(static_cast<site_index>(static_cast<std::int64_t>(s) + d));
-    if (lat.frozen(lat[s]) || lat.frozen(lat[t]) || lat[s] == lat[t]) continue;
-    out = {s, t, lat[s], lat[t]};
-    return true;
-  }
-  return false;
-}
+// random_attempt: cellpotts/testing/conformance.hpp (installed for authors of terms).
 
 }  // namespace cellpotts::testing

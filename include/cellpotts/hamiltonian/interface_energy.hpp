@@ -93,7 +93,7 @@ class interface_energy {
         return jn[m] - jo[m];
       };
       // In stencil order whatever J: a second, reordered copy of this loop cost the paper's
-      // cell (6 labels) 3–7 % for 2 % on cellsort_2D.
+      // cell more than it saved cellsort_2D (docs/benchmarks.md).
       return sum_bonds<false>(bond);
     }
     // Many labels (tissues): J per type, read through per-label type and cell tables.
@@ -109,7 +109,7 @@ class interface_energy {
       // label is 2 (m is it) or 0, and J(new, m) − J(old, m) is read, precomputed, from the
       // block of this (type new, type old) pair: one load per bond, no group loads. (The
       // block's unused relation 1 keeps a layout that measured faster than a packed one:
-      // cellsort_3D 0.83 against 0.99 of the commit before, ΔE alone 0.73 against 0.97.)
+      // docs/benchmarks.md, seventh round.)
       const double* dr = differences_.data() + (ty[ln] * types_ + ty[lo]) * 9 * types_;
       const auto bond = [&](std::int32_t d) {
         const auto m = site[d];
@@ -167,7 +167,7 @@ class interface_energy {
   /// number (any_order_), in four interleaved partial sums, which is the same double: every
   /// partial sum of such terms is exactly representable, so both orders give the exact sum.
   /// (Both start from +0, so neither can return −0.) Four chains of additions instead of one
-  /// dependent chain: ΔE alone 0.93–0.97 on the cellsort tissues.
+  /// dependent chain (docs/benchmarks.md).
   template <bool AnyOrder, class Bond>
   [[nodiscard, gnu::always_inline]] double sum_bonds(Bond&& bond) const noexcept {
     if constexpr (AnyOrder) {

@@ -1,4 +1,4 @@
-// Where the copy attempts of one MCS come from. Both samplers produce, in distribution,
+// Where the copy attempts of one MCS come from. Every sampler produces, in distribution,
 // the same sequence of Lx·Ly·Lz attempts (CompuCell3D's metropolisFast):
 //
 // A sampler's sweep(lat, g, visit) hands each attempt to `visit`, which offers
@@ -48,7 +48,7 @@ namespace cellpotts {
 /// the same digits with one wide multiply fewer (f·L1 = y·2^64 + f′ and f′·L2 = z·2^64 + f″
 /// give f·(L1·L2) = (y·L2 + z)·2^64 + f″), and in 3D the row's first storage index comes
 /// from a table (L1·L2 entries, built per sweep) instead of two multiplies by the strides
-/// (cellsort_3D: 0.95× for the sweep, 0.64× for the draws alone).
+/// (measured in docs/benchmarks.md, seventh round).
 template <std::size_t Dim>
 class uniform_pair_draw {
  public:
@@ -364,8 +364,8 @@ class auto_sampler {
 
   /// The share of non-null (site, direction) pairs: Σ lattice::copy_weight / (K·N). Without
   /// frozen labels (but `outside`) a pair is live when its labels differ and the target is
-  /// not outside, counted a row at a time in a loop GCC vectorises (cellsort_3D: the review
-  /// every 50 MCS took 0.4 ms per MCS as a loop over copy_weight); the same integer either way.
+  /// not outside, counted a row at a time in a loop GCC vectorises (a loop over
+  /// copy_weight made the review a visible share of cellsort_3D's MCS); the same integer either way.
   template <class Lattice>
   static double live_share(const Lattice& lat, const std::vector<std::int32_t>& copy_offsets) {
     using label = typename Lattice::label_type;

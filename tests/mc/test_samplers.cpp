@@ -14,6 +14,7 @@
 #include <cmath>
 #include <map>
 #include <utility>
+#include <type_traits>
 #include <vector>
 
 #include "cellpotts/hamiltonian/hamiltonian.hpp"
@@ -386,24 +387,38 @@ TEST_CASE("uniform sampler: visiting only the attempts not null is visiting ever
   }
 }
 
-TEST_CASE("boundary and pair samplers give dynamics indistinguishable from the uniform sampler", "[mc][sampler]") {
-  constexpr int replicas = 16;
-  std::vector<double> acc_u, acc_b, acc_p, vol_u, vol_b, vol_p, area_u, area_b, area_p;
-  for (int r = 0; r < replicas; ++r) {
-    const auto u = run_replica<cp::uniform_sampler>(1000 + r);
-    const auto b = run_replica<cp::boundary_sampler>(2000 + r);
-    const auto p = run_replica<cp::pair_sampler>(3000 + r);
-    acc_u.push_back(u.accepted_per_mcs), acc_b.push_back(b.accepted_per_mcs), acc_p.push_back(p.accepted_per_mcs);
-    vol_u.push_back(u.shell_volume), vol_b.push_back(b.shell_volume), vol_p.push_back(p.shell_volume);
-    area_u.push_back(u.shell_medium_bonds), area_b.push_back(b.shell_medium_bonds), area_p.push_back(p.shell_medium_bonds);
+namespace {
+/// The reference's replicas (uniform sampler, seeds 1000..1015), run once for every sampler
+/// checked against them.
+const std::vector<replica_means>& uniform_replicas() {
+  static const std::vector<replica_means> r = [] {
+    std::vector<replica_means> v;
+    for (int k = 0; k < 16; ++k) v.push_back(run_replica<cp::uniform_sampler>(1000 + k));
+    return v;
+  }();
+  return r;
+}
+template <class Sampler>
+constexpr std::uint64_t replica_seeds = std::is_same_v<Sampler, cp::boundary_sampler> ? 2000 : std::is_same_v<Sampler, cp::pair_sampler> ? 3000 : 4000;
+}  // namespace
+
+// The conformance suite of samplers: every sampler the library offers (add a new one to the
+// list) must give the reference's dynamics in distribution on the same system.
+TEMPLATE_TEST_CASE("every sampler gives dynamics indistinguishable from the uniform sampler", "[mc][sampler][conformance]",
+                   cp::boundary_sampler, cp::pair_sampler, cp::auto_sampler) {
+  static_assert(cp::Sampler<TestType>);
+  const auto& reference = uniform_replicas();
+  std::vector<double> acc_u, acc_s, vol_u, vol_s, area_u, area_s;
+  for (std::size_t r = 0; r < reference.size(); ++r) {
+    const auto s = run_replica<TestType>(replica_seeds<TestType> + r);
+    acc_u.push_back(reference[r].accepted_per_mcs), acc_s.push_back(s.accepted_per_mcs);
+    vol_u.push_back(reference[r].shell_volume), vol_s.push_back(s.shell_volume);
+    area_u.push_back(reference[r].shell_medium_bonds), area_s.push_back(s.shell_medium_bonds);
   }
-  INFO("accepted/MCS uniform " << acc_u[0] << ", boundary " << acc_b[0] << ", pairs " << acc_p[0]);
-  CHECK(welch_p(acc_u, acc_b) > 1e-4);
-  CHECK(welch_p(vol_u, vol_b) > 1e-4);
-  CHECK(welch_p(area_u, area_b) > 1e-4);
-  CHECK(welch_p(acc_u, acc_p) > 1e-4);
-  CHECK(welch_p(vol_u, vol_p) > 1e-4);
-  CHECK(welch_p(area_u, area_p) > 1e-4);
+  INFO("accepted/MCS uniform " << acc_u[0] << ", this sampler " << acc_s[0]);
+  CHECK(welch_p(acc_u, acc_s) > 1e-4);
+  CHECK(welch_p(vol_u, vol_s) > 1e-4);
+  CHECK(welch_p(area_u, area_s) > 1e-4);
 }
 
 TEST_CASE("same seed, same lattice; different seed, different lattice", "[mc][reproducibility]") {

@@ -50,9 +50,9 @@ struct fresh_cell {
 
 }  // namespace
 
-static_assert(m::model_rule<m::lamellipodium_creation, m::rule_context<energy_type>>);
-static_assert(m::model_rule<m::detachment_check, m::rule_context<energy_type>>);
-static_assert(m::model_rule<m::factin_update, m::rule_context<energy_type>>);
+static_assert(m::ModelRule<m::lamellipodium_creation, m::rule_context<energy_type>>);
+static_assert(m::ModelRule<m::detachment_check, m::rule_context<energy_type>>);
+static_assert(m::ModelRule<m::factin_update, m::rule_context<energy_type>>);
 
 TEST_CASE("lamellipodium creation (cc3d): floor cytoplasm sites convert, targets move, the terms are told",
           "[model][rules]") {

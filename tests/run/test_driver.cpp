@@ -22,7 +22,16 @@ struct counter {
   void step() { ++t; }
   [[nodiscard]] std::uint64_t mcs() const { return t; }
 };
+struct no_count {
+  void step() {}
+};
 }  // namespace
+
+// What run_until accepts: the counter above, the paper's cell, a sweep; not a type without mcs().
+static_assert(run::Stepper<counter>);
+static_assert(run::Stepper<cp::model::simulation>);
+static_assert(run::Stepper<run::sweeper<cp::metropolis<cp::lattice<2>, cp::hamiltonian<cp::volume_constraint>>, cp::rng>>);
+static_assert(!run::Stepper<no_count>);
 
 TEST_CASE("driver: triggers fire when they should", "[run][driver]") {
   CHECK(run::every{5}(10));

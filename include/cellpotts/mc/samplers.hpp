@@ -39,6 +39,7 @@
 
 #include "cellpotts/core/random.hpp"
 #include "cellpotts/lattice/geometry.hpp"
+#include "cellpotts/lattice/lattice.hpp"
 
 namespace cellpotts {
 
@@ -87,6 +88,25 @@ class uniform_pair_draw {
   site_index first_ = 0;          ///< 1D, 2D: the storage index of site 0
   std::int64_t stride_ = 0;       ///< 2D: the storage step from one row to the next
   std::vector<site_index> rows_;  ///< 3D: the storage index of each row's site x = 0
+};
+
+/// The visits a sampler may make (metropolis's visitor offers them; samplers.hpp's top comment).
+struct sampler_visit_archetype {
+  [[nodiscard]] std::size_t directions() const noexcept;
+  void site(site_index);
+  bool pair(site_index, std::size_t);
+  [[nodiscard]] site_index target(site_index, std::size_t) const noexcept;
+  void prefetch(site_index, std::size_t) const noexcept;
+  void prefetch_around(site_index) const noexcept;
+  void live_pair(site_index, std::size_t);
+};
+/// A sampler: whether it needs the lattice's boundary set, and sweep(lattice, generator,
+/// visit), which hands the attempts of one MCS to `visit`. tests/mc/test_samplers.cpp's
+/// conformance suite runs every sampler against the uniform reference.
+template <class S, class Lattice = lattice<3>>
+concept Sampler = requires(S& s, const Lattice& lat, rng& g, sampler_visit_archetype& v) {
+  { S::needs_boundary } -> std::convertible_to<bool>;
+  s.sweep(lat, g, v);
 };
 
 struct uniform_sampler {

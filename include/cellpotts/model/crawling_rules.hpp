@@ -37,7 +37,7 @@ struct rule_context {
 };
 
 template <class R, class Context>
-concept model_rule = requires(R& r, Context& c) { r.apply(c); };
+concept ModelRule = requires(R& r, Context& c) { r.apply(c); };
 
 /// One MCS of the F-actin field (docs/model.md §5): the solver's step on the field it is given.
 class factin_update {

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <algorithm>
+#include <concepts>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -24,6 +25,13 @@
 #include <vector>
 
 namespace cellpotts::run {
+
+/// What the driver advances: step() is one MCS, mcs() the count after it.
+template <class S>
+concept Stepper = requires(S& s) {
+  s.step();
+  { s.mcs() } -> std::convertible_to<std::uint64_t>;
+};
 
 // ----- triggers: when an observer fires, given the MCS count t after a step ---------------------
 struct every {
@@ -69,8 +77,8 @@ struct outcome {
 };
 
 namespace detail {
-template <class Stepper, class Observer>
-bool notify(Observer& o, Stepper& s, std::uint64_t t) {
+template <class S, class Observer>
+bool notify(Observer& o, S& s, std::uint64_t t) {
   if (!o.when(t)) return false;
   if constexpr (std::is_same_v<decltype(o.action(s, t)), verdict>) return o.action(s, t) == verdict::stop;
   else {
@@ -81,8 +89,8 @@ bool notify(Observer& o, Stepper& s, std::uint64_t t) {
 }  // namespace detail
 
 /// Steps until s.mcs() reaches `until` or an observer stops the run.
-template <class Stepper, class... Observers>
-outcome run_until(Stepper& s, std::uint64_t until, Observers&&... observers) {
+template <Stepper S, class... Observers>
+outcome run_until(S& s, std::uint64_t until, Observers&&... observers) {
   outcome out;
   while (s.mcs() < until) {
     s.step();
@@ -101,7 +109,7 @@ outcome run_until(Stepper& s, std::uint64_t until, Observers&&... observers) {
   return out;
 }
 
-/// A Metropolis sweep as a stepper: step() is one sweep with `g`; mcs() counts them.
+/// A Metropolis sweep as a Stepper: step() is one sweep with `g`; mcs() counts them.
 template <class Sweep, class Generator>
 class sweeper {
  public:

@@ -1,4 +1,6 @@
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "cellpotts/hamiltonian/hamiltonian.hpp"
 #include "cellpotts/hamiltonian/interface_energy.hpp"
@@ -130,4 +132,28 @@ TEST_CASE("lattice: a cell driven across the periodic edges many times keeps a c
       CHECK(farthest < 8.0);
     }
   }
+}
+
+TEST_CASE("lattice: change listeners, one per owner, called in the order they were added", "[lattice]") {
+  cp::lattice<2> lat(cp::geometry<2>({6, 6}, {cp::boundary::bounded, cp::boundary::bounded}));
+  const auto a = lat.add_compartment(lat.new_cell(), lat.add_type("A"));
+  std::vector<std::string> calls;
+  int first = 0, second = 0;
+  lat.set_change_listener(&first, [&](cp::site_index, std::uint16_t) { calls.push_back("first"); });
+  lat.set_change_listener(&second, [&](cp::site_index, std::uint16_t) { calls.push_back("second"); });
+  lat.set_label(lat.index({1, 1}), a);
+  CHECK(calls == std::vector<std::string>{"first", "second"});
+  // Registering again replaces that owner's listener in its place; an empty one removes it.
+  lat.set_change_listener(&first, [&](cp::site_index, std::uint16_t old) { calls.push_back("first again, old " + std::to_string(old)); });
+  calls.clear();
+  lat.set_label(lat.index({2, 1}), a);
+  CHECK(calls == std::vector<std::string>{"first again, old 0", "second"});
+  lat.set_change_listener(&second, nullptr);
+  calls.clear();
+  lat.convert(lat.index({2, 1}), cp::lattice<2>::medium);
+  CHECK(calls == std::vector<std::string>{"first again, old 2"});
+  CHECK(lat.change_listener_count() == 1);
+  // A copy of the lattice starts without listeners (they refer to the original).
+  const cp::lattice<2> copy = lat;
+  CHECK_FALSE(copy.has_change_listener());
 }

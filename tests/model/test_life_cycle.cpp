@@ -165,8 +165,10 @@ TEST_CASE("life cycle: terms with incremental state follow divisions, deaths and
     surface.recount(lat);
     cp::hamiltonian<cp::interface_energy<2, 2>, cp::surface_constraint<2, 1>> h(contact, surface);
     cp::metropolis<cp::lattice<2>, decltype(h)> mc(lat, h, 8.0, 2);
-    REQUIRE(lat.has_change_listener());  // the sweep attached its Hamiltonian
-    if (!notify) lat.set_change_listener(nullptr);
+    REQUIRE(lat.change_listener_count() == 1);  // the sweep attached its Hamiltonian, once
+    cp::metropolis<cp::lattice<2>, decltype(h)> again(lat, h, 8.0, 2);
+    REQUIRE(lat.change_listener_count() == 1);  // a second sweep of the same Hamiltonian: still once
+    if (!notify) lat.set_change_listener(&h, nullptr);
     for (int round = 0; round < 40; ++round) {
       mc.sweep(g);
       const auto i = cp::uniform_below(g, cells.size());

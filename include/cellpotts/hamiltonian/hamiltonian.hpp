@@ -66,7 +66,7 @@ class hamiltonian {
   template <class Lattice>
   void attach(Lattice& lat) {
     if constexpr ((ChangeListener<Terms, Lattice> || ...))
-      lat.set_change_listener([this, &lat](site_index s, typename Lattice::label_type old) { after_change(lat, s, old); });
+      lat.set_change_listener(this, [this, &lat](site_index s, typename Lattice::label_type old) { after_change(lat, s, old); });
   }
 
   template <class Lattice>

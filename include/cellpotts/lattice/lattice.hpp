@@ -23,6 +23,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cellpotts/core/checks.hpp"
@@ -255,9 +256,25 @@ class lattice {
   /// hamiltonian::attach sets it (metropolis does so for its lattice and Hamiltonian), so that
   /// a term with incremental state cannot go stale whichever way a site is changed. A copied
   /// or moved-from lattice starts without one (it would refer to the original).
+  /// Listeners are kept per owner (a Hamiltonian, an observer), called in the order their
+  /// owners first registered; registering again replaces that owner's listener, and an empty
+  /// function removes it.
   using change_listener = std::function<void(site_index, Label)>;
-  void set_change_listener(change_listener f) { listener_.f = std::move(f); }
-  [[nodiscard]] bool has_change_listener() const noexcept { return static_cast<bool>(listener_.f); }
+  void set_change_listener(const void* owner, change_listener f) {
+    auto& list = listeners_.list;
+    const auto it = std::find_if(list.begin(), list.end(), [&](const auto& e) { return e.first == owner; });
+    if (!f) {
+      if (it != list.end()) list.erase(it);
+    } else if (it != list.end()) {
+      it->second = std::move(f);
+    } else {
+      list.emplace_back(owner, std::move(f));
+    }
+  }
+  /// The listener without an owner (one of its own; nullptr removes it).
+  void set_change_listener(change_listener f) { set_change_listener(nullptr, std::move(f)); }
+  [[nodiscard]] bool has_change_listener() const noexcept { return !listeners_.list.empty(); }
+  [[nodiscard]] std::size_t change_listener_count() const noexcept { return listeners_.list.size(); }
 
   /// Paints label `l` onto real site `s` (set-up and model rules such as conversions).
   /// The site takes the periodic image nearest to l's current centre of mass.
@@ -274,7 +291,7 @@ class lattice {
       img = nearest_image(geo_.coordinate(s), near);
     }
     move_site(s, old, l, img);
-    if (listener_.f) listener_.f(s, old);
+    notify(s, old);
   }
 
   /// A hint that copy(source, target) may follow: starts loading the per-site records it
@@ -297,7 +314,7 @@ class lattice {
     const Label old = labels_[s];
     if (old == l) return;
     move_site(s, old, l, image_[s]);
-    if (listener_.f) listener_.f(s, old);
+    notify(s, old);
   }
 
   /// Places label `l` on real site `s` at an explicit periodic image (restoring a saved
@@ -309,7 +326,7 @@ class lattice {
       if (!geo_.periodic(a) && img[a] != 0) throw std::invalid_argument("assign: an image offset on a bounded axis");
     const Label old = labels_[s];
     move_site(s, old, l, img);
-    if (listener_.f && old != l) listener_.f(s, old);
+    if (old != l) notify(s, old);
   }
 
   /// Copies the label of real site `source` onto its neighbour, real site `target`
@@ -637,17 +654,21 @@ class lattice {
     }
   }
 
-  // A listener refers to one lattice object: copies and moves start without one; assignment
+  void notify(site_index s, Label old) {
+    for (const auto& [owner, f] : listeners_.list) f(s, old);
+  }
+
+  // A listener refers to one lattice object: copies and moves start without any; assignment
   // keeps the target's own.
-  struct listener_slot {
-    change_listener f;
-    listener_slot() = default;
-    listener_slot(const listener_slot&) noexcept {}
-    listener_slot& operator=(const listener_slot&) noexcept { return *this; }
+  struct listener_list {
+    std::vector<std::pair<const void*, change_listener>> list;
+    listener_list() = default;
+    listener_list(const listener_list&) noexcept {}
+    listener_list& operator=(const listener_list&) noexcept { return *this; }
   };
 
   geometry<Dim> geo_;
-  listener_slot listener_;
+  listener_list listeners_;
   std::vector<type_record> types_;
   std::vector<label_info> info_;
   std::vector<compartment_stats<Dim>> stats_;

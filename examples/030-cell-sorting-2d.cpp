@@ -28,6 +28,7 @@
 #include "cellpotts/hamiltonian/hamiltonian.hpp"
 #include "cellpotts/hamiltonian/surface_constraint.hpp"
 #include "cellpotts/io/files.hpp"
+#include "cellpotts/lattice/contacts.hpp"
 #include "cellpotts/io/lattice_image.hpp"
 #include "cellpotts/io/model_state.hpp"
 #include "cellpotts/io/png.hpp"
@@ -47,21 +48,14 @@ struct contacts {
   double like = 0, unlike = 0, condensing_medium = 0, noncondensing_medium = 0;
 };
 
-// Face contacts between sites of different labels, by the types on both sides.
+// Face contacts between cells, by the types on both sides (lattice/contacts.hpp, CompuCell3D's
+// NeighborTracker semantics: a bond is a shared pixel side).
 template <class Lattice>
-contacts count_contacts(const Lattice& lat, cp::type_id cond) {
-  contacts c;
-  lat.for_each_site([&](cp::site_index s) {
-    for (const auto& o : cp::stencil<Lattice::dimension, 1>) {
-      const auto n = lat[static_cast<cp::site_index>(static_cast<std::int64_t>(s) + lat.geo().linear_offset(o))];
-      const auto l = lat[s];
-      if (n == l || n == Lattice::outside) continue;
-      const bool lc = lat.cell_of(l) != cp::environment, nc = lat.cell_of(n) != cp::environment;
-      if (lc && nc) (lat.type_of(l) == lat.type_of(n) ? c.like : c.unlike) += 0.5;  // each pair seen twice
-      else if (lc) (lat.type_of(l) == cond ? c.condensing_medium : c.noncondensing_medium) += 1;
-    }
-  });
-  return c;
+contacts count_contacts(const Lattice& lat, cp::type_id cond, cp::type_id noncond) {
+  const auto m = cp::contact_bonds_by_type(lat);
+  const std::size_t n = lat.type_count(), c = cp::index_of(cond), nc = cp::index_of(noncond), med = cp::index_of(cp::medium_type);
+  return {static_cast<double>(m[c * n + c] + m[nc * n + nc]), static_cast<double>(m[c * n + nc]),
+          static_cast<double>(m[c * n + med]), static_cast<double>(m[nc * n + med])};
 }
 
 struct options {
@@ -128,7 +122,7 @@ int run(options opt, bool resume) {
   fs::create_directories(out / "frames");
   cp::io::trajectory_file table(out / "contacts.csv.part");
   auto record = [&](const auto&, std::uint64_t t) {
-    const auto c = count_contacts(s.lat, s.condensing);
+    const auto c = count_contacts(s.lat, s.condensing, s.noncondensing);
     char row[160];
     std::snprintf(row, sizeof row, "%llu,%g,%g,%g\n", static_cast<unsigned long long>(t), c.like / (c.like + c.unlike),
                   c.condensing_medium, c.noncondensing_medium);
@@ -175,7 +169,7 @@ int run(options opt, bool resume) {
   for (const auto t : state.frames) series.emplace_back(static_cast<double>(t), "frames/mcs_" + std::to_string(t) + ".vti");
   cp::io::write_file_atomically(out / "sorting.pvd", cp::io::pvd_of(series));
   table.finish(out / "contacts.csv");
-  const auto c = count_contacts(s.lat, s.condensing);
+  const auto c = count_contacts(s.lat, s.condensing, s.noncondensing);
   std::printf("cell sorting (%zuD): %zu cells, %ld MCS%s; like-like share of cell-cell contacts %.3f; contacts with medium: Condensing %g, NonCondensing %g\n",
               Dim, s.cells, opt.mcs, resume ? (" (resumed at MCS " + std::to_string(start) + ")").c_str() : "",
               c.like / (c.like + c.unlike), c.condensing_medium, c.noncondensing_medium);

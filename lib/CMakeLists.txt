@@ -27,10 +27,10 @@ add_library(cellpotts
   io/analysis_output.cpp
   io/logging.cpp
   io/progress.cpp
-  io/run_reader.cpp
   io/png.cpp
   io/trajectory.cpp
   model/crawling_output.cpp
+  model/crawling_tracks.cpp
   model/run_config.cpp)
 add_library(cellpotts::cellpotts ALIAS cellpotts)
 set_target_properties(cellpotts PROPERTIES EXPORT_NAME cellpotts POSITION_INDEPENDENT_CODE ON)

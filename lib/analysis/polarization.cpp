@@ -99,31 +99,4 @@ std::vector<speed_polarization_point> speed_against_polarization(const track_set
   return out;
 }
 
-const char* to_string(polarization_kind k) noexcept {
-  switch (k) {
-    case polarization_kind::l_n: return "L-N";
-    case polarization_kind::l_cn: return "L-CN";
-    case polarization_kind::c_n: return "C-N";
-    case polarization_kind::cn_n: return "CN-N";
-    case polarization_kind::c_cn: return "C-CN";
-  }
-  return "?";
-}
-
-std::vector<point> polarization_vectors(const compartment_track& c, polarization_kind k) {
-  const auto& [a, b] = [&]() -> std::pair<const std::vector<point>&, const std::vector<point>&> {
-    switch (k) {
-      case polarization_kind::l_n: return {c.lamellipodium, c.nucleus};
-      case polarization_kind::l_cn: return {c.lamellipodium, c.body};
-      case polarization_kind::c_n: return {c.cytoplasm, c.nucleus};
-      case polarization_kind::cn_n: return {c.body, c.nucleus};
-      case polarization_kind::c_cn: return {c.cytoplasm, c.body};
-    }
-    return {c.cytoplasm, c.body};
-  }();
-  std::vector<point> out(a.size());
-  for (std::size_t i = 0; i < a.size(); ++i) out[i] = {a[i][0] - b[i][0], a[i][1] - b[i][1], 0.0};
-  return out;
-}
-
 }  // namespace cellpotts::analysis

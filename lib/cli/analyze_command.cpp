@@ -12,10 +12,9 @@
 #include "cellpotts/analysis/population.hpp"
 #include "cellpotts/io/analysis_output.hpp"
 #include "cellpotts/io/files.hpp"
-#include "cellpotts/io/files.hpp"
-#include "cellpotts/io/run_reader.hpp"
 #include "cellpotts/io/tracks_csv.hpp"
 #include "cellpotts/io/tracks_trackmate.hpp"
+#include "cellpotts/model/crawling_tracks.hpp"
 #include "arguments.hpp"
 #include "commands.hpp"
 
@@ -171,39 +170,21 @@ int analyze_command(const std::vector<std::string>& args) {
     if (rep.unlinked_spots_dropped) settings.emplace_back("unlinked_spots_dropped", std::to_string(rep.unlinked_spots_dropped));
     settings.emplace_back("time_scale", io::json_number(cols.time_scale));
   } else {
-    double scale = 1.0;
-    if (scale_text) scale = *scale_text == "auto" ? io::run_radius(runs.front()) : parse_number("--scale", *scale_text);
-    if (!(scale > 0)) throw io::config_error("--scale must be > 0");
-    std::vector<analysis::compartment_track> cells;
-    // A run that ended (detached) before the warm-up was over has no track: it is left out and
-    // counted, as long as two runs remain.
-    std::size_t short_runs = 0;
-    for (const auto& r : runs) {
-      try {
-        cells.push_back(io::read_run(r, {warmup, scale}));
-      } catch (const io::short_run_error& e) {
-        if (runs.size() == 1) throw;
-        spdlog::warn("{} (left out)", e.what());
-        ++short_runs;
-      }
-    }
-    if (cells.empty()) throw io::config_error("every run ended before the warm-up of " + std::to_string(warmup) + " MCS: nothing to analyse");
-    settings.emplace_back("runs_too_short", std::to_string(short_runs));
-    for (auto k : analysis::all_polarization_kinds) polarized.emplace_back(analysis::to_string(k), analysis::track_set{});
-    for (const auto& c : cells) {
-      data.tracks.push_back(c.cell);
-      if (position == "body") data.tracks.back().r = c.body;
-      std::size_t n = 0;
-      for (auto k : analysis::all_polarization_kinds) {
-        analysis::track t = c.cell;
-        t.polarization = analysis::polarization_vectors(c, k);
-        polarized[n++].second.tracks.push_back(std::move(t));
-      }
-    }
+    double scale = 1.0;  // 0: R from the first run's config.toml
+    if (scale_text) scale = *scale_text == "auto" ? 0.0 : parse_number("--scale", *scale_text);
+    if (scale_text && *scale_text != "auto" && !(scale > 0)) throw io::config_error("--scale must be > 0");
+    std::vector<std::filesystem::path> dirs(runs.begin(), runs.end());
+    auto loaded = model::load_runs(dirs, warmup, scale, position == "body" ? model::followed_point::body : model::followed_point::cell);
+    if (scale == 0) scale = model::run_radius(dirs.front());
+    for (const auto& why : loaded.left_out) spdlog::warn("{} (left out)", why);
+    settings.emplace_back("runs_too_short", std::to_string(loaded.too_short));
+    data = std::move(loaded.tracks);
+    for (auto& p : loaded.polarized) polarized.push_back(std::move(p));
+    const std::size_t analysed = loaded.runs;
     data.dims = 2;
     s.time_unit = "MCS";
     s.length_unit = scale == 1.0 ? "sites" : "R";
-    settings.emplace_back("runs", std::to_string(cells.size()));
+    settings.emplace_back("runs", std::to_string(analysed));
     settings.emplace_back("warmup_mcs", io::json_number(warmup));
     settings.emplace_back("length_scale", io::json_number(scale));
     settings.emplace_back("position", position == "body" ? "\"centre of mass of cytoplasm + nucleus (no lamellipodium), projected on the substrate plane\""

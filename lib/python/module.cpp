@@ -9,6 +9,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <numeric>
@@ -24,6 +27,7 @@
 #include "cellpotts/analysis/synthetic.hpp"
 #include "cellpotts/analysis/theory.hpp"
 #include "cellpotts/model/crawling_output.hpp"
+#include "cellpotts/model/crawling_tracks.hpp"
 #include "cellpotts/model/run_config.hpp"
 #include "cellpotts/io/files.hpp"
 #include "cellpotts/io/tracks_csv.hpp"
@@ -382,7 +386,7 @@ PYBIND11_MODULE(_core, m) {
       "analyze",
       [](const a::track_set& s, const std::string& convention, const std::string& gap_policy, double fit_max_lag,
          const std::string& weighting, std::size_t bootstrap, std::uint64_t seed, double confidence, double threshold,
-         std::int64_t max_lag) {
+         std::int64_t max_lag, const std::map<std::string, a::track_set>& polarized_sets) {
         a::pipeline_options o;
         o.msd.convention = a::msd_convention_from(convention);
         o.msd.max_lag = max_lag;
@@ -396,6 +400,11 @@ PYBIND11_MODULE(_core, m) {
         std::vector<std::pair<std::string, a::track_set>> polarized;
         const auto data = with_interval(s);
         if (!data.tracks.empty() && !data.tracks.front().polarization.empty()) polarized.emplace_back("given", data);
+        for (const auto& [name, set] : polarized_sets) {
+          auto p = set;
+          p.dt = data.dt;
+          polarized.emplace_back(name, std::move(p));
+        }
         a::pipeline_result r;
         {
           py::gil_scoped_release release;
@@ -420,9 +429,31 @@ PYBIND11_MODULE(_core, m) {
       },
       "tracks"_a, "convention"_a = "pooled", "gap_policy"_a = "time-lags", "fit_max_lag"_a = 0.0,
       "weighting"_a = "relative", "bootstrap"_a = 1000, "seed"_a = 1, "confidence"_a = 0.95, "threshold"_a = 1e-9,
-      "max_lag"_a = 0,
+      "max_lag"_a = 0, "polarized"_a = std::map<std::string, a::track_set>{},
       "The paper's protocol (as `cellpotts analyze`): MSD, classic and modified Fürth fits with a bootstrap over "
-      "tracks, dtau_opt, speeds, and polarization statistics when the tracks carry polarization vectors.");
+      "tracks, dtau_opt, speeds, and polarization statistics when the tracks carry polarization vectors (and for "
+      "each named set of `polarized`, as read_runs gives them).");
+
+  m.def(
+      "read_runs",
+      [](const std::vector<std::string>& dirs, double warmup, const std::string& scale, const std::string& position) {
+        double length = 0.0;  // "auto": R from the first run's config.toml
+        if (scale != "auto") {
+          char* end = nullptr;
+          length = std::strtod(scale.c_str(), &end);
+          if (scale.empty() || *end != '\0' || !(length > 0)) throw py::value_error("scale: 'auto' or a number > 0, not '" + scale + "'");
+        }
+        if (position != "cell" && position != "body") throw py::value_error("position: 'cell' or 'body', not '" + position + "'");
+        if (!(warmup >= 0)) throw py::value_error("warmup: a number >= 0");
+        const std::vector<std::filesystem::path> paths(dirs.begin(), dirs.end());
+        auto r = cellpotts::model::load_runs(paths, warmup, length,
+                                             position == "body" ? cellpotts::model::followed_point::body : cellpotts::model::followed_point::cell);
+        std::map<std::string, a::track_set> pol(std::make_move_iterator(r.polarized.begin()), std::make_move_iterator(r.polarized.end()));
+        return py::make_tuple(std::move(r.tracks), pol);
+      },
+      "dirs"_a, "warmup"_a = 1000.0, "scale"_a = "auto", "position"_a = "cell",
+      "Run folders of `cellpotts run` (one parameter set) as (tracks, {polarization kind: tracks}): "
+      "cellpotts.analyze(*cellpotts.read_runs(dirs)) is `cellpotts analyze DIRS --scale auto`.");
 
   m.def(
       "mean_speed",

@@ -8,6 +8,7 @@
 #include "cellpotts/analysis/polarization.hpp"
 #include "cellpotts/analysis/synthetic.hpp"
 #include "cellpotts/core/random.hpp"
+#include "cellpotts/model/crawling_tracks.hpp"
 #include "cellpotts/model/simulation.hpp"
 #include "support/catch.hpp"
 #include "support/reference_data.hpp"
@@ -74,7 +75,7 @@ TEST_CASE("polarization vectors of a simulated cell satisfy the identities of Eq
   cellpotts::model::simulation_params p;
   p.cell.radius = 8;
   cellpotts::model::simulation sim(p, 3);
-  a::compartment_track c;
+  cellpotts::model::compartment_track c;
   for (int k = 0; k < 60; ++k) {
     sim.step();
     const auto r = sim.record();
@@ -87,9 +88,9 @@ TEST_CASE("polarization vectors of a simulated cell satisfy the identities of Eq
     c.v_nucleus.push_back(static_cast<double>(r.nucleus.volume));
     c.v_cytoplasm.push_back(static_cast<double>(r.cytoplasm.volume));
   }
-  const auto cn = a::polarization_vectors(c, a::polarization_kind::c_n);
-  const auto cnn = a::polarization_vectors(c, a::polarization_kind::cn_n);
-  const auto ccn = a::polarization_vectors(c, a::polarization_kind::c_cn);
+  const auto cn = cellpotts::model::polarization_vectors(c, cellpotts::model::polarization_kind::c_n);
+  const auto cnn = cellpotts::model::polarization_vectors(c, cellpotts::model::polarization_kind::cn_n);
+  const auto ccn = cellpotts::model::polarization_vectors(c, cellpotts::model::polarization_kind::c_cn);
   for (std::size_t i = 0; i < cn.size(); ++i)
     for (int d = 0; d < 2; ++d) {
       const double factor = (c.v_cytoplasm[i] + c.v_nucleus[i]) / c.v_cytoplasm[i];

@@ -7,12 +7,12 @@
 #include <string>
 
 #include "cellpotts/io/files.hpp"
-#include "cellpotts/io/run_reader.hpp"
+#include "cellpotts/model/crawling_tracks.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::istringstream in(std::string(reinterpret_cast<const char*>(data), size));
   try {
-    const auto c = cellpotts::io::read_run_trajectory(in, "trajectory.csv", "fuzz", {0.0, 1.0});
+    const auto c = cellpotts::model::read_run_trajectory(in, "trajectory.csv", "fuzz", {0.0, 1.0});
     for (std::size_t i = 0; i < c.cell.t.size(); ++i) {
       if (!std::isfinite(c.cell.t[i]) || (i > 0 && !(c.cell.t[i] > c.cell.t[i - 1]))) __builtin_trap();
       if (!std::isfinite(c.cell.r[i][0]) || !std::isfinite(c.cell.r[i][1])) __builtin_trap();

@@ -176,3 +176,37 @@ def test_synthetic_population_round_trip():
     pop = cellpotts.per_cell_fits(tracks)
     assert pop.fitted + pop.flagged == 40
     assert abs(pop.summary("P")["median"] / 2.0 - 1) < 0.15
+
+
+def _write_run(folder, seed, rows=400):
+    """A run folder as `cellpotts run` writes it (trajectory.csv only): a random walk."""
+    rng = np.random.default_rng(seed)
+    folder.mkdir()
+    parts = ["nucleus", "cytoplasm", "lamellipodium", "body", "cell"]
+    cols = ["mcs"] + [f"{k}_{p}" for p in parts for k in ("V", "x", "y", "z")]
+    walk = np.cumsum(rng.normal(size=(rows, 2)), axis=0) + 50.0
+    with open(folder / "trajectory.csv", "w") as f:
+        f.write(",".join(cols) + "\n")
+        for i in range(rows):
+            vals = [str(i * 10)]
+            for j, p in enumerate(parts):
+                off = 0.3 * j
+                vals += ["100", str(walk[i, 0] + off), str(walk[i, 1] - off), "5.0"]
+            f.write(",".join(vals) + "\n")
+
+
+def test_read_runs_gives_the_cli_inputs(tmp_path):
+    dirs = []
+    for k in range(3):
+        _write_run(tmp_path / f"seed-{k + 1}", k)
+        dirs.append(str(tmp_path / f"seed-{k + 1}"))
+    tracks, polarized = cellpotts.read_runs(dirs, warmup=100, scale="2.0")
+    assert sorted(polarized) == ["C-CN", "C-N", "CN-N", "L-CN", "L-N"]
+    r = cellpotts.analyze(tracks, bootstrap=20, polarized=polarized)
+    assert sorted(r["polarization"]) == ["C-CN", "C-N", "CN-N", "L-CN", "L-N"]
+    plain = cellpotts.analyze(tracks, bootstrap=20)
+    assert r["modified"].D == plain["modified"].D
+    with pytest.raises(ValueError, match="scale"):
+        cellpotts.read_runs(dirs, scale="-1")
+    with pytest.raises(ValueError, match="position"):
+        cellpotts.read_runs(dirs, scale="1", position="nucleus")

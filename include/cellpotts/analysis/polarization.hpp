@@ -50,20 +50,6 @@ struct speed_polarization_point {
 [[nodiscard]] std::vector<speed_polarization_point> speed_against_polarization(const track_set& s, std::int64_t lag,
                                                                                double tolerance = 1e-3);
 
-/// The five polarization vectors of Eq. 10 from compartment centres of mass.
-enum class polarization_kind : std::uint8_t { l_n, l_cn, c_n, cn_n, c_cn };
-inline constexpr polarization_kind all_polarization_kinds[] = {polarization_kind::l_n, polarization_kind::l_cn,
-                                                               polarization_kind::c_n, polarization_kind::cn_n,
-                                                               polarization_kind::c_cn};
-[[nodiscard]] const char* to_string(polarization_kind k) noexcept;
-
-/// A simulated cell's compartments over time (from a run's trajectory.csv).
-struct compartment_track {
-  track cell;  ///< the whole cell's centre of mass
-  std::vector<point> nucleus, cytoplasm, lamellipodium, body;
-  std::vector<double> v_nucleus, v_cytoplasm;
-};
-/// Π_kind(τ) projected on the substrate plane, per frame.
-[[nodiscard]] std::vector<point> polarization_vectors(const compartment_track& c, polarization_kind k);
+// The paper's five polarization vectors from its compartments: model/crawling_tracks.hpp.
 
 }  // namespace cellpotts::analysis

@@ -36,6 +36,7 @@ from ._core import (  # noqa: F401
     polarization_statistics,
     power_law_interval,
     presets,
+    read_runs,
     read_trackmate_xml,
     read_tracks_csv,
     summarize,

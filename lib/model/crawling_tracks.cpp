@@ -1,21 +1,53 @@
-#include "cellpotts/io/run_reader.hpp"
+#include "cellpotts/model/crawling_tracks.hpp"
 
 #include <cmath>
 #include <fstream>
 
-#include "cellpotts/model/run_config.hpp"
 #include "cellpotts/io/tracks_csv.hpp"
+#include "cellpotts/model/run_config.hpp"
 
-namespace cellpotts::io {
+namespace cellpotts::model {
 
-analysis::compartment_track read_run(const std::filesystem::path& dir, const run_reading& rr) {
+using io::config_error;
+using io::parse_double;
+using io::split_csv_line;
+
+const char* to_string(polarization_kind k) noexcept {
+  switch (k) {
+    case polarization_kind::l_n: return "L-N";
+    case polarization_kind::l_cn: return "L-CN";
+    case polarization_kind::c_n: return "C-N";
+    case polarization_kind::cn_n: return "CN-N";
+    case polarization_kind::c_cn: return "C-CN";
+  }
+  return "?";
+}
+
+std::vector<analysis::point> polarization_vectors(const compartment_track& c, polarization_kind k) {
+  const auto& [a, b] = [&]() -> std::pair<const std::vector<analysis::point>&, const std::vector<analysis::point>&> {
+    switch (k) {
+      case polarization_kind::l_n: return {c.lamellipodium, c.nucleus};
+      case polarization_kind::l_cn: return {c.lamellipodium, c.body};
+      case polarization_kind::c_n: return {c.cytoplasm, c.nucleus};
+      case polarization_kind::cn_n: return {c.body, c.nucleus};
+      case polarization_kind::c_cn: return {c.cytoplasm, c.body};
+    }
+    return {c.cytoplasm, c.body};
+  }();
+  std::vector<analysis::point> out(a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) out[i] = {a[i][0] - b[i][0], a[i][1] - b[i][1], 0.0};
+  return out;
+}
+
+
+compartment_track read_run(const std::filesystem::path& dir, const run_reading& rr) {
   const auto path = dir / "trajectory.csv";
   std::ifstream in(path, std::ios::binary);
   if (!in) throw config_error(path.string() + ": cannot open (is " + dir.string() + " a finished cellpotts run?)");
   return read_run_trajectory(in, path, dir.filename().string().empty() ? dir.string() : dir.filename().string(), rr);
 }
 
-analysis::compartment_track read_run_trajectory(std::istream& in, const std::filesystem::path& path, const std::string& id,
+compartment_track read_run_trajectory(std::istream& in, const std::filesystem::path& path, const std::string& id,
                                                 const run_reading& rr) {
   std::string line;
   if (!std::getline(in, line)) throw config_error(path.string() + ": empty file");
@@ -30,7 +62,7 @@ analysis::compartment_track read_run_trajectory(std::istream& in, const std::fil
     std::vector<analysis::point>* out;
     std::size_t x, y, z;
   };
-  analysis::compartment_track c;
+  compartment_track c;
   c.cell.id = id;
   const std::size_t vn = col("V_nucleus"), vc = col("V_cytoplasm");
   std::vector<part> parts = {{&c.cell.r, col("x_cell"), col("y_cell"), col("z_cell")},
@@ -80,4 +112,37 @@ double run_radius(const std::filesystem::path& dir) {
   return cfg.model.cell.radius;
 }
 
-}  // namespace cellpotts::io
+loaded_runs load_runs(const std::vector<std::filesystem::path>& run_dirs, double warmup, double scale, followed_point point) {
+  if (run_dirs.empty()) throw config_error("no run folder given");
+  if (scale == 0) scale = run_radius(run_dirs.front());
+  if (!(scale > 0) || !std::isfinite(scale)) throw config_error("the length scale must be > 0");
+  loaded_runs out;
+  std::vector<compartment_track> cells;
+  for (const auto& r : run_dirs) {
+    try {
+      cells.push_back(read_run(r, {warmup, scale}));
+    } catch (const short_run_error& e) {
+      if (run_dirs.size() == 1) throw;
+      ++out.too_short;
+      out.left_out.emplace_back(e.what());
+    }
+  }
+  if (cells.empty()) throw config_error("every run ended before the warm-up of " + std::to_string(warmup) + " MCS: nothing to analyse");
+  for (auto k : all_polarization_kinds) out.polarized.emplace_back(to_string(k), analysis::track_set{});
+  for (const auto& c : cells) {
+    out.tracks.tracks.push_back(c.cell);
+    if (point == followed_point::body) out.tracks.tracks.back().r = c.body;
+    std::size_t n = 0;
+    for (auto k : all_polarization_kinds) {
+      analysis::track t = c.cell;
+      t.polarization = polarization_vectors(c, k);
+      out.polarized[n++].second.tracks.push_back(std::move(t));
+    }
+  }
+  out.tracks.dims = 2;
+  for (auto& [name, set] : out.polarized) set.dims = 2;
+  out.runs = cells.size();
+  return out;
+}
+
+}  // namespace cellpotts::model

@@ -10,6 +10,7 @@ add_executable(cellpotts_tests
   lattice/test_xtensor.cpp
   lattice/test_wide_labels.cpp
   lattice/test_neighbour_counts.cpp
+  lattice/test_contacts.cpp
   hamiltonian/test_energy_conservation.cpp
   hamiltonian/test_surface.cpp
   hamiltonian/test_connectivity.cpp

@@ -11,3 +11,11 @@ build_python() {
   p=$(sed -n 's/^CELLPOTTS_PYTHON_EXECUTABLE:INTERNAL=//p' "${1:-build}/CMakeCache.txt" 2>/dev/null)
   echo "${p:-python3}"
 }
+
+# The cellpotts binary the scripts run: CELLPOTTS_BIN, else build/bin/cellpotts, built first
+# (with what it needs installed) when it is not there yet.
+cellpotts_binary() {
+  local bin=${CELLPOTTS_BIN:-build/bin/cellpotts}
+  [[ -x "$bin" ]] || { scripts/install-deps.sh >&2; scripts/build.sh >&2; }
+  echo "$bin"
+}

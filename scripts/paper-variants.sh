@@ -11,8 +11,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/common.sh
-bin=${CELLPOTTS_BIN:-build/bin/cellpotts}
-[[ -x "$bin" ]] || { scripts/install-deps.sh; scripts/build.sh; }
+bin=$(cellpotts_binary)
 seeds=${SEEDS:-1-4}
 mcs=${MCS:-50000}
 jobs=${JOBS:-$(nproc)}

@@ -18,8 +18,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/common.sh
-bin=${CELLPOTTS_BIN:-build/bin/cellpotts}
-[[ -x "$bin" ]] || { scripts/install-deps.sh; scripts/build.sh; }
+bin=$(cellpotts_binary)
 seeds=${SEEDS:-1-10}
 mcs=${MCS:-100000}
 jobs=${JOBS:-$(nproc)}

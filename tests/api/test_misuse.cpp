@@ -111,6 +111,16 @@ struct tissue {
   }
 };
 
+/// Assembles a sweep of `term` alone on `lat` and runs one MCS: where a term that does not
+/// fit the lattice must be refused.
+template <class Term, class Lattice>
+void sweep_once(Lattice& lat, Term term) {
+  cp::hamiltonian<Term> h(std::move(term));
+  cp::metropolis<Lattice, decltype(h)> mc(lat, h, 10.0);
+  cp::rng g(1);
+  mc.sweep(g);
+}
+
 /// A term whose ΔE is NaN (a bug in a user's term): every live copy is evaluated.
 struct nan_term {
   template <class Lattice>
@@ -201,10 +211,7 @@ TEST_CASE("misuse: a J table for fewer types than the lattice has", "[misuse]") 
   require_error([] {
     tissue t;
     cp::interface_energy<2, 2> j(t.lat.geo(), 2);  // medium and outside only: A and B missing
-    cp::hamiltonian<cp::interface_energy<2, 2>> h(j);
-    cp::metropolis<lattice2, decltype(h)> mc(t.lat, h, 10.0);
-    cp::rng g(1);
-    mc.sweep(g);
+    sweep_once(t.lat, j);
   }, {"interface_energy", "type_count", "4 types"});
 }
 
@@ -215,7 +222,7 @@ TEST_CASE("misuse: a type added to the lattice after the J table was built", "[m
     cp::hamiltonian<cp::interface_energy<2, 2>> h(j);
     cp::metropolis<lattice2, decltype(h)> mc(t.lat, h, 10.0);
     cp::rng g(1);
-    mc.sweep(g);
+    mc.sweep(g);  // fits: the lattice has 4 types
     const cp::type_id late = t.lat.add_type("late");
     const auto l = t.lat.add_compartment(t.lat.new_cell(), late);
     t.lat.set_label(t.lat.index({10, 1}), l);
@@ -228,28 +235,19 @@ TEST_CASE("misuse: a J table or a surface term built for another geometry", "[mi
     tissue t;
     const cp::geometry<2> other({20, 12}, {cp::boundary::bounded, cp::boundary::bounded});
     cp::interface_energy<2, 2> j(other, t.lat.type_count());
-    cp::hamiltonian<cp::interface_energy<2, 2>> h(j);
-    cp::metropolis<lattice2, decltype(h)> mc(t.lat, h, 10.0);
-    cp::rng g(1);
-    mc.sweep(g);
+    sweep_once(t.lat, j);
   }, {"interface_energy", "geometry", "20x12"});
   require_error([] {
     tissue t;
     lattice2 other(cp::geometry<2>({20, 12}, {cp::boundary::bounded, cp::boundary::bounded}));
     cp::surface_constraint<2> s(other);
-    cp::hamiltonian<cp::surface_constraint<2>> h(s);
-    cp::metropolis<lattice2, decltype(h)> mc(t.lat, h, 10.0);
-    cp::rng g(1);
-    mc.sweep(g);
+    sweep_once(t.lat, s);
   }, {"surface_constraint", "geometry"});
   require_error([] {
     tissue t;
     lattice2 other(cp::geometry<2>({20, 12}, {cp::boundary::bounded, cp::boundary::bounded}));
     cp::connectivity_constraint<2> s(other);
-    cp::hamiltonian<cp::connectivity_constraint<2>> h(s);
-    cp::metropolis<lattice2, decltype(h)> mc(t.lat, h, 10.0);
-    cp::rng g(1);
-    mc.sweep(g);
+    sweep_once(t.lat, s);
   }, {"connectivity_constraint", "geometry"});
 }
 
@@ -261,10 +259,7 @@ TEST_CASE("misuse: activity or chemotaxis built before the lattice's last type",
     const auto late = lat.add_type("late");
     lat.set_label(lat.index({3, 3}), lat.add_compartment(lat.new_cell(), late));
     lat.set_label(lat.index({6, 6}), lat.add_compartment(lat.new_cell(), a));
-    cp::hamiltonian<cp::activity_constraint<2>> h(act);
-    cp::metropolis<lattice2, decltype(h)> mc(lat, h, 10.0);
-    cp::rng g(1);
-    mc.sweep(g);
+    sweep_once(lat, act);
   }, {"activity_constraint", "type_count"});
   require_error([] {
     lattice2 lat(bounded_2d);
@@ -272,10 +267,7 @@ TEST_CASE("misuse: activity or chemotaxis built before the lattice's last type",
     cp::chemotaxis<cp::scalar_field<2>> c(f, lat.type_count());
     const auto late = lat.add_type("late");
     lat.set_label(lat.index({3, 3}), lat.add_compartment(lat.new_cell(), late));
-    cp::hamiltonian<cp::chemotaxis<cp::scalar_field<2>>> h(c);
-    cp::metropolis<lattice2, decltype(h)> mc(lat, h, 10.0);
-    cp::rng g(1);
-    mc.sweep(g);
+    sweep_once(lat, c);
   }, {"chemotaxis", "type_count"});
 }
 
@@ -284,11 +276,13 @@ TEST_CASE("misuse: a volume constraint on a label the lattice does not have", "[
     tissue t;
     cp::volume_constraint v;
     v.set(60000, 1, 16);
-    cp::hamiltonian<cp::volume_constraint> h(v);
-    cp::metropolis<lattice2, decltype(h)> mc(t.lat, h, 10.0);
-    cp::rng g(1);
-    mc.sweep(g);
-    (void)h.total(t.lat);
+    sweep_once(t.lat, v);
+  }, {"volume_constraint", "label", "60000"});
+  require_error([] {  // and its total, which read the lattice's volumes beyond its labels
+    tissue t;
+    cp::volume_constraint v;
+    v.set(60000, 1, 16);
+    (void)v.total(t.lat);
   }, {"volume_constraint", "label", "60000"});
 }
 

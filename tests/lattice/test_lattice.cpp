@@ -157,3 +157,36 @@ TEST_CASE("lattice: change listeners, one per owner, called in the order they we
   const cp::lattice<2> copy = lat;
   CHECK_FALSE(copy.has_change_listener());
 }
+
+namespace {
+/// A user's term with incremental state and after_copy alone (no after_change): per-label
+/// site counts, kept by every copy.
+struct counting_term {
+  std::vector<std::int64_t> count;
+  template <class Lattice>
+  double delta(const Lattice&, const cp::copy_attempt<typename Lattice::label_type>&) const noexcept { return 0.0; }
+  template <class Lattice>
+  void after_copy(const Lattice&, const cp::copy_attempt<typename Lattice::label_type>& a) {
+    --count[a.old_label];
+    ++count[a.new_label];
+  }
+};
+}  // namespace
+
+TEST_CASE("a term with after_copy alone is told of changes made outside the copy, as the copy onto that site", "[lattice]") {
+  cp::rng g(5);
+  auto sys = cp::testing::make_random_system<2>({12, 12}, {cp::boundary::periodic, cp::boundary::bounded}, g);
+  auto& lat = sys.lat;
+  counting_term t;
+  t.count.assign(lat.label_count(), 0);
+  lat.for_each_site([&](cp::site_index s) { ++t.count[lat[s]]; });
+  cp::hamiltonian<counting_term> h(t);
+  cp::metropolis<cp::lattice<2>, decltype(h)> mc(lat, h, 5.0);  // attaches h
+  REQUIRE(lat.change_listener_count() == 1);
+  for (int k = 0; k < 200; ++k) {
+    mc.sweep(g);
+    const auto s = lat.geo().real_site(cp::uniform_below(g, lat.site_count()));
+    lat.set_label(s, sys.labels[cp::uniform_below(g, sys.labels.size())]);  // outside the copy
+  }
+  for (std::size_t l = 0; l < lat.label_count(); ++l) CHECK(h.term<counting_term>().count[l] == lat.volume(static_cast<std::uint16_t>(l)));
+}

@@ -8,7 +8,8 @@
 //   after_sweep(lattice)           called once at the end of every MCS
 //   after_change(lattice, site, old_label)   incremental state, after a change made outside
 //                                  the copy (set_label, convert, assign, division): the
-//                                  lattice's listener (hamiltonian::attach) calls it
+//                                  lattice's listener (hamiltonian::attach) calls it; a term
+//                                  with after_copy alone gets after_copy({s, s, new, old}) instead
 //   check(lattice)                 throws std::invalid_argument when the term does not fit the
 //                                  lattice (types, geometry, labels): metropolis calls it when
 //                                  it is assembled and whenever the lattice's types or labels change

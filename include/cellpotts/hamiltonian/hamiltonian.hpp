@@ -52,11 +52,17 @@ class hamiltonian {
     }, terms_);
   }
 
-  /// Site `s` was changed outside the copy (its label was `old`): terms with incremental state update it.
+  /// Site `s` was changed outside the copy (its label was `old`): terms with incremental state
+  /// update it — through after_change, or, for a term that has only after_copy, through
+  /// after_copy of the copy that would have made the same change ({s, s, new, old}: the
+  /// source is the site itself, as a change outside the copy has no source).
   template <class Lattice>
   void after_change(const Lattice& lat, site_index s, typename Lattice::label_type old) {
     std::apply([&](auto&... t) {
-      ([&] { if constexpr (ChangeListener<Terms, Lattice>) t.after_change(lat, s, old); }(), ...);
+      ([&] {
+        if constexpr (ChangeListener<Terms, Lattice>) t.after_change(lat, s, old);
+        else if constexpr (CopyListener<Terms, Lattice>) t.after_copy(lat, attempt_of<Lattice>{s, s, lat[s], old});
+      }(), ...);
     }, terms_);
   }
   /// Wires `lat`'s changes made outside the copy (set_label, convert, assign) to
@@ -65,7 +71,7 @@ class hamiltonian {
   /// (not moved or destroyed) while the lattice changes.
   template <class Lattice>
   void attach(Lattice& lat) {
-    if constexpr ((ChangeListener<Terms, Lattice> || ...))
+    if constexpr (((ChangeListener<Terms, Lattice> || CopyListener<Terms, Lattice>) || ...))
       lat.set_change_listener(this, [this, &lat](site_index s, typename Lattice::label_type old) { after_change(lat, s, old); });
   }
 

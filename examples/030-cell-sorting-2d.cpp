@@ -64,10 +64,9 @@ struct options {
   std::string out = "cell-sorting";
 };
 
-// What the run writes besides the model's state: where contacts.csv stood, the frames so far,
-// and the options (a resumed run takes them from here).
+// What the run writes besides the model's state and its table (a resumable observer with a
+// section of its own): the frames so far and the options (a resumed run takes them from here).
 struct output_state {
-  std::uint64_t table_bytes = 0, table_hash = cp::io::content_hash_basis;
   std::vector<std::uint64_t> frames;
 };
 
@@ -87,7 +86,6 @@ int run(options opt, bool resume) {
     auto r = saved->read("example");
     opt.mcs = r.get<long>(), opt.seed = r.get<long>(), opt.every = r.get<long>(), opt.checkpoint_every = r.get<long>();
     opt.surface_lambda = r.get<double>();
-    state.table_bytes = r.get<std::uint64_t>(), state.table_hash = r.get<std::uint64_t>();
     state.frames = r.get_vector<std::uint64_t>();
     r.finish();
   } else if (fs::exists(checkpoint) || fs::exists(out / "contacts.csv")) {
@@ -136,10 +134,11 @@ int run(options opt, bool resume) {
     const auto img = cp::io::render(s.lat, {cp::io::view_kind::frame, -1, cp::io::colour_mode::type, 4, true, true});
     cp::io::write_png(out / (name + ".png"), img.width, img.height, img.pixels, "cellpotts cell sorting, MCS " + std::to_string(t));
   };
-  // A checkpoint: the table's rows on disk first, then the state that continues after them.
+  // A checkpoint: the table's rows on disk first (save_observer syncs it), then the state that
+  // continues after them.
   auto save = [&](const auto&, std::uint64_t t) {
-    table.sync();
     cp::io::checkpoint_archive a(model_name);
+    cp::io::save_observer(a, "observer.contacts", table);
     cp::io::save_sweep(a, mc);
     cp::io::save_lattice(a, s.lat);
     cp::io::save_terms(a, h, s.lat);
@@ -149,12 +148,11 @@ int run(options opt, bool resume) {
     cp::io::save_counters(a, t, total);
     auto& w = a.add("example");
     w.put(opt.mcs), w.put(opt.seed), w.put(opt.every), w.put(opt.checkpoint_every), w.put(opt.surface_lambda);
-    w.put(table.bytes()), w.put(table.hash());
     w.put_vector(state.frames);
     cp::io::write_checkpoint(checkpoint, a);
   };
   if (saved) {
-    table.resume(state.table_bytes, state.table_hash);
+    cp::io::load_observer(*saved, "observer.contacts", table);
   } else {
     table.start();
     table.write("mcs,like_share,condensing_medium,noncondensing_medium\n");

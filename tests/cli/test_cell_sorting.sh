@@ -38,7 +38,10 @@ same=1
 for f in contacts.csv sorting.pvd $(cd "$work/ref" && ls frames/*); do cmp -s "$work/ref/$f" "$work/killed/$f" || { same=0; echo "  differs: $f"; }; done
 [[ $same == 1 ]] && ok "resumed after kill -9: contacts.csv, sorting.pvd and all $(ls "$work/ref/frames" | wc -l) frames identical to the uninterrupted run" || bad "resumed run differs"
 cp "$work/ref/checkpoint.bin" "$work/bad.bin"
-printf '\x00' | dd of="$work/bad.bin" bs=1 seek=5000 conv=notrunc 2> /dev/null
+# Flip every bit of byte 5000 (writing a fixed value could leave it as it was).
+byte=$(od -An -tu1 -j5000 -N1 "$work/bad.bin" | tr -d ' ')
+printf "\\x$(printf %02x $((255 - byte)))" | dd of="$work/bad.bin" bs=1 seek=5000 conv=notrunc 2> /dev/null
+cmp -s "$work/bad.bin" "$work/ref/checkpoint.bin" && bad "the damaged checkpoint is unchanged"
 mkdir -p "$work/corrupt" && mv "$work/bad.bin" "$work/corrupt/checkpoint.bin"
 err=$("$bin" --resume "$work/corrupt" 2>&1); code=$?
 [[ $code -ne 0 && "$err" == *"corrupt/checkpoint.bin"* ]] && ok "a corrupt checkpoint: exit $code, $err" || bad "corrupt checkpoint (exit $code: $err)"

@@ -6,6 +6,7 @@
 //   io::save_lattice(a, lat);                 // "lattice", "labels", "members", "boundary"
 //   io::save_terms(a, h);                     // "term.<i>" for every term with state
 //   io::save_field(a, "field.chemokine", lat, c);
+//   io::save_observer(a, "observer.contacts", table);  // outputs that continue after a resume
 //   io::save_generator(a, "rng", g);
 //   io::save_counters(a, mcs, counts);        // "counters"
 //   io::write_checkpoint(path, a);
@@ -185,6 +186,26 @@ void load_terms(const checkpoint_archive& a, Hamiltonian& h, const Lattice& lat)
       }
     }(), ...);
   }(std::make_index_sequence<Hamiltonian::term_count>{});
+}
+
+// ----- resumable observers: outputs that grow as the run goes ----------------------------------
+/// An observer whose output continues after a resume (a table written row by row, as
+/// io::trajectory_file): save_state(Writer&) and load_state(Reader&).
+template <class Observer>
+concept ResumableObserver = requires(Observer& o, byte_writer& w, byte_reader& r) {
+  o.save_state(w);
+  o.load_state(r);
+};
+/// Section `name` ("observer.contacts", …) holds the observer's state.
+template <ResumableObserver Observer>
+void save_observer(checkpoint_archive& a, const std::string& name, Observer& o) {
+  o.save_state(a.add(name));
+}
+template <ResumableObserver Observer>
+void load_observer(const checkpoint_archive& a, const std::string& name, Observer& o) {
+  auto r = a.read(name);
+  detail::checked(r, [&] { o.load_state(r); });
+  r.finish();
 }
 
 // ----- fields, generators, counters --------------------------------------------------------

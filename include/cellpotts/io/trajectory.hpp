@@ -36,6 +36,23 @@ class trajectory_file {
   [[nodiscard]] std::uint64_t bytes() const noexcept { return bytes_; }
   [[nodiscard]] std::uint64_t hash() const noexcept { return hash_; }
 
+  /// A resumable observer's state for checkpoints (io::save_observer / load_observer): the
+  /// prefix on disk so far. save_state syncs first, so that the checkpoint never names bytes
+  /// that a kill could lose; load_state resumes the file at that prefix (io_error when the
+  /// file is shorter or differs).
+  template <class Writer>
+  void save_state(Writer& w) {
+    sync();
+    w.put(bytes_);
+    w.put(hash_);
+  }
+  template <class Reader>
+  void load_state(Reader& r) {
+    const auto b = r.template get<std::uint64_t>();
+    const auto h = r.template get<std::uint64_t>();
+    resume(b, h);
+  }
+
  private:
   void drain();
   std::filesystem::path path_;

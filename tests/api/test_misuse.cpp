@@ -20,7 +20,6 @@
 #include "cellpotts/hamiltonian/activity_constraint.hpp"
 #include "cellpotts/hamiltonian/chemotaxis.hpp"
 #include "cellpotts/hamiltonian/connectivity_constraint.hpp"
-#include "cellpotts/hamiltonian/field_bias.hpp"
 #include "cellpotts/hamiltonian/hamiltonian.hpp"
 #include "cellpotts/hamiltonian/interface_energy.hpp"
 #include "cellpotts/hamiltonian/persistence_constraint.hpp"
@@ -196,11 +195,7 @@ TEST_CASE("misuse: chemotaxis with a NaN lambda or saturation, or towards an unk
   }, {"chemotaxis", "towards"});
 }
 
-TEST_CASE("misuse: field bias, activity and persistence with values that are not numbers", "[misuse]") {
-  require_error([] { tissue t; cp::scalar_field<2> f(t.lat.geo()); cp::field_bias<cp::scalar_field<2>> b(f, NaN, t.lat.type_count()); },
-                {"field_bias", "lambda"});
-  require_error([] { tissue t; cp::scalar_field<2> f(t.lat.geo()); cp::field_bias<cp::scalar_field<2>> b(f, 1, t.lat.type_count()); b.set_lambda(NaN); },
-                {"field_bias", "lambda"});
+TEST_CASE("misuse: activity and persistence with values that are not numbers", "[misuse]") {
   require_error([] { tissue t; cp::activity_constraint<2> a(t.lat); a.set(t.a, inf, 20); }, {"activity_constraint", "lambda", "inf"});
   require_error([] { tissue t; cp::activity_constraint<2> a(t.lat); a.set(t.a, 200, NaN); }, {"activity_constraint", "max_act"});
   require_error([] { tissue t; cp::persistence_constraint<2> p(t.lat, 1); p.set(t.a, {10, NaN, 10}); }, {"persistence_constraint", "persist"});

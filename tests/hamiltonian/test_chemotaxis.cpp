@@ -1,6 +1,6 @@
 // Chemotaxis in CompuCell3D's conventions: the three formulas and the three algorithms on
 // hand-made copies, the ChemotactTowards lists, and the crawling cell's F-actin protrusion
-// (field_bias) reproduced number for number by the chemotaxis term in both variants.
+// (λ_F (F_t − F_s) on extension, and on retraction in the cc3d variant) number for number.
 #include "cellpotts/hamiltonian/chemotaxis.hpp"
 #include "cellpotts/model/simulation.hpp"
 #include "cellpotts/pde/field.hpp"
@@ -79,6 +79,8 @@ TEST_CASE("chemotaxis: regular, merks and reciprocated; ChemotactTowards", "[ham
 }
 
 TEST_CASE("chemotaxis: the crawling cell's F-actin protrusion, number for number", "[hamiltonian][chemotaxis]") {
+  // The paper's protrusion term, written out as the oracle: ΔE = λ_F (F_t − F_s) when the
+  // lamellipodium extends into medium, and (cc3d variant only) when medium retracts it.
   for (bool paper : {false, true}) {
     INFO((paper ? "paper" : "cc3d") << " variant");
     cp::model::simulation_params p;
@@ -87,19 +89,20 @@ TEST_CASE("chemotaxis: the crawling cell's F-actin protrusion, number for number
     cp::model::simulation sim(p, 3);
     for (int t = 0; t < 60; ++t) sim.step();
     const auto& lat = sim.lattice();
-    const auto& bias = sim.energy().term<2>();
-    // CC3D: <ChemotaxisByType Type="Lamellipodium" Lambda="-lambda_F" ChemotactTowards="Medium"/>.
-    cp::chemotaxis<cp::model::simulation::field_type> chem(sim.factin(), lat.type_count(),
-                                                          paper ? cp::chemotaxis_algorithm::regular : cp::chemotaxis_algorithm::merks);
-    chem.set(sim.cell().types.lamellipodium, {-p.lambda_factin, cp::chemotaxis_formula::simple, 0.0, {cp::medium_type}});
+    const auto& protrusion = sim.energy().term<2>();
+    const auto lam = sim.cell().types.lamellipodium;
+    const auto& f = sim.factin();
     cp::rng g(9);
     std::size_t nonzero = 0;
     for (int k = 0; k < 200000; ++k) {
       cp::copy_attempt<std::uint16_t> a{};
       if (!cp::testing::random_attempt(lat, g, 1, a)) continue;
-      const double x = bias.delta(lat, a), y = chem.delta(lat, a);
-      if (x != y) FAIL("attempt " << k << ": field_bias " << x << ", chemotaxis " << y);
-      nonzero += x != 0.0;
+      const auto tn = lat.type_of(a.new_label), to = lat.type_of(a.old_label);
+      const bool extension = tn == lam && to == cp::medium_type, retraction = tn == cp::medium_type && to == lam;
+      const double expected = extension || (retraction && !paper) ? p.lambda_factin * (f[a.target] - f[a.source]) : 0.0;
+      const double got = protrusion.delta(lat, a);
+      if (got != expected) FAIL("attempt " << k << ": the formula " << expected << ", the term " << got);
+      nonzero += got != 0.0;
     }
     CHECK(nonzero > 100);
   }

@@ -197,11 +197,10 @@ TEST_CASE("simulation: every variant switch acts on its own", "[model][simulatio
     auto p = params(8);
     p.variant.paper_protrusion = true;
     m::simulation sim(p, 2);
-    const auto& bias = sim.energy().term<cp::field_bias<cp::scalar_field<3>>>();
-    CHECK(bias.enabled(sim.cell().types.lamellipodium, cp::medium_type));
-    CHECK_FALSE(bias.enabled(cp::medium_type, sim.cell().types.lamellipodium));
+    // Extension only: CompuCell3D's regular algorithm (the gaining cell's parameters alone).
+    CHECK(sim.energy().term<cp::chemotaxis<cp::scalar_field<3>>>().algorithm() == cp::chemotaxis_algorithm::regular);
     m::simulation cc3d(params(8), 2);
-    CHECK(cc3d.energy().term<cp::field_bias<cp::scalar_field<3>>>().enabled(cp::medium_type, cc3d.cell().types.lamellipodium));
+    CHECK(cc3d.energy().term<cp::chemotaxis<cp::scalar_field<3>>>().algorithm() == cp::chemotaxis_algorithm::merks);
   }
   SECTION("#4 creation: the paper rule keeps fixed targets and fills the lamellipodium by volume") {
     auto p = params(8);

@@ -16,8 +16,8 @@
 //
 // The crawling cell's F-actin protrusion (docs/model.md §5) is this term with λ = −λ_F for the
 // lamellipodium, towards medium, formula simple: algorithm merks in the cc3d variant (extension
-// and retraction), regular in the paper variant (extension only) — field_bias computes the
-// same numbers (tests/hamiltonian/test_chemotaxis.cpp).
+// and retraction), regular in the paper variant (extension only); tests/hamiltonian/
+// test_chemotaxis.cpp checks it against λ_F (F_t − F_s) number for number.
 #pragma once
 
 #include <cstddef>

@@ -18,7 +18,7 @@
 // lattice's extent, the copy order) is rebuilt by the model and only checked against. A term
 // has state when it has save_state(Writer&) and load_state(Reader&, const Lattice&)
 // (volume, surface, persistence, activity constraints); terms without (contact energy,
-// chemotaxis, connectivity, field bias) hold nothing a run changes. Every load checks what it
+// chemotaxis, connectivity) hold nothing a run changes. Every load checks what it
 // reads against the model before changing anything it cannot undo, and names file and
 // section in its io_error.
 #pragma once

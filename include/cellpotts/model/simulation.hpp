@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "cellpotts/core/random.hpp"
-#include "cellpotts/hamiltonian/field_bias.hpp"
+#include "cellpotts/hamiltonian/chemotaxis.hpp"
 #include "cellpotts/io/model_state.hpp"
 #include "cellpotts/mc/metropolis.hpp"
 #include "cellpotts/model/crawling_cell.hpp"
@@ -85,7 +85,7 @@ struct cell_record {
 class simulation {
  public:
   using field_type = scalar_field<3>;
-  using hamiltonian_type = hamiltonian<contact32, volume_constraint, field_bias<field_type>>;
+  using hamiltonian_type = hamiltonian<contact32, volume_constraint, chemotaxis<field_type>>;
 
   simulation(const simulation_params& p, std::uint64_t seed)
       : p_(with_variant_setup(p)), cell_(make_crawling_cell(p_.cell)), field_(cell_.lat.geo()),
@@ -241,11 +241,16 @@ class simulation {
     return p;
   }
 
-  field_bias<field_type> make_protrusion() const {
-    field_bias<field_type> b(field_, p_.lambda_factin, cell_.lat.type_count());
-    b.enable(cell_.types.lamellipodium, medium_type);                     // extension
-    if (!p_.variant.paper_protrusion) b.enable(medium_type, cell_.types.lamellipodium);  // retraction
-    return b;
+  /// The F-actin protrusion is CompuCell3D's Chemotaxis as the authors' scripts set it:
+  /// <ChemotaxisByType Type="Lamellipodium" Lambda="-lambda_F" ChemotactTowards="Medium"/>,
+  /// ΔE = λ_F (F_t − F_s) for the lamellipodium extending into medium; algorithm merks (cc3d
+  /// variant) also charges its retraction (medium into the lamellipodium, the losing cell's
+  /// parameters), regular (paper variant) does not.
+  chemotaxis<field_type> make_protrusion() const {
+    chemotaxis<field_type> c(field_, cell_.lat.type_count(),
+                             p_.variant.paper_protrusion ? chemotaxis_algorithm::regular : chemotaxis_algorithm::merks);
+    c.set(cell_.types.lamellipodium, {-p_.lambda_factin, chemotaxis_formula::simple, 0.0, {medium_type}});
+    return c;
   }
 
   diffusion_parameters pde_parameters() const {

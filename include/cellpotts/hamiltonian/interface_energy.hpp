@@ -298,7 +298,6 @@ class interface_energy {
   /// of m to new and old, rows_[new][rn][t] − rows_[old][ro][t] (9·types³ doubles).
   std::vector<double> differences_ = std::vector<double>(types_ <= max_difference_types ? 9 * types_ * types_ * types_ : 0, 0.0);
   std::array<std::int32_t, offsets.size()> linear_;
-  geometry<Dim> geo_;  ///< what linear_ was laid out for
   bool any_order_ = true;  ///< all_small_dyadic(): every J is 0 at construction
   // Cache of J by label pair, filled on first use (a term object serves one sweep at a time).
   mutable std::vector<double> dense_;
@@ -312,6 +311,7 @@ class interface_energy {
   mutable bool groups_are_labels_ = false;  ///< no two labels in one cluster (then the group table is not read)
   mutable std::size_t row_labels_ = 0;
   mutable std::uint64_t row_version_ = 0;
+  geometry<Dim> geo_;  ///< what linear_ was laid out for (checked, never read by delta: kept last)
 };
 
 }  // namespace cellpotts

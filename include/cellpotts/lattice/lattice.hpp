@@ -169,18 +169,22 @@ class lattice {
   [[nodiscard]] std::size_t label_count() const noexcept { return info_.size(); }
   [[nodiscard]] const label_info& info(Label l) const noexcept {
     require_label(l);
-    return info_[l]; }
+    return info_[l];
+  }
   /// Contiguous per-label records, for hot loops.
   [[nodiscard]] const label_info* info_data() const noexcept { return info_.data(); }
   [[nodiscard]] bool frozen(Label l) const noexcept {
     require_label(l);
-    return info_[l].frozen; }
+    return info_[l].frozen;
+  }
   [[nodiscard]] cell_id cell_of(Label l) const noexcept {
     require_label(l);
-    return info_[l].cell; }
+    return info_[l].cell;
+  }
   [[nodiscard]] type_id type_of(Label l) const noexcept {
     require_label(l);
-    return info_[l].type; }
+    return info_[l].type;
+  }
   /// True when a and b are different compartments of one cell (the internal J applies).
   [[nodiscard]] bool same_cluster(Label a, Label b) const noexcept {
     return info_[a].cell == info_[b].cell && info_[a].cell != environment;
@@ -227,10 +231,12 @@ class lattice {
   // ----- invariants ------------------------------------------------------------------
   [[nodiscard]] const compartment_stats<Dim>& stats(Label l) const noexcept {
     require_label(l);
-    return stats_[l]; }
+    return stats_[l];
+  }
   [[nodiscard]] std::int64_t volume(Label l) const noexcept {
     require_label(l);
-    return stats_[l].volume; }
+    return stats_[l].volume;
+  }
 
   /// Unwrapped centre of mass of one label (NaN-free: an empty label gives the origin).
   [[nodiscard]] std::array<double, Dim> center_of_mass(Label l) const noexcept {
@@ -253,9 +259,9 @@ class lattice {
   // ----- changes made outside the copy ----------------------------------------------------
   /// Called as f(site, old_label) after set_label, convert or assign changed a site — not
   /// after copy (the sweep tells the terms itself) nor restore (terms load their own state).
-  /// hamiltonian::attach sets it (metropolis does so for its lattice and Hamiltonian), so that
-  /// a term with incremental state cannot go stale whichever way a site is changed. A copied
-  /// or moved-from lattice starts without one (it would refer to the original).
+  /// hamiltonian::attach registers one (metropolis does so for its lattice and Hamiltonian), so
+  /// that a term with incremental state cannot go stale whichever way a site is changed. A
+  /// copied or moved-from lattice starts without any (they would refer to the original).
   /// Listeners are kept per owner (a Hamiltonian, an observer), called in the order their
   /// owners first registered; registering again replaces that owner's listener, and an empty
   /// function removes it.

@@ -33,6 +33,14 @@ PAPER = {
     "R15-phi0.10-lambda200": {"tau_opt": 0.048},
 }
 QUANTITY = {"S": "S", "tau_opt": "Δτ_opt"}
+# Fortuna et al. 2020, Table 2, as the paper quotes it (its S values come from there): P in MCS.
+FORTUNA = {
+    "R15-phi0.10-lambda150": {"P": 6878, "S": 9.68e-3},
+    "R15-phi0.10-lambda175": {"P": 12546, "S": 9.84e-4},
+    "R15-phi0.10-lambda200": {"P": 23265, "S": 3.93e-4},
+    "R15-phi0.30-lambda150": {"P": 11987, "S": 9.46e-2},
+}
+RULE = "rule: the paper's value inside our 95 % interval"
 TAU_LAW = (1.932, 0.455)            # dtau_opt = a S^b
 ALPHA_LAW = (2.022, 1.115, 0.397)   # alpha_opt = c - d S^e
 KINDS = ["L-N", "L-CN", "C-N", "CN-N", "C-CN"]
@@ -481,25 +489,115 @@ def conclusions(sets):
     return lines, verdicts
 
 
+FLAGS = [("P exceeds the longest fitted lag", "P > window"), ("did not converge", "no convergence"),
+         ("S is at its lower bound", "S at 0"), ("S is at its upper bound", "S at bound"), ("at its lower bound", "at a bound"),
+         ("at its upper bound", "at a bound")]
+
+
+def fit_flags(s):
+    """The modified fit's identifiability notes, short (none: "–")."""
+    found = []
+    for note in s.summary.get("notes", []):
+        for text, short in FLAGS:
+            if text in note and short not in found:
+                found.append(short)
+                break
+    return ", ".join(found) or "–"
+
+
+def theory():
+    """Eq. 12 (dtau_opt(S)) and alpha_opt(S) from this build's cellpotts module: monotone in S, so
+    an interval of S maps to an interval of each."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    for d in (os.path.join(here, "..", "build", "python"),):
+        if os.path.isdir(d) and d not in sys.path:
+            sys.path.insert(0, d)
+    import cellpotts  # noqa: E402 (the build's module: scripts/build.sh)
+    return cellpotts.optimal_interval, cellpotts.optimal_slope
+
+
+def verdict(met):
+    return "met" if met else "**not met**"
+
+
+def peak_delta(s, kind):
+    """The delta (natural units) where xi of `kind` peaks, or None."""
+    rows = [r for r in s.table("polarization.csv") if r["kind"] == kind and math.isfinite(num(r["xi"]))]
+    return num(max(rows, key=lambda r: num(r["xi"]))["delta_natural"]) if rows else None
+
+
+def closest_peaks(sets):
+    """Conclusion 1 by the paper's criterion (Fig. 4): for each set, which polarization vector's
+    xi peaks closest to dtau_opt (in log); C-N and C-CN point as CN-N (same direction), so the
+    three distinct directions are L-N, L-CN and CN-N. Returns ({kind: sets}, {kind: within x2}, n)."""
+    closest, within, n = {}, {}, 0
+    for s in sets:
+        d = {k: peak_delta(s, k) for k in ("L-N", "L-CN", "CN-N")}
+        d = {k: v for k, v in d.items() if v and v > 0 and s.tau_opt > 0}
+        if not d:
+            continue
+        n += 1
+        dist = {k: abs(math.log(v / s.tau_opt)) for k, v in d.items()}
+        best = min(dist, key=dist.get)
+        closest[best] = closest.get(best, 0) + 1
+        for k, x in dist.items():
+            within[k] = within.get(k, 0) + (x <= math.log(2))
+    return closest, within, n
+
+
 def at_a_glance(sets, verdicts):
-    """The first table of the page: each of the paper's claims and quoted values, ours, agree or not."""
-    md = ["## At a glance", "", "| the paper says | ours | agrees? (rule) |", "|---|---|---|"]
+    """The first table of the page: every quantitative claim of the paper, ours beside it, one
+    rule for a number (the paper's value inside our 95 % interval; intervals of dtau_opt and
+    alpha_opt mapped from S's through Eq. 12), the paper's own criterion for a conclusion, and
+    our stricter tests labelled as ours."""
+    tau_of, alpha_of = theory()
+    md = ["## At a glance", "",
+          f"One {RULE} (bootstrap over runs; Δτ_opt's interval is S's mapped through Eq. 12, so a "
+          "Δτ_opt row is not independent evidence from its S row). A conclusion is judged by the paper's own "
+          "criterion; our additional tests are marked *ours*.", "",
+          "| the paper says | ours [95 %] | verdict |", "|---|---|---|"]
     by_name = {s.name: s for s in sets}
     for name, vals in PAPER.items():
         s = by_name.get(name)
         for k, v in vals.items():
             if not s:
                 md.append(f"| {name}: {QUANTITY[k]} = {g3(v)} | not run yet | – |")
-            elif k == "S":
-                lo, hi = s.ciS or (math.nan, math.nan)
-                md.append(f"| {name}: S = {g3(v)} | {g3(s.S)} {ci(s.ciS)} | {'**yes**' if lo <= v <= hi else '**no**'} "
-                          "(inside our 95 % interval) |")
+                continue
+            lo, hi = s.ciS or (math.nan, math.nan)
+            if k == "S":
+                md.append(f"| {name}: S = {g3(v)} | {g3(s.S)} {ci(s.ciS)} | {RULE}: {verdict(lo <= v <= hi)} |")
             else:
-                r = s.tau_opt / v
-                md.append(f"| {name}: Δτ_opt = {g3(v)} | {g3(s.tau_opt)} (×{r:.2f}) | {'**yes**' if 2 / 3 <= r <= 1.5 else '**no**'} "
-                          "(within a factor 1.5) |")
+                tlo, thi = tau_of(lo), tau_of(hi)
+                md.append(f"| {name}: Δτ_opt = {g3(v)} (Eq. 12 at S = {g3(FORTUNA.get(name, {}).get('S', math.nan))}) | "
+                          f"{g3(s.tau_opt)} [{g3(tlo)}, {g3(thi)}] | {RULE}: {verdict(tlo <= v <= thi)} |")
+    for name, vals in FORTUNA.items():
+        s = by_name.get(name)
+        if not s:
+            continue
+        plo, phi = s.ciP or (math.nan, math.nan)
+        lo, hi = s.ciS or (math.nan, math.nan)
+        md.append(f"| {name}: P = {vals['P']} MCS (Fortuna et al. 2020, as quoted) | {g3(s.P)} {ci(s.ciP)} | "
+                  f"{RULE}: {verdict(plo <= vals['P'] <= phi)} |")
+        if name not in PAPER or "S" not in PAPER[name]:
+            md.append(f"| {name}: S = {g3(vals['S'])} (Fortuna et al. 2020, as quoted) | {g3(s.S)} {ci(s.ciS)} | "
+                      f"{RULE}: {verdict(lo <= vals['S'] <= hi)} |")
+    # Conclusion 1 by position (the paper's Fig. 4 argument).
+    closest, within, n = closest_peaks(sets)
+    if n:
+        top = max(closest, key=closest.get)
+        md.append(f"| 1. Π_CN−N predicts displacement best: its ξ peaks closest to Δτ_opt (Fig. 4) | closest: "
+                  + ", ".join(f"{k} in {closest.get(k, 0)}" for k in ("CN-N", "L-N", "L-CN")) + f" of {n} sets; within a factor 2: "
+                  + ", ".join(f"{k} {within.get(k, 0)}" for k in ("CN-N", "L-N", "L-CN")) +
+                  f" | paper's criterion (the most sets' closest peak is CN−N's): {verdict(top == 'CN-N')} |")
     for claim, ours, rule, agrees in verdicts:
-        md.append(f"| {claim} | {ours} | {'**yes**' if agrees else '**no**'} ({rule}) |")
+        md.append(f"| {claim} (*ours*) | {ours} | *ours*, {rule}: {verdict(agrees)} |")
+    # The two theory statements, checked on Eq. 12-13 themselves.
+    s_cross = next(x / 10000 for x in range(1, 10000) if tau_of(x / 10000) > 1)
+    s_13 = next(x / 10000 for x in range(1, 10000) if alpha_of(x / 10000) < 1.3)
+    md.append(f"| α peaks for S ≤ Δτ ≤ 1 | Δτ_opt(S) > 1 for S > {s_cross:.4f} (Δτ_opt(0.3) = {tau_of(0.3):.4f}) | "
+              f"Eq. 12 for all S ≤ 1: {verdict(False)} |")
+    md.append(f"| S > 0.3 ⇒ α_opt < 1.3 | α_opt(0.3) = {alpha_of(0.3):.4f}; α_opt < 1.3 from S = {s_13:.4f} | "
+              f"Eq. 13: {verdict(alpha_of(0.3) < 1.3)} |")
     return md + [""]
 
 
@@ -632,8 +730,8 @@ def main(out, docs):
             continue
         md += [f"## R = {R}", "",
                "| set (φ, λ_F) | runs (detached) | D [95 %] (R²/MCS) | P [95 %] (MCS) | S [95 %] | S, body centre | Δτ_opt | α_opt | "
-               "⟨\\|Π_CN−N\\|⟩ (R) | σ_θ CN−N | ξ L−N | ξ L−CN | ξ C−N | ξ CN−N | ξ C−CN | ⟨u⟩ at Δt_opt (nat.) | L centred | paper |",
-               "|---" * 18 + "|"]
+               "⟨\\|Π_CN−N\\|⟩ (R) | σ_θ CN−N | ξ L−N | ξ L−CN | ξ C−N | ξ CN−N | ξ C−CN | ⟨u⟩ at Δt_opt (nat.) | L centred | fit flags | paper |",
+               "|---" * 19 + "|"]
         for s in rs:
             paper = PAPER.get(s.name, {})
             ptxt = ", ".join(f"{k} = {g3(v)}" for k, v in paper.items()) or ""
@@ -642,7 +740,7 @@ def main(out, docs):
             md.append(f"| {s.phi:.2f}, {s.lam} | {s.finished} ({s.detached}) | {g3(s.D)} {ci(s.ciD)} | {g3(s.P)} {ci(s.ciP)} | "
                       f"{g3(s.S)} {ci(s.ciS)} | {g3(sb)} | {g3(s.tau_opt)} | {g3(s.alpha_opt)} | {g3(cn.get('mean_norm'))} | "
                       f"{g3(cn.get('sd_angle'))} | " + " | ".join(g3(s.pol.get(k, {}).get("xi")) for k in KINDS) +
-                      f" | {g3(s.speed_opt)} | {100 * s.centred:.0f} % | {ptxt} |")
+                      f" | {g3(s.speed_opt)} | {100 * s.centred:.0f} % | {fit_flags(s)} | {ptxt} |")
         md.append("")
         for f in (fig_msd_speed(sets, R, docs), fig_xi(sets, R, docs), fig_histograms(sets, R, docs)):
             if f:

@@ -112,7 +112,12 @@ def test_page_from_the_store_alone(report, tmp_path):
     assert open(os.path.join(docs, "README.md")).read() == first
     assert "| 0.10, 200 | 3 (1) |" in first and "67 %" in first
     # At a glance: xi_CN-N peaks at delta = 3/80 P, a fifth of dtau_opt = 0.2: not within a factor 2.
-    assert "| Δτ_opt (modified Fürth) is where ξ_CN−N peaks | within a factor 2 in 0 of 1 sets | **no**" in first
+    assert "| Δτ_opt (modified Fürth) is where ξ_CN−N peaks (*ours*) | within a factor 2 in 0 of 1 sets | *ours*, within a factor 2 in most sets: **not met** |" in first
+    # Conclusion 1 by the paper's criterion: every kind peaks at the same delta here (a tie: L-N first).
+    assert "| 1. Π_CN−N predicts displacement best: its ξ peaks closest to Δτ_opt (Fig. 4) | closest: CN-N in 0, L-N in 1, L-CN in 0 of 1 sets" in first
+    # The theory statements, from Eq. 12-13 themselves.
+    assert "| S > 0.3 ⇒ α_opt < 1.3 | α_opt(0.3) = 1.3328; α_opt < 1.3 from S = 0.3420 | Eq. 13: **not met** |" in first
+    assert "| fit flags |" in first
     assert "| R15-phi0.30-lambda150: S = 0.0946 | not run yet | – |" in first
     assert os.path.getsize(os.path.join(docs, "figures", "fig3_R10.png")) > 10000
     assert not math.isnan(report.load(os.path.join(docs, "data"))[0].centred)

@@ -490,6 +490,8 @@ def conclusions(sets):
 
 
 FLAGS = [("P exceeds the longest fitted lag", "P > window"), ("did not converge", "no convergence"),
+         ("P is shorter than two sampling intervals", "P < 2 samples: P, S not identifiable"),
+         ("dt_opt is shorter than the sampling interval", "Δt_opt < sampling"), ("poorly determined", "S poorly determined"),
          ("S is at its lower bound", "S at 0"), ("S is at its upper bound", "S at bound"), ("at its lower bound", "at a bound"),
          ("at its upper bound", "at a bound")]
 

@@ -10,6 +10,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
@@ -55,6 +56,14 @@ inline double require_positive(std::string_view piece, std::string_view name, do
 inline double require_in(std::string_view piece, std::string_view name, double v, double lo, double hi) {
   if (!(v >= lo && v <= hi)) invalid_parameter(piece, name, v, "a number in [" + format_value(lo) + ", " + format_value(hi) + "]");
   return v;
+}
+
+/// A term sized for `built` types when it was constructed, on a lattice with `lattice_types`.
+inline void require_types_covered(std::string_view piece, std::size_t built, std::size_t lattice_types) {
+  if (lattice_types > built)
+    invalid_parameter(piece, "type_count", std::to_string(built),
+                      "at least the lattice's " + std::to_string(lattice_types) +
+                          " types (a term is sized for the types registered when it is built: add every type first)");
 }
 
 namespace detail {

@@ -48,9 +48,7 @@ class activity_constraint {
   /// Sized for the lattice's types and sites when built: metropolis checks they still fit.
   template <class Lattice>
   void check(const Lattice& lat) const {
-    if (lat.type_count() > by_type_.size())
-      invalid_parameter("activity_constraint", "type_count", std::to_string(by_type_.size()),
-                        "at least the lattice's " + std::to_string(lat.type_count()) + " types (build the term after adding every type)");
+    require_types_covered("activity_constraint", by_type_.size(), lat.type_count());
     if (lat.geo().storage_size() != act_.size())
       invalid_parameter("activity_constraint", "geometry", std::to_string(act_.size()) + " storage sites", "the lattice's, " + lat.geo().describe());
   }

@@ -65,8 +65,7 @@ class chemotaxis {
   /// Every type of the lattice must have a rule (metropolis checks it).
   template <class Lattice>
   void check(const Lattice& lat) const {
-    if (lat.type_count() > types_)
-      invalid_parameter("chemotaxis", "type_count", std::to_string(types_), "at least the lattice's " + std::to_string(lat.type_count()) + " types");
+    require_types_covered("chemotaxis", types_, lat.type_count());
   }
   void rebind(const Field& field) noexcept { field_ = &field; }
 

@@ -36,7 +36,7 @@ class connectivity_constraint {
   /// Built for one lattice's geometry (its stencil offsets): metropolis checks it is this one.
   template <class Lattice>
   void check(const Lattice& lat) const {
-    if (!(lat.geo() == geo_)) invalid_parameter("connectivity_constraint", "geometry", geo_.describe(), "the lattice's, " + lat.geo().describe());
+    require_same_geometry("connectivity_constraint", geo_, lat.geo());
   }
   template <class Lattice>
   explicit connectivity_constraint(const Lattice& lat, scope mode = scope::compartment) : mode_(mode), geo_(lat.geo()) {

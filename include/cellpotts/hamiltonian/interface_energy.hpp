@@ -51,12 +51,8 @@ class interface_energy {
   /// (metropolis checks it when it is assembled and whenever the lattice's types change).
   template <class Lattice>
   void check(const Lattice& lat) const {
-    if (lat.type_count() > types_)
-      invalid_parameter("interface_energy", "type_count", std::to_string(types_),
-                        "at least the lattice's " + std::to_string(lat.type_count()) +
-                            " types (a type added after the J table was built needs a new table)");
-    if (!(lat.geo() == geo_))
-      invalid_parameter("interface_energy", "geometry", geo_.describe(), "the lattice's, " + lat.geo().describe());
+    require_types_covered("interface_energy", types_, lat.type_count());
+    require_same_geometry("interface_energy", geo_, lat.geo());
   }
   [[nodiscard]] std::size_t type_count() const noexcept { return types_; }
 

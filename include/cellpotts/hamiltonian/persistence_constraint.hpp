@@ -41,9 +41,7 @@ class persistence_constraint {
   /// Sized for the lattice's types and sites when built: metropolis checks they still fit.
   template <class Lattice>
   void check(const Lattice& lat) const {
-    if (lat.type_count() > by_type_.size())
-      invalid_parameter("persistence_constraint", "type_count", std::to_string(by_type_.size()),
-                        "at least the lattice's " + std::to_string(lat.type_count()) + " types (build the term after adding every type)");
+    require_types_covered("persistence_constraint", by_type_.size(), lat.type_count());
   }
 
   void set(type_id type, parameters p) {

@@ -41,7 +41,7 @@ class surface_constraint {
   /// Built for one lattice's geometry (its stencil offsets): metropolis checks it is this one.
   template <class Lattice>
   void check(const Lattice& lat) const {
-    if (!(lat.geo() == geo_)) invalid_parameter("surface_constraint", "geometry", geo_.describe(), "the lattice's, " + lat.geo().describe());
+    require_same_geometry("surface_constraint", geo_, lat.geo());
   }
 
 

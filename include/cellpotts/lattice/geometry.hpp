@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 #include "cellpotts/core/checks.hpp"
 #include "cellpotts/core/random.hpp"  // detail::multiply_wide
@@ -180,5 +181,12 @@ class geometry {
   std::size_t storage_size_ = 0;
   std::size_t site_count_ = 0;
 };
+
+/// A piece laid out for geometry `built` (stencil offsets, per-site arrays) on a lattice of
+/// geometry `lattice`: they must be the same.
+template <std::size_t Dim>
+void require_same_geometry(std::string_view piece, const geometry<Dim>& built, const geometry<Dim>& lattice) {
+  if (!(built == lattice)) invalid_parameter(piece, "geometry", built.describe(), "the lattice's, " + lattice.describe());
+}
 
 }  // namespace cellpotts

@@ -1,12 +1,15 @@
-// Pictures of any lattice: a 2D frame, a 3D section (the plane z = k) or a 3D top view (the
-// highest cell site of every column), coloured by compartment type or by cell, with cell
-// borders and a legend of the types shown (a swatch and the type's name). The image is RGB,
-// row 0 at the top (largest y); io::write_png writes it. Header-only, standard library only.
+// Pictures of any lattice: a 2D frame, a 3D section (the plane z = k), a 3D vertical section
+// (the plane y = k, z up) or a 3D top view (the highest cell site of every column), coloured by
+// compartment type (the default palette or the model's own) or by cell, with cell borders, a
+// legend of the types shown (a swatch and the type's name), and on periodic lattices an offset
+// that keeps a moving cell in the middle. The image is RGB, row 0 at the top (largest y, or z);
+// stack_vertically composes views; io::write_png writes them. Header-only, standard library only.
 #pragma once
 
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
@@ -18,22 +21,29 @@
 namespace cellpotts::io {
 
 enum class view_kind : std::uint8_t {
-  frame,    ///< 2D: the lattice itself (3D: the section through the middle)
-  section,  ///< 3D: the plane z = level
-  top,      ///< 3D: each column's highest site that belongs to a cell (else its lowest site)
+  frame,             ///< 2D: the lattice itself (3D: the section through the middle)
+  section,           ///< 3D: the plane z = level, seen from above
+  top,               ///< 3D: each column's highest site that belongs to a cell (else its lowest site)
+  vertical_section,  ///< 3D: the plane y = level, seen from the front (x right, z up)
 };
 enum class colour_mode : std::uint8_t { type, cell };
 
+using rgb = std::array<std::uint8_t, 3>;
+
 struct view_options {
   view_kind kind = view_kind::frame;
-  int level = -1;  ///< the section's z; −1: the middle
+  int level = -1;  ///< the section's z (vertical section: its y); −1: the middle of the picture
   colour_mode colours = colour_mode::type;
   int scale = 4;        ///< pixels per site
   bool borders = true;  ///< black lines between different labels (scale ≥ 3)
   bool legend = true;   ///< a row per type shown, below the picture
+  /// The picture's column (x, y) shows the lattice's column (x + offset[0], y + offset[1]),
+  /// wrapped: keeps a cell in the middle of a periodic lattice (centred_offset). Each non-zero
+  /// entry needs a periodic axis.
+  std::array<int, 2> offset{0, 0};
+  /// Colour of each type by type index (medium included); empty: type_colour.
+  std::vector<rgb> type_colours{};
 };
-
-using rgb = std::array<std::uint8_t, 3>;
 
 struct rgb_image {
   int width = 0, height = 0;
@@ -98,6 +108,16 @@ inline void draw_text(rgb_image& img, int x, int y, const std::string& text, int
 }
 }  // namespace detail
 
+/// The offset (view_options::offset) that puts the point `centre` (a centre of mass) in the
+/// middle of the picture of a lattice of geometry `geo`; zero where the centre is not finite.
+template <std::size_t Dim>
+[[nodiscard]] std::array<int, 2> centred_offset(const geometry<Dim>& geo, const std::array<double, Dim>& centre) {
+  std::array<int, 2> d{0, 0};
+  for (std::size_t a = 0; a < 2; ++a)
+    if (std::isfinite(centre[a]) && geo.periodic(a)) d[a] = static_cast<int>(std::lround(centre[a])) - geo.extent(a) / 2;
+  return d;
+}
+
 /// The picture of `lat` as `o` asks.
 template <std::size_t Dim, class Label>
 [[nodiscard]] rgb_image render(const lattice<Dim, Label>& lat, const view_options& o = {}) {
@@ -107,21 +127,35 @@ template <std::size_t Dim, class Label>
   if constexpr (Dim == 2) {
     if (o.kind != view_kind::frame) throw std::invalid_argument("render: a 2D lattice has only the frame view");
   }
-  const int w = geo.extent(0), h = geo.extent(1);
+  for (std::size_t a = 0; a < 2; ++a)
+    if (o.offset[a] != 0 && !geo.periodic(a))
+      throw std::invalid_argument("render: offset[" + std::to_string(a) + "] = " + std::to_string(o.offset[a]) +
+                                  " needs a periodic axis " + std::to_string(a));
+  if (!o.type_colours.empty() && o.type_colours.size() < lat.type_count())
+    throw std::invalid_argument("render: type_colours has " + std::to_string(o.type_colours.size()) +
+                                " colours for a lattice of " + std::to_string(lat.type_count()) + " types (medium included)");
+  const bool vertical = o.kind == view_kind::vertical_section;
+  const int w = geo.extent(0), h = vertical ? geo.extent(Dim - 1) : geo.extent(1);
+  auto wrap = [](int v, int l) { return ((v % l) + l) % l; };
   int level = 0;
   if constexpr (Dim == 3) {
-    level = o.level < 0 ? geo.extent(2) / 2 : o.level;
-    if (o.kind != view_kind::top && level >= geo.extent(2)) throw std::invalid_argument("render: the section lies outside the lattice");
+    const int depth = vertical ? geo.extent(1) : geo.extent(2);
+    level = o.level >= 0 ? o.level : vertical ? wrap(depth / 2 + o.offset[1], depth) : depth / 2;
+    if (o.kind != view_kind::top && level >= depth) throw std::invalid_argument("render: the section lies outside the lattice");
   }
-  // The label shown at each column (x, y).
+  // The label shown at each point (x, y) of the picture (y up).
   std::vector<Label> shown(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       coord<Dim> c{};
-      c[0] = x, c[1] = y;
+      c[0] = wrap(x + o.offset[0], w);
+      c[1] = vertical ? level : wrap(y + o.offset[1], geo.extent(1));
       Label l;
       if constexpr (Dim == 3) {
-        if (o.kind == view_kind::top) {
+        if (vertical) {
+          c[2] = y;
+          l = lat.at(c);
+        } else if (o.kind == view_kind::top) {
           c[2] = 0;
           l = lat.at(c);
           for (int z = geo.extent(2) - 1; z >= 0; --z) {
@@ -144,7 +178,7 @@ template <std::size_t Dim, class Label>
   auto colour_of = [&](Label l) {
     const auto& i = lat.info(l);
     if (o.colours == colour_mode::cell && i.cell != environment) return cell_colour(i.cell);
-    return type_colour(i.type, i.frozen);
+    return o.type_colours.empty() ? type_colour(i.type, i.frozen) : o.type_colours[index_of(i.type)];
   };
 
   // Types in the picture, for the legend (in type order).
@@ -174,7 +208,7 @@ template <std::size_t Dim, class Label>
     }
   int y0 = h * k + 4;
   for (type_id t : legend) {
-    const rgb c = type_colour(t, lat.type_frozen(t));
+    const rgb c = o.type_colours.empty() ? type_colour(t, lat.type_frozen(t)) : o.type_colours[index_of(t)];
     for (int dy = 0; dy < 5 * px; ++dy)
       for (int dx = 0; dx < 5 * px; ++dx) img.set(2 + dx, y0 + dy, c);
     for (int d = 0; d < 5 * px; ++d) {  // a black frame, so that white medium shows
@@ -187,6 +221,28 @@ template <std::size_t Dim, class Label>
     y0 += row;
   }
   return img;
+}
+
+/// The images one below the other (left-aligned, white where one is narrower), `gap` pixel rows
+/// apart, with a black line `line` rows thick across the middle of each gap.
+[[nodiscard]] inline rgb_image stack_vertically(const std::vector<rgb_image>& parts, int gap, int line) {
+  if (gap < 0 || line < 0 || line > gap) throw std::invalid_argument("stack_vertically: need 0 <= line <= gap");
+  rgb_image out;
+  for (const auto& p : parts) out.width = std::max(out.width, p.width), out.height += p.height;
+  if (!parts.empty()) out.height += gap * static_cast<int>(parts.size() - 1);
+  out.pixels.assign(static_cast<std::size_t>(out.width) * static_cast<std::size_t>(out.height) * 3, 255);
+  int y0 = 0;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    if (i > 0) {
+      for (int y = y0 + gap / 2; y < y0 + gap / 2 + line; ++y)
+        for (int x = 0; x < out.width; ++x) out.set(x, y, {0, 0, 0});
+      y0 += gap;
+    }
+    for (int y = 0; y < parts[i].height; ++y)
+      for (int x = 0; x < parts[i].width; ++x) out.set(x, y0 + y, parts[i].at(x, y));
+    y0 += parts[i].height;
+  }
+  return out;
 }
 
 }  // namespace cellpotts::io

@@ -1,5 +1,5 @@
-// The Potts lattice: a label per site, the registry of cell types and compartments, and the
-// invariants every copy must keep (compartment volumes, unwrapped centres of mass and,
+// The Potts lattice: a label per site, a registry of cell types and compartments
+// (label_registry.hpp), and the invariants every copy must keep (compartment volumes, unwrapped centres of mass and,
 // when asked for, the set of sites that can change).
 //
 // A *label* names one compartment of one cell, or a piece of the environment (medium,
@@ -30,28 +30,10 @@
 #include "cellpotts/core/memory.hpp"
 #include "cellpotts/lattice/geometry.hpp"
 #include "cellpotts/lattice/boundary_set.hpp"
+#include "cellpotts/lattice/label_registry.hpp"
 #include "cellpotts/lattice/stencil.hpp"
 
 namespace cellpotts {
-
-/// A cell. `environment` owns medium, outside and frozen walls; it never forms a cluster.
-enum class cell_id : std::uint32_t {};
-inline constexpr cell_id environment{0};
-
-/// A compartment type (medium, substrate, cytoplasm, …): what the J tables are indexed by.
-enum class type_id : std::uint8_t {};
-inline constexpr type_id medium_type{0};
-/// Reserved type of the halo beyond a bounded axis: frozen, zero interface energy.
-inline constexpr type_id outside_type{1};
-
-[[nodiscard]] constexpr std::size_t index_of(type_id t) noexcept { return static_cast<std::size_t>(t); }
-[[nodiscard]] constexpr std::uint32_t index_of(cell_id c) noexcept { return static_cast<std::uint32_t>(c); }
-
-struct label_info {
-  cell_id cell;
-  type_id type;
-  bool frozen;
-};
 
 template <std::size_t Dim>
 struct compartment_stats {
@@ -66,8 +48,9 @@ class lattice {
   using label_type = Label;
   using image_type = std::array<std::int16_t, Dim>;
   static constexpr std::size_t dimension = Dim;
-  static constexpr Label medium = 0;
-  static constexpr Label outside = 1;
+  using registry_type = label_registry<Label>;
+  static constexpr Label medium = registry_type::medium;
+  static constexpr Label outside = registry_type::outside;
 
   /// Bytes of the per-site arrays a lattice of this geometry allocates (labels, periodic
   /// images, the canonical-site table, the seam bits), members and boundary set not included.
@@ -77,11 +60,7 @@ class lattice {
   }
 
   explicit lattice(const geometry<Dim>& geo) : geo_(geo) {
-    types_.push_back({"medium", false});
-    types_.push_back({"outside", true});
-    info_.push_back({environment, medium_type, false});
-    info_.push_back({environment, outside_type, true});
-    stats_.resize(2);
+    stats_.resize(registry_.size());
     try {
       labels_.assign(geo.storage_size(), outside);
       image_.assign(geo.storage_size(), image_type{});
@@ -112,17 +91,14 @@ class lattice {
     });
   }
 
-  // ----- registry --------------------------------------------------------------------
-  type_id add_type(std::string name, bool frozen = false) {
-    if (types_.size() >= 255) throw std::length_error("too many cell types");
-    types_.push_back({std::move(name), frozen});
-    return type_id(static_cast<std::uint8_t>(types_.size() - 1));
-  }
-  [[nodiscard]] std::size_t type_count() const noexcept { return types_.size(); }
-  [[nodiscard]] const std::string& type_name(type_id t) const { return types_.at(index_of(t)).name; }
-  [[nodiscard]] bool type_frozen(type_id t) const { return types_.at(index_of(t)).frozen; }
+  // ----- registry (label_registry.hpp; the lattice keeps its per-label arrays in step) ----
+  [[nodiscard]] const registry_type& registry() const noexcept { return registry_; }
+  type_id add_type(std::string name, bool frozen = false) { return registry_.add_type(std::move(name), frozen); }
+  [[nodiscard]] std::size_t type_count() const noexcept { return registry_.type_count(); }
+  [[nodiscard]] const std::string& type_name(type_id t) const { return registry_.type_name(t); }
+  [[nodiscard]] bool type_frozen(type_id t) const { return registry_.type_frozen(t); }
 
-  cell_id new_cell() noexcept { return cell_id(++last_cell_); }
+  cell_id new_cell() noexcept { return registry_.new_cell(); }
 
   /// A new label: compartment `type` of `cell` (or, with `environment`, a piece of the
   /// surroundings such as a frozen wall). Frozen-ness follows the type.
@@ -130,64 +106,39 @@ class lattice {
   /// that a long run with division and death neither exhausts the label type nor grows the
   /// per-label tables of the terms.
   Label add_compartment(cell_id cell, type_id type) {
-    if (index_of(type) >= types_.size() || type == outside_type)
-      throw std::invalid_argument("add_compartment: unknown or reserved type");
-    if (!free_labels_.empty()) {
-      const Label l = free_labels_.back();
-      free_labels_.pop_back();
-      info_[l] = {cell, type, types_[index_of(type)].frozen};
-      ++label_version_;
-      return l;
+    const Label l = registry_.add(cell, type);
+    if (l == stats_.size()) {
+      stats_.emplace_back();
+      if (tracking_members_) members_.emplace_back();
     }
-    if (info_.size() > std::numeric_limits<Label>::max())
-      throw std::length_error("add_compartment: label type too small for this many compartments");
-    info_.push_back({cell, type, types_[index_of(type)].frozen});
-    stats_.emplace_back();
-    if (tracking_members_) members_.emplace_back();
-    ++label_version_;
-    return static_cast<Label>(info_.size() - 1);
+    return l;
   }
   /// Gives back a label whose volume is 0 (a dead cell's compartment) for add_compartment to
   /// reuse. Terms keep their per-label parameters: set them again when the label is reused.
   void release_compartment(Label l) {
-    if (l <= outside || l >= info_.size()) throw std::invalid_argument("release_compartment: bad label");
+    registry_.require_releasable(l);
     if (stats_[l].volume != 0) throw std::logic_error("release_compartment: the label still has sites");
-    if (info_[l].cell == environment && info_[l].type == medium_type) throw std::logic_error("release_compartment: already free");
-    info_[l] = {environment, medium_type, false};
+    registry_.release(l);
     stats_[l] = {};
-    free_labels_.push_back(l);
-    ++label_version_;
   }
   /// Changes whenever a label is added, released or reused: the key of terms' per-label caches.
-  [[nodiscard]] std::uint64_t label_version() const noexcept { return label_version_; }
+  [[nodiscard]] std::uint64_t label_version() const noexcept { return registry_.version(); }
   /// Labels waiting to be reused.
-  [[nodiscard]] std::size_t free_label_count() const noexcept { return free_labels_.size(); }
+  [[nodiscard]] std::size_t free_label_count() const noexcept { return registry_.free_labels().size(); }
   /// Labels waiting to be reused, in reuse order (the last is taken first).
-  [[nodiscard]] const std::vector<Label>& free_labels() const noexcept { return free_labels_; }
+  [[nodiscard]] const std::vector<Label>& free_labels() const noexcept { return registry_.free_labels(); }
   /// The highest cell number handed out by new_cell().
-  [[nodiscard]] std::uint32_t last_cell() const noexcept { return last_cell_; }
-  [[nodiscard]] std::size_t label_count() const noexcept { return info_.size(); }
-  [[nodiscard]] const label_info& info(Label l) const noexcept {
-    require_label(l);
-    return info_[l];
-  }
+  [[nodiscard]] std::uint32_t last_cell() const noexcept { return registry_.last_cell(); }
+  [[nodiscard]] std::size_t label_count() const noexcept { return registry_.size(); }
+  [[nodiscard]] const label_info& info(Label l) const noexcept { return registry_[l]; }
   /// Contiguous per-label records, for hot loops.
-  [[nodiscard]] const label_info* info_data() const noexcept { return info_.data(); }
-  [[nodiscard]] bool frozen(Label l) const noexcept {
-    require_label(l);
-    return info_[l].frozen;
-  }
-  [[nodiscard]] cell_id cell_of(Label l) const noexcept {
-    require_label(l);
-    return info_[l].cell;
-  }
-  [[nodiscard]] type_id type_of(Label l) const noexcept {
-    require_label(l);
-    return info_[l].type;
-  }
+  [[nodiscard]] const label_info* info_data() const noexcept { return registry_.data(); }
+  [[nodiscard]] bool frozen(Label l) const noexcept { return registry_[l].frozen; }
+  [[nodiscard]] cell_id cell_of(Label l) const noexcept { return registry_[l].cell; }
+  [[nodiscard]] type_id type_of(Label l) const noexcept { return registry_[l].type; }
   /// True when a and b are different compartments of one cell (the internal J applies).
   [[nodiscard]] bool same_cluster(Label a, Label b) const noexcept {
-    return info_[a].cell == info_[b].cell && info_[a].cell != environment;
+    return registry_[a].cell == registry_[b].cell && registry_[a].cell != environment;
   }
 
   // ----- geometry and sites ----------------------------------------------------------
@@ -286,7 +237,7 @@ class lattice {
   /// The site takes the periodic image nearest to l's current centre of mass.
   void set_label(site_index s, Label l) {
     require_real_site("set_label", s);
-    if (l == outside || l >= info_.size()) throw std::invalid_argument("set_label: bad label");
+    if (l == outside || !registry_.contains(l)) throw std::invalid_argument("set_label: bad label");
     const Label old = labels_[s];
     if (old == l) return;
     image_type img{};
@@ -316,7 +267,7 @@ class lattice {
   /// inside one cell (e.g. cytoplasm to lamellipodium), where the site does not move.
   void convert(site_index s, Label l) {
     require_real_site("convert", s);
-    if (l == outside || l >= info_.size()) throw std::invalid_argument("convert: bad label");
+    if (l == outside || !registry_.contains(l)) throw std::invalid_argument("convert: bad label");
     const Label old = labels_[s];
     if (old == l) return;
     move_site(s, old, l, image_[s]);
@@ -327,7 +278,7 @@ class lattice {
   /// state). Every invariant is kept.
   void assign(site_index s, Label l, const image_type& img) {
     require_real_site("assign", s);
-    if (l == outside || l >= info_.size()) throw std::invalid_argument("assign: bad label");
+    if (l == outside || !registry_.contains(l)) throw std::invalid_argument("assign: bad label");
     for (std::size_t a = 0; a < Dim; ++a)
       if (!geo_.periodic(a) && img[a] != 0) throw std::invalid_argument("assign: an image offset on a bounded axis");
     const Label old = labels_[s];
@@ -363,23 +314,7 @@ class lattice {
   void restore(std::vector<label_info> info, std::vector<Label> free, std::uint32_t last_cell,
                std::span<const Label> labels, std::span<const image_type> images) {
     auto invalid = [](const std::string& what) { throw std::invalid_argument(what); };
-    if (info.size() < 2 || info.size() - 1 > std::numeric_limits<Label>::max())
-      invalid("a label table of " + std::to_string(info.size()) + " labels");
-    if (info[medium].cell != environment || info[medium].type != medium_type || info[medium].frozen ||
-        info[outside].cell != environment || info[outside].type != outside_type || !info[outside].frozen)
-      invalid("the reserved labels medium and outside are changed");
-    for (std::size_t l = 2; l < info.size(); ++l) {
-      const auto& i = info[l];
-      if (index_of(i.type) >= types_.size() || i.type == outside_type) invalid("label " + std::to_string(l) + " has an unknown type");
-      if (i.frozen != types_[index_of(i.type)].frozen) invalid("label " + std::to_string(l) + " is frozen unlike its type");
-      if (index_of(i.cell) > last_cell) invalid("label " + std::to_string(l) + " has a cell number above the last one");
-    }
-    std::vector<std::uint8_t> is_free(info.size(), 0);
-    for (const Label l : free) {
-      if (l <= outside || l >= info.size() || is_free[l] || info[l].cell != environment || info[l].type != medium_type)
-        invalid("the list of labels waiting for reuse");
-      is_free[l] = 1;
-    }
+    const auto is_free = registry_.check_saved(info, free, last_cell);
     if (labels.size() != site_count() || images.size() != site_count())
       invalid("it holds " + std::to_string(labels.size()) + " labels and " + std::to_string(images.size()) +
               " images, the lattice " + std::to_string(site_count()) + " sites");
@@ -388,11 +323,8 @@ class lattice {
       for (std::size_t a = 0; a < Dim; ++a)
         if (!geo_.periodic(a) && images[k][a] != 0) invalid("site " + std::to_string(k) + " has an image offset on a bounded axis");
     }
-    info_ = std::move(info);
-    free_labels_ = std::move(free);
-    last_cell_ = last_cell;
-    ++label_version_;
-    stats_.assign(info_.size(), {});
+    registry_.restore(std::move(info), std::move(free), last_cell);
+    stats_.assign(registry_.size(), {});
     std::size_t k = 0;
     for_each_site([&](site_index s) {
       const coord<Dim> c = geo_.coordinate(s);
@@ -444,7 +376,7 @@ class lattice {
   /// Starts keeping, for every label, the list of its sites (O(1) per copy; order is an
   /// implementation detail but deterministic). Needed by field sources and model rules.
   void track_members() {
-    members_.assign(info_.size(), {});
+    members_.assign(registry_.size(), {});
     member_pos_.assign(geo_.storage_size(), 0);
     for_each_site([&](site_index s) { add_member(s, labels_[s]); });
     tracking_members_ = true;
@@ -509,12 +441,12 @@ class lattice {
   /// their number.
   [[nodiscard]] std::pair<std::uint32_t, int> copy_directions(site_index s) const noexcept {
     const Label l = labels_[s];
-    if (info_[l].frozen) return {0, 0};
+    if (registry_[l].frozen) return {0, 0};
     std::uint32_t m = 0;
     int w = 0;
     for (std::size_t k = 0; k < copy_offsets_.size(); ++k) {
       const Label n = labels_[static_cast<site_index>(static_cast<std::int64_t>(s) + copy_offsets_[k])];
-      const bool live = n != l && !info_[n].frozen;
+      const bool live = n != l && !registry_[n].frozen;
       m |= static_cast<std::uint32_t>(live) << k;
       w += live;
     }
@@ -524,11 +456,11 @@ class lattice {
   template <class Offsets>
   [[nodiscard]] int copy_weight(site_index s, const Offsets& offsets) const noexcept {
     const Label l = labels_[s];
-    if (info_[l].frozen) return 0;
+    if (registry_[l].frozen) return 0;
     int w = 0;
     for (std::int32_t d : offsets) {
       const Label n = labels_[static_cast<site_index>(static_cast<std::int64_t>(s) + d)];
-      w += n != l && !info_[n].frozen;
+      w += n != l && !registry_[n].frozen;
     }
     return w;
   }
@@ -541,12 +473,8 @@ class lattice {
       throw std::invalid_argument(std::string("lattice::") + what + ": site " + std::to_string(s) +
                                   " is not a real site of this " + geo_.describe() + " lattice (storage indices: geometry::index)");
   }
-  void require_label([[maybe_unused]] Label l) const noexcept { CELLPOTTS_ASSERT(l < info_.size(), "a label of this lattice"); }
 
-  struct type_record {
-    std::string name;
-    bool frozen;
-  };
+  void require_label([[maybe_unused]] Label l) const noexcept { CELLPOTTS_ASSERT(registry_.contains(l), "a label of this lattice"); }
 
   std::array<std::int64_t, Dim> unwrapped_at(const coord<Dim>& c, const image_type& img) const noexcept {
     std::array<std::int64_t, Dim> u{};
@@ -593,7 +521,7 @@ class lattice {
       // in its one direction towards s.
       // First find the neighbours whose direction flips (labels only) and start loading
       // their records, then update them: the records' loads overlap.
-      const bool was_open = !info_[old_label].frozen, is_open = !info_[new_label].frozen;
+      const bool was_open = !registry_[old_label].frozen, is_open = !registry_[new_label].frozen;
       std::array<site_index, boundary_set::max_weight> flips;
       std::array<std::uint8_t, boundary_set::max_weight> flip_k, flip_live;
       std::size_t n = 0;
@@ -605,7 +533,7 @@ class lattice {
         flips[n] = nb;
         flip_k[n] = static_cast<std::uint8_t>(opposite_[k]);
         flip_live[n] = is_live;
-        n += was_live != is_live && !info_[u].frozen;
+        n += was_live != is_live && !registry_[u].frozen;
         boundary_.prefetch(nb);
       }
       assign_directions(s);
@@ -619,7 +547,7 @@ class lattice {
   }
 
   void add_member(site_index s, Label l) {
-    if (l >= members_.size()) members_.resize(info_.size());
+    if (l >= members_.size()) members_.resize(registry_.size());
     member_pos_[s] = static_cast<std::uint32_t>(members_[l].size());
     members_[l].push_back(s);
   }
@@ -675,17 +603,13 @@ class lattice {
 
   geometry<Dim> geo_;
   listener_list listeners_;
-  std::vector<type_record> types_;
-  std::vector<label_info> info_;
+  registry_type registry_;
   std::vector<compartment_stats<Dim>> stats_;
   std::vector<Label> labels_;
-  std::vector<Label> free_labels_;
-  std::uint64_t label_version_ = 0;
   std::vector<image_type> image_;
   std::vector<site_index> canonical_;
   std::vector<std::uint64_t> seam_bits_;  ///< sites within stencil reach of a periodic edge
   bool periodic_ = false;                 ///< some axis is periodic (else every image is 0)
-  std::uint32_t last_cell_ = 0;
   bool tracking_ = false;
   bool tracking_members_ = false;
   std::vector<std::vector<site_index>> members_;

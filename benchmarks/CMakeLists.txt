@@ -19,3 +19,8 @@ target_link_libraries(bench_tissue PRIVATE cellpotts::core benchmark::benchmark)
 add_executable(bench_terms bench_terms.cpp)
 cellpotts_configure_target(bench_terms)
 target_link_libraries(bench_terms PRIVATE cellpotts::core benchmark::benchmark)
+
+add_executable(bench_model_file bench_model_file.cpp)
+cellpotts_configure_target(bench_model_file)
+target_compile_definitions(bench_model_file PRIVATE CELLPOTTS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(bench_model_file PRIVATE cellpotts::cellpotts benchmark::benchmark)

@@ -31,7 +31,10 @@ add_library(cellpotts
   io/trajectory.cpp
   model/crawling_output.cpp
   model/crawling_tracks.cpp
-  model/run_config.cpp)
+  model/model_file.cpp
+  model/run_config.cpp
+  model/tissue.cpp
+  model/toml_input.cpp)
 add_library(cellpotts::cellpotts ALIAS cellpotts)
 set_target_properties(cellpotts PROPERTIES EXPORT_NAME cellpotts POSITION_INDEPENDENT_CODE ON)
 cellpotts_configure_target(cellpotts)
@@ -45,6 +48,7 @@ target_link_libraries(cellpotts PUBLIC cellpotts::core spdlog::spdlog
 
 # The command-line driver.
 add_executable(cellpotts_cli cli/main.cpp cli/run_command.cpp cli/analyze_command.cpp cli/batch_command.cpp cli/batch_mpi.cpp
+  cli/model_command.cpp
   cli/compare_command.cpp cli/theory_command.cpp)
 set_target_properties(cellpotts_cli PROPERTIES OUTPUT_NAME cellpotts RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 cellpotts_configure_target(cellpotts_cli)

@@ -25,6 +25,7 @@ add_executable(cellpotts_tests
   model/test_crawling_rules.cpp
   model/test_initializers.cpp
   model/test_life_cycle.cpp
+  model/test_model_file.cpp
   analysis/test_msd.cpp
   analysis/test_furth.cpp
   analysis/test_synthetic.cpp
@@ -83,6 +84,8 @@ endif()
 # The command-line driver end to end (outputs, reproducibility, bad input, kill and resume).
 add_test(NAME cli_run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_run.sh $<TARGET_FILE:cellpotts_cli>)
 set_tests_properties(cli_run PROPERTIES TIMEOUT 600)
+add_test(NAME cli_model_files COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_model_files.sh $<TARGET_FILE:cellpotts_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_model_files PROPERTIES TIMEOUT 600)
 add_test(NAME cli_analyze COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_analyze.sh $<TARGET_FILE:cellpotts_cli> ${CELLPOTTS_TEST_DATA})
 set_tests_properties(cli_analyze PROPERTIES TIMEOUT 600)
 # Regression tests for bad input and faults (docs/reliability.md).
@@ -91,7 +94,7 @@ set_tests_properties(cli_faults PROPERTIES TIMEOUT 900)
 
 # The end-to-end scripts bound memory with ulimit -v, which a sanitized binary cannot live with.
 if(CELLPOTTS_SANITIZE)
-  set_tests_properties(cli_run cli_analyze cli_faults PROPERTIES ENVIRONMENT "CELLPOTTS_SANITIZED=1")
+  set_tests_properties(cli_run cli_analyze cli_faults cli_model_files PROPERTIES ENVIRONMENT "CELLPOTTS_SANITIZED=1")
 endif()
 
 # The Python module (lib/python) against the C++ API, with Debian's pytest.

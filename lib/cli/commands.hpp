@@ -13,5 +13,10 @@ int analyze_command(const std::vector<std::string>& args);
 int theory_command(const std::vector<std::string>& args);
 int compare_command(const std::vector<std::string>& args);
 int batch_command(const std::vector<std::string>& args);
+/// True when `cellpotts run ARGS` runs a model file (a TOML model or CompuCell3D XML, or the
+/// --resume of such a run) rather than the crawling cell's configuration.
+bool is_model_run(const std::vector<std::string>& args);
+int model_run_command(const std::vector<std::string>& args);
+int convert_command(const std::vector<std::string>& args);
 
 }  // namespace cellpotts::cli

@@ -38,7 +38,8 @@ constexpr const char* usage = R"(cellpotts — cellular Potts simulations of mig
 
 usage: cellpotts [--log-level LEVEL] COMMAND [ARGS]
 commands:
-  run        run the crawling-cell model (cellpotts run --help)
+  run        run the crawling-cell model, or a model file (cellpotts run --help)
+  convert    a model file (CompuCell3D XML or TOML) written out as a resolved TOML model file
   batch      many runs (presets x seeds) on many cores; repeat to resume
   analyze    analyze runs or cell tracks (cellpotts analyze --help)
   compare    one point per parameter set from several analyses (the paper's Fig. 6)
@@ -71,6 +72,7 @@ int dispatch(std::vector<std::string> args) {
     if (command == "theory") return theory_command(args);
     if (command == "compare") return compare_command(args);
     if (command == "batch") return batch_command(args);
+    if (command == "convert") return convert_command(args);
     if (command == "version") {
       std::printf("cellpotts %s\n", cellpotts::version_string);
       return 0;

@@ -31,6 +31,7 @@ constexpr const char* run_usage = R"(usage:
   cellpotts run [CONFIG.toml] [--preset NAME] [--set key=value]... [--seed N] [--mcs N] --out DIR
   cellpotts run --resume DIR
   cellpotts run --help-keys        every configuration key, its default and allowed values
+  cellpotts run MODEL.toml|MODEL.xml --out DIR   any tissue model from a model file (--help-model-keys)
 
 Without CONFIG the built-in default runs: the paper's cell, R = 15, phi = 0.10, lambda_F = 200,
 cc3d variant. Outputs in DIR: trajectory.csv, config.toml, summary.json, snapshots/,
@@ -135,6 +136,7 @@ std::string summary_json(const model::run_config& cfg, const model::simulation& 
 }  // namespace
 
 int run_command(const std::vector<std::string>& args) {
+  if (is_model_run(args)) return model_run_command(args);
   if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {
     std::fputs(run_usage, stdout);
     return 0;

@@ -14,6 +14,7 @@
 
 
 #include "cellpotts/core/memory.hpp"
+#include "toml_input.hpp"
 #include "cellpotts/version.hpp"
 
 namespace cellpotts::model {
@@ -22,6 +23,8 @@ using namespace cellpotts::io;
 
 namespace {
 
+using toml_input::show;
+using toml_input::where;
 using value = std::variant<double, std::int64_t, std::string, bool>;
 enum class kind { real, integer, text, flag };
 
@@ -122,18 +125,20 @@ const std::vector<key_spec>& schema() {
                          [](run_config& c) -> double& { return c.model.temperature; }));
     k.push_back(int_key("potts.copy_order", 1, 4, "neighbour order of the copy target (1: 6 faces)",
                         [](run_config& c) -> int& { return c.model.copy_order; }));
-    k.push_back({"potts.sampler", kind::text, 0, 0, {"pairs", "boundary", "uniform"},
-                 "copy-attempt sampler, all exact (pairs: fastest; uniform: the reference)",
+    k.push_back({"potts.sampler", kind::text, 0, 0, {"pairs", "boundary", "uniform", "auto"},
+                 "copy-attempt sampler, all exact (pairs: fastest; uniform: the reference; auto: pairs or uniform by the lattice)",
                  [](run_config& c, const value& v) {
                    const auto& x = std::get<std::string>(v);
                    c.model.sampler = x == "uniform"    ? model::sampler_kind::uniform
                                      : x == "boundary" ? model::sampler_kind::boundary
+                                     : x == "auto"     ? model::sampler_kind::automatic
                                                        : model::sampler_kind::pairs;
                  },
                  [](const run_config& c) {
                    switch (c.model.sampler) {
                      case model::sampler_kind::uniform: return value(std::string("uniform"));
                      case model::sampler_kind::boundary: return value(std::string("boundary"));
+                     case model::sampler_kind::automatic: return value(std::string("auto"));
                      case model::sampler_kind::pairs: break;
                    }
                    return value(std::string("pairs"));
@@ -188,24 +193,6 @@ std::string known_keys_near(std::string_view key) {
     if (same_table) s += (s.empty() ? "" : ", ") + k.key;
   }
   return s.empty() ? "(see `cellpotts run --help-keys`)" : s;
-}
-
-std::string where(std::string_view source, const toml::node& node) {
-  std::string s(source);
-  const bool from_command_line = source.rfind("--set", 0) == 0;  // a one-line document: no line number
-  if (!from_command_line && node.source().begin.line > 0) s += ":" + std::to_string(node.source().begin.line);
-  return s;
-}
-
-std::string show(const toml::node& node) {
-  std::ostringstream os;
-  node.visit([&](const auto& n) {
-    if constexpr (toml::is_string<decltype(n)>) os << '"' << n.get() << '"';
-    else if constexpr (toml::is_table<decltype(n)>) os << "{table}";
-    else if constexpr (toml::is_array<decltype(n)>) os << "[array]";
-    else os << n;
-  });
-  return os.str();
 }
 
 /// Converts and checks one TOML value against its key; throws config_error.
@@ -299,48 +286,6 @@ std::map<std::string, preset> presets() {
   return out;
 }
 
-/// Rejects documents nested deeper than any configuration needs, before the parser (which,
-/// like our table walk, recurses once per level) sees them. Depth counts open brackets and
-/// braces plus the dots of the key being read, outside strings and comments.
-void check_nesting(std::string_view text, std::string_view source) {
-  constexpr int limit = 32;
-  int brackets = 0, dots = 0, line = 1;
-  bool in_key = true;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char ch = text[i];
-    if (ch == '\n') {
-      ++line, dots = 0, in_key = true;
-      continue;
-    }
-    if (ch == '#') {  // a comment runs to the end of the line
-      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
-      continue;
-    }
-    if (ch == '"' || ch == '\'') {  // skip a string (basic, literal, or multi-line)
-      const bool triple = text.substr(i, 3) == std::string(3, ch);
-      const std::string close = triple ? std::string(3, ch) : std::string(1, ch);
-      std::size_t j = i + close.size();
-      while (j < text.size() && text.substr(j, close.size()) != close) {
-        if (text[j] == '\n') {
-          if (!triple) break;  // an unterminated one-line string: the parser will say so
-          ++line;
-        }
-        j += ch == '"' && text[j] == '\\' ? 2 : 1;
-      }
-      i = std::min(text.size(), j + close.size()) - 1;
-      continue;
-    }
-    if (ch == '[' || ch == '{') ++brackets, in_key = ch == '{' || in_key;
-    else if (ch == ']' || ch == '}') brackets = std::max(0, brackets - 1);
-    else if (ch == '=') in_key = false, dots = 0;
-    else if (ch == ',') in_key = brackets > 0, dots = 0;
-    else if (ch == '.' && in_key) ++dots;
-    if (brackets + dots > limit)
-      throw config_error(std::string(source) + ":" + std::to_string(line) + ": nested more than " + std::to_string(limit) +
-                         " levels deep (no configuration key is deeper than 2)");
-  }
-}
-
 /// Memory a run on an lx × ly × lz lattice needs, in bytes: measured at about 130 bytes
 /// per stored site (labels, images, two field buffers, boundary set, member lists), halo
 /// of 2 included, rounded up.
@@ -385,23 +330,11 @@ void apply_preset(run_config& c, std::string_view name) {
 }
 
 void apply_toml(run_config& c, std::string_view text, std::string_view source) {
-  check_nesting(text, source);
-  toml::table t;
-  try {
-    t = toml::parse(text, source);
-  } catch (const toml::parse_error& e) {
-    throw config_error(std::string(source) + ":" + std::to_string(e.source().begin.line) + ":" +
-                       std::to_string(e.source().begin.column) + ": TOML syntax error: " + std::string(e.description()));
-  }
-  apply_table(c, t, "", source);
+  apply_table(c, toml_input::parse(text, source), "", source);
 }
 
 void apply_file(run_config& c, const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw config_error(path + ": cannot open the config file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  apply_toml(c, text.str(), path);
+  apply_toml(c, toml_input::read_file(path, "config file"), path);
 }
 
 void apply_override(run_config& c, std::string_view assignment) {

@@ -72,3 +72,9 @@ TEST_CASE("uphill_acceptance gives the reference's answer for every draw", "[mc]
   }
   CHECK(mismatches == 0);
 }
+
+TEST_CASE("acceptance: at T = 0 (metropolis::quench, CompuCell3D's Anneal) every uphill copy is rejected", "[mc][acceptance]") {
+  const cp::uphill_acceptance zero(0.0);
+  for (double de : {5e-324, 1e-300, 1e-16, 0.5, 1.0, 745.0, 1e300, std::numeric_limits<double>::infinity()})
+    for (double u : {0.0, 0x1.0p-53, 1e-300, 0.25, 0.5, 1.0 - 0x1.0p-53}) CHECK_FALSE(zero(de, u));
+}

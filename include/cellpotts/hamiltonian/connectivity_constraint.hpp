@@ -18,6 +18,8 @@
 #include <array>
 #include <bit>
 #include <cstdint>
+#include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "cellpotts/core/checks.hpp"
@@ -83,6 +85,23 @@ class connectivity_constraint {
     }
   }
   [[nodiscard]] bool constrained(std::size_t key) const noexcept { return key != 0 && key < on_.size() && on_[key]; }
+
+  // ----- checkpoints (io/model_state.hpp): which keys are kept connected — a run changes it
+  // (every daughter of a division is constrained), so a resumed run must not lose it.
+  template <class Writer>
+  void save_state(Writer& w) const {
+    w.put(static_cast<std::uint8_t>(mode_));
+    w.put_vector(on_);
+  }
+  template <class Reader, class Lattice>
+  void load_state(Reader& r, const Lattice&) {
+    if (r.template get<std::uint8_t>() != static_cast<std::uint8_t>(mode_))
+      throw std::invalid_argument("connectivity_constraint: saved with another scope");
+    auto on = r.template get_vector<std::uint8_t>();
+    for (const auto v : on)
+      if (v > 1) throw std::invalid_argument("connectivity_constraint: a malformed table of constrained keys");
+    on_ = std::move(on);
+  }
 
   /// No energy: a pure veto.
   template <class Lattice>

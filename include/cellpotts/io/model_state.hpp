@@ -17,8 +17,8 @@
 // What is saved is what changes during a run; what is configuration (types, J tables, the
 // lattice's extent, the copy order) is rebuilt by the model and only checked against. A term
 // has state when it has save_state(Writer&) and load_state(Reader&, const Lattice&)
-// (volume, surface, persistence, activity constraints); terms without (contact energy,
-// chemotaxis, connectivity) hold nothing a run changes. Every load checks what it
+// (volume, surface, persistence, activity and connectivity constraints); terms without
+// (contact energy, chemotaxis) hold nothing a run changes. Every load checks what it
 // reads against the model before changing anything it cannot undo, and names file and
 // section in its io_error.
 #pragma once

@@ -66,8 +66,15 @@ class metropolis {
   void set_temperature(double t) {
     require_positive("metropolis", "temperature", t);
     accept_uphill_ = uphill_acceptance(t);
+    temperature_ = t;
   }
-  [[nodiscard]] double temperature() const noexcept { return accept_uphill_.temperature(); }
+  /// The temperature set (also while quenched: what a checkpoint saves).
+  [[nodiscard]] double temperature() const noexcept { return temperature_; }
+  /// T = 0: every uphill copy is rejected (CompuCell3D's Anneal steps after the run), until
+  /// set_temperature is called again. The draws are those of any T (uphill copies still draw u).
+  /// Not saved: a model that quenches says when (model::tissue: after its steps).
+  void quench() noexcept { accept_uphill_ = uphill_acceptance(0.0); }
+  [[nodiscard]] bool quenched() const noexcept { return accept_uphill_.temperature() == 0.0; }
 
   /// One Monte Carlo step: N = Lx·Ly·Lz attempts, then the terms' after_sweep hooks.
   template <class Generator>
@@ -191,6 +198,7 @@ class metropolis {
   Lattice& lat_;
   Hamiltonian& h_;
   Sampler sampler_;
+  double temperature_ = 1.0;
   int copy_order_ = 1;
   uphill_acceptance accept_uphill_;
   std::vector<std::int32_t> copy_offsets_;

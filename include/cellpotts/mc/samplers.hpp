@@ -422,19 +422,37 @@ class auto_sampler {
   std::uint64_t since_review_ = 0;
 };
 
-/// One of the three exact samplers, chosen at run time once (a model's configuration), so
-/// that a model holds one sweep object whatever its sampler. Never changes its choice.
+/// One of the exact samplers, chosen at run time once (a model's configuration), so that a
+/// model holds one sweep object whatever its sampler: pairs, boundary or uniform, which never
+/// change, or automatic (auto_sampler: it reviews its choice between pairs and uniform).
 class chosen_sampler {
  public:
-  enum class kind : std::uint8_t { pairs, boundary, uniform };
+  enum class kind : std::uint8_t { pairs, boundary, uniform, automatic };
   static constexpr bool needs_boundary = false;  // decided at run time: uses_boundary()
 
   explicit chosen_sampler(kind k = kind::pairs) : kind_(k) {}
+  [[nodiscard]] kind chosen() const noexcept { return kind_; }
   template <class Lattice>
-  void choose(const Lattice&, const std::vector<std::int32_t>&) noexcept {}
+  void choose(const Lattice& lat, const std::vector<std::int32_t>& copy_offsets) {
+    if (kind_ == kind::automatic) automatic_.choose(lat, copy_offsets);
+  }
   template <class Lattice>
-  bool review(const Lattice&, const std::vector<std::int32_t>&) noexcept { return false; }
-  [[nodiscard]] bool uses_boundary() const noexcept { return kind_ != kind::uniform; }
+  bool review(const Lattice& lat, const std::vector<std::int32_t>& copy_offsets) {
+    return kind_ == kind::automatic && automatic_.review(lat, copy_offsets);
+  }
+  [[nodiscard]] bool uses_boundary() const noexcept {
+    return kind_ == kind::automatic ? automatic_.uses_boundary() : kind_ != kind::uniform;
+  }
+  /// Checkpoints: the automatic choice's state; the fixed kinds have none (and write nothing,
+  /// so that their checkpoints are those of the samplers alone). The kind is configuration.
+  template <class Writer>
+  void save_state(Writer& w) const {
+    if (kind_ == kind::automatic) automatic_.save_state(w);
+  }
+  template <class Reader>
+  void load_state(Reader& r) {
+    if (kind_ == kind::automatic) automatic_.load_state(r);
+  }
 
   template <class Lattice, class Generator, class Visit>
   void sweep(const Lattice& lat, Generator& g, Visit&& visit) {
@@ -442,6 +460,7 @@ class chosen_sampler {
       case kind::pairs: pairs_.sweep(lat, g, visit); return;
       case kind::boundary: boundary_.sweep(lat, g, visit); return;
       case kind::uniform: uniform_sampler{}.sweep(lat, g, visit); return;
+      case kind::automatic: automatic_.sweep(lat, g, visit); return;
     }
   }
 
@@ -449,6 +468,7 @@ class chosen_sampler {
   kind kind_;
   pair_sampler pairs_;
   boundary_sampler boundary_;
+  auto_sampler automatic_;
 };
 
 }  // namespace cellpotts

@@ -1,0 +1,223 @@
+// A tissue model as data: any model of one-compartment cells that the standard pieces make —
+// a 2D or 3D lattice with its boundaries, cell types with CompuCell3D-style by-type defaults
+// (volume and surface targets and λ, connectivity), a J table, the sweep (T, copy order,
+// sampler), initialisers (blob, uniform box, PIF) — built from a tissue_spec (what a model file
+// says, model/model_file.hpp), stepped by the driver (a run::Stepper), checkpointed in one call.
+//
+// By-type defaults follow CompuCell3D's plugins: VolumePlugin and SurfacePlugin "by type"
+// (every cell of a type gets the type's target and λ), ConnectivityGlobal by type. adopt()
+// gives them to a new label (initialisers call it for every cell they make; a rule that divides
+// calls it for the daughter), and a cell's own values can then be changed (set_cell_volume…).
+//
+// The Hamiltonian is contact + volume + surface + connectivity, with the contact and surface
+// neighbour orders chosen at run time from the combinations the peers use (contact 1–4 with
+// surface 1; Artistoo's Moore everywhere: 2D 2/2, 3D 3/3); an unused term costs a table read per
+// attempt. The same J table, volumes and seed give the same lattice, site for site, as the hand
+// assembly of those pieces (tests/model/test_tissue.cpp checks it against make_cell_sorting).
+//
+// Compiled for 2D and 3D in lib/model/tissue.cpp (explicit instantiations).
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "cellpotts/core/parameters.hpp"
+#include "cellpotts/core/random.hpp"
+#include "cellpotts/io/checkpoint.hpp"
+#include "cellpotts/lattice/lattice.hpp"
+#include "cellpotts/mc/metropolis.hpp"
+#include "cellpotts/mc/samplers.hpp"
+
+namespace cellpotts::model {
+
+/// A cell type and the defaults every cell of it gets (λ = 0: that constraint is off).
+struct tissue_type {
+  std::string name;
+  bool frozen = false;
+  double target_volume = 0, lambda_volume = 0;
+  double target_surface = 0, lambda_surface = 0;
+  bool connected = false;
+
+  static constexpr std::array<parameter_info, 7> parameters{{
+      {"name", parameter_kind::text, 0, 0, "", "", "the type's name (Medium is the medium, type 0)", "CellType@TypeName", ""},
+      {"frozen", parameter_kind::flag, 0, 0, "false", "", "cells of this type never change", "CellType@Freeze", ""},
+      {"volume.target", parameter_kind::real, 0, 1e9, "0", "sites", "target volume of every cell of the type",
+       "Volume/VolumeEnergyParameters@TargetVolume", "V"},
+      {"volume.lambda", parameter_kind::real, 0, 1e9, "0", "energy/site^2", "volume constraint strength (0: off)",
+       "Volume/VolumeEnergyParameters@LambdaVolume", "LAMBDA_V"},
+      {"surface.target", parameter_kind::real, 0, 1e9, "0", "bonds", "target surface (bonds to other labels, surface order)",
+       "Surface/SurfaceEnergyParameters@TargetSurface", "P"},
+      {"surface.lambda", parameter_kind::real, 0, 1e9, "0", "energy/bond^2", "surface constraint strength (0: off)",
+       "Surface/SurfaceEnergyParameters@LambdaSurface", "LAMBDA_P"},
+      {"connected", parameter_kind::flag, 0, 0, "false", "", "keep every cell of the type connected (a hard constraint)",
+       "ConnectivityGlobal/Penalty Type", "CONNECTED"},
+  }};
+};
+
+/// J between two types, by name ("Medium" or "medium" is type 0).
+struct type_pair_energy {
+  std::string a, b;
+  double j = 0;
+};
+
+/// The keys the cube-laying initialisers share (CompuCell3D's Region children).
+namespace cube_layout {
+inline constexpr parameter_info width{"width", parameter_kind::integer, 1, 1e6, "5", "sites", "side of each cell's square or cube", "Region/Width", ""};
+inline constexpr parameter_info gap{"gap", parameter_kind::integer, 0, 1e6, "0", "sites", "space between cells", "Region/Gap", ""};
+inline constexpr parameter_info types{"types", parameter_kind::texts, 0, 0, "", "", "the types drawn (uniformly, one per cell)", "Region/Types", ""};
+}  // namespace cube_layout
+
+/// CompuCell3D's BlobInitializer region: cubes of side `width` on a grid of step width + gap
+/// from the origin whose corner lies within `radius` of `centre`; each a cell of a type drawn
+/// uniformly from `types`.
+struct blob_spec {
+  std::vector<double> centre;  ///< empty: the lattice's centre
+  double radius = 0;
+  int width = 5, gap = 0;
+  std::vector<std::string> types;
+
+  static constexpr std::array<parameter_info, 5> parameters{{
+      {"centre", parameter_kind::reals, 0, 1e9, "the lattice's centre", "sites", "centre of the blob", "Region/Center", ""},
+      {"radius", parameter_kind::real, 0, 1e9, "", "sites", "radius of the blob (> 0)", "Region/Radius", ""},
+      cube_layout::width, cube_layout::gap, cube_layout::types,
+  }};
+};
+
+/// CompuCell3D's UniformInitializer region: the box [box_min, box_max) filled with cubes.
+struct uniform_spec {
+  std::vector<int> box_min, box_max;
+  int width = 5, gap = 0;
+  std::vector<std::string> types;
+
+  static constexpr std::array<parameter_info, 5> parameters{{
+      {"box_min", parameter_kind::integers, 0, 1e9, "", "sites", "lowest corner of the box", "Region/BoxMin", ""},
+      {"box_max", parameter_kind::integers, 0, 1e9, "", "sites", "highest corner of the box (exclusive)", "Region/BoxMax", ""},
+      cube_layout::width, cube_layout::gap, cube_layout::types,
+  }};
+};
+
+/// CompuCell3D's PIFInitializer: a Potts Initial File (io/pif.hpp); its types must be the model's.
+struct pif_spec {
+  std::string file;  ///< as resolved by the reader (relative to the model file)
+
+  static constexpr std::array<parameter_info, 1> parameters{{
+      {"file", parameter_kind::text, 0, 0, "", "", "the PIF file, relative to the model file", "PIFName", ""},
+  }};
+};
+
+using initializer_spec = std::variant<blob_spec, uniform_spec, pif_spec>;
+
+/// A whole tissue model: what a model file (or CompuCell3D's XML) describes.
+struct tissue_spec {
+  std::string name = "tissue";
+  std::vector<int> extent;          ///< 2 or 3 axes
+  std::vector<boundary> boundaries;  ///< one per axis
+  double temperature = 10;
+  int copy_order = 1, contact_order = 1, surface_order = 1;
+  chosen_sampler::kind sampler = chosen_sampler::kind::automatic;
+  std::uint64_t seed = 1;
+  std::uint64_t steps = 1000;  ///< MCS at `temperature`
+  std::uint64_t anneal = 0;    ///< then MCS at T = 0 (CompuCell3D's Anneal)
+  std::vector<tissue_type> types;  ///< the medium is implicit (type 0)
+  std::vector<type_pair_energy> contact;
+  std::vector<initializer_spec> initializers;
+
+  static constexpr std::array<parameter_info, 12> parameters{{
+      {"steps", parameter_kind::integer, 0, 1e12, "1000", "MCS", "Monte Carlo steps at the temperature", "Potts/Steps", ""},
+      {"anneal", parameter_kind::integer, 0, 1e12, "0", "MCS", "then steps at T = 0 (every uphill copy rejected)", "Potts/Anneal", ""},
+      {"dimensions", parameter_kind::integers, 1, 65535, "", "sites", "lattice extent per axis: 2 or 3 axes", "Potts/Dimensions", ""},
+      {"boundaries", parameter_kind::texts, 0, 0, "bounded on every axis", "", "per axis", "Potts/Boundary_x|y|z", "torus",
+       "bounded|periodic"},
+      {"temperature", parameter_kind::real, 1e-9, 1e9, "10", "energy", "the Metropolis temperature T (> 0)", "Potts/Temperature", "T"},
+      {"copy_order", parameter_kind::integer, 1, 4, "from the conventions", "", "neighbour order of copy targets",
+       "Potts/NeighborOrder", ""},
+      {"contact_order", parameter_kind::integer, 1, 4, "from the conventions", "", "neighbour order of the contact energy",
+       "Contact/NeighborOrder", ""},
+      {"surface_order", parameter_kind::integer, 1, 3, "from the conventions", "", "neighbour order of surfaces (1, or 2 in 2D / 3 in 3D with contact order the same)",
+       "", ""},
+      {"conventions", parameter_kind::text, 0, 0, "compucell3d", "",
+       "the peer whose neighbour-order defaults apply: compucell3d (1, 1, 1) or artistoo (Moore everywhere: 2 in 2D, 3 in 3D)", "",
+       "", "compucell3d|artistoo"},
+      {"sampler", parameter_kind::text, 0, 0, "auto", "", "copy-attempt sampler, all exact", "", "", "auto|pairs|boundary|uniform"},
+      {"seed", parameter_kind::integer, 0, 9.2e18, "1", "", "random seed (initialisers, then the sweeps)", "Potts/RandomSeed", "seed"},
+      {"J", parameter_kind::real, -1e9, 1e9, "0 for a pair not listed (CompuCell3D's)", "energy/bond",
+       "contact energy of a type pair: [contact] energies = [[\"A\", \"B\", J], ...]", "Contact/Energy", "J"},
+  }};
+};
+
+/// Checks everything a tissue_spec says that needs no lattice: extents, boundaries (a periodic
+/// axis at least 5 sites), T, orders and their combination, every type name known and unique,
+/// every number finite and in range, initialisers' sizes. std::invalid_argument names the key.
+void check(const tissue_spec& spec);
+
+/// The runtime Hamiltonian and sweep of a tissue (contact, volume, surface, connectivity with the
+/// chosen orders); one per model (lib/model/tissue.cpp).
+template <std::size_t Dim>
+class tissue_engine;
+
+template <std::size_t Dim>
+class tissue {
+ public:
+  using lattice_type = cellpotts::lattice<Dim>;
+  using label_type = typename lattice_type::label_type;
+  static constexpr std::size_t dimension = Dim;
+  /// The model name checkpoints carry ("tissue-2d", "tissue-3d").
+  static std::string checkpoint_model() { return "tissue-" + std::to_string(Dim) + "d"; }
+
+  /// Builds the lattice, the types, the terms and the sweep, then runs the initialisers (with
+  /// the generator seeded from spec.seed, which the sweeps then continue).
+  explicit tissue(tissue_spec spec);
+  ~tissue();
+  tissue(const tissue&) = delete;
+  tissue& operator=(const tissue&) = delete;
+
+  /// One MCS (at T = 0 once spec().steps have run: the anneal).
+  void step();
+  [[nodiscard]] std::uint64_t mcs() const noexcept { return mcs_; }
+  [[nodiscard]] const sweep_counts& counts() const noexcept { return counts_; }
+
+  [[nodiscard]] const tissue_spec& spec() const noexcept { return spec_; }
+  [[nodiscard]] const lattice_type& lattice() const noexcept { return lat_; }
+  /// The lattice to change between steps (set_label, divide, remove): terms follow every change
+  /// through its change listener.
+  [[nodiscard]] lattice_type& lattice() noexcept { return lat_; }
+  [[nodiscard]] rng& generator() noexcept { return g_; }
+  /// The type called `name` (Medium/medium: type 0); std::invalid_argument when there is none.
+  [[nodiscard]] type_id type(std::string_view name) const;
+  /// The cells (one label each) made so far and alive (volume > 0).
+  [[nodiscard]] std::size_t cell_count() const;
+
+  /// Gives label `l` its type's defaults (volume, surface, connectivity). With a surface
+  /// constraint the surfaces are recounted: O(sites).
+  void adopt(label_type l);
+  /// A cell's own volume target and λ, surface target and λ (overriding its type's).
+  void set_cell_volume(label_type l, double lambda, double target);
+  void set_cell_surface(label_type l, double lambda, double target);
+  /// Σ of the conservative terms' totals, counted from the lattice.
+  [[nodiscard]] double total_energy() const;
+
+  /// The whole state in one call: sweep, lattice, terms (connectivity included), generator,
+  /// counters; load() after building the model afresh from the same spec.
+  void save(io::checkpoint_archive& a) const;
+  void load(const io::checkpoint_archive& a);
+
+ private:
+  void adopt(label_type l, bool recount);
+  tissue_spec spec_;
+  cellpotts::lattice<Dim> lat_;
+  rng g_;
+  std::unique_ptr<tissue_engine<Dim>> engine_;
+  std::uint64_t mcs_ = 0;
+  sweep_counts counts_{};
+};
+
+extern template class tissue<2>;
+extern template class tissue<3>;
+
+}  // namespace cellpotts::model

@@ -1,0 +1,301 @@
+// `cellpotts run MODEL` for a model file (TOML or CompuCell3D XML), `cellpotts run --resume DIR`
+// of such a run, and `cellpotts convert MODEL.xml MODEL.toml`. The run folder holds:
+//   model.toml      the model resolved (every key; what --resume rebuilds the model from)
+//   cells.csv       mcs,cell,type,volume,x,y[,z] per living cell every record_every MCS
+//   contacts.csv    mcs and the face bonds between each pair of types (CompuCell3D's NeighborTracker)
+//   frames/         mcs_N.png (by type; 3D: the section through the middle) and mcs_N.vti; frames.pvd
+//   checkpoint.bin  every checkpoint_every MCS and at the end; summary.json at the end
+#include <spdlog/spdlog.h>
+
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "arguments.hpp"
+#include "cellpotts/core/memory.hpp"
+#include "cellpotts/io/checkpoint.hpp"
+#include "cellpotts/io/files.hpp"
+#include "cellpotts/io/lattice_image.hpp"
+#include "cellpotts/io/model_state.hpp"
+#include "cellpotts/io/png.hpp"
+#include "cellpotts/io/progress.hpp"
+#include "cellpotts/io/trajectory.hpp"
+#include "cellpotts/io/vti.hpp"
+#include "cellpotts/lattice/contacts.hpp"
+#include "cellpotts/model/model_file.hpp"
+#include "cellpotts/model/tissue.hpp"
+#include "cellpotts/run/driver.hpp"
+#include "cellpotts/version.hpp"
+#include "commands.hpp"
+
+namespace cellpotts::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+volatile std::sig_atomic_t model_interrupted = 0;
+extern "C" void on_model_signal(int) { model_interrupted = 1; }
+
+struct model_folder {
+  fs::path dir;
+  [[nodiscard]] fs::path model() const { return dir / "model.toml"; }
+  [[nodiscard]] fs::path checkpoint() const { return dir / "checkpoint.bin"; }
+  [[nodiscard]] fs::path summary() const { return dir / "summary.json"; }
+  [[nodiscard]] fs::path frames() const { return dir / "frames"; }
+};
+
+std::string cells_header(std::size_t dim) { return dim == 2 ? "mcs,cell,type,volume,x,y\n" : "mcs,cell,type,volume,x,y,z\n"; }
+
+template <class Lattice>
+std::string cell_rows(const Lattice& lat, std::uint64_t t) {
+  std::string out;
+  for (std::size_t l = 2; l < lat.label_count(); ++l) {
+    const auto label = static_cast<typename Lattice::label_type>(l);
+    if (lat.cell_of(label) == environment || lat.volume(label) == 0) continue;
+    out += std::to_string(t) + "," + std::to_string(index_of(lat.cell_of(label))) + "," + lat.type_name(lat.type_of(label)) + "," +
+           std::to_string(lat.volume(label));
+    for (const double c : lat.center_of_mass(label)) out += "," + format_value(c);
+    out += "\n";
+  }
+  return out;
+}
+
+/// The type pairs of contacts.csv: every unordered pair of types but `outside` (type 1).
+template <class Lattice>
+std::vector<std::pair<std::size_t, std::size_t>> type_pairs(const Lattice& lat) {
+  std::vector<std::pair<std::size_t, std::size_t>> p;
+  for (std::size_t a = 0; a < lat.type_count(); ++a)
+    for (std::size_t b = a; b < lat.type_count(); ++b)
+      if (a != 1 && b != 1) p.emplace_back(a, b);
+  return p;
+}
+template <class Lattice>
+std::string contacts_header(const Lattice& lat) {
+  std::string h = "mcs";
+  for (const auto& [a, b] : type_pairs(lat))
+    h += "," + lat.type_name(type_id(static_cast<std::uint8_t>(a))) + "-" + lat.type_name(type_id(static_cast<std::uint8_t>(b)));
+  return h + "\n";
+}
+template <class Lattice>
+std::string contacts_row(const Lattice& lat, std::uint64_t t) {
+  const auto m = contact_bonds_by_type(lat);
+  std::string r = std::to_string(t);
+  for (const auto& [a, b] : type_pairs(lat)) r += "," + std::to_string(m[a * lat.type_count() + b]);
+  return r + "\n";
+}
+
+struct model_run_options {
+  std::optional<fs::path> model, out, resume;
+  std::vector<std::string> sets;
+  std::optional<std::uint64_t> seed, steps;
+};
+
+template <std::size_t Dim>
+int run_tissue(const model::model_file& m, const model_folder& out, bool resume) {
+  using tissue = model::tissue<Dim>;
+  const std::string model_text = model::to_toml(m);
+  {  // A lattice beyond this machine's memory is a clear error, not an allocation failure later.
+    coord<Dim> e{};
+    std::array<boundary, Dim> bc{};
+    for (std::size_t a = 0; a < Dim; ++a) e[a] = m.spec.extent[a], bc[a] = m.spec.boundaries[a];
+    // The per-site arrays, about as much again for the boundary set and the sampler, 64 MB else.
+    const double need = 2.0 * static_cast<double>(cellpotts::lattice<Dim>::bytes_needed(geometry<Dim>(e, bc))) + 64e6;
+    if (need > available_memory_bytes())
+      throw io::config_error("potts.dimensions: the lattice " + geometry<Dim>(e, bc).describe() + " needs about " +
+                             std::to_string(static_cast<long long>(need / 1048576.0)) + " MiB; " + available_memory_text() + " available");
+  }
+  // Built before anything is written: a model that cannot be made leaves nothing behind.
+  tissue t(m.spec);
+  const std::uint64_t total = m.spec.steps + m.spec.anneal;
+  std::optional<io::folder_lock> lock;
+  lock.emplace(out.dir);
+  std::vector<std::uint64_t> frames;
+  double wall_before = 0;
+  std::optional<io::checkpoint_archive> saved;
+  if (resume) {
+    if (fs::exists(out.dir / "cells.csv")) {
+      std::printf("%s: the run is complete; nothing to resume\n", out.dir.string().c_str());
+      return 0;
+    }
+    if (!fs::exists(out.checkpoint()))
+      throw io::config_error(out.dir.string() + ": no checkpoint.bin to resume from (the run was killed before its first checkpoint)");
+    saved = io::read_checkpoint(out.checkpoint(), tissue::checkpoint_model());
+    auto r = saved->read("run");
+    if (r.get_string() != io::read_file(out.model())) throw io::config_error(out.model().string() + ": changed since the checkpoint was written");
+    frames = r.template get_vector<std::uint64_t>();
+    wall_before = r.template get<double>();
+    r.finish();
+    t.load(*saved);
+  } else {
+    if (fs::exists(out.checkpoint()) || fs::exists(out.dir / "cells.csv") || fs::exists(out.dir / "cells.csv.part"))
+      throw io::config_error(out.dir.string() + ": already holds a run (use --resume, or another --out)");
+    io::write_file_atomically(out.model(), model_text);
+  }
+  if (const auto n = io::remove_stale_temporaries(out.dir)) spdlog::info("removed {} temporary file(s) left by a killed run", n);
+  std::error_code ec;
+  fs::create_directories(out.frames(), ec);
+  if (ec) throw io::io_error(out.frames().string() + ": cannot create the folder: " + ec.message());
+  const std::string stored_model = io::read_file(out.model());
+
+  const auto& lat = t.lattice();
+  spdlog::info("cellpotts {} model '{}': {}D {} sites, {} types, {} cells, T = {}, seed {}, {} MCS{} -> {}", version_string,
+               m.spec.name, Dim, lat.site_count(), m.spec.types.size(), t.cell_count(), m.spec.temperature, m.spec.seed,
+               m.spec.steps, m.spec.anneal ? " + " + std::to_string(m.spec.anneal) + " at T = 0" : std::string(), out.dir.string());
+
+  io::trajectory_file cells(out.dir / "cells.csv.part"), contacts(out.dir / "contacts.csv.part");
+  const std::uint64_t resumed_at = t.mcs();
+  auto frame = [&](std::uint64_t at) {
+    const std::string name = "mcs_" + std::to_string(at);
+    io::write_file_atomically(out.frames() / (name + ".vti"), io::vti_of(lat, {}, at, m.spec.name, {true, true, true}));
+    const auto img = io::render(lat, {io::view_kind::frame, -1, io::colour_mode::type, Dim == 2 ? 4 : 3, true, true});
+    io::write_png(out.frames() / (name + ".png"), img.width, img.height, img.pixels,
+                  "cellpotts " + std::string(version_string) + ", " + m.spec.name + ", MCS " + std::to_string(at));
+    if (frames.empty() || frames.back() != at) frames.push_back(at);
+  };
+  if (saved) {
+    io::load_observer(*saved, "observer.cells", cells);
+    io::load_observer(*saved, "observer.contacts", contacts);
+    spdlog::info("resumed at MCS {}", resumed_at);
+  } else {
+    cells.start();
+    contacts.start();
+    cells.write(cells_header(Dim) + cell_rows(lat, 0));
+    contacts.write(contacts_header(lat) + contacts_row(lat, 0));
+    if (m.output.frame_every) frame(0);
+  }
+  io::progress_meter meter(total > t.mcs() ? total - t.mcs() : 0);
+  auto save = [&] {
+    io::checkpoint_archive a(tissue::checkpoint_model());
+    io::save_observer(a, "observer.cells", cells);  // the rows on disk before the state that follows them
+    io::save_observer(a, "observer.contacts", contacts);
+    t.save(a);
+    auto& w = a.add("run");
+    w.put_string(stored_model);
+    w.put_vector(frames);
+    w.put(wall_before + meter.elapsed_seconds());
+    io::write_checkpoint(out.checkpoint(), a);
+  };
+  model_interrupted = 0;
+  std::signal(SIGINT, on_model_signal);
+  std::signal(SIGTERM, on_model_signal);
+  std::string status = "completed";
+  run::run_until(
+      t, total,
+      run::on(run::every{m.output.record_every},
+              [&](const auto& s, std::uint64_t at) {
+                cells.write(cell_rows(s.lattice(), at));
+                contacts.write(contacts_row(s.lattice(), at));
+              }),
+      run::on(run::every{m.output.frame_every}, [&](const auto&, std::uint64_t at) { frame(at); }),
+      run::on(run::every{m.output.checkpoint_every}, [&](const auto&, std::uint64_t) { save(); }),
+      run::on(run::always{},
+              [&](const auto&, std::uint64_t) {
+                if (!model_interrupted) return run::verdict::proceed;
+                save();
+                status = "interrupted";
+                return run::verdict::stop;
+              }),
+      run::on(run::always{}, [&](const auto&, std::uint64_t at) { meter.update(at - resumed_at); }));
+  meter.finish();
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (status == "interrupted") {
+    spdlog::info("interrupted at MCS {}; `cellpotts run --resume {}` continues", t.mcs(), out.dir.string());
+    return 130;
+  }
+  frame(t.mcs());
+  std::vector<std::pair<double, std::string>> series;
+  for (const auto f : frames) series.emplace_back(static_cast<double>(f), "frames/mcs_" + std::to_string(f) + ".vti");
+  io::write_file_atomically(out.dir / "frames.pvd", io::pvd_of(series));
+  save();
+  cells.finish(out.dir / "cells.csv");
+  contacts.finish(out.dir / "contacts.csv");
+  const auto& c = t.counts();
+  const double wall = wall_before + meter.elapsed_seconds();
+  char json[1024];
+  std::snprintf(json, sizeof json,
+                "{\n  \"cellpotts\": \"%s\",\n  \"model\": \"%s\",\n  \"status\": \"%s\",\n  \"mcs\": %llu,\n  \"cells\": %zu,\n"
+                "  \"attempts\": %llu,\n  \"accepted\": %llu,\n  \"total_energy\": %.17g,\n  \"wall_seconds\": %.6f,\n"
+                "  \"resumed_at\": %llu\n}\n",
+                version_string, io::printable(m.spec.name).c_str(), status.c_str(), static_cast<unsigned long long>(t.mcs()),
+                t.cell_count(), static_cast<unsigned long long>(c.attempts), static_cast<unsigned long long>(c.accepted),
+                t.total_energy(), wall, static_cast<unsigned long long>(resumed_at));
+  io::write_file_atomically(out.summary(), json);
+  spdlog::info("{} after {} MCS: {} cells; outputs in {}", status, t.mcs(), t.cell_count(), out.dir.string());
+  return 0;
+}
+
+constexpr const char* model_usage = R"(usage:
+  cellpotts run MODEL.toml|MODEL.xml --out DIR [--set key=value]... [--seed N] [--steps N]
+  cellpotts run --resume DIR
+  cellpotts run --help-model-keys     every key of a model file
+A model file (docs/models.md) describes any tissue the pieces make; CompuCell3D's XML is read
+with its own semantics. DIR gets model.toml (resolved), cells.csv, contacts.csv, frames/,
+checkpoint.bin and summary.json.
+)";
+
+}  // namespace
+
+bool is_model_run(const std::vector<std::string>& args) {
+  if (args.empty()) return false;
+  if (args[0] == "--help-model-keys") return true;
+  for (std::size_t i = 0; i + 1 < args.size(); ++i)
+    if (args[i] == "--resume") return fs::exists(fs::path(args[i + 1]) / "model.toml");
+  return args[0].rfind("--", 0) != 0 && model::is_model_file(args[0]);
+}
+
+int model_run_command(const std::vector<std::string>& args) {
+  if (!args.empty() && args[0] == "--help-model-keys") {
+    std::fputs(model::describe_model_keys().c_str(), stdout);
+    return 0;
+  }
+  model_run_options o;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto next = [&]() -> const std::string& {
+      if (i + 1 >= args.size()) throw io::config_error(a + ": missing value\n" + model_usage);
+      return args[++i];
+    };
+    if (a == "--out") o.out = next();
+    else if (a == "--resume") o.resume = next();
+    else if (a == "--set") o.sets.push_back(next());
+    else if (a == "--seed") o.seed = parse_count(a, next());
+    else if (a == "--steps" || a == "--mcs") o.steps = parse_count(a, next());
+    else if (a.rfind("--", 0) == 0) throw io::config_error("unknown option '" + a + "'\n" + model_usage);
+    else if (!o.model) o.model = a;
+    else throw io::config_error("a second model file '" + a + "'\n" + model_usage);
+  }
+  model::model_file m;
+  model_folder out;
+  if (o.resume) {
+    if (o.model || o.out || !o.sets.empty() || o.seed || o.steps) throw io::config_error("--resume DIR takes no other input");
+    out.dir = *o.resume;
+    m = model::read_model_file(out.model());
+  } else {
+    if (!o.out) throw io::config_error(std::string("--out DIR is required\n") + model_usage);
+    if (o.out->empty()) throw io::config_error("--out: empty folder name");
+    out.dir = *o.out;
+    std::vector<std::string> sets = o.sets;
+    if (o.seed) sets.push_back("potts.seed=" + std::to_string(*o.seed));
+    if (o.steps) sets.push_back("potts.steps=" + std::to_string(*o.steps));
+    m = model::read_model_file(*o.model, sets);
+  }
+  if (m.spec.extent.size() == 2) return run_tissue<2>(m, out, o.resume.has_value());
+  return run_tissue<3>(m, out, o.resume.has_value());
+}
+
+int convert_command(const std::vector<std::string>& args) {
+  if (args.size() != 2 || args[0].rfind("--", 0) == 0)
+    throw io::config_error("usage: cellpotts convert MODEL.xml|MODEL.toml OUT.toml  (a model file written out resolved, as TOML)");
+  const auto m = model::read_model_file(args[0]);
+  if (fs::exists(args[1])) throw io::config_error(args[1] + ": exists already (cellpotts convert never overwrites)");
+  io::write_file_atomically(args[1], model::to_toml(m));
+  std::printf("%s -> %s\n", args[0].c_str(), args[1].c_str());
+  return 0;
+}
+
+}  // namespace cellpotts::cli

@@ -1,0 +1,356 @@
+#include "cellpotts/model/tissue.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <stdexcept>
+#include <tuple>
+#include <utility>
+
+#include "cellpotts/core/checks.hpp"
+#include "cellpotts/hamiltonian/connectivity_constraint.hpp"
+#include "cellpotts/hamiltonian/hamiltonian.hpp"
+#include "cellpotts/hamiltonian/interface_energy.hpp"
+#include "cellpotts/hamiltonian/surface_constraint.hpp"
+#include "cellpotts/hamiltonian/volume_constraint.hpp"
+#include "cellpotts/io/model_state.hpp"
+#include "cellpotts/io/pif.hpp"
+#include "cellpotts/model/initializers.hpp"
+
+namespace cellpotts::model {
+
+namespace {
+
+[[noreturn]] void refuse(const std::string& key, const std::string& what) {
+  throw std::invalid_argument("model: " + key + ": " + what);
+}
+
+void require_number(const std::string& key, const parameter_info& p, double v) {
+  if (!allows(p, v)) refuse(key, format_value(v) + " is not allowed: " + allowed_text(p));
+}
+
+const parameter_info& declared(std::span<const parameter_info> ps, std::string_view name) {
+  for (const auto& p : ps)
+    if (p.name == name) return p;
+  throw std::logic_error("tissue: no declaration of " + std::string(name));
+}
+
+bool is_medium(std::string_view name) { return name == "Medium" || name == "medium"; }
+
+/// The (contact, surface) neighbour orders a tissue can be compiled with.
+bool supported_orders(std::size_t dim, int contact, int surface) {
+  if (surface == 1) return contact >= 1 && contact <= 4;
+  return contact == surface && surface == (dim == 2 ? 2 : 3);
+}
+
+}  // namespace
+
+void check(const tissue_spec& s) {
+  const auto& P = tissue_spec::parameters;
+  const std::size_t dim = s.extent.size();
+  if (dim != 2 && dim != 3) refuse("dimensions", "needs 2 or 3 axes, not " + std::to_string(dim));
+  for (std::size_t a = 0; a < dim; ++a) require_number("dimensions[" + std::to_string(a) + "]", declared(P, "dimensions"), s.extent[a]);
+  if (s.boundaries.size() != dim)
+    refuse("boundaries", "needs one entry per axis (" + std::to_string(dim) + "), not " + std::to_string(s.boundaries.size()));
+  for (std::size_t a = 0; a < dim; ++a)
+    if (s.boundaries[a] == boundary::periodic && s.extent[a] < geometry<3>::min_periodic_extent)
+      refuse("dimensions[" + std::to_string(a) + "]", std::to_string(s.extent[a]) + " is too small for a periodic axis: at least " +
+                                                          std::to_string(geometry<3>::min_periodic_extent));
+  try {  // the geometry's own limits (storage sites addressable by a site index)
+    if (dim == 2) (void)geometry<2>({s.extent[0], s.extent[1]}, {s.boundaries[0], s.boundaries[1]});
+    else (void)geometry<3>({s.extent[0], s.extent[1], s.extent[2]}, {s.boundaries[0], s.boundaries[1], s.boundaries[2]});
+  } catch (const std::invalid_argument& e) {
+    refuse("dimensions", e.what());
+  }
+  require_number("temperature", declared(P, "temperature"), s.temperature);
+  require_number("copy_order", declared(P, "copy_order"), s.copy_order);
+  require_number("contact_order", declared(P, "contact_order"), s.contact_order);
+  require_number("surface_order", declared(P, "surface_order"), s.surface_order);
+  if (!supported_orders(dim, s.contact_order, s.surface_order))
+    refuse("surface_order", std::to_string(s.surface_order) + " with contact_order " + std::to_string(s.contact_order) +
+                                " is not offered: surface order 1 with any contact order, or " +
+                                (dim == 2 ? std::string("2 with contact order 2 (Moore, Artistoo's)") : std::string("3 with contact order 3 (Artistoo's)")));
+  // Types: unique names, not Medium, numbers in range.
+  std::set<std::string> names;
+  if (s.types.empty()) refuse("cell_types", "the model has no cell type");
+  if (s.types.size() > 250) refuse("cell_types", std::to_string(s.types.size()) + " types; at most 250");
+  for (std::size_t i = 0; i < s.types.size(); ++i) {
+    const auto& t = s.types[i];
+    const std::string key = "cell_types[" + std::to_string(i) + "]";
+    if (t.name.empty()) refuse(key + ".name", "is empty");
+    if (is_medium(t.name) || t.name == "outside") refuse(key + ".name", "\"" + t.name + "\" is reserved (the medium is type 0 already)");
+    if (!names.insert(t.name).second) refuse(key + ".name", "\"" + t.name + "\" is named twice");
+    const auto& TP = tissue_type::parameters;
+    require_number(key + ".volume.target", declared(TP, "volume.target"), t.target_volume);
+    require_number(key + ".volume.lambda", declared(TP, "volume.lambda"), t.lambda_volume);
+    require_number(key + ".surface.target", declared(TP, "surface.target"), t.target_surface);
+    require_number(key + ".surface.lambda", declared(TP, "surface.lambda"), t.lambda_surface);
+  }
+  auto known = [&](const std::string& key, const std::string& name) {
+    if (!is_medium(name) && !names.count(name)) refuse(key, "\"" + name + "\" is not a type of the model (nor Medium)");
+  };
+  std::set<std::pair<std::string, std::string>> pairs;
+  for (std::size_t i = 0; i < s.contact.size(); ++i) {
+    const auto& e = s.contact[i];
+    const std::string key = "contact.energies[" + std::to_string(i) + "]";
+    known(key, e.a);
+    known(key, e.b);
+    require_number(key, declared(P, "J"), e.j);
+    auto a = is_medium(e.a) ? std::string("Medium") : e.a, b = is_medium(e.b) ? std::string("Medium") : e.b;
+    if (b < a) std::swap(a, b);
+    if (!pairs.insert({a, b}).second) refuse(key, "the pair " + a + "-" + b + " is given twice");
+  }
+  if (s.initializers.empty()) refuse("initializers", "the model has no initialiser (blob, uniform or pif)");
+  for (std::size_t i = 0; i < s.initializers.size(); ++i) {
+    const std::string key = "initializers[" + std::to_string(i) + "]";
+    auto types = [&](const std::vector<std::string>& ts) {
+      if (ts.empty()) refuse(key + ".types", "no type given");
+      for (const auto& t : ts) {
+        known(key + ".types", t);
+        if (is_medium(t)) refuse(key + ".types", "cells cannot be of type Medium");
+      }
+    };
+    if (const auto* b = std::get_if<blob_spec>(&s.initializers[i])) {
+      if (!(b->radius > 0) || !std::isfinite(b->radius)) refuse(key + ".radius", format_value(b->radius) + " is not allowed: a number > 0");
+      if (!b->centre.empty() && b->centre.size() != dim)
+        refuse(key + ".centre", "needs one coordinate per axis (" + std::to_string(dim) + ")");
+      for (std::size_t a = 0; a < b->centre.size(); ++a)
+        if (!(b->centre[a] >= 0 && b->centre[a] <= s.extent[a] - 1))
+          refuse(key + ".centre[" + std::to_string(a) + "]", format_value(b->centre[a]) + " is not on the lattice: [0, " +
+                                                                 std::to_string(s.extent[a] - 1) + "]");
+      require_number(key + ".width", declared(blob_spec::parameters, "width"), b->width);
+      require_number(key + ".gap", declared(blob_spec::parameters, "gap"), b->gap);
+      types(b->types);
+    } else if (const auto* u = std::get_if<uniform_spec>(&s.initializers[i])) {
+      if (u->box_min.size() != dim || u->box_max.size() != dim) refuse(key, "box_min and box_max need one entry per axis");
+      for (std::size_t a = 0; a < dim; ++a)
+        if (u->box_min[a] < 0 || u->box_max[a] > s.extent[a] || u->box_min[a] >= u->box_max[a])
+          refuse(key + ".box_max[" + std::to_string(a) + "]", "the box [" + std::to_string(u->box_min[a]) + ", " +
+                                                                 std::to_string(u->box_max[a]) + ") must be non-empty and inside [0, " +
+                                                                 std::to_string(s.extent[a]) + ")");
+      require_number(key + ".width", declared(uniform_spec::parameters, "width"), u->width);
+      require_number(key + ".gap", declared(uniform_spec::parameters, "gap"), u->gap);
+      types(u->types);
+    } else if (std::get<pif_spec>(s.initializers[i]).file.empty()) {
+      refuse(key + ".file", "is empty");
+    }
+  }
+}
+
+// ----- the engine: one Hamiltonian and sweep per order combination -------------------------------
+template <std::size_t Dim>
+class tissue_engine {
+ public:
+  using lattice_type = lattice<Dim>;
+  using label_type = typename lattice_type::label_type;
+  virtual ~tissue_engine() = default;
+  virtual sweep_counts sweep(rng& g) = 0;
+  virtual void quench() = 0;
+  virtual void set_volume(label_type l, double lambda, double target) = 0;
+  virtual void set_surface(label_type l, double lambda, double target) = 0;
+  virtual void constrain(label_type l) = 0;
+  virtual void recount() = 0;
+  [[nodiscard]] virtual double total() const = 0;
+  virtual void save(io::checkpoint_archive& a) const = 0;
+  virtual void load_sweep(const io::checkpoint_archive& a) = 0;
+  virtual void load_terms(const io::checkpoint_archive& a) = 0;
+};
+
+namespace {
+
+template <std::size_t Dim, int ContactOrder, int SurfaceOrder>
+class engine_of final : public tissue_engine<Dim> {
+  using base = tissue_engine<Dim>;
+  using typename base::label_type;
+  using typename base::lattice_type;
+  using energy = hamiltonian<interface_energy<Dim, ContactOrder>, volume_constraint, surface_constraint<Dim, SurfaceOrder>,
+                             connectivity_constraint<Dim>>;
+
+ public:
+  engine_of(lattice_type& lat, const tissue_spec& s, const std::vector<type_id>& types)
+      : lat_(lat),
+        h_(interface_energy<Dim, ContactOrder>(lat.geo(), lat.type_count()), volume_constraint{},
+           surface_constraint<Dim, SurfaceOrder>(lat), connectivity_constraint<Dim>(lat)),
+        mc_(lat, h_, s.temperature, s.copy_order, chosen_sampler(s.sampler)) {
+    auto type_of = [&](const std::string& name) {
+      if (is_medium(name)) return medium_type;
+      for (std::size_t i = 0; i < s.types.size(); ++i)
+        if (s.types[i].name == name) return types[i];
+      throw std::logic_error("tissue: unchecked type name");
+    };
+    for (const auto& e : s.contact) h_.template term<0>().set_external(type_of(e.a), type_of(e.b), e.j);
+  }
+  sweep_counts sweep(rng& g) override { return mc_.sweep(g); }
+  void quench() override { mc_.quench(); }
+  void set_volume(label_type l, double lambda, double target) override { h_.template term<1>().set(l, lambda, target); }
+  void set_surface(label_type l, double lambda, double target) override { h_.template term<2>().set(l, lambda, target); }
+  void constrain(label_type l) override { h_.template term<3>().constrain(l); }
+  void recount() override { h_.template term<2>().recount(lat_); }
+  [[nodiscard]] double total() const override { return h_.total(lat_); }
+  void save(io::checkpoint_archive& a) const override {
+    io::save_sweep(a, mc_);
+    io::save_lattice(a, lat_);
+    io::save_terms(a, h_);
+  }
+  void load_sweep(const io::checkpoint_archive& a) override { io::load_sweep(a, mc_); }
+  void load_terms(const io::checkpoint_archive& a) override { io::load_terms(a, h_, lat_); }
+
+ private:
+  lattice_type& lat_;
+  energy h_;
+  metropolis<lattice_type, energy, chosen_sampler> mc_;
+};
+
+template <std::size_t Dim>
+std::unique_ptr<tissue_engine<Dim>> make_engine(lattice<Dim>& lat, const tissue_spec& s, const std::vector<type_id>& types) {
+  const int c = s.contact_order, f = s.surface_order;
+  if (f == 1) {
+    switch (c) {
+      case 1: return std::make_unique<engine_of<Dim, 1, 1>>(lat, s, types);
+      case 2: return std::make_unique<engine_of<Dim, 2, 1>>(lat, s, types);
+      case 3: return std::make_unique<engine_of<Dim, 3, 1>>(lat, s, types);
+      case 4: return std::make_unique<engine_of<Dim, 4, 1>>(lat, s, types);
+      default: break;
+    }
+  }
+  constexpr int moore = Dim == 2 ? 2 : 3;
+  if (c == moore && f == moore) return std::make_unique<engine_of<Dim, moore, moore>>(lat, s, types);
+  throw std::logic_error("tissue: unchecked neighbour orders");
+}
+
+template <std::size_t Dim>
+geometry<Dim> geometry_of(const tissue_spec& s) {
+  check(s);
+  if (s.extent.size() != Dim) throw std::invalid_argument("tissue<" + std::to_string(Dim) + ">: the model has " + std::to_string(s.extent.size()) + " axes");
+  coord<Dim> e{};
+  std::array<boundary, Dim> bc{};
+  for (std::size_t a = 0; a < Dim; ++a) e[a] = s.extent[a], bc[a] = s.boundaries[a];
+  return geometry<Dim>(e, bc);
+}
+
+}  // namespace
+
+// ----- the model ---------------------------------------------------------------------------------
+template <std::size_t Dim>
+tissue<Dim>::tissue(tissue_spec spec) : spec_(std::move(spec)), lat_(geometry_of<Dim>(spec_)), g_(spec_.seed) {
+  std::vector<type_id> types;
+  for (const auto& t : spec_.types) types.push_back(lat_.add_type(t.name, t.frozen));
+  auto ids = [&](const std::vector<std::string>& names) {
+    std::vector<type_id> out;
+    for (const auto& n : names) out.push_back(type(n));
+    return out;
+  };
+  std::vector<label_type> made;
+  for (std::size_t i = 0; i < spec_.initializers.size(); ++i) {
+    const auto& init = spec_.initializers[i];
+    std::vector<label_type> these;
+    if (const auto* b = std::get_if<blob_spec>(&init)) {
+      these = blob_initializer(lat_, blob_layout{b->radius, b->width, b->gap, ids(b->types), b->centre}, g_);
+    } else if (const auto* u = std::get_if<uniform_spec>(&init)) {
+      uniform_layout<Dim> box;
+      for (std::size_t a = 0; a < Dim; ++a) box.lo[a] = u->box_min[a], box.hi[a] = u->box_max[a];
+      box.width = u->width, box.gap = u->gap, box.types = ids(u->types);
+      these = uniform_initializer(lat_, box, g_);
+    } else {
+      const auto& file = std::get<pif_spec>(init).file;
+      std::ifstream in(file);
+      if (!in) throw std::invalid_argument("model: initializers[" + std::to_string(i) + "].file: cannot open " + file);
+      const std::size_t labels_before = lat_.label_count(), types_before = lat_.type_count();
+      io::read_pif(in, file, lat_);
+      if (lat_.type_count() != types_before)
+        throw std::invalid_argument("model: " + file + " names the type \"" +
+                                    lat_.type_name(type_id(static_cast<std::uint8_t>(types_before))) +
+                                    "\", which the model does not declare");
+      for (std::size_t l = labels_before; l < lat_.label_count(); ++l) these.push_back(static_cast<label_type>(l));
+    }
+    made.insert(made.end(), these.begin(), these.end());
+  }
+  // The sweep is assembled on the initial lattice (an automatic sampler chooses from it, as a
+  // hand-built metropolis does after its initialiser), then every cell gets its type's defaults.
+  engine_ = make_engine<Dim>(lat_, spec_, types);
+  for (const auto l : made) adopt(l, false);
+  engine_->recount();
+}
+
+template <std::size_t Dim>
+tissue<Dim>::~tissue() = default;
+
+template <std::size_t Dim>
+void tissue<Dim>::step() {
+  if (mcs_ == spec_.steps && spec_.anneal > 0) engine_->quench();  // CompuCell3D's Anneal: the steps after Steps at T = 0
+  counts_ += engine_->sweep(g_);
+  ++mcs_;
+}
+
+template <std::size_t Dim>
+type_id tissue<Dim>::type(std::string_view name) const {
+  if (is_medium(name)) return medium_type;
+  for (std::size_t t = 2; t < lat_.type_count(); ++t)
+    if (lat_.type_name(type_id(static_cast<std::uint8_t>(t))) == name) return type_id(static_cast<std::uint8_t>(t));
+  throw std::invalid_argument("tissue: no type called \"" + std::string(name) + "\"");
+}
+
+template <std::size_t Dim>
+std::size_t tissue<Dim>::cell_count() const {
+  std::size_t n = 0;
+  for (std::size_t l = 2; l < lat_.label_count(); ++l) {
+    const auto label = static_cast<label_type>(l);
+    n += lat_.cell_of(label) != environment && lat_.volume(label) > 0;
+  }
+  return n;
+}
+
+template <std::size_t Dim>
+void tissue<Dim>::adopt(label_type l) {
+  adopt(l, true);
+}
+
+template <std::size_t Dim>
+void tissue<Dim>::adopt(label_type l, bool recount) {
+  const type_id t = lat_.type_of(l);
+  if (index_of(t) < 2) throw std::invalid_argument("tissue::adopt: label " + std::to_string(l) + " is no cell's");
+  const auto& d = spec_.types[index_of(t) - 2];
+  if (d.lambda_volume > 0) engine_->set_volume(l, d.lambda_volume, d.target_volume);
+  if (d.lambda_surface > 0) {
+    engine_->set_surface(l, d.lambda_surface, d.target_surface);
+    if (recount) engine_->recount();
+  }
+  if (d.connected) engine_->constrain(l);
+}
+
+template <std::size_t Dim>
+void tissue<Dim>::set_cell_volume(label_type l, double lambda, double target) {
+  engine_->set_volume(l, lambda, target);
+}
+template <std::size_t Dim>
+void tissue<Dim>::set_cell_surface(label_type l, double lambda, double target) {
+  engine_->set_surface(l, lambda, target);
+  engine_->recount();
+}
+
+template <std::size_t Dim>
+double tissue<Dim>::total_energy() const {
+  return engine_->total();
+}
+
+template <std::size_t Dim>
+void tissue<Dim>::save(io::checkpoint_archive& a) const {
+  engine_->save(a);
+  io::save_generator(a, "rng", g_);
+  io::save_counters(a, mcs_, counts_);
+}
+
+template <std::size_t Dim>
+void tissue<Dim>::load(const io::checkpoint_archive& a) {
+  engine_->load_sweep(a);  // the order of io/model_state.hpp: sweep, lattice, terms, the rest
+  io::load_lattice(a, lat_);
+  engine_->load_terms(a);
+  io::load_generator(a, "rng", g_);
+  std::tie(mcs_, counts_) = io::load_counters<sweep_counts>(a);
+  if (mcs_ > spec_.steps && spec_.anneal > 0) engine_->quench();  // saved during the anneal
+}
+
+template class tissue<2>;
+template class tissue<3>;
+
+}  // namespace cellpotts::model

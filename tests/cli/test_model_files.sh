@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# `cellpotts run MODEL` for model files: CompuCell3D's own cellsort_2D.xml runs unmodified and
+# sorts (the like-like share of cell-cell bonds rises from ~0.5, the Condensing cells leave the
+# medium); its TOML conversion runs to the same bytes; cellsort_3D.xml and the example TOML models
+# run; a run killed with SIGKILL resumes to the same bytes; bad files exit 2 naming file and line.
+set -uo pipefail
+bin=$1
+root=$2  # the source tree
+source "$(dirname "$0")/common.sh"
+xml2="$root/tests/data/cc3d/cellsort_2D.xml"
+
+# CompuCell3D's demo as it ships: 10 000 MCS at T = 10, then its 10 Anneal MCS at T = 0.
+"$bin" --log-level warn run "$xml2" --out "$work/x2" || bad "cellsort_2D.xml"
+csv="$work/x2/contacts.csv"
+head -1 "$csv" | grep -q "^mcs,medium-medium,medium-Condensing,medium-NonCondensing,Condensing-Condensing,Condensing-NonCondensing,NonCondensing-NonCondensing$" \
+  && ok "contacts.csv: bonds by type pair" || bad "contacts header: $(head -1 "$csv")"
+share() { awk -F, -v row="$1" 'NR == row {printf "%.3f", ($5 + $7) / ($5 + $6 + $7)}' "$csv"; }
+s0=$(share 2)
+s1=$(share "$(wc -l < "$csv")")
+awk -v a="$s0" -v b="$s1" 'BEGIN{exit !(a > 0.4 && a < 0.6 && b > 0.7)}' && ok "sorted: like-like share $s0 -> $s1" || bad "like-like share $s0 -> $s1"
+read -r cm0 < <(awk -F, 'NR == 2 {print $3}' "$csv")
+read -r cm ncm < <(tail -1 "$csv" | awk -F, '{print $3, $4}')
+[[ "$cm0" -gt 100 && $((cm * 20)) -le "$ncm" ]] && ok "Condensing cells enveloped (medium bonds: Condensing $cm0 -> $cm, NonCondensing $ncm)" \
+  || bad "engulfment ($cm0 -> $cm, $ncm)"
+grep -q '"mcs": 10010' "$work/x2/summary.json" && grep -q '"cells": 193' "$work/x2/summary.json" \
+  && ok "10 000 MCS + 10 anneal MCS, 193 cells" || bad "summary: $(cat "$work/x2/summary.json")"
+[[ -s "$work/x2/frames/mcs_10010.png" && -s "$work/x2/frames/mcs_10010.vti" ]] && ok "final frame (PNG, VTI)" || bad "frames"
+awk -F, 'NR > 1 && $1 == 10000 {n++} END {exit !(n == 193)}' "$work/x2/cells.csv" && ok "cells.csv: 193 rows at MCS 10000" || bad "cells.csv"
+
+# The same model converted to TOML runs to the same bytes.
+"$bin" convert "$xml2" "$work/c2.toml" > /dev/null || bad "convert"
+"$bin" --log-level warn run "$work/c2.toml" --out "$work/t2" || bad "converted run"
+cmp -s "$work/x2/cells.csv" "$work/t2/cells.csv" && cmp -s "$work/x2/contacts.csv" "$work/t2/contacts.csv" \
+  && ok "the converted TOML model gives the XML's outputs, byte for byte" || bad "converted run differs"
+"$bin" convert "$xml2" "$work/c2.toml" > /dev/null 2>&1 && bad "convert overwrote a file" || ok "convert never overwrites"
+
+# 3D (100³, 2 103 cells) and the example models run.
+"$bin" --log-level warn run "$root/tests/data/cc3d/cellsort_3D.xml" --out "$work/x3" --steps 10 --set output.frame_every=0 \
+  && grep -q '"cells": 2103' "$work/x3/summary.json" && ok "cellsort_3D.xml: 2 103 cells, 10 MCS + 10 anneal" || bad "cellsort_3D.xml"
+for m in cellsort_2d cellsort_3d; do
+  "$bin" --log-level warn run "$root/examples/models/$m.toml" --out "$work/$m" --steps 20 --set output.frame_every=10 \
+    && [[ -s "$work/$m/frames/mcs_20.png" ]] && ok "examples/models/$m.toml runs" || bad "examples/models/$m.toml"
+done
+
+# Killed with SIGKILL mid-run and resumed: the outputs of an uninterrupted run, byte for byte.
+opts=(--steps 20000 --seed 3 --set output.checkpoint_every=500 --set output.frame_every=5000)
+"$bin" --log-level warn run "$root/examples/models/cellsort_2d.toml" "${opts[@]}" --out "$work/ref" || bad "reference run"
+"$bin" --log-level warn run "$root/examples/models/cellsort_2d.toml" "${opts[@]}" --out "$work/killed" &
+pid=$!
+for _ in $(seq 1 1000); do [[ -s "$work/killed/checkpoint.bin" ]] && break; sleep 0.01; done
+sleep 0.3
+kill -9 "$pid" 2> /dev/null
+wait "$pid" 2> /dev/null
+[[ ! -e "$work/killed/cells.csv" && -s "$work/killed/checkpoint.bin" ]] && ok "killed mid-run" || bad "the run was not killed mid-run"
+"$bin" run "$root/examples/models/cellsort_2d.toml" --out "$work/killed" > /dev/null 2>&1 && bad "a second run into a used folder" || ok "a used folder is refused"
+"$bin" run --resume "$work/killed" > "$work/resume.log" 2>&1 || bad "resume (exit $?)"
+grep -q "resumed at MCS" "$work/resume.log" || bad "resume: $(tail -1 "$work/resume.log")"
+same=1
+for f in cells.csv contacts.csv frames.pvd model.toml $(cd "$work/ref" && ls frames/*); do
+  cmp -s "$work/ref/$f" "$work/killed/$f" || { same=0; echo "  differs: $f"; }
+done
+[[ $same == 1 ]] && ok "resumed after kill -9: cells.csv, contacts.csv and every frame identical" || bad "resumed run differs"
+"$bin" run --resume "$work/killed" > "$work/again.log" 2>&1 && grep -q "complete" "$work/again.log" && ok "resuming a finished run says so" || bad "resume of a finished run"
+
+# Bad files: exit 2, file and line named, nothing written.
+printf '[model]\nname = "x"\n[potts]\ndimensions = [20, 20]\ntemprature = 3\n' > "$work/bad.toml"
+err=$("$bin" run "$work/bad.toml" --out "$work/bad" 2>&1); code=$?
+[[ $code -eq 2 && "$err" == *"bad.toml:5: unknown key 'potts.temprature'"* && ! -e "$work/bad" ]] && ok "a misspelt key: exit 2, $err" || bad "misspelt key (exit $code: $err)"
+sed 's/<Plugin Name="Contact">/<Plugin Name="Secretion"\/><Plugin Name="Contact">/' "$xml2" > "$work/bad.xml"
+err=$("$bin" run "$work/bad.xml" --out "$work/badx" 2>&1); code=$?
+[[ $code -eq 2 && "$err" == *"bad.xml:23: <Plugin>: the plugin \"Secretion\" is not supported"* && ! -e "$work/badx" ]] \
+  && ok "an unsupported CompuCell3D plugin: exit 2, named with its line" || bad "unsupported plugin (exit $code: $err)"
+"$bin" run "$xml2" --out "$work/y" --set potts.temperature=nan > /dev/null 2>&1; [[ $? -eq 2 ]] && ok "--set potts.temperature=nan refused" || bad "NaN override"
+err=$("$bin" run "$root/examples/models/cellsort_3d.toml" --out "$work/huge" --set 'potts.dimensions=[60000, 60000, 60000]' 2>&1); code=$?
+[[ $code -eq 2 && "$err" == *"dimensions: geometry: lattice too large"* && ! -e "$work/huge" ]] && ok "a lattice beyond a site index: exit 2, $err" || bad "huge lattice (exit $code: $err)"
+# 10 000 x 10 000 x 16: 2e9 storage sites fit a site index, not this machine (about 24 GB for the per-site arrays).
+err=$("$bin" run "$root/examples/models/cellsort_3d.toml" --out "$work/big" --set 'potts.dimensions=[10000, 10000, 16]' --set 'initializers.0.centre=[50, 50, 8]' --set initializers.0.radius=6 2>&1); code=$?
+[[ $code -eq 2 && "$err" == *"potts.dimensions: the lattice"*"MiB"* && ! -e "$work/big" ]] && ok "a lattice beyond the memory: exit 2, $err" || bad "big lattice (exit $code: $err)"
+"$bin" run --help-model-keys | grep -q "LambdaVolume" && ok "--help-model-keys names CompuCell3D's keys" || bad "--help-model-keys"
+finish

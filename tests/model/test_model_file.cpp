@@ -1,0 +1,332 @@
+// Models as data (model/tissue.hpp, model/model_file.hpp): CompuCell3D's own cellsort XML files
+// and our TOML model files give, site for site, the lattice of the hand-assembled C++ model
+// (make_cell_sorting + metropolis) at the start and after sweeps; the model's checkpoint resumes
+// byte-identically (connectivity's constrained cells included); the anneal is at T = 0; every
+// bad file is refused with its file, line and key.
+#include <algorithm>
+#include <filesystem>
+#include <tuple>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "cellpotts/hamiltonian/hamiltonian.hpp"
+#include "cellpotts/io/files.hpp"
+#include "cellpotts/io/model_state.hpp"
+#include "cellpotts/mc/metropolis.hpp"
+#include "cellpotts/model/cell_sorting.hpp"
+#include "cellpotts/model/model_file.hpp"
+#include "cellpotts/model/tissue.hpp"
+#include "support/catch.hpp"
+
+namespace cp = cellpotts;
+namespace model = cellpotts::model;
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path data = fs::path(CELLPOTTS_TEST_DATA) / "cc3d";
+const fs::path models = fs::path(CELLPOTTS_TEST_DATA).parent_path().parent_path() / "examples" / "models";
+
+std::string text_of(const fs::path& p) { return cp::io::read_file(p); }
+
+template <class A, class B>
+bool same_labels(const A& a, const B& b) {
+  if (a.site_count() != b.site_count() || a.label_count() != b.label_count()) return false;
+  bool same = true;
+  a.for_each_site([&](cp::site_index s) { same = same && a[s] == b[s]; });
+  return same;
+}
+
+/// The hand assembly of examples/030 without its surface term: make_cell_sorting, then the
+/// default sweep, `mcs` MCS with the generator that laid out the blob.
+template <std::size_t Dim>
+auto hand_cell_sorting(const model::cell_sorting_params& p, std::uint64_t seed, int mcs) {
+  cp::rng g(seed);
+  auto s = model::make_cell_sorting<Dim>(p, g);
+  cp::hamiltonian<decltype(s.contact), cp::volume_constraint> h(s.contact, s.volume);
+  cp::metropolis<decltype(s.lat), decltype(h)> mc(s.lat, h, p.temperature, p.order);
+  for (int i = 0; i < mcs; ++i) mc.sweep(g);
+  return std::move(s.lat);
+}
+
+std::string error_of(const std::string& text, std::string_view source = "m.toml", const std::vector<std::string>& sets = {}) {
+  try {
+    (void)model::parse_model_toml(text, source, ".", sets);
+  } catch (const cp::io::config_error& e) {
+    return e.what();
+  }
+  return "";
+}
+std::string xml_error_of(const std::string& text) {
+  try {
+    (void)model::parse_cc3d_xml(text, "m.xml", ".");
+  } catch (const cp::io::config_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const std::string small_model = R"([model]
+name = "small"
+
+[potts]
+dimensions = [30, 30]
+temperature = 10
+copy_order = 2
+steps = 40
+
+[[cell_types]]
+name = "A"
+volume = { target = 16, lambda = 2 }
+surface = { target = 16, lambda = 0.5 }
+connected = true
+
+[[cell_types]]
+name = "B"
+volume = { target = 16, lambda = 2 }
+
+[contact]
+order = 2
+energies = [["Medium", "A", 10], ["Medium", "B", 12], ["A", "A", 4], ["B", "B", 6], ["A", "B", 8]]
+
+[[initializers]]
+kind = "uniform"
+box_min = [5, 5]
+box_max = [25, 25]
+width = 4
+types = ["A", "B"]
+)";
+
+}  // namespace
+
+TEST_CASE("model file: CompuCell3D's cellsort_2D.xml is make_cell_sorting, site for site", "[model][model_file]") {
+  const auto m = model::parse_cc3d_xml(text_of(data / "cellsort_2D.xml"), "cellsort_2D.xml", data);
+  REQUIRE(m.spec.extent == std::vector<int>{100, 100});
+  CHECK(m.spec.copy_order == 2);
+  CHECK(m.spec.contact_order == 2);
+  CHECK(m.spec.steps == 10000);
+  CHECK(m.spec.anneal == 10);
+  REQUIRE(m.spec.types.size() == 2);
+  CHECK(m.spec.types[0].target_volume == 25);  // the Volume plugin's global form: every type
+  CHECK(m.spec.types[1].lambda_volume == 2);
+  model::tissue<2> t(m.spec);
+  const model::cell_sorting_params p;
+  CHECK(t.cell_count() == 193);
+  CHECK(same_labels(t.lattice(), hand_cell_sorting<2>(p, 1, 0)));
+  for (int i = 0; i < 30; ++i) t.step();
+  CHECK(same_labels(t.lattice(), hand_cell_sorting<2>(p, 1, 30)));
+}
+
+TEST_CASE("model file: cellsort_3D.xml (at 40^3) is make_cell_sorting in 3D", "[model][model_file]") {
+  auto m = model::parse_cc3d_xml(text_of(data / "cellsort_3D.xml"), "cellsort_3D.xml", data);
+  REQUIRE(m.spec.extent == std::vector<int>{100, 100, 100});
+  CHECK(m.spec.types[0].target_volume == 125);
+  // The demo's 100³ and 2 103 cells would take the suite seconds: the same model at 40³.
+  m.spec.extent = {40, 40, 40};
+  auto& blob = std::get<model::blob_spec>(m.spec.initializers.at(0));
+  blob.centre = {20, 20, 20};
+  blob.radius = 16;
+  model::tissue<3> t(m.spec);
+  auto p = model::cellsort_3d_params();
+  p.extent = 40, p.radius = 16;
+  CHECK(same_labels(t.lattice(), hand_cell_sorting<3>(p, 1, 0)));
+  for (int i = 0; i < 5; ++i) t.step();
+  CHECK(same_labels(t.lattice(), hand_cell_sorting<3>(p, 1, 5)));
+}
+
+TEST_CASE("model file: the example TOML models are the CompuCell3D demos", "[model][model_file]") {
+  for (const char* d : {"2", "3"}) {
+    const auto xml = model::read_model_file(data / ("cellsort_" + std::string(d) + "D.xml"));
+    auto toml = model::read_model_file(models / ("cellsort_" + std::string(d) + "d.toml"));
+    // The same model but for the name, the anneal (the TOML's have none) and the outputs.
+    toml.spec.name = xml.spec.name;
+    toml.spec.anneal = xml.spec.anneal;
+    toml.output = xml.output;
+    // The J table as a set of pairs (the files list them in different orders).
+    auto canonical = [](model::model_file m) {
+      for (auto& e : m.spec.contact)
+        if (e.b < e.a) std::swap(e.a, e.b);
+      std::sort(m.spec.contact.begin(), m.spec.contact.end(), [](const auto& x, const auto& y) { return std::tie(x.a, x.b) < std::tie(y.a, y.b); });
+      return model::to_toml(m);
+    };
+    CHECK(canonical(toml) == canonical(xml));
+  }
+}
+
+TEST_CASE("model file: written out resolved and read back, the same model", "[model][model_file]") {
+  const auto m = model::parse_model_toml(small_model, "small.toml", ".");
+  const auto again = model::parse_model_toml(model::to_toml(m), "again.toml", ".");
+  CHECK(model::to_toml(again) == model::to_toml(m));
+  CHECK(m.spec.surface_order == 1);  // CompuCell3D's default
+  // Artistoo's conventions: Moore everywhere unless named.
+  std::string artistoo = small_model;
+  artistoo.replace(artistoo.find("name = \"small\""), 14, "name = \"small\"\nconventions = \"artistoo\"");
+  artistoo.replace(artistoo.find("copy_order = 2\n"), 15, "");
+  artistoo.replace(artistoo.find("order = 2\n"), 10, "");
+  const auto a = model::parse_model_toml(artistoo, "artistoo.toml", ".");
+  CHECK(a.spec.copy_order == 2);
+  CHECK(a.spec.contact_order == 2);
+  CHECK(a.spec.surface_order == 2);
+}
+
+TEST_CASE("model file: --set overrides reach any key, array elements by name or index", "[model][model_file]") {
+  const auto m = model::parse_model_toml(small_model, "small.toml", ".",
+                                         {"potts.temperature=12", "cell_types.B.volume.target=20", "cell_types.0.frozen=true",
+                                          "initializers.0.width=5", "potts.sampler=uniform"});
+  CHECK(m.spec.temperature == 12);
+  CHECK(m.spec.types[1].target_volume == 20);
+  CHECK(m.spec.types[0].frozen);
+  CHECK(std::get<model::uniform_spec>(m.spec.initializers[0]).width == 5);
+  CHECK(m.spec.sampler == cp::chosen_sampler::kind::uniform);
+  CHECK_THAT(error_of(small_model, "m.toml", {"cell_types.C.volume.target=1"}), Catch::Matchers::Contains("no element 'C'"));
+  CHECK_THAT(error_of(small_model, "m.toml", {"potts.temperature=-1"}), Catch::Matchers::Contains("potts.temperature"));
+}
+
+TEST_CASE("model file: bad files are refused with file, line and key", "[model][model_file][misuse]") {
+  using Catch::Matchers::Contains;
+  auto with = [](std::string from, const std::string& to) {
+    std::string s = small_model;
+    const auto at = s.find(from);
+    REQUIRE(at != std::string::npos);
+    return s.replace(at, from.size(), to);
+  };
+  // An unknown key (a misspelling) names file, line and the keys allowed there.
+  CHECK_THAT(error_of(with("temperature = 10", "temprature = 10")), Contains("m.toml:6: unknown key 'potts.temprature'"));
+  CHECK_THAT(error_of(with("volume = { target = 16, lambda = 2 }", "volume = { target = 16, lamda = 2 }")),
+             Contains("unknown key 'cell_types[0].volume.lamda'"));
+  // Wrong kind, out of range, NaN.
+  CHECK_THAT(error_of(with("temperature = 10", "temperature = \"hot\"")), Contains("'potts.temperature' = \"hot\": not a number"));
+  CHECK_THAT(error_of(with("temperature = 10", "temperature = 0")), Contains("out of range"));
+  CHECK_THAT(error_of(with("temperature = 10", "temperature = nan")), Contains("potts.temperature"));
+  CHECK_THAT(error_of(with("copy_order = 2", "copy_order = 2.5")), Contains("not an integer"));
+  CHECK_THAT(error_of(with("lambda = 0.5", "lambda = -0.5")), Contains("cell_types[0].surface.lambda"));
+  // Types: undeclared, twice, Medium as a cell type.
+  CHECK_THAT(error_of(with("[\"A\", \"B\", 8]", "[\"A\", \"C\", 8]")), Contains("\"C\" is not a type of the model"));
+  CHECK_THAT(error_of(with("[\"A\", \"B\", 8]", "[\"B\", \"A\", 8], [\"A\", \"B\", 8]")), Contains("given twice"));
+  CHECK_THAT(error_of(with("name = \"B\"", "name = \"A\"")), Contains("named twice"));
+  CHECK_THAT(error_of(with("types = [\"A\", \"B\"]", "types = [\"Medium\"]")), Contains("cannot be of type Medium"));
+  // Geometry: axes, a periodic axis too short, a box outside the lattice, an order combination.
+  CHECK_THAT(error_of(with("dimensions = [30, 30]", "dimensions = [30]")), Contains("2 or 3 axes"));
+  CHECK_THAT(error_of(with("dimensions = [30, 30]", "dimensions = [30, 4]\nboundaries = [\"bounded\", \"periodic\"]")),
+             Contains("too small for a periodic axis"));
+  CHECK_THAT(error_of(with("box_max = [25, 25]", "box_max = [25, 31]")), Contains("initializers[0].box_max[1]"));
+  CHECK_THAT(error_of(with("[contact]\norder = 2", "[surface]\norder = 2\n[contact]\norder = 3")), Contains("surface_order"));
+  // Structure: no [model], no dimensions, an initializer of an unknown kind, TOML syntax.
+  CHECK_THAT(error_of(with("[model]\nname = \"small\"\n", "")), Contains("needs a [model] table"));
+  CHECK_THAT(error_of(with("kind = \"uniform\"", "kind = \"grid\"")), Contains("'initializers[0].kind' = \"grid\""));
+  CHECK_THAT(error_of(with("steps = 40", "steps = [")), Contains("TOML syntax error"));
+  CHECK(error_of(small_model).empty());
+}
+
+TEST_CASE("model file: CompuCell3D XML that cellpotts does not support is refused, never ignored", "[model][model_file][misuse]") {
+  using Catch::Matchers::Contains;
+  const std::string demo = text_of(data / "cellsort_2D.xml");
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string s = demo;
+    const auto at = s.find(from);
+    REQUIRE(at != std::string::npos);
+    return s.replace(at, from.size(), to);
+  };
+  CHECK_THAT(xml_error_of(with("<Plugin Name=\"Contact\">", "<Plugin Name=\"Chemotaxis\"/>\n    <Plugin Name=\"Contact\">")),
+             Contains("m.xml:23: <Plugin>: the plugin \"Chemotaxis\" is not supported"));
+  CHECK_THAT(xml_error_of(with("<Flip2DimRatio>1</Flip2DimRatio>", "<Flip2DimRatio>2</Flip2DimRatio>")),
+             Contains("m.xml:7: <Flip2DimRatio>: only 1 is supported"));
+  CHECK_THAT(xml_error_of(with("<Steps>10000</Steps>", "<Steps>10000</Steps><Offset>3</Offset>")),
+             Contains("<Offset>: not supported inside <Potts>"));
+  CHECK_THAT(xml_error_of(with("TypeName=\"Condensing\" TypeId=\"1\"", "TypeName=\"Condensing\" TypeId=\"1\" Color=\"red\"")),
+             Contains("the attribute Color is not supported"));
+  CHECK_THAT(xml_error_of(with("<Temperature>10</Temperature>", "<Temperature>hot</Temperature>")), Contains("not a finite number"));
+  CHECK_THAT(xml_error_of(with("Type2=\"Condensing\">11", "Type2=\"Condensin\">11")), Contains("\"Condensin\" is not a type"));
+  CHECK_THAT(xml_error_of(with("<Region>", "<Region><Shape>box</Shape>")), Contains("<Shape>: not supported inside <Region>"));
+  CHECK_THAT(xml_error_of(with("</CompuCell3D>", "")), Contains("XML syntax error"));
+  CHECK_THAT(xml_error_of(with("<Dimensions x=\"100\"", "<Dimensions x=\"0\"")), Contains("x = 0 is not allowed"));
+  CHECK(xml_error_of(demo).empty());
+}
+
+TEST_CASE("tissue: one-call checkpoints resume to the same lattice, connectivity included", "[model][tissue]") {
+  const auto m = model::parse_model_toml(small_model, "small.toml", ".");
+  model::tissue<2> a(m.spec);
+  for (int i = 0; i < 15; ++i) a.step();
+  cp::io::checkpoint_archive saved(model::tissue<2>::checkpoint_model());
+  a.save(saved);
+  REQUIRE(saved.has("term.3"));  // the connectivity term's constrained cells
+  model::tissue<2> b(m.spec);
+  b.load(saved);
+  CHECK(b.mcs() == 15);
+  for (int i = 0; i < 25; ++i) a.step(), b.step();
+  CHECK(same_labels(a.lattice(), b.lattice()));
+  CHECK(a.total_energy() == b.total_energy());
+  // A checkpoint of another model is refused naming the section.
+  auto other = m;
+  other.spec.types.pop_back();
+  other.spec.contact.clear();
+  std::get<model::uniform_spec>(other.spec.initializers[0]).types = {"A"};
+  model::tissue<2> c(other.spec);
+  CHECK_THROWS_AS(c.load(saved), cp::io::io_error);
+}
+
+TEST_CASE("tissue: by-type defaults reach every cell; connected types stay connected", "[model][tissue]") {
+  const auto m = model::parse_model_toml(small_model, "small.toml", ".", {"potts.temperature=40"});
+  model::tissue<2> t(m.spec);
+  const auto& lat = t.lattice();
+  REQUIRE(t.cell_count() == 25);
+  for (int i = 0; i < 40; ++i) t.step();
+  // Every A cell is one piece (a flood fill over faces), B cells at T = 40 need not be.
+  std::size_t a_cells = 0;
+  for (std::size_t l = 2; l < lat.label_count(); ++l) {
+    const auto label = static_cast<cp::lattice<2>::label_type>(l);
+    if (lat.type_name(lat.type_of(label)) != "A" || lat.volume(label) == 0) continue;
+    ++a_cells;
+    std::vector<char> seen(lat.geo().storage_size(), 0);
+    std::vector<cp::site_index> todo;
+    lat.for_each_site([&](cp::site_index s) {
+      if (todo.empty() && lat[s] == label) todo.push_back(s), seen[s] = 1;
+    });
+    std::int64_t reached = 0;
+    while (!todo.empty()) {
+      const auto s = todo.back();
+      todo.pop_back();
+      ++reached;
+      const auto c = lat.coordinate(s);
+      for (int axis = 0; axis < 2; ++axis)
+        for (int d : {-1, 1}) {
+          auto n = c;
+          n[static_cast<std::size_t>(axis)] += d;
+          if (!lat.geo().inside(n)) continue;
+          const auto ns = lat.index(n);
+          if (!seen[ns] && lat[ns] == label) seen[ns] = 1, todo.push_back(ns);
+        }
+    }
+    CHECK(reached == lat.volume(label));
+  }
+  CHECK(a_cells > 5);
+}
+
+TEST_CASE("tissue: the anneal steps run at T = 0 (CompuCell3D's Anneal)", "[model][tissue]") {
+  auto m = model::parse_model_toml(small_model, "small.toml", ".", {"potts.steps=10", "potts.anneal=20"});
+  model::tissue<2> t(m.spec);
+  for (int i = 0; i < 10; ++i) t.step();
+  double before = t.total_energy();
+  // At T = 0 only copies with ΔE <= 0 are accepted, so the total never rises (connectivity
+  // and volume keep every cell; the energy is the sum of conservative terms).
+  for (int i = 0; i < 20; ++i) {
+    t.step();
+    const double now = t.total_energy();
+    CHECK(now <= before + 1e-9);
+    before = now;
+  }
+}
+
+TEST_CASE("tissue: a checkpoint written during the anneal resumes at T = 0", "[model][tissue]") {
+  const auto m = model::parse_model_toml(small_model, "small.toml", ".", {"potts.steps=10", "potts.anneal=30"});
+  model::tissue<2> a(m.spec);
+  for (int i = 0; i < 15; ++i) a.step();
+  cp::io::checkpoint_archive saved(model::tissue<2>::checkpoint_model());
+  a.save(saved);
+  model::tissue<2> b(m.spec);
+  b.load(saved);
+  for (int i = 0; i < 25; ++i) a.step(), b.step();
+  CHECK(same_labels(a.lattice(), b.lattice()));
+  CHECK(a.counts().accepted == b.counts().accepted);
+}

@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "cellpotts/model/model_file.hpp"
 #include "cellpotts/model/run_config.hpp"
 #include "cellpotts/io/files.hpp"
 #include "arguments.hpp"
@@ -75,8 +76,52 @@ std::pair<std::size_t, std::size_t> parse_shard(const std::string& text) {
 
 }  // namespace
 
+namespace {
+
+int model_batch(const std::string& model_path, const std::vector<std::string>& varies, const std::vector<std::string>& sets,
+                const std::vector<std::uint64_t>& seeds, const std::string& mcs, const std::string& out,
+                std::pair<std::size_t, std::size_t> shard, unsigned jobs);
+
+/// The grid of --vary KEY=A,B,C options: every combination, as --set assignments.
+std::vector<std::vector<std::string>> grid_of(const std::vector<std::string>& varies) {
+  std::vector<std::vector<std::string>> grid{{}};
+  for (const auto& v : varies) {
+    const auto eq = v.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == v.size())
+      throw io::config_error("--vary '" + v + "': expected key=value,value,... (e.g. potts.temperature=5,10,20)");
+    std::vector<std::string> values;
+    std::stringstream list(v.substr(eq + 1));
+    for (std::string x; std::getline(list, x, ',');) {
+      if (x.empty()) throw io::config_error("--vary '" + v + "': an empty value");
+      values.push_back(x);
+    }
+    std::vector<std::vector<std::string>> next;
+    for (const auto& point : grid)
+      for (const auto& x : values) {
+        auto p = point;
+        p.push_back(v.substr(0, eq + 1) + x);
+        next.push_back(std::move(p));
+      }
+    grid = std::move(next);
+    if (grid.size() > max_batch_runs) throw io::config_error("--vary: more than " + std::to_string(max_batch_runs) + " points");
+  }
+  return grid;
+}
+
+/// A grid point's folder name: its assignments joined by '_' ("potts.temperature=5"), or "model".
+std::string point_name(const std::vector<std::string>& point) {
+  std::string n;
+  for (const auto& a : point) n += (n.empty() ? "" : "_") + a;
+  for (char& c : n)
+    if (c == '/' || c == ' ' || c == '"' || c == '\\') c = '-';
+  return n.empty() ? "model" : n;
+}
+
+}  // namespace
+
 int batch_command(const std::vector<std::string>& args) {
-  std::vector<std::string> presets, sets;
+  std::vector<std::string> presets, sets, varies;
+  std::string model_path;
   std::vector<std::uint64_t> seeds{1};
   std::string out, mcs;
   std::pair<std::size_t, std::size_t> shard{1, 1};
@@ -96,11 +141,16 @@ int batch_command(const std::vector<std::string>& args) {
       model::check_count("mcs", parse_count(a, mcs), "--mcs");
     }
     else if (a == "--set") sets.push_back(next());
+    else if (a == "--model") model_path = next();
+    else if (a == "--vary") varies.push_back(next());
     else if (a == "--out") out = next();
     else if (a == "--shard") shard = parse_shard(next());
     else throw io::config_error("unknown option '" + a + "' (usage: cellpotts batch --preset NAME... | --all-presets "
-                                "[--seeds 1-10] [--jobs N] [--mcs N] [--set key=value]... [--shard i/n] --out DIR)");
+                                "[--seeds 1-10] [--jobs N] [--mcs N] [--set key=value]... [--shard i/n] --out DIR; or "
+                                "cellpotts batch --model MODEL [--vary key=a,b,c]... [--seeds 1-10] [--set key=value]... --out DIR)");
   }
+  if (!model_path.empty()) return model_batch(model_path, varies, sets, seeds, mcs, out, shard, jobs);
+  if (!varies.empty()) throw io::config_error("--vary goes with --model (a model file); presets take --set");
   if (out.empty() || presets.empty()) throw io::config_error("cellpotts batch needs --out DIR and --preset NAME (or --all-presets)");
   if (presets.size() * seeds.size() > max_batch_runs)
     throw io::config_error("batch: " + std::to_string(presets.size() * seeds.size()) + " runs, more than " + std::to_string(max_batch_runs));
@@ -155,6 +205,72 @@ int batch_command(const std::vector<std::string>& args) {
   if (done.interrupted) return 130;
   return done.failed || plan.busy ? 1 : (done.stopped ? 3 : 0);
 }
+
+namespace {
+
+// `cellpotts batch --model MODEL`: every grid point × seed is `cellpotts run MODEL --set ... --seed
+// N --out OUT/<point>/seed-<N>`; a run is complete when its cells.csv exists, resumed when its
+// checkpoint and cells.csv.part do.
+int model_batch(const std::string& model_path, const std::vector<std::string>& varies, const std::vector<std::string>& sets,
+                const std::vector<std::uint64_t>& seeds, const std::string& mcs, const std::string& out,
+                std::pair<std::size_t, std::size_t> shard, unsigned jobs) {
+  if (out.empty()) throw io::config_error("cellpotts batch --model needs --out DIR");
+  const auto grid = grid_of(varies);
+  if (grid.size() * seeds.size() > max_batch_runs)
+    throw io::config_error("batch: " + std::to_string(grid.size() * seeds.size()) + " runs, more than " + std::to_string(max_batch_runs));
+  const std::string model_abs = fs::absolute(model_path).string();
+  for (const auto& point : grid) {  // every point is a valid model before any child starts
+    auto all = sets;
+    all.insert(all.end(), point.begin(), point.end());
+    if (!mcs.empty()) all.push_back("potts.steps=" + mcs);
+    (void)model::read_model_file(model_abs, all);
+  }
+  auto make_plan = [&] {
+    batch_plan plan;
+    std::size_t position = 0;
+    for (const auto& point : grid)
+      for (auto seed : seeds) {
+        if (position++ % shard.second != shard.first - 1) continue;
+        const fs::path dir = fs::path(out) / point_name(point) / ("seed-" + std::to_string(seed));
+        if (io::folder_lock::held_by_another(dir)) {
+          ++plan.busy;
+          spdlog::warn("batch: {} is in use by another process; left to it", dir.string());
+          continue;
+        }
+        if (fs::exists(dir / "cells.csv")) {
+          ++plan.skipped;
+          continue;
+        }
+        batch_job j{point_name(point) + " seed " + std::to_string(seed), {"--log-level", "warn", "run"}};
+        if (fs::exists(dir / "checkpoint.bin") && fs::exists(dir / "cells.csv.part")) {
+          j.args.insert(j.args.end(), {"--resume", dir.string()});
+        } else {
+          if (fs::exists(dir)) fs::remove_all(dir);  // killed before its first checkpoint: start again
+          j.args.insert(j.args.end(), {model_abs, "--seed", std::to_string(seed), "--out", dir.string()});
+          if (!mcs.empty()) j.args.insert(j.args.end(), {"--steps", mcs});
+          for (const auto& s : sets) j.args.insert(j.args.end(), {"--set", s});
+          for (const auto& s : point) j.args.insert(j.args.end(), {"--set", s});
+        }
+        plan.todo.push_back(std::move(j));
+      }
+    if (shard.second > 1) spdlog::info("batch: shard {}/{}", shard.first, shard.second);
+    return plan;
+  };
+  batch_plan plan;
+  batch_outcome done;
+  if (launched_by_mpi()) {
+    done = run_jobs_mpi([&] { return plan = make_plan(); });
+  } else {
+    plan = make_plan();
+    done = run_jobs_locally(plan, jobs);
+  }
+  if (!done.reporter) return 0;
+  spdlog::info("batch: {} completed, {} failed, {} skipped, {} in use elsewhere", done.completed, done.failed, plan.skipped, plan.busy);
+  if (done.interrupted) return 130;
+  return done.failed || plan.busy ? 1 : 0;
+}
+
+}  // namespace
 
 batch_outcome run_jobs_locally(const batch_plan& plan, unsigned jobs) {
   const auto& todo = plan.todo;

@@ -72,4 +72,13 @@ code=$?
 grep -q '"preset": "R10-phi0.10-lambda200"' "$work/long-mpi/R10-phi0.10-lambda200/seed-1/summary.json" \
   && ok "a resumed run still names its preset" || bad "resumed run lost its preset"
 
+# A model file swept over a key and seeds (docs/models.md): over 3 ranks, the local batch's bytes.
+root=$(cd "$(dirname "$0")/../.." && pwd)
+msweep=(--model "$root/examples/models/cellsort_2d.toml" --vary potts.temperature=5,20 --seeds 1-2 --mcs 400
+        --set output.frame_every=200 --set output.checkpoint_every=100)
+"$bin" --log-level warn batch "${msweep[@]}" --jobs 2 --out "$work/mlocal" && [[ $(find "$work/mlocal" -name cells.csv | wc -l) -eq 4 ]] \
+  && ok "model batch: 2 temperatures x 2 seeds" || bad "local model batch"
+"$mpirun" -np 3 --oversubscribe "$bin" --log-level warn batch "${msweep[@]}" --out "$work/mmpi" && same_as_local "$work/mlocal" "$work/mmpi" \
+  && ok "model batch over mpirun -np 3: the local batch's bytes" || bad "model batch over MPI"
+
 finish

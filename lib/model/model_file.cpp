@@ -235,10 +235,7 @@ model_file read_document(const toml::table& doc, std::string_view source, const 
     if (t->get("copy_order")) f.number("copy_order", decl(P, "copy_order"), order), copy_order = order;
     std::string sampler = "auto";
     f.text("sampler", decl(P, "sampler"), sampler);
-    s.sampler = sampler == "pairs"      ? chosen_sampler::kind::pairs
-                : sampler == "boundary" ? chosen_sampler::kind::boundary
-                : sampler == "uniform"  ? chosen_sampler::kind::uniform
-                                        : chosen_sampler::kind::automatic;
+    s.sampler = sampler_named(sampler);
     f.number("steps", decl(P, "steps"), s.steps);
     f.number("anneal", decl(P, "anneal"), s.anneal);
     f.number("seed", decl(P, "seed"), s.seed);
@@ -672,10 +669,7 @@ std::string to_toml(const model_file& m) {
     for (std::size_t i = 0; i < v.size(); ++i) o += (i ? ", " : "") + q(v[i]);
     return o + "]";
   };
-  const char* sampler = s.sampler == chosen_sampler::kind::pairs      ? "pairs"
-                        : s.sampler == chosen_sampler::kind::boundary ? "boundary"
-                        : s.sampler == chosen_sampler::kind::uniform  ? "uniform"
-                                                                      : "auto";
+  const std::string sampler(name_of(s.sampler));
   std::ostringstream o;
   o << "# cellpotts model file (docs/models.md); every key written out\n";
   o << "[model]\nname = " << q(s.name) << "\nconventions = " << q(m.conventions) << "\n\n";

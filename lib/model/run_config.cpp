@@ -129,20 +129,9 @@ const std::vector<key_spec>& schema() {
                  "copy-attempt sampler, all exact (pairs: fastest; uniform: the reference; auto: pairs or uniform by the lattice)",
                  [](run_config& c, const value& v) {
                    const auto& x = std::get<std::string>(v);
-                   c.model.sampler = x == "uniform"    ? model::sampler_kind::uniform
-                                     : x == "boundary" ? model::sampler_kind::boundary
-                                     : x == "auto"     ? model::sampler_kind::automatic
-                                                       : model::sampler_kind::pairs;
+                   c.model.sampler = sampler_named(x);
                  },
-                 [](const run_config& c) {
-                   switch (c.model.sampler) {
-                     case model::sampler_kind::uniform: return value(std::string("uniform"));
-                     case model::sampler_kind::boundary: return value(std::string("boundary"));
-                     case model::sampler_kind::automatic: return value(std::string("auto"));
-                     case model::sampler_kind::pairs: break;
-                   }
-                   return value(std::string("pairs"));
-                 }});
+                 [](const run_config& c) { return value(std::string(name_of(c.model.sampler))); }});
     k.push_back(real_key("factin.diffusion", 0, 100, "D_F", [](run_config& c) -> double& { return c.model.factin_diffusion; }));
     k.push_back(real_key("factin.decay", 0, 1, "k_d", [](run_config& c) -> double& { return c.model.factin_decay; }));
     k.push_back(real_key("factin.secretion", 0, 1e6, "k_s", [](run_config& c) -> double& { return c.model.factin_secretion; }));

@@ -520,6 +520,75 @@ TEST_CASE("chosen sampler: each kind gives exactly the stream of the sampler it 
   same_as(cp::pair_sampler{}, cp::chosen_sampler::kind::pairs);
   same_as(cp::boundary_sampler{}, cp::chosen_sampler::kind::boundary);
   same_as(cp::uniform_sampler{}, cp::chosen_sampler::kind::uniform);
+  same_as(cp::auto_sampler{}, cp::chosen_sampler::kind::automatic);
+  same_as(cp::artistoo_sampler{}, cp::chosen_sampler::kind::artistoo);
+  for (auto k : {cp::chosen_sampler::kind::pairs, cp::chosen_sampler::kind::boundary, cp::chosen_sampler::kind::uniform,
+                 cp::chosen_sampler::kind::automatic, cp::chosen_sampler::kind::artistoo})
+    CHECK(cp::sampler_named(cp::name_of(k)) == k);
+  CHECK_THROWS_AS(cp::sampler_named("fast"), std::invalid_argument);
+}
+
+TEST_CASE("artistoo sampler: Artistoo's clock, attempts until the sum of 1/|B| reaches 1", "[mc][sampler]") {
+  auto sys = make_blob();
+  sys.lat.track_boundary(1);
+  const auto& b = sys.lat.boundary_sites();
+  const std::size_t border = b.size();
+  REQUIRE(border > 100);
+  // The clock's definition (Artistoo's CPM.timeStep) on a set that does not change: the
+  // smallest n with 1/|B| + ... + 1/|B| (n terms, summed in doubles) >= 1 — |B| or |B| + 1.
+  std::uint64_t expected = 0;
+  for (double clock = 0.0; clock < 1.0; ++expected) clock += 1.0 / static_cast<double>(border);
+  CHECK((expected == border || expected == border + 1));
+  cp::rng g(9);
+  std::map<cp::site_index, std::uint64_t> drawn;
+  std::uint64_t outside = 0;
+  constexpr int mcs = 400;
+  for (int t = 0; t < mcs; ++t) {
+    std::uint64_t visits = 0;
+    struct {
+      std::uint64_t& visits;
+      std::uint64_t& outside;
+      std::map<cp::site_index, std::uint64_t>& drawn;
+      const cp::lattice<3>& lat;
+      std::size_t directions() const { return 6; }
+      void site(cp::site_index s) {
+        ++visits;
+        outside += !lat.boundary_sites().contains(s);
+        ++drawn[s];
+      }
+      void pair(cp::site_index, std::size_t) { FAIL("Artistoo's clock draws sites"); }
+      void live_pair(cp::site_index, std::size_t) { FAIL("Artistoo's clock draws sites"); }
+    } visit{visits, outside, drawn, sys.lat};
+    cp::artistoo_sampler clock;
+    clock.sweep(sys.lat, g, visit);
+    REQUIRE(visits == expected);
+    REQUIRE(clock.attempts(sys.lat) == expected);
+  }
+  CHECK(outside == 0);
+  // Each member equally likely: a chi-square over the members (|B| - 1 degrees of freedom).
+  const double per = static_cast<double>(expected) * mcs / static_cast<double>(border);
+  double chi2 = 0;
+  for (const auto s : b.items()) {
+    const double d = static_cast<double>(drawn[s]) - per;
+    chi2 += d * d / per;
+  }
+  const double dof = static_cast<double>(border - 1);
+  CHECK(std::fabs(chi2 - dof) < 5 * std::sqrt(2 * dof));
+  // In a sweep, the metropolis reports the clock's attempts, not N; an empty set makes none.
+  cp::metropolis<cp::lattice<3>, decltype(sys.h), cp::artistoo_sampler> mc(sys.lat, sys.h, 6.0, 1);
+  const auto c = mc.sweep(g);
+  CHECK(c.attempts >= border / 2);
+  CHECK(c.attempts <= 2 * border);
+  CHECK(c.attempts != sys.lat.site_count());
+  cp::lattice<2> empty(cp::geometry<2>({8, 8}, {boundary::periodic, boundary::periodic}));
+  empty.track_boundary(1);
+  struct none {
+    std::size_t directions() const { return 4; }
+    void site(cp::site_index) { FAIL("no attempt on an empty boundary set"); }
+  } v;
+  cp::artistoo_sampler clock;
+  clock.sweep(empty, g, v);
+  CHECK(clock.attempts(empty) == 0);
 }
 
 TEST_CASE("geometric gaps: the cached 1/log(1 - p) is the one of the size asked for, also when sizes collide in the cache", "[mc][sampler]") {

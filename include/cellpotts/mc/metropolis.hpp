@@ -76,7 +76,8 @@ class metropolis {
   void quench() noexcept { accept_uphill_ = uphill_acceptance(0.0); }
   [[nodiscard]] bool quenched() const noexcept { return accept_uphill_.temperature() == 0.0; }
 
-  /// One Monte Carlo step: N = Lx·Ly·Lz attempts, then the terms' after_sweep hooks.
+  /// One Monte Carlo step: N = Lx·Ly·Lz attempts (or as many as the sampler's clock makes:
+  /// artistoo_sampler), then the terms' after_sweep hooks.
   template <class Generator>
   sweep_counts sweep(Generator& g) {
     if (lat_.type_count() != checked_types_ || lat_.label_version() != checked_labels_) check_terms();
@@ -84,7 +85,8 @@ class metropolis {
     // The sweep draws from a copy that no pointer can reach: its state stays in registers
     // instead of being reloaded after every store to the lattice.
     with_local_copy(g, [&](Generator& local) { sweep_with(local, c); });
-    c.attempts = lat_.site_count();
+    if constexpr (requires { sampler_.attempts(lat_); }) c.attempts = sampler_.attempts(lat_);
+    else c.attempts = lat_.site_count();
     h_.after_sweep(lat_);
     if constexpr (adaptive) {
       if (sampler_.review(lat_, copy_offsets_)) {  // between MCS: no attempt sees the change

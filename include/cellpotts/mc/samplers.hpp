@@ -24,6 +24,13 @@
 //                    pairs of the weighted boundary set. Gaps are Geometric(W/(K·N)) and each
 //                    hit is a uniform non-null pair, so no drawn attempt is ever null. The
 //                    default: about 70 % of boundary-sampler hits are null on the paper's cell.
+// artistoo_sampler — not an N-attempt sampler: Artistoo's clock (its CPM.timeStep), offered so
+//                    that Artistoo models port exactly. Attempts from uniform members of B (a
+//                    uniform direction each) until the running sum of 1/|B| (|B| as it is at
+//                    each attempt) reaches 1: about |B| attempts per MCS — on average as many
+//                    per border site as the boundary sampler's Binomial(N, |B|/N), without its
+//                    spread. A sampler may report its attempts (attempts(lat)); the others
+//                    make N.
 #pragma once
 
 #include <algorithm>
@@ -34,6 +41,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <type_traits>
+#include <stdexcept>
+#include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -309,6 +319,33 @@ struct boundary_sampler {
   geometric_gaps gaps_;
 };
 
+/// Artistoo's clock (CPM.timeStep, Artistoo 1.2): `delta_t += 1/|B|` before each attempt, until
+/// delta_t >= 1; each attempt a uniform member of the boundary set and a uniform copy direction.
+/// Artistoo draws the target from its border pixels and the source among the target's
+/// neighbours; with a symmetric stencil the non-null pairs have the same probability either way,
+/// and its border pixels are our boundary set's members when no label is frozen. Two differences
+/// remain, both at things Artistoo does not have: next to a frozen label our set is smaller, and
+/// beyond a bounded edge the direction is drawn over all K (Artistoo: over the in-grid neighbours).
+struct artistoo_sampler {
+  static constexpr bool needs_boundary = true;
+  template <class Lattice, class Generator, class Visit>
+  void sweep(const Lattice& lat, Generator& g, Visit&& visit) {
+    const auto& b = lat.boundary_sites();
+    attempts_ = 0;
+    // An empty set: nothing can change (Artistoo would add 1/0 and stop after one attempt).
+    for (double clock = 0.0; clock < 1.0 && b.size() > 0; ++attempts_) {
+      clock += 1.0 / static_cast<double>(b.size());
+      visit.site(b.sample(g));
+    }
+  }
+  /// The attempts of the last sweep.
+  template <class Lattice>
+  [[nodiscard]] std::uint64_t attempts(const Lattice&) const noexcept { return attempts_; }
+
+ private:
+  std::uint64_t attempts_ = 0;
+};
+
 struct pair_sampler {
   static constexpr bool needs_boundary = true;
   template <class Lattice, class Generator, class Visit>
@@ -422,12 +459,12 @@ class auto_sampler {
   std::uint64_t since_review_ = 0;
 };
 
-/// One of the exact samplers, chosen at run time once (a model's configuration), so that a
-/// model holds one sweep object whatever its sampler: pairs, boundary or uniform, which never
-/// change, or automatic (auto_sampler: it reviews its choice between pairs and uniform).
+/// One of the samplers, chosen at run time once (a model's configuration), so that a model
+/// holds one sweep object whatever its sampler: pairs, boundary or uniform, which never change,
+/// automatic (auto_sampler: it reviews its choice between pairs and uniform), or Artistoo's clock.
 class chosen_sampler {
  public:
-  enum class kind : std::uint8_t { pairs, boundary, uniform, automatic };
+  enum class kind : std::uint8_t { pairs, boundary, uniform, automatic, artistoo };
   static constexpr bool needs_boundary = false;  // decided at run time: uses_boundary()
 
   explicit chosen_sampler(kind k = kind::pairs) : kind_(k) {}
@@ -442,6 +479,11 @@ class chosen_sampler {
   }
   [[nodiscard]] bool uses_boundary() const noexcept {
     return kind_ == kind::automatic ? automatic_.uses_boundary() : kind_ != kind::uniform;
+  }
+  /// The attempts of the last sweep: N but for Artistoo's clock.
+  template <class Lattice>
+  [[nodiscard]] std::uint64_t attempts(const Lattice& lat) const noexcept {
+    return kind_ == kind::artistoo ? artistoo_.attempts(lat) : lat.site_count();
   }
   /// Checkpoints: the automatic choice's state; the fixed kinds have none (and write nothing,
   /// so that their checkpoints are those of the samplers alone). The kind is configuration.
@@ -461,6 +503,7 @@ class chosen_sampler {
       case kind::boundary: boundary_.sweep(lat, g, visit); return;
       case kind::uniform: uniform_sampler{}.sweep(lat, g, visit); return;
       case kind::automatic: automatic_.sweep(lat, g, visit); return;
+      case kind::artistoo: artistoo_.sweep(lat, g, visit); return;
     }
   }
 
@@ -469,6 +512,26 @@ class chosen_sampler {
   pair_sampler pairs_;
   boundary_sampler boundary_;
   auto_sampler automatic_;
+  artistoo_sampler artistoo_;
 };
+
+/// The names configurations use: "pairs", "boundary", "uniform", "auto", "artistoo".
+[[nodiscard]] constexpr std::string_view name_of(chosen_sampler::kind k) noexcept {
+  switch (k) {
+    case chosen_sampler::kind::pairs: return "pairs";
+    case chosen_sampler::kind::boundary: return "boundary";
+    case chosen_sampler::kind::uniform: return "uniform";
+    case chosen_sampler::kind::automatic: return "auto";
+    case chosen_sampler::kind::artistoo: return "artistoo";
+  }
+  return "pairs";
+}
+/// The kind called `name`; std::invalid_argument for another name.
+[[nodiscard]] inline chosen_sampler::kind sampler_named(std::string_view name) {
+  for (auto k : {chosen_sampler::kind::pairs, chosen_sampler::kind::boundary, chosen_sampler::kind::uniform,
+                 chosen_sampler::kind::automatic, chosen_sampler::kind::artistoo})
+    if (name_of(k) == name) return k;
+  throw std::invalid_argument("sampler: \"" + std::string(name) + "\" is not allowed: pairs, boundary, uniform, auto or artistoo");
+}
 
 }  // namespace cellpotts

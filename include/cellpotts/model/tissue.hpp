@@ -144,7 +144,7 @@ struct tissue_spec {
       {"conventions", parameter_kind::text, 0, 0, "compucell3d", "",
        "the peer whose neighbour-order defaults apply: compucell3d (1, 1, 1) or artistoo (Moore everywhere: 2 in 2D, 3 in 3D)", "",
        "", "compucell3d|artistoo"},
-      {"sampler", parameter_kind::text, 0, 0, "auto", "", "copy-attempt sampler, all exact", "", "", "auto|pairs|boundary|uniform"},
+      {"sampler", parameter_kind::text, 0, 0, "auto", "", "copy-attempt sampler: auto, pairs, boundary, uniform (all N exact attempts per MCS) or artistoo (Artistoo's clock: attempts until the sum of 1/|border| reaches 1)", "", "CPM.timeStep", "auto|pairs|boundary|uniform|artistoo"},
       {"seed", parameter_kind::integer, 0, 9.2e18, "1", "", "random seed (initialisers, then the sweeps)", "Potts/RandomSeed", "seed"},
       {"J", parameter_kind::real, -1e9, 1e9, "0 for a pair not listed (CompuCell3D's)", "energy/bond",
        "contact energy of a type pair: [contact] energies = [[\"A\", \"B\", J], ...]", "Contact/Energy", "J"},

@@ -105,7 +105,7 @@ if(TARGET cellpotts_python)
   add_test(NAME python_module
     COMMAND ${CELLPOTTS_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python_module PROPERTIES TIMEOUT 600
-    ENVIRONMENT "PYTHONPATH=${CELLPOTTS_PYTHON_DIR};CELLPOTTS_REFERENCE=$<TARGET_FILE:cellpotts_python_reference>;CELLPOTTS_TEST_DATA=${CELLPOTTS_TEST_DATA};MPLBACKEND=Agg")
+    ENVIRONMENT "PYTHONPATH=${CELLPOTTS_PYTHON_DIR};CELLPOTTS_REFERENCE=$<TARGET_FILE:cellpotts_python_reference>;CELLPOTTS_CLI=$<TARGET_FILE:cellpotts_cli>;CELLPOTTS_TEST_DATA=${CELLPOTTS_TEST_DATA};MPLBACKEND=Agg")
 endif()
 
 # Sweeps over MPI ranks and shards (docs/cluster.md).

@@ -149,6 +149,10 @@ class tissue_engine {
   virtual void set_volume(label_type l, double lambda, double target) = 0;
   virtual void set_surface(label_type l, double lambda, double target) = 0;
   virtual void constrain(label_type l) = 0;
+  virtual void release(label_type l) = 0;
+  [[nodiscard]] virtual std::pair<double, double> volume_of(label_type l) const = 0;
+  [[nodiscard]] virtual std::pair<double, double> surface_of(label_type l) const = 0;
+  [[nodiscard]] virtual bool constrained(label_type l) const = 0;
   virtual void recount() = 0;
   [[nodiscard]] virtual double total() const = 0;
   virtual void save(io::checkpoint_archive& a) const = 0;
@@ -185,6 +189,14 @@ class engine_of final : public tissue_engine<Dim> {
   void set_volume(label_type l, double lambda, double target) override { h_.template term<1>().set(l, lambda, target); }
   void set_surface(label_type l, double lambda, double target) override { h_.template term<2>().set(l, lambda, target); }
   void constrain(label_type l) override { h_.template term<3>().constrain(l); }
+  void release(label_type l) override { h_.template term<3>().release(l); }
+  [[nodiscard]] std::pair<double, double> volume_of(label_type l) const override {
+    return {h_.template term<1>().lambda(l), h_.template term<1>().target(l)};
+  }
+  [[nodiscard]] std::pair<double, double> surface_of(label_type l) const override {
+    return {h_.template term<2>().lambda(l), h_.template term<2>().target(l)};
+  }
+  [[nodiscard]] bool constrained(label_type l) const override { return h_.template term<3>().constrained(l); }
   void recount() override { h_.template term<2>().recount(lat_); }
   [[nodiscard]] double total() const override { return h_.total(lat_); }
   void save(io::checkpoint_archive& a) const override {
@@ -326,6 +338,46 @@ template <std::size_t Dim>
 void tissue<Dim>::set_cell_surface(label_type l, double lambda, double target) {
   engine_->set_surface(l, lambda, target);
   engine_->recount();
+}
+
+template <std::size_t Dim>
+std::pair<double, double> tissue<Dim>::cell_volume(label_type l) const {
+  return engine_->volume_of(l);
+}
+template <std::size_t Dim>
+std::pair<double, double> tissue<Dim>::cell_surface(label_type l) const {
+  return engine_->surface_of(l);
+}
+
+template <std::size_t Dim>
+std::optional<typename tissue<Dim>::label_type> tissue<Dim>::divide(label_type l, division_axis axis) {
+  const cell_id c = lat_.cell_of(l);
+  if (c == environment || !lat_.registry().contains(l) || lat_.volume(l) == 0)
+    throw std::invalid_argument("tissue::divide: label " + std::to_string(l) + " is no living cell's");
+  const auto d = divide_cell(lat_, c, axis, g_);
+  if (!d) return std::nullopt;
+  const label_type daughter = d->compartments.front().second;
+  // CompuCell3D's default update_attributes: the mother's target volume halved, then copied.
+  const auto [lv, tv] = engine_->volume_of(l);
+  engine_->set_volume(l, lv, tv / 2.0);
+  engine_->set_volume(daughter, lv, tv / 2.0);
+  const auto [ls, ts] = engine_->surface_of(l);
+  if (ls > 0) {
+    engine_->set_surface(daughter, ls, ts);
+    engine_->recount();
+  }
+  if (engine_->constrained(l)) engine_->constrain(daughter);
+  return daughter;
+}
+
+template <std::size_t Dim>
+void tissue<Dim>::remove(label_type l) {
+  const cell_id c = lat_.cell_of(l);
+  if (c == environment || !lat_.registry().contains(l)) throw std::invalid_argument("tissue::remove: label " + std::to_string(l) + " is no cell's");
+  remove_cell(lat_, c);
+  engine_->set_volume(l, 0, 0);  // a reused label starts from its new type's defaults (adopt)
+  if (engine_->surface_of(l).first > 0) engine_->set_surface(l, 0, 0);
+  engine_->release(l);
 }
 
 template <std::size_t Dim>

@@ -32,7 +32,10 @@
 #include "cellpotts/io/files.hpp"
 #include "cellpotts/io/tracks_csv.hpp"
 #include "cellpotts/io/tracks_trackmate.hpp"
+#include "cellpotts/model/model_file.hpp"
 #include "cellpotts/model/simulation.hpp"
+#include "cellpotts/model/tissue.hpp"
+#include "cellpotts/io/checkpoint.hpp"
 #include "cellpotts/version.hpp"
 
 namespace py = pybind11;
@@ -242,6 +245,83 @@ struct py_simulation {
     return out;
   }
 };
+
+// ----- a tissue model (model/tissue.hpp) from a model file, TOML text or a dict ----------------
+namespace cm = cellpotts::model;
+
+struct py_model {
+  cm::model_file file;
+  std::string toml;  ///< the model resolved (what save() stores and load() rebuilds from)
+  std::unique_ptr<cm::tissue<2>> t2;
+  std::unique_ptr<cm::tissue<3>> t3;
+
+  explicit py_model(cm::model_file f) : file(std::move(f)), toml(cm::to_toml(file)) {
+    if (file.spec.extent.size() == 2) t2 = std::make_unique<cm::tissue<2>>(file.spec);
+    else t3 = std::make_unique<cm::tissue<3>>(file.spec);
+  }
+  [[nodiscard]] std::size_t dimension() const { return t2 ? 2 : 3; }
+  /// Calls f(tissue) with the model of its dimension.
+  template <class F>
+  decltype(auto) with(F&& f) {
+    return t2 ? f(*t2) : f(*t3);
+  }
+  template <class F>
+  decltype(auto) with(F&& f) const {
+    return t2 ? f(std::as_const(*t2)) : f(std::as_const(*t3));
+  }
+  /// A numpy view (z, y, x) or (y, x) of the padded label storage, read-only, owned by `owner`.
+  py::array labels(const py::object& owner) const {
+    return with([&](const auto& t) {
+      const auto& lat = t.lattice();
+      const auto& g = lat.geo();
+      using label = typename std::decay_t<decltype(lat)>::label_type;
+      std::vector<py::ssize_t> shape, strides;
+      for (std::size_t a = g.extent().size(); a-- > 0;) {
+        shape.push_back(g.extent(a));
+        strides.push_back(static_cast<py::ssize_t>((a == 0 ? 1 : g.stride(a)) * static_cast<std::int64_t>(sizeof(label))));
+      }
+      decltype(g.extent()) origin{};
+      py::array out(py::dtype::of<label>(), shape, strides, lat.data() + g.index(origin), owner);
+      py::detail::array_proxy(out.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+      return out;
+    });
+  }
+  /// One row per living cell: label, cell, type, volume, centre, volume and surface (λ, target).
+  py::dict cells() const {
+    return with([&](const auto& t) {
+      const auto& lat = t.lattice();
+      std::vector<std::int64_t> label, cell, volume;
+      std::vector<std::string> type;
+      std::vector<double> centre, lv, tv, ls, ts;
+      for (std::size_t l = 2; l < lat.label_count(); ++l) {
+        const auto x = static_cast<typename std::decay_t<decltype(lat)>::label_type>(l);
+        if (lat.cell_of(x) == cellpotts::environment || lat.volume(x) == 0) continue;
+        label.push_back(static_cast<std::int64_t>(l));
+        cell.push_back(cellpotts::index_of(lat.cell_of(x)));
+        type.push_back(lat.type_name(lat.type_of(x)));
+        volume.push_back(lat.volume(x));
+        for (double c : lat.center_of_mass(x)) centre.push_back(c);
+        const auto v = t.cell_volume(x), f = t.cell_surface(x);
+        lv.push_back(v.first), tv.push_back(v.second), ls.push_back(f.first), ts.push_back(f.second);
+      }
+      py::array_t<double> c({static_cast<py::ssize_t>(label.size()), static_cast<py::ssize_t>(dimension())});
+      std::copy(centre.begin(), centre.end(), c.mutable_data());
+      return py::dict("label"_a = to_numpy(label), "cell"_a = to_numpy(cell), "type"_a = type, "volume"_a = to_numpy(volume),
+                      "centre"_a = c, "lambda_volume"_a = to_numpy(lv), "target_volume"_a = to_numpy(tv),
+                      "lambda_surface"_a = to_numpy(ls), "target_surface"_a = to_numpy(ts));
+    });
+  }
+};
+
+/// A label given from Python: an int that names a living cell's label.
+template <class Tissue>
+typename Tissue::label_type cell_label(const Tissue& t, std::int64_t l) {
+  const auto& lat = t.lattice();
+  if (l < 2 || static_cast<std::size_t>(l) >= lat.label_count() ||
+      lat.cell_of(static_cast<typename Tissue::label_type>(l)) == cellpotts::environment)
+    throw io::config_error("label " + std::to_string(l) + " is no cell's (labels of cells: Model.cells()['label'])");
+  return static_cast<typename Tissue::label_type>(l);
+}
 
 py::dict compartment_dict(const cellpotts::model::compartment_record& c) {
   return py::dict("volume"_a = c.volume, "centre"_a = py::make_tuple(c.com[0], c.com[1], c.com[2]));
@@ -539,7 +619,9 @@ PYBIND11_MODULE(_core, m) {
            "The built-in default (R = 15, phi = 0.10, lambda_F = 200) or a preset (see presets()), an optional TOML file, KEY=VALUE overrides as `--set`, a seed.")
       .def(
           "step",
-          [](py_simulation& s, std::uint64_t n) {
+          [](py_simulation& s, std::int64_t count) {
+            if (count < 0) throw io::config_error("step: mcs = " + std::to_string(count) + " is not allowed: an integer >= 0");
+            const auto n = static_cast<std::uint64_t>(count);
             // Released in slices of 50 MCS so that Ctrl-C reaches Python.
             for (std::uint64_t done = 0; done < n;) {
               const std::uint64_t k = std::min<std::uint64_t>(50, n - done);
@@ -601,4 +683,96 @@ PYBIND11_MODULE(_core, m) {
           },
           "path"_a, "A simulation restored from a checkpoint: it continues exactly as the saved one would have.");
   m.def("presets", &cellpotts::model::preset_names, "The paper's 36 parameter sets, by name.");
+
+  // Any tissue model (docs/models.md), stepped from Python; steppables are Python code between steps.
+  py::class_<py_model>(m, "Model", "A tissue model from a model file (TOML or CompuCell3D XML) or TOML text, stepped from Python.")
+      .def(py::init([](const py::object& path, const py::object& toml, const std::vector<std::string>& set) {
+             if (path.is_none() == toml.is_none()) throw io::config_error("Model: give exactly one of path= and toml=");
+             if (!path.is_none()) return std::make_unique<py_model>(cm::read_model_file(path.cast<std::string>(), set));
+             return std::make_unique<py_model>(cm::parse_model_toml(toml.cast<std::string>(), "Model(toml=...)", ".", set));
+           }),
+           "path"_a = py::none(), "toml"_a = py::none(), "set"_a = std::vector<std::string>{},
+           "From a model file (path=, TOML or CompuCell3D XML) or TOML text (toml=; Model.from_dict builds it from a dict), with KEY=VALUE overrides as `cellpotts run --set`.")
+      .def(
+          "step",
+          [](py_model& s, std::int64_t count) {
+            if (count < 0) throw io::config_error("step: mcs = " + std::to_string(count) + " is not allowed: an integer >= 0");
+            const auto n = static_cast<std::uint64_t>(count);
+            for (std::uint64_t done = 0; done < n;) {  // released in slices so that Ctrl-C reaches Python
+              const std::uint64_t k = std::min<std::uint64_t>(50, n - done);
+              {
+                py::gil_scoped_release release;
+                s.with([&](auto& t) {
+                  for (std::uint64_t i = 0; i < k; ++i) t.step();
+                });
+              }
+              done += k;
+              if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+            }
+          },
+          "mcs"_a = 1, "Advance by `mcs` Monte Carlo steps (the last `anneal` of the model's steps at T = 0).")
+      .def_property_readonly("mcs", [](const py_model& s) { return s.with([](const auto& t) { return t.mcs(); }); })
+      .def_property_readonly("dimension", &py_model::dimension)
+      .def_property_readonly("toml", [](const py_model& s) { return s.toml; }, "The model resolved, as a TOML model file.")
+      .def_property_readonly("cell_count", [](const py_model& s) { return s.with([](const auto& t) { return t.cell_count(); }); })
+      .def_property_readonly("types", [](const py_model& s) {
+        std::vector<std::string> out{"Medium"};
+        for (const auto& t : s.file.spec.types) out.push_back(t.name);
+        return out;
+      }, "The type names, Medium first (types[i] is type i of the lattice but for the reserved 'outside').")
+      .def_property_readonly("labels", [](py::object self) { return self.cast<const py_model&>().labels(self); },
+                             "Read-only numpy view of the labels ((y, x) or (z, y, x)), no copy; valid while the model lives.")
+      .def("cells", &py_model::cells, "Every living cell: dict of arrays label, cell, type, volume, centre (unwrapped), lambda_volume, target_volume, lambda_surface, target_surface.")
+      .def("total_energy", [](const py_model& s) { return s.with([](const auto& t) { return t.total_energy(); }); },
+           "Σ of the conservative terms' totals, counted from the lattice.")
+      .def("set_volume",
+           [](py_model& s, std::int64_t l, double lambda, double target) {
+             s.with([&](auto& t) { t.set_cell_volume(cell_label(t, l), lambda, target); });
+           },
+           "label"_a, "lambda_"_a, "target"_a, "A cell's own volume constraint (CompuCell3D: cell.lambdaVolume, cell.targetVolume).")
+      .def("set_surface",
+           [](py_model& s, std::int64_t l, double lambda, double target) {
+             s.with([&](auto& t) { t.set_cell_surface(cell_label(t, l), lambda, target); });
+           },
+           "label"_a, "lambda_"_a, "target"_a, "A cell's own surface constraint (recounts the surfaces: O(sites)).")
+      .def("divide",
+           [](py_model& s, std::int64_t l, const std::string& axis) -> py::object {
+             const auto a = axis == "random" ? cm::division_axis::random
+                            : axis == "major" ? cm::division_axis::major
+                            : axis == "minor" ? cm::division_axis::minor
+                                              : throw io::config_error("divide: axis = \"" + axis + "\" is not allowed: random, major or minor");
+             return s.with([&](auto& t) -> py::object {
+               const auto d = t.divide(cell_label(t, l), a);
+               return d ? py::object(py::int_(static_cast<std::int64_t>(*d))) : py::object(py::none());
+             });
+           },
+           "label"_a, "axis"_a = "random",
+           "Divide a cell (CompuCell3D's divideCellRandomOrientation / AlongMajorAxis / AlongMinorAxis); the mother's target volume is halved and copied to the daughter. Returns the daughter's label (None if a side would be empty).")
+      .def("remove", [](py_model& s, std::int64_t l) { s.with([&](auto& t) { t.remove(cell_label(t, l)); }); }, "label"_a,
+           "Remove a cell (its sites become medium; CompuCell3D's deleteCell).")
+      .def("save",
+           [](const py_model& s, const std::string& path) {
+             s.with([&](const auto& t) {
+               io::checkpoint_archive a(t.checkpoint_model());
+               a.add("model").put_string(s.toml);
+               t.save(a);
+               io::write_checkpoint(path, a);
+             });
+           },
+           "path"_a, "Write the whole model (its TOML and its state) to a checkpoint, atomically.")
+      .def_static(
+          "load",
+          [](const std::string& path) {
+            const auto a = io::read_checkpoint(path);
+            auto r = a.read("model");
+            const std::string text = r.get_string();
+            r.finish();
+            auto s = std::make_unique<py_model>(cm::parse_model_toml(text, path + " (its model)", "."));
+            s->with([&](auto& t) {
+              if (a.model() != t.checkpoint_model()) throw io::io_error(path + ": a checkpoint of '" + a.model() + "', not of a tissue model");
+              t.load(a);
+            });
+            return s;
+          },
+          "path"_a, "A model restored from Model.save: it continues exactly as the saved one would have.");
 }

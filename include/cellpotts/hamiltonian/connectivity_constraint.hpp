@@ -76,6 +76,10 @@ class connectivity_constraint {
     if (key >= on_.size()) on_.resize(key + 1, 0);
     on_[key] = 1;
   }
+  /// Stops keeping `key` connected (a removed cell whose label will be reused).
+  void release(std::size_t key) noexcept {
+    if (key < on_.size()) on_[key] = 0;
+  }
   /// Every compartment / cell of `lat` that is not part of the environment.
   template <class Lattice>
   void constrain_all(const Lattice& lat) {

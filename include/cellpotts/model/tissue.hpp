@@ -33,6 +33,7 @@
 #include "cellpotts/lattice/lattice.hpp"
 #include "cellpotts/mc/metropolis.hpp"
 #include "cellpotts/mc/samplers.hpp"
+#include "cellpotts/model/life_cycle.hpp"
 
 namespace cellpotts::model {
 
@@ -199,6 +200,17 @@ class tissue {
   /// A cell's own volume target and λ, surface target and λ (overriding its type's).
   void set_cell_volume(label_type l, double lambda, double target);
   void set_cell_surface(label_type l, double lambda, double target);
+  /// A cell's current (λ, target) of the volume and of the surface constraint.
+  [[nodiscard]] std::pair<double, double> cell_volume(label_type l) const;
+  [[nodiscard]] std::pair<double, double> cell_surface(label_type l) const;
+  /// Divides the cell of label `l` by a plane through its centre of mass (life_cycle.hpp:
+  /// CompuCell3D's random / major / minor axis orientation) and, as CompuCell3D's
+  /// MitosisSteppable does by default, halves the mother's target volume and gives the
+  /// daughter the mother's parameters (volume, surface, connectivity). The daughter's label,
+  /// or none when one side of the plane would be empty.
+  std::optional<label_type> divide(label_type l, division_axis axis);
+  /// Removes the cell of label `l` (its sites become medium; the label is reused later).
+  void remove(label_type l);
   /// Σ of the conservative terms' totals, counted from the lattice.
   [[nodiscard]] double total_energy() const;
 

@@ -18,6 +18,7 @@ from ._core import (  # noqa: F401
     ClassicFit,
     ConfigError,
     IOError,
+    Model,
     ModifiedFit,
     Population,
     Simulation,
@@ -70,3 +71,56 @@ def tracks_from_dataframe(df, id="track_id", t="t", pos=("x", "y"), polarization
 TrackSet.from_dataframe = staticmethod(tracks_from_dataframe)
 
 __all__ = [name for name in dir() if not name.startswith("_")]
+
+
+def _toml_value(v):
+    import math
+
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        if math.isnan(v):
+            return "nan"
+        if math.isinf(v):
+            return "inf" if v > 0 else "-inf"
+        return repr(v)
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(v, dict):
+        return "{ " + ", ".join(f"{k} = {_toml_value(x)}" for k, x in v.items()) + " }"
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    if hasattr(v, "tolist"):  # numpy scalars and arrays
+        return _toml_value(v.tolist())
+    raise ConfigError(f"Model.from_dict: a value of type {type(v).__name__} has no TOML form")
+
+
+def _to_toml(d):
+    """A dict as a TOML model file: tables for dicts, arrays of tables for lists of dicts."""
+    lines = []
+    for table, body in d.items():
+        if isinstance(body, dict):
+            lines.append(f"[{table}]")
+            lines += [f"{k} = {_toml_value(v)}" for k, v in body.items()]
+            lines.append("")
+        elif isinstance(body, (list, tuple)) and all(isinstance(x, dict) for x in body):
+            for item in body:
+                lines.append(f"[[{table}]]")
+                lines += [f"{k} = {_toml_value(v)}" for k, v in item.items()]
+                lines.append("")
+        else:
+            raise ConfigError(f"Model.from_dict: '{table}' must be a table (dict) or a list of tables")
+    return "\n".join(lines) + "\n"
+
+
+def _model_from_dict(d, set=()):
+    """A Model from a dict laid out as a model file (docs/models.md): {"model": {...},
+    "potts": {...}, "cell_types": [{...}, ...], "contact": {...}, "initializers": [{...}], ...}.
+    Checked exactly as a file is (the messages name the keys)."""
+    return Model(toml=_to_toml(d), set=list(set))
+
+
+Model.from_dict = staticmethod(_model_from_dict)
+Model.to_toml_text = staticmethod(_to_toml)

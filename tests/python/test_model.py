@@ -1,0 +1,150 @@
+"""Tissue models from Python (cellpotts.Model, docs/models.md): the same model as `cellpotts run`
+for the same file and seed, from a dict as from a file, steppables (Python between steps) that
+grow, divide and remove cells with every invariant kept (recounted from the labels after every
+callback), checkpoints that continue identically, and bad input refused naming the key."""
+import csv
+import os
+import subprocess
+
+import numpy as np
+import pytest
+
+import cellpotts
+
+ROOT = os.path.join(os.path.dirname(__file__), "..", "..")
+CELLSORT_2D = os.path.join(ROOT, "examples", "models", "cellsort_2d.toml")
+DATA = os.environ.get("CELLPOTTS_TEST_DATA", os.path.join(ROOT, "tests", "data"))
+
+SMALL = {
+    "model": {"name": "small"},
+    "potts": {"dimensions": [40, 40], "temperature": 10, "copy_order": 2, "steps": 1000, "seed": 3},
+    "cell_types": [
+        {"name": "A", "volume": {"target": 25, "lambda": 2}, "surface": {"target": 20, "lambda": 0.5}, "connected": True},
+        {"name": "B", "volume": {"target": 25, "lambda": 2}},
+    ],
+    "contact": {"order": 2, "energies": [["Medium", "A", 12], ["Medium", "B", 14], ["A", "A", 4], ["B", "B", 8], ["A", "B", 10]]},
+    "initializers": [{"kind": "uniform", "box_min": [10, 10], "box_max": [30, 30], "width": 5, "types": ["A", "B"]}],
+}
+
+
+def recounted_volumes(m):
+    """Every cell's volume counted from the labels (an oracle independent of the engine's counts)."""
+    counts = np.bincount(m.labels.ravel().astype(np.int64))
+    c = m.cells()
+    return c["volume"], counts[c["label"]]
+
+
+def test_the_same_model_as_cellpotts_run(tmp_path):
+    cli = os.environ.get("CELLPOTTS_CLI")
+    if not cli:
+        pytest.fail("CELLPOTTS_CLI is not set (run through ctest)")
+    subprocess.run([cli, "--log-level", "warn", "run", CELLSORT_2D, "--out", str(tmp_path / "run"), "--steps", "200",
+                    "--set", "output.frame_every=0"], check=True)
+    with open(tmp_path / "run" / "cells.csv") as f:
+        rows = [r for r in csv.DictReader(f) if r["mcs"] == "200"]
+    m = cellpotts.Model(path=CELLSORT_2D, set=["potts.steps=200"])
+    m.step(200)
+    c = m.cells()
+    assert len(rows) == len(c["label"]) == 193
+    assert [int(r["volume"]) for r in rows] == c["volume"].tolist()
+    assert np.array_equal(np.array([[float(r["x"]), float(r["y"])] for r in rows]), c["centre"])
+    assert [r["type"] for r in rows] == c["type"]
+
+
+def test_compucell3d_xml_and_its_toml_twin():
+    xml = cellpotts.Model(path=os.path.join(DATA, "cc3d", "cellsort_2D.xml"))
+    toml = cellpotts.Model(path=CELLSORT_2D)
+    assert xml.types == toml.types == ["Medium", "Condensing", "NonCondensing"]
+    xml.step(30)
+    toml.step(30)
+    assert np.array_equal(xml.labels, toml.labels)
+
+
+def test_from_dict_is_the_model_file():
+    a = cellpotts.Model.from_dict(SMALL)
+    b = cellpotts.Model(toml=cellpotts.Model.to_toml_text(SMALL))
+    assert a.toml == b.toml
+    assert a.cell_count == 16
+    a.step(40)
+    b.step(40)
+    assert np.array_equal(a.labels, b.labels)
+    assert a.total_energy() == b.total_energy()
+
+
+def test_labels_are_a_read_only_view_that_follows_the_steps():
+    m = cellpotts.Model.from_dict(SMALL)
+    view = m.labels
+    before = view.copy()
+    assert not view.flags.writeable
+    with pytest.raises(ValueError):
+        view[0, 0] = 1
+    m.step(20)
+    assert not np.array_equal(view, before)  # no copy: the same memory, now changed
+    assert np.array_equal(view, m.labels)
+    assert view.shape == (40, 40)
+
+
+def test_a_steppable_grows_divides_and_removes_cells_keeping_every_invariant():
+    """CompuCell3D's growth-and-mitosis steppable: every 10 MCS each A cell's target grows by 2;
+    a cell above 40 sites divides along its minor axis; the largest B cell is removed once."""
+    m = cellpotts.Model.from_dict(SMALL, set=["potts.temperature=8"])
+    start = m.cell_count
+    divided = removed = 0
+    for k in range(40):
+        m.step(10)
+        c = m.cells()
+        for label, typ, volume, target, lam in zip(c["label"], c["type"], c["volume"], c["target_volume"], c["lambda_volume"]):
+            if typ == "A":
+                m.set_volume(int(label), lam, target + 2.0)
+                if volume > 40:
+                    d = m.divide(int(label), "minor")
+                    divided += d is not None
+        if k == 20 and removed == 0:
+            b = [(v, int(l)) for l, t, v in zip(c["label"], c["type"], c["volume"]) if t == "B"]
+            m.remove(max(b)[1])
+            removed = 1
+        kept, counted = recounted_volumes(m)
+        assert np.array_equal(kept, counted)  # the engine's volumes are the labels' after every callback
+    assert divided >= 5
+    assert m.cell_count == start + divided - removed
+    c = m.cells()
+    # CompuCell3D's default after a division: the mother's target halved and copied to the daughter.
+    assert np.all(c["target_volume"][np.array(c["type"]) == "A"] > 0)
+    assert np.all(c["lambda_surface"][np.array(c["type"]) == "A"] == 0.5)  # daughters keep the surface constraint
+
+
+def test_save_and_load_continue_identically(tmp_path):
+    m = cellpotts.Model.from_dict(SMALL)
+    m.step(15)
+    d = m.divide(int(m.cells()["label"][0]), "random")
+    assert d is not None
+    m.save(str(tmp_path / "m.bin"))
+    n = cellpotts.Model.load(str(tmp_path / "m.bin"))
+    assert n.mcs == 15 and n.cell_count == m.cell_count
+    m.step(30)
+    n.step(30)
+    assert np.array_equal(m.labels, n.labels)
+    assert m.total_energy() == n.total_energy()
+    with pytest.raises(cellpotts.IOError):
+        cellpotts.Model.load(str(tmp_path / "missing.bin"))
+
+
+def test_bad_input_is_refused_naming_the_key():
+    bad = dict(SMALL, potts=dict(SMALL["potts"], temprature=3))
+    with pytest.raises(cellpotts.ConfigError, match="unknown key 'potts.temprature'"):
+        cellpotts.Model.from_dict(bad)
+    with pytest.raises(cellpotts.ConfigError, match="potts.temperature"):
+        cellpotts.Model.from_dict(SMALL, set=["potts.temperature=nan"])
+    with pytest.raises(cellpotts.ConfigError, match="exactly one of"):
+        cellpotts.Model()
+    with pytest.raises(cellpotts.ConfigError, match="has no TOML form"):
+        cellpotts.Model.from_dict(dict(SMALL, potts=dict(SMALL["potts"], seed=object())))
+    m = cellpotts.Model.from_dict(SMALL)
+    with pytest.raises(cellpotts.ConfigError, match="label 0 is no cell's"):
+        m.divide(0)
+    with pytest.raises(cellpotts.ConfigError, match="axis"):
+        m.divide(int(m.cells()["label"][0]), "diagonal")
+    with pytest.raises(ValueError, match="volume_constraint: lambda"):
+        m.set_volume(int(m.cells()["label"][0]), float("nan"), 25)
+    with pytest.raises(cellpotts.ConfigError, match="step: mcs = -1 is not allowed"):
+        m.step(-1)

@@ -209,6 +209,35 @@ initializer_spec read_initializer(const toml::table& t, const std::string& path,
   return p;
 }
 
+rule_spec read_rule(const toml::table& t, const std::string& path, std::string_view source) {
+  fields f(t, path, source);
+  static constexpr parameter_info kind_decl{"kind", parameter_kind::text, 0, 0, "", "", "the rule", "", "", "growth|division"};
+  std::string kind;
+  f.text("kind", kind_decl, kind);
+  if (kind.empty()) f.missing("kind", "growth or division");
+  if (kind == "growth") {
+    growth_rule g;
+    const auto& P = growth_rule::parameters;
+    f.texts("types", decl(P, "types"), g.types);
+    if (!t.get("rate")) f.missing("rate", "target volume change per MCS");
+    f.number("rate", decl(P, "rate"), g.rate);
+    f.number("every", decl(P, "every"), g.every);
+    f.finish("kind, " + names_of(P));
+    return g;
+  }
+  division_rule d;
+  const auto& P = division_rule::parameters;
+  f.texts("types", decl(P, "types"), d.types);
+  if (!t.get("volume")) f.missing("volume", "the volume at which a cell divides");
+  f.number("volume", decl(P, "volume"), d.volume);
+  std::string axis = "random";
+  f.text("axis", decl(P, "axis"), axis);
+  d.axis = axis == "major" ? division_axis::major : axis == "minor" ? division_axis::minor : division_axis::random;
+  f.number("every", decl(P, "every"), d.every);
+  f.finish("kind, " + names_of(P));
+  return d;
+}
+
 model_file read_document(const toml::table& doc, std::string_view source, const std::filesystem::path& folder) {
   model_file m;
   auto& s = m.spec;
@@ -296,6 +325,11 @@ model_file read_document(const toml::table& doc, std::string_view source, const 
     std::size_t i = 0;
     for (const auto& e : *n->as_array()) s.initializers.push_back(read_initializer(*e.as_table(), "initializers[" + std::to_string(i++) + "]", source, folder));
   }
+  if (const auto* n = top.get("rules")) {
+    if (!n->is_array_of_tables()) top.fail(*n, "rules", "not an array of tables ([[rules]])");
+    std::size_t i = 0;
+    for (const auto& e : *n->as_array()) s.rules.push_back(read_rule(*e.as_table(), "rules[" + std::to_string(i++) + "]", source));
+  }
   if (const auto* t = top.table("output")) {
     fields f(*t, "output", source);
     const auto& OP = model_outputs::parameters;
@@ -304,7 +338,7 @@ model_file read_document(const toml::table& doc, std::string_view source, const 
     f.number("checkpoint_every", decl(OP, "checkpoint_every"), m.output.checkpoint_every);
     f.finish(names_of(OP));
   }
-  top.finish("model, potts, cell_types, contact, surface, initializers, output");
+  top.finish("model, potts, cell_types, contact, surface, initializers, rules, output");
   // The conventions' neighbour orders where the file names none (docs/extending.md).
   const int moore = s.extent.size() == 3 ? 3 : 2;
   const int fallback = m.conventions == "artistoo" ? moore : 1;
@@ -703,6 +737,17 @@ std::string to_toml(const model_file& m) {
       o << "kind = \"pif\"\nfile = " << q(std::get<pif_spec>(init).file) << "\n\n";
     }
   }
+  for (const auto& rule : s.rules) {
+    o << "[[rules]]\n";
+    if (const auto* g = std::get_if<growth_rule>(&rule)) {
+      o << "kind = \"growth\"\ntypes = " << words(g->types) << "\nrate = " << num(g->rate) << "\nevery = " << g->every << "\n\n";
+    } else {
+      const auto& d = std::get<division_rule>(rule);
+      const char* axis = d.axis == division_axis::major ? "major" : d.axis == division_axis::minor ? "minor" : "random";
+      o << "kind = \"division\"\ntypes = " << words(d.types) << "\nvolume = " << num(d.volume) << "\naxis = \"" << axis
+        << "\"\nevery = " << d.every << "\n\n";
+    }
+  }
   o << "[output]\nrecord_every = " << m.output.record_every << "\nframe_every = " << m.output.frame_every
     << "\ncheckpoint_every = " << m.output.checkpoint_every << "\n";
   return o.str();
@@ -727,6 +772,8 @@ std::string describe_model_keys() {
   out += describe_parameters("[initializers] kind = \"blob\"", blob_spec::parameters);
   out += describe_parameters("[initializers] kind = \"uniform\"", uniform_spec::parameters);
   out += describe_parameters("[initializers] kind = \"pif\"", pif_spec::parameters);
+  out += describe_parameters("[rules] kind = \"growth\"", growth_rule::parameters);
+  out += describe_parameters("[rules] kind = \"division\"", division_rule::parameters);
   out += describe_parameters("output", model_outputs::parameters);
   return out;
 }

@@ -1,6 +1,7 @@
 #include "cellpotts/model/tissue.hpp"
 
 #include <cmath>
+#include <algorithm>
 #include <fstream>
 #include <set>
 #include <stdexcept>
@@ -99,6 +100,24 @@ void check(const tissue_spec& s) {
     auto a = is_medium(e.a) ? std::string("Medium") : e.a, b = is_medium(e.b) ? std::string("Medium") : e.b;
     if (b < a) std::swap(a, b);
     if (!pairs.insert({a, b}).second) refuse(key, "the pair " + a + "-" + b + " is given twice");
+  }
+  for (std::size_t i = 0; i < s.rules.size(); ++i) {
+    const std::string key = "rules[" + std::to_string(i) + "]";
+    auto types = [&](const std::vector<std::string>& ts) {
+      if (ts.empty()) refuse(key + ".types", "no type given");
+      for (const auto& t : ts)
+        if (is_medium(t) || !names.count(t)) refuse(key + ".types", "\"" + t + "\" is not a cell type of the model");
+    };
+    if (const auto* g = std::get_if<growth_rule>(&s.rules[i])) {
+      types(g->types);
+      require_number(key + ".rate", declared(growth_rule::parameters, "rate"), g->rate);
+      require_number(key + ".every", declared(growth_rule::parameters, "every"), static_cast<double>(g->every));
+    } else {
+      const auto& d = std::get<division_rule>(s.rules[i]);
+      types(d.types);
+      require_number(key + ".volume", declared(division_rule::parameters, "volume"), d.volume);
+      require_number(key + ".every", declared(division_rule::parameters, "every"), static_cast<double>(d.every));
+    }
   }
   if (s.initializers.empty()) refuse("initializers", "the model has no initialiser (blob, uniform or pif)");
   for (std::size_t i = 0; i < s.initializers.size(); ++i) {
@@ -292,6 +311,31 @@ void tissue<Dim>::step() {
   if (mcs_ == spec_.steps && spec_.anneal > 0) engine_->quench();  // CompuCell3D's Anneal: the steps after Steps at T = 0
   counts_ += engine_->sweep(g_);
   ++mcs_;
+  for (const auto& r : spec_.rules) apply(r);
+}
+
+template <std::size_t Dim>
+void tissue<Dim>::apply(const rule_spec& r) {
+  const auto& types = std::visit([](const auto& x) -> const std::vector<std::string>& { return x.types; }, r);
+  const auto every = std::visit([](const auto& x) { return x.every; }, r);
+  if (mcs_ % every != 0) return;
+  std::vector<label_type> cells;  // the living cells of the rule's types, in label order, before it runs
+  for (std::size_t l = 2; l < lat_.label_count(); ++l) {
+    const auto label = static_cast<label_type>(l);
+    if (lat_.cell_of(label) == environment || lat_.volume(label) == 0) continue;
+    const auto& name = lat_.type_name(lat_.type_of(label));
+    if (std::find(types.begin(), types.end(), name) != types.end()) cells.push_back(label);
+  }
+  if (const auto* g = std::get_if<growth_rule>(&r)) {
+    for (const auto l : cells) {
+      const auto [lambda, target] = engine_->volume_of(l);
+      engine_->set_volume(l, lambda, std::max(0.0, target + g->rate * static_cast<double>(g->every)));
+    }
+  } else {
+    const auto& d = std::get<division_rule>(r);
+    for (const auto l : cells)
+      if (static_cast<double>(lat_.volume(l)) >= d.volume) (void)divide(l, d.axis);
+  }
 }
 
 template <std::size_t Dim>

@@ -42,6 +42,12 @@ for m in cellsort_2d cellsort_3d; do
     && [[ -s "$work/$m/frames/mcs_20.png" ]] && ok "examples/models/$m.toml runs" || bad "examples/models/$m.toml"
 done
 
+# Rules: the growing, dividing tissue grows from its blob and its cells divide.
+"$bin" --log-level warn run "$root/examples/models/growing_tissue.toml" --out "$work/grow" || bad "growing_tissue.toml"
+n0=$(awk -F, 'NR > 1 && $1 == 0' "$work/grow/cells.csv" | wc -l)
+n1=$(grep -o '"cells": [0-9]*' "$work/grow/summary.json" | grep -o '[0-9]*$')
+[[ "$n0" -gt 10 && "$n1" -gt $((2 * n0)) ]] && ok "growing_tissue.toml: $n0 cells -> $n1 after 2 000 MCS of growth and division" || bad "growth ($n0 -> $n1)"
+
 # Killed with SIGKILL mid-run and resumed: the outputs of an uninterrupted run, byte for byte.
 opts=(--steps 20000 --seed 3 --set output.checkpoint_every=500 --set output.frame_every=5000)
 "$bin" --log-level warn run "$root/examples/models/cellsort_2d.toml" "${opts[@]}" --out "$work/ref" || bad "reference run"
@@ -76,5 +82,5 @@ err=$("$bin" run "$root/examples/models/cellsort_3d.toml" --out "$work/huge" --s
 # 10 000 x 10 000 x 16: 2e9 storage sites fit a site index, not this machine (about 24 GB for the per-site arrays).
 err=$("$bin" run "$root/examples/models/cellsort_3d.toml" --out "$work/big" --set 'potts.dimensions=[10000, 10000, 16]' --set 'initializers.0.centre=[50, 50, 8]' --set initializers.0.radius=6 2>&1); code=$?
 [[ $code -eq 2 && "$err" == *"potts.dimensions: the lattice"*"MiB"* && ! -e "$work/big" ]] && ok "a lattice beyond the memory: exit 2, $err" || bad "big lattice (exit $code: $err)"
-"$bin" run --help-model-keys | grep -q "LambdaVolume" && ok "--help-model-keys names CompuCell3D's keys" || bad "--help-model-keys"
+"$bin" run --help-model-keys > "$work/keys.txt" && grep -q "LambdaVolume" "$work/keys.txt" && grep -q 'kind = "division"' "$work/keys.txt" && ok "--help-model-keys names CompuCell3D's keys" || bad "--help-model-keys"
 finish

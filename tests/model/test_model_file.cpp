@@ -330,3 +330,31 @@ TEST_CASE("tissue: a checkpoint written during the anneal resumes at T = 0", "[m
   CHECK(same_labels(a.lattice(), b.lattice()));
   CHECK(a.counts().accepted == b.counts().accepted);
 }
+
+TEST_CASE("tissue: growth and division rules; a checkpoint mid-growth resumes identically", "[model][tissue]") {
+  const auto m = model::read_model_file(models / "growing_tissue.toml");
+  REQUIRE(m.spec.rules.size() == 2);
+  CHECK(model::to_toml(model::parse_model_toml(model::to_toml(m), "again.toml", ".")) == model::to_toml(m));
+  model::tissue<2> a(m.spec);
+  const auto start = a.cell_count();
+  for (int i = 0; i < 155; ++i) a.step();
+  cp::io::checkpoint_archive saved(model::tissue<2>::checkpoint_model());
+  a.save(saved);
+  model::tissue<2> b(m.spec);
+  b.load(saved);
+  for (int i = 0; i < 700; ++i) a.step(), b.step();
+  CHECK(same_labels(a.lattice(), b.lattice()));
+  CHECK(a.cell_count() > start + 3);  // the Dividing cells grew (25 -> 50 sites by MCS ~500) and divided
+  for (std::size_t l = 2; l < a.lattice().label_count(); ++l) {
+    const auto label = static_cast<cp::lattice<2>::label_type>(l);
+    CHECK(a.cell_volume(label) == b.cell_volume(label));  // targets (grown, halved) are part of the state
+  }
+  using Catch::Matchers::Contains;
+  std::string bad = model::to_toml(m);
+  const std::string growth_types = "types = [\"Dividing\"]\nrate";
+  bad.replace(bad.find(growth_types), growth_types.size(), "types = [\"Medium\"]\nrate");
+  CHECK_THAT(error_of(bad), Contains("rules[0].types: \"Medium\" is not a cell type"));
+  bad = model::to_toml(m);
+  bad.replace(bad.find("volume = 50.0"), 13, "volume = 1.0");
+  CHECK_THAT(error_of(bad), Contains("'rules[1].volume' = 1.0: out of range"));
+}

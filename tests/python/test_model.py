@@ -148,3 +148,27 @@ def test_bad_input_is_refused_naming_the_key():
         m.set_volume(int(m.cells()["label"][0]), float("nan"), 25)
     with pytest.raises(cellpotts.ConfigError, match="step: mcs = -1 is not allowed"):
         m.step(-1)
+
+
+def test_rules_in_the_file_are_the_python_steppable():
+    """examples/models/growing_tissue.toml's growth and division rules, and the same steppable
+    written in Python (CompuCell3D style) on the same model without rules: the same lattice."""
+    path = os.path.join(ROOT, "examples", "models", "growing_tissue.toml")
+    ruled = cellpotts.Model(path=path)
+    plain = cellpotts.Model(toml=ruled.toml.split("[[rules]]")[0] + "[output]\nrecord_every = 100\n")
+    rate = 0.05  # the file's growth rule (examples/models/growing_tissue.toml)
+    assert 'kind = "growth"\ntypes = ["Dividing"]\nrate = 0.05\nevery = 10' in ruled.toml
+    start = ruled.cell_count
+    for _ in range(100):
+        ruled.step(10)
+        plain.step(10)
+        c = plain.cells()  # growth: every Dividing cell's target + rate x 10 MCS
+        for label, typ, lam, target in zip(c["label"], c["type"], c["lambda_volume"], c["target_volume"]):
+            if typ == "Dividing":
+                plain.set_volume(int(label), lam, max(0.0, target + rate * 10))
+        c = plain.cells()  # division: the Dividing cells of 50 sites or more, in label order
+        for label, typ, volume in zip(c["label"], c["type"], c["volume"]):
+            if typ == "Dividing" and volume >= 50:
+                plain.divide(int(label), "minor")
+        assert np.array_equal(ruled.labels, plain.labels)
+    assert ruled.cell_count > start + 3

@@ -114,6 +114,42 @@ struct pif_spec {
 
 using initializer_spec = std::variant<blob_spec, uniform_spec, pif_spec>;
 
+/// Growth (a CompuCell3D steppable's `cell.targetVolume += rate`): every `every` MCS each living
+/// cell of `types` gets its target volume raised by rate · every.
+struct growth_rule {
+  std::vector<std::string> types;
+  double rate = 0;  ///< sites per MCS
+  std::uint64_t every = 1;
+
+  static constexpr std::array<parameter_info, 3> parameters{{
+      {"types", parameter_kind::texts, 0, 0, "", "", "the types that grow", "", ""},
+      {"rate", parameter_kind::real, -1e6, 1e6, "", "sites/MCS", "target volume change per MCS (a target never goes below 0)", "", ""},
+      {"every", parameter_kind::integer, 1, 1e12, "1", "MCS", "how often the rule runs", "Steppable@Frequency", ""},
+  }};
+};
+
+/// Division (CompuCell3D's MitosisSteppable): every `every` MCS each living cell of `types` whose
+/// volume is at least `volume` divides (tissue::divide: random / major / minor axis, the mother's
+/// target halved and copied to the daughter); the cells are taken in label order, as they were
+/// before the rule ran.
+struct division_rule {
+  std::vector<std::string> types;
+  double volume = 0;
+  division_axis axis = division_axis::random;
+  std::uint64_t every = 1;
+
+  static constexpr std::array<parameter_info, 4> parameters{{
+      {"types", parameter_kind::texts, 0, 0, "", "", "the types that divide", "", ""},
+      {"volume", parameter_kind::real, 2, 1e9, "", "sites", "a cell divides once its volume reaches this", "", ""},
+      {"axis", parameter_kind::text, 0, 0, "random", "", "the division plane's orientation", "divideCellRandomOrientation|AlongMajorAxis|AlongMinorAxis",
+       "", "random|major|minor"},
+      {"every", parameter_kind::integer, 1, 1e12, "1", "MCS", "how often the rule runs", "Steppable@Frequency", ""},
+  }};
+};
+
+/// What runs after the sweep of an MCS, in the file's order (CompuCell3D's steppables).
+using rule_spec = std::variant<growth_rule, division_rule>;
+
 /// A whole tissue model: what a model file (or CompuCell3D's XML) describes.
 struct tissue_spec {
   std::string name = "tissue";
@@ -128,6 +164,7 @@ struct tissue_spec {
   std::vector<tissue_type> types;  ///< the medium is implicit (type 0)
   std::vector<type_pair_energy> contact;
   std::vector<initializer_spec> initializers;
+  std::vector<rule_spec> rules;
 
   static constexpr std::array<parameter_info, 12> parameters{{
       {"steps", parameter_kind::integer, 0, 1e12, "1000", "MCS", "Monte Carlo steps at the temperature", "Potts/Steps", ""},
@@ -178,7 +215,7 @@ class tissue {
   tissue(const tissue&) = delete;
   tissue& operator=(const tissue&) = delete;
 
-  /// One MCS (at T = 0 once spec().steps have run: the anneal).
+  /// One MCS: the sweep (at T = 0 once spec().steps have run: the anneal), then the rules due.
   void step();
   [[nodiscard]] std::uint64_t mcs() const noexcept { return mcs_; }
   [[nodiscard]] const sweep_counts& counts() const noexcept { return counts_; }
@@ -221,6 +258,7 @@ class tissue {
 
  private:
   void adopt(label_type l, bool recount);
+  void apply(const rule_spec& r);
   tissue_spec spec_;
   cellpotts::lattice<Dim> lat_;
   rng g_;

@@ -238,6 +238,57 @@ rule_spec read_rule(const toml::table& t, const std::string& path, std::string_v
   return d;
 }
 
+field_spec read_field(const toml::table& t, std::string_view source) {
+  fields f(t, "field", source);
+  field_spec fs;
+  const auto& P = field_spec::parameters;
+  f.text("name", decl(P, "name"), fs.name);
+  f.number("diffusion", decl(P, "diffusion"), fs.diffusion);
+  f.number("decay", decl(P, "decay"), fs.decay);
+  std::string algorithm = "regular";
+  f.text("algorithm", decl(P, "algorithm"), algorithm);
+  fs.algorithm = algorithm == "merks" ? chemotaxis_algorithm::merks
+                 : algorithm == "reciprocated" ? chemotaxis_algorithm::reciprocated
+                                               : chemotaxis_algorithm::regular;
+  auto each = [&](std::string_view name, auto&& read) {
+    const auto* n = f.get(name);
+    if (!n) return;
+    if (!n->is_array_of_tables()) f.fail(*n, name, "not a list of tables ([{ type = ..., ... }, ...])");
+    std::size_t i = 0;
+    for (const auto& e : *n->as_array()) read(fields(*e.as_table(), "field." + std::string(name) + "[" + std::to_string(i++) + "]", source));
+  };
+  static constexpr parameter_info type_decl{"type", parameter_kind::text, 0, 0, "", "", "a type", "", ""};
+  static constexpr parameter_info formula_decl{"formula", parameter_kind::text, 0, 0, "simple", "", "the chemotaxis formula", "", "",
+                                               "simple|saturation|saturation_linear"};
+  static constexpr parameter_info towards_decl{"towards", parameter_kind::texts, 0, 0, "", "", "ChemotactTowards", "", ""};
+  each("secretion", [&](fields g) {
+    field_secretion x;
+    g.text("type", type_decl, x.type);
+    if (x.type.empty()) g.missing("type", "the secreting type");
+    g.number("rate", decl(P, "secretion.rate"), x.rate);
+    g.text("on_contact_with", decl(P, "secretion.on_contact_with"), x.on_contact_with);
+    g.finish("type, rate, on_contact_with");
+    fs.secretion.push_back(x);
+  });
+  each("chemotaxis", [&](fields g) {
+    field_chemotaxis x;
+    g.text("type", type_decl, x.type);
+    if (x.type.empty()) g.missing("type", "the chemotaxing type");
+    g.number("lambda", decl(P, "chemotaxis.lambda"), x.lambda);
+    std::string formula = "simple";
+    g.text("formula", formula_decl, formula);
+    x.formula = formula == "saturation" ? chemotaxis_formula::saturation
+                : formula == "saturation_linear" ? chemotaxis_formula::saturation_linear
+                                                 : chemotaxis_formula::simple;
+    g.number("saturation", decl(P, "chemotaxis.saturation"), x.saturation);
+    g.texts("towards", towards_decl, x.towards);
+    g.finish("type, lambda, formula, saturation, towards");
+    fs.chemotaxis.push_back(x);
+  });
+  f.finish("name, diffusion, decay, algorithm, secretion, chemotaxis");
+  return fs;
+}
+
 model_file read_document(const toml::table& doc, std::string_view source, const std::filesystem::path& folder) {
   model_file m;
   auto& s = m.spec;
@@ -325,6 +376,7 @@ model_file read_document(const toml::table& doc, std::string_view source, const 
     std::size_t i = 0;
     for (const auto& e : *n->as_array()) s.initializers.push_back(read_initializer(*e.as_table(), "initializers[" + std::to_string(i++) + "]", source, folder));
   }
+  if (const auto* t = top.table("field")) s.field = read_field(*t, source);
   if (const auto* n = top.get("rules")) {
     if (!n->is_array_of_tables()) top.fail(*n, "rules", "not an array of tables ([[rules]])");
     std::size_t i = 0;
@@ -338,7 +390,7 @@ model_file read_document(const toml::table& doc, std::string_view source, const 
     f.number("checkpoint_every", decl(OP, "checkpoint_every"), m.output.checkpoint_every);
     f.finish(names_of(OP));
   }
-  top.finish("model, potts, cell_types, contact, surface, initializers, rules, output");
+  top.finish("model, potts, cell_types, contact, surface, field, initializers, rules, output");
   // The conventions' neighbour orders where the file names none (docs/extending.md).
   const int moore = s.extent.size() == 3 ? 3 : 2;
   const int fallback = m.conventions == "artistoo" ? moore : 1;
@@ -737,6 +789,24 @@ std::string to_toml(const model_file& m) {
       o << "kind = \"pif\"\nfile = " << q(std::get<pif_spec>(init).file) << "\n\n";
     }
   }
+  if (s.field) {
+    const auto& f = *s.field;
+    const char* algorithm = f.algorithm == chemotaxis_algorithm::merks ? "merks" : f.algorithm == chemotaxis_algorithm::reciprocated ? "reciprocated" : "regular";
+    o << "[field]\nname = " << q(f.name) << "\ndiffusion = " << num(f.diffusion) << "\ndecay = " << num(f.decay) << "\nalgorithm = \""
+      << algorithm << "\"\nsecretion = [";
+    for (std::size_t i = 0; i < f.secretion.size(); ++i) {
+      const auto& x = f.secretion[i];
+      o << (i ? ", " : "") << "{ type = " << q(x.type) << ", rate = " << num(x.rate) << ", on_contact_with = " << q(x.on_contact_with) << " }";
+    }
+    o << "]\nchemotaxis = [";
+    for (std::size_t i = 0; i < f.chemotaxis.size(); ++i) {
+      const auto& x = f.chemotaxis[i];
+      const char* formula = x.formula == chemotaxis_formula::saturation ? "saturation" : x.formula == chemotaxis_formula::saturation_linear ? "saturation_linear" : "simple";
+      o << (i ? ", " : "") << "{ type = " << q(x.type) << ", lambda = " << num(x.lambda) << ", formula = \"" << formula
+        << "\", saturation = " << num(x.saturation) << ", towards = " << words(x.towards) << " }";
+    }
+    o << "]\n\n";
+  }
   for (const auto& rule : s.rules) {
     o << "[[rules]]\n";
     if (const auto* g = std::get_if<growth_rule>(&rule)) {
@@ -772,6 +842,8 @@ std::string describe_model_keys() {
   out += describe_parameters("[initializers] kind = \"blob\"", blob_spec::parameters);
   out += describe_parameters("[initializers] kind = \"uniform\"", uniform_spec::parameters);
   out += describe_parameters("[initializers] kind = \"pif\"", pif_spec::parameters);
+  out += describe_parameters("field (secretion = [{type, rate, on_contact_with}], chemotaxis = [{type, lambda, formula, saturation, towards}])",
+                             field_spec::parameters);
   out += describe_parameters("[rules] kind = \"growth\"", growth_rule::parameters);
   out += describe_parameters("[rules] kind = \"division\"", division_rule::parameters);
   out += describe_parameters("output", model_outputs::parameters);

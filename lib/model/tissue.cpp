@@ -17,6 +17,8 @@
 #include "cellpotts/io/model_state.hpp"
 #include "cellpotts/io/pif.hpp"
 #include "cellpotts/model/initializers.hpp"
+#include "cellpotts/pde/diffusion_solver.hpp"
+#include "cellpotts/pde/field.hpp"
 
 namespace cellpotts::model {
 
@@ -119,6 +121,35 @@ void check(const tissue_spec& s) {
       require_number(key + ".every", declared(division_rule::parameters, "every"), static_cast<double>(d.every));
     }
   }
+  if (s.field) {
+    const auto& f = *s.field;
+    const auto& FP = field_spec::parameters;
+    if (f.name.empty()) refuse("field.name", "is empty");
+    require_number("field.diffusion", declared(FP, "diffusion"), f.diffusion);
+    require_number("field.decay", declared(FP, "decay"), f.decay);
+    for (std::size_t i = 0; i < f.secretion.size(); ++i) {
+      const std::string key = "field.secretion[" + std::to_string(i) + "]";
+      known(key + ".type", f.secretion[i].type);
+      if (!f.secretion[i].on_contact_with.empty()) known(key + ".on_contact_with", f.secretion[i].on_contact_with);
+      require_number(key + ".rate", declared(FP, "secretion.rate"), f.secretion[i].rate);
+    }
+    std::set<std::string> chemotaxing;
+    for (std::size_t i = 0; i < f.chemotaxis.size(); ++i) {
+      const auto& c = f.chemotaxis[i];
+      const std::string key = "field.chemotaxis[" + std::to_string(i) + "]";
+      known(key + ".type", c.type);
+      if (is_medium(c.type)) refuse(key + ".type", "the medium never chemotaxes (CompuCell3D's)");
+      if (!chemotaxing.insert(c.type).second) refuse(key + ".type", "\"" + c.type + "\" is given twice");
+      require_number(key + ".lambda", declared(FP, "chemotaxis.lambda"), c.lambda);
+      require_number(key + ".saturation", declared(FP, "chemotaxis.saturation"), c.saturation);
+      for (const auto& t : c.towards) known(key + ".towards", t);
+    }
+    // The solver's own limit (substeps per MCS), with the key named.
+    const double bound = dim == 2 ? diffusion_solver<2>::cc3d_max_stable_diffusion : diffusion_solver<3>::cc3d_max_stable_diffusion;
+    if (!(std::ceil(f.diffusion / bound) <= diffusion_solver<3>::max_substeps))
+      refuse("field.diffusion", format_value(f.diffusion) + " needs more than " + format_value(diffusion_solver<3>::max_substeps) +
+                                    " substeps per MCS (D / " + format_value(bound) + ")");
+  }
   if (s.initializers.empty()) refuse("initializers", "the model has no initialiser (blob, uniform or pif)");
   for (std::size_t i = 0; i < s.initializers.size(); ++i) {
     const std::string key = "initializers[" + std::to_string(i) + "]";
@@ -165,6 +196,8 @@ class tissue_engine {
   virtual ~tissue_engine() = default;
   virtual sweep_counts sweep(rng& g) = 0;
   virtual void quench() = 0;
+  virtual void solve() = 0;  ///< one MCS of the field, if any
+  [[nodiscard]] virtual std::span<const double> field_storage() const noexcept = 0;
   virtual void set_volume(label_type l, double lambda, double target) = 0;
   virtual void set_surface(label_type l, double lambda, double target) = 0;
   virtual void constrain(label_type l) = 0;
@@ -186,14 +219,17 @@ class engine_of final : public tissue_engine<Dim> {
   using base = tissue_engine<Dim>;
   using typename base::label_type;
   using typename base::lattice_type;
+  using field_type = scalar_field<Dim>;
   using energy = hamiltonian<interface_energy<Dim, ContactOrder>, volume_constraint, surface_constraint<Dim, SurfaceOrder>,
-                             connectivity_constraint<Dim>>;
+                             connectivity_constraint<Dim>, chemotaxis<field_type>>;
 
  public:
   engine_of(lattice_type& lat, const tissue_spec& s, const std::vector<type_id>& types)
       : lat_(lat),
+        field_(lat.geo()),
         h_(interface_energy<Dim, ContactOrder>(lat.geo(), lat.type_count()), volume_constraint{},
-           surface_constraint<Dim, SurfaceOrder>(lat), connectivity_constraint<Dim>(lat)),
+           surface_constraint<Dim, SurfaceOrder>(lat), connectivity_constraint<Dim>(lat),
+           chemotaxis<field_type>(field_, lat.type_count(), s.field ? s.field->algorithm : chemotaxis_algorithm::regular)),
         mc_(lat, h_, s.temperature, s.copy_order, chosen_sampler(s.sampler)) {
     auto type_of = [&](const std::string& name) {
       if (is_medium(name)) return medium_type;
@@ -202,9 +238,29 @@ class engine_of final : public tissue_engine<Dim> {
       throw std::logic_error("tissue: unchecked type name");
     };
     for (const auto& e : s.contact) h_.template term<0>().set_external(type_of(e.a), type_of(e.b), e.j);
+    if (s.field) {
+      const auto& f = *s.field;
+      field_name_ = "field." + f.name;
+      diffusion_parameters p{f.diffusion, f.decay, {}, std::nullopt};
+      for (const auto& src : f.secretion)
+        p.sources.push_back({type_of(src.type), src.rate,
+                             src.on_contact_with.empty() ? std::optional<type_id>() : std::optional<type_id>(type_of(src.on_contact_with))});
+      solver_.emplace(lat.geo(), std::move(p));
+      for (const auto& c : f.chemotaxis) {
+        chemotaxis_parameters cp{c.lambda, c.formula, c.saturation, {}};
+        for (const auto& t : c.towards) cp.towards.push_back(type_of(t));
+        h_.template term<4>().set(type_of(c.type), cp);
+      }
+    }
   }
   sweep_counts sweep(rng& g) override { return mc_.sweep(g); }
   void quench() override { mc_.quench(); }
+  void solve() override {
+    if (solver_) solver_->step(lat_, field_);
+  }
+  [[nodiscard]] std::span<const double> field_storage() const noexcept override {
+    return solver_ ? field_.storage() : std::span<const double>();
+  }
   void set_volume(label_type l, double lambda, double target) override { h_.template term<1>().set(l, lambda, target); }
   void set_surface(label_type l, double lambda, double target) override { h_.template term<2>().set(l, lambda, target); }
   void constrain(label_type l) override { h_.template term<3>().constrain(l); }
@@ -222,12 +278,22 @@ class engine_of final : public tissue_engine<Dim> {
     io::save_sweep(a, mc_);
     io::save_lattice(a, lat_);
     io::save_terms(a, h_);
+    if (solver_) io::save_field(a, field_name_, lat_, field_);
   }
   void load_sweep(const io::checkpoint_archive& a) override { io::load_sweep(a, mc_); }
-  void load_terms(const io::checkpoint_archive& a) override { io::load_terms(a, h_, lat_); }
+  void load_terms(const io::checkpoint_archive& a) override {
+    io::load_terms(a, h_, lat_);
+    if (solver_) {
+      io::load_field(a, field_name_, lat_, field_);
+      solver_->invalidate();
+    }
+  }
 
  private:
   lattice_type& lat_;
+  field_type field_;  // before h_: the chemotaxis term keeps its address
+  std::optional<diffusion_solver<Dim>> solver_;
+  std::string field_name_;
   energy h_;
   metropolis<lattice_type, energy, chosen_sampler> mc_;
 };
@@ -266,6 +332,7 @@ template <std::size_t Dim>
 tissue<Dim>::tissue(tissue_spec spec) : spec_(std::move(spec)), lat_(geometry_of<Dim>(spec_)), g_(spec_.seed) {
   std::vector<type_id> types;
   for (const auto& t : spec_.types) types.push_back(lat_.add_type(t.name, t.frozen));
+  if (spec_.field) lat_.track_members();  // the field's sources are read from the members
   auto ids = [&](const std::vector<std::string>& names) {
     std::vector<type_id> out;
     for (const auto& n : names) out.push_back(type(n));
@@ -311,6 +378,7 @@ void tissue<Dim>::step() {
   if (mcs_ == spec_.steps && spec_.anneal > 0) engine_->quench();  // CompuCell3D's Anneal: the steps after Steps at T = 0
   counts_ += engine_->sweep(g_);
   ++mcs_;
+  engine_->solve();
   for (const auto& r : spec_.rules) apply(r);
 }
 
@@ -422,6 +490,11 @@ void tissue<Dim>::remove(label_type l) {
   engine_->set_volume(l, 0, 0);  // a reused label starts from its new type's defaults (adopt)
   if (engine_->surface_of(l).first > 0) engine_->set_surface(l, 0, 0);
   engine_->release(l);
+}
+
+template <std::size_t Dim>
+std::span<const double> tissue<Dim>::field_storage() const noexcept {
+  return engine_->field_storage();
 }
 
 template <std::size_t Dim>

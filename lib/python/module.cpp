@@ -286,6 +286,23 @@ struct py_model {
       return out;
     });
   }
+  /// The field as a read-only view shaped like labels(); None without a field.
+  py::object field(const py::object& owner) const {
+    return with([&](const auto& t) -> py::object {
+      const auto f = t.field_storage();
+      if (f.empty()) return py::none();
+      const auto& g = t.lattice().geo();
+      std::vector<py::ssize_t> shape, strides;
+      for (std::size_t a = g.extent().size(); a-- > 0;) {
+        shape.push_back(g.extent(a));
+        strides.push_back(static_cast<py::ssize_t>((a == 0 ? 1 : g.stride(a)) * static_cast<std::int64_t>(sizeof(double))));
+      }
+      decltype(g.extent()) origin{};
+      py::array out(py::dtype::of<double>(), shape, strides, f.data() + g.index(origin), owner);
+      py::detail::array_proxy(out.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+      return out;
+    });
+  }
   /// One row per living cell: label, cell, type, volume, centre, volume and surface (λ, target).
   py::dict cells() const {
     return with([&](const auto& t) {
@@ -722,6 +739,8 @@ PYBIND11_MODULE(_core, m) {
       }, "The type names, Medium first (types[i] is type i of the lattice but for the reserved 'outside').")
       .def_property_readonly("labels", [](py::object self) { return self.cast<const py_model&>().labels(self); },
                              "Read-only numpy view of the labels ((y, x) or (z, y, x)), no copy; valid while the model lives.")
+      .def_property_readonly("field", [](py::object self) { return self.cast<const py_model&>().field(self); },
+                             "Read-only numpy view of the model's field (shaped as labels), no copy; None without a field.")
       .def("cells", &py_model::cells, "Every living cell: dict of arrays label, cell, type, volume, centre (unwrapped), lambda_volume, target_volume, lambda_surface, target_surface.")
       .def("total_energy", [](const py_model& s) { return s.with([](const auto& t) { return t.total_energy(); }); },
            "Σ of the conservative terms' totals, counted from the lattice.")

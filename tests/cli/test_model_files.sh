@@ -48,6 +48,12 @@ n0=$(awk -F, 'NR > 1 && $1 == 0' "$work/grow/cells.csv" | wc -l)
 n1=$(grep -o '"cells": [0-9]*' "$work/grow/summary.json" | grep -o '[0-9]*$')
 [[ "$n0" -gt 10 && "$n1" -gt $((2 * n0)) ]] && ok "growing_tissue.toml: $n0 cells -> $n1 after 2 000 MCS of growth and division" || bad "growth ($n0 -> $n1)"
 
+# A field: the Mobile cells climb the Source cells' attractant (lambda > 0 attracts).
+"$bin" --log-level warn run "$root/examples/models/chemotaxis_2d.toml" --out "$work/chemo" || bad "chemotaxis_2d.toml"
+read -r x0 x1 < <(awk -F, '$3 == "Mobile" {s[$1] += $5; n[$1]++} END {printf "%.1f %.1f\n", s[0] / n[0], s[3000] / n[3000]}' "$work/chemo/cells.csv")
+awk -v a="$x0" -v b="$x1" 'BEGIN{exit !(a - b > 30)}' && grep -q 'Name="attractant"' "$work/chemo/frames/mcs_3000.vti" \
+  && ok "chemotaxis_2d.toml: the Mobile cells move up the gradient (mean x $x0 -> $x1); the field is in the VTI" || bad "chemotaxis (x $x0 -> $x1)"
+
 # Killed with SIGKILL mid-run and resumed: the outputs of an uninterrupted run, byte for byte.
 opts=(--steps 20000 --seed 3 --set output.checkpoint_every=500 --set output.frame_every=5000)
 "$bin" --log-level warn run "$root/examples/models/cellsort_2d.toml" "${opts[@]}" --out "$work/ref" || bad "reference run"

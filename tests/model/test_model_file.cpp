@@ -358,3 +358,46 @@ TEST_CASE("tissue: growth and division rules; a checkpoint mid-growth resumes id
   bad.replace(bad.find("volume = 50.0"), 13, "volume = 1.0");
   CHECK_THAT(error_of(bad), Contains("'rules[1].volume' = 1.0: out of range"));
 }
+
+TEST_CASE("tissue: a field with secretion and chemotaxis; checkpoints carry it", "[model][tissue]") {
+  auto m = model::read_model_file(models / "chemotaxis_2d.toml");
+  REQUIRE(m.spec.field);
+  CHECK(m.spec.field->chemotaxis.at(0).lambda == 50);
+  // Secretion alone (no diffusion, no decay): after k MCS every Source site holds k x rate.
+  auto still = m;
+  still.spec.field->diffusion = 0, still.spec.field->decay = 0;
+  model::tissue<2> s(still.spec);
+  for (int i = 0; i < 3; ++i) s.step();
+  const auto f = s.field_storage();
+  std::int64_t sources = 0;
+  double total = 0;
+  s.lattice().for_each_site([&](cp::site_index x) {
+    total += f[x];
+    if (s.lattice().type_name(s.lattice().type_of(s.lattice()[x])) == "Source") {
+      ++sources;
+      CHECK(f[x] == 3.0);
+    }
+  });
+  CHECK(sources == 4 * 50);  // the box [2, 6) x [5, 55), the last row of cubes cut at y = 55
+  CHECK(total == 3.0 * static_cast<double>(sources));
+  // The whole model: saved at MCS 40 and resumed, the lattice and the field stay identical.
+  model::tissue<2> a(m.spec);
+  for (int i = 0; i < 40; ++i) a.step();
+  cp::io::checkpoint_archive saved(model::tissue<2>::checkpoint_model());
+  a.save(saved);
+  REQUIRE(saved.has("field.attractant"));
+  model::tissue<2> b(m.spec);
+  b.load(saved);
+  for (int i = 0; i < 60; ++i) a.step(), b.step();
+  CHECK(same_labels(a.lattice(), b.lattice()));
+  const auto fa = a.field_storage(), fb = b.field_storage();
+  CHECK(std::equal(fa.begin(), fa.end(), fb.begin(), fb.end()));
+  // Bad fields are refused with the key.
+  using Catch::Matchers::Contains;
+  std::string bad = model::to_toml(m);
+  bad.replace(bad.find("diffusion = 1.0"), 15, "diffusion = 1e9");
+  CHECK_THAT(error_of(bad), Contains("field.diffusion"));
+  bad = model::to_toml(m);
+  bad.replace(bad.find("{ type = \"Mobile\", lambda"), 17, "{ type = \"Medium\"");
+  CHECK_THAT(error_of(bad), Contains("the medium never chemotaxes"));
+}

@@ -172,3 +172,15 @@ def test_rules_in_the_file_are_the_python_steppable():
                 plain.divide(int(label), "minor")
         assert np.array_equal(ruled.labels, plain.labels)
     assert ruled.cell_count > start + 3
+
+
+def test_the_field_is_a_live_read_only_view():
+    m = cellpotts.Model(path=os.path.join(ROOT, "examples", "models", "chemotaxis_2d.toml"))
+    f = m.field
+    assert f.shape == m.labels.shape == (60, 120) and not f.flags.writeable
+    assert f.sum() == 0
+    m.step(5)
+    assert f.sum() > 0  # the view follows the solver
+    sources = m.labels == m.labels[10, 3]  # the Source column at x = 2..5
+    assert np.all(f[sources] > 0)
+    assert cellpotts.Model.from_dict(SMALL).field is None

@@ -22,6 +22,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -29,6 +31,7 @@
 
 #include "cellpotts/core/parameters.hpp"
 #include "cellpotts/core/random.hpp"
+#include "cellpotts/hamiltonian/chemotaxis.hpp"
 #include "cellpotts/io/checkpoint.hpp"
 #include "cellpotts/lattice/lattice.hpp"
 #include "cellpotts/mc/metropolis.hpp"
@@ -147,6 +150,45 @@ struct division_rule {
   }};
 };
 
+/// Secretion into the field by every site of a type (CompuCell3D's Secretion Type=…), or only by
+/// its sites with a face neighbour of type `on_contact_with` (SecretionOnContact).
+struct field_secretion {
+  std::string type;
+  double rate = 0;  ///< amount per site per MCS
+  std::string on_contact_with;  ///< empty: every site of the type
+};
+/// Chemotaxis of a type on the field (CompuCell3D's ChemotaxisByType: Lambda, SaturationCoef,
+/// SaturationLinearCoef, ChemotactTowards); λ > 0 attracts up the gradient (hamiltonian/chemotaxis.hpp).
+struct field_chemotaxis {
+  std::string type;
+  double lambda = 0;
+  chemotaxis_formula formula = chemotaxis_formula::simple;
+  double saturation = 0;
+  std::vector<std::string> towards;  ///< empty: every type
+};
+/// One diffusing field (CompuCell3D's DiffusionSolverFE: explicit Euler, its substeps and
+/// stability bound, no-flux or periodic as the lattice), its sources and the chemotaxis on it.
+struct field_spec {
+  std::string name = "field";
+  double diffusion = 0, decay = 0;
+  std::vector<field_secretion> secretion;
+  std::vector<field_chemotaxis> chemotaxis;
+  chemotaxis_algorithm algorithm = chemotaxis_algorithm::regular;  ///< CompuCell3D's default
+
+  static constexpr std::array<parameter_info, 10> parameters{{
+      {"name", parameter_kind::text, 0, 0, "field", "", "the field's name (outputs, VTI arrays)", "DiffusionField@Name", ""},
+      {"diffusion", parameter_kind::real, 0, 1e6, "0", "sites^2/MCS", "diffusion constant D", "DiffusionData/DiffusionConstant", ""},
+      {"decay", parameter_kind::real, 0, 1, "0", "1/MCS", "decay rate", "DiffusionData/DecayConstant", ""},
+      {"secretion.type", parameter_kind::text, 0, 0, "", "", "the secreting type", "SecretionData/Secretion@Type", ""},
+      {"secretion.rate", parameter_kind::real, -1e6, 1e6, "", "amount/site/MCS", "secretion rate (negative: a constant sink)", "SecretionData/Secretion", ""},
+      {"secretion.on_contact_with", parameter_kind::text, 0, 0, "", "", "only sites touching this type", "SecretionOnContact@SecreteOnContactWith", ""},
+      {"chemotaxis.type", parameter_kind::text, 0, 0, "", "", "the chemotaxing type", "ChemotaxisByType@Type", ""},
+      {"chemotaxis.lambda", parameter_kind::real, -1e9, 1e9, "", "energy/amount", "lambda (> 0: attraction up the gradient)", "ChemotaxisByType@Lambda", ""},
+      {"chemotaxis.saturation", parameter_kind::real, 0, 1e9, "0", "", "saturation coefficient (formula saturation or saturation_linear)", "ChemotaxisByType@SaturationCoef", ""},
+      {"algorithm", parameter_kind::text, 0, 0, "regular", "", "whose parameters apply to a copy", "Chemotaxis/Algorithm", "", "regular|merks|reciprocated"},
+  }};
+};
+
 /// What runs after the sweep of an MCS, in the file's order (CompuCell3D's steppables).
 using rule_spec = std::variant<growth_rule, division_rule>;
 
@@ -165,6 +207,7 @@ struct tissue_spec {
   std::vector<type_pair_energy> contact;
   std::vector<initializer_spec> initializers;
   std::vector<rule_spec> rules;
+  std::optional<field_spec> field;  ///< one field at most (solved after the sweep, before the rules)
 
   static constexpr std::array<parameter_info, 12> parameters{{
       {"steps", parameter_kind::integer, 0, 1e12, "1000", "MCS", "Monte Carlo steps at the temperature", "Potts/Steps", ""},
@@ -248,6 +291,8 @@ class tissue {
   std::optional<label_type> divide(label_type l, division_axis axis);
   /// Removes the cell of label `l` (its sites become medium; the label is reused later).
   void remove(label_type l);
+  /// The field's padded storage (index it with lattice().index()); empty without a field.
+  [[nodiscard]] std::span<const double> field_storage() const noexcept;
   /// Σ of the conservative terms' totals, counted from the lattice.
   [[nodiscard]] double total_energy() const;
 

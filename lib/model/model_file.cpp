@@ -491,6 +491,26 @@ model_file parse_cc3d_xml(std::string_view text, std::string_view source, const 
   std::set<std::string> connected;
   std::optional<int> contact_order, surface_order;
   bool have_potts = false, connect_all = false;
+  // The field: CompuCell3D splits it over DiffusionSolverFE (the PDE, SecretionData), the
+  // Secretion plugin and the Chemotaxis plugin; each names the field.
+  std::optional<field_spec> field;
+  std::string chemotaxis_field, secretion_field;
+  std::vector<field_chemotaxis> chemotaxes;
+  std::vector<field_secretion> secretions;
+  auto secretion_of = [&](const pugi::xml_node& data) {  // <Secretion Type=..>rate, <SecretionOnContact Type=.. SecreteOnContactWith=..>rate
+    r.only_children(data, {"Secretion", "SecretionOnContact"});
+    for (const auto& c : data.children()) {
+      if (c.type() != pugi::node_element) continue;
+      const bool contact = std::string_view(c.name()) == "SecretionOnContact";
+      if (contact) r.only_attributes(c, {"Type", "SecreteOnContactWith"});
+      else r.only_attributes(c, {"Type"});
+      if (!c.attribute("Type")) r.refuse(c, "needs the attribute Type");
+      field_secretion x{c.attribute("Type").value(), r.value(c), contact ? c.attribute("SecreteOnContactWith").value() : ""};
+      if (contact && x.on_contact_with.find(',') != std::string::npos)
+        r.refuse(c, "SecreteOnContactWith names one type here (several are not supported)");
+      secretions.push_back(x);
+    }
+  };
   int z_extent = 1;
   for (const auto& el : root.children()) {
     if (el.type() != pugi::node_element) continue;
@@ -599,6 +619,37 @@ model_file parse_cc3d_xml(std::string_view text, std::string_view source, const 
             connected.insert(c.attribute("Type").value());
           }
         }
+      } else if (plugin == "Chemotaxis") {
+        r.only_children(el, {"ChemicalField"});
+        for (const auto& cf : el.children("ChemicalField")) {
+          r.only_attributes(cf, {"Name", "Source"});
+          if (!chemotaxis_field.empty()) r.refuse(cf, "a second chemical field (cellpotts models have one field)");
+          chemotaxis_field = cf.attribute("Name").value();
+          r.only_children(cf, {"ChemotaxisByType"});
+          for (const auto& c : cf.children("ChemotaxisByType")) {
+            r.only_attributes(c, {"Type", "Lambda", "SaturationCoef", "SaturationLinearCoef", "ChemotactTowards"});
+            field_chemotaxis x;
+            x.type = c.attribute("Type").value();
+            x.lambda = r.attribute(c, "Lambda");
+            if (c.attribute("SaturationCoef") && c.attribute("SaturationLinearCoef")) r.refuse(c, "SaturationCoef or SaturationLinearCoef, not both");
+            if (c.attribute("SaturationCoef")) x.formula = chemotaxis_formula::saturation, x.saturation = r.attribute(c, "SaturationCoef");
+            if (c.attribute("SaturationLinearCoef"))
+              x.formula = chemotaxis_formula::saturation_linear, x.saturation = r.attribute(c, "SaturationLinearCoef");
+            std::stringstream list(c.attribute("ChemotactTowards").value());
+            for (std::string t; std::getline(list, t, ',');)
+              if (!cc3d_reader::trimmed(t).empty()) x.towards.push_back(cc3d_reader::trimmed(t));
+            chemotaxes.push_back(x);
+          }
+        }
+      } else if (plugin == "Secretion") {
+        r.only_children(el, {"Field"});
+        for (const auto& f : el.children("Field")) {
+          r.only_attributes(f, {"Name"});
+          if (!secretion_field.empty() && secretion_field != f.attribute("Name").value())
+            r.refuse(f, "a second field (cellpotts models have one field)");
+          secretion_field = f.attribute("Name").value();
+          secretion_of(f);
+        }
       } else if (plugin == "CenterOfMass" || plugin == "NeighborTracker" || plugin == "PixelTracker" || plugin == "BoundaryPixelTracker" ||
                  plugin == "VolumeTracker" || plugin == "SurfaceTracker" || plugin == "SimpleVolumeTracker" || plugin == "MomentOfInertia") {
         // Tracking only: no energy, no dynamics (cellpotts keeps these quantities anyway).
@@ -614,7 +665,7 @@ model_file parse_cc3d_xml(std::string_view text, std::string_view source, const 
         }
       } else {
         r.refuse(el, "the plugin \"" + plugin + "\" is not supported (supported: CellType, Volume, Surface, Contact, ConnectivityGlobal, "
-                     "Connectivity, and the trackers CenterOfMass, NeighborTracker, PixelTracker, BoundaryPixelTracker, VolumeTracker, "
+                     "Connectivity, Chemotaxis, Secretion, and the trackers CenterOfMass, NeighborTracker, PixelTracker, BoundaryPixelTracker, VolumeTracker, "
                      "SurfaceTracker, SimpleVolumeTracker, MomentOfInertia)");
       }
     } else if (name == "Steppable") {
@@ -657,19 +708,51 @@ model_file parse_cc3d_xml(std::string_view text, std::string_view source, const 
             s.initializers.push_back(u);
           }
         }
+      } else if (type == "DiffusionSolverFE") {
+        r.only_children(el, {"DiffusionField"});
+        for (const auto& df : el.children("DiffusionField")) {
+          r.only_attributes(df, {"Name"});
+          if (field) r.refuse(df, "a second diffusion field (cellpotts models have one field)");
+          r.only_children(df, {"DiffusionData", "SecretionData"});
+          const auto data = df.child("DiffusionData");
+          if (!data) r.refuse(df, "needs <DiffusionData>");
+          r.only_children(data, {"FieldName", "DiffusionConstant", "GlobalDiffusionConstant", "DecayConstant", "GlobalDecayConstant"});
+          field_spec f;
+          f.name = cc3d_reader::trimmed(data.child("FieldName").child_value());
+          if (f.name.empty()) f.name = df.attribute("Name").value();
+          if (f.name.empty()) r.refuse(data, "needs <FieldName>");
+          for (const char* d : {"DiffusionConstant", "GlobalDiffusionConstant"})
+            if (data.child(d)) f.diffusion = r.value(data.child(d));
+          for (const char* d : {"DecayConstant", "GlobalDecayConstant"})
+            if (data.child(d)) f.decay = r.value(data.child(d));
+          if (const auto sd = df.child("SecretionData")) secretion_of(sd);
+          field = f;
+        }
       } else if (type == "PIFInitializer") {
         r.only_children(el, {"PIFName"});
         const std::string file = cc3d_reader::trimmed(el.child("PIFName").child_value());
         if (file.empty()) r.refuse(el, "needs <PIFName>");
         s.initializers.push_back(pif_spec{(folder / file).lexically_normal().string()});
       } else {
-        r.refuse(el, "the steppable \"" + type + "\" is not supported (supported: BlobInitializer, UniformInitializer, PIFInitializer)");
+        r.refuse(el, "the steppable \"" + type + "\" is not supported (supported: BlobInitializer, UniformInitializer, PIFInitializer, DiffusionSolverFE)");
       }
     } else {
       r.refuse(el, "not supported (cellpotts reads Potts, Plugin, Steppable, Metadata)");
     }
   }
   if (!have_potts) throw config_error(std::string(source) + ": no <Potts> element");
+  if ((!chemotaxis_field.empty() || !secretion_field.empty()) && !field)
+    throw config_error(std::string(source) + ": Chemotaxis or Secretion names the field \"" + (chemotaxis_field.empty() ? secretion_field : chemotaxis_field) +
+                       "\", which no DiffusionSolverFE solves");
+  if (field) {
+    for (const auto& named : {chemotaxis_field, secretion_field})
+      if (!named.empty() && named != field->name)
+        throw config_error(std::string(source) + ": the field \"" + named + "\" is not DiffusionSolverFE's \"" + field->name +
+                           "\" (cellpotts models have one field)");
+    field->chemotaxis = chemotaxes;
+    field->secretion = secretions;
+    s.field = field;
+  }
   // CompuCell3D's Volume/Surface: the global form for every type, the by-type form per type.
   for (auto& t : s.types) {
     if (volume_all) t.target_volume = volume_all->first, t.lambda_volume = volume_all->second;

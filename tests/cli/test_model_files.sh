@@ -78,9 +78,9 @@ done
 printf '[model]\nname = "x"\n[potts]\ndimensions = [20, 20]\ntemprature = 3\n' > "$work/bad.toml"
 err=$("$bin" run "$work/bad.toml" --out "$work/bad" 2>&1); code=$?
 [[ $code -eq 2 && "$err" == *"bad.toml:5: unknown key 'potts.temprature'"* && ! -e "$work/bad" ]] && ok "a misspelt key: exit 2, $err" || bad "misspelt key (exit $code: $err)"
-sed 's/<Plugin Name="Contact">/<Plugin Name="Secretion"\/><Plugin Name="Contact">/' "$xml2" > "$work/bad.xml"
+sed 's/<Plugin Name="Contact">/<Plugin Name="ExternalPotential"\/><Plugin Name="Contact">/' "$xml2" > "$work/bad.xml"
 err=$("$bin" run "$work/bad.xml" --out "$work/badx" 2>&1); code=$?
-[[ $code -eq 2 && "$err" == *"bad.xml:23: <Plugin>: the plugin \"Secretion\" is not supported"* && ! -e "$work/badx" ]] \
+[[ $code -eq 2 && "$err" == *"bad.xml:23: <Plugin>: the plugin \"ExternalPotential\" is not supported"* && ! -e "$work/badx" ]] \
   && ok "an unsupported CompuCell3D plugin: exit 2, named with its line" || bad "unsupported plugin (exit $code: $err)"
 "$bin" run "$xml2" --out "$work/y" --set potts.temperature=nan > /dev/null 2>&1; [[ $? -eq 2 ]] && ok "--set potts.temperature=nan refused" || bad "NaN override"
 err=$("$bin" run "$root/examples/models/cellsort_3d.toml" --out "$work/huge" --set 'potts.dimensions=[60000, 60000, 60000]' 2>&1); code=$?

@@ -228,8 +228,8 @@ TEST_CASE("model file: CompuCell3D XML that cellpotts does not support is refuse
     REQUIRE(at != std::string::npos);
     return s.replace(at, from.size(), to);
   };
-  CHECK_THAT(xml_error_of(with("<Plugin Name=\"Contact\">", "<Plugin Name=\"Chemotaxis\"/>\n    <Plugin Name=\"Contact\">")),
-             Contains("m.xml:23: <Plugin>: the plugin \"Chemotaxis\" is not supported"));
+  CHECK_THAT(xml_error_of(with("<Plugin Name=\"Contact\">", "<Plugin Name=\"ExternalPotential\"/>\n    <Plugin Name=\"Contact\">")),
+             Contains("m.xml:23: <Plugin>: the plugin \"ExternalPotential\" is not supported"));
   CHECK_THAT(xml_error_of(with("<Flip2DimRatio>1</Flip2DimRatio>", "<Flip2DimRatio>2</Flip2DimRatio>")),
              Contains("m.xml:7: <Flip2DimRatio>: only 1 is supported"));
   CHECK_THAT(xml_error_of(with("<Steps>10000</Steps>", "<Steps>10000</Steps><Offset>3</Offset>")),
@@ -400,4 +400,27 @@ TEST_CASE("tissue: a field with secretion and chemotaxis; checkpoints carry it",
   bad = model::to_toml(m);
   bad.replace(bad.find("{ type = \"Mobile\", lambda"), 17, "{ type = \"Medium\"");
   CHECK_THAT(error_of(bad), Contains("the medium never chemotaxes"));
+}
+
+TEST_CASE("model file: CompuCell3D's Chemotaxis, DiffusionSolverFE and Secretion read as the TOML field", "[model][model_file]") {
+  const auto xml = model::read_model_file(data / "chemotaxis_2d.xml");
+  auto toml = model::read_model_file(models / "chemotaxis_2d.toml");
+  toml.spec.name = xml.spec.name;
+  toml.output = xml.output;
+  CHECK(model::to_toml(toml) == model::to_toml(xml));
+  using Catch::Matchers::Contains;
+  const std::string demo = text_of(data / "chemotaxis_2d.xml");
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string s = demo;
+    const auto at = s.find(from);
+    REQUIRE(at != std::string::npos);
+    return s.replace(at, from.size(), to);
+  };
+  CHECK_THAT(xml_error_of(with("<DecayConstant>0.0005</DecayConstant>", "<DecayConstant>0.0005</DecayConstant><DiffusionCoefficient CellType=\"Source\">0</DiffusionCoefficient>")),
+             Contains("<DiffusionCoefficient>: not supported inside <DiffusionData>"));
+  CHECK_THAT(xml_error_of(with("<ChemicalField Name=\"attractant\">", "<ChemicalField Name=\"other\">")),
+             Contains("the field \"other\" is not DiffusionSolverFE's \"attractant\""));
+  CHECK_THAT(xml_error_of(with("<NeighborOrder>2</NeighborOrder>\n    </Plugin>", "<Depth>2</Depth>\n    </Plugin>")),
+             Contains("<Depth>: not supported inside <Plugin>"));
+  CHECK_THAT(xml_error_of(with("Lambda=\"50\"", "Lambda=\"fifty\"")), Contains("Lambda = \"fifty\" is not a finite number"));
 }

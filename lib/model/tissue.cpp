@@ -493,6 +493,20 @@ void tissue<Dim>::remove(label_type l) {
 }
 
 template <std::size_t Dim>
+void tissue<Dim>::set_type(label_type l, std::string_view type_name) {
+  if (lat_.cell_of(l) == environment || !lat_.registry().contains(l)) throw std::invalid_argument("tissue::set_type: label " + std::to_string(l) + " is no cell's");
+  const type_id t = type(type_name);
+  if (t == medium_type) throw std::invalid_argument("tissue::set_type: a cell cannot become Medium (remove it instead)");
+  lat_.set_type(l, t);
+  const auto& d = spec_.types[index_of(t) - 2];
+  engine_->set_volume(l, d.lambda_volume, d.target_volume);
+  if (d.lambda_surface > 0 || engine_->surface_of(l).first > 0) engine_->set_surface(l, d.lambda_surface, d.target_surface);
+  if (d.lambda_surface > 0) engine_->recount();
+  if (d.connected) engine_->constrain(l);
+  else engine_->release(l);
+}
+
+template <std::size_t Dim>
 std::span<const double> tissue<Dim>::field_storage() const noexcept {
   return engine_->field_storage();
 }

@@ -35,6 +35,7 @@
 #include "cellpotts/model/model_file.hpp"
 #include "cellpotts/model/simulation.hpp"
 #include "cellpotts/model/tissue.hpp"
+#include "cellpotts/lattice/contacts.hpp"
 #include "cellpotts/io/checkpoint.hpp"
 #include "cellpotts/version.hpp"
 
@@ -769,6 +770,27 @@ PYBIND11_MODULE(_core, m) {
            "Divide a cell (CompuCell3D's divideCellRandomOrientation / AlongMajorAxis / AlongMinorAxis); the mother's target volume is halved and copied to the daughter. Returns the daughter's label (None if a side would be empty).")
       .def("remove", [](py_model& s, std::int64_t l) { s.with([&](auto& t) { t.remove(cell_label(t, l)); }); }, "label"_a,
            "Remove a cell (its sites become medium; CompuCell3D's deleteCell).")
+      .def("set_type",
+           [](py_model& s, std::int64_t l, const std::string& type) { s.with([&](auto& t) { t.set_type(cell_label(t, l), type); }); },
+           "label"_a, "type"_a,
+           "Change a cell's type (CompuCell3D's cell.type = ...); it takes the new type's defaults, as CompuCell3D's by-type plugins do.")
+      .def("neighbours",
+           [](const py_model& s) {
+             return s.with([&](const auto& t) {
+               const auto& lat = t.lattice();
+               const auto table = cellpotts::neighbour_table(lat);
+               py::dict out;
+               for (std::size_t l = 2; l < table.size(); ++l) {
+                 const auto x = static_cast<typename std::decay_t<decltype(lat)>::label_type>(l);
+                 if (lat.cell_of(x) == cellpotts::environment || lat.volume(x) == 0) continue;
+                 py::list row;
+                 for (const auto& c : table[l]) row.append(py::make_tuple(c.label, c.area));
+                 out[py::int_(l)] = row;
+               }
+               return out;
+             });
+           },
+           "Every living cell's neighbours and the area shared with each: {label: [(neighbour label, face bonds), ...]}, medium (label 0) included (CompuCell3D's NeighborTracker).")
       .def("save",
            [](const py_model& s, const std::string& path) {
              s.with([&](const auto& t) {

@@ -190,3 +190,19 @@ TEST_CASE("a term with after_copy alone is told of changes made outside the copy
   }
   for (std::size_t l = 0; l < lat.label_count(); ++l) CHECK(h.term<counting_term>().count[l] == lat.volume(static_cast<std::uint16_t>(l)));
 }
+
+TEST_CASE("lattice: set_type changes a compartment's type, never its frozen-ness, and bumps the label version", "[lattice]") {
+  cp::lattice<2> lat(cp::geometry<2>({8, 8}, {cp::boundary::periodic, cp::boundary::periodic}));
+  const auto a = lat.add_type("A"), b = lat.add_type("B"), wall = lat.add_type("Wall", true);
+  const auto l = lat.add_compartment(lat.new_cell(), a);
+  lat.set_label(lat.index({2, 2}), l);
+  const auto v = lat.label_version();
+  lat.set_type(l, b);
+  CHECK(lat.type_of(l) == b);
+  CHECK(lat.label_version() > v);
+  CHECK_THROWS_AS(lat.set_type(l, wall), std::invalid_argument);            // frozen-ness would change
+  CHECK_THROWS_AS(lat.set_type(l, cp::medium_type), std::invalid_argument);  // reserved
+  CHECK_THROWS_AS(lat.set_type(cp::lattice<2>::medium, a), std::invalid_argument);
+  CHECK_THROWS_AS(lat.set_type(static_cast<cp::lattice<2>::label_type>(99), a), std::invalid_argument);
+  CHECK(lat.type_of(l) == b);
+}

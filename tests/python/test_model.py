@@ -184,3 +184,36 @@ def test_the_field_is_a_live_read_only_view():
     sources = m.labels == m.labels[10, 3]  # the Source column at x = 2..5
     assert np.all(f[sources] > 0)
     assert cellpotts.Model.from_dict(SMALL).field is None
+
+
+def test_set_type_neighbours_and_run_with_steppables():
+    m = cellpotts.Model.from_dict(SMALL)
+    c = m.cells()
+    b = int(c["label"][list(c["type"]).index("B")])
+    m.set_type(b, "A")  # takes A's defaults: the surface constraint and connectivity
+    c = m.cells()
+    i = list(c["label"]).index(b)
+    assert c["type"][i] == "A" and c["lambda_surface"][i] == 0.5
+    with pytest.raises(ValueError, match="no type called"):
+        m.set_type(b, "C")
+    # Neighbours and shared areas: symmetric, and each cell's areas sum to its face bonds with others.
+    nb = m.neighbours()
+    assert set(nb) == set(int(x) for x in m.cells()["label"])
+    labels = m.labels.astype(np.int64)
+    for cell, row in nb.items():
+        for other, area in row:
+            if other != 0:
+                assert (cell, area) in nb[other]
+        mine = labels == cell
+        bonds = 0
+        for axis in (0, 1):
+            a, bb = np.swapaxes(labels, 0, axis), np.swapaxes(mine, 0, axis)
+            bonds += np.sum(bb[:-1] & (a[1:] != cell)) + np.sum(bb[1:] & (a[:-1] != cell))
+        assert sum(area for _, area in row) == bonds
+    # run() calls each steppable at multiples of its frequency, in order.
+    calls = []
+    m.run(30, (10, lambda mm: calls.append(("a", mm.mcs))), (15, lambda mm: calls.append(("b", mm.mcs))))
+    assert m.mcs == 30
+    assert calls == [("a", 10), ("b", 15), ("a", 20), ("a", 30), ("b", 30)]
+    with pytest.raises(cellpotts.ConfigError, match="every = 0"):
+        m.run(10, (0, print))

@@ -83,6 +83,20 @@ class label_registry {
     ++version_;
     return static_cast<Label>(info_.size() - 1);
   }
+  /// Gives label `l` (a compartment in use, not a reserved one) the type `t`, of the same
+  /// frozen-ness (the lattice's boundary set depends on it).
+  void set_type(Label l, type_id t) {
+    if (l <= outside || l >= info_.size() || (info_[l].cell == environment && info_[l].type == medium_type))
+      throw std::invalid_argument("set_type: label " + std::to_string(l) + " is not a compartment in use");
+    if (index_of(t) >= types_.size() || t == outside_type || t == medium_type)
+      throw std::invalid_argument("set_type: type " + std::to_string(index_of(t)) + " is unknown or reserved");
+    if (types_[index_of(t)].frozen != info_[l].frozen)
+      throw std::invalid_argument("set_type: " + types_[index_of(t)].name + " is " + (info_[l].frozen ? "not " : "") +
+                                  "frozen, label " + std::to_string(l) + " is" + (info_[l].frozen ? "" : " not") +
+                                  " (a change of frozen-ness is not supported)");
+    info_[l].type = t;
+    ++version_;
+  }
   /// Refuses what release() cannot take: a reserved, unknown or already released label.
   void require_releasable(Label l) const {
     if (l <= outside || l >= info_.size()) throw std::invalid_argument("release_compartment: bad label");

@@ -121,7 +121,10 @@ class lattice {
     registry_.release(l);
     stats_[l] = {};
   }
-  /// Changes whenever a label is added, released or reused: the key of terms' per-label caches.
+  /// Gives compartment `l` another type of the same frozen-ness (CompuCell3D's cell.type = …);
+  /// terms that read types see it at once, sweeps re-check the terms (label_version changes).
+  void set_type(Label l, type_id t) { registry_.set_type(l, t); }
+  /// Changes whenever a label is added, released, reused or retyped: the key of terms' per-label caches.
   [[nodiscard]] std::uint64_t label_version() const noexcept { return registry_.version(); }
   /// Labels waiting to be reused.
   [[nodiscard]] std::size_t free_label_count() const noexcept { return registry_.free_labels().size(); }

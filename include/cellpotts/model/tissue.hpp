@@ -291,6 +291,9 @@ class tissue {
   std::optional<label_type> divide(label_type l, division_axis axis);
   /// Removes the cell of label `l` (its sites become medium; the label is reused later).
   void remove(label_type l);
+  /// Changes the type of the cell of label `l` (CompuCell3D's cell.type = …) and gives it the
+  /// new type's defaults, as CompuCell3D's by-type plugins read the new type's values.
+  void set_type(label_type l, std::string_view type_name);
   /// The field's padded storage (index it with lattice().index()); empty without a field.
   [[nodiscard]] std::span<const double> field_storage() const noexcept;
   /// Σ of the conservative terms' totals, counted from the lattice.

@@ -124,3 +124,26 @@ def _model_from_dict(d, set=()):
 
 Model.from_dict = staticmethod(_model_from_dict)
 Model.to_toml_text = staticmethod(_to_toml)
+
+
+def _model_run(self, mcs, *steppables):
+    """Advance by `mcs` MCS, calling each steppable `(every, function)` as `function(model)` after
+    every MCS that is a multiple of `every` (CompuCell3D's steppable frequency), in the order
+    given. Between calls the engine runs in C++ without Python."""
+    for every, _ in steppables:
+        if not isinstance(every, int) or every < 1:
+            raise ConfigError(f"Model.run: a steppable's every = {every!r} is not allowed: an integer >= 1")
+    if not isinstance(mcs, int) or mcs < 0:
+        raise ConfigError(f"Model.run: mcs = {mcs!r} is not allowed: an integer >= 0")
+    end = self.mcs + mcs
+    while self.mcs < end:
+        now = self.mcs
+        due = [now + every - now % every for every, _ in steppables]
+        nxt = min(due + [end])
+        self.step(nxt - now)
+        for every, function in steppables:
+            if self.mcs % every == 0:
+                function(self)
+
+
+Model.run = _model_run

@@ -13,6 +13,7 @@
 #include "cellpotts/hamiltonian/hamiltonian.hpp"
 #include "cellpotts/hamiltonian/interface_energy.hpp"
 #include "cellpotts/hamiltonian/surface_constraint.hpp"
+#include "cellpotts/hamiltonian/switchable.hpp"
 #include "cellpotts/hamiltonian/volume_constraint.hpp"
 #include "cellpotts/io/model_state.hpp"
 #include "cellpotts/io/pif.hpp"
@@ -220,16 +221,17 @@ class engine_of final : public tissue_engine<Dim> {
   using typename base::label_type;
   using typename base::lattice_type;
   using field_type = scalar_field<Dim>;
-  using energy = hamiltonian<interface_energy<Dim, ContactOrder>, volume_constraint, surface_constraint<Dim, SurfaceOrder>,
-                             connectivity_constraint<Dim>, chemotaxis<field_type>>;
+  // The terms a file may leave unused are switchable: off, they cost a branch (bench_model_file).
+  using energy = hamiltonian<interface_energy<Dim, ContactOrder>, volume_constraint, switchable<surface_constraint<Dim, SurfaceOrder>>,
+                             switchable<connectivity_constraint<Dim>>, switchable<chemotaxis<field_type>>>;
 
  public:
   engine_of(lattice_type& lat, const tissue_spec& s, const std::vector<type_id>& types)
       : lat_(lat),
         field_(lat.geo()),
         h_(interface_energy<Dim, ContactOrder>(lat.geo(), lat.type_count()), volume_constraint{},
-           surface_constraint<Dim, SurfaceOrder>(lat), connectivity_constraint<Dim>(lat),
-           chemotaxis<field_type>(field_, lat.type_count(), s.field ? s.field->algorithm : chemotaxis_algorithm::regular)),
+           switchable(surface_constraint<Dim, SurfaceOrder>(lat)), switchable(connectivity_constraint<Dim>(lat)),
+           switchable(chemotaxis<field_type>(field_, lat.type_count(), s.field ? s.field->algorithm : chemotaxis_algorithm::regular))),
         mc_(lat, h_, s.temperature, s.copy_order, chosen_sampler(s.sampler)) {
     auto type_of = [&](const std::string& name) {
       if (is_medium(name)) return medium_type;
@@ -249,7 +251,8 @@ class engine_of final : public tissue_engine<Dim> {
       for (const auto& c : f.chemotaxis) {
         chemotaxis_parameters cp{c.lambda, c.formula, c.saturation, {}};
         for (const auto& t : c.towards) cp.towards.push_back(type_of(t));
-        h_.template term<4>().set(type_of(c.type), cp);
+        h_.template term<4>().term().set(type_of(c.type), cp);
+        h_.template term<4>().switch_on();
       }
     }
   }
@@ -262,17 +265,24 @@ class engine_of final : public tissue_engine<Dim> {
     return solver_ ? field_.storage() : std::span<const double>();
   }
   void set_volume(label_type l, double lambda, double target) override { h_.template term<1>().set(l, lambda, target); }
-  void set_surface(label_type l, double lambda, double target) override { h_.template term<2>().set(l, lambda, target); }
-  void constrain(label_type l) override { h_.template term<3>().constrain(l); }
-  void release(label_type l) override { h_.template term<3>().release(l); }
+  void set_surface(label_type l, double lambda, double target) override {
+    auto& surface = h_.template term<2>();
+    surface.term().set(l, lambda, target);
+    if (lambda > 0 && !surface.on()) surface.switch_on();  // recount() follows: it was not kept while off
+  }
+  void constrain(label_type l) override {
+    h_.template term<3>().term().constrain(l);
+    h_.template term<3>().switch_on();
+  }
+  void release(label_type l) override { h_.template term<3>().term().release(l); }
   [[nodiscard]] std::pair<double, double> volume_of(label_type l) const override {
     return {h_.template term<1>().lambda(l), h_.template term<1>().target(l)};
   }
   [[nodiscard]] std::pair<double, double> surface_of(label_type l) const override {
-    return {h_.template term<2>().lambda(l), h_.template term<2>().target(l)};
+    return {h_.template term<2>().term().lambda(l), h_.template term<2>().term().target(l)};
   }
-  [[nodiscard]] bool constrained(label_type l) const override { return h_.template term<3>().constrained(l); }
-  void recount() override { h_.template term<2>().recount(lat_); }
+  [[nodiscard]] bool constrained(label_type l) const override { return h_.template term<3>().term().constrained(l); }
+  void recount() override { h_.template term<2>().term().recount(lat_); }
   [[nodiscard]] double total() const override { return h_.total(lat_); }
   void save(io::checkpoint_archive& a) const override {
     io::save_sweep(a, mc_);
@@ -283,6 +293,14 @@ class engine_of final : public tissue_engine<Dim> {
   void load_sweep(const io::checkpoint_archive& a) override { io::load_sweep(a, mc_); }
   void load_terms(const io::checkpoint_archive& a) override {
     io::load_terms(a, h_, lat_);
+    // On exactly when the saved state uses them (a run may have switched them on).
+    bool surface = false, connected = false;
+    for (std::size_t l = 2; l < lat_.label_count(); ++l) {
+      surface = surface || h_.template term<2>().term().lambda(l) > 0;
+      connected = connected || h_.template term<3>().term().constrained(l);
+    }
+    h_.template term<2>().switch_on(surface);
+    h_.template term<3>().switch_on(connected);
     if (solver_) {
       io::load_field(a, field_name_, lat_, field_);
       solver_->invalidate();

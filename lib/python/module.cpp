@@ -55,6 +55,16 @@ py::array_t<T> to_numpy(const std::vector<T>& v) {
   return out;
 }
 
+/// A count given from Python as an int: a negative one is a ConfigError naming the function and
+/// the parameter (pybind11's unsigned conversion would raise a bare TypeError).
+template <class T = std::uint64_t>
+T count_arg(std::string_view function, std::string_view name, std::int64_t v, std::string_view meaning = "") {
+  if (v < 0)
+    throw io::config_error(std::string(function) + ": " + std::string(name) + " = " + std::to_string(v) +
+                           " is not allowed: an integer >= 0" + (meaning.empty() ? "" : " (" + std::string(meaning) + ")"));
+  return static_cast<T>(v);
+}
+
 // ----- tracks -------------------------------------------------------------------------------
 
 // Rows (id, t, position[, polarization]) into tracks: grouped by id in order of first
@@ -223,12 +233,12 @@ struct py_simulation {
   std::unique_ptr<cellpotts::model::simulation> sim;
 
   py_simulation(const py::object& preset, const py::object& config_file, const std::vector<std::string>& overrides,
-                std::uint64_t seed)
+                std::int64_t seed)
       : config(cellpotts::model::default_config()) {
     if (!preset.is_none()) cellpotts::model::apply_preset(config, preset.cast<std::string>());
     if (!config_file.is_none()) cellpotts::model::apply_file(config, config_file.cast<std::string>());
     for (const auto& s : overrides) cellpotts::model::apply_override(config, s);
-    cellpotts::model::set_count(config, "seed", seed, "Simulation(seed=...)");
+    cellpotts::model::set_count(config, "seed", count_arg("Simulation", "seed", seed), "Simulation(seed=...)");
     cellpotts::model::validate(config);
     sim = std::make_unique<cellpotts::model::simulation>(config.model, config.seed);
   }
@@ -423,7 +433,7 @@ PYBIND11_MODULE(_core, m) {
       [](const a::track_set& s, const std::string& convention, std::int64_t max_lag, const std::string& method, double tolerance) {
         a::msd_options o;
         o.convention = a::msd_convention_from(convention);
-        o.max_lag = max_lag;
+        o.max_lag = static_cast<std::int64_t>(count_arg("msd", "max_lag", max_lag, "0: every lag"));
         o.tolerance = tolerance;
         if (method == "auto") o.method = a::msd_method::automatic;
         else if (method == "direct") o.method = a::msd_method::direct;
@@ -483,11 +493,13 @@ PYBIND11_MODULE(_core, m) {
   m.def(
       "analyze",
       [](const a::track_set& s, const std::string& convention, const std::string& gap_policy, double fit_max_lag,
-         const std::string& weighting, std::size_t bootstrap, std::uint64_t seed, double confidence, double threshold,
+         const std::string& weighting, std::int64_t bootstrap_count, std::int64_t seed_value, double confidence, double threshold,
          std::int64_t max_lag, const std::map<std::string, a::track_set>& polarized_sets) {
+        const auto bootstrap = count_arg<std::size_t>("analyze", "bootstrap", bootstrap_count);
+        const auto seed = count_arg("analyze", "seed", seed_value);
         a::pipeline_options o;
         o.msd.convention = a::msd_convention_from(convention);
-        o.msd.max_lag = max_lag;
+        o.msd.max_lag = static_cast<std::int64_t>(count_arg("analyze", "max_lag", max_lag, "0: every lag"));
         o.gaps = a::gap_policy_from(gap_policy);
         o.fit_max_lag = fit_max_lag;
         o.weighting = a::fit_weighting_from(weighting);
@@ -585,10 +597,10 @@ PYBIND11_MODULE(_core, m) {
       });
   m.def(
       "per_cell_fits",
-      [](const a::track_set& s, std::size_t min_points, double window_persistences, bool include_flagged,
+      [](const a::track_set& s, std::int64_t min_points, double window_persistences, bool include_flagged,
          const std::string& weighting) {
         a::per_track_options o;
-        o.min_points = min_points;
+        o.min_points = count_arg<std::size_t>("per_cell_fits", "min_points", min_points);
         o.window_persistences = window_persistences;
         o.include_flagged = include_flagged;
         o.weighting = a::fit_weighting_from(weighting);
@@ -600,9 +612,11 @@ PYBIND11_MODULE(_core, m) {
       "The modified Fürth equation fitted to every track on its own (as `cellpotts analyze`).");
   m.def(
       "permutation_test",
-      [](const f64& x, const f64& y, const std::string& statistic, std::size_t permutations, std::uint64_t seed) {
+      [](const f64& x, const f64& y, const std::string& statistic, std::int64_t permutations, std::int64_t seed) {
         const auto r = a::permutation_test({x.data(), static_cast<std::size_t>(x.size())}, {y.data(), static_cast<std::size_t>(y.size())},
-                                           a::two_sample_statistic_from(statistic), permutations, seed);
+                                           a::two_sample_statistic_from(statistic),
+                                           count_arg<std::size_t>("permutation_test", "permutations", permutations),
+                                           count_arg("permutation_test", "seed", seed));
         return py::dict("observed"_a = r.observed, "p_value"_a = r.p_value, "permutations"_a = r.permutations,
                         "exact"_a = r.exact, "n_a"_a = r.n_a, "n_b"_a = r.n_b);
       },
@@ -632,7 +646,7 @@ PYBIND11_MODULE(_core, m) {
 
   // The crawling cell.
   py::class_<py_simulation>(m, "Simulation", "The paper's crawling cell (as `cellpotts run`), stepped from Python.")
-      .def(py::init<const py::object&, const py::object&, const std::vector<std::string>&, std::uint64_t>(),
+      .def(py::init<const py::object&, const py::object&, const std::vector<std::string>&, std::int64_t>(),
            "preset"_a = py::none(), "config"_a = py::none(), "set"_a = std::vector<std::string>{}, "seed"_a = 1,
            "The built-in default (R = 15, phi = 0.10, lambda_F = 200) or a preset (see presets()), an optional TOML file, KEY=VALUE overrides as `--set`, a seed.")
       .def(

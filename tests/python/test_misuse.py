@@ -33,3 +33,12 @@ def test_negative_counts_are_config_errors(tracks, call, message):
 def test_valid_counts_still_work(tracks):
     assert len(cellpotts.msd(tracks, max_lag=5)["lag"]) == 5
     assert len(cellpotts.msd(tracks, max_lag=0)["lag"]) > 5
+
+
+def test_a_small_radius_in_range_builds():
+    """cell.radius's range is [3, 100]: R = 5 used to be refused (the derived Lz = floor(2.1 R) = 10
+    is below the ball's height 2 floor(R) + 1 = 11); the derived height is now at least that."""
+    s = cellpotts.Simulation(set=["cell.radius=5"])
+    assert s.labels.shape[0] == 11
+    s.step(5)
+    assert s.record()["cell"]["volume"] > 0

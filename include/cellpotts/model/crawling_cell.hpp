@@ -6,6 +6,7 @@
 // lamellipodium-creation rule gives it sites and a target (docs/model.md §6).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
@@ -55,10 +56,13 @@ struct crawling_cell {
   volume_constraint volume;
 };
 
-/// Lx = Ly = floor(8R) (floor(10R) when R >= 20 and phi >= 0.2), Lz = floor(2.1R).
+/// Lx = Ly = floor(8R) (floor(10R) when R >= 20 and phi >= 0.2), Lz = floor(2.1R) — but at least
+/// 2 floor(R) + 1, the ball's height on the substrate (floor(2.1R) is less only for R < 9.52, none
+/// of the paper's sets; below it the ball used to be cut by the lid).
 inline coord<3> paper_extent(double radius, double phi) {
   const int side = static_cast<int>(std::floor((radius >= 20.0 && phi >= 0.2 ? 10.0 : 8.0) * radius));
-  return {side, side, static_cast<int>(std::floor(2.1 * radius))};
+  const int height = std::max(static_cast<int>(std::floor(2.1 * radius)), 2 * static_cast<int>(std::floor(radius)) + 1);
+  return {side, side, height};
 }
 
 inline crawling_cell make_crawling_cell(const crawling_cell_params& p) {

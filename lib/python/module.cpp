@@ -36,6 +36,7 @@
 #include "cellpotts/model/simulation.hpp"
 #include "cellpotts/model/tissue.hpp"
 #include "cellpotts/lattice/contacts.hpp"
+#include "cellpotts/io/lattice_image.hpp"
 #include "cellpotts/io/checkpoint.hpp"
 #include "cellpotts/version.hpp"
 
@@ -756,6 +757,28 @@ PYBIND11_MODULE(_core, m) {
                              "Read-only numpy view of the labels ((y, x) or (z, y, x)), no copy; valid while the model lives.")
       .def_property_readonly("field", [](py::object self) { return self.cast<const py_model&>().field(self); },
                              "Read-only numpy view of the model's field (shaped as labels), no copy; None without a field.")
+      .def(
+          "render",
+          [](const py_model& s, const std::string& view, int level, const std::string& colours, int scale, bool borders, bool legend) {
+            cellpotts::io::view_options o;
+            o.kind = view == "frame" ? cellpotts::io::view_kind::frame
+                     : view == "section" ? cellpotts::io::view_kind::section
+                     : view == "top" ? cellpotts::io::view_kind::top
+                     : view == "vertical_section" ? cellpotts::io::view_kind::vertical_section
+                                                  : throw io::config_error("render: view = \"" + view + "\" is not allowed: frame, section, top or vertical_section");
+            o.level = level;
+            o.colours = colours == "type" ? cellpotts::io::colour_mode::type
+                        : colours == "cell" ? cellpotts::io::colour_mode::cell
+                                            : throw io::config_error("render: colours = \"" + colours + "\" is not allowed: type or cell");
+            o.scale = scale, o.borders = borders, o.legend = legend;
+            const auto img = s.with([&](const auto& t) { return cellpotts::io::render(t.lattice(), o); });
+            py::array_t<std::uint8_t> out({static_cast<py::ssize_t>(img.height), static_cast<py::ssize_t>(img.width), py::ssize_t{3}});
+            std::copy(img.pixels.begin(), img.pixels.end(), out.mutable_data());
+            return out;
+          },
+          "view"_a = "frame", "level"_a = -1, "colours"_a = "type", "scale"_a = 4, "borders"_a = true, "legend"_a = true,
+          "The lattice as an RGB image, a numpy array (height, width, 3) of uint8 — the PNG frames' picture (io::render); "
+          "show it with matplotlib's imshow.")
       .def("cells", &py_model::cells, "Every living cell: dict of arrays label, cell, type, volume, centre (unwrapped), lambda_volume, target_volume, lambda_surface, target_surface.")
       .def("total_energy", [](const py_model& s) { return s.with([](const auto& t) { return t.total_energy(); }); },
            "Σ of the conservative terms' totals, counted from the lattice.")

@@ -26,3 +26,14 @@ def test_trackmate_example(tmp_path):
     assert f"S = {csv_fit.S:.4g}" in out  # the XML, rescaled, gives the CSV's fit
     assert "micron^2/min" in out
     assert "per-cell fits: 0 clean" not in out
+
+
+def test_growing_tissue_example(tmp_path):
+    """examples/python/growing_tissue.py: a model from a dict with a field, a Python steppable that
+    grows and divides, frames rendered into a matplotlib figure."""
+    out = subprocess.run([sys.executable, os.path.join(HERE, "..", "..", "examples", "python", "growing_tissue.py"),
+                          str(tmp_path), "--mcs", "900"], check=True, capture_output=True, text=True).stdout
+    png = tmp_path / "tissue.png"
+    assert png.stat().st_size > 10000 and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    first, last = (int(x) for x in out.split(": ")[1].split(" cells")[0].split(" -> "))
+    assert first == 25 and last > first

@@ -217,3 +217,15 @@ def test_set_type_neighbours_and_run_with_steppables():
     assert calls == [("a", 10), ("b", 15), ("a", 20), ("a", 30), ("b", 30)]
     with pytest.raises(cellpotts.ConfigError, match="every = 0"):
         m.run(10, (0, print))
+
+
+def test_render_is_the_png_frames_picture():
+    m = cellpotts.Model(path=CELLSORT_2D)
+    img = m.render(scale=1, borders=False, legend=False)
+    assert img.shape == (100, 100, 3) and img.dtype == np.uint8
+    assert np.all(img[0, 0] == 255)  # medium is white
+    labels = m.labels
+    # Row 0 of the picture is the largest y; cells are coloured by type, not white.
+    assert np.all((img[::-1].sum(axis=2) < 765) == (labels != 0))
+    with pytest.raises(cellpotts.ConfigError, match="view"):
+        m.render(view="side")

@@ -86,6 +86,9 @@ add_test(NAME cli_run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_run.sh $
 set_tests_properties(cli_run PROPERTIES TIMEOUT 600)
 add_test(NAME cli_model_files COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_model_files.sh $<TARGET_FILE:cellpotts_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_model_files PROPERTIES TIMEOUT 600)
+if(TARGET 040-act-cell-2d)
+  set_property(TEST cli_model_files APPEND PROPERTY ENVIRONMENT "ACT_EXAMPLE=$<TARGET_FILE:040-act-cell-2d>")
+endif()
 add_test(NAME cli_analyze COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_analyze.sh $<TARGET_FILE:cellpotts_cli> ${CELLPOTTS_TEST_DATA})
 set_tests_properties(cli_analyze PROPERTIES TIMEOUT 600)
 # Regression tests for bad input and faults (docs/reliability.md).

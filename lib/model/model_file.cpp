@@ -319,7 +319,10 @@ model_file read_document(const toml::table& doc, std::string_view source, const 
     f.number("steps", decl(P, "steps"), s.steps);
     f.number("anneal", decl(P, "anneal"), s.anneal);
     f.number("seed", decl(P, "seed"), s.seed);
-    f.finish("dimensions, boundaries, temperature, copy_order, sampler, steps, anneal, seed");
+    std::string mean = "geometric";
+    f.text("act_mean", decl(P, "act_mean"), mean);
+    s.act_mean = mean == "arithmetic" ? activity_mean::arithmetic : activity_mean::geometric;
+    f.finish("dimensions, boundaries, temperature, copy_order, sampler, steps, anneal, seed, act_mean");
     if (s.extent.empty()) f.missing("dimensions", "2 or 3 extents");
   } else {
     throw config_error(std::string(source) + ": a model file needs a [potts] table (dimensions, temperature, ...)");
@@ -337,6 +340,12 @@ model_file read_document(const toml::table& doc, std::string_view source, const 
       if (ty.name.empty()) f.missing("name", "");
       f.flag("frozen", decl(TP, "frozen"), ty.frozen);
       f.flag("connected", decl(TP, "connected"), ty.connected);
+      if (const auto* sub = f.table("act")) {
+        fields g(*sub, f.key("act"), source);
+        g.number("lambda", decl(TP, "act.lambda"), ty.lambda_act);
+        g.number("max", decl(TP, "act.max"), ty.max_act);
+        g.finish("lambda, max");
+      }
       for (const char* part : {"volume", "surface"}) {
         if (const auto* sub = f.table(part)) {
           fields g(*sub, f.key(part), source);
@@ -346,7 +355,7 @@ model_file read_document(const toml::table& doc, std::string_view source, const 
           g.finish("target, lambda");
         }
       }
-      f.finish("name, frozen, volume, surface, connected");
+      f.finish("name, frozen, volume, surface, connected, act");
       s.types.push_back(std::move(ty));
     }
   }
@@ -846,11 +855,12 @@ std::string to_toml(const model_file& m) {
   for (auto b : s.boundaries) bcs.push_back(b == boundary::periodic ? "periodic" : "bounded");
   o << "[potts]\ndimensions = " << ints(s.extent) << "\nboundaries = " << words(bcs) << "\ntemperature = " << num(s.temperature)
     << "\ncopy_order = " << s.copy_order << "\nsampler = " << q(sampler) << "\nsteps = " << s.steps << "\nanneal = " << s.anneal
-    << "\nseed = " << s.seed << "\n\n";
+    << "\nseed = " << s.seed << "\nact_mean = \"" << (s.act_mean == activity_mean::arithmetic ? "arithmetic" : "geometric") << "\"\n\n";
   for (const auto& t : s.types) {
     o << "[[cell_types]]\nname = " << q(t.name) << "\nfrozen = " << (t.frozen ? "true" : "false") << "\nvolume = { target = " << num(t.target_volume)
       << ", lambda = " << num(t.lambda_volume) << " }\nsurface = { target = " << num(t.target_surface) << ", lambda = " << num(t.lambda_surface)
-      << " }\nconnected = " << (t.connected ? "true" : "false") << "\n\n";
+      << " }\nconnected = " << (t.connected ? "true" : "false") << "\nact = { lambda = " << num(t.lambda_act) << ", max = " << num(t.max_act)
+      << " }\n\n";
   }
   o << "[contact]\norder = " << s.contact_order << "\nenergies = [\n";
   for (const auto& e : s.contact) o << "  [" << q(e.a) << ", " << q(e.b) << ", " << num(e.j) << "],\n";

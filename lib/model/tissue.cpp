@@ -89,6 +89,8 @@ void check(const tissue_spec& s) {
     require_number(key + ".volume.lambda", declared(TP, "volume.lambda"), t.lambda_volume);
     require_number(key + ".surface.target", declared(TP, "surface.target"), t.target_surface);
     require_number(key + ".surface.lambda", declared(TP, "surface.lambda"), t.lambda_surface);
+    require_number(key + ".act.lambda", declared(TP, "act.lambda"), t.lambda_act);
+    require_number(key + ".act.max", declared(TP, "act.max"), t.max_act);
   }
   auto known = [&](const std::string& key, const std::string& name) {
     if (!is_medium(name) && !names.count(name)) refuse(key, "\"" + name + "\" is not a type of the model (nor Medium)");
@@ -223,7 +225,8 @@ class engine_of final : public tissue_engine<Dim> {
   using field_type = scalar_field<Dim>;
   // The terms a file may leave unused are switchable: off, they cost a branch (bench_model_file).
   using energy = hamiltonian<interface_energy<Dim, ContactOrder>, volume_constraint, switchable<surface_constraint<Dim, SurfaceOrder>>,
-                             switchable<connectivity_constraint<Dim>>, switchable<chemotaxis<field_type>>>;
+                             switchable<connectivity_constraint<Dim>>, switchable<chemotaxis<field_type>>,
+                             switchable<activity_constraint<Dim>>>;
 
  public:
   engine_of(lattice_type& lat, const tissue_spec& s, const std::vector<type_id>& types)
@@ -231,7 +234,8 @@ class engine_of final : public tissue_engine<Dim> {
         field_(lat.geo()),
         h_(interface_energy<Dim, ContactOrder>(lat.geo(), lat.type_count()), volume_constraint{},
            switchable(surface_constraint<Dim, SurfaceOrder>(lat)), switchable(connectivity_constraint<Dim>(lat)),
-           switchable(chemotaxis<field_type>(field_, lat.type_count(), s.field ? s.field->algorithm : chemotaxis_algorithm::regular))),
+           switchable(chemotaxis<field_type>(field_, lat.type_count(), s.field ? s.field->algorithm : chemotaxis_algorithm::regular)),
+           switchable(activity_constraint<Dim>(lat, s.act_mean))),
         mc_(lat, h_, s.temperature, s.copy_order, chosen_sampler(s.sampler)) {
     auto type_of = [&](const std::string& name) {
       if (is_medium(name)) return medium_type;
@@ -240,6 +244,11 @@ class engine_of final : public tissue_engine<Dim> {
       throw std::logic_error("tissue: unchecked type name");
     };
     for (const auto& e : s.contact) h_.template term<0>().set_external(type_of(e.a), type_of(e.b), e.j);
+    for (std::size_t i = 0; i < s.types.size(); ++i)  // the Act model is by type (Artistoo's): on for the whole run
+      if (s.types[i].lambda_act > 0) {
+        h_.template term<5>().term().set(types[i], s.types[i].lambda_act, s.types[i].max_act);
+        h_.template term<5>().switch_on();
+      }
     if (s.field) {
       const auto& f = *s.field;
       field_name_ = "field." + f.name;

@@ -54,6 +54,19 @@ read -r x0 x1 < <(awk -F, '$3 == "Mobile" {s[$1] += $5; n[$1]++} END {printf "%.
 awk -v a="$x0" -v b="$x1" 'BEGIN{exit !(a - b > 30)}' && grep -q 'Name="attractant"' "$work/chemo/frames/mcs_3000.vti" \
   && ok "chemotaxis_2d.toml: the Mobile cells move up the gradient (mean x $x0 -> $x1); the field is in the VTI" || bad "chemotaxis (x $x0 -> $x1)"
 
+# The Act cell as a model file is examples/040-act-cell-2d.cpp's model, site for site: the same
+# track (040 prints 6 significant digits; the centres agree to that).
+if [[ -n "${ACT_EXAMPLE:-}" && -x "$ACT_EXAMPLE" ]]; then
+  "$ACT_EXAMPLE" --mcs 1500 --out "$work/act-track.csv" > /dev/null || bad "040-act-cell-2d"
+  "$bin" --log-level warn run "$root/examples/models/act_cell_2d.toml" --out "$work/act" --steps 1500 --set output.frame_every=0 || bad "act_cell_2d.toml"
+  awk -F, 'NR == FNR { if (FNR > 1) { x[$2] = $3; y[$2] = $4 }; next }
+           FNR > 1 && ($1 in x) { n++; d = ($5 - x[$1]) ^ 2 + ($6 - y[$1]) ^ 2; if (d > m) m = d }
+           END { printf "%d %.3g\n", n, sqrt(m) }' "$work/act-track.csv" "$work/act/cells.csv" > "$work/act-cmp.txt"
+  read -r n dmax < "$work/act-cmp.txt"
+  [[ "$n" -eq 201 ]] && awk -v d="$dmax" 'BEGIN{exit !(d < 1e-3)}' \
+    && ok "act_cell_2d.toml = examples/040-act-cell-2d: $n track points, largest centre difference $dmax" || bad "Act cell: $n points, largest difference $dmax"
+fi
+
 # Killed with SIGKILL mid-run and resumed: the outputs of an uninterrupted run, byte for byte.
 opts=(--steps 20000 --seed 3 --set output.checkpoint_every=500 --set output.frame_every=5000)
 "$bin" --log-level warn run "$root/examples/models/cellsort_2d.toml" "${opts[@]}" --out "$work/ref" || bad "reference run"

@@ -4,6 +4,7 @@
 // byte-identically (connectivity's constrained cells included); the anneal is at T = 0; every
 // bad file is refused with its file, line and key.
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <tuple>
 #include <fstream>
@@ -423,4 +424,23 @@ TEST_CASE("model file: CompuCell3D's Chemotaxis, DiffusionSolverFE and Secretion
   CHECK_THAT(xml_error_of(with("<NeighborOrder>2</NeighborOrder>\n    </Plugin>", "<Depth>2</Depth>\n    </Plugin>")),
              Contains("<Depth>: not supported inside <Plugin>"));
   CHECK_THAT(xml_error_of(with("Lambda=\"50\"", "Lambda=\"fifty\"")), Contains("Lambda = \"fifty\" is not a finite number"));
+}
+
+TEST_CASE("tissue: the Act model (Artistoo's conventions); its activities are in the checkpoint", "[model][tissue]") {
+  const auto m = model::read_model_file(models / "act_cell_2d.toml");
+  CHECK(m.spec.copy_order == 2);  // conventions = "artistoo": Moore everywhere
+  CHECK(m.spec.contact_order == 2);
+  CHECK(m.spec.surface_order == 2);
+  CHECK(m.spec.types.at(0).lambda_act == 300);
+  model::tissue<2> a(m.spec);
+  for (int i = 0; i < 60; ++i) a.step();
+  cp::io::checkpoint_archive saved(model::tissue<2>::checkpoint_model());
+  a.save(saved);
+  model::tissue<2> b(m.spec);
+  b.load(saved);
+  for (int i = 0; i < 60; ++i) a.step(), b.step();
+  CHECK(same_labels(a.lattice(), b.lattice()));
+  // The cell moves: its centre leaves the start by more than a few sites in 120 MCS.
+  const auto c = a.lattice().center_of_mass(static_cast<cp::lattice<2>::label_type>(2));
+  CHECK(std::hypot(c[0] - 99.5, c[1] - 99.5) > 2.0);
 }

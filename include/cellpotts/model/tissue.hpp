@@ -31,6 +31,7 @@
 
 #include "cellpotts/core/parameters.hpp"
 #include "cellpotts/core/random.hpp"
+#include "cellpotts/hamiltonian/activity_constraint.hpp"
 #include "cellpotts/hamiltonian/chemotaxis.hpp"
 #include "cellpotts/io/checkpoint.hpp"
 #include "cellpotts/lattice/lattice.hpp"
@@ -47,8 +48,9 @@ struct tissue_type {
   double target_volume = 0, lambda_volume = 0;
   double target_surface = 0, lambda_surface = 0;
   bool connected = false;
+  double lambda_act = 0, max_act = 0;  ///< Artistoo's Act model (λ = 0: off)
 
-  static constexpr std::array<parameter_info, 7> parameters{{
+  static constexpr std::array<parameter_info, 9> parameters{{
       {"name", parameter_kind::text, 0, 0, "", "", "the type's name (Medium is the medium, type 0)", "CellType@TypeName", ""},
       {"frozen", parameter_kind::flag, 0, 0, "false", "", "cells of this type never change", "CellType@Freeze", ""},
       {"volume.target", parameter_kind::real, 0, 1e9, "0", "sites", "target volume of every cell of the type",
@@ -61,6 +63,8 @@ struct tissue_type {
        "Surface/SurfaceEnergyParameters@LambdaSurface", "LAMBDA_P"},
       {"connected", parameter_kind::flag, 0, 0, "false", "", "keep every cell of the type connected (a hard constraint)",
        "ConnectivityGlobal/Penalty Type", "CONNECTED"},
+      {"act.lambda", parameter_kind::real, 0, 1e9, "0", "energy", "the Act model's strength (0: off; Moore neighbourhood)", "", "LAMBDA_ACT"},
+      {"act.max", parameter_kind::real, 0, 1e9, "0", "MCS", "how long a site's activity lasts", "", "MAX_ACT"},
   }};
 };
 
@@ -200,6 +204,7 @@ struct tissue_spec {
   double temperature = 10;
   int copy_order = 1, contact_order = 1, surface_order = 1;
   chosen_sampler::kind sampler = chosen_sampler::kind::automatic;
+  activity_mean act_mean = activity_mean::geometric;  ///< Artistoo's ACT_MEAN
   std::uint64_t seed = 1;
   std::uint64_t steps = 1000;  ///< MCS at `temperature`
   std::uint64_t anneal = 0;    ///< then MCS at T = 0 (CompuCell3D's Anneal)
@@ -209,7 +214,9 @@ struct tissue_spec {
   std::vector<rule_spec> rules;
   std::optional<field_spec> field;  ///< one field at most (solved after the sweep, before the rules)
 
-  static constexpr std::array<parameter_info, 12> parameters{{
+  static constexpr std::array<parameter_info, 13> parameters{{
+      {"act_mean", parameter_kind::text, 0, 0, "geometric", "", "the Act model's mean over a site's Moore neighbours of its cell", "", "ACT_MEAN",
+       "geometric|arithmetic"},
       {"steps", parameter_kind::integer, 0, 1e12, "1000", "MCS", "Monte Carlo steps at the temperature", "Potts/Steps", ""},
       {"anneal", parameter_kind::integer, 0, 1e12, "0", "MCS", "then steps at T = 0 (every uphill copy rejected)", "Potts/Anneal", ""},
       {"dimensions", parameter_kind::integers, 1, 65535, "", "sites", "lattice extent per axis: 2 or 3 axes", "Potts/Dimensions", ""},

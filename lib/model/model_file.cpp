@@ -7,6 +7,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <optional>
 #include <set>
@@ -253,7 +254,8 @@ field_spec read_field(const toml::table& t, std::string_view source) {
   auto each = [&](std::string_view name, auto&& read) {
     const auto* n = f.get(name);
     if (!n) return;
-    if (!n->is_array_of_tables()) f.fail(*n, name, "not a list of tables ([{ type = ..., ... }, ...])");
+    if (!n->is_array() || !(n->as_array()->empty() || n->is_array_of_tables()))
+      f.fail(*n, name, "not a list of tables ([{ type = ..., ... }, ...])");
     std::size_t i = 0;
     for (const auto& e : *n->as_array()) read(fields(*e.as_table(), "field." + std::string(name) + "[" + std::to_string(i++) + "]", source));
   };
@@ -827,6 +829,12 @@ std::string to_toml(const model_file& m) {
   auto q = [](const std::string& v) {
     std::string o = "\"";
     for (char c : v) {
+      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F) {  // checked names hold none; paths are checked too
+        char u[8];
+        std::snprintf(u, sizeof u, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
+        o += u;
+        continue;
+      }
       if (c == '"' || c == '\\') o += '\\';
       o += c;
     }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <algorithm>
+#include <cctype>
 #include <fstream>
 #include <set>
 #include <stdexcept>
@@ -25,6 +26,13 @@ namespace cellpotts::model {
 
 namespace {
 
+/// A name as an error message may quote it: bytes outside printable ASCII as '?'.
+std::string printable_name(const std::string& s) {
+  std::string o;
+  for (const unsigned char c : s.substr(0, 100)) o += (c >= 0x20 && c < 0x7F) ? static_cast<char>(c) : '?';
+  return o;
+}
+
 [[noreturn]] void refuse(const std::string& key, const std::string& what) {
   throw std::invalid_argument("model: " + key + ": " + what);
 }
@@ -41,6 +49,25 @@ const parameter_info& declared(std::span<const parameter_info> ps, std::string_v
 
 bool is_medium(std::string_view name) { return name == "Medium" || name == "medium"; }
 
+/// Type and field names appear in CSV columns, TOML and VTI files: letters, digits, '_', '-', '.'.
+void require_name(const std::string& key, const std::string& name) {
+  if (name.empty() || name.size() > 100) refuse(key, "a name of 1 to 100 characters");
+  for (const unsigned char c : name)
+    if (!(std::isalnum(c) || c == '_' || c == '-' || c == '.'))
+      refuse(key, "\"" + printable_name(name) + "\" is not allowed: letters, digits, '_', '-' and '.' only");
+}
+/// Free text (the model's name, a PIF path): valid UTF-8 without control characters.
+void require_text(const std::string& key, const std::string& text) {
+  for (std::size_t i = 0; i < text.size();) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    const std::size_t n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    bool ok = n > 0 && i + n <= text.size() && !(n == 1 && (c < 0x20 || c == 0x7F));
+    for (std::size_t k = 1; ok && k < n; ++k) ok = (static_cast<unsigned char>(text[i + k]) >> 6) == 0x2;
+    if (!ok) refuse(key, "holds a control character or bytes that are not UTF-8");
+    i += n;
+  }
+}
+
 /// The (contact, surface) neighbour orders a tissue can be compiled with.
 bool supported_orders(std::size_t dim, int contact, int surface) {
   if (surface == 1) return contact >= 1 && contact <= 4;
@@ -51,6 +78,7 @@ bool supported_orders(std::size_t dim, int contact, int surface) {
 
 void check(const tissue_spec& s) {
   const auto& P = tissue_spec::parameters;
+  require_text("model.name", s.name);
   const std::size_t dim = s.extent.size();
   if (dim != 2 && dim != 3) refuse("dimensions", "needs 2 or 3 axes, not " + std::to_string(dim));
   for (std::size_t a = 0; a < dim; ++a) require_number("dimensions[" + std::to_string(a) + "]", declared(P, "dimensions"), s.extent[a]);
@@ -81,7 +109,7 @@ void check(const tissue_spec& s) {
   for (std::size_t i = 0; i < s.types.size(); ++i) {
     const auto& t = s.types[i];
     const std::string key = "cell_types[" + std::to_string(i) + "]";
-    if (t.name.empty()) refuse(key + ".name", "is empty");
+    require_name(key + ".name", t.name);
     if (is_medium(t.name) || t.name == "outside") refuse(key + ".name", "\"" + t.name + "\" is reserved (the medium is type 0 already)");
     if (!names.insert(t.name).second) refuse(key + ".name", "\"" + t.name + "\" is named twice");
     const auto& TP = tissue_type::parameters;
@@ -93,7 +121,7 @@ void check(const tissue_spec& s) {
     require_number(key + ".act.max", declared(TP, "act.max"), t.max_act);
   }
   auto known = [&](const std::string& key, const std::string& name) {
-    if (!is_medium(name) && !names.count(name)) refuse(key, "\"" + name + "\" is not a type of the model (nor Medium)");
+    if (!is_medium(name) && !names.count(name)) refuse(key, "\"" + printable_name(name) + "\" is not a type of the model (nor Medium)");
   };
   std::set<std::pair<std::string, std::string>> pairs;
   for (std::size_t i = 0; i < s.contact.size(); ++i) {
@@ -111,7 +139,7 @@ void check(const tissue_spec& s) {
     auto types = [&](const std::vector<std::string>& ts) {
       if (ts.empty()) refuse(key + ".types", "no type given");
       for (const auto& t : ts)
-        if (is_medium(t) || !names.count(t)) refuse(key + ".types", "\"" + t + "\" is not a cell type of the model");
+        if (is_medium(t) || !names.count(t)) refuse(key + ".types", "\"" + printable_name(t) + "\" is not a cell type of the model");
     };
     if (const auto* g = std::get_if<growth_rule>(&s.rules[i])) {
       types(g->types);
@@ -127,7 +155,7 @@ void check(const tissue_spec& s) {
   if (s.field) {
     const auto& f = *s.field;
     const auto& FP = field_spec::parameters;
-    if (f.name.empty()) refuse("field.name", "is empty");
+    require_name("field.name", f.name);
     require_number("field.diffusion", declared(FP, "diffusion"), f.diffusion);
     require_number("field.decay", declared(FP, "decay"), f.decay);
     for (std::size_t i = 0; i < f.secretion.size(); ++i) {
@@ -184,8 +212,10 @@ void check(const tissue_spec& s) {
       require_number(key + ".width", declared(uniform_spec::parameters, "width"), u->width);
       require_number(key + ".gap", declared(uniform_spec::parameters, "gap"), u->gap);
       types(u->types);
-    } else if (std::get<pif_spec>(s.initializers[i]).file.empty()) {
-      refuse(key + ".file", "is empty");
+    } else {
+      const auto& file = std::get<pif_spec>(s.initializers[i]).file;
+      if (file.empty()) refuse(key + ".file", "is empty");
+      require_text(key + ".file", file);
     }
   }
 }

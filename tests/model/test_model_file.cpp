@@ -444,3 +444,21 @@ TEST_CASE("tissue: the Act model (Artistoo's conventions); its activities are in
   const auto c = a.lattice().center_of_mass(static_cast<cp::lattice<2>::label_type>(2));
   CHECK(std::hypot(c[0] - 99.5, c[1] - 99.5) > 2.0);
 }
+
+TEST_CASE("model file: what the fuzzers found — an empty list of tables, names that no file can hold", "[model][model_file][fuzz]") {
+  using Catch::Matchers::Contains;
+  // fuzz_model_toml: a field without secretion was written back as `secretion = []`, which the
+  // reader then refused (an empty array is no array of tables): the resolved form must read back.
+  const auto m = model::read_model_file(models / "chemotaxis_2d.toml", {"field.secretion=[]"});
+  CHECK(m.spec.field->secretion.empty());
+  CHECK(model::to_toml(model::parse_model_toml(model::to_toml(m), "again.toml", ".")) == model::to_toml(m));
+  // fuzz_cc3d_xml: a TypeName of bytes that are not UTF-8 was accepted and written into TOML it
+  // could not parse. Names are now letters, digits, '_', '-', '.' (they are CSV columns too).
+  const std::string demo = text_of(data / "cellsort_2D.xml");
+  std::string bad = demo;
+  bad.replace(bad.find("TypeName=\"Condensing\""), 21, "TypeName=\"Cond\xff\xfe\"");
+  CHECK_THAT(xml_error_of(bad), Contains("cell_types[0].name: \"Cond??\" is not allowed: letters, digits, '_', '-' and '.' only"));
+  bad = demo;
+  bad.replace(bad.find("TypeName=\"Condensing\""), 21, "TypeName=\"Cond,ensing\"");
+  CHECK_THAT(xml_error_of(bad), Contains("is not allowed: letters, digits"));
+}

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <sstream>
 #include <string>
@@ -77,6 +78,37 @@ std::pair<std::size_t, std::size_t> parse_shard(const std::string& text) {
 }  // namespace
 
 namespace {
+
+/// Plans the run in `dir` (named `name`): left to another process holding it, skipped when its
+/// `finished` file exists, resumed when its checkpoint and `part` file do, else started afresh with
+/// `fresh` (a folder killed before its first checkpoint is cleared).
+void plan_run(batch_plan& plan, const fs::path& dir, const std::string& name, const char* finished, const char* part,
+              const std::vector<std::string>& fresh) {
+  if (io::folder_lock::held_by_another(dir)) {  // a live run (of another batch) owns it
+    ++plan.busy;
+    spdlog::warn("batch: {} is in use by another process; left to it", dir.string());
+    return;
+  }
+  if (fs::exists(dir / finished) && !fs::exists(dir / part)) {
+    ++plan.skipped;
+    return;
+  }
+  batch_job j{name, {"--log-level", "warn", "run"}};
+  if (fs::exists(dir / "checkpoint.bin") && fs::exists(dir / part)) {
+    j.args.insert(j.args.end(), {"--resume", dir.string()});
+  } else {
+    if (fs::exists(dir)) fs::remove_all(dir);  // killed before its first checkpoint: start again
+    j.args.insert(j.args.end(), fresh.begin(), fresh.end());
+  }
+  plan.todo.push_back(std::move(j));
+}
+
+/// Runs the plan over MPI ranks when started by mpirun/srun, else as child processes.
+batch_outcome execute(const std::function<batch_plan()>& make_plan, unsigned jobs, batch_plan& plan) {
+  if (launched_by_mpi()) return run_jobs_mpi([&] { return plan = make_plan(); });
+  plan = make_plan();
+  return run_jobs_locally(plan, jobs);
+}
 
 int model_batch(const std::string& model_path, const std::vector<std::string>& varies, const std::vector<std::string>& sets,
                 const std::vector<std::uint64_t>& seeds, const std::string& mcs, const std::string& out,
@@ -168,37 +200,16 @@ int batch_command(const std::vector<std::string>& args) {
         // A shard takes every n-th run of the whole list: its runs never change between submissions.
         if (position++ % shard.second != shard.first - 1) continue;
         const fs::path dir = fs::path(out) / p / ("seed-" + std::to_string(seed));
-        if (io::folder_lock::held_by_another(dir)) {  // a live run (of another batch) owns it
-          ++plan.busy;
-          spdlog::warn("batch: {} is in use by another process; left to it", dir.string());
-          continue;
-        }
-        if (fs::exists(dir / "trajectory.csv") && !fs::exists(dir / "trajectory.csv.part")) {
-          ++plan.skipped;
-          continue;
-        }
-        batch_job j{p + " seed " + std::to_string(seed), {"--log-level", "warn", "run"}};
-        if (fs::exists(dir / "checkpoint.bin") && fs::exists(dir / "trajectory.csv.part")) {
-          j.args.insert(j.args.end(), {"--resume", dir.string()});
-        } else {
-          if (fs::exists(dir)) fs::remove_all(dir);  // killed before its first checkpoint: start again
-          j.args.insert(j.args.end(), {"--preset", p, "--seed", std::to_string(seed), "--out", dir.string()});
-          if (!mcs.empty()) j.args.insert(j.args.end(), {"--mcs", mcs});
-          for (const auto& s : sets) j.args.insert(j.args.end(), {"--set", s});
-        }
-        plan.todo.push_back(std::move(j));
+        std::vector<std::string> fresh{"--preset", p, "--seed", std::to_string(seed), "--out", dir.string()};
+        if (!mcs.empty()) fresh.insert(fresh.end(), {"--mcs", mcs});
+        for (const auto& s : sets) fresh.insert(fresh.end(), {"--set", s});
+        plan_run(plan, dir, p + " seed " + std::to_string(seed), "trajectory.csv", "trajectory.csv.part", fresh);
       }
     if (shard.second > 1) spdlog::info("batch: shard {}/{}", shard.first, shard.second);
     return plan;
   };
   batch_plan plan;
-  batch_outcome done;
-  if (launched_by_mpi()) {
-    done = run_jobs_mpi([&] { return plan = make_plan(); });
-  } else {
-    plan = make_plan();
-    done = run_jobs_locally(plan, jobs);
-  }
+  const batch_outcome done = execute(make_plan, jobs, plan);
   if (!done.reporter) return 0;
   spdlog::info("batch: {} completed, {} stopped by a detachment, {} failed, {} skipped, {} in use elsewhere", done.completed,
                done.stopped, done.failed, plan.skipped, plan.busy);
@@ -232,38 +243,17 @@ int model_batch(const std::string& model_path, const std::vector<std::string>& v
       for (auto seed : seeds) {
         if (position++ % shard.second != shard.first - 1) continue;
         const fs::path dir = fs::path(out) / point_name(point) / ("seed-" + std::to_string(seed));
-        if (io::folder_lock::held_by_another(dir)) {
-          ++plan.busy;
-          spdlog::warn("batch: {} is in use by another process; left to it", dir.string());
-          continue;
-        }
-        if (fs::exists(dir / "cells.csv")) {
-          ++plan.skipped;
-          continue;
-        }
-        batch_job j{point_name(point) + " seed " + std::to_string(seed), {"--log-level", "warn", "run"}};
-        if (fs::exists(dir / "checkpoint.bin") && fs::exists(dir / "cells.csv.part")) {
-          j.args.insert(j.args.end(), {"--resume", dir.string()});
-        } else {
-          if (fs::exists(dir)) fs::remove_all(dir);  // killed before its first checkpoint: start again
-          j.args.insert(j.args.end(), {model_abs, "--seed", std::to_string(seed), "--out", dir.string()});
-          if (!mcs.empty()) j.args.insert(j.args.end(), {"--steps", mcs});
-          for (const auto& s : sets) j.args.insert(j.args.end(), {"--set", s});
-          for (const auto& s : point) j.args.insert(j.args.end(), {"--set", s});
-        }
-        plan.todo.push_back(std::move(j));
+        std::vector<std::string> fresh{model_abs, "--seed", std::to_string(seed), "--out", dir.string()};
+        if (!mcs.empty()) fresh.insert(fresh.end(), {"--steps", mcs});
+        for (const auto& s : sets) fresh.insert(fresh.end(), {"--set", s});
+        for (const auto& s : point) fresh.insert(fresh.end(), {"--set", s});
+        plan_run(plan, dir, point_name(point) + " seed " + std::to_string(seed), "cells.csv", "cells.csv.part", fresh);
       }
     if (shard.second > 1) spdlog::info("batch: shard {}/{}", shard.first, shard.second);
     return plan;
   };
   batch_plan plan;
-  batch_outcome done;
-  if (launched_by_mpi()) {
-    done = run_jobs_mpi([&] { return plan = make_plan(); });
-  } else {
-    plan = make_plan();
-    done = run_jobs_locally(plan, jobs);
-  }
+  const batch_outcome done = execute(make_plan, jobs, plan);
   if (!done.reporter) return 0;
   spdlog::info("batch: {} completed, {} failed, {} skipped, {} in use elsewhere", done.completed, done.failed, plan.skipped, plan.busy);
   if (done.interrupted) return 130;

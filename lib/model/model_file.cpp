@@ -233,7 +233,7 @@ rule_spec read_rule(const toml::table& t, const std::string& path, std::string_v
   f.number("volume", decl(P, "volume"), d.volume);
   std::string axis = "random";
   f.text("axis", decl(P, "axis"), axis);
-  d.axis = axis == "major" ? division_axis::major : axis == "minor" ? division_axis::minor : division_axis::random;
+  d.axis = division_axis_named(axis);  // one of the declared choices
   f.number("every", decl(P, "every"), d.every);
   f.finish("kind, " + names_of(P));
   return d;
@@ -914,8 +914,7 @@ std::string to_toml(const model_file& m) {
       o << "kind = \"growth\"\ntypes = " << words(g->types) << "\nrate = " << num(g->rate) << "\nevery = " << g->every << "\n\n";
     } else {
       const auto& d = std::get<division_rule>(rule);
-      const char* axis = d.axis == division_axis::major ? "major" : d.axis == division_axis::minor ? "minor" : "random";
-      o << "kind = \"division\"\ntypes = " << words(d.types) << "\nvolume = " << num(d.volume) << "\naxis = \"" << axis
+      o << "kind = \"division\"\ntypes = " << words(d.types) << "\nvolume = " << num(d.volume) << "\naxis = \"" << name_of(d.axis)
         << "\"\nevery = " << d.every << "\n\n";
     }
   }

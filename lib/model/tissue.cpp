@@ -520,9 +520,9 @@ std::pair<double, double> tissue<Dim>::cell_surface(label_type l) const {
 
 template <std::size_t Dim>
 std::optional<typename tissue<Dim>::label_type> tissue<Dim>::divide(label_type l, division_axis axis) {
-  const cell_id c = lat_.cell_of(l);
-  if (c == environment || !lat_.registry().contains(l) || lat_.volume(l) == 0)
+  if (!lat_.registry().contains(l) || lat_.cell_of(l) == environment || lat_.volume(l) == 0)
     throw std::invalid_argument("tissue::divide: label " + std::to_string(l) + " is no living cell's");
+  const cell_id c = lat_.cell_of(l);
   const auto d = divide_cell(lat_, c, axis, g_);
   if (!d) return std::nullopt;
   const label_type daughter = d->compartments.front().second;
@@ -541,9 +541,9 @@ std::optional<typename tissue<Dim>::label_type> tissue<Dim>::divide(label_type l
 
 template <std::size_t Dim>
 void tissue<Dim>::remove(label_type l) {
-  const cell_id c = lat_.cell_of(l);
-  if (c == environment || !lat_.registry().contains(l)) throw std::invalid_argument("tissue::remove: label " + std::to_string(l) + " is no cell's");
-  remove_cell(lat_, c);
+  if (!lat_.registry().contains(l) || lat_.cell_of(l) == environment)
+    throw std::invalid_argument("tissue::remove: label " + std::to_string(l) + " is no cell's");
+  remove_cell(lat_, lat_.cell_of(l));
   engine_->set_volume(l, 0, 0);  // a reused label starts from its new type's defaults (adopt)
   if (engine_->surface_of(l).first > 0) engine_->set_surface(l, 0, 0);
   engine_->release(l);
@@ -551,7 +551,8 @@ void tissue<Dim>::remove(label_type l) {
 
 template <std::size_t Dim>
 void tissue<Dim>::set_type(label_type l, std::string_view type_name) {
-  if (lat_.cell_of(l) == environment || !lat_.registry().contains(l)) throw std::invalid_argument("tissue::set_type: label " + std::to_string(l) + " is no cell's");
+  if (!lat_.registry().contains(l) || lat_.cell_of(l) == environment)
+    throw std::invalid_argument("tissue::set_type: label " + std::to_string(l) + " is no cell's");
   const type_id t = type(type_name);
   if (t == medium_type) throw std::invalid_argument("tissue::set_type: a cell cannot become Medium (remove it instead)");
   lat_.set_type(l, t);

@@ -229,6 +229,35 @@ py::dict summary_dict(const a::distribution_summary& d) {
 
 // ----- the simulation -------------------------------------------------------------------------
 
+/// Runs `one_mcs` `count` times without the GIL, in slices of 50 MCS so that Ctrl-C reaches Python.
+template <class Step>
+void step_released(std::int64_t count, Step&& one_mcs) {
+  const auto n = count_arg("step", "mcs", count);
+  for (std::uint64_t done = 0; done < n;) {
+    const std::uint64_t k = std::min<std::uint64_t>(50, n - done);
+    {
+      py::gil_scoped_release release;
+      for (std::uint64_t i = 0; i < k; ++i) one_mcs();
+    }
+    done += k;
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+  }
+}
+
+/// A read-only numpy view of `data`, laid out like the padded storage of geometry `g`, shaped
+/// (z, y, x) or (y, x); `owner` keeps the memory alive. No copy: the engine owns the data.
+template <class T, std::size_t Dim>
+py::array storage_view(const cellpotts::geometry<Dim>& g, const T* data, const py::object& owner) {
+  std::vector<py::ssize_t> shape, strides;
+  for (std::size_t a = Dim; a-- > 0;) {
+    shape.push_back(g.extent(a));
+    strides.push_back(static_cast<py::ssize_t>((a == 0 ? 1 : g.stride(a)) * static_cast<std::int64_t>(sizeof(T))));
+  }
+  py::array out(py::dtype::of<T>(), shape, strides, data + g.index(cellpotts::coord<Dim>{}), owner);
+  py::detail::array_proxy(out.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  return out;
+}
+
 struct py_simulation {
   cellpotts::model::run_config config;
   std::unique_ptr<cellpotts::model::simulation> sim;
@@ -247,14 +276,7 @@ struct py_simulation {
   // A numpy view of `data` laid out like the lattice's padded storage, shaped (z, y, x).
   template <class T>
   py::array view(const T* data, const py::object& owner) const {
-    const auto& g = sim->lattice().geo();
-    const auto origin = static_cast<std::size_t>(g.index({0, 0, 0}));
-    const std::vector<py::ssize_t> shape{g.extent(2), g.extent(1), g.extent(0)};
-    const std::vector<py::ssize_t> strides{static_cast<py::ssize_t>(g.stride(2) * sizeof(T)),
-                                           static_cast<py::ssize_t>(g.stride(1) * sizeof(T)), static_cast<py::ssize_t>(sizeof(T))};
-    py::array out(py::dtype::of<T>(), shape, strides, data + origin, owner);
-    py::detail::array_proxy(out.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;  // read-only: the engine owns it
-    return out;
+    return storage_view(sim->lattice().geo(), data, owner);
   }
 };
 
@@ -283,36 +305,14 @@ struct py_model {
   }
   /// A numpy view (z, y, x) or (y, x) of the padded label storage, read-only, owned by `owner`.
   py::array labels(const py::object& owner) const {
-    return with([&](const auto& t) {
-      const auto& lat = t.lattice();
-      const auto& g = lat.geo();
-      using label = typename std::decay_t<decltype(lat)>::label_type;
-      std::vector<py::ssize_t> shape, strides;
-      for (std::size_t a = g.extent().size(); a-- > 0;) {
-        shape.push_back(g.extent(a));
-        strides.push_back(static_cast<py::ssize_t>((a == 0 ? 1 : g.stride(a)) * static_cast<std::int64_t>(sizeof(label))));
-      }
-      decltype(g.extent()) origin{};
-      py::array out(py::dtype::of<label>(), shape, strides, lat.data() + g.index(origin), owner);
-      py::detail::array_proxy(out.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
-      return out;
-    });
+    return with([&](const auto& t) { return storage_view(t.lattice().geo(), t.lattice().data(), owner); });
   }
   /// The field as a read-only view shaped like labels(); None without a field.
   py::object field(const py::object& owner) const {
     return with([&](const auto& t) -> py::object {
       const auto f = t.field_storage();
       if (f.empty()) return py::none();
-      const auto& g = t.lattice().geo();
-      std::vector<py::ssize_t> shape, strides;
-      for (std::size_t a = g.extent().size(); a-- > 0;) {
-        shape.push_back(g.extent(a));
-        strides.push_back(static_cast<py::ssize_t>((a == 0 ? 1 : g.stride(a)) * static_cast<std::int64_t>(sizeof(double))));
-      }
-      decltype(g.extent()) origin{};
-      py::array out(py::dtype::of<double>(), shape, strides, f.data() + g.index(origin), owner);
-      py::detail::array_proxy(out.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
-      return out;
+      return storage_view(t.lattice().geo(), f.data(), owner);
     });
   }
   /// One row per living cell: label, cell, type, volume, centre, volume and surface (λ, target).
@@ -652,20 +652,7 @@ PYBIND11_MODULE(_core, m) {
            "The built-in default (R = 15, phi = 0.10, lambda_F = 200) or a preset (see presets()), an optional TOML file, KEY=VALUE overrides as `--set`, a seed.")
       .def(
           "step",
-          [](py_simulation& s, std::int64_t count) {
-            if (count < 0) throw io::config_error("step: mcs = " + std::to_string(count) + " is not allowed: an integer >= 0");
-            const auto n = static_cast<std::uint64_t>(count);
-            // Released in slices of 50 MCS so that Ctrl-C reaches Python.
-            for (std::uint64_t done = 0; done < n;) {
-              const std::uint64_t k = std::min<std::uint64_t>(50, n - done);
-              {
-                py::gil_scoped_release release;
-                for (std::uint64_t i = 0; i < k; ++i) s.sim->step();
-              }
-              done += k;
-              if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-            }
-          },
+          [](py_simulation& s, std::int64_t count) { step_released(count, [&] { s.sim->step(); }); },
           "mcs"_a = 1, "Advance by `mcs` Monte Carlo steps (sweep, F-actin PDE, lamellipodium creation, detachment check).")
       .def_property_readonly("mcs", [](const py_simulation& s) { return s.sim->mcs(); })
       .def_property_readonly("detached", [](const py_simulation& s) { return s.sim->detached_now(); })
@@ -728,21 +715,7 @@ PYBIND11_MODULE(_core, m) {
            "From a model file (path=, TOML or CompuCell3D XML) or TOML text (toml=; Model.from_dict builds it from a dict), with KEY=VALUE overrides as `cellpotts run --set`.")
       .def(
           "step",
-          [](py_model& s, std::int64_t count) {
-            if (count < 0) throw io::config_error("step: mcs = " + std::to_string(count) + " is not allowed: an integer >= 0");
-            const auto n = static_cast<std::uint64_t>(count);
-            for (std::uint64_t done = 0; done < n;) {  // released in slices so that Ctrl-C reaches Python
-              const std::uint64_t k = std::min<std::uint64_t>(50, n - done);
-              {
-                py::gil_scoped_release release;
-                s.with([&](auto& t) {
-                  for (std::uint64_t i = 0; i < k; ++i) t.step();
-                });
-              }
-              done += k;
-              if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-            }
-          },
+          [](py_model& s, std::int64_t count) { s.with([&](auto& t) { step_released(count, [&] { t.step(); }); }); },
           "mcs"_a = 1, "Advance by `mcs` Monte Carlo steps (the last `anneal` of the model's steps at T = 0).")
       .def_property_readonly("mcs", [](const py_model& s) { return s.with([](const auto& t) { return t.mcs(); }); })
       .def_property_readonly("dimension", &py_model::dimension)
@@ -794,10 +767,12 @@ PYBIND11_MODULE(_core, m) {
            "label"_a, "lambda_"_a, "target"_a, "A cell's own surface constraint (recounts the surfaces: O(sites)).")
       .def("divide",
            [](py_model& s, std::int64_t l, const std::string& axis) -> py::object {
-             const auto a = axis == "random" ? cm::division_axis::random
-                            : axis == "major" ? cm::division_axis::major
-                            : axis == "minor" ? cm::division_axis::minor
-                                              : throw io::config_error("divide: axis = \"" + axis + "\" is not allowed: random, major or minor");
+             cm::division_axis a{};
+             try {
+               a = cm::division_axis_named(axis);
+             } catch (const std::invalid_argument& e) {
+               throw io::config_error(std::string("divide: ") + e.what());
+             }
              return s.with([&](auto& t) -> py::object {
                const auto d = t.divide(cell_label(t, l), a);
                return d ? py::object(py::int_(static_cast<std::int64_t>(*d))) : py::object(py::none());

@@ -21,6 +21,8 @@
 #include <numbers>
 #include <optional>
 #include <span>
+#include <string>
+#include <string_view>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -35,6 +37,17 @@ enum class division_axis : std::uint8_t {
   major,   ///< CC3D divideCellAlongMajorAxis: the plane contains the major axis
   minor,   ///< CC3D divideCellAlongMinorAxis: the plane contains the minor axis (cuts the long axis)
 };
+
+/// The names model files and Python use: "random", "major", "minor".
+[[nodiscard]] constexpr std::string_view name_of(division_axis a) noexcept {
+  return a == division_axis::major ? "major" : a == division_axis::minor ? "minor" : "random";
+}
+/// The axis called `name`; std::invalid_argument for another name.
+[[nodiscard]] inline division_axis division_axis_named(std::string_view name) {
+  for (auto a : {division_axis::random, division_axis::major, division_axis::minor})
+    if (name_of(a) == name) return a;
+  throw std::invalid_argument("division axis \"" + std::string(name) + "\" is not allowed: random, major or minor");
+}
 
 template <class Label>
 struct division {

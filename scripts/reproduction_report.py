@@ -6,11 +6,14 @@ OUT holds runs/<set>/seed-<n>/ and analysis-{cell,body}/<set>/ (cellpotts analyz
 each analysed set is condensed into DOCS/data/<set>.json (the store, committed), and DOCS
 receives README.md (tables, the paper's conclusions checked, costs) and figures/*.png, drawn
 from the store alone. OUT = "-" renders the store without collecting.
-       reproduction_report.py --finished DOCS SET MCS   prints the stored set's finished runs
+       reproduction_report.py --done DOCS SET MCS RUNS MAX_SEEDS   "yes" when the stored set needs no runs
+       reproduction_report.py --count RUNS_DIR MCS                  "complete tried" of a set's runs
+       reproduction_report.py --choose RUNS_DIR MCS RUNS MAX_SEEDS  the runs to analyse; the censoring's
 Needs numpy and matplotlib (Debian: python3-numpy python3-matplotlib).
 """
 import csv
 import glob
+import itertools
 import json
 import math
 import os
@@ -81,7 +84,7 @@ def ci(lo_hi):
 # is committed. A later sitting on another machine re-runs only the sets it needs and renders the
 # page from the store, so a sweep accumulates across machines and sittings.
 
-STORE_FORMAT = 1
+STORE_FORMAT = 2
 MSD_POINTS = 160  # log-spaced lags kept of a set's MSD (the figures draw ~100)
 
 
@@ -790,10 +793,61 @@ def main(out, docs):
     print(f"reproduction_report: {len(sets)} sets -> {docs}/README.md")
 
 
+# ----- for reproduce-paper.sh: which runs a set has, which to analyse ------------------------------
+
+
+def run_states(runs_dir, mcs):
+    """(run folder, "complete" | "detached") of seeds 1, 2, ... as long as each has finished: the
+    seeds tried so far (a gap means a batch still to resume)."""
+    states = []
+    for seed in itertools.count(1):
+        d = os.path.join(runs_dir, f"seed-{seed}")
+        path = os.path.join(d, "summary.json")
+        if not os.path.exists(path):
+            return states
+        j = json.load(open(path))
+        if j["status"] == "completed" and j["mcs_done"] >= mcs:
+            states.append((d, "complete"))
+        elif j["status"] == "stopped: detachment":
+            states.append((d, "detached"))
+        else:
+            return states
+
+
+def choose_runs(runs_dir, mcs, target, max_seeds):
+    """The runs to analyse — the first TARGET complete ones, or every run tried when MAX_SEEDS
+    seeds gave fewer — and the comparison that measures the censoring: the first TARGET seeds as
+    they came (detached ones truncated), or the complete runs alone; empty when none detached."""
+    states = run_states(runs_dir, mcs)
+    complete = [d for d, state in states if state == "complete"]
+    if len(complete) >= target:
+        first = states[:target]
+        return complete[:target], [d for d, _ in first] if any(st == "detached" for _, st in first) else []
+    if len(states) < max_seeds:
+        return [], []  # runs still to do
+    return [d for d, _ in states], complete if len(complete) < len(states) else []
+
+
+def store_done(record, mcs, target, max_seeds):
+    """A stored set needs no more runs: this format, and TARGET complete runs or MAX_SEEDS tried."""
+    if record.get("format") != STORE_FORMAT:
+        return False
+    runs = record["runs"]
+    complete = sum(1 for r in runs if r["status"] == "completed" and r["mcs_done"] >= mcs)
+    return complete >= target or len(runs) >= max_seeds
+
+
 if __name__ == "__main__":
-    if len(sys.argv) == 5 and sys.argv[1] == "--finished":  # --finished DOCS SET MCS: for reproduce-paper.sh
+    if len(sys.argv) == 7 and sys.argv[1] == "--done":  # --done DOCS SET MCS RUNS MAX_SEEDS
         path = os.path.join(sys.argv[2], "data", sys.argv[3] + ".json")
-        print(finished(json.load(open(path)), int(sys.argv[4])) if os.path.exists(path) else 0)
+        print("yes" if os.path.exists(path) and store_done(json.load(open(path)), *map(int, sys.argv[4:])) else "no")
+    elif len(sys.argv) == 4 and sys.argv[1] == "--count":  # --count RUNS_DIR MCS: "complete tried"
+        states = run_states(sys.argv[2], int(sys.argv[3]))
+        print(sum(1 for _, st in states if st == "complete"), len(states))
+    elif len(sys.argv) == 6 and sys.argv[1] == "--choose":  # --choose RUNS_DIR MCS RUNS MAX_SEEDS
+        main_runs, censoring = choose_runs(sys.argv[2], *map(int, sys.argv[3:]))
+        print(" ".join(main_runs))
+        print(" ".join(censoring))
     elif len(sys.argv) == 3:
         main(sys.argv[1], sys.argv[2])
     else:

@@ -299,8 +299,8 @@ bootstrap_result bootstrap_modified(const std::vector<track_sums>& per_track, ms
   std::vector<double> d, p, s, d2;
   std::vector<const track_sums*> pick(n);
   for (std::size_t b = 0; b < resamples; ++b) {
-    rng g = rng::stream(seed, b);
-    for (std::size_t i = 0; i < n; ++i) pick[i] = &per_track[uniform_below(g, n)];
+    const auto picks = bootstrap_picks(seed, b, n);
+    for (std::size_t i = 0; i < n; ++i) pick[i] = &per_track[picks[i]];
     try {
       const auto rows = combine(pick, c, dt, top);
       const auto f = fit_modified(fit_points(rows, window, dt, dims), w, &point);
@@ -309,17 +309,26 @@ bootstrap_result bootstrap_modified(const std::vector<track_sums>& per_track, ms
       ++out.failed;
     }
   }
-  auto quantiles = [&](std::vector<double>& v) {
-    if (v.empty()) return interval{NAN, NAN};
-    std::sort(v.begin(), v.end());
-    const double a = (1 - confidence) / 2;
-    return interval{quantile_of_sorted(v, a), quantile_of_sorted(v, 1 - a)};
-  };
-  out.D = quantiles(d);
-  out.P = quantiles(p);
-  out.S = quantiles(s);
-  out.diffusion_2d = quantiles(d2);
+  out.D = percentile_interval(d, confidence);
+  out.P = percentile_interval(p, confidence);
+  out.S = percentile_interval(s, confidence);
+  out.diffusion_2d = percentile_interval(d2, confidence);
   return out;
+}
+
+std::vector<std::size_t> bootstrap_picks(std::uint64_t seed, std::size_t b, std::size_t n) {
+  rng g = rng::stream(seed, b);
+  std::vector<std::size_t> picks(n);
+  for (auto& i : picks) i = static_cast<std::size_t>(uniform_below(g, n));
+  return picks;
+}
+
+interval percentile_interval(std::vector<double>& v, double confidence) {
+  std::erase_if(v, [](double x) { return !std::isfinite(x); });
+  if (v.empty()) return interval{NAN, NAN};
+  std::sort(v.begin(), v.end());
+  const double a = (1 - confidence) / 2;
+  return interval{quantile_of_sorted(v, a), quantile_of_sorted(v, 1 - a)};
 }
 
 }  // namespace cellpotts::analysis

@@ -82,14 +82,26 @@ pipeline_result run_pipeline(const track_set& input, const std::vector<std::pair
   for (std::size_t k = 0; k < o.delta_points; ++k)
     lags.insert(std::max<std::int64_t>(1, std::llround(std::pow(top, static_cast<double>(k) / static_cast<double>(o.delta_points - 1)))));
   r.delta_lags.assign(lags.begin(), lags.end());
-  r.speed = mean_speed(r.data, r.delta_lags, o.msd.tolerance);
+  // Speed and polarization from per-track sums, which the bootstrap over tracks recombines.
+  const auto every_track = every_track_of(r.data);
+  const auto speed_sums = speed_sums_per_track(r.data, r.delta_lags, o.msd.tolerance);
+  r.speed = combine_speed(speed_sums, every_track, r.delta_lags, dt);
   for (const auto& row : r.speed)
     if (row.lag == r.lag_opt) r.epsilon_opt = row.relative_error;
 
+  std::vector<std::pair<std::string, polarization_sums_table>> kinds;
   for (const auto& [name, set] : polarized) {
     auto p = apply_gap_policy(set, o.gaps, o.msd.tolerance);
-    r.polarization.emplace_back(name, polarization_statistics(p, r.delta_lags, o.polarization_threshold, o.msd.tolerance));
+    auto sums = polarization_sums_per_track(p, r.delta_lags, o.polarization_threshold, o.msd.tolerance);
+    r.polarization.emplace_back(name, combine_polarization(sums, every_track_of(p), r.delta_lags, dt));
     r.speed_vs_polarization.emplace_back(name, speed_against_polarization(p, r.lag_opt, o.msd.tolerance));
+    kinds.emplace_back(name, std::move(sums));
+  }
+  if (o.bootstrap > 0 && r.data.tracks.size() >= 2) {
+    if (std::all_of(kinds.begin(), kinds.end(), [&](const auto& k) { return k.second.size() == speed_sums.size(); }))
+      r.motion_ci = bootstrap_motion(speed_sums, kinds, r.delta_lags, dt, o.bootstrap, o.seed, o.confidence);
+    else
+      r.notes.push_back("the polarization tracks are not the position tracks: no intervals for speeds and polarization");
   }
   for (const auto& f : r.modified.flags) r.notes.push_back("modified fit: " + f);
   return r;

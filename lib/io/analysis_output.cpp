@@ -26,6 +26,24 @@ std::string num(double v) {
 
 std::string interval_json(const analysis::interval& i) { return "[" + json_number(i.low) + ", " + json_number(i.high) + "]"; }
 
+/// The interval row of `lag` (the bootstrap was made on the same lags as the rows it serves).
+template <class Row>
+const Row& interval_at(const std::vector<Row>& rows, std::int64_t lag) {
+  const auto it = std::find_if(rows.begin(), rows.end(), [&](const Row& x) { return x.lag == lag; });
+  if (it == rows.end()) throw std::logic_error("analysis output: no bootstrap interval at lag " + std::to_string(lag));
+  return *it;
+}
+const std::vector<analysis::polarization_interval_row>& kind_intervals(const analysis::motion_bootstrap& b, const std::string& kind) {
+  for (const auto& [k, rows] : b.polarization)
+    if (k == kind) return rows;
+  throw std::logic_error("analysis output: no bootstrap intervals for polarization '" + kind + "'");
+}
+analysis::interval peak_interval(const analysis::motion_bootstrap& b, const std::string& kind) {
+  for (const auto& [k, i] : b.xi_peak_delta)
+    if (k == kind) return i;
+  return {NAN, NAN};
+}
+
 void msd_figure(const std::filesystem::path& path, const analysis::pipeline_result& r, const analysis_settings& s) {
   plot_spec p;
   p.title = "Mean square displacement";
@@ -60,10 +78,20 @@ void write_analysis(const std::filesystem::path& dir, const analysis::pipeline_r
     write_file_atomically(dir / "msd.csv", t);
   }
   {  // speed.csv
-    std::string t = "lag,delta,delta_natural,mean_speed,mean_speed_natural,sd_speed,relative_error,windows\n";
-    for (const auto& row : r.speed)
+    // With the bootstrap: percentile intervals over tracks (runs) at the same lags.
+    std::string t = "lag,delta,delta_natural,mean_speed,mean_speed_natural,sd_speed,relative_error,windows";
+    if (r.motion_ci) t += ",mean_speed_low,mean_speed_high,relative_error_low,relative_error_high";
+    t += "\n";
+    for (const auto& row : r.speed) {
       t += std::to_string(row.lag) + "," + num(row.delta) + "," + num(row.delta / T) + "," + num(row.mean_speed) + "," +
-           num(row.mean_speed * T / L) + "," + num(row.sd_speed) + "," + num(row.relative_error) + "," + std::to_string(row.windows) + "\n";
+           num(row.mean_speed * T / L) + "," + num(row.sd_speed) + "," + num(row.relative_error) + "," + std::to_string(row.windows);
+      if (r.motion_ci) {
+        const auto& ci = interval_at(r.motion_ci->speed, row.lag);
+        t += "," + num(ci.mean_speed.low) + "," + num(ci.mean_speed.high) + "," + num(ci.relative_error.low) + "," +
+             num(ci.relative_error.high);
+      }
+      t += "\n";
+    }
     write_file_atomically(dir / "speed.csv", t);
   }
   {  // alpha.csv: empirical slope and the theory at the fitted S
@@ -73,13 +101,25 @@ void write_analysis(const std::filesystem::path& dir, const analysis::pipeline_r
     write_file_atomically(dir / "alpha.csv", t);
   }
   {  // polarization.csv, long form
-    std::string t = "kind,lag,delta,delta_natural,mean_cos,mean_abs_sin,xi,sd_angle,circular_sd,u_parallel,u_parallel_rms,mean_norm,windows,excluded\n";
+    std::string t = "kind,lag,delta,delta_natural,mean_cos,mean_abs_sin,xi,sd_angle,circular_sd,u_parallel,u_parallel_rms,mean_norm,"
+                    "windows,excluded,speed_norm_r";
+    if (r.motion_ci)
+      t += ",xi_low,xi_high,sd_angle_low,sd_angle_high,mean_norm_low,mean_norm_high,u_parallel_low,u_parallel_high,"
+           "speed_norm_r_low,speed_norm_r_high";
+    t += "\n";
     for (const auto& [kind, rows] : r.polarization)
-      for (const auto& row : rows)
+      for (const auto& row : rows) {
         t += kind + "," + std::to_string(row.lag) + "," + num(row.delta) + "," + num(row.delta / T) + "," + num(row.mean_cos) + "," +
              num(row.mean_abs_sin) + "," + num(row.xi) + "," + num(row.sd_angle) + "," + num(row.circular_sd) + "," +
              num(row.mean_parallel_speed) + "," + num(row.rms_parallel_speed) + "," + num(row.mean_norm) + "," +
-             std::to_string(row.windows) + "," + std::to_string(row.excluded) + "\n";
+             std::to_string(row.windows) + "," + std::to_string(row.excluded) + "," + num(row.speed_norm_r);
+        if (r.motion_ci) {
+          const auto& ci = interval_at(kind_intervals(*r.motion_ci, kind), row.lag);
+          for (const auto* i : {&ci.xi, &ci.sd_angle, &ci.mean_norm, &ci.mean_parallel_speed, &ci.speed_norm_r})
+            t += "," + num(i->low) + "," + num(i->high);
+        }
+        t += "\n";
+      }
     write_file_atomically(dir / "polarization.csv", t);
   }
   {  // speed against |Π| at Δt_opt: every window
@@ -174,7 +214,13 @@ void write_analysis(const std::filesystem::path& dir, const analysis::pipeline_r
     for (const auto& row : r.speed)
       if (row.lag == r.lag_opt) speed_opt = row.mean_speed;
     j << "  \"speed_at_dt_opt\": {\"mean_speed\": " << json_number(speed_opt) << ", \"mean_speed_natural\": "
-      << json_number(speed_opt * T / L) << ", \"epsilon\": " << json_number(r.epsilon_opt) << "},\n";
+      << json_number(speed_opt * T / L) << ", \"epsilon\": " << json_number(r.epsilon_opt);
+    if (r.motion_ci) {
+      const auto& ci = interval_at(r.motion_ci->speed, r.lag_opt);
+      j << ", \"bootstrap\": {\"mean_speed\": " << interval_json(ci.mean_speed) << ", \"mean_speed_natural\": "
+        << interval_json({ci.mean_speed.low * T / L, ci.mean_speed.high * T / L}) << ", \"epsilon\": " << interval_json(ci.relative_error) << "}";
+    }
+    j << "},\n";
     j << "  \"polarization_at_dt_opt\": {";
     bool first = true;
     for (const auto& [kind, rows] : r.polarization)
@@ -183,10 +229,24 @@ void write_analysis(const std::filesystem::path& dir, const analysis::pipeline_r
           j << (first ? "" : ", ") << json_string(kind) << ": {\"xi\": " << json_number(row.xi) << ", \"mean_cos\": "
             << json_number(row.mean_cos) << ", \"sd_angle\": " << json_number(row.sd_angle) << ", \"circular_sd\": "
             << json_number(row.circular_sd) << ", \"u_parallel\": " << json_number(row.mean_parallel_speed)
-            << ", \"mean_norm\": " << json_number(row.mean_norm) << ", \"windows\": " << row.windows << "}";
+            << ", \"mean_norm\": " << json_number(row.mean_norm) << ", \"windows\": " << row.windows
+            << ", \"speed_norm_r\": " << json_number(row.speed_norm_r) << ", \"xi_peak_delta\": " << json_number(analysis::xi_peak_delta(rows));
+          if (r.motion_ci) {
+            const auto& ci = interval_at(kind_intervals(*r.motion_ci, kind), r.lag_opt);
+            j << ", \"bootstrap\": {\"xi\": " << interval_json(ci.xi) << ", \"sd_angle\": " << interval_json(ci.sd_angle)
+              << ", \"mean_norm\": " << interval_json(ci.mean_norm) << ", \"u_parallel\": " << interval_json(ci.mean_parallel_speed)
+              << ", \"speed_norm_r\": " << interval_json(ci.speed_norm_r) << ", \"xi_peak_delta\": "
+              << interval_json(peak_interval(*r.motion_ci, kind)) << "}";
+          }
+          j << "}";
           first = false;
         }
-    j << "},\n  \"notes\": [";
+    j << "},\n";
+    if (r.motion_ci)
+      j << "  \"motion_bootstrap\": {\"over\": \"whole tracks\", \"resamples\": " << r.motion_ci->resamples
+        << ", \"confidence\": " << json_number(r.motion_ci->confidence) << ", \"seed\": " << r.motion_ci->seed
+        << ", \"conditional_on\": \"the point estimate's dt_opt and delta grid; the fit's resamples (same seed, same tracks)\"},\n";
+    j << "  \"notes\": [";
     for (std::size_t i = 0; i < r.notes.size(); ++i) j << (i ? ", " : "") << json_string(r.notes[i]);
     j << "]\n}\n";
     write_file_atomically(dir / "summary.json", j.str());

@@ -177,15 +177,17 @@ py::dict speed_table(const std::vector<a::speed_row>& rows) {
 py::dict polarization_table(const std::vector<a::polarization_row>& rows) {
   std::map<std::string, std::vector<double>> c;
   std::vector<std::int64_t> lag;
-  std::vector<std::uint64_t> windows, excluded;
+  std::vector<std::uint64_t> windows, excluded, pairs;
   for (const auto& r : rows) {
-    lag.push_back(r.lag), windows.push_back(r.windows), excluded.push_back(r.excluded);
+    lag.push_back(r.lag), windows.push_back(r.windows), excluded.push_back(r.excluded), pairs.push_back(r.pairs);
+    c["speed_norm_r"].push_back(r.speed_norm_r);
     c["delta"].push_back(r.delta), c["mean_cos"].push_back(r.mean_cos), c["mean_abs_sin"].push_back(r.mean_abs_sin);
     c["xi"].push_back(r.xi), c["sd_angle"].push_back(r.sd_angle), c["circular_sd"].push_back(r.circular_sd);
     c["mean_parallel_speed"].push_back(r.mean_parallel_speed), c["rms_parallel_speed"].push_back(r.rms_parallel_speed);
     c["mean_norm"].push_back(r.mean_norm);
   }
-  py::dict d("lag"_a = to_numpy(lag), "windows"_a = to_numpy(windows), "excluded"_a = to_numpy(excluded));
+  py::dict d("lag"_a = to_numpy(lag), "windows"_a = to_numpy(windows), "excluded"_a = to_numpy(excluded),
+             "pairs"_a = to_numpy(pairs));
   for (const auto& [k, v] : c) d[py::str(k)] = to_numpy(v);
   return d;
 }

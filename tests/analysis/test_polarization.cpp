@@ -108,3 +108,96 @@ TEST_CASE("u_parallel converges as delta -> 0, the mean speed does not (S > 0)",
   CHECK(pol[0].rms_parallel_speed == Approx(pol[1].rms_parallel_speed).epsilon(0.1));
   CHECK(pol[0].rms_parallel_speed == Approx(1.0).epsilon(0.1));  // σ = √(D/P)
 }
+
+namespace {
+/// AOU tracks whose |Π| varies (generate_aou's Π is the unit vector ê), for correlations.
+a::track_set with_varying_norm(a::track_set s) {
+  for (auto& tr : s.tracks)
+    for (std::size_t i = 0; i < tr.polarization.size(); ++i)
+      for (auto& x : tr.polarization[i]) x *= 1.0 + 0.5 * std::sin(static_cast<double>(i) / 37.0);
+  return s;
+}
+}  // namespace
+
+TEST_CASE("a resample's speed and polarization from per-track sums equal those of the resampled tracks",
+          "[analysis][polarization][bootstrap]") {
+  const auto s = with_varying_norm(a::generate_aou({1.0, 1.0, 0.3, 0.5, 0.01, 3000}, 5, 17));
+  const std::vector<std::int64_t> lags{1, 3, 10, 40};
+  const auto speed = a::speed_sums_per_track(s, lags);
+  const auto pol = a::polarization_sums_per_track(s, lags, 0.05);
+  for (std::size_t b = 0; b < 4; ++b) {
+    const auto picks = a::bootstrap_picks(9, b, s.tracks.size());
+    a::track_set resampled{{}, s.dims, s.dt};
+    for (const auto i : picks) resampled.tracks.push_back(s.tracks[i]);
+    const auto direct_speed = a::mean_speed(resampled, lags);
+    const auto direct_pol = a::polarization_statistics(resampled, lags, 0.05);
+    const auto from_speed = a::combine_speed(speed, picks, lags, s.dt);
+    const auto from_pol = a::combine_polarization(pol, picks, lags, s.dt);
+    REQUIRE(from_speed.size() == direct_speed.size());
+    REQUIRE(from_pol.size() == direct_pol.size());
+    for (std::size_t k = 0; k < lags.size(); ++k) {
+      CHECK(from_speed[k].windows == direct_speed[k].windows);
+      CHECK(from_speed[k].mean_speed == Approx(direct_speed[k].mean_speed).epsilon(1e-12));
+      CHECK(from_speed[k].relative_error == Approx(direct_speed[k].relative_error).epsilon(1e-10));
+      CHECK(from_pol[k].windows == direct_pol[k].windows);
+      CHECK(from_pol[k].xi == Approx(direct_pol[k].xi).epsilon(1e-12));
+      CHECK(from_pol[k].sd_angle == Approx(direct_pol[k].sd_angle).epsilon(1e-10));
+      CHECK(from_pol[k].mean_parallel_speed == Approx(direct_pol[k].mean_parallel_speed).epsilon(1e-10));
+      CHECK(from_pol[k].speed_norm_r == Approx(direct_pol[k].speed_norm_r).epsilon(1e-10));
+    }
+  }
+}
+
+TEST_CASE("the speed-|Pi| correlation is Pearson's r over the windows of speed_against_polarization",
+          "[analysis][polarization]") {
+  const auto s = with_varying_norm(a::generate_aou({1.0, 1.0, 0.3, 0.5, 0.01, 4000}, 3, 5));
+  const auto row = a::polarization_statistics(s, {7}, 0.0).at(0);
+  const auto pts = a::speed_against_polarization(s, 7);
+  double mn = 0, mu = 0;
+  for (const auto& p : pts) mn += p.norm_polarization, mu += p.speed;
+  mn /= static_cast<double>(pts.size()), mu /= static_cast<double>(pts.size());
+  double c = 0, vn = 0, vu = 0;
+  for (const auto& p : pts)
+    c += (p.norm_polarization - mn) * (p.speed - mu), vn += (p.norm_polarization - mn) * (p.norm_polarization - mn),
+        vu += (p.speed - mu) * (p.speed - mu);
+  CHECK(row.pairs == pts.size());
+  CHECK(row.speed_norm_r == Approx(c / std::sqrt(vn * vu)).epsilon(1e-9));
+}
+
+TEST_CASE("bootstrap intervals of speed and polarization: degenerate for identical tracks, around the estimate otherwise",
+          "[analysis][polarization][bootstrap]") {
+  const std::vector<std::int64_t> lags{1, 5, 25};
+  {  // the same track four times: every resample is the data set itself
+    auto one = a::generate_aou({1.0, 1.0, 0.3, 0.5, 0.01, 2000}, 1, 3);
+    a::track_set same{{}, one.dims, one.dt};
+    for (int i = 0; i < 4; ++i) same.tracks.push_back(one.tracks[0]);
+    const auto point = a::polarization_statistics(same, lags, 0.0);
+    const auto ci = a::bootstrap_motion(a::speed_sums_per_track(same, lags), {{"P", a::polarization_sums_per_track(same, lags, 0.0)}},
+                                        lags, same.dt, 50, 1);
+    for (std::size_t k = 0; k < lags.size(); ++k) {
+      CHECK(ci.polarization[0].second[k].xi.low == Approx(point[k].xi).epsilon(1e-12));
+      CHECK(ci.polarization[0].second[k].xi.high == Approx(point[k].xi).epsilon(1e-12));
+    }
+    CHECK(ci.xi_peak_delta[0].second.low == a::xi_peak_delta(point));
+  }
+  const auto s = a::generate_aou({1.0, 1.0, 0.3, 0.5, 0.01, 2000}, 8, 21);
+  const auto point_speed = a::mean_speed(s, lags);
+  const auto point = a::polarization_statistics(s, lags, 0.0);
+  const auto ci = a::bootstrap_motion(a::speed_sums_per_track(s, lags), {{"P", a::polarization_sums_per_track(s, lags, 0.0)}}, lags,
+                                      s.dt, 400, 2);
+  for (std::size_t k = 0; k < lags.size(); ++k) {
+    const auto& x = ci.polarization[0].second[k];
+    CHECK(x.xi.low < point[k].xi);
+    CHECK(point[k].xi < x.xi.high);
+    CHECK(x.sd_angle.low < point[k].sd_angle);
+    CHECK(point[k].sd_angle < x.sd_angle.high);
+    CHECK(ci.speed[k].mean_speed.low < point_speed[k].mean_speed);
+    CHECK(point_speed[k].mean_speed < ci.speed[k].mean_speed.high);
+  }
+  // Tables of other tracks than the positions' are refused.
+  auto fewer = s;
+  fewer.tracks.pop_back();
+  CHECK_THROWS_AS(a::bootstrap_motion(a::speed_sums_per_track(s, lags), {{"P", a::polarization_sums_per_track(fewer, lags, 0.0)}},
+                                      lags, s.dt, 10, 1),
+                  a::analysis_error);
+}

@@ -84,6 +84,12 @@ struct second_derivative_fit {
 struct interval {
   double low = 0, high = 0;
 };
+/// The tracks of resample `b` of `n` (indices, with replacement): one definition for every
+/// bootstrap over tracks, so that the same seed draws the same tracks for every statistic.
+[[nodiscard]] std::vector<std::size_t> bootstrap_picks(std::uint64_t seed, std::size_t b, std::size_t n);
+/// The two-sided percentile interval of the finite values (sorts them; NaN for none).
+[[nodiscard]] interval percentile_interval(std::vector<double>& values, double confidence);
+
 struct bootstrap_result {
   interval D, P, S, diffusion_2d;
   std::size_t resamples = 0, failed = 0;

@@ -44,6 +44,7 @@ struct pipeline_result {
   std::vector<std::int64_t> delta_lags;
   std::vector<speed_row> speed;
   double epsilon_opt = 0;
+  std::optional<motion_bootstrap> motion_ci;  ///< intervals of speed and polarization over tracks
   std::vector<std::pair<std::string, std::vector<polarization_row>>> polarization;
   std::vector<std::pair<std::string, std::vector<speed_polarization_point>>> speed_vs_polarization;
   double length_unit = 0, time_unit = 0;  ///< √(2DP/(1−S)) and P

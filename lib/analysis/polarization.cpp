@@ -208,7 +208,11 @@ std::vector<speed_polarization_point> speed_against_polarization(const track_set
   for (const auto& tr : s.tracks) {
     if (tr.polarization.empty()) continue;
     for_each_window(frames_of(tr, s.dt, tolerance), lag, [&](std::size_t i, std::size_t j) {
-      out.push_back({planar_norm(tr.polarization[i]), std::hypot(tr.r[j][0] - tr.r[i][0], tr.r[j][1] - tr.r[i][1]) / delta});
+      const point& pi = tr.polarization[i];
+      const double dx = tr.r[j][0] - tr.r[i][0], dy = tr.r[j][1] - tr.r[i][1];
+      const double npi = planar_norm(pi), nd = std::hypot(dx, dy);
+      const double angle = npi > 0 && nd > 0 ? std::atan2(pi[0] * dy - pi[1] * dx, pi[0] * dx + pi[1] * dy) : NAN;
+      out.push_back({npi, nd / delta, angle});
     });
   }
   return out;

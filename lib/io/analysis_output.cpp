@@ -123,10 +123,11 @@ void write_analysis(const std::filesystem::path& dir, const analysis::pipeline_r
     write_file_atomically(dir / "polarization.csv", t);
   }
   {  // speed against |Π| at Δt_opt: every window
-    std::string t = "kind,norm_polarization,speed\n";
+    std::string t = "kind,norm_polarization,speed,angle\n";
     for (const auto& [kind, pts] : r.speed_vs_polarization)
       for (const auto& p : pts)
-        if (std::isfinite(p.norm_polarization)) t += kind + "," + num(p.norm_polarization) + "," + num(p.speed) + "\n";
+        if (std::isfinite(p.norm_polarization))
+          t += kind + "," + num(p.norm_polarization) + "," + num(p.speed) + "," + num(p.angle) + "\n";
     write_file_atomically(dir / "speed_polarization.csv", t);
   }
   {  // histograms of |u| at Δt_opt conditioned on |Π| (quartiles of |Π|), per kind: Figs. 6–7
@@ -148,20 +149,22 @@ void write_analysis(const std::filesystem::path& dir, const analysis::pipeline_r
       const int colours[] = {9, 3, 8, 1};
       for (int q = 0; q < 4; ++q) {
         const double lo = norms[norms.size() * q / 4], hi = q == 3 ? norms.back() : norms[norms.size() * (q + 1) / 4];
-        std::vector<double> count(u_bins, 0.0);
+        std::vector<double> count(u_bins + 1, 0.0);
         double total = 0;
         for (const auto& p : v) {
           if (p.norm_polarization < lo || (q < 3 ? p.norm_polarization >= hi : p.norm_polarization > hi)) continue;
-          const int b = static_cast<int>(std::min<double>(u_bins - 1, p.speed / u_max * u_bins));
+          // Speeds above the 99th percentile go to the overflow bin [u_99, inf), its own row.
+          const int b = p.speed >= u_max ? u_bins : static_cast<int>(p.speed / u_max * u_bins);
           count[b] += 1, total += 1;
         }
         char label[96];
         std::snprintf(label, sizeof label, "|Pi| in [%.3g, %.3g]", lo, hi);
         plot_series line{label, {}, {}, plot_series::style::line_points, colours[q]};
-        for (int b = 0; b < u_bins; ++b) {
-          const double ulo = u_max * b / u_bins, uhi = u_max * (b + 1) / u_bins;
+        for (int b = 0; b <= u_bins; ++b) {
+          const double ulo = u_max * b / u_bins, uhi = b == u_bins ? INFINITY : u_max * (b + 1) / u_bins;
           t += kind + "," + num(lo) + "," + num(hi) + "," + num(ulo) + "," + num(uhi) + "," + num(count[b]) + "," +
                num(total > 0 ? count[b] / total : 0.0) + "\n";
+          if (b == u_bins) break;  // the overflow bin is in the table, not on the line
           line.x.push_back(0.5 * (ulo + uhi));
           line.y.push_back(total > 0 ? count[b] / total : 0.0);
         }

@@ -162,6 +162,12 @@ TEST_CASE("the speed-|Pi| correlation is Pearson's r over the windows of speed_a
         vu += (p.speed - mu) * (p.speed - mu);
   CHECK(row.pairs == pts.size());
   CHECK(row.speed_norm_r == Approx(c / std::sqrt(vn * vu)).epsilon(1e-9));
+  // The clouds' angles are the θ of the statistics: their sd is σ_θ.
+  double st = 0, st2 = 0, n = 0;
+  for (const auto& p : pts)
+    if (std::isfinite(p.angle)) st += p.angle, st2 += p.angle * p.angle, n += 1;
+  CHECK(n == static_cast<double>(row.windows));
+  CHECK(std::sqrt((st2 - st * st / n) / (n - 1)) == Approx(row.sd_angle).epsilon(1e-9));
 }
 
 TEST_CASE("bootstrap intervals of speed and polarization: degenerate for identical tracks, around the estimate otherwise",

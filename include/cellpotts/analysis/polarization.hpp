@@ -104,9 +104,10 @@ struct motion_bootstrap {
 /// The δ of the grid at which ξ is largest (finite values only; NaN without one).
 [[nodiscard]] double xi_peak_delta(const std::vector<polarization_row>& rows) noexcept;
 
-/// Per-window pairs (|Π(τ)|, |u|) at one lag: the clouds of the paper's Figs. 6–7.
+/// Per-window (|Π(τ)|, |u|, θ) at one lag: the clouds of the paper's Figs. 6D and 7A.
 struct speed_polarization_point {
   double norm_polarization, speed;
+  double angle;  ///< signed θ from Π(τ) to the displacement (NaN when either is zero or Π is NaN)
 };
 [[nodiscard]] std::vector<speed_polarization_point> speed_against_polarization(const track_set& s, std::int64_t lag,
                                                                                double tolerance = 1e-3);

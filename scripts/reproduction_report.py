@@ -84,7 +84,8 @@ def ci(lo_hi):
 # is committed. A later sitting on another machine re-runs only the sets it needs and renders the
 # page from the store, so a sweep accumulates across machines and sittings.
 
-STORE_FORMAT = 2
+STORE_FORMAT = 2  # 2: intervals of speed/polarization, clouds, censoring, each run's sampler/variant
+TARGET_RUNS = 10  # complete runs per set (reproduce-paper.sh RUNS)
 MSD_POINTS = 160  # log-spaced lags kept of a set's MSD (the figures draw ~100)
 
 
@@ -107,15 +108,6 @@ def columns(rows, names, where=None):
     return {"columns": names, "rows": [[compact(r[k]) for k in names] for r in rows if where is None or where(r)]}
 
 
-def correlation(rows, kind):
-    pts = [(num(r["norm_polarization"]), num(r["speed"])) for r in rows if r["kind"] == kind]
-    pts = [(a, b) for a, b in pts if math.isfinite(a) and math.isfinite(b)]
-    if len(pts) <= 10:
-        return {"n": len(pts), "r": None}
-    a, b = np.array(pts).T
-    return {"n": len(pts), "r": float(np.corrcoef(a, b)[0, 1])}
-
-
 def centred_counts(run_dirs, R, warmup=1000, threshold=0.5):
     """Frames after the warm-up, and those in which the lamellipodium's centre lies within
     threshold·R of the body's (cytoplasm + nucleus) in the substrate plane: a lamellipodium around
@@ -133,40 +125,83 @@ def centred_counts(run_dirs, R, warmup=1000, threshold=0.5):
     return {"near": near, "total": total}
 
 
+def run_config(d):
+    """The sampler and variant a run was made with (its config.toml: the resolved configuration)."""
+    out = {}
+    path = os.path.join(d, "config.toml")
+    if os.path.exists(path):
+        for line in open(path):
+            m = re.match(r'\s*(sampler|variant)\s*=\s*"([^"]*)"', line)
+            if m:
+                out.setdefault(m[1], m[2])
+    return out
+
+
 def run_records(run_dirs):
     out = []
     for d in run_dirs:
         path = os.path.join(d, "summary.json")
         if os.path.exists(path):
             j = json.load(open(path))
-            out.append({k: j[k] for k in ("seed", "status", "mcs_done", "wall_seconds")})
+            out.append({**{k: j[k] for k in ("seed", "status", "mcs_done", "wall_seconds")}, **run_config(d)})
     return out
 
 
+CLOUD_SETS = [("0.30", 150), ("0.05", 200)]  # the two sets of Figs. 6D and 7A (inset), at every R
+CLOUD_POINTS = 3000                          # windows kept of each (every k-th)
+
+
+def cloud(rows):
+    """The CN-N windows (|Π|, |u|, θ) of speed_polarization.csv, thinned to about CLOUD_POINTS."""
+    pts = [r for r in rows if r["kind"] == "CN-N"]
+    step = max(1, len(pts) // CLOUD_POINTS)
+    names = ["norm_polarization", "speed"] + (["angle"] if pts and "angle" in pts[0] else [])
+    return columns(pts[::step], names)
+
+
+def interval_columns(rows, names):
+    """The names whose _low/_high columns the rows have (an analysis with the bootstrap)."""
+    return [n for n in names if rows and f"{n}_low" in rows[0]]
+
+
 def condense(out, name):
-    """The store record of one set from OUT's runs/<set>/ and analysis-{cell,body}/<set>/."""
-    R = int(NAME.fullmatch(name)[1])
+    """The store record of one set from OUT's runs/<set>/ and analysis-{cell,body,censoring}/<set>/."""
+    m = NAME.fullmatch(name)
+    R = int(m[1])
     cell = os.path.join(out, "analysis-cell", name)
     table = lambda f: read_csv(os.path.join(cell, f))  # noqa: E731
     body = os.path.join(out, "analysis-body", name, "summary.json")
-    run_dirs = sorted(glob.glob(os.path.join(out, "runs", name, "seed-*")))
+    censoring = os.path.join(out, "analysis-censoring", name)
+    analysed = open(os.path.join(cell, "runs.txt")).read().split() if os.path.exists(os.path.join(cell, "runs.txt")) else []
+    run_dirs = sorted(glob.glob(os.path.join(out, "runs", name, "seed-*")), key=lambda d: int(d.rsplit("-", 1)[1]))
+    speed, pol = table("speed.csv"), table("polarization.csv")
+    speed_cols = ["lag", "delta_natural", "mean_speed", "mean_speed_natural", "relative_error"]
+    speed_cols += [f"{n}_{e}" for n in interval_columns(speed, ["mean_speed", "relative_error"]) for e in ("low", "high")]
+    pol_cols = ["kind", "lag", "delta_natural", "xi", "u_parallel", "sd_angle", "mean_norm"]
+    pol_cols += [f"{n}_{e}" for n in interval_columns(pol, ["xi", "u_parallel", "sd_angle", "mean_norm"]) for e in ("low", "high")]
     speed_polarization = table("speed_polarization.csv")
-    return {
+    record = {
         "format": STORE_FORMAT, "set": name,
-        "analysed_runs": [os.path.basename(x) for x in open(os.path.join(cell, "runs.txt")).read().split()] if os.path.exists(os.path.join(cell, "runs.txt")) else [],
+        "analysed_runs": [os.path.basename(x) for x in analysed],
         "runs": run_records(run_dirs),
-        "centred": centred_counts(run_dirs, R),
+        "centred": centred_counts(analysed, R),
         "summary": json.load(open(os.path.join(cell, "summary.json"))),
         "body_summary": json.load(open(body)) if os.path.exists(body) else None,
         "tables": {
             "msd.csv": columns(thin_log(table("msd.csv"), MSD_POINTS), ["lag", "lag_natural", "msd_natural", "model_modified", "model_classic"]),
-            "speed.csv": columns(table("speed.csv"), ["lag", "delta_natural", "mean_speed", "mean_speed_natural"]),
-            "polarization.csv": columns(table("polarization.csv"), ["kind", "lag", "delta_natural", "xi", "u_parallel"]),
+            "speed.csv": columns(speed, speed_cols),
+            "polarization.csv": columns(pol, pol_cols),
             "speed_histograms.csv": columns(table("speed_histograms.csv"), ["kind", "pi_low", "pi_high", "u_low", "u_high", "fraction"],
                                             lambda r: r["kind"] == "CN-N"),
         },
-        "speed_polarization_correlation": {k: correlation(speed_polarization, k) for k in KINDS},
     }
+    if any(m[2] == phi and int(m[3]) == lam for phi, lam in CLOUD_SETS):
+        record["tables"]["cloud.csv"] = cloud(speed_polarization)
+    if os.path.exists(os.path.join(censoring, "summary.json")):
+        c = json.load(open(os.path.join(censoring, "summary.json")))
+        record["censoring"] = {"runs": [os.path.basename(x) for x in open(os.path.join(censoring, "runs.txt")).read().split()],
+                               "modified_furth": c["modified_furth"]}
+    return record
 
 
 def write_json(path, record):
@@ -200,7 +235,8 @@ def collect(out, store):
             continue
         record = condense(out, name)
         path = os.path.join(store, name + ".json")
-        if os.path.exists(path) and finished(json.load(open(path))) > finished(record):
+        stored = json.load(open(path)) if os.path.exists(path) else None
+        if stored and stored.get("format") == STORE_FORMAT and finished(stored) > finished(record):
             print(f"reproduction_report: keeping the stored {name} (more runs than {out})")
             continue
         write_json(path, record)
@@ -227,8 +263,25 @@ class DataSet:
         self.T, self.L = self.summary["natural_units"]["time"], self.summary["natural_units"]["length"]
         self.speed_opt = self.summary["speed_at_dt_opt"]["mean_speed_natural"]
         self.pol = self.summary["polarization_at_dt_opt"]
+        self.format = record.get("format")
         self.finished = finished(record)
         self.detached = sum(1 for r in self.runs if r["status"].startswith("stopped"))
+        self.complete = sum(1 for r in self.runs if r["status"] == "completed")
+        self.tried = len(self.runs)
+        self.analysed = len(record.get("analysed_runs", [])) or self.finished
+        self.replaced = max(0, self.tried - TARGET_RUNS)
+        self.censoring = record.get("censoring")
+        # Intervals of the speed and polarization statistics (store format 2 on).
+        self.speed_ci = self.summary["speed_at_dt_opt"].get("bootstrap")
+        self.epsilon = self.summary["speed_at_dt_opt"].get("epsilon", math.nan)
+        self.speed_lab = self.summary["speed_at_dt_opt"].get("mean_speed", math.nan)
+        streams = {(r.get("sampler", "pairs*"), r.get("variant", "cc3d*")) for r in self.runs}
+        self.streams = ", ".join(f"{a}/{b}" for a, b in sorted(streams))
+        # A fit whose P collapsed (an immobile cell): its natural units mean nothing.
+        # The speed-|Π| correlation over windows (format 1 stored it beside the summary).
+        old = record.get("speed_polarization_correlation", {})
+        self.r = {k: self.pol.get(k, {}).get("speed_norm_r", old.get(k, {}).get("r")) for k in KINDS}
+        self.degenerate = not (num(self.P) >= 1.0) or self.S >= 0.9 - 1e-9
         self.wall = sum(r["wall_seconds"] for r in self.runs)
         c = share(record["centred"])
         self.centred = math.nan if c is None else c
@@ -243,7 +296,7 @@ def load(store):
     sets = []
     for path in sorted(glob.glob(os.path.join(store, "R*.json"))):
         record = json.load(open(path))
-        if record.get("format") != STORE_FORMAT:
+        if record.get("format") not in (1, STORE_FORMAT):  # 1: before the intervals; read, redone by reproduce-paper.sh
             sys.exit(f"reproduction_report: {path}: store format {record.get('format')}, this script reads {STORE_FORMAT}")
         sets.append(DataSet(record))
     return sets
@@ -261,77 +314,6 @@ def save(fig, docs, name):
     return f"figures/{name}"
 
 
-def fig_msd_speed(sets, R, docs):
-    """Fig. 3: MSD and <u>_delta in natural units, phi = 0.10, the three lambda_F."""
-    chosen = [s for s in sets if s.R == R and abs(s.phi - 0.10) < 1e-9]
-    if not chosen:
-        return None
-    fig, ax = plt.subplots(1, 2, figsize=(12, 4.8))
-    for s, c in zip(chosen, ["k", "r", "g"]):
-        msd = s.table("msd.csv")
-        x = np.array([num(r["lag_natural"]) for r in msd])
-        y = np.array([num(r["msd_natural"]) for r in msd])
-        model = np.array([num(r["model_modified"]) for r in msd]) / s.L**2
-        classic = np.array([num(r["model_classic"]) for r in msd]) / s.L**2
-        ax[0].loglog(x, y, "o", ms=3, color=c, label=f"λ_F = {s.lam}: measured")
-        ax[0].loglog(x, model, "-", color=c, lw=1, label=f"λ_F = {s.lam}: modified Fürth, S = {g3(s.S)}")
-        ax[0].loglog(x, classic, "--", color="0.6", lw=0.8)
-        ax[0].axvline(s.tau_opt, color=c, ls=":", lw=1)
-        sp = s.table("speed.csv")
-        ax[1].loglog([num(r["delta_natural"]) for r in sp], [num(r["mean_speed_natural"]) for r in sp], "o-", ms=3, color=c,
-                     label=f"λ_F = {s.lam}")
-        ax[1].axvline(s.tau_opt, color=c, ls=":", lw=1)
-    ax[0].set_xlabel("Δτ (units of P)")
-    ax[0].set_ylabel("⟨|Δρ|²⟩ (units of 2DP/(1−S))")
-    ax[0].legend(fontsize=7)
-    ax[0].set_title(f"R = {R}, φ = 0.10: MSD (grey dashed: classic Fürth; dotted: Δτ_opt)", fontsize=9)
-    ax[1].set_xlabel("δ (units of P)")
-    ax[1].set_ylabel("⟨u⟩_δ (natural units)")
-    ax[1].legend(fontsize=8)
-    ax[1].set_title("mean speed over an interval δ", fontsize=9)
-    # A speed axis often spans less than a decade: label 1, 2, 5 of every decade, not only powers of ten.
-    ax[1].yaxis.set_major_locator(matplotlib.ticker.LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
-    ax[1].yaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{v:g}"))
-    ax[1].yaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
-    return save(fig, docs, f"fig3_R{R}.png")
-
-
-def fig_xi(sets, R, docs):
-    """Fig. 4: xi_beta(delta) for CN-N, L-CN, L-N at (0.10, 200) and (0.30, 150)."""
-    wanted = [(0.10, 200, "filled"), (0.30, 150, "open")]
-    fig, ax = plt.subplots(figsize=(7.5, 5))
-    colours = {"CN-N": "g", "L-CN": "b", "L-N": "r"}
-    drew = False
-    for phi, lam, style in wanted:
-        s = next((s for s in sets if s.R == R and abs(s.phi - phi) < 1e-9 and s.lam == lam), None)
-        if not s:
-            continue
-        if not (num(s.P) >= 1.0):
-            # A fit whose persistence time collapsed (P < 1 MCS: the cell does not move
-            # persistently) has no meaningful δ/P axis: say so instead of drawing at δ/P ~ 10^12.
-            ax.plot([], [], " ", label=f"φ = {phi:.2f}, λ_F = {lam}: not drawn (fitted P = {g3(num(s.P))} MCS)")
-            continue
-        rows = s.table("polarization.csv")
-        for kind, c in colours.items():
-            pts = [(num(r["delta_natural"]), num(r["xi"])) for r in rows if r["kind"] == kind]
-            if not pts:
-                continue
-            x, y = zip(*pts)
-            ax.semilogx(x, y, "o-" if style == "filled" else "o--", ms=4, color=c, mfc=c if style == "filled" else "none",
-                        label=f"{kind}, φ = {phi:.2f}, λ_F = {lam}")
-            drew = True
-        # The value goes in the legend: a label beside the line would sit on the curves' peak.
-        ax.axvline(s.tau_opt, color="m", ls=":", lw=1.2, label=f"Δτ_opt = {g3(s.tau_opt)}, φ = {phi:.2f}, λ_F = {lam}")
-    if not drew:
-        plt.close(fig)
-        return None
-    ax.set_xlabel("δ (units of P)")
-    ax.set_ylabel("ξ = ⟨cos θ⟩ / ⟨|sin θ|⟩")
-    ax.set_title(f"R = {R}: polarization against displacement (magenta: Δτ_opt)", fontsize=9)
-    ax.legend(fontsize=7, loc="best")
-    return save(fig, docs, f"fig4_R{R}.png")
-
-
 def fit_power_laws(S, tau, alpha):
     """tau = a S^b (log-log line); alpha = c - d S^e (e on a grid, c and d by least squares)."""
     S, tau, alpha = map(np.asarray, (S, tau, alpha))
@@ -346,150 +328,481 @@ def fit_power_laws(S, tau, alpha):
     return (math.exp(loga), b), (best[1], best[2], best[3])
 
 
-def fig_laws(sets, docs):
-    """Fig. 5: dtau_opt and alpha_opt against S, every set; the paper's laws and ours."""
-    pts = [s for s in sets if s.S > 0]
-    if len(pts) < 3:
+
+LAMBDA_COLOUR = {150: "k", 175: "tab:red", 200: "tab:green"}        # the paper's Fig. 3 colours
+PHI_MARKER = {0.05: "o", 0.10: "s", 0.20: "D", 0.30: "^"}
+R_MARKER = {10: "s", 15: "o", 20: "^"}
+KIND_STYLE = {"CN-N": ("tab:green", "D"), "L-CN": ("tab:blue", "o"), "L-N": ("tab:red", "^")}  # the paper's Fig. 4
+PAPER_TAU = [("R15-phi0.10-lambda200", 0.048), ("R15-phi0.30-lambda150", 0.672)]
+
+
+def numbered_log(ax, axis="both"):
+    """Numbered ticks at 1, 2, 5 of every decade on a log axis (an axis spanning less than a
+    decade otherwise shows no number at all)."""
+    for which in ("x", "y") if axis == "both" else (axis,):
+        a = ax.xaxis if which == "x" else ax.yaxis
+        if (ax.get_xscale() if which == "x" else ax.get_yscale()) != "log":
+            continue
+        lo, hi = ax.get_xlim() if which == "x" else ax.get_ylim()
+        subs = (1.0, 2.0, 3.0, 5.0, 7.0) if hi / lo < 10 else (1.0, 2.0, 5.0) if hi / lo < 1e4 else (1.0,)
+        a.set_major_locator(matplotlib.ticker.LogLocator(base=10, subs=subs))
+        a.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{v:g}"))
+        a.set_minor_formatter(matplotlib.ticker.NullFormatter())
+
+
+def col(rows, key):
+    return np.array([num(r.get(key)) for r in rows])
+
+
+def band(ax, x, rows, key, colour):
+    """The bootstrap band of column `key` (its _low/_high columns), when the store has them."""
+    if rows and f"{key}_low" in rows[0]:
+        ax.fill_between(x, col(rows, f"{key}_low"), col(rows, f"{key}_high"), color=colour, alpha=0.18, lw=0)
+
+
+def find(sets, R, phi, lam):
+    return next((s for s in sets if s.R == R and abs(s.phi - phi) < 1e-9 and s.lam == lam), None)
+
+
+def fig3(sets, R, docs):
+    """Fig. 3 (S1-S3): MSD and <u>_delta at phi = 0.10 for the three lambda_F, in natural units (A, B,
+    as the paper) and in lab units (C, D: R and MCS); the fit, the classic Fürth curve, dtau_opt."""
+    chosen = [s for s in (find(sets, R, 0.10, lam) for lam in (150, 175, 200)) if s]
+    if not chosen:
+        return None
+    fig, ax = plt.subplots(2, 2, figsize=(12, 9))
+    for s, mk in zip(chosen, ["s", "o", "^"]):
+        c = LAMBDA_COLOUR[s.lam]
+        msd, sp = s.table("msd.csv"), s.table("speed.csv")
+        x, y = col(msd, "lag_natural"), col(msd, "msd_natural")
+        lab = f"λ_F = {s.lam}"
+        for a, xs, scale in ((ax[0, 0], x, 1.0), (ax[1, 0], x * s.T, s.L**2)):
+            a.loglog(xs, y * scale, mk, ms=3.5, color=c, mfc="none", label=f"{lab}: measured")
+            a.loglog(xs, col(msd, "model_modified") / s.L**2 * scale, "-", color=c, lw=1.2, label=f"{lab}: modified Fürth, S = {g3(s.S)}")
+            a.loglog(xs, col(msd, "model_classic") / s.L**2 * scale, "--", color="0.6", lw=0.9,
+                     label="classic Fürth (Eq. 1)" if s is chosen[0] else None)
+        ax[0, 0].axvline(s.tau_opt, color=c, ls=":", lw=1.2)
+        ax[1, 0].axvline(s.dt_opt, color=c, ls=":", lw=1.2)
+        dn, ul = col(sp, "delta_natural"), col(sp, "mean_speed")
+        ax[0, 1].loglog(dn, col(sp, "mean_speed_natural"), mk + "-", ms=3.5, color=c, mfc="none", lw=0.8,
+                        label=f"{lab} (Δτ_opt = {g3(s.tau_opt)})")
+        if sp and "mean_speed_low" in sp[0]:
+            k = s.T / s.L
+            ax[0, 1].fill_between(dn, col(sp, "mean_speed_low") * k, col(sp, "mean_speed_high") * k, color=c, alpha=0.18, lw=0)
+        ax[0, 1].axvline(s.tau_opt, color=c, ls=":", lw=1.2)
+        ax[1, 1].loglog(dn * s.T, ul, mk + "-", ms=3.5, color=c, mfc="none",
+                        lw=0.8, label=f"{lab} (Δt_opt = {g3(s.dt_opt)} MCS)")
+        band(ax[1, 1], dn * s.T, sp, "mean_speed", c)
+        ax[1, 1].axvline(s.dt_opt, color=c, ls=":", lw=1.2)
+    for name, tau in PAPER_TAU:
+        s = next((x for x in chosen if x.name == name), None)
+        if s:
+            ax[0, 0].axvline(tau, color="m", ls="-.", lw=1.2, label=f"paper: Δτ_opt = {tau} (λ_F = {s.lam})")
+            ax[0, 1].axvline(tau, color="m", ls="-.", lw=1.2, label=f"paper: Δτ_opt = {tau} (λ_F = {s.lam})")
+    ax[0, 0].set(xlabel="Δτ (natural units: P)", ylabel="⟨|Δρ|²⟩ (natural units: 2DP/(1−S))")
+    ax[0, 0].set_title(f"A  R = {R}, φ = 0.10: MSD (dotted: our Δτ_opt)", fontsize=9, loc="left")
+    ax[0, 1].set(xlabel="δ (natural units: P)", ylabel="⟨u⟩_δ (natural units)")
+    ax[0, 1].set_title("B  mean speed over δ (band: 95 % over runs)", fontsize=9, loc="left")
+    ax[1, 0].set(xlabel="Δt (MCS)", ylabel="⟨|Δr|²⟩ (R²)")
+    ax[1, 0].set_title("C  = A in lab units", fontsize=9, loc="left")
+    ax[1, 1].set(xlabel="δ (MCS)", ylabel="⟨u⟩_δ (R/MCS)")
+    ax[1, 1].set_title("D  = B in lab units", fontsize=9, loc="left")
+    for a in ax.flat:
+        a.legend(fontsize=7, loc="upper left" if a in (ax[0, 0], ax[1, 0]) else "upper right")
+        numbered_log(a)
+    return save(fig, docs, f"fig3_R{R}.png")
+
+
+def fig4(sets, R, docs):
+    """Fig. 4 (S4-S6): xi_beta(delta) for CN-N, L-CN, L-N at (0.10, 200) (filled) and (0.30, 150)
+    (open); bands: 95 % over runs; dotted: our dtau_opt; magenta arrows: the paper's."""
+    fig, ax = plt.subplots(figsize=(10.5, 5.2))
+    drew, notes = False, []
+    for phi, lam, filled in ((0.10, 200, True), (0.30, 150, False)):
+        s = find(sets, R, phi, lam)
+        if not s:
+            continue
+        if s.degenerate:
+            notes.append(f"φ = {phi:.2f}, λ_F = {lam}: fit degenerate (P = {g3(num(s.P))} MCS, S = {g3(s.S)}): no δ/P axis, not drawn")
+            continue
+        rows = s.table("polarization.csv")
+        for kind, (c, mk) in KIND_STYLE.items():
+            r = [x for x in rows if x["kind"] == kind]
+            x = col(r, "delta_natural")
+            ax.semilogx(x, col(r, "xi"), mk + ("-" if filled else "--"), ms=4.5, color=c, mfc=c if filled else "none", lw=0.8,
+                        label=f"{kind}, φ = {phi:.2f}, λ_F = {lam}")
+            band(ax, x, r, "xi", c)
+            drew = True
+        ax.axvline(s.tau_opt, color="0.3", ls=":" if filled else (0, (6, 3)), lw=1.3, label=f"ours: Δτ_opt = {g3(s.tau_opt)} (φ = {phi:.2f}, λ_F = {lam})")
+    if not drew:
+        plt.close(fig)
+        return None
+    if R == 15:
+        top = ax.get_ylim()[1]
+        for name, tau in PAPER_TAU:
+            ax.annotate("", xy=(tau, top * 0.97), xytext=(tau, top * 1.12), arrowprops=dict(color="m", arrowstyle="-|>", lw=1.5),
+                        annotation_clip=False)
+            ax.plot([], [], "v", color="m", label=f"paper: Δτ_opt = {tau} ({name[4:]})")
+    ax.set(xlabel="δ (natural units: P)", ylabel="ξ = ⟨cos θ⟩ / ⟨|sin θ|⟩")
+    ax.set_title(f"R = {R}: polarization against displacement" + ("".join("\n" + n for n in notes)), fontsize=9, pad=24)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    numbered_log(ax, "x")
+    return save(fig, docs, f"fig4_R{R}.png")
+
+
+def fig5(sets, docs, tau_of):
+    """Fig. 5: dtau_opt and alpha_opt against S (two panels, one quantity each); error bars from
+    S's interval through Eq. 12-13; degenerate fits marked and left out of the power-law fits."""
+    good = [s for s in sets if 0 < s.S and not s.degenerate]
+    bad = [s for s in sets if s.degenerate]
+    if len(good) < 3:
         return None, None
-    S = np.array([s.S for s in pts])
-    tau = np.array([s.tau_opt for s in pts])
-    alpha = np.array([s.alpha_opt for s in pts])
-    (a, b), (c, d, e) = fit_power_laws(S, tau, alpha)
-    grid = np.geomspace(S.min() / 1.5, min(0.99, S.max() * 1.5), 200)
-    fig, ax = plt.subplots(figsize=(7.5, 5))
-    markers = {10: "s", 15: "o", 20: "^"}
-    for R in sorted({s.R for s in pts}):
-        sel = [i for i, s in enumerate(pts) if s.R == R]
-        ax.loglog(S[sel], tau[sel], markers[R], color="m", mfc="none", label=f"Δτ_opt, R = {R}")
-        ax.loglog(S[sel], alpha[sel], markers[R], color="purple", label=f"α_opt, R = {R}")
-    ax.loglog(grid, TAU_LAW[0] * grid ** TAU_LAW[1], "-", color="m", lw=1, label="paper: 1.932 S^0.455")
-    ax.loglog(grid, ALPHA_LAW[0] - ALPHA_LAW[1] * grid ** ALPHA_LAW[2], "-", color="purple", lw=1,
-              label="paper: 2.022 − 1.115 S^0.397")
-    ax.loglog(grid, a * grid**b, "--", color="k", lw=0.8, label=f"ours: {a:.3f} S^{b:.3f}")
-    ax.loglog(grid, c - d * grid**e, ":", color="k", lw=0.8, label=f"ours: {c:.3f} − {d:.3f} S^{e:.3f}")
-    for name, v in PAPER.items():
-        if "S" in v:
-            ax.loglog([v["S"]], [v["tau_opt"]], "*", ms=12, color="orange", label=f"paper, {name}")
-    ax.set_xlabel("S")
-    ax.set_ylabel("Δτ_opt (units of P), α_opt")
-    ax.set_title("Optimal interval and slope against S (one point per parameter set)", fontsize=9)
-    ax.legend(fontsize=7, loc="lower right")
+    S = np.array([s.S for s in good])
+    (a, b), (c, d, e) = fit_power_laws(S, [s.tau_opt for s in good], [s.alpha_opt for s in good])
+    _, alpha_of = theory()
+    grid = np.geomspace(min(S.min(), 3e-4) / 1.5, min(0.95, S.max() * 1.5), 200)
+    fig, ax = plt.subplots(1, 2, figsize=(13, 5.2))
+    for R in sorted({s.R for s in good}):
+        rs = [s for s in good if s.R == R]
+        xs = np.array([s.S for s in rs])
+        xerr = np.array([[s.S - s.ciS[0], s.ciS[1] - s.S] if s.ciS else [0, 0] for s in rs]).T
+        for k, (q, f) in enumerate(((lambda s: s.tau_opt, tau_of), (lambda s: s.alpha_opt, alpha_of))):
+            ys = np.array([q(s) for s in rs])
+            yerr = np.array([[abs(q(s) - f(s.ciS[0])), abs(f(s.ciS[1]) - q(s))] if s.ciS else [0, 0] for s in rs]).T
+            ax[k].errorbar(xs, ys, xerr=xerr, yerr=yerr, fmt=R_MARKER[R], ms=5, mfc="none", color="m" if k == 0 else "purple",
+                           elinewidth=0.6, capsize=1.5, label=f"ours, R = {R}")
+    for s in bad:
+        for k, q in enumerate((s.tau_opt, s.alpha_opt)):
+            ax[k].plot([s.S], [q], "x", color="0.5", ms=8, label=f"{s.name}: degenerate fit (S at its bound), not fitted")
+    ax[0].loglog(grid, TAU_LAW[0] * grid ** TAU_LAW[1], "-", color="m", lw=1.2, label="paper: 1.932 S^0.455")
+    ax[0].loglog(grid, a * grid**b, "--", color="k", lw=0.9, label=f"ours: {a:.3f} S^{b:.3f}")
+    ax[1].semilogx(grid, ALPHA_LAW[0] - ALPHA_LAW[1] * grid ** ALPHA_LAW[2], "-", color="purple", lw=1.2, label="paper: 2.022 − 1.115 S^0.397")
+    ax[1].semilogx(grid, c - d * grid**e, "--", color="k", lw=0.9, label=f"ours: {c:.3f} − {d:.3f} S^{e:.3f}")
+    for name, S_paper, tau in (("R15-phi0.10-lambda200", FORTUNA["R15-phi0.10-lambda200"]["S"], 0.048),
+                               ("R15-phi0.30-lambda150", PAPER["R15-phi0.30-lambda150"]["S"], 0.672)):
+        ax[0].plot([S_paper], [tau], "*", ms=13, color="orange", mec="k", label=f"paper: ({g3(S_paper)}, {tau}), {name}")
+        ax[1].plot([S_paper], [alpha_of(S_paper)], "*", ms=13, color="orange", mec="k", label=f"paper's S, {name}")
+    ax[0].set(xlabel="S", ylabel="Δτ_opt (natural units: P)")
+    ax[0].set_title("A  optimal interval against S (one point per set; bars: 95 % of S through Eq. 12)", fontsize=9, loc="left")
+    ax[1].set(xlabel="S", ylabel="α_opt")
+    ax[1].set_title("B  maximal MSD slope against S", fontsize=9, loc="left")
+    for k in (0, 1):
+        ax[k].legend(fontsize=7, loc="upper left" if k == 0 else "lower left")
+        numbered_log(ax[k])
     return save(fig, docs, "fig5.png"), ((a, b), (c, d, e))
 
 
-def fig_speed_polarization(sets, docs):
-    """Fig. 6: <u> at dt_opt against <|Pi_CN-N|>, one point per set."""
-    fig, ax = plt.subplots(figsize=(7.5, 5))
-    markers = {150: "s", 175: "o", 200: "^"}
-    colours = {0.05: "tab:blue", 0.10: "tab:green", 0.20: "tab:orange", 0.30: "tab:red"}
-    seen = set()
-    for s in sets:
-        p = s.pol.get("CN-N")
-        if not p:
+def across(ax, rs, xq, yq, xci=None, yci=None, label=True):
+    """One point per set, sets of one lambda_F joined by a line in the order of phi; error bars
+    where the store has intervals; degenerate fits as grey crosses, not joined."""
+    for lam, c in LAMBDA_COLOUR.items():
+        line = sorted([s for s in rs if s.lam == lam and not s.degenerate], key=lambda s: s.phi)
+        if not line:
             continue
-        label = f"φ = {s.phi:.2f}" if s.phi not in seen else None
-        seen.add(s.phi)
-        ax.plot(p["mean_norm"] / s.summary["settings"].get("length_scale", 1.0) if False else p["mean_norm"], s.speed_opt,
-                markers.get(s.lam, "o"), color=colours.get(round(s.phi, 2), "k"), ms=4 + s.R / 5, label=label, mfc="none")
-    for lam, mk in markers.items():
-        ax.plot([], [], mk, color="k", mfc="none", label=f"λ_F = {lam}")
-    ax.set_xlabel("⟨|Π_CN−N|⟩ at Δt_opt (units of R)")
-    ax.set_ylabel("⟨u⟩ at Δt_opt (natural units)")
-    ax.set_title("Speed against polarization, one point per set (marker size: R)", fontsize=9)
-    ax.legend(fontsize=7)
-    return save(fig, docs, "fig6.png")
+        xs, ys = [xq(s) for s in line], [yq(s) for s in line]
+        ax.plot(xs, ys, "-", color=c, lw=0.9, label=f"λ_F = {lam}" if label else None)
+        for s, x, y in zip(line, xs, ys):
+            xe = xci(s) if xci else None
+            ye = yci(s) if yci else None
+            ax.errorbar([x], [y], xerr=None if xe is None else [[x - xe[0]], [xe[1] - x]],
+                        yerr=None if ye is None else [[y - ye[0]], [ye[1] - y]], fmt=PHI_MARKER[round(s.phi, 2)], color=c,
+                        mfc="none", ms=6, elinewidth=0.7, capsize=2)
+    for s in rs:
+        if s.degenerate:
+            ax.plot([xq(s)], [yq(s)], "x", color="0.5", ms=8)
+
+
+def cn(s, key, low=False):
+    """CN-N polarization at dt_opt: the value, or its interval (None without one)."""
+    p = s.pol.get("CN-N", {})
+    if not low:
+        return p.get(key, math.nan)
+    b = p.get("bootstrap", {}).get(key)
+    return b if b and all(math.isfinite(v) for v in b) else None
+
+
+def phi_legend(ax):
+    for phi, mk in PHI_MARKER.items():
+        ax.plot([], [], mk, color="0.3", mfc="none", label=f"φ = {phi:.2f}")
+    ax.plot([], [], "x", color="0.5", label="degenerate fit (immobile)")
+
+
+def nat_speed_ci(s):
+    b = s.speed_ci
+    return b.get("mean_speed_natural") if b else None
+
+
+def fig6(sets, R, docs):
+    """Fig. 6 (S7): speed against polarization across the sets of one R: (A) <u> at dt_opt against
+    <|Pi_CN-N|>, (B) its relative error, (C) <u> against phi, natural units and (C') lab units;
+    (D) the clouds (|Pi|, u) of every window of two sets."""
+    rs = [s for s in sets if s.R == R and "CN-N" in s.pol]
+    if len(rs) < 3:
+        return None
+    fig, ax = plt.subplots(2, 3, figsize=(16, 9.5))
+    norm = lambda s: cn(s, "mean_norm")  # noqa: E731
+    norm_ci = lambda s: cn(s, "mean_norm", True)  # noqa: E731
+    nat = [s for s in rs if not s.degenerate]
+    across(ax[0, 0], nat, norm, lambda s: s.speed_opt, norm_ci, nat_speed_ci)
+    across(ax[0, 1], nat, norm, lambda s: s.epsilon, norm_ci, lambda s: s.speed_ci.get("epsilon") if s.speed_ci else None)
+    across(ax[0, 2], nat, lambda s: s.phi, lambda s: s.speed_opt, None, nat_speed_ci)
+    across(ax[1, 0], rs, lambda s: s.phi, lambda s: s.speed_lab, None, lambda s: s.speed_ci.get("mean_speed") if s.speed_ci else None)
+    dropped = ", ".join(s.name for s in rs if s.degenerate)
+    note = f" ({dropped}: degenerate, not drawn)" if dropped else ""
+    ax[0, 0].set(xlabel="⟨|Π_CN−N|⟩ (R)", ylabel="⟨u⟩ at Δτ_opt (natural units)")
+    ax[0, 0].set_title(f"A  R = {R}: speed against polarization{note}", fontsize=9, loc="left")
+    ax[0, 1].set(xlabel="⟨|Π_CN−N|⟩ (R)", ylabel="ε = σ(u)/⟨u⟩ at Δτ_opt")
+    ax[0, 1].set_title("B  relative error of the speed", fontsize=9, loc="left")
+    ax[0, 2].set(xlabel="φ", ylabel="⟨u⟩ at Δτ_opt (natural units)")
+    ax[0, 2].set_title("C  speed against the lamellipodium fraction", fontsize=9, loc="left")
+    ax[1, 0].set(xlabel="φ", ylabel="⟨u⟩ at Δt_opt (R/MCS)")
+    ax[1, 0].set_title("C′  = C in lab units (every set)", fontsize=9, loc="left")
+    for a in (ax[0, 0], ax[0, 1], ax[0, 2], ax[1, 0]):
+        phi_legend(a)
+        a.legend(fontsize=7, loc="best")
+    for a, (phi, lam) in zip((ax[1, 1], ax[1, 2]), CLOUD_SETS):
+        s = find(sets, R, float(phi), lam)
+        t = s.table("cloud.csv") if s and "cloud.csv" in s.record["tables"] else None
+        if not t:
+            a.text(0.5, 0.5, f"φ = {phi}, λ_F = {lam}: no window cloud in the store\n(made by reproduce-paper.sh, store format 2)",
+                   ha="center", va="center", transform=a.transAxes, fontsize=8)
+            a.set_axis_off()
+            continue
+        nat_units = not s.degenerate
+        u = col(t, "speed") * (s.T / s.L if nat_units else 1.0)
+        a.plot(col(t, "norm_polarization"), u, ".", ms=1.5, color=LAMBDA_COLOUR[lam], alpha=0.5)
+        a.set(xlabel="|Π_CN−N| (R)", ylabel="u at Δτ_opt (" + ("natural units)" if nat_units else "R/MCS: fit degenerate)"))
+        a.set_title(f"D  φ = {phi}, λ_F = {lam}: {len(t)} windows (thinned), r = {g3(s.r.get('CN-N'))}", fontsize=9, loc="left")
+    return save(fig, docs, f"fig6_R{R}.png")
+
+
+def fig7(sets, R, docs):
+    """Fig. 7 (S14-S15): direction against polarization: (A) sigma_theta at dtau_opt against
+    <|Pi_CN-N|> (inset: theta against |Pi| of every window, two sets), (B) <|Pi|> against phi,
+    (C) sigma_theta against phi, (D) <u_par,CN-N>_delta against delta."""
+    rs = [s for s in sets if s.R == R and "CN-N" in s.pol]
+    if len(rs) < 3:
+        return None
+    fig, ax = plt.subplots(2, 2, figsize=(13, 10))
+    norm = lambda s: cn(s, "mean_norm")  # noqa: E731
+    sd = lambda s: cn(s, "sd_angle")  # noqa: E731
+    across(ax[0, 0], rs, norm, sd, lambda s: cn(s, "mean_norm", True), lambda s: cn(s, "sd_angle", True))
+    across(ax[0, 1], rs, lambda s: s.phi, norm, None, lambda s: cn(s, "mean_norm", True))
+    across(ax[1, 0], rs, lambda s: s.phi, sd, None, lambda s: cn(s, "sd_angle", True))
+    ax[0, 0].set(xlabel="⟨|Π_CN−N|⟩ (R)", ylabel="σ_θ, CN−N at Δτ_opt (rad)")
+    ax[0, 0].set_title(f"A  R = {R}: spread of the direction against polarization", fontsize=9, loc="left")
+    ax[0, 1].set(xlabel="φ", ylabel="⟨|Π_CN−N|⟩ (R)")
+    ax[0, 1].set_title("B  polarization against the lamellipodium fraction", fontsize=9, loc="left")
+    ax[1, 0].set(xlabel="φ", ylabel="σ_θ, CN−N (rad)")
+    ax[1, 0].set_title("C  spread of the direction against φ", fontsize=9, loc="left")
+    for a in (ax[0, 0], ax[0, 1], ax[1, 0]):
+        phi_legend(a)
+        a.legend(fontsize=7, loc="upper right" if a is ax[0, 0] else "best")
+    inset = ax[0, 0].inset_axes([0.08, 0.08, 0.36, 0.36])
+    drew = False
+    for phi, lam in CLOUD_SETS:
+        s = find(sets, R, float(phi), lam)
+        t = s.table("cloud.csv") if s and "cloud.csv" in s.record["tables"] else None
+        if t and "angle" in t[0]:
+            inset.plot(col(t, "norm_polarization"), col(t, "angle"), ".", ms=1, alpha=0.4, color=LAMBDA_COLOUR[lam],
+                       label=f"φ = {phi}, λ_F = {lam}")
+            drew = True
+    if drew:
+        inset.set_xlabel("|Π_CN−N| (R)", fontsize=7)
+        inset.set_ylabel("θ (rad)", fontsize=7)
+        inset.tick_params(labelsize=6)
+        inset.legend(fontsize=6, markerscale=6, loc="upper right")
+    else:
+        inset.remove()
+    a = ax[1, 1]
+    for s in sorted(rs, key=lambda s: (s.lam, s.phi)):
+        if s.degenerate:
+            continue
+        r = [x for x in s.table("polarization.csv") if x["kind"] == "CN-N"]
+        x = col(r, "delta_natural")
+        a.semilogx(x, col(r, "u_parallel") * s.T / s.L, PHI_MARKER[round(s.phi, 2)] + "-", ms=3.5, mfc="none", lw=0.7,
+                   color=LAMBDA_COLOUR[s.lam], label=f"φ = {s.phi:.2f}, λ_F = {s.lam}")
+        if r and "u_parallel_low" in r[0]:
+            a.fill_between(x, col(r, "u_parallel_low") * s.T / s.L, col(r, "u_parallel_high") * s.T / s.L, color=LAMBDA_COLOUR[s.lam],
+                           alpha=0.12, lw=0)
+    a.set(xlabel="δ (natural units: P)", ylabel="⟨u∥, CN−N⟩_δ (natural units)")
+    a.set_title("D  speed along Π_CN−N against δ (converges as δ → 0)", fontsize=9, loc="left")
+    a.legend(fontsize=6, ncol=2, loc="upper left", bbox_to_anchor=(0.0, -0.12))
+    numbered_log(a, "x")
+    return save(fig, docs, f"fig7_R{R}.png")
 
 
 def fig_histograms(sets, R, docs):
-    """Fig. 7: |u| at dt_opt by quartile of |Pi_CN-N|, for the two sets of Fig. 4."""
-    chosen = [s for s in sets if s.R == R and ((abs(s.phi - 0.10) < 1e-9 and s.lam == 200) or (abs(s.phi - 0.30) < 1e-9 and s.lam == 150))]
+    """Figs. S11-S13: |u| at dtau_opt by quartile of |Pi_CN-N|, for the two sets of Fig. 4; the
+    overflow bin (above the 99th percentile of u) drawn apart and labelled."""
+    chosen = [s for s in (find(sets, R, 0.10, 200), find(sets, R, 0.30, 150)) if s]
     if not chosen:
         return None
-    fig, ax = plt.subplots(1, len(chosen), figsize=(6 * len(chosen), 4.5), squeeze=False)
+    fig, ax = plt.subplots(1, len(chosen), figsize=(6.5 * len(chosen), 4.8), squeeze=False)
     for a, s in zip(ax[0], chosen):
         rows = [r for r in s.table("speed_histograms.csv") if r["kind"] == "CN-N"]
         quartiles = sorted({(num(r["pi_low"]), num(r["pi_high"])) for r in rows})
+        k = 1.0 if s.degenerate else s.T / s.L
         for (lo, hi), c in zip(quartiles, ["tab:blue", "tab:green", "tab:olive", "tab:red"]):
             q = [r for r in rows if num(r["pi_low"]) == lo and num(r["pi_high"]) == hi]
-            x = [0.5 * (num(r["u_low"]) + num(r["u_high"])) * s.T / s.L for r in q]
-            a.plot(x, [num(r["fraction"]) for r in q], "o-", ms=3, color=c, label=f"|Π| in [{g3(lo)}, {g3(hi)}] R")
-        a.set_xlabel("|u| at Δt_opt (natural units)")
-        a.set_ylabel("fraction of windows")
-        # As in Fig. 4: with a collapsed P the natural speed unit L/T means nothing; say so.
-        degenerate = "" if num(s.P) >= 1.0 else f"\nfit degenerate (P = {g3(num(s.P))} MCS): an immobile cell, no speed unit"
-        a.set_title(f"R = {R}, φ = {s.phi:.2f}, λ_F = {s.lam}{degenerate}", fontsize=9)
+            regular = [r for r in q if math.isfinite(num(r["u_high"]))]
+            over = [r for r in q if not math.isfinite(num(r["u_high"]))]
+            x = [0.5 * (num(r["u_low"]) + num(r["u_high"])) * k for r in regular]
+            a.plot(x, [num(r["fraction"]) for r in regular], "o-", ms=3, color=c, label=f"|Π| in [{g3(lo)}, {g3(hi)}] R")
+            if over:
+                top = num(over[0]["u_low"]) * k
+                a.plot([top * 1.06], [num(over[0]["fraction"])], "s", color=c, mfc="none", ms=6)
+        if any(not math.isfinite(num(r["u_high"])) for r in rows):
+            a.axvline(top, color="0.5", ls=":", lw=1)
+            a.text(top * 1.06, a.get_ylim()[1] * 0.95, "> u₉₉\n(overflow)", fontsize=7, ha="center", va="top")
+        else:
+            a.text(0.98, 0.6, "store format 1: the last bin\nholds every u above u₉₉", transform=a.transAxes, fontsize=7, ha="right")
+        a.set(xlabel="|u| at Δτ_opt (" + ("R/MCS: fit degenerate" if s.degenerate else "natural units") + ")", ylabel="fraction of windows")
+        a.set_title(f"R = {R}, φ = {s.phi:.2f}, λ_F = {s.lam}", fontsize=9)
         a.legend(fontsize=7)
-    return save(fig, docs, f"fig7_R{R}.png")
+    return save(fig, docs, f"figS11_R{R}.png")
 
 
 # ----- the paper's conclusions, checked ---------------------------------------------------------
 
 
+def ranks(v):
+    return np.argsort(np.argsort(np.asarray(v, float))).astype(float)  # no ties in these statistics
+
+
+def pval(p):
+    return f"= {p:.3f}" if p >= 0.001 else "< 0.001"
+
+
+def within_line_spearman(groups):
+    """The trend along the paper's lines (one per lambda_F, its points ordered by phi): the mean
+    of the lines' Spearman rho, and its exact two-sided p-value under the null that each line's y
+    values are in random order (every permutation within every line enumerated)."""
+    groups = [(ranks(x), ranks(y)) for x, y in groups if len(x) >= 3]
+    rho = lambda gs: float(np.mean([np.corrcoef(rx, ry)[0, 1] for rx, ry in gs]))  # noqa: E731
+    observed = rho(groups)
+    per_line = [[np.corrcoef(rx, np.array(p))[0, 1] for p in itertools.permutations(ry)] for rx, ry in groups]
+    null = np.array([float(np.mean(c)) for c in itertools.product(*per_line)])
+    return observed, float(np.mean(np.abs(null) >= abs(observed) - 1e-12))
+
+
+# The across-set trends the paper reads from Figs. 6-7 (R = 15): (label, figure, x, y, sign).
+TRENDS = [("⟨u⟩ at Δτ_opt rises with ⟨|Π_CN−N|⟩", "6A", lambda s: cn(s, "mean_norm"), lambda s: s.speed_opt, +1),
+          ("ε falls as ⟨|Π_CN−N|⟩ rises", "6B", lambda s: cn(s, "mean_norm"), lambda s: s.epsilon, -1),
+          ("⟨u⟩ at Δτ_opt falls as φ rises", "6C", lambda s: s.phi, lambda s: s.speed_opt, -1),
+          ("σ_θ falls as ⟨|Π_CN−N|⟩ rises", "7A", lambda s: cn(s, "mean_norm"), lambda s: cn(s, "sd_angle"), -1),
+          ("⟨|Π_CN−N|⟩ falls as φ rises", "7B", lambda s: s.phi, lambda s: cn(s, "mean_norm"), -1),
+          ("σ_θ rises with φ", "7C", lambda s: s.phi, lambda s: cn(s, "sd_angle"), +1)]
+
+
+def peak_lag(s, kind):
+    """The delta (MCS) where xi of `kind` peaks on the set's grid, or None."""
+    d = peak_delta(s, kind)
+    return d * s.T if d else None
+
+
 def conclusions(sets):
-    """The four conclusions checked: (lines for the page, [(conclusion, ours in brief, agrees)]).
-    Agreement is a stated rule, printed beside each verdict."""
-    lines, verdicts = [], []
-    # 1. Which polarization vector predicts displacement best: the largest xi at dt_opt.
+    """The four conclusions, each by the paper's own criterion, and our additional tests labelled
+    as ours: rows (claim, ours in brief, rule, met, ours?) and lines for the page."""
+    rows, lines = [], []
+    usable = [s for s in sets if not s.degenerate and "CN-N" in s.pol]
+    # 1. By position (Fig. 4): whose xi peaks closest to dtau_opt.
+    closest, within, n = closest_peaks(usable)
+    if n:
+        top = max(closest, key=closest.get)
+        inside = {k: 0 for k in ("CN-N", "L-N", "L-CN")}
+        counted = 0
+        for s in usable:
+            ivs = {k: s.pol.get(k, {}).get("bootstrap", {}).get("xi_peak_delta") for k in inside}
+            if all(ivs.values()):
+                counted += 1
+                for k, iv in ivs.items():
+                    inside[k] += iv[0] <= s.dt_opt <= iv[1]
+        extra = (f"; Δt_opt inside the 95 % interval of the peak's δ: " + ", ".join(f"{k} {v}" for k, v in inside.items()) +
+                 f" of {counted}") if counted else ""
+        rows.append(("1. Π_CN−N predicts displacement best: its ξ peaks closest to Δτ_opt (Fig. 4)",
+                     "closest: " + ", ".join(f"{k} in {closest.get(k, 0)}" for k in ("CN-N", "L-N", "L-CN")) + f" of {n} sets; "
+                     "within a factor 2: " + ", ".join(f"{k} {within.get(k, 0)}" for k in ("CN-N", "L-N", "L-CN")) + extra,
+                     "paper's criterion: CN−N's peak is the closest in most sets", top == "CN-N" and closest[top] * 2 > n, False))
     best = {}
-    for s in sets:
+    for s in usable:
         xs = {k: s.pol[k]["xi"] for k in KINDS if k in s.pol and math.isfinite(s.pol[k]["xi"])}
         if xs:
             k = max(xs, key=xs.get)
             best[k] = best.get(k, 0) + 1
-    lines.append("1. **Best predictor of displacement** (largest ξ at Δt_opt, sets counted): " +
-                 ", ".join(f"{k}: {best.get(k, 0)}" for k in KINDS) +
-                 ". The paper: Π_C−N / Π_CN−N (same direction); L−N and L−CN weaker.")
-    body_best = sum(best.get(k, 0) for k in ("C-N", "CN-N", "C-CN"))  # one direction when the nucleus is the body's centre
-    counted = sum(best.values())
-    top = max(best, key=best.get) if best else "–"
-    verdicts.append(("Π_CN−N (= Π_C−N) predicts displacement best", f"{top} in {best.get(top, 0)} of {counted} sets; "
-                     f"the C/CN−N direction in {body_best}", "most sets pick the C/CN−N direction", body_best * 2 > counted))
-    # 2. dtau_opt from the fit against the delta of maximum xi (CN-N).
-    ratios = []
-    for s in sets:
-        rows = [r for r in s.table("polarization.csv") if r["kind"] == "CN-N" and math.isfinite(num(r["xi"]))]
-        if rows:
-            top = max(rows, key=lambda r: num(r["xi"]))
-            ratios.append((s.name, num(top["delta_natural"]) / s.tau_opt))
-    within = [n for n, r in ratios if 0.5 <= r <= 2]
-    med = float(np.median([r for _, r in ratios])) if ratios else math.nan
-    lines.append(f"2. **Δτ_opt from the modified Fürth fit against the δ where ξ_CN−N peaks**: peak/Δτ_opt median "
-                 f"{g3(med)}; within a factor 2 in {len(within)} of {len(ratios)} sets. The paper: the peak of ξ for Π_CN−N "
-                 "is closest to Δτ_opt, except for the poorly polarized φ = 0.30, λ_F = 150.")
-    verdicts.append(("Δτ_opt (modified Fürth) is where ξ_CN−N peaks", f"within a factor 2 in {len(within)} of {len(ratios)} sets",
-                     "within a factor 2 in most sets", len(within) * 2 > len(ratios)))
-    # 3. |Pi| as a predictor of speed only for polarized cells.
-    corr = []
-    for s in sets:
-        c = s.record["speed_polarization_correlation"]["CN-N"]
-        if c["r"] is not None and "CN-N" in s.pol:
-            corr.append((s.pol["CN-N"]["mean_norm"], c["r"], s.name))
-    if corr:
-        corr.sort()
+    body_best = sum(best.get(k, 0) for k in ("C-N", "CN-N", "C-CN"))
+    if best:
+        top = max(best, key=best.get)
+        rows.append(("Π_CN−N (= Π_C−N) has the largest ξ at Δt_opt", f"{top} in {best[top]} of {sum(best.values())} sets; the "
+                     f"C/CN−N direction in {body_best}", "most sets pick the C/CN−N direction", body_best * 2 > sum(best.values()), True))
+    # 2. dtau_opt locates the peak of xi_CN-N better than one fixed delta for every set.
+    pairs = [(peak_lag(s, "CN-N"), s.dt_opt) for s in usable]
+    pairs = [(p, d) for p, d in pairs if p and d > 0]
+    if len(pairs) >= 3:  # the null needs other sets to predict from
+        peaks = np.log([p for p, _ in pairs])
+        fixed = float(np.exp(np.median(peaks)))  # the best single delta in hindsight (median of log peaks)
+        err_opt = np.abs(np.log([p / d for p, d in pairs]))
+        # The null predicts each set's peak from the other sets alone (leave one out), as Δt_opt
+        # predicts it from the set's own fit without seeing the peak.
+        err_fixed = np.abs([peaks[i] - np.median(np.delete(peaks, i)) for i in range(len(peaks))])
+        m_opt, m_fixed = float(np.median(err_opt)), float(np.median(err_fixed))
+        w_opt, w_fixed = int(np.sum(err_opt <= math.log(2))), int(np.sum(err_fixed <= math.log(2)))
+        rows.append(("2. Δτ_opt from the modified Fürth fit is where polarization and displacement correlate best",
+                     f"peak of ξ_CN−N within a factor 2 of Δt_opt in {w_opt} of {len(pairs)} sets (median factor "
+                     f"{math.exp(m_opt):.2f}); of one fixed δ (≈ {fixed:.0f} MCS: the median peak of the other sets) in {w_fixed} "
+                     f"(median factor {math.exp(m_fixed):.2f})",
+                     "paper's criterion against a null: Δt_opt's median distance to the peak (as a factor) is smaller than one fixed δ's",
+                     m_opt < m_fixed, False))
+        lines.append(f"2. **Δτ_opt against a fixed δ**: the δ at which ξ_CN−N peaks lies within a factor 2 of the set's Δt_opt in "
+                     f"{w_opt} of {len(pairs)} sets (median distance a factor {math.exp(m_opt):.2f}); one δ for every set — the "
+                     f"median peak of the other sets, ≈ {fixed:.0f} MCS — does so in {w_fixed} (median factor {math.exp(m_fixed):.2f}).")
+    # 3. The across-set trends of Figs. 6-7 (R = 15, as the paper), and at R = 10, 20 (its supplement).
+    for R in (15, 10, 20):
+        rs = [s for s in usable if s.R == R]
+        if len(rs) < 5:
+            continue
+        results = []
+        for label, figure, xq, yq, sign in TRENDS:
+            lines_of = [[(xq(s), yq(s)) for s in rs if s.lam == lam and math.isfinite(xq(s)) and math.isfinite(yq(s))]
+                        for lam in (150, 175, 200)]
+            rho, p = within_line_spearman([tuple(zip(*pts)) for pts in lines_of if pts])
+            results.append((label, figure, rho, p, sign, rho * sign > 0 and p < 0.05, sum(len(x) for x in lines_of)))
+        met = sum(r[5] for r in results)
+        rows.append((f"3. Π predicts speed and direction for polarized cells: the trends of Figs. 6–7{'' if R == 15 else f' (R = {R}, supplement)'}",
+                     "; ".join(f"{fig} ρ = {rho:+.2f} (p {pval(p)})" for _, fig, rho, p, *_ in results) + f" over {results[0][6]} sets",
+                     "paper's criterion: each trend in the paper's direction along its lines of one λ_F (mean Spearman ρ "
+                     "of the lines, exact permutation p < 0.05)", met == len(results), False))
+        if R == 15:
+            lines.append("3. **The trends of Figs. 6–7 at R = 15** (mean Spearman ρ along the lines of one λ_F, exact permutation p): " +
+                         "; ".join(f"{label} (Fig. {fig}): ρ = {rho:+.2f}, p {pval(p)} — {'as the paper' if ok else '**not as the paper**'}"
+                                   for label, fig, rho, p, _, ok, _ in results) + ".")
+    corr = [(cn(s, "mean_norm"), s.r.get("CN-N"), cn(s, "speed_norm_r", True)) for s in usable]
+    corr = sorted(c for c in corr if c[1] is not None and math.isfinite(c[1]))
+    if len(corr) >= 2:
         half = len(corr) // 2
-        lo = np.mean([c for _, c, _ in corr[:half]]) if half else math.nan
-        hi = np.mean([c for _, c, _ in corr[half:]])
-        lines.append(f"3. **|Π| as a predictor of speed**: correlation of |u| at Δt_opt with |Π_CN−N| over windows, mean "
-                     f"{g3(lo)} over the less polarized half of the sets and {g3(hi)} over the more polarized half "
-                     f"(⟨|Π|⟩ from {g3(corr[0][0])} to {g3(corr[-1][0])} R). The paper: |Π| predicts speed only for polarized cells.")
-        verdicts.append(("\\|Π\\| predicts speed only for polarized cells", f"correlation {g3(lo)} (less polarized half) vs {g3(hi)} (more)",
-                         "larger in the more polarized half", hi > lo))
-    # 4. <u_par> converging while <u> diverges as delta -> 0.
+        lo, hi = float(np.mean([c[1] for c in corr[:half]])), float(np.mean([c[1] for c in corr[half:]]))
+        positive = sum(1 for c in corr if c[2] and c[2][0] > 0)
+        with_ci = sum(1 for c in corr if c[2])
+        intervals = f"r's 95 % interval above 0 in {positive} of {with_ci} sets" if with_ci else "no intervals in store format 1"
+        rows.append(("|Π| predicts speed within a set, more for polarized cells", f"within-set r(|u|, |Π_CN−N|): mean {g3(lo)} (less "
+                     f"polarized half) vs {g3(hi)} (more); {intervals}",
+                     "larger in the more polarized half", hi > lo, True))
+    # 4. Fig. 7D: <u_par> converges while <u> diverges as delta -> 0.
     grow_u, grow_par = [], []
-    for s in sets:
+    for s in usable:
         sp = {int(r["lag"]): num(r["mean_speed"]) for r in s.table("speed.csv")}
         par = {int(r["lag"]): num(r["u_parallel"]) for r in s.table("polarization.csv") if r["kind"] == "CN-N"}
         if 1 in sp and s.lag_opt in sp and 1 in par and s.lag_opt in par and par[s.lag_opt] > 0:
             grow_u.append(sp[1] / sp[s.lag_opt])
             grow_par.append(par[1] / par[s.lag_opt])
     if grow_u:
-        lines.append(f"4. **δ → 0**: from Δt_opt down to the shortest interval (50 MCS), ⟨u⟩_δ grows by a factor "
-                     f"{g3(float(np.median(grow_u)))} (median over sets; up to {g3(max(grow_u))}), ⟨u∥⟩_δ (Π_CN−N) by "
-                     f"{g3(float(np.median(grow_par)))} (up to {g3(max(grow_par))}). The paper: ⟨u∥⟩ converges, ⟨u⟩ diverges.")
         mu, mp = float(np.median(grow_u)), float(np.median(grow_par))
-        verdicts.append(("⟨u∥⟩_δ converges while ⟨u⟩_δ diverges as δ → 0", f"×{g3(mp)} against ×{g3(mu)} (medians)",
-                         "⟨u∥⟩ grows < 20 % and less than ⟨u⟩", mp < 1.2 and mp < mu))
-    return lines, verdicts
+        rows.append(("4. ⟨u∥⟩_δ converges while ⟨u⟩_δ diverges as δ → 0 (Fig. 7D)", f"from Δt_opt to 50 MCS: ⟨u∥⟩ ×{g3(mp)}, ⟨u⟩ ×{g3(mu)} "
+                     f"(medians over {len(grow_u)} sets; ⟨u⟩ up to ×{g3(max(grow_u))})",
+                     "Fig. 7D read as a number: ⟨u∥⟩ grows < 20 % and less than ⟨u⟩", mp < 1.2 and mp < mu, False))
+        lines.append(f"4. **δ → 0**: from Δt_opt down to the shortest interval (50 MCS), ⟨u⟩_δ grows by a factor {g3(mu)} (median "
+                     f"over sets; up to {g3(max(grow_u))}), ⟨u∥⟩_δ (Π_CN−N) by {g3(mp)} (up to {g3(max(grow_par))}).")
+    return lines, rows
 
 
 FLAGS = [("P exceeds the longest fitted lag", "P > window"), ("did not converge", "no convergence"),
@@ -586,16 +899,11 @@ def at_a_glance(sets, verdicts):
         if name not in PAPER or "S" not in PAPER[name]:
             md.append(f"| {name}: S = {g3(vals['S'])} (Fortuna et al. 2020, as quoted) | {g3(s.S)} {ci(s.ciS)} | "
                       f"{RULE}: {verdict(lo <= vals['S'] <= hi)} |")
-    # Conclusion 1 by position (the paper's Fig. 4 argument).
-    closest, within, n = closest_peaks(sets)
-    if n:
-        top = max(closest, key=closest.get)
-        md.append(f"| 1. Π_CN−N predicts displacement best: its ξ peaks closest to Δτ_opt (Fig. 4) | closest: "
-                  + ", ".join(f"{k} in {closest.get(k, 0)}" for k in ("CN-N", "L-N", "L-CN")) + f" of {n} sets; within a factor 2: "
-                  + ", ".join(f"{k} {within.get(k, 0)}" for k in ("CN-N", "L-N", "L-CN")) +
-                  f" | paper's criterion (the most sets' closest peak is CN−N's): {verdict(top == 'CN-N')} |")
-    for claim, ours, rule, agrees in verdicts:
-        md.append(f"| {claim} (*ours*) | {ours} | *ours*, {rule}: {verdict(agrees)} |")
+    for claim, ours, rule, met, is_ours in verdicts:
+        if is_ours:
+            md.append(f"| {claim} (*ours*) | {ours} | *ours*, {rule}: {verdict(met)} |")
+        else:
+            md.append(f"| {claim} | {ours} | {rule}: {verdict(met)} |")
     # The two theory statements, checked on Eq. 12-13 themselves.
     s_cross = next(x / 10000 for x in range(1, 10000) if tau_of(x / 10000) > 1)
     s_13 = next(x / 10000 for x in range(1, 10000) if alpha_of(x / 10000) < 1.3)
@@ -706,6 +1014,68 @@ def phi_question(store, sets):
 # ----- the page ---------------------------------------------------------------------------------
 
 
+def wilson(k, n, z=1.96):
+    """Wilson's 95 % score interval of a proportion k/n."""
+    if n == 0:
+        return (math.nan, math.nan)
+    p = k / n
+    c = (p + z * z / (2 * n)) / (1 + z * z / n)
+    h = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return (max(0.0, c - h), min(1.0, c + h))
+
+
+def civ(iv):
+    return ci(iv) if iv and all(v is not None and math.isfinite(v) for v in iv) else ""
+
+
+def set_table(rs, tau_of):
+    md = ["| set (φ, λ_F) | runs analysed / tried (detached, replaced) | stream | D [95 %] (R²/MCS) | P [95 %] (MCS) | S [95 %] | "
+          "S, body centre | Δτ_opt [95 %] | α_opt | ⟨\\|Π_CN−N\\|⟩ [95 %] (R) | σ_θ CN−N [95 %] | ξ L−N | ξ L−CN | ξ CN−N [95 %] | "
+          "⟨u⟩ at Δτ_opt [95 %] (nat.) | ⟨u⟩ (R/MCS) | ε | L centred | fit flags | paper |", "|---" * 20 + "|"]
+    for s in rs:
+        paper = PAPER.get(s.name, {})
+        ptxt = ", ".join(f"{QUANTITY[k]} = {g3(v)}" for k, v in paper.items()) or ""
+        sb = s.body["modified_furth"]["S"] if s.body else math.nan
+        tau_ci = [tau_of(s.ciS[0]), tau_of(s.ciS[1])] if s.ciS and 0 < s.ciS[0] and s.ciS[1] < 1 else None
+        flags = fit_flags(s) + ("; degenerate: an immobile cell, natural units void" if s.degenerate else "")
+        md.append(f"| {s.phi:.2f}, {s.lam} | {s.analysed} / {s.tried} ({s.detached}, {s.replaced}) | {s.streams} | {g3(s.D)} {ci(s.ciD)} | "
+                  f"{g3(s.P)} {ci(s.ciP)} | {g3(s.S)} {ci(s.ciS)} | {g3(sb)} | {g3(s.tau_opt)} {civ(tau_ci)} | {g3(s.alpha_opt)} | "
+                  f"{g3(cn(s, 'mean_norm'))} {civ(cn(s, 'mean_norm', True))} | {g3(cn(s, 'sd_angle'))} {civ(cn(s, 'sd_angle', True))} | "
+                  f"{g3(s.pol.get('L-N', {}).get('xi'))} | {g3(s.pol.get('L-CN', {}).get('xi'))} | {g3(cn(s, 'xi'))} {civ(cn(s, 'xi', True))} | "
+                  f"{'–' if s.degenerate else g3(s.speed_opt)} {'' if s.degenerate else civ(nat_speed_ci(s))} | {g3(s.speed_lab)} | "
+                  f"{g3(s.epsilon)} | {100 * s.centred:.0f} % | {flags} | {ptxt} |")
+    return md + [""]
+
+
+def censoring_table(sets):
+    """Sets with detached runs: the detachment probability and what the censoring does to D, P, S."""
+    rs = [s for s in sets if s.detached]
+    if not rs:
+        return []
+    md = ["## Detached runs: replaced, and what censoring does", "",
+          "A run stops when its lamellipodium detaches. `scripts/reproduce-paper.sh` replaces each detached run by the next unused "
+          f"seed until a set has {TARGET_RUNS} complete runs of 10⁵ MCS, or 50 seeds were tried; the set is analysed over its complete "
+          "runs (or, when complete runs are out of reach, over every run tried, detached ones as truncated tracks). The comparison "
+          "column is the other analysis — the first 10 seeds as they came (truncated tracks kept, as the store did before), or the "
+          "complete runs alone — so the effect of the censoring on D, P, S is measured, not assumed. P(detach) is per run of 10⁵ MCS "
+          "(Wilson 95 % interval). Store format 1 sets (not yet re-run) have no replacement.", "",
+          "| set | seeds tried | complete | detached | P(detach) [95 %] | analysed over | D | P (MCS) | S [95 %] | comparison over | D | P (MCS) | S [95 %] |",
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for s in rs:
+        lo, hi = wilson(s.detached, s.tried)
+        over = "complete runs" if s.complete >= TARGET_RUNS and s.format == STORE_FORMAT else "every run tried (truncated kept)"
+        c = s.censoring
+        if c:
+            cm = c["modified_furth"]
+            cover = "first 10 seeds as they came" if s.complete >= TARGET_RUNS else f"the {len(c['runs'])} complete runs"
+            comp = f"{cover} | {g3(cm['D'])} | {g3(cm['P'])} | {g3(cm['S'])} {civ(cm.get('bootstrap', {}).get('S'))}"
+        else:
+            comp = "– | – | – | –"
+        md.append(f"| {s.name} | {s.tried} | {s.complete} | {s.detached} | {s.detached / s.tried:.2f} [{lo:.2f}, {hi:.2f}] | {over} | "
+                  f"{g3(s.D)} | {g3(s.P)} | {g3(s.S)} {ci(s.ciS)} | {comp} |")
+    return md + [""]
+
+
 def main(out, docs):
     store = os.path.join(docs, "data")
     if out != "-":
@@ -729,48 +1099,31 @@ def main(out, docs):
            (f" With fewer than 10 runs: {', '.join(partial)}." if partial else ""), ""]
     lines, verdicts = conclusions(sets)
     md += at_a_glance(sets, verdicts)
-    for R in (10, 15, 20):
+    tau_of, _ = theory()
+    for R in (15, 10, 20):
         rs = [s for s in sets if s.R == R]
         if not rs:
             continue
-        md += [f"## R = {R}", "",
-               "| set (φ, λ_F) | runs (detached) | D [95 %] (R²/MCS) | P [95 %] (MCS) | S [95 %] | S, body centre | Δτ_opt | α_opt | "
-               "⟨\\|Π_CN−N\\|⟩ (R) | σ_θ CN−N | ξ L−N | ξ L−CN | ξ C−N | ξ CN−N | ξ C−CN | ⟨u⟩ at Δt_opt (nat.) | L centred | fit flags | paper |",
-               "|---" * 19 + "|"]
-        for s in rs:
-            paper = PAPER.get(s.name, {})
-            ptxt = ", ".join(f"{k} = {g3(v)}" for k, v in paper.items()) or ""
-            sb = s.body["modified_furth"]["S"] if s.body else math.nan
-            cn = s.pol.get("CN-N", {})
-            md.append(f"| {s.phi:.2f}, {s.lam} | {s.finished} ({s.detached}) | {g3(s.D)} {ci(s.ciD)} | {g3(s.P)} {ci(s.ciP)} | "
-                      f"{g3(s.S)} {ci(s.ciS)} | {g3(sb)} | {g3(s.tau_opt)} | {g3(s.alpha_opt)} | {g3(cn.get('mean_norm'))} | "
-                      f"{g3(cn.get('sd_angle'))} | " + " | ".join(g3(s.pol.get(k, {}).get("xi")) for k in KINDS) +
-                      f" | {g3(s.speed_opt)} | {100 * s.centred:.0f} % | {fit_flags(s)} | {ptxt} |")
-        md.append("")
-        for f in (fig_msd_speed(sets, R, docs), fig_xi(sets, R, docs), fig_histograms(sets, R, docs)):
+        md += [f"## R = {R}" + (" (the paper's main figures)" if R == 15 else " (the paper's supplement)"), "",
+               "Runs: analysed / seeds tried (detached, replaced by further seeds). Stream: sampler/variant of the runs (* = a run "
+               "made before the store named them: the default of then, pairs/cc3d). ξ C−N and ξ C−CN equal ξ CN−N (the same "
+               "direction). Intervals: 95 % bootstrap over runs (Δτ_opt: S's mapped through Eq. 12; speed and polarization at the "
+               "point estimate's Δt_opt).", ""] + set_table(rs, tau_of)
+        for f in (fig3(sets, R, docs), fig4(sets, R, docs), fig6(sets, R, docs), fig7(sets, R, docs), fig_histograms(sets, R, docs)):
             if f:
                 md.append(f"![{os.path.basename(f)}]({f})")
         md.append("")
+    md += censoring_table(sets)
     md += ["## Across sets", ""]
-    f5, laws = fig_laws(sets, docs)
+    f5, laws = fig5(sets, docs, tau_of)
     if f5:
         (a, b), (c, d, e) = laws
-        md += [f"Power laws re-derived from our S values ({len(sets)} sets): Δτ_opt = {a:.3f}·S^{b:.3f} (paper 1.932·S^0.455), "
-               f"α_opt = {c:.3f} − {d:.3f}·S^{e:.3f} (paper 2.022 − 1.115·S^0.397). Both are properties of Eq. 12 over the "
-               "range of S the sets span, so agreement says the S ranges overlap, not that the simulations agree.", "",
-               f"![fig5]({f5})", ""]
-    md += [f"![fig6]({fig_speed_polarization(sets, docs)})", ""]
+        md += [f"Power laws re-derived from our S values (every set but the degenerate fits): Δτ_opt = {a:.3f}·S^{b:.3f} "
+               f"(paper 1.932·S^0.455), α_opt = {c:.3f} − {d:.3f}·S^{e:.3f} (paper 2.022 − 1.115·S^0.397). Both are properties "
+               "of Eq. 12 over the range of S the sets span, so agreement says the S ranges overlap, not that the simulations agree.",
+               "", f"![fig5]({f5})", ""]
     md += ["## The paper's conclusions, with our numbers", ""] + lines + [""]
     md += phi_question(store, sets)
-    # Where we stand against the paper's own numbers.
-    md += ["## Against the paper's quoted values", "", "| set | quantity | paper | ours [95 %] |", "|---|---|---|---|"]
-    by_name = {s.name: s for s in sets}
-    for name, vals in PAPER.items():
-        s = by_name.get(name)
-        for k, v in vals.items():
-            ours = "not run yet" if not s else (f"{g3(s.S)} {ci(s.ciS)}" if k == "S" else g3(s.tau_opt))
-            md.append(f"| {name} | {k} | {g3(v)} | {ours} |")
-    md.append("")
     # Costs.
     md += ["## Cost", "", "| R | sets | runs | CPU time (s) | per run (s) | MCS/s per run |", "|---|---|---|---|---|---|"]
     total = 0.0

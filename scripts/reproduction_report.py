@@ -241,7 +241,6 @@ def collect(out, store):
             continue
         write_json(path, record)
         changed += 1
-    changed += collect_phi_question(out, store)
     return changed
 
 
@@ -718,7 +717,7 @@ def conclusions(sets):
                 counted += 1
                 for k, iv in ivs.items():
                     inside[k] += iv[0] <= s.dt_opt <= iv[1]
-        extra = (f"; Δt_opt inside the 95 % interval of the peak's δ: " + ", ".join(f"{k} {v}" for k, v in inside.items()) +
+        extra = ("; Δt_opt inside the 95 % interval of the peak's δ: " + ", ".join(f"{k} {v}" for k, v in inside.items()) +
                  f" of {counted}") if counted else ""
         rows.append(("1. Π_CN−N predicts displacement best: its ξ peaks closest to Δτ_opt (Fig. 4)",
                      "closest: " + ", ".join(f"{k} in {closest.get(k, 0)}" for k in ("CN-N", "L-N", "L-CN")) + f" of {n} sets; "
@@ -914,101 +913,120 @@ def at_a_glance(sets, verdicts):
     return md + [""]
 
 
-# ----- what moves S: analysis choices and the paper-vs-code switches ----------------------------
-
-SWITCHES = [("none", "the cc3d variant (default)"), ("internal_cl", "#1 internal J(C,L) = 20"), ("factin_source", "#2 every L site secretes F"),
-            ("protrusion", "#3 extension only"), ("creation", "#4 paper's creation rule"), ("total_volume", "#5 V = 4/3 π R³"),
-            ("lid", "#6 no lid"), ("nucleus", "#7 spherical nucleus"), ("all", "all seven (the paper variant)")]
-CHOICES = [("default", "whole cell, warm-up 1000, window ¼ of a run, relative weights, pooled"), ("body-centre", "cytoplasm + nucleus centre"),
-           ("warmup-10000", "warm-up 10 000 MCS"), ("window-1000", "fit window [0, 1000] MCS"), ("window-10000", "fit window [0, 10 000] MCS"),
-           ("unweighted", "unweighted least squares"), ("per-track-msd", "per-track MSD convention")]
+# ----- the phi = 0.30, lambda_F = 150 set across sizes -----------------------------------------
 
 
-PHI_SETS = ["R15-phi0.30-lambda150", "R15-phi0.10-lambda200"]
-
-
-def summary_row(path):
-    if not os.path.exists(os.path.join(path, "summary.json")):
-        return None
-    j = json.load(open(os.path.join(path, "summary.json")))
-    m = j["modified_furth"]
-    b = m.get("bootstrap", {})
-    cn = j["polarization_at_dt_opt"].get("CN-N", {})
-    return [m["D"], m["P"], m["S"], b.get("S"), cn.get("mean_norm"), j["optimal_interval"]["tau_opt"]]
-
-
-def collect_phi_question(out, store):
-    """scripts/paper-variants.sh's analyses under OUT into STORE/phi-question.json (merged: entries
-    OUT does not have are kept)."""
-    path = os.path.join(store, "phi-question.json")
-    record = json.load(open(path)) if os.path.exists(path) else {"format": STORE_FORMAT, "choices": {}, "variants": {}}
-    changed = False
-    for name in PHI_SETS:
-        R = int(NAME.fullmatch(name)[1])
-        for key, _ in CHOICES:
-            r = summary_row(os.path.join(out, "choices", name, key))
-            if r:
-                record["choices"].setdefault(name, {})[key] = r
-                changed = True
-        for key, _ in SWITCHES:
-            dest = os.path.join(out, "variants-analysis", key, name)
-            r = summary_row(dest)
-            failed = os.path.exists(os.path.join(dest, "failed.txt"))
-            if not (r or failed):
-                continue
-            dirs = sorted(glob.glob(os.path.join(out, "variants", key, name, "seed-*")))
-            runs = run_records(dirs)
-            record["variants"].setdefault(name, {})[key] = {
-                "row": r, "failed": failed and not r,
-                "done": sum(1 for d in dirs if os.path.exists(os.path.join(d, "trajectory.csv"))),
-                "early": sum(1 for x in runs if x["mcs_done"] < 1000),
-                "centred": share(centred_counts(dirs, R)),
-                "runs": runs}
-            changed = True
-    if changed:
-        write_json(path, record)
-    return int(changed)
-
-
-def phi_question(store, sets):
-    md = ["## The φ = 0.30 question: what moves S", ""]
-    path = os.path.join(store, "phi-question.json")
-    record = json.load(open(path)) if os.path.exists(path) else {"choices": {}, "variants": {}}
-    have = False
-    rows = ["| set | analysis | D (R²/MCS) | P (MCS) | S [95 %] | ⟨\\|Π_CN−N\\|⟩ | Δτ_opt |", "|---|---|---|---|---|---|---|"]
-    for name in PHI_SETS:
-        for key, label in CHOICES:
-            r = record["choices"].get(name, {}).get(key)
-            if not r:
-                continue
-            have = True
-            rows.append(f"| {name} | {label} | {g3(r[0])} | {g3(r[1])} | {g3(r[2])} {ci(r[3])} | {g3(r[4])} | {g3(r[5])} |")
-    if have:
-        md += ["(a) **Analysis choices**, on the runs of 10⁵ MCS of the main sweep (as many as are done: the runs column of the R = 15 table) (`scripts/paper-variants.sh`):", ""] + rows + [""]
-    have = False
-    rows = ["| set | configuration | runs | D (R²/MCS) | P (MCS) | S [95 %] | ⟨\\|Π_CN−N\\|⟩ | L centred |", "|---|---|---|---|---|---|---|---|"]
-    for name in PHI_SETS:
-        for key, label in SWITCHES:
-            v = record["variants"].get(name, {}).get(key)
-            if not v:
-                continue
-            have = True
-            done, early, r = v["done"], v["early"], v["row"]
-            if v["failed"]:
-                rows.append(f"| {name} | {label} | {done} ({early} detached before MCS 1000) | – | – | not analysable | – | – |")
-                continue
-            centred = f"{100 * v['centred']:.0f} %" if v["centred"] is not None else "–"
-            rows.append(f"| {name} | {label} | {done}{f' ({early} detached before MCS 1000)' if early else ''} | {g3(r[0])} | {g3(r[1])} | {g3(r[2])} {ci(r[3])} | {g3(r[4])} | "
-                        f"{centred} |")
-    if have:
-        md += ["(b) **The paper-vs-code switches**, each on its own (4 runs of 5·10⁴ MCS per configuration; "
-               "`scripts/paper-variants.sh`; 'L centred': share of frames with the lamellipodium's centre within 0.5 R of the "
-               "body's — the ring or a symmetric spread, not a front):", ""] + rows + [""]
+def phi_question(sets):
+    """The set whose S the paper quotes (R = 15) at every R: size moves S."""
     by_size = [s for s in sets if abs(s.phi - 0.30) < 1e-9 and s.lam == 150]
-    if by_size:
-        md += ["(c) **Size**: φ = 0.30, λ_F = 150 at each R: " +
-               "; ".join(f"R = {s.R}: S = {g3(s.S)} {ci(s.ciS)}, L centred {100 * s.centred:.0f} %" for s in by_size) + ".", ""]
-    return md if len(md) > 2 else []
+    if not by_size:
+        return []
+    return ["## The φ = 0.30, λ_F = 150 set at each size", "",
+            "The paper quotes S = 0.0946 (R = 15). Ours at each R (10 runs; 'L centred': share of frames with the lamellipodium's "
+            "centre within 0.5 R of the body's — the ring or a symmetric spread, not a front): " +
+            "; ".join(f"R = {s.R}: S = {g3(s.S)} {ci(s.ciS)}, Δτ_opt = {g3(s.tau_opt)}, L centred {100 * s.centred:.0f} %"
+                      + (" (fit degenerate: an immobile cell)" if s.degenerate else "") for s in by_size) + ".", ""]
+
+
+# ----- the S gap to Fortuna et al. 2020 (scripts/s-gap.sh's analyses, in STORE/s-gap/) -----------
+
+GAP_SETS = ["R15-phi0.10-lambda150", "R15-phi0.10-lambda175", "R15-phi0.10-lambda200", "R15-phi0.30-lambda150"]
+SAMPLING = [("every-50", "every 50 MCS (the store's)"), ("every-10", "every 10 MCS"), ("every-5", "every 5 MCS"), ("every-1", "every MCS")]
+GAP_SWITCHES = [("internal_cl", "#1 internal J(C,L) = 20"), ("factin_source", "#2 F-actin from every L site"),
+                ("protrusion", "#3 extension-only protrusion"), ("creation", "#4 the paper's creation rule"),
+                ("total_volume", "#5 the paper's total volume"), ("lid", "#6 no lid"), ("nucleus", "#7 spherical nucleus"),
+                ("all", "all seven")]
+FITTING = [("default", "the default (whole cell, xy, window ¼ run, 1/MSD² weights, pooled, warm-up 1000)"),
+           ("dims-3", "3D displacements (x, y, z)"), ("body-centre", "cytoplasm + nucleus centre"), ("warmup-10000", "warm-up 10 000 MCS"),
+           ("window-1000", "fit window [0, 1 000] MCS"), ("window-5000", "fit window [0, 5 000] MCS"),
+           ("window-10000", "fit window [0, 10 000] MCS"), ("window-50000", "fit window [0, 50 000] MCS"),
+           ("unweighted", "unweighted least squares"), ("windows-weighted", "weights: windows per lag"),
+           ("per-track-msd", "per-track MSD convention")]
+
+
+def gap_summary(store, *parts):
+    path = os.path.join(store, "s-gap", *parts) + ".json"
+    return json.load(open(path)) if os.path.exists(path) else None
+
+
+def gap_cell(j, key="S"):
+    """'value [interval]' of a summary's modified fit, flagged ⚑ when the fit has a flag."""
+    if not j:
+        return "–"
+    m = j["modified_furth"]
+    flag = " ⚑" if m.get("flags") else ""
+    return f"{g3(m[key])} {civ(m.get('bootstrap', {}).get(key))}{flag}"
+
+
+def gap_contains(j, name):
+    """Whether the summary's S interval holds Fortuna's S for the set."""
+    iv = j and j["modified_furth"].get("bootstrap", {}).get("S")
+    return bool(iv and name in FORTUNA and iv[0] <= FORTUNA[name]["S"] <= iv[1])
+
+
+def gap_moves(j, name, default):
+    """A change shown to bring S to Fortuna's: the interval holds Fortuna's S and excludes the
+    default's point estimate (a wide interval that holds both shows nothing)."""
+    iv = j and j["modified_furth"].get("bootstrap", {}).get("S")
+    return gap_contains(j, name) and default is not None and not (iv[0] <= default <= iv[1])
+
+
+def s_gap(store, sets):
+    by_name = {s.name: s for s in sets}
+    default_S = {n: by_name[n].S if n in by_name else None for n in GAP_SETS}
+    md = ["## The S gap to Fortuna et al. 2020, with numbers", "",
+          "The paper takes S from Fortuna et al. 2020 (Table 2, as quoted). For the four sets it quotes, each line below is 10 runs "
+          "of 10⁵ MCS with the main sweep's seeds (`scripts/s-gap.sh`: stages sampling, switches, fitting), analysed as the store "
+          "is; value [95 % bootstrap interval over runs]; ⚑: a fit flag (e.g. P beyond the fit window); **bold**: an interval that "
+          "holds Fortuna's S.", ""]
+    head = "| | " + " | ".join(n.replace("R15-", "") for n in GAP_SETS) + " |"
+    rule = "|---" * (len(GAP_SETS) + 1) + "|"
+    fortuna = "| Fortuna et al. (P; S) | " + " | ".join(f"{FORTUNA[n]['P']}; {g3(FORTUNA[n]['S'])}" for n in GAP_SETS) + " |"
+
+    def cells(get):
+        out = []
+        for n in GAP_SETS:
+            j = get(n)
+            c = f"{gap_cell(j, 'P')}; {gap_cell(j)}" if j else "–"
+            out.append(f"**{c}**" if gap_contains(j, n) else c)
+        return out
+
+    holds = {}
+    # (a) sampling interval.
+    md += ["(a) **Sampling interval**: the store's runs re-run with a row every MCS (the same stream) and analysed at 1, 5, 10 and 50 "
+           "MCS, the fit from the first lag. P (MCS); S:", "", head, rule, fortuna]
+    for key, label in SAMPLING:
+        get = lambda n, key=key: gap_summary(store, "sampling", key, n)  # noqa: E731
+        md.append(f"| {label} | " + " | ".join(cells(get)) + " |")
+        holds[label] = [gap_moves(get(n), n, default_S[n]) for n in GAP_SETS[:3]]
+    # (b) the seven switches.
+    md += ["", "(b) **The paper-vs-code switches**, each alone and all together (`variant.<switch> = paper`). P (MCS); S:", "", head, rule,
+           fortuna, "| the default (the main store) | " + " | ".join(
+               (f"{g3(by_name[n].P)} {ci(by_name[n].ciP)}; {g3(by_name[n].S)} {ci(by_name[n].ciS)}" if n in by_name else "–") for n in GAP_SETS) + " |"]
+    for key, label in GAP_SWITCHES:
+        get = lambda n, key=key: gap_summary(store, "switches", key, n)  # noqa: E731
+        md.append(f"| {label} | " + " | ".join(cells(get)) + " |")
+        holds[label] = [gap_moves(get(n), n, default_S[n]) for n in GAP_SETS[:3]]
+    # (c) the analysis's choices.
+    md += ["", "(c) **Fitting**: the analysis's choices on the main store's runs. P (MCS); S:", "", head, rule, fortuna]
+    for key, label in FITTING:
+        get = lambda n, key=key: gap_summary(store, "fitting", key, n)  # noqa: E731
+        md.append(f"| {label} | " + " | ".join(cells(get)) + " |")
+        holds[label] = [gap_moves(get(n), n, default_S[n]) for n in GAP_SETS[:3]]
+    recipe = [gap_summary(store, "fitting", "default", n) for n in GAP_SETS]
+    md.append("| the authors' second-derivative recipe (point estimate) | " + " | ".join(
+        f"{g3(j['second_derivative_recipe']['P'])}; {g3(j['second_derivative_recipe']['S'])}" if j else "–" for j in recipe) + " |")
+    some = [label for label, h in holds.items() if any(h)]
+    every = [label for label, h in holds.items() if all(h)]
+    wide = [label for kind, opts in (("sampling", SAMPLING), ("switches", GAP_SWITCHES), ("fitting", FITTING)) for key, label in opts
+            if all(gap_contains(gap_summary(store, kind, key, n), n) for n in GAP_SETS[:3]) and not all(holds[label])]
+    md += ["", "**What moves S to Fortuna's values** (rule: at λ_F = 150, 175 and 200 the interval holds Fortuna's S *and* excludes "
+           "the default's S, so that a change is shown): " + (
+               f"{', '.join(every)}." if every else
+               "nothing above" + (f" (at one or two of the three: {', '.join(some)})." if some else ".")) +
+           (f" Intervals that hold Fortuna's S at all three only by being wide (they hold the default's S too): {', '.join(wide)}."
+            if wide else ""), ""]
+    return md
 
 
 # ----- the page ---------------------------------------------------------------------------------
@@ -1123,7 +1141,8 @@ def main(out, docs):
                "of Eq. 12 over the range of S the sets span, so agreement says the S ranges overlap, not that the simulations agree.",
                "", f"![fig5]({f5})", ""]
     md += ["## The paper's conclusions, with our numbers", ""] + lines + [""]
-    md += phi_question(store, sets)
+    md += s_gap(store, sets)
+    md += phi_question(sets)
     # Costs.
     md += ["## Cost", "", "| R | sets | runs | CPU time (s) | per run (s) | MCS/s per run |", "|---|---|---|---|---|---|"]
     total = 0.0

@@ -6,7 +6,9 @@
 #             number: the rows at multiples of 50 are the store's, byte for byte), analysed at
 #             intervals of 1, 5, 10 and 50 MCS, the fit starting from the first lag;
 #   switches  each of the seven paper-vs-code switches (variant.*) alone and all seven together,
-#             on the same three sets and on R15-phi0.30-lambda150 (the phi = 0.30 question).
+#             on the same three sets and on R15-phi0.30-lambda150 (the phi = 0.30 question);
+#   fitting   the analysis's choices (3D vs xy, fit window, weighting, convention, warm-up, point
+#             followed) on the main store's runs of the same four sets (PAPER_RUNS=out/paper/runs).
 # Every run pins the sampler and the variant the store was made with (potts.sampler = pairs,
 # variant.* = cc3d unless the configuration switches one), so that no set mixes two streams.
 # Each analysis's summary.json and the MSD's first 2 000 MCS go to DOCS/data/s-gap/ as soon as it
@@ -14,7 +16,7 @@
 # Resumable: run it again and it continues (batches skip finished runs, analyses are stamped).
 #
 # environment: SEEDS=1-10  MCS=100000  JOBS=$(nproc)  OUT=out/s-gap  DOCS=docs/reproduction
-#              STAGES="sampling switches"  CELLPOTTS_BIN=PATH (default build/bin/cellpotts)
+#              STAGES="sampling switches fitting"  CELLPOTTS_BIN=PATH (default build/bin/cellpotts)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/common.sh
@@ -24,7 +26,7 @@ mcs=${MCS:-100000}
 jobs=${JOBS:-$(nproc)}
 out=${OUT:-out/s-gap}
 store=${DOCS:-docs/reproduction}/data/s-gap
-stages=${STAGES:-sampling switches}
+stages=${STAGES:-sampling switches fitting}
 sets=(R15-phi0.10-lambda150 R15-phi0.10-lambda175 R15-phi0.10-lambda200)
 pinned=(--set potts.sampler=pairs --set variant.all=cc3d)
 mkdir -p "$out" "$store"
@@ -91,6 +93,24 @@ if [[ " $stages " == *" switches "* ]]; then
     for s in "${sets[@]}" R15-phi0.30-lambda150; do
       mapfile -t runs < <(finished_runs "$out/switches/$sw/$s")
       analyze "switches/$sw/$s" "$out/analysis/switches/$sw/$s" "${runs[@]}"
+    done
+  done
+fi
+# fitting: the analysis's choices on the main store's runs (the default stream, 10 runs of 10^5 MCS
+# each): 3D against xy displacements, fit windows, weightings, MSD convention, warm-up, the point
+# followed; and, in each summary, the authors' second-derivative recipe.
+if [[ " $stages " == *" fitting "* ]]; then
+  paper_runs=${PAPER_RUNS:-out/paper/runs}
+  choices=("default:" "dims-3:--dimensions 3" "body-centre:--position body" "warmup-10000:--warmup 10000"
+           "window-1000:--fit-max-lag 1000" "window-5000:--fit-max-lag 5000" "window-10000:--fit-max-lag 10000"
+           "window-50000:--fit-max-lag 50000" "unweighted:--fit-weighting none" "windows-weighted:--fit-weighting windows"
+           "per-track-msd:--convention per-track")
+  for s in "${sets[@]}" R15-phi0.30-lambda150; do
+    mapfile -t runs < <(finished_runs "$paper_runs/$s" | head -10)
+    ((${#runs[@]} == 10)) || { echo "s-gap: fitting: $s has ${#runs[@]} of 10 runs in $paper_runs (scripts/reproduce-paper.sh 15 makes them)"; continue; }
+    for c in "${choices[@]}"; do
+      # shellcheck disable=SC2086
+      analyze "fitting/${c%%:*}/$s" "$out/analysis/fitting/${c%%:*}/$s" "${runs[@]}" -- ${c#*:}
     done
   done
 fi

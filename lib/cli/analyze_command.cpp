@@ -38,6 +38,8 @@ options:
   --interval DT          the sampling interval (inferred from the time steps)
   --fit-max-lag T        fit window [0, T] in time units (a quarter of the longest track)
   --fit-weighting none|relative|windows    (relative)
+  --dimensions 2|3       runs: displacements in the substrate plane (2, as the paper) or in space;
+                         tracks: given by the number of --pos columns
   --bootstrap N          resamples over whole tracks/runs for confidence intervals (1000)
   --confidence C         (0.95)     --seed S   (1)
   --threshold X          |Pi| below X has no direction (1e-9)
@@ -72,6 +74,7 @@ int analyze_command(const std::vector<std::string>& args) {
   io::csv_track_columns cols;
   double warmup = 1000;
   std::string position = "cell";
+  int run_dimensions = 0;  // 0: not given (runs: 2)
   double interval = 0;  // 0: inferred from the time steps
   analysis::pipeline_options o;
   bool per_cell = true;
@@ -95,6 +98,11 @@ int analyze_command(const std::vector<std::string>& args) {
     else if (a == "--position") {
       position = next();
       if (position != "cell" && position != "body") throw io::config_error("--position: '" + position + "' (allowed: cell, body)");
+    }
+    else if (a == "--dimensions") {
+      const std::string v = next();
+      if (v != "2" && v != "3") throw io::config_error("--dimensions: '" + v + "' (allowed: 2, 3)");
+      run_dimensions = v == "2" ? 2 : 3;
     }
     else if (a == "--convention") o.msd.convention = analysis::msd_convention_from(next());
     else if (a == "--gap-policy") o.gaps = analysis::gap_policy_from(next());
@@ -128,6 +136,7 @@ int analyze_command(const std::vector<std::string>& args) {
   if (out->empty()) throw io::config_error("--out: empty folder name");
   if (tracks_file && !runs.empty()) throw io::config_error("give either run folders or --tracks FILE, not both");
   if (tracks_file && position != "cell") throw io::config_error("--position applies to run folders, not to --tracks");
+  if (tracks_file && run_dimensions) throw io::config_error("--dimensions applies to run folders; for --tracks give two or three --pos columns");
   if (!tracks_file && runs.empty()) throw io::config_error(std::string("nothing to analyze\n") + analyze_usage);
   if (!(o.confidence > 0 && o.confidence < 1)) throw io::config_error("--confidence must be in (0, 1)");
   if (o.msd.max_lag < 0) throw io::config_error("--max-lag must be >= 0");
@@ -181,14 +190,15 @@ int analyze_command(const std::vector<std::string>& args) {
     data = std::move(loaded.tracks);
     for (auto& p : loaded.polarized) polarized.push_back(std::move(p));
     const std::size_t analysed = loaded.runs;
-    data.dims = 2;
+    data.dims = run_dimensions == 3 ? 3 : 2;
     s.time_unit = "MCS";
     s.length_unit = scale == 1.0 ? "sites" : "R";
     settings.emplace_back("runs", std::to_string(analysed));
     settings.emplace_back("warmup_mcs", io::json_number(warmup));
     settings.emplace_back("length_scale", io::json_number(scale));
-    settings.emplace_back("position", position == "body" ? "\"centre of mass of cytoplasm + nucleus (no lamellipodium), projected on the substrate plane\""
-                                                         : "\"centre of mass of the whole cell, projected on the substrate plane\"");
+    const std::string where = data.dims == 3 ? "in space (x, y, z)" : "projected on the substrate plane";
+    settings.emplace_back("position", position == "body" ? "\"centre of mass of cytoplasm + nucleus (no lamellipodium), " + where + "\""
+                                                         : "\"centre of mass of the whole cell, " + where + "\"");
   }
   data.dt = interval > 0 ? interval : analysis::infer_interval(data);
   for (auto& [name, set] : polarized) set.dt = data.dt, set.dims = data.dims;

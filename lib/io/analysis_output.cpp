@@ -18,6 +18,7 @@ namespace cellpotts::io {
 namespace {
 
 std::string num(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";  // e.g. the open end of the histograms' overflow bin
   if (!std::isfinite(v)) return "nan";
   char b[40];
   std::snprintf(b, sizeof b, "%.10g", v);

@@ -134,4 +134,29 @@ out=$("$bin" theory --S 3.902e-4); [[ "$out" == *"dtau_opt = 0.0480"* ]] && ok "
 [[ $("$bin" theory --table | wc -l) -gt 20 ]] && ok "theory --table" || bad "theory --table"
 "$bin" theory --S 2 >/dev/null 2>&1; [[ $? -eq 2 ]] && ok "theory rejects S outside (0, 1)" || bad "theory S range"
 
+# --- simulated runs: intervals over runs for speed and polarization, 3D displacements ---------
+for seed in 1 2 3; do
+  "$bin" --log-level warn run --seed $seed --mcs 2500 --set snapshot_every=0 --out "$work/runs/seed-$seed" >/dev/null || bad "run seed $seed"
+done
+"$bin" --log-level warn analyze "$work"/runs/seed-{1,2,3} --scale auto --warmup 500 --bootstrap 100 --no-per-cell --out "$work/ra" \
+  && head -1 "$work/ra/polarization.csv" | grep -q ',speed_norm_r,xi_low,xi_high,sd_angle_low,sd_angle_high,' \
+  && head -1 "$work/ra/speed.csv" | grep -q ',mean_speed_low,mean_speed_high,relative_error_low,relative_error_high$' \
+  && grep -q '"motion_bootstrap": {"over": "whole tracks", "resamples": 100' "$work/ra/summary.json" \
+  && ok "runs: bootstrap intervals of speed and polarization in the tables and the summary" || bad "runs: motion intervals"
+# Percentile intervals need not hold the estimate, but they do at nearly every delta.
+awk -F, 'NR > 1 && $1 == "CN-N" {n++; if ($16 <= $7 && $7 <= $17) k++} END {exit !(n >= 5 && k >= 0.9 * n)}' "$work/ra/polarization.csv" \
+  && ok "runs: xi lies inside its interval at >= 90 % of the deltas" || bad "runs: xi outside its interval"
+# TCells with a polarization column (a fixed direction): its histograms at dt_opt have an overflow row per quartile.
+awk -F, -v OFS=, 'NR == 1 {print $0, "px", "py"; next} {print $0, 1, 0}' "$data/tracks/TCells.csv" > "$work/tcells_pol.csv"
+"$bin" --log-level warn analyze --tracks "$work/tcells_pol.csv" --polarization px,py --bootstrap 0 --no-per-cell --out "$work/tp" \
+  && awk -F, '$5 == "inf" {n++} END {exit !(n == 4)}' "$work/tp/speed_histograms.csv" \
+  && ok "speed histograms: one overflow row [u_99, inf) per quartile" || bad "speed histograms overflow rows"
+"$bin" --log-level warn analyze "$work"/runs/seed-{1,2,3} --scale auto --warmup 500 --bootstrap 0 --no-per-cell --dimensions 3 --out "$work/r3" \
+  && grep -q '"dimensions": 3' "$work/r3/summary.json" && grep -q 'in space (x, y, z)' "$work/r3/summary.json" \
+  && ok "runs: --dimensions 3" || bad "runs: --dimensions 3"
+out=$("$bin" analyze "$work"/runs/seed-1 --dimensions 4 --out "$work/r4" 2>&1); [[ $? -eq 2 && "$out" == *"--dimensions: '4' (allowed: 2, 3)"* ]] \
+  && ok "--dimensions 4 is refused" || bad "--dimensions 4: $out"
+out=$("$bin" analyze --tracks "$data/tracks/TCells.csv" --dimensions 3 --out "$work/r5" 2>&1); [[ $? -eq 2 && "$out" == *"--dimensions applies to run folders"* ]] \
+  && ok "--dimensions with --tracks is refused" || bad "--dimensions with tracks: $out"
+
 finish

@@ -76,24 +76,26 @@ for r in "${radii[@]}"; do
     fi
   done
   ((${#sets[@]})) || continue
-  if [[ -z "${ANALYZE_ONLY:-}" ]]; then
-    start=$(date +%s)
+  start=$(date +%s)
+  # Over MPI every set's first seeds go in one batch (the ranks need work); locally set by set,
+  # so that each set reaches the store as soon as its runs are done (a stop loses one set's work).
+  if [[ -n "${LAUNCH:-}" && -z "${ANALYZE_ONLY:-}" ]]; then
     args=()
     for s in "${sets[@]}"; do args+=(--preset "$s"); done
     batch "${args[@]}" --seeds "1-$target"
-    # Replace detached runs by the next unused seeds, a round at a time.
-    for s in "${sets[@]}"; do
+  fi
+  for s in "${sets[@]}"; do
+    if [[ -z "${ANALYZE_ONLY:-}" ]]; then
+      batch --preset "$s" --seeds "1-$target"
+      # Replace detached runs by the next unused seeds, a round at a time.
       while read -r complete tried < <("$py" $report --count "$out/runs/$s" "$mcs") &&
             ((complete < target && tried < max_seeds)); do
         last=$((tried + target - complete)); ((last <= max_seeds)) || last=$max_seeds
         echo "reproduce: $s has $complete complete runs of $tried; seeds $((tried + 1))-$last"
         batch --preset "$s" --seeds "$((tried + 1))-$last"
       done
-    done
-    echo "$r,$start,$(date +%s),$(($(date +%s) - start)),0" >> "$timing"
-  fi
-  [[ -z "${RUN_ONLY:-}" ]] || continue
-  for s in "${sets[@]}"; do
+    fi
+    [[ -z "${RUN_ONLY:-}" ]] || continue
     # Line 1: the runs analysed (the first RUNS complete ones, or every run tried when complete
     # runs were out of reach); line 2: the comparison that measures the censoring (empty when no
     # run detached).
@@ -105,6 +107,8 @@ for r in "${radii[@]}"; do
       analyse "$s" "$position" "$out/analysis-$position/$s" "${main_runs[@]}"
     done
     analyse "$s" cell "$out/analysis-censoring/$s" "${censoring_runs[@]}"
+    "$py" $report --collect "$out" "$docs"  # into the store now: commit it as it comes
   done
+  echo "$r,$start,$(date +%s),$(($(date +%s) - start)),0" >> "$timing"
 done
 [[ -n "${RUN_ONLY:-}" ]] || "$py" $report "$out" "$docs"

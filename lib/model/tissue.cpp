@@ -231,6 +231,7 @@ class tissue_engine {
   virtual void quench() = 0;
   virtual void solve() = 0;  ///< one MCS of the field, if any
   [[nodiscard]] virtual std::span<const double> field_storage() const noexcept = 0;
+  virtual void set_field(std::span<const double> values) = 0;
   virtual void set_volume(label_type l, double lambda, double target) = 0;
   virtual void set_surface(label_type l, double lambda, double target) = 0;
   virtual void constrain(label_type l) = 0;
@@ -302,6 +303,18 @@ class engine_of final : public tissue_engine<Dim> {
   }
   [[nodiscard]] std::span<const double> field_storage() const noexcept override {
     return solver_ ? field_.storage() : std::span<const double>();
+  }
+  void set_field(std::span<const double> values) override {
+    if (!solver_) throw std::invalid_argument("tissue::set_field: the model has no field");
+    const auto& g = field_.geo();
+    if (values.size() != g.site_count())
+      throw std::invalid_argument("tissue::set_field: " + std::to_string(values.size()) + " values for a field of " + std::to_string(g.site_count()) +
+                         " sites (one per site, x fastest)");
+    for (std::size_t k = 0; k < values.size(); ++k)
+      if (!(std::isfinite(values[k]) && values[k] >= 0))
+        throw std::invalid_argument("tissue::set_field: value " + std::to_string(k) + " is " + std::to_string(values[k]) +
+                           " (a concentration: finite and >= 0); the field is unchanged");
+    for (std::size_t k = 0; k < values.size(); ++k) field_[g.real_site(k)] = values[k];
   }
   void set_volume(label_type l, double lambda, double target) override { h_.template term<1>().set(l, lambda, target); }
   void set_surface(label_type l, double lambda, double target) override {
@@ -567,6 +580,11 @@ void tissue<Dim>::set_type(label_type l, std::string_view type_name) {
 template <std::size_t Dim>
 std::span<const double> tissue<Dim>::field_storage() const noexcept {
   return engine_->field_storage();
+}
+
+template <std::size_t Dim>
+void tissue<Dim>::set_field(std::span<const double> values) {
+  engine_->set_field(values);
 }
 
 template <std::size_t Dim>

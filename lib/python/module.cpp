@@ -246,15 +246,22 @@ void step_released(std::int64_t count, Step&& one_mcs) {
   }
 }
 
+/// The (z, y, x) or (y, x) shape of a lattice's sites, as numpy orders them.
+template <std::size_t Dim>
+std::vector<py::ssize_t> numpy_shape(const cellpotts::geometry<Dim>& g) {
+  std::vector<py::ssize_t> shape;
+  for (std::size_t a = Dim; a-- > 0;) shape.push_back(g.extent(a));
+  return shape;
+}
+
 /// A read-only numpy view of `data`, laid out like the padded storage of geometry `g`, shaped
 /// (z, y, x) or (y, x); `owner` keeps the memory alive. No copy: the engine owns the data.
 template <class T, std::size_t Dim>
 py::array storage_view(const cellpotts::geometry<Dim>& g, const T* data, const py::object& owner) {
-  std::vector<py::ssize_t> shape, strides;
-  for (std::size_t a = Dim; a-- > 0;) {
-    shape.push_back(g.extent(a));
+  const auto shape = numpy_shape(g);
+  std::vector<py::ssize_t> strides;
+  for (std::size_t a = Dim; a-- > 0;)
     strides.push_back(static_cast<py::ssize_t>((a == 0 ? 1 : g.stride(a)) * static_cast<std::int64_t>(sizeof(T))));
-  }
   py::array out(py::dtype::of<T>(), shape, strides, data + g.index(cellpotts::coord<Dim>{}), owner);
   py::detail::array_proxy(out.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
   return out;
@@ -732,6 +739,23 @@ PYBIND11_MODULE(_core, m) {
                              "Read-only numpy view of the labels ((y, x) or (z, y, x)), no copy; valid while the model lives.")
       .def_property_readonly("field", [](py::object self) { return self.cast<const py_model&>().field(self); },
                              "Read-only numpy view of the model's field (shaped as labels), no copy; None without a field.")
+      .def(
+          "set_field",
+          [](py_model& s, const py::array& values) {
+            s.with([&](auto& t) {
+              if (t.field_storage().empty()) throw io::config_error("set_field: the model has no field");
+              const auto shape = numpy_shape(t.lattice().geo());
+              if (values.ndim() != static_cast<py::ssize_t>(shape.size()) ||
+                  !std::equal(shape.begin(), shape.end(), values.shape()))
+                throw io::config_error("set_field: an array of the field's shape (that of Model.field) is needed");
+              const auto c = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(values);
+              if (!c) throw io::config_error("set_field: the values must be numbers");
+              t.set_field({c.data(), static_cast<std::size_t>(c.size())});
+            });
+          },
+          "values"_a,
+          "Replace the field (CompuCell3D: editing a field in a steppable): an array shaped as Model.field, every value finite "
+          "and >= 0, checked before anything is written. Edit a copy: f = m.field.copy(); f[...] = ...; m.set_field(f).")
       .def(
           "render",
           [](const py_model& s, const std::string& view, int level, const std::string& colours, int scale, bool borders, bool legend) {

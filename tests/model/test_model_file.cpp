@@ -393,6 +393,20 @@ TEST_CASE("tissue: a field with secretion and chemotaxis; checkpoints carry it",
   CHECK(same_labels(a.lattice(), b.lattice()));
   const auto fa = a.field_storage(), fb = b.field_storage();
   CHECK(std::equal(fa.begin(), fa.end(), fb.begin(), fb.end()));
+  // set_field: values in site order, checked whole (a NaN or a negative value changes nothing).
+  {
+    const auto sites = a.lattice().geo().site_count();
+    std::vector<double> values(sites);
+    for (std::size_t k = 0; k < sites; ++k) values[k] = 0.5 * static_cast<double>(k % 7);
+    a.set_field(values);
+    const auto& g = a.lattice().geo();
+    CHECK(a.field_storage()[g.index({3, 2})] == values[2 * static_cast<std::size_t>(g.extent(0)) + 3]);
+    auto with_nan = values;
+    with_nan[11] = std::nan("");
+    CHECK_THROWS_AS(a.set_field(with_nan), std::invalid_argument);
+    CHECK_THROWS_AS(a.set_field(std::vector<double>(sites - 1, 1.0)), std::invalid_argument);
+    CHECK(a.field_storage()[g.real_site(11)] == values[11]);
+  }
   // Bad fields are refused with the key.
   using Catch::Matchers::Contains;
   std::string bad = model::to_toml(m);

@@ -186,6 +186,30 @@ def test_the_field_is_a_live_read_only_view():
     assert cellpotts.Model.from_dict(SMALL).field is None
 
 
+def test_set_field_is_a_validated_commit():
+    m = cellpotts.Model(path=os.path.join(ROOT, "examples", "models", "chemotaxis_2d.toml"))
+    m.step(5)
+    f = m.field.copy()
+    f[:] = np.arange(f.size, dtype=float).reshape(f.shape) / f.size
+    m.set_field(f)
+    assert np.array_equal(m.field, f)
+    # A wrong shape, a negative or a NaN value: refused whole, the field unchanged.
+    bad_nan = f.copy()
+    bad_nan[7, 9] = np.nan
+    for bad in (f[:-1], -f - 1, bad_nan):
+        with pytest.raises(ValueError):
+            m.set_field(bad)
+    assert np.array_equal(m.field, f)
+    # The edited field drives the model: a copy made after the edit steps identically.
+    twin = cellpotts.Model(path=os.path.join(ROOT, "examples", "models", "chemotaxis_2d.toml"))
+    twin.step(5)
+    twin.set_field(f)
+    m.step(20), twin.step(20)
+    assert np.array_equal(m.labels, twin.labels) and np.array_equal(m.field, twin.field)
+    with pytest.raises(ValueError, match="no field"):
+        cellpotts.Model.from_dict(SMALL).set_field(f)
+
+
 def test_set_type_neighbours_and_run_with_steppables():
     m = cellpotts.Model.from_dict(SMALL)
     c = m.cells()

@@ -303,6 +303,10 @@ class tissue {
   void set_type(label_type l, std::string_view type_name);
   /// The field's padded storage (index it with lattice().index()); empty without a field.
   [[nodiscard]] std::span<const double> field_storage() const noexcept;
+  /// Replaces the field at every site (values in site order, x fastest: a C-order (z, y, x)
+  /// array), each a concentration (finite, >= 0) — checked whole before anything is written.
+  /// The terms read the field where they need it, so nothing else is to update.
+  void set_field(std::span<const double> values);
   /// Σ of the conservative terms' totals, counted from the lattice.
   [[nodiscard]] double total_energy() const;
 

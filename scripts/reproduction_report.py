@@ -524,7 +524,7 @@ def cn(s, key, low=False):
 def phi_legend(ax):
     for phi, mk in PHI_MARKER.items():
         ax.plot([], [], mk, color="0.3", mfc="none", label=f"φ = {phi:.2f}")
-    ax.plot([], [], "x", color="0.5", label="degenerate fit (immobile)")
+    ax.plot([], [], "x", color="0.5", label="degenerate fit (immobile; Δt_opt = the shortest lag)")
 
 
 def nat_speed_ci(s):
@@ -548,9 +548,10 @@ def fig6(sets, R, docs):
     across(ax[0, 2], nat, lambda s: s.phi, lambda s: s.speed_opt, None, nat_speed_ci)
     across(ax[1, 0], rs, lambda s: s.phi, lambda s: s.speed_lab, None, lambda s: s.speed_ci.get("mean_speed") if s.speed_ci else None)
     dropped = ", ".join(s.name for s in rs if s.degenerate)
-    note = f" ({dropped}: degenerate, not drawn)" if dropped else ""
+    fig.suptitle(f"R = {R}: speed against polarization" +
+                 (f" ({dropped}: fit degenerate — drawn in lab units only, ×)" if dropped else ""), fontsize=10)
     ax[0, 0].set(xlabel="⟨|Π_CN−N|⟩ (R)", ylabel="⟨u⟩ at Δτ_opt (natural units)")
-    ax[0, 0].set_title(f"A  R = {R}: speed against polarization{note}", fontsize=9, loc="left")
+    ax[0, 0].set_title("A  speed against polarization", fontsize=9, loc="left")
     ax[0, 1].set(xlabel="⟨|Π_CN−N|⟩ (R)", ylabel="ε = σ(u)/⟨u⟩ at Δτ_opt")
     ax[0, 1].set_title("B  relative error of the speed", fontsize=9, loc="left")
     ax[0, 2].set(xlabel="φ", ylabel="⟨u⟩ at Δτ_opt (natural units)")
@@ -589,8 +590,9 @@ def fig7(sets, R, docs):
     across(ax[0, 0], rs, norm, sd, lambda s: cn(s, "mean_norm", True), lambda s: cn(s, "sd_angle", True))
     across(ax[0, 1], rs, lambda s: s.phi, norm, None, lambda s: cn(s, "mean_norm", True))
     across(ax[1, 0], rs, lambda s: s.phi, sd, None, lambda s: cn(s, "sd_angle", True))
+    fig.suptitle(f"R = {R}: direction of motion against polarization", fontsize=10)
     ax[0, 0].set(xlabel="⟨|Π_CN−N|⟩ (R)", ylabel="σ_θ, CN−N at Δτ_opt (rad)")
-    ax[0, 0].set_title(f"A  R = {R}: spread of the direction against polarization", fontsize=9, loc="left")
+    ax[0, 0].set_title("A  spread of the direction against polarization", fontsize=9, loc="left")
     ax[0, 1].set(xlabel="φ", ylabel="⟨|Π_CN−N|⟩ (R)")
     ax[0, 1].set_title("B  polarization against the lamellipodium fraction", fontsize=9, loc="left")
     ax[1, 0].set(xlabel="φ", ylabel="σ_θ, CN−N (rad)")

@@ -193,6 +193,14 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume)
                 contacts.write(contacts_row(s.lattice(), at));
               }),
       run::on(run::every{m.output.frame_every}, [&](const auto&, std::uint64_t at) { frame(at); }),
+      // Before the checkpoint: a run resumed from MCS k never skips the check at k.
+      run::on(run::every{m.stop.check_every},
+              [&](const auto& s, std::uint64_t) {
+                auto why = m.stop.met(s.cell_count());
+                if (why.empty()) return run::verdict::proceed;
+                status = std::move(why);
+                return run::verdict::stop;
+              }),
       run::on(run::every{m.output.checkpoint_every}, [&](const auto&, std::uint64_t) { save(); }),
       run::on(run::always{},
               [&](const auto&, std::uint64_t) {
@@ -208,6 +216,10 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume)
   if (status == "interrupted") {
     spdlog::info("interrupted at MCS {}; `cellpotts run --resume {}` continues", t.mcs(), out.dir.string());
     return 130;
+  }
+  if (t.mcs() % m.output.record_every != 0) {  // a run that stopped early: its tables end at its final state
+    cells.write(cell_rows(lat, t.mcs()));
+    contacts.write(contacts_row(lat, t.mcs()));
   }
   frame(t.mcs());
   std::vector<std::pair<double, std::string>> series;

@@ -212,10 +212,20 @@ initializer_spec read_initializer(const toml::table& t, const std::string& path,
 
 rule_spec read_rule(const toml::table& t, const std::string& path, std::string_view source) {
   fields f(t, path, source);
-  static constexpr parameter_info kind_decl{"kind", parameter_kind::text, 0, 0, "", "", "the rule", "", "", "growth|division"};
+  static constexpr parameter_info kind_decl{"kind", parameter_kind::text, 0, 0, "", "", "the rule", "", "", "growth|division|death"};
   std::string kind;
   f.text("kind", kind_decl, kind);
-  if (kind.empty()) f.missing("kind", "growth or division");
+  if (kind.empty()) f.missing("kind", "growth, division or death");
+  if (kind == "death") {
+    death_rule d;
+    const auto& P = death_rule::parameters;
+    f.texts("types", decl(P, "types"), d.types);
+    f.number("volume_below", decl(P, "volume_below"), d.volume_below);
+    f.number("probability", decl(P, "probability"), d.probability);
+    f.number("every", decl(P, "every"), d.every);
+    f.finish("kind, " + names_of(P));
+    return d;
+  }
   if (kind == "growth") {
     growth_rule g;
     const auto& P = growth_rule::parameters;
@@ -401,7 +411,15 @@ model_file read_document(const toml::table& doc, std::string_view source, const 
     f.number("checkpoint_every", decl(OP, "checkpoint_every"), m.output.checkpoint_every);
     f.finish(names_of(OP));
   }
-  top.finish("model, potts, cell_types, contact, surface, field, initializers, rules, output");
+  if (const auto* t = top.table("stop")) {
+    fields f(*t, "stop", source);
+    const auto& SP = stop_spec::parameters;
+    f.number("max_cells", decl(SP, "max_cells"), m.stop.max_cells);
+    f.number("min_cells", decl(SP, "min_cells"), m.stop.min_cells);
+    f.number("check_every", decl(SP, "check_every"), m.stop.check_every);
+    f.finish(names_of(SP));
+  }
+  top.finish("model, potts, cell_types, contact, surface, field, initializers, rules, output, stop");
   // The conventions' neighbour orders where the file names none (docs/extending.md).
   const int moore = s.extent.size() == 3 ? 3 : 2;
   const int fallback = m.conventions == "artistoo" ? moore : 1;
@@ -912,14 +930,19 @@ std::string to_toml(const model_file& m) {
     o << "[[rules]]\n";
     if (const auto* g = std::get_if<growth_rule>(&rule)) {
       o << "kind = \"growth\"\ntypes = " << words(g->types) << "\nrate = " << num(g->rate) << "\nevery = " << g->every << "\n\n";
+    } else if (const auto* d = std::get_if<division_rule>(&rule)) {
+      o << "kind = \"division\"\ntypes = " << words(d->types) << "\nvolume = " << num(d->volume) << "\naxis = \"" << name_of(d->axis)
+        << "\"\nevery = " << d->every << "\n\n";
     } else {
-      const auto& d = std::get<division_rule>(rule);
-      o << "kind = \"division\"\ntypes = " << words(d.types) << "\nvolume = " << num(d.volume) << "\naxis = \"" << name_of(d.axis)
-        << "\"\nevery = " << d.every << "\n\n";
+      const auto& death = std::get<death_rule>(rule);
+      o << "kind = \"death\"\ntypes = " << words(death.types) << "\nvolume_below = " << num(death.volume_below)
+        << "\nprobability = " << num(death.probability) << "\nevery = " << death.every << "\n\n";
     }
   }
   o << "[output]\nrecord_every = " << m.output.record_every << "\nframe_every = " << m.output.frame_every
     << "\ncheckpoint_every = " << m.output.checkpoint_every << "\n";
+  o << "\n[stop]\nmax_cells = " << m.stop.max_cells << "\nmin_cells = " << m.stop.min_cells << "\ncheck_every = " << m.stop.check_every
+    << "\n";
   return o.str();
 }
 
@@ -946,8 +969,20 @@ std::string describe_model_keys() {
                              field_spec::parameters);
   out += describe_parameters("[rules] kind = \"growth\"", growth_rule::parameters);
   out += describe_parameters("[rules] kind = \"division\"", division_rule::parameters);
+  out += describe_parameters("[rules] kind = \"death\"", death_rule::parameters);
   out += describe_parameters("output", model_outputs::parameters);
+  out += describe_parameters("stop", stop_spec::parameters);
   return out;
+}
+
+}  // namespace cellpotts::model
+
+namespace cellpotts::model {
+
+std::string stop_spec::met(std::size_t cells) const {
+  if (max_cells > 0 && cells >= max_cells) return "stopped: " + std::to_string(cells) + " cells >= stop.max_cells = " + std::to_string(max_cells);
+  if (min_cells > 0 && cells < min_cells) return "stopped: " + std::to_string(cells) + " cells < stop.min_cells = " + std::to_string(min_cells);
+  return {};
 }
 
 }  // namespace cellpotts::model

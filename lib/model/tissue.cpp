@@ -145,11 +145,17 @@ void check(const tissue_spec& s) {
       types(g->types);
       require_number(key + ".rate", declared(growth_rule::parameters, "rate"), g->rate);
       require_number(key + ".every", declared(growth_rule::parameters, "every"), static_cast<double>(g->every));
+    } else if (const auto* d = std::get_if<division_rule>(&s.rules[i])) {
+      types(d->types);
+      require_number(key + ".volume", declared(division_rule::parameters, "volume"), d->volume);
+      require_number(key + ".every", declared(division_rule::parameters, "every"), static_cast<double>(d->every));
     } else {
-      const auto& d = std::get<division_rule>(s.rules[i]);
-      types(d.types);
-      require_number(key + ".volume", declared(division_rule::parameters, "volume"), d.volume);
-      require_number(key + ".every", declared(division_rule::parameters, "every"), static_cast<double>(d.every));
+      const auto& death = std::get<death_rule>(s.rules[i]);
+      types(death.types);
+      require_number(key + ".volume_below", declared(death_rule::parameters, "volume_below"), death.volume_below);
+      require_number(key + ".probability", declared(death_rule::parameters, "probability"), death.probability);
+      require_number(key + ".every", declared(death_rule::parameters, "every"), static_cast<double>(death.every));
+      if (death.volume_below == 0 && death.probability == 0) refuse(key, "a death rule needs volume_below > 0 or probability > 0");
     }
   }
   if (s.field) {
@@ -469,10 +475,14 @@ void tissue<Dim>::apply(const rule_spec& r) {
       const auto [lambda, target] = engine_->volume_of(l);
       engine_->set_volume(l, lambda, std::max(0.0, target + g->rate * static_cast<double>(g->every)));
     }
-  } else {
-    const auto& d = std::get<division_rule>(r);
+  } else if (const auto* d = std::get_if<division_rule>(&r)) {
     for (const auto l : cells)
-      if (static_cast<double>(lat_.volume(l)) >= d.volume) (void)divide(l, d.axis);
+      if (static_cast<double>(lat_.volume(l)) >= d->volume) (void)divide(l, d->axis);
+  } else {
+    const auto& death = std::get<death_rule>(r);
+    for (const auto l : cells)
+      if (static_cast<double>(lat_.volume(l)) < death.volume_below || (death.probability > 0 && uniform01(g_) < death.probability))
+        remove(l);
   }
 }
 

@@ -47,6 +47,13 @@ done
 n0=$(awk -F, 'NR > 1 && $1 == 0' "$work/grow/cells.csv" | wc -l)
 n1=$(grep -o '"cells": [0-9]*' "$work/grow/summary.json" | grep -o '[0-9]*$')
 [[ "$n0" -gt 10 && "$n1" -gt $((2 * n0)) ]] && ok "growing_tissue.toml: $n0 cells -> $n1 after 2 000 MCS of growth and division" || bad "growth ($n0 -> $n1)"
+# A stop condition ends the run early as a completed one ends (CompuCell3D's stopSimulation()).
+"$bin" --log-level warn run "$root/examples/models/growing_tissue.toml" --set stop.max_cells=60 --set output.frame_every=0 --out "$work/stop" \
+  && grep -q '"status": "stopped: 6[0-9] cells >= stop.max_cells = 60"' "$work/stop/summary.json" \
+  && stop_mcs=$(sed -n 's/.*"mcs": \([0-9]*\).*/\1/p' "$work/stop/summary.json") && ((stop_mcs < 2000)) \
+  && [[ $(tail -1 "$work/stop/cells.csv" | cut -d, -f1) == "$stop_mcs" && -s "$work/stop/frames/mcs_$stop_mcs.png" ]] \
+  && "$bin" run --resume "$work/stop" | grep -q "nothing to resume" \
+  && ok "stop.max_cells: stopped at MCS $stop_mcs with its final row and frame; a resume has nothing to do" || bad "stop condition"
 
 # A field: the Mobile cells climb the Source cells' attractant (lambda > 0 attracts).
 "$bin" --log-level warn run "$root/examples/models/chemotaxis_2d.toml" --out "$work/chemo" || bad "chemotaxis_2d.toml"

@@ -360,6 +360,64 @@ TEST_CASE("tissue: growth and division rules; a checkpoint mid-growth resumes id
   CHECK_THAT(error_of(bad), Contains("'rules[1].volume' = 1.0: out of range"));
 }
 
+TEST_CASE("tissue: death rules by volume and by chance; a checkpoint between them resumes identically", "[model][tissue]") {
+  using Catch::Matchers::Contains;
+  auto base = model::to_toml(model::read_model_file(models / "growing_tissue.toml"));
+  // The Quiescent cells shrink (a negative growth) and die below 10 sites; each Dividing cell dies
+  // with probability 0.02 every 10 MCS.
+  const std::string extra =
+      "[[rules]]\nkind = \"growth\"\ntypes = [\"Quiescent\"]\nrate = -0.05\nevery = 10\n\n"
+      "[[rules]]\nkind = \"death\"\ntypes = [\"Quiescent\"]\nvolume_below = 10\n\n"
+      "[[rules]]\nkind = \"death\"\ntypes = [\"Dividing\"]\nprobability = 0.02\nevery = 10\n\n";
+  const auto text = base.replace(base.find("[output]"), 0, extra);
+  const auto m = model::parse_model_toml(text, "death.toml", ".");
+  REQUIRE(m.spec.rules.size() == 5);
+  CHECK(model::to_toml(model::parse_model_toml(model::to_toml(m), "again.toml", ".")) == model::to_toml(m));
+  model::tissue<2> a(m.spec);
+  const auto quiescent = a.type("Quiescent");
+  auto count = [&](const model::tissue<2>& t, cp::type_id type) {
+    std::size_t n = 0;
+    for (std::size_t l = 2; l < t.lattice().label_count(); ++l) {
+      const auto label = static_cast<cp::lattice<2>::label_type>(l);
+      n += t.lattice().volume(label) > 0 && t.lattice().cell_of(label) != cp::environment && t.lattice().type_of(label) == type;
+    }
+    return n;
+  };
+  const auto q0 = count(a, quiescent);
+  REQUIRE(q0 > 5);
+  for (int i = 0; i < 150; ++i) a.step();
+  cp::io::checkpoint_archive saved(model::tissue<2>::checkpoint_model());
+  a.save(saved);
+  model::tissue<2> b(m.spec);
+  b.load(saved);
+  for (int i = 0; i < 350; ++i) a.step(), b.step();
+  CHECK(same_labels(a.lattice(), b.lattice()));  // the chances come from the saved generator
+  // Target 25 - 0.05 x 500 = 0: every Quiescent cell fell below 10 sites and was removed; no
+  // removed cell left a site behind.
+  CHECK(count(a, quiescent) == 0);
+  a.lattice().for_each_site([&](cp::site_index x) { CHECK(a.lattice().type_of(a.lattice()[x]) != quiescent); });
+  // Without a condition, or with a probability above 1: refused with the key.
+  std::string bad = text;
+  bad.replace(bad.find("volume_below = 10"), 17, "every = 5");
+  CHECK_THAT(error_of(bad), Contains("needs volume_below > 0 or probability > 0"));
+  bad = text;
+  bad.replace(bad.find("probability = 0.02"), 18, "probability = 1.5");
+  CHECK_THAT(error_of(bad), Contains("probability"));
+}
+
+TEST_CASE("model file: stop conditions", "[model][model_file]") {
+  model::stop_spec s;
+  CHECK(s.met(0).empty());
+  s.max_cells = 30, s.min_cells = 2;
+  CHECK(s.met(29).empty());
+  CHECK_THAT(s.met(30), Catch::Matchers::Contains("30 cells >= stop.max_cells = 30"));
+  CHECK_THAT(s.met(1), Catch::Matchers::Contains("1 cells < stop.min_cells = 2"));
+  auto m = model::read_model_file(models / "growing_tissue.toml", {"stop.max_cells=40", "stop.check_every=10"});
+  CHECK(m.stop.max_cells == 40);
+  CHECK(model::parse_model_toml(model::to_toml(m), "again.toml", ".").stop.check_every == 10);
+  CHECK_THAT(error_of(model::to_toml(m) + "\n", "m.toml", {"stop.check_every=0"}), Catch::Matchers::Contains("check_every"));
+}
+
 TEST_CASE("tissue: a field with secretion and chemotaxis; checkpoints carry it", "[model][tissue]") {
   auto m = model::read_model_file(models / "chemotaxis_2d.toml");
   REQUIRE(m.spec.field);

@@ -44,9 +44,27 @@ struct model_outputs {
   }};
 };
 
+/// When a run ends before its steps (CompuCell3D: a steppable's stopSimulation()): checked
+/// after the rules every `check_every` MCS; the run then ends as a completed one does (final
+/// frame, tables closed), its summary's status naming the condition.
+struct stop_spec {
+  std::uint64_t max_cells = 0;  ///< stop once there are at least this many cells (0: no limit)
+  std::uint64_t min_cells = 0;  ///< stop once there are fewer than this many (0: no limit)
+  std::uint64_t check_every = 1;
+
+  static constexpr std::array<parameter_info, 3> parameters{{
+      {"max_cells", parameter_kind::integer, 0, 1e12, "0", "cells", "stop once the living cells reach this many (0: no limit)", "", ""},
+      {"min_cells", parameter_kind::integer, 0, 1e12, "0", "cells", "stop once fewer cells than this are alive (0: no limit)", "", ""},
+      {"check_every", parameter_kind::integer, 1, 1e12, "1", "MCS", "how often the conditions are checked", "", ""},
+  }};
+  /// The condition met by a model of `cells` living cells, or empty.
+  [[nodiscard]] std::string met(std::size_t cells) const;
+};
+
 struct model_file {
   tissue_spec spec;
   model_outputs output;
+  stop_spec stop;
   std::string conventions = "compucell3d";
 };
 

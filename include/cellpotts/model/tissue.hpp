@@ -154,6 +154,25 @@ struct division_rule {
   }};
 };
 
+/// Death (a CompuCell3D steppable's deleteCell): every `every` MCS each living cell of `types`
+/// whose volume is below `volume_below`, or else — with `probability` > 0 — with that
+/// probability, is removed (tissue::remove: its sites become medium). The cells are taken in
+/// label order, each chance one uniform number from the model's generator: reproducible, and
+/// resumed exactly from a checkpoint.
+struct death_rule {
+  std::vector<std::string> types;
+  double volume_below = 0;  ///< 0: no volume condition
+  double probability = 0;   ///< per cell per run of the rule; 0: none
+  std::uint64_t every = 1;
+
+  static constexpr std::array<parameter_info, 4> parameters{{
+      {"types", parameter_kind::texts, 0, 0, "", "", "the types that die", "", ""},
+      {"volume_below", parameter_kind::real, 0, 1e9, "0", "sites", "a cell dies once its volume is below this (0: never by volume)", "", ""},
+      {"probability", parameter_kind::real, 0, 1, "0", "", "else the chance that a cell dies each time the rule runs", "", ""},
+      {"every", parameter_kind::integer, 1, 1e12, "1", "MCS", "how often the rule runs", "Steppable@Frequency", ""},
+  }};
+};
+
 /// Secretion into the field by every site of a type (CompuCell3D's Secretion Type=…), or only by
 /// its sites with a face neighbour of type `on_contact_with` (SecretionOnContact).
 struct field_secretion {
@@ -194,7 +213,7 @@ struct field_spec {
 };
 
 /// What runs after the sweep of an MCS, in the file's order (CompuCell3D's steppables).
-using rule_spec = std::variant<growth_rule, division_rule>;
+using rule_spec = std::variant<growth_rule, division_rule, death_rule>;
 
 /// A whole tissue model: what a model file (or CompuCell3D's XML) describes.
 struct tissue_spec {

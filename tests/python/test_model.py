@@ -253,3 +253,16 @@ def test_render_is_the_png_frames_picture():
     assert np.all((img[::-1].sum(axis=2) < 765) == (labels != 0))
     with pytest.raises(cellpotts.ConfigError, match="view"):
         m.render(view="side")
+
+
+def test_a_steppable_stops_the_run():
+    m = cellpotts.Model(path=os.path.join(ROOT, "examples", "models", "growing_tissue.toml"))
+    start = m.cell_count
+    calls = []
+
+    def enough(model):
+        return cellpotts.Model.STOP if model.cell_count >= start + 5 else None
+
+    reached = m.run(2000, (10, enough), (10, lambda model: calls.append(model.mcs)))
+    assert reached == m.mcs < 2000 and reached % 10 == 0 and m.cell_count >= start + 5
+    assert calls[-1] == reached - 10  # the later steppable of the stopping MCS was not called

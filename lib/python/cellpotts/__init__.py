@@ -126,10 +126,19 @@ Model.from_dict = staticmethod(_model_from_dict)
 Model.to_toml_text = staticmethod(_to_toml)
 
 
+class _Stop:
+    """Returned by a steppable to end Model.run early (CompuCell3D's self.stop_simulation())."""
+
+    def __repr__(self):
+        return "cellpotts.Model.STOP"
+
+
 def _model_run(self, mcs, *steppables):
     """Advance by `mcs` MCS, calling each steppable `(every, function)` as `function(model)` after
     every MCS that is a multiple of `every` (CompuCell3D's steppable frequency), in the order
-    given. Between calls the engine runs in C++ without Python."""
+    given. A steppable that returns `Model.STOP` ends the run there (the later steppables of that
+    MCS are not called). Between calls the engine runs in C++ without Python. Returns the MCS
+    reached."""
     for every, _ in steppables:
         if not isinstance(every, int) or every < 1:
             raise ConfigError(f"Model.run: a steppable's every = {every!r} is not allowed: an integer >= 1")
@@ -142,8 +151,10 @@ def _model_run(self, mcs, *steppables):
         nxt = min(due + [end])
         self.step(nxt - now)
         for every, function in steppables:
-            if self.mcs % every == 0:
-                function(self)
+            if self.mcs % every == 0 and function(self) is Model.STOP:
+                return self.mcs
+    return self.mcs
 
 
 Model.run = _model_run
+Model.STOP = _Stop()

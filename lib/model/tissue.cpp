@@ -238,6 +238,8 @@ class tissue_engine {
   virtual void solve() = 0;  ///< one MCS of the field, if any
   [[nodiscard]] virtual std::span<const double> field_storage() const noexcept = 0;
   virtual void set_field(std::span<const double> values) = 0;
+  virtual void set_chemotaxis(label_type l, double lambda) = 0;
+  [[nodiscard]] virtual double chemotaxis_of(label_type l) const = 0;
   virtual void set_volume(label_type l, double lambda, double target) = 0;
   virtual void set_surface(label_type l, double lambda, double target) = 0;
   virtual void constrain(label_type l) = 0;
@@ -262,7 +264,7 @@ class engine_of final : public tissue_engine<Dim> {
   using field_type = scalar_field<Dim>;
   // The terms a file may leave unused are switchable: off, they cost a branch (bench_model_file).
   using energy = hamiltonian<interface_energy<Dim, ContactOrder>, volume_constraint, switchable<surface_constraint<Dim, SurfaceOrder>>,
-                             switchable<connectivity_constraint<Dim>>, switchable<chemotaxis<field_type>>,
+                             switchable<connectivity_constraint<Dim>>, switchable<chemotaxis<field_type, true>>,
                              switchable<activity_constraint<Dim>>>;
 
  public:
@@ -271,7 +273,7 @@ class engine_of final : public tissue_engine<Dim> {
         field_(lat.geo()),
         h_(interface_energy<Dim, ContactOrder>(lat.geo(), lat.type_count()), volume_constraint{},
            switchable(surface_constraint<Dim, SurfaceOrder>(lat)), switchable(connectivity_constraint<Dim>(lat)),
-           switchable(chemotaxis<field_type>(field_, lat.type_count(), s.field ? s.field->algorithm : chemotaxis_algorithm::regular)),
+           switchable(chemotaxis<field_type, true>(field_, lat.type_count(), s.field ? s.field->algorithm : chemotaxis_algorithm::regular)),
            switchable(activity_constraint<Dim>(lat, s.act_mean))),
         mc_(lat, h_, s.temperature, s.copy_order, chosen_sampler(s.sampler)) {
     auto type_of = [&](const std::string& name) {
@@ -322,6 +324,12 @@ class engine_of final : public tissue_engine<Dim> {
                            " (a concentration: finite and >= 0); the field is unchanged");
     for (std::size_t k = 0; k < values.size(); ++k) field_[g.real_site(k)] = values[k];
   }
+  void set_chemotaxis(label_type l, double lambda) override {
+    if (!solver_) throw std::invalid_argument("tissue::set_cell_chemotaxis: the model has no field");
+    h_.template term<4>().term().set_cell_lambda(l, lambda);
+    if (!std::isnan(lambda)) h_.template term<4>().switch_on();
+  }
+  [[nodiscard]] double chemotaxis_of(label_type l) const override { return h_.template term<4>().term().cell_lambda(l); }
   void set_volume(label_type l, double lambda, double target) override { h_.template term<1>().set(l, lambda, target); }
   void set_surface(label_type l, double lambda, double target) override {
     auto& surface = h_.template term<2>();
@@ -359,6 +367,10 @@ class engine_of final : public tissue_engine<Dim> {
     }
     h_.template term<2>().switch_on(surface);
     h_.template term<3>().switch_on(connected);
+    bool own_chemotaxis = false;
+    for (std::size_t l = 2; l < lat_.label_count() && !own_chemotaxis; ++l)
+      own_chemotaxis = !std::isnan(h_.template term<4>().term().cell_lambda(l));
+    if (own_chemotaxis) h_.template term<4>().switch_on();
     if (solver_) {
       io::load_field(a, field_name_, lat_, field_);
       solver_->invalidate();
@@ -559,6 +571,7 @@ std::optional<typename tissue<Dim>::label_type> tissue<Dim>::divide(label_type l
     engine_->recount();
   }
   if (engine_->constrained(l)) engine_->constrain(daughter);
+  if (const double own = engine_->chemotaxis_of(l); !std::isnan(own)) engine_->set_chemotaxis(daughter, own);
   return daughter;
 }
 
@@ -570,6 +583,7 @@ void tissue<Dim>::remove(label_type l) {
   engine_->set_volume(l, 0, 0);  // a reused label starts from its new type's defaults (adopt)
   if (engine_->surface_of(l).first > 0) engine_->set_surface(l, 0, 0);
   engine_->release(l);
+  if (!std::isnan(engine_->chemotaxis_of(l))) engine_->set_chemotaxis(l, NAN);
 }
 
 template <std::size_t Dim>
@@ -585,6 +599,19 @@ void tissue<Dim>::set_type(label_type l, std::string_view type_name) {
   if (d.lambda_surface > 0) engine_->recount();
   if (d.connected) engine_->constrain(l);
   else engine_->release(l);
+  if (!std::isnan(engine_->chemotaxis_of(l))) engine_->set_chemotaxis(l, NAN);  // the new type's chemotaxis
+}
+
+template <std::size_t Dim>
+void tissue<Dim>::set_cell_chemotaxis(label_type l, double lambda) {
+  if (!lat_.registry().contains(l) || lat_.cell_of(l) == environment || lat_.volume(l) == 0)
+    throw std::invalid_argument("tissue::set_cell_chemotaxis: label " + std::to_string(l) + " is no living cell's");
+  engine_->set_chemotaxis(l, lambda);
+}
+
+template <std::size_t Dim>
+double tissue<Dim>::cell_chemotaxis(label_type l) const {
+  return engine_->chemotaxis_of(l);
 }
 
 template <std::size_t Dim>

@@ -330,7 +330,7 @@ struct py_model {
       const auto& lat = t.lattice();
       std::vector<std::int64_t> label, cell, volume;
       std::vector<std::string> type;
-      std::vector<double> centre, lv, tv, ls, ts;
+      std::vector<double> centre, lv, tv, ls, ts, chem;
       for (std::size_t l = 2; l < lat.label_count(); ++l) {
         const auto x = static_cast<typename std::decay_t<decltype(lat)>::label_type>(l);
         if (lat.cell_of(x) == cellpotts::environment || lat.volume(x) == 0) continue;
@@ -341,12 +341,14 @@ struct py_model {
         for (double c : lat.center_of_mass(x)) centre.push_back(c);
         const auto v = t.cell_volume(x), f = t.cell_surface(x);
         lv.push_back(v.first), tv.push_back(v.second), ls.push_back(f.first), ts.push_back(f.second);
+        chem.push_back(t.cell_chemotaxis(x));
       }
       py::array_t<double> c({static_cast<py::ssize_t>(label.size()), static_cast<py::ssize_t>(dimension())});
       std::copy(centre.begin(), centre.end(), c.mutable_data());
       return py::dict("label"_a = to_numpy(label), "cell"_a = to_numpy(cell), "type"_a = type, "volume"_a = to_numpy(volume),
                       "centre"_a = c, "lambda_volume"_a = to_numpy(lv), "target_volume"_a = to_numpy(tv),
-                      "lambda_surface"_a = to_numpy(ls), "target_surface"_a = to_numpy(ts));
+                      "lambda_surface"_a = to_numpy(ls), "target_surface"_a = to_numpy(ts),
+                      "chemotaxis_lambda"_a = to_numpy(chem));
     });
   }
 };
@@ -778,7 +780,7 @@ PYBIND11_MODULE(_core, m) {
           "view"_a = "frame", "level"_a = -1, "colours"_a = "type", "scale"_a = 4, "borders"_a = true, "legend"_a = true,
           "The lattice as an RGB image, a numpy array (height, width, 3) of uint8 — the PNG frames' picture (io::render); "
           "show it with matplotlib's imshow.")
-      .def("cells", &py_model::cells, "Every living cell: dict of arrays label, cell, type, volume, centre (unwrapped), lambda_volume, target_volume, lambda_surface, target_surface.")
+      .def("cells", &py_model::cells, "Every living cell: dict of arrays label, cell, type, volume, centre (unwrapped), lambda_volume, target_volume, lambda_surface, target_surface, chemotaxis_lambda (nan: its type's).")
       .def("total_energy", [](const py_model& s) { return s.with([](const auto& t) { return t.total_energy(); }); },
            "Σ of the conservative terms' totals, counted from the lattice.")
       .def("set_volume",
@@ -791,6 +793,14 @@ PYBIND11_MODULE(_core, m) {
              s.with([&](auto& t) { t.set_cell_surface(cell_label(t, l), lambda, target); });
            },
            "label"_a, "lambda_"_a, "target"_a, "A cell's own surface constraint (recounts the surfaces: O(sites)).")
+      .def("set_chemotaxis",
+           [](py_model& s, std::int64_t l, double lambda) {
+             s.with([&](auto& t) { t.set_cell_chemotaxis(cell_label(t, l), lambda); });
+           },
+           "label"_a, "lambda_"_a,
+           "A cell's own chemotaxis lambda on the field (CompuCell3D: cd = chemotaxisPlugin.addChemotaxisData(cell, F); "
+           "cd.setLambda(x)); formula, saturation and towards stay its type's; nan gives it back its type's. A daughter "
+           "inherits it; set_type and remove clear it.")
       .def("divide",
            [](py_model& s, std::int64_t l, const std::string& axis) -> py::object {
              cm::division_axis a{};

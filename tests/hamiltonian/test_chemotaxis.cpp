@@ -2,6 +2,7 @@
 // hand-made copies, the ChemotactTowards lists, and the crawling cell's F-actin protrusion
 // (λ_F (F_t − F_s) on extension, and on retraction in the cc3d variant) number for number.
 #include "cellpotts/hamiltonian/chemotaxis.hpp"
+#include "cellpotts/io/checkpoint.hpp"
 #include "cellpotts/model/simulation.hpp"
 #include "cellpotts/pde/field.hpp"
 #include "support/catch.hpp"
@@ -76,6 +77,42 @@ TEST_CASE("chemotaxis: regular, merks and reciprocated; ChemotactTowards", "[ham
     // A into B: A's (towards any) 5 (2 - 5); reciprocated adds B's, but B is towards medium only.
     CHECK(t.delta(w.lat, w.copy(1, 2)) == -15.0);
   }
+}
+
+TEST_CASE("chemotaxis: a cell's own lambda replaces its type's; the by-type path is the oracle", "[hamiltonian][chemotaxis]") {
+  two_cells w;
+  const cp::chemotaxis_parameters b_to_medium{2.0, cp::chemotaxis_formula::saturation, 0.5, {cp::medium_type}};
+  const cp::chemotaxis_parameters a_any{5.0, cp::chemotaxis_formula::simple, 0.0, {}};
+  const int copies[][2] = {{2, 3}, {2, 1}, {3, 2}, {1, 2}, {0, 1}, {1, 0}};
+  for (auto alg : {cp::chemotaxis_algorithm::regular, cp::chemotaxis_algorithm::merks, cp::chemotaxis_algorithm::reciprocated}) {
+    cp::chemotaxis<cp::scalar_field<2>> by_type(w.c, w.lat.type_count(), alg);
+    cp::chemotaxis<cp::scalar_field<2>, true> own(w.c, w.lat.type_count(), alg);
+    for (auto* t : {&own}) t->set(w.b, b_to_medium), t->set(w.a, a_any);
+    by_type.set(w.b, b_to_medium), by_type.set(w.a, a_any);
+    // Every cell given its type's own lambda: the per-copy path equals the table, bit for bit.
+    own.set_cell_lambda(w.la, 5.0), own.set_cell_lambda(w.lb, 2.0);
+    for (const auto& c : copies) CHECK(own.delta(w.lat, w.copy(c[0], c[1])) == by_type.delta(w.lat, w.copy(c[0], c[1])));
+    // B's own lambda 7: the type's formula (saturation 0.5) and towards (medium only) stay.
+    own.set_cell_lambda(w.lb, 7.0);
+    CHECK_THAT(own.delta(w.lat, w.copy(2, 3)), WithinRel(7.0 * (5.0 / 5.5 - 7.0 / 7.5), 1e-15));
+    CHECK(own.delta(w.lat, w.copy(1, 2)) == by_type.delta(w.lat, w.copy(1, 2)));  // A's copy into B: A's lambda
+    // Back to the types (NaN): the table again; the count of own lambdas is kept exactly.
+    own.set_cell_lambda(w.lb, NAN), own.set_cell_lambda(w.la, NAN), own.set_cell_lambda(w.la, NAN);
+    for (const auto& c : copies) CHECK(own.delta(w.lat, w.copy(c[0], c[1])) == by_type.delta(w.lat, w.copy(c[0], c[1])));
+  }
+  // A type without chemotaxis: a cell of it with its own lambda chemotaxes (simple, towards every type).
+  cp::chemotaxis<cp::scalar_field<2>, true> t(w.c, w.lat.type_count(), cp::chemotaxis_algorithm::regular);
+  t.set_cell_lambda(w.la, -1.0);
+  CHECK(t.delta(w.lat, w.copy(1, 2)) == -1.0 * (2.0 - 5.0));
+  CHECK_THROWS_AS(t.set_cell_lambda(w.la, INFINITY), std::invalid_argument);
+  // Its state round-trips through a checkpoint section.
+  cp::io::byte_writer out;
+  t.save_state(out);
+  cp::chemotaxis<cp::scalar_field<2>, true> back(w.c, w.lat.type_count(), cp::chemotaxis_algorithm::regular);
+  cp::io::byte_reader in(out.bytes(), "test");
+  back.load_state(in, w.lat);
+  CHECK(back.cell_lambda(w.la) == -1.0);
+  CHECK(back.delta(w.lat, w.copy(1, 2)) == t.delta(w.lat, w.copy(1, 2)));
 }
 
 TEST_CASE("chemotaxis: the crawling cell's F-actin protrusion, number for number", "[hamiltonian][chemotaxis]") {

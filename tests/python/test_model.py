@@ -266,3 +266,31 @@ def test_a_steppable_stops_the_run():
     reached = m.run(2000, (10, enough), (10, lambda model: calls.append(model.mcs)))
     assert reached == m.mcs < 2000 and reached % 10 == 0 and m.cell_count >= start + 5
     assert calls[-1] == reached - 10  # the later steppable of the stopping MCS was not called
+
+
+def test_a_cell_s_own_chemotaxis_steers_it_and_is_saved(tmp_path):
+    path = os.path.join(ROOT, "examples", "models", "chemotaxis_2d.toml")
+    m, plain = cellpotts.Model(path=path), cellpotts.Model(path=path)
+    m.step(500), plain.step(500)  # the attractant reaches the cells
+    c = m.cells()
+    assert np.all(np.isnan(c["chemotaxis_lambda"]))
+    movers = [int(l) for l, t in zip(c["label"], c["type"]) if t != "Source"]
+    x0 = dict(zip(c["label"], c["centre"][:, 0]))
+    # Half the cells chemotax ten times as strongly (CompuCell3D's cd.setLambda in a steppable).
+    for label in movers[::2]:
+        m.set_chemotaxis(label, 500.0)
+    own = dict(zip(m.cells()["label"], m.cells()["chemotaxis_lambda"]))
+    assert own[movers[0]] == 500.0 and np.isnan(own[movers[1]])
+    m.step(100)
+    m.save(str(tmp_path / "m.bin"))
+    back = cellpotts.Model.load(str(tmp_path / "m.bin"))
+    m.step(200), back.step(200), plain.step(300)
+    assert np.array_equal(m.labels, back.labels)  # the own lambdas are in the checkpoint
+    # The strongly chemotaxing cells moved towards the sources (x falls) several times further.
+    x = lambda model: dict(zip(model.cells()["label"], model.cells()["centre"][:, 0]))  # noqa: E731
+    strong = np.mean([x0[l] - x(m)[l] for l in movers[::2]])
+    assert strong > 3 * np.mean([x0[l] - x(plain)[l] for l in movers[::2]]) and strong > 3
+    with pytest.raises(ValueError):
+        m.set_chemotaxis(movers[0], float("inf"))
+    m.set_chemotaxis(movers[0], float("nan"))
+    assert np.isnan(dict(zip(m.cells()["label"], m.cells()["chemotaxis_lambda"]))[movers[0]])

@@ -20,6 +20,8 @@
 // test_chemotaxis.cpp checks it against λ_F (F_t − F_s) number for number.
 #pragma once
 
+#include <cmath>
+
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
@@ -41,7 +43,9 @@ struct chemotaxis_parameters {
   std::vector<type_id> towards;  ///< ChemotactTowards; empty: every type
 };
 
-template <class Field>
+/// CellLambdas: cells may have their own λ (set_cell_lambda; the state then goes into
+/// checkpoints). Off, ΔE is the by-type table alone and the term has no state (the paper's cell).
+template <class Field, bool CellLambdas = false>
 class chemotaxis {
  public:
   chemotaxis(const Field& field, std::size_t type_count, chemotaxis_algorithm algorithm = chemotaxis_algorithm::merks)
@@ -61,6 +65,43 @@ class chemotaxis {
     by_type_[index_of(type)] = std::move(e);
     rebuild_rules();
   }
+  /// A cell's own λ (CompuCell3D: the cell's ChemotaxisData, cd.setLambda) for its label `key`;
+  /// the formula, saturation and ChemotactTowards stay its type's (every type, formula simple,
+  /// when its type has none). NaN gives the cell back its type's λ.
+  void set_cell_lambda(std::size_t key, double lambda)
+    requires CellLambdas
+  {
+    if (!std::isnan(lambda)) require_finite("chemotaxis", "cell lambda", lambda);
+    if (key >= cell_lambda_.size()) {
+      if (std::isnan(lambda)) return;
+      cell_lambda_.resize(key + 1, NAN);
+    }
+    own_ += static_cast<std::size_t>(!std::isnan(lambda)) - static_cast<std::size_t>(!std::isnan(cell_lambda_[key]));
+    cell_lambda_[key] = lambda;
+  }
+  /// The cell's own λ, NaN when it follows its type.
+  [[nodiscard]] double cell_lambda(std::size_t key) const noexcept { return key < cell_lambda_.size() ? cell_lambda_[key] : NAN; }
+
+  // ----- checkpoints (io/model_state.hpp): the cells' own λ are set while a model runs.
+  template <class Writer>
+  void save_state(Writer& w) const
+    requires CellLambdas
+  {
+    w.put_vector(cell_lambda_);
+  }
+  template <class Reader, class Lattice>
+  void load_state(Reader& r, const Lattice&)
+    requires CellLambdas
+  {
+    auto v = r.template get_vector<double>();
+    std::size_t own = 0;
+    for (const double x : v) {
+      if (std::isinf(x)) throw std::invalid_argument("chemotaxis: a saved cell lambda is infinite");
+      own += !std::isnan(x);
+    }
+    cell_lambda_ = std::move(v), own_ = own;
+  }
+
   [[nodiscard]] chemotaxis_algorithm algorithm() const noexcept { return algorithm_; }
   /// Every type of the lattice must have a rule (metropolis checks it).
   template <class Lattice>
@@ -71,6 +112,9 @@ class chemotaxis {
 
   template <class Lattice>
   [[nodiscard]] double delta(const Lattice& lat, const copy_attempt<typename Lattice::label_type>& a) const noexcept {
+    if constexpr (CellLambdas)
+      if (own_ != 0) [[unlikely]]
+        return delta_with_own(lat, a);
     const rule& r = rules_[index_of(lat.type_of(a.new_label)) * types_ + index_of(lat.type_of(a.old_label))];
     if (!r.has_gaining && !r.has_losing) return 0.0;
     // Medium (the label, CC3D's null cell) never chemotaxes.
@@ -115,6 +159,30 @@ class chemotaxis {
         if (r.has_losing) r.losing = of(by_type_[to].p);
       }
   }
+  /// delta() when some cell has its own λ: the kernels made per copy (the type's, λ replaced).
+  template <class Lattice>
+  [[nodiscard]] double delta_with_own(const Lattice& lat, const copy_attempt<typename Lattice::label_type>& a) const noexcept {
+    const std::size_t tn = index_of(lat.type_of(a.new_label)), to = index_of(lat.type_of(a.old_label));
+    const auto kernel_of = [&](std::size_t label, std::size_t type, std::size_t other, kernel& k) {
+      const entry& e = by_type_[type];
+      const double own = cell_lambda(label);
+      const double lambda = std::isnan(own) ? (e.active ? e.p.lambda : 0.0) : own;
+      if (lambda == 0.0 || !(e.towards.empty() || e.towards[other])) return false;
+      k = {lambda, e.p.saturation, e.p.formula};
+      return true;
+    };
+    kernel kg, kl;
+    const bool g = a.new_label != Lattice::medium && kernel_of(a.new_label, tn, to, kg);
+    const bool l = algorithm_ != chemotaxis_algorithm::regular && a.old_label != Lattice::medium && kernel_of(a.old_label, to, tn, kl);
+    if (!g && !l) return 0.0;
+    const double cs = (*field_)[a.source], ct = (*field_)[a.target];
+    switch (algorithm_) {
+      case chemotaxis_algorithm::regular: return g ? energy(kg, cs, ct) : 0.0;
+      case chemotaxis_algorithm::merks: return g ? energy(kg, cs, ct) : l ? energy(kl, cs, ct) : 0.0;
+      case chemotaxis_algorithm::reciprocated: return (g ? energy(kg, cs, ct) : 0.0) + (l ? energy(kl, cs, ct) : 0.0);
+    }
+    return 0.0;
+  }
   [[nodiscard]] static double energy(const kernel& p, double cs, double ct) noexcept {
     switch (p.formula) {
       case chemotaxis_formula::simple: return (cs - ct) * p.lambda;
@@ -130,6 +198,8 @@ class chemotaxis {
   std::size_t types_;
   std::vector<entry> by_type_;
   std::vector<rule> rules_;  ///< by new type × old type
+  std::vector<double> cell_lambda_;  ///< by label: a cell's own λ, NaN: its type's
+  std::size_t own_ = 0;              ///< cells with their own λ (0: the by-type fast path)
 };
 
 }  // namespace cellpotts

@@ -306,6 +306,12 @@ class tissue {
   /// A cell's own volume target and λ, surface target and λ (overriding its type's).
   void set_cell_volume(label_type l, double lambda, double target);
   void set_cell_surface(label_type l, double lambda, double target);
+  /// A cell's own chemotaxis λ on the field (CompuCell3D: its ChemotaxisData, cd.setLambda);
+  /// formula, saturation and ChemotactTowards stay its type's. NaN: back to its type's. A
+  /// daughter inherits it; set_type and remove clear it. In the checkpoint.
+  void set_cell_chemotaxis(label_type l, double lambda);
+  /// The cell's own λ, NaN when it chemotaxes as its type.
+  [[nodiscard]] double cell_chemotaxis(label_type l) const;
   /// A cell's current (λ, target) of the volume and of the surface constraint.
   [[nodiscard]] std::pair<double, double> cell_volume(label_type l) const;
   [[nodiscard]] std::pair<double, double> cell_surface(label_type l) const;

@@ -722,6 +722,10 @@ def conclusions(sets):
                     inside[k] += iv[0] <= s.dt_opt <= iv[1]
         extra = ("; Δt_opt inside the 95 % interval of the peak's δ: " + ", ".join(f"{k} {v}" for k, v in inside.items()) +
                  f" of {counted}") if counted else ""
+        lines.append("1. **Whose ξ peaks closest to Δτ_opt** (the paper's Fig. 4 argument; C−N and C−CN point as CN−N): "
+                     + ", ".join(f"{k} in {closest.get(k, 0)}" for k in ("CN-N", "L-N", "L-CN")) + f" of {n} sets (within a factor 2: "
+                     + ", ".join(f"{k} {within.get(k, 0)}" for k in ("CN-N", "L-N", "L-CN")) + ")" + extra + ". By the height of ξ "
+                     "at Δt_opt instead (ours), the lamellipodium's vectors win: see the table above.")
         rows.append(("1. Π_CN−N predicts displacement best: its ξ peaks closest to Δτ_opt (Fig. 4)",
                      "closest: " + ", ".join(f"{k} in {closest.get(k, 0)}" for k in ("CN-N", "L-N", "L-CN")) + f" of {n} sets; "
                      "within a factor 2: " + ", ".join(f"{k} {within.get(k, 0)}" for k in ("CN-N", "L-N", "L-CN")) + extra,

@@ -336,6 +336,12 @@ KIND_STYLE = {"CN-N": ("tab:green", "D"), "L-CN": ("tab:blue", "o"), "L-N": ("ta
 PAPER_TAU = [("R15-phi0.10-lambda200", 0.048), ("R15-phi0.30-lambda150", 0.672)]
 
 
+def panel(ax, title, xlabel, ylabel):
+    """A panel's letter-and-title (left, small) and its axis labels."""
+    ax.set(xlabel=xlabel, ylabel=ylabel)
+    ax.set_title(title, fontsize=9, loc="left")
+
+
 def numbered_log(ax, axis="both"):
     """Numbered ticks at 1, 2, 5 of every decade on a log axis (an axis spanning less than a
     decade otherwise shows no number at all)."""
@@ -399,14 +405,10 @@ def fig3(sets, R, docs):
         if s:
             ax[0, 0].axvline(tau, color="m", ls="-.", lw=1.2, label=f"paper: Δτ_opt = {tau} (λ_F = {s.lam})")
             ax[0, 1].axvline(tau, color="m", ls="-.", lw=1.2, label=f"paper: Δτ_opt = {tau} (λ_F = {s.lam})")
-    ax[0, 0].set(xlabel="Δτ (natural units: P)", ylabel="⟨|Δρ|²⟩ (natural units: 2DP/(1−S))")
-    ax[0, 0].set_title(f"A  R = {R}, φ = 0.10: MSD (dotted: our Δτ_opt)", fontsize=9, loc="left")
-    ax[0, 1].set(xlabel="δ (natural units: P)", ylabel="⟨u⟩_δ (natural units)")
-    ax[0, 1].set_title("B  mean speed over δ (band: 95 % over runs)", fontsize=9, loc="left")
-    ax[1, 0].set(xlabel="Δt (MCS)", ylabel="⟨|Δr|²⟩ (R²)")
-    ax[1, 0].set_title("C  = A in lab units", fontsize=9, loc="left")
-    ax[1, 1].set(xlabel="δ (MCS)", ylabel="⟨u⟩_δ (R/MCS)")
-    ax[1, 1].set_title("D  = B in lab units", fontsize=9, loc="left")
+    panel(ax[0, 0], f"A  R = {R}, φ = 0.10: MSD (dotted: our Δτ_opt)", "Δτ (natural units: P)", "⟨|Δρ|²⟩ (natural units: 2DP/(1−S))")
+    panel(ax[0, 1], "B  mean speed over δ (band: 95 % over runs)", "δ (natural units: P)", "⟨u⟩_δ (natural units)")
+    panel(ax[1, 0], "C  = A in lab units", "Δt (MCS)", "⟨|Δr|²⟩ (R²)")
+    panel(ax[1, 1], "D  = B in lab units", "δ (MCS)", "⟨u⟩_δ (R/MCS)")
     for a in ax.flat:
         a.legend(fontsize=7, loc="upper left" if a in (ax[0, 0], ax[1, 0]) else "upper right")
         numbered_log(a)
@@ -482,10 +484,8 @@ def fig5(sets, docs, tau_of):
                                ("R15-phi0.30-lambda150", PAPER["R15-phi0.30-lambda150"]["S"], 0.672)):
         ax[0].plot([S_paper], [tau], "*", ms=13, color="orange", mec="k", label=f"paper: ({g3(S_paper)}, {tau}), {name}")
         ax[1].plot([S_paper], [alpha_of(S_paper)], "*", ms=13, color="orange", mec="k", label=f"paper's S, {name}")
-    ax[0].set(xlabel="S", ylabel="Δτ_opt (natural units: P)")
-    ax[0].set_title("A  optimal interval against S (one point per set; bars: 95 % of S through Eq. 12)", fontsize=9, loc="left")
-    ax[1].set(xlabel="S", ylabel="α_opt")
-    ax[1].set_title("B  maximal MSD slope against S", fontsize=9, loc="left")
+    panel(ax[0], "A  optimal interval against S (one point per set; bars: 95 % of S through Eq. 12)", "S", "Δτ_opt (natural units: P)")
+    panel(ax[1], "B  maximal MSD slope against S", "S", "α_opt")
     for k in (0, 1):
         ax[k].legend(fontsize=7, loc="upper left" if k == 0 else "lower left")
         numbered_log(ax[k])
@@ -550,14 +550,10 @@ def fig6(sets, R, docs):
     dropped = ", ".join(s.name for s in rs if s.degenerate)
     fig.suptitle(f"R = {R}: speed against polarization" +
                  (f" ({dropped}: fit degenerate — drawn in lab units only, ×)" if dropped else ""), fontsize=10)
-    ax[0, 0].set(xlabel="⟨|Π_CN−N|⟩ (R)", ylabel="⟨u⟩ at Δτ_opt (natural units)")
-    ax[0, 0].set_title("A  speed against polarization", fontsize=9, loc="left")
-    ax[0, 1].set(xlabel="⟨|Π_CN−N|⟩ (R)", ylabel="ε = σ(u)/⟨u⟩ at Δτ_opt")
-    ax[0, 1].set_title("B  relative error of the speed", fontsize=9, loc="left")
-    ax[0, 2].set(xlabel="φ", ylabel="⟨u⟩ at Δτ_opt (natural units)")
-    ax[0, 2].set_title("C  speed against the lamellipodium fraction", fontsize=9, loc="left")
-    ax[1, 0].set(xlabel="φ", ylabel="⟨u⟩ at Δt_opt (R/MCS)")
-    ax[1, 0].set_title("C′  = C in lab units (every set)", fontsize=9, loc="left")
+    panel(ax[0, 0], "A  speed against polarization", "⟨|Π_CN−N|⟩ (R)", "⟨u⟩ at Δτ_opt (natural units)")
+    panel(ax[0, 1], "B  relative error of the speed", "⟨|Π_CN−N|⟩ (R)", "ε = σ(u)/⟨u⟩ at Δτ_opt")
+    panel(ax[0, 2], "C  speed against the lamellipodium fraction", "φ", "⟨u⟩ at Δτ_opt (natural units)")
+    panel(ax[1, 0], "C′  = C in lab units (every set)", "φ", "⟨u⟩ at Δt_opt (R/MCS)")
     for a in (ax[0, 0], ax[0, 1], ax[0, 2], ax[1, 0]):
         phi_legend(a)
         a.legend(fontsize=7, loc="best")
@@ -572,8 +568,7 @@ def fig6(sets, R, docs):
         nat_units = not s.degenerate
         u = col(t, "speed") * (s.T / s.L if nat_units else 1.0)
         a.plot(col(t, "norm_polarization"), u, ".", ms=1.5, color=LAMBDA_COLOUR[lam], alpha=0.5)
-        a.set(xlabel="|Π_CN−N| (R)", ylabel="u at Δτ_opt (" + ("natural units)" if nat_units else "R/MCS: fit degenerate)"))
-        a.set_title(f"D  φ = {phi}, λ_F = {lam}: {len(t)} windows (thinned), r = {g3(s.r.get('CN-N'))}", fontsize=9, loc="left")
+        panel(a, f"D  φ = {phi}, λ_F = {lam}: {len(t)} windows (thinned), r = {g3(s.r.get('CN-N'))}", "|Π_CN−N| (R)", "u at Δτ_opt (" + ("natural units)" if nat_units else "R/MCS: fit degenerate)"))
     return save(fig, docs, f"fig6_R{R}.png")
 
 
@@ -591,12 +586,9 @@ def fig7(sets, R, docs):
     across(ax[0, 1], rs, lambda s: s.phi, norm, None, lambda s: cn(s, "mean_norm", True))
     across(ax[1, 0], rs, lambda s: s.phi, sd, None, lambda s: cn(s, "sd_angle", True))
     fig.suptitle(f"R = {R}: direction of motion against polarization", fontsize=10)
-    ax[0, 0].set(xlabel="⟨|Π_CN−N|⟩ (R)", ylabel="σ_θ, CN−N at Δτ_opt (rad)")
-    ax[0, 0].set_title("A  spread of the direction against polarization", fontsize=9, loc="left")
-    ax[0, 1].set(xlabel="φ", ylabel="⟨|Π_CN−N|⟩ (R)")
-    ax[0, 1].set_title("B  polarization against the lamellipodium fraction", fontsize=9, loc="left")
-    ax[1, 0].set(xlabel="φ", ylabel="σ_θ, CN−N (rad)")
-    ax[1, 0].set_title("C  spread of the direction against φ", fontsize=9, loc="left")
+    panel(ax[0, 0], "A  spread of the direction against polarization", "⟨|Π_CN−N|⟩ (R)", "σ_θ, CN−N at Δτ_opt (rad)")
+    panel(ax[0, 1], "B  polarization against the lamellipodium fraction", "φ", "⟨|Π_CN−N|⟩ (R)")
+    panel(ax[1, 0], "C  spread of the direction against φ", "φ", "σ_θ, CN−N (rad)")
     for a in (ax[0, 0], ax[0, 1], ax[1, 0]):
         phi_legend(a)
         a.legend(fontsize=7, loc="upper right" if a is ax[0, 0] else "best")
@@ -627,8 +619,7 @@ def fig7(sets, R, docs):
         if r and "u_parallel_low" in r[0]:
             a.fill_between(x, col(r, "u_parallel_low") * s.T / s.L, col(r, "u_parallel_high") * s.T / s.L, color=LAMBDA_COLOUR[s.lam],
                            alpha=0.12, lw=0)
-    a.set(xlabel="δ (natural units: P)", ylabel="⟨u∥, CN−N⟩_δ (natural units)")
-    a.set_title("D  speed along Π_CN−N against δ (converges as δ → 0)", fontsize=9, loc="left")
+    panel(a, "D  speed along Π_CN−N against δ (converges as δ → 0)", "δ (natural units: P)", "⟨u∥, CN−N⟩_δ (natural units)")
     a.legend(fontsize=6, ncol=2, loc="upper left", bbox_to_anchor=(0.0, -0.12))
     numbered_log(a, "x")
     return save(fig, docs, f"fig7_R{R}.png")

@@ -48,17 +48,48 @@ struct model_folder {
   [[nodiscard]] fs::path frames() const { return dir / "frames"; }
 };
 
-std::string cells_header(std::size_t dim) { return dim == 2 ? "mcs,cell,type,volume,x,y\n" : "mcs,cell,type,volume,x,y,z\n"; }
+/// cells.csv's header: mcs, cell, type and the chosen columns (output.cell_columns).
+std::string cells_header(std::size_t dim, const std::vector<std::string>& columns) {
+  std::string h = "mcs,cell,type";
+  for (const auto& c : columns) h += c == "centre" ? (dim == 2 ? ",x,y" : ",x,y,z") : "," + c;
+  return h + "\n";
+}
 
-template <class Lattice>
-std::string cell_rows(const Lattice& lat, std::uint64_t t) {
+/// The rows of cells.csv at MCS t: every living cell of the followed types, the chosen columns.
+template <class Tissue>
+std::string cell_rows(const Tissue& tissue, const model::model_outputs& o, std::uint64_t t) {
+  const auto& lat = tissue.lattice();
+  using label_type = typename std::decay_t<decltype(lat)>::label_type;
+  const bool contacts = std::any_of(o.cell_columns.begin(), o.cell_columns.end(),
+                                    [](const std::string& c) { return c == "neighbours" || c == "medium_contact"; });
+  const auto table = contacts ? neighbour_table(lat) : decltype(neighbour_table(lat)){};
   std::string out;
   for (std::size_t l = 2; l < lat.label_count(); ++l) {
-    const auto label = static_cast<typename Lattice::label_type>(l);
+    const auto label = static_cast<label_type>(l);
     if (lat.cell_of(label) == environment || lat.volume(label) == 0) continue;
-    out += std::to_string(t) + "," + std::to_string(index_of(lat.cell_of(label))) + "," + lat.type_name(lat.type_of(label)) + "," +
-           std::to_string(lat.volume(label));
-    for (const double c : lat.center_of_mass(label)) out += "," + format_value(c);
+    const std::string& type = lat.type_name(lat.type_of(label));
+    if (!o.cell_types.empty() && std::find(o.cell_types.begin(), o.cell_types.end(), type) == o.cell_types.end()) continue;
+    out += std::to_string(t) + "," + std::to_string(index_of(lat.cell_of(label))) + "," + type;
+    for (const auto& c : o.cell_columns) {
+      if (c == "volume") out += "," + std::to_string(lat.volume(label));
+      else if (c == "centre")
+        for (const double x : lat.center_of_mass(label)) out += "," + format_value(x);
+      else if (c == "target_volume") out += "," + format_value(tissue.cell_volume(label).second);
+      else if (c == "lambda_volume") out += "," + format_value(tissue.cell_volume(label).first);
+      else if (c == "target_surface") out += "," + format_value(tissue.cell_surface(label).second);
+      else if (c == "lambda_surface") out += "," + format_value(tissue.cell_surface(label).first);
+      else if (c == "chemotaxis_lambda") out += "," + format_value(tissue.cell_chemotaxis(label));
+      else if (c == "neighbours") {
+        std::size_t n = 0;
+        for (const auto& x : table[l]) n += x.label >= 2;  // cells, not the medium (0) or outside (1)
+        out += "," + std::to_string(n);
+      } else if (c == "medium_contact") {
+        std::int64_t bonds = 0;
+        for (const auto& x : table[l]) bonds += x.label == 0 ? x.area : 0;
+        out += "," + std::to_string(bonds);
+      } else
+        throw std::logic_error("cells.csv: an undeclared column '" + c + "'");
+    }
     out += "\n";
   }
   return out;
@@ -165,7 +196,7 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume)
   } else {
     cells.start();
     contacts.start();
-    cells.write(cells_header(Dim) + cell_rows(lat, 0));
+    cells.write(cells_header(Dim, m.output.cell_columns) + cell_rows(t, m.output, 0));
     contacts.write(contacts_header(lat) + contacts_row(lat, 0));
     if (m.output.frame_every) frame(0);
   }
@@ -189,7 +220,7 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume)
       t, total,
       run::on(run::every{m.output.record_every},
               [&](const auto& s, std::uint64_t at) {
-                cells.write(cell_rows(s.lattice(), at));
+                cells.write(cell_rows(s, m.output, at));
                 contacts.write(contacts_row(s.lattice(), at));
               }),
       run::on(run::every{m.output.frame_every}, [&](const auto&, std::uint64_t at) { frame(at); }),
@@ -218,7 +249,7 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume)
     return 130;
   }
   if (t.mcs() % m.output.record_every != 0) {  // a run that stopped early: its tables end at its final state
-    cells.write(cell_rows(lat, t.mcs()));
+    cells.write(cell_rows(t, m.output, t.mcs()));
     contacts.write(contacts_row(lat, t.mcs()));
   }
   frame(t.mcs());

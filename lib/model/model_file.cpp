@@ -409,6 +409,8 @@ model_file read_document(const toml::table& doc, std::string_view source, const 
     f.number("record_every", decl(OP, "record_every"), m.output.record_every);
     f.number("frame_every", decl(OP, "frame_every"), m.output.frame_every);
     f.number("checkpoint_every", decl(OP, "checkpoint_every"), m.output.checkpoint_every);
+    f.texts("cell_columns", decl(OP, "cell_columns"), m.output.cell_columns);
+    f.texts("cell_types", decl(OP, "cell_types"), m.output.cell_types);
     f.finish(names_of(OP));
   }
   if (const auto* t = top.table("stop")) {
@@ -431,6 +433,13 @@ model_file read_document(const toml::table& doc, std::string_view source, const 
   } catch (const std::invalid_argument& e) {
     throw config_error(std::string(source) + ": " + e.what());
   }
+  for (const auto& name : m.output.cell_types)
+    if (std::none_of(s.types.begin(), s.types.end(), [&](const tissue_type& t) { return t.name == name; }))
+      throw config_error(std::string(source) + ": output.cell_types: \"" + io::printable(name) + "\" is not a cell type of the model");
+  for (std::size_t i = 0; i < m.output.cell_columns.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (m.output.cell_columns[i] == m.output.cell_columns[j])
+        throw config_error(std::string(source) + ": output.cell_columns: \"" + m.output.cell_columns[i] + "\" is given twice");
   return m;
 }
 
@@ -940,7 +949,8 @@ std::string to_toml(const model_file& m) {
     }
   }
   o << "[output]\nrecord_every = " << m.output.record_every << "\nframe_every = " << m.output.frame_every
-    << "\ncheckpoint_every = " << m.output.checkpoint_every << "\n";
+    << "\ncheckpoint_every = " << m.output.checkpoint_every << "\ncell_columns = " << words(m.output.cell_columns)
+    << "\ncell_types = " << words(m.output.cell_types) << "\n";
   o << "\n[stop]\nmax_cells = " << m.stop.max_cells << "\nmin_cells = " << m.stop.min_cells << "\ncheck_every = " << m.stop.check_every
     << "\n";
   return o.str();

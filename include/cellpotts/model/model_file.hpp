@@ -36,11 +36,20 @@ struct model_outputs {
   std::uint64_t record_every = 100;      ///< a row of cells.csv per cell and of contacts.csv
   std::uint64_t frame_every = 0;         ///< PNG + VTI frames (0: the final state only)
   std::uint64_t checkpoint_every = 1000;  ///< 0: never
+  std::vector<std::string> cell_columns{"volume", "centre"};  ///< cells.csv after mcs, cell, type
+  std::vector<std::string> cell_types;   ///< the types cells.csv follows (empty: every type)
 
-  static constexpr std::array<parameter_info, 3> parameters{{
+  static constexpr std::string_view column_choices =
+      "volume|centre|target_volume|lambda_volume|target_surface|lambda_surface|chemotaxis_lambda|neighbours|medium_contact";
+  static constexpr std::array<parameter_info, 5> parameters{{
       {"record_every", parameter_kind::integer, 1, 1e12, "100", "MCS", "a row per cell in cells.csv, and one in contacts.csv", "", ""},
       {"frame_every", parameter_kind::integer, 0, 1e12, "0", "MCS", "PNG and VTI frames (0: the final state only)", "", ""},
       {"checkpoint_every", parameter_kind::integer, 0, 1e12, "1000", "MCS", "checkpoint for --resume (0: never)", "", ""},
+      {"cell_columns", parameter_kind::texts, 0, 0, "[\"volume\", \"centre\"]", "",
+       "cells.csv's columns after mcs, cell, type (centre: x, y[, z] unwrapped; neighbours: distinct neighbour cells; "
+       "medium_contact: face bonds with the medium; chemotaxis_lambda: the cell's own, nan: its type's)",
+       "", "", column_choices},
+      {"cell_types", parameter_kind::texts, 0, 0, "[]", "", "the types whose cells cells.csv records (empty: every type)", "", ""},
   }};
 };
 

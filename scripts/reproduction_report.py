@@ -309,7 +309,7 @@ def save(fig, docs, name):
     os.makedirs(os.path.join(docs, "figures"), exist_ok=True)
     path = os.path.join(docs, "figures", name)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=110, bbox_inches="tight")  # a figure-level legend below the panels included
     plt.close(fig)
     return f"figures/{name}"
 
@@ -440,13 +440,13 @@ def fig4(sets, R, docs):
         plt.close(fig)
         return None
     if R == 15:
-        top = ax.get_ylim()[1]
+        lo, top = ax.get_ylim()
+        ax.set_ylim(lo, top + 0.15 * (top - lo))  # room for the arrows inside the axes
         for name, tau in PAPER_TAU:
-            ax.annotate("", xy=(tau, top * 0.97), xytext=(tau, top * 1.12), arrowprops=dict(color="m", arrowstyle="-|>", lw=1.5),
-                        annotation_clip=False)
+            ax.annotate("", xy=(tau, top), xytext=(tau, top + 0.13 * (top - lo)), arrowprops=dict(color="m", arrowstyle="-|>", lw=1.5))
             ax.plot([], [], "v", color="m", label=f"paper: Δτ_opt = {tau} ({name[4:]})")
     ax.set(xlabel="δ (natural units: P)", ylabel="ξ = ⟨cos θ⟩ / ⟨|sin θ|⟩")
-    ax.set_title(f"R = {R}: polarization against displacement" + ("".join("\n" + n for n in notes)), fontsize=9, pad=24)
+    ax.set_title(f"R = {R}: polarization against displacement" + ("".join("\n" + n for n in notes)), fontsize=9)
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     numbered_log(ax, "x")
     return save(fig, docs, f"fig4_R{R}.png")
@@ -527,6 +527,13 @@ def phi_legend(ax):
     ax.plot([], [], "x", color="0.5", label="degenerate fit (immobile; Δt_opt = the shortest lag)")
 
 
+def shared_legend(fig, ax):
+    """One legend for the panels of one figure (λ_F lines, φ markers), below them: clear of data."""
+    phi_legend(ax)
+    handles, labels = ax.get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=8, frameon=False, bbox_to_anchor=(0.5, -0.02))
+
+
 def nat_speed_ci(s):
     b = s.speed_ci
     return b.get("mean_speed_natural") if b else None
@@ -554,9 +561,7 @@ def fig6(sets, R, docs):
     panel(ax[0, 1], "B  relative error of the speed", "⟨|Π_CN−N|⟩ (R)", "ε = σ(u)/⟨u⟩ at Δτ_opt")
     panel(ax[0, 2], "C  speed against the lamellipodium fraction", "φ", "⟨u⟩ at Δτ_opt (natural units)")
     panel(ax[1, 0], "C′  = C in lab units (every set)", "φ", "⟨u⟩ at Δt_opt (R/MCS)")
-    for a in (ax[0, 0], ax[0, 1], ax[0, 2], ax[1, 0]):
-        phi_legend(a)
-        a.legend(fontsize=7, loc="best")
+    shared_legend(fig, ax[0, 0])
     for a, (phi, lam) in zip((ax[1, 1], ax[1, 2]), CLOUD_SETS):
         s = find(sets, R, float(phi), lam)
         t = s.table("cloud.csv") if s and "cloud.csv" in s.record["tables"] else None
@@ -589,10 +594,8 @@ def fig7(sets, R, docs):
     panel(ax[0, 0], "A  spread of the direction against polarization", "⟨|Π_CN−N|⟩ (R)", "σ_θ, CN−N at Δτ_opt (rad)")
     panel(ax[0, 1], "B  polarization against the lamellipodium fraction", "φ", "⟨|Π_CN−N|⟩ (R)")
     panel(ax[1, 0], "C  spread of the direction against φ", "φ", "σ_θ, CN−N (rad)")
-    for a in (ax[0, 0], ax[0, 1], ax[1, 0]):
-        phi_legend(a)
-        a.legend(fontsize=7, loc="upper right" if a is ax[0, 0] else "best")
-    inset = ax[0, 0].inset_axes([0.08, 0.08, 0.36, 0.36])
+    shared_legend(fig, ax[0, 1])
+    inset = ax[0, 0].inset_axes([0.56, 0.56, 0.41, 0.41])  # the empty corner: polarized cells never spread widely
     drew = False
     for phi, lam in CLOUD_SETS:
         s = find(sets, R, float(phi), lam)

@@ -226,7 +226,8 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume)
       run::on(run::every{m.output.frame_every}, [&](const auto&, std::uint64_t at) { frame(at); }),
       // Before the checkpoint: a run resumed from MCS k never skips the check at k.
       run::on(run::every{m.stop.check_every},
-              [&](const auto& s, std::uint64_t) {
+              [&, stops = m.stop.max_cells > 0 || m.stop.min_cells > 0](const auto& s, std::uint64_t) {
+                if (!stops) return run::verdict::proceed;  // no condition: no count of the cells
                 auto why = m.stop.met(s.cell_count());
                 if (why.empty()) return run::verdict::proceed;
                 status = std::move(why);

@@ -1,5 +1,7 @@
 // Parsing numbers given on the command line; one place, one wording of the errors.
 #pragma once
+#include <vector>
+#include <cstdio>
 
 #include <cmath>
 #include <cstdint>
@@ -10,6 +12,13 @@
 namespace cellpotts::cli {
 
 /// A non-negative integer; config_error "FLAG: 'TEXT' is not a non-negative integer".
+/// `cellpotts COMMAND --help` (or -h): print the command's usage to stdout and succeed.
+inline bool printed_help(const std::vector<std::string>& args, const char* usage) {
+  if (args.empty() || (args[0] != "--help" && args[0] != "-h")) return false;
+  std::fputs(usage, stdout);
+  return true;
+}
+
 inline std::uint64_t parse_count(const std::string& flag, const std::string& text) {
   std::size_t used = 0;
   unsigned long long v = 0;

@@ -151,7 +151,17 @@ std::string point_name(const std::vector<std::string>& point) {
 
 }  // namespace
 
+constexpr const char* batch_usage = R"(usage:
+  cellpotts batch --preset NAME... | --all-presets [--seeds 1-10] [--jobs N] [--mcs N] [--set key=value]...
+                  [--shard i/n] --out DIR
+  cellpotts batch --model MODEL [--vary key=a,b,c]... [--seeds 1-10] [--set key=value]... [--jobs N] [--shard i/n] --out DIR
+  mpirun -np N cellpotts batch ...   (the same, the runs spread over the ranks)
+Runs every (preset or variation) x seed into DIR/<name>/seed-<n>/, resumable: finished runs are kept,
+interrupted ones resume from their checkpoints. Exit 3 when some runs stopped at a detachment.
+)";
+
 int batch_command(const std::vector<std::string>& args) {
+  if (printed_help(args, batch_usage)) return 0;
   std::vector<std::string> presets, sets, varies;
   std::string model_path;
   std::vector<std::uint64_t> seeds{1};
@@ -177,9 +187,7 @@ int batch_command(const std::vector<std::string>& args) {
     else if (a == "--vary") varies.push_back(next());
     else if (a == "--out") out = next();
     else if (a == "--shard") shard = parse_shard(next());
-    else throw io::config_error("unknown option '" + a + "' (usage: cellpotts batch --preset NAME... | --all-presets "
-                                "[--seeds 1-10] [--jobs N] [--mcs N] [--set key=value]... [--shard i/n] --out DIR; or "
-                                "cellpotts batch --model MODEL [--vary key=a,b,c]... [--seeds 1-10] [--set key=value]... --out DIR)");
+    else throw io::config_error("unknown option '" + a + "'\n" + batch_usage);
   }
   if (!model_path.empty()) return model_batch(model_path, varies, sets, seeds, mcs, out, shard, jobs);
   if (!varies.empty()) throw io::config_error("--vary goes with --model (a model file); presets take --set");

@@ -335,6 +335,9 @@ int model_run_command(const std::vector<std::string>& args) {
 }
 
 int convert_command(const std::vector<std::string>& args) {
+  if (printed_help(args, "usage: cellpotts convert MODEL.xml|MODEL.toml OUT.toml\n"
+                         "  a model file (CompuCell3D XML or TOML) written out resolved, as a TOML model file; never overwrites.\n"))
+    return 0;
   if (args.size() != 2 || args[0].rfind("--", 0) == 0)
     throw io::config_error("usage: cellpotts convert MODEL.xml|MODEL.toml OUT.toml  (a model file written out resolved, as TOML)");
   const auto m = model::read_model_file(args[0]);

@@ -12,6 +12,9 @@
 namespace cellpotts::cli {
 
 int theory_command(const std::vector<std::string>& args) {
+  if (printed_help(args, "usage: cellpotts theory --S VALUE | cellpotts theory --table\n"
+                         "  dtau_opt and alpha_opt of the modified Fürth equation at S (Eq. 12-13), or a table over S.\n"))
+    return 0;
   namespace th = analysis::theory;
   if (args.size() == 2 && args[0] == "--S") {
     const double s = parse_number("--S", args[1]);

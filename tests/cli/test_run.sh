@@ -138,4 +138,9 @@ else
 fi
 cmp -s "$work/ref/trajectory.csv" "$work/int/trajectory.csv" && ok "resume after SIGINT: identical trajectory" || bad "resume after SIGINT"
 
+# Every subcommand answers --help with its usage on stdout, exit 0.
+for c in run batch analyze compare theory convert; do
+  out=$("$bin" $c --help 2>/dev/null); [[ $? -eq 0 && "$out" == *"usage"* && "$out" == *"cellpotts $c"* ]] && ok "$c --help" || bad "$c --help"
+done
+
 finish

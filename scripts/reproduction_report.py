@@ -703,7 +703,7 @@ def conclusions(sets):
     rows, lines = [], []
     usable = [s for s in sets if not s.degenerate and "CN-N" in s.pol]
     # 1. By position (Fig. 4): whose xi peaks closest to dtau_opt.
-    closest, within, n = closest_peaks(usable)
+    closest, within, n, winners = closest_peaks(usable)
     if n:
         top = max(closest, key=closest.get)
         inside = {k: 0 for k in ("CN-N", "L-N", "L-CN")}
@@ -716,6 +716,8 @@ def conclusions(sets):
                     inside[k] += iv[0] <= s.dt_opt <= iv[1]
         extra = ("; Δt_opt inside the 95 % interval of the peak's δ: " + ", ".join(f"{k} {v}" for k, v in inside.items()) +
                  f" of {counted}") if counted else ""
+        lo, hi = over_sets([w == "CN-N" for w in winners], np.mean)
+        extra += f"; CN−N's share {closest.get('CN-N', 0) / n:.2f} [{lo:.2f}, {hi:.2f}] over resamples of the sets"
         lines.append("1. **Whose ξ peaks closest to Δτ_opt** (the paper's Fig. 4 argument; C−N and C−CN point as CN−N): "
                      + ", ".join(f"{k} in {closest.get(k, 0)}" for k in ("CN-N", "L-N", "L-CN")) + f" of {n} sets (within a factor 2: "
                      + ", ".join(f"{k} {within.get(k, 0)}" for k in ("CN-N", "L-N", "L-CN")) + ")" + extra + ". By the height of ξ "
@@ -746,11 +748,20 @@ def conclusions(sets):
         # predicts it from the set's own fit without seeing the peak.
         err_fixed = np.abs([peaks[i] - np.median(np.delete(peaks, i)) for i in range(len(peaks))])
         m_opt, m_fixed = float(np.median(err_opt)), float(np.median(err_fixed))
+        # The difference of the two medians over resamples of the sets (pairs kept together).
+        pairs_err = np.column_stack([err_opt, err_fixed])
+        g = np.random.default_rng(1)
+        diffs = []
+        for _ in range(2000):
+            r = pairs_err[g.integers(0, len(pairs_err), len(pairs_err))]
+            diffs.append(math.exp(np.median(r[:, 0])) - math.exp(np.median(r[:, 1])))
+        d_lo, d_hi = float(np.percentile(diffs, 2.5)), float(np.percentile(diffs, 97.5))
         w_opt, w_fixed = int(np.sum(err_opt <= math.log(2))), int(np.sum(err_fixed <= math.log(2)))
         rows.append(("2. Δτ_opt from the modified Fürth fit is where polarization and displacement correlate best",
                      f"peak of ξ_CN−N within a factor 2 of Δt_opt in {w_opt} of {len(pairs)} sets (median factor "
                      f"{math.exp(m_opt):.2f}); of one fixed δ (≈ {fixed:.0f} MCS: the median peak of the other sets) in {w_fixed} "
-                     f"(median factor {math.exp(m_fixed):.2f})",
+                     f"(median factor {math.exp(m_fixed):.2f}); difference of the median factors {math.exp(m_opt) - math.exp(m_fixed):+.2f} "
+                     f"[{d_lo:+.2f}, {d_hi:+.2f}] over resamples of the sets",
                      "paper's criterion against a null: Δt_opt's median distance to the peak (as a factor) is smaller than one fixed δ's",
                      m_opt < m_fixed, False))
         lines.append(f"2. **Δτ_opt against a fixed δ**: the δ at which ξ_CN−N peaks lies within a factor 2 of the set's Δt_opt in "
@@ -849,6 +860,7 @@ def closest_peaks(sets):
     xi peaks closest to dtau_opt (in log); C-N and C-CN point as CN-N (same direction), so the
     three distinct directions are L-N, L-CN and CN-N. Returns ({kind: sets}, {kind: within x2}, n)."""
     closest, within, n = {}, {}, 0
+    winners = []
     for s in sets:
         d = {k: peak_delta(s, k) for k in ("L-N", "L-CN", "CN-N")}
         d = {k: v for k, v in d.items() if v and v > 0 and s.tau_opt > 0}
@@ -857,10 +869,20 @@ def closest_peaks(sets):
         n += 1
         dist = {k: abs(math.log(v / s.tau_opt)) for k, v in d.items()}
         best = min(dist, key=dist.get)
+        winners.append(best)
         closest[best] = closest.get(best, 0) + 1
         for k, x in dist.items():
             within[k] = within.get(k, 0) + (x <= math.log(2))
-    return closest, within, n
+    return closest, within, n, winners
+
+
+def over_sets(values, statistic, resamples=2000, seed=1):
+    """The 95 % percentile interval of statistic(values) over resamples of the sets (with
+    replacement, fixed seed): how much a conclusion-level number depends on which sets were run."""
+    g = np.random.default_rng(seed)
+    v = np.asarray(values, dtype=float)
+    draws = [statistic(v[g.integers(0, len(v), len(v))]) for _ in range(resamples)]
+    return float(np.percentile(draws, 2.5)), float(np.percentile(draws, 97.5))
 
 
 def at_a_glance(sets, verdicts):

@@ -410,7 +410,7 @@ def fig3(sets, R, docs):
     panel(ax[1, 0], "C  = A in lab units", "Δt (MCS)", "⟨|Δr|²⟩ (R²)")
     panel(ax[1, 1], "D  = B in lab units", "δ (MCS)", "⟨u⟩_δ (R/MCS)")
     for a in ax.flat:
-        a.legend(fontsize=7, loc="upper left" if a in (ax[0, 0], ax[1, 0]) else "upper right")
+        a.legend(fontsize=7, loc="upper left" if a in (ax[0, 0], ax[1, 0]) else "lower left")  # the speeds fall to the right
         numbered_log(a)
     return save(fig, docs, f"fig3_R{R}.png")
 

@@ -120,14 +120,7 @@ class chemotaxis {
     // Medium (the label, CC3D's null cell) never chemotaxes.
     const bool new_is_cell = a.new_label != Lattice::medium, old_is_cell = a.old_label != Lattice::medium;
     const double cs = (*field_)[a.source], ct = (*field_)[a.target];
-    const bool g = r.has_gaining && new_is_cell, l = r.has_losing && old_is_cell;
-    switch (algorithm_) {
-      case chemotaxis_algorithm::regular: return g ? energy(r.gaining, cs, ct) : 0.0;
-      case chemotaxis_algorithm::merks: return g ? energy(r.gaining, cs, ct) : l ? energy(r.losing, cs, ct) : 0.0;
-      case chemotaxis_algorithm::reciprocated:
-        return (g ? energy(r.gaining, cs, ct) : 0.0) + (l ? energy(r.losing, cs, ct) : 0.0);
-    }
-    return 0.0;
+    return combine(r.has_gaining && new_is_cell, r.gaining, r.has_losing && old_is_cell, r.losing, cs, ct);
   }
 
  private:
@@ -175,7 +168,10 @@ class chemotaxis {
     const bool g = a.new_label != Lattice::medium && kernel_of(a.new_label, tn, to, kg);
     const bool l = algorithm_ != chemotaxis_algorithm::regular && a.old_label != Lattice::medium && kernel_of(a.old_label, to, tn, kl);
     if (!g && !l) return 0.0;
-    const double cs = (*field_)[a.source], ct = (*field_)[a.target];
+    return combine(g, kg, l, kl, (*field_)[a.source], (*field_)[a.target]);
+  }
+  /// The algorithm's ΔE from the gaining cell's kernel (if it chemotaxes here) and the losing one's.
+  [[nodiscard]] double combine(bool g, const kernel& kg, bool l, const kernel& kl, double cs, double ct) const noexcept {
     switch (algorithm_) {
       case chemotaxis_algorithm::regular: return g ? energy(kg, cs, ct) : 0.0;
       case chemotaxis_algorithm::merks: return g ? energy(kg, cs, ct) : l ? energy(kl, cs, ct) : 0.0;

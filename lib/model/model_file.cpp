@@ -282,6 +282,15 @@ field_spec read_field(const toml::table& t, std::string_view source) {
     g.finish("type, rate, on_contact_with");
     fs.secretion.push_back(x);
   });
+  each("uptake", [&](fields g) {
+    field_uptake x;
+    g.text("type", type_decl, x.type);
+    if (x.type.empty()) g.missing("type", "the uptaking type");
+    g.number("max", decl(P, "uptake.max"), x.max);
+    g.number("relative", decl(P, "uptake.relative"), x.relative);
+    g.finish("type, max, relative");
+    fs.uptake.push_back(x);
+  });
   each("chemotaxis", [&](fields g) {
     field_chemotaxis x;
     g.text("type", type_decl, x.type);
@@ -297,7 +306,7 @@ field_spec read_field(const toml::table& t, std::string_view source) {
     g.finish("type, lambda, formula, saturation, towards");
     fs.chemotaxis.push_back(x);
   });
-  f.finish("name, diffusion, decay, algorithm, secretion, chemotaxis");
+  f.finish("name, diffusion, decay, algorithm, secretion, uptake, chemotaxis");
   return fs;
 }
 
@@ -535,10 +544,21 @@ model_file parse_cc3d_xml(std::string_view text, std::string_view source, const 
   std::string chemotaxis_field, secretion_field;
   std::vector<field_chemotaxis> chemotaxes;
   std::vector<field_secretion> secretions;
-  auto secretion_of = [&](const pugi::xml_node& data) {  // <Secretion Type=..>rate, <SecretionOnContact Type=.. SecreteOnContactWith=..>rate
-    r.only_children(data, {"Secretion", "SecretionOnContact"});
+  std::vector<field_uptake> uptakes;
+  // <Secretion Type=..>rate, <SecretionOnContact Type=.. SecreteOnContactWith=..>rate, <Uptake Type=.. MaxUptake=.. RelativeUptakeRate=../>
+  auto secretion_of = [&](const pugi::xml_node& data) {
+    r.only_children(data, {"Secretion", "SecretionOnContact", "Uptake"});
     for (const auto& c : data.children()) {
       if (c.type() != pugi::node_element) continue;
+      if (std::string_view(c.name()) == "Uptake") {
+        r.only_attributes(c, {"Type", "MaxUptake", "RelativeUptakeRate"});
+        if (!c.attribute("Type")) r.refuse(c, "needs the attribute Type");
+        field_uptake u{c.attribute("Type").value(), 0, 0};
+        if (c.attribute("MaxUptake")) u.max = r.attribute(c, "MaxUptake");
+        if (c.attribute("RelativeUptakeRate")) u.relative = r.attribute(c, "RelativeUptakeRate");
+        uptakes.push_back(u);
+        continue;
+      }
       const bool contact = std::string_view(c.name()) == "SecretionOnContact";
       if (contact) r.only_attributes(c, {"Type", "SecreteOnContactWith"});
       else r.only_attributes(c, {"Type"});
@@ -789,6 +809,7 @@ model_file parse_cc3d_xml(std::string_view text, std::string_view source, const 
                            "\" (cellpotts models have one field)");
     field->chemotaxis = chemotaxes;
     field->secretion = secretions;
+    field->uptake = uptakes;
     s.field = field;
   }
   // CompuCell3D's Volume/Surface: the global form for every type, the by-type form per type.
@@ -926,6 +947,11 @@ std::string to_toml(const model_file& m) {
       const auto& x = f.secretion[i];
       o << (i ? ", " : "") << "{ type = " << q(x.type) << ", rate = " << num(x.rate) << ", on_contact_with = " << q(x.on_contact_with) << " }";
     }
+    o << "]\nuptake = [";
+    for (std::size_t i = 0; i < f.uptake.size(); ++i) {
+      const auto& x = f.uptake[i];
+      o << (i ? ", " : "") << "{ type = " << q(x.type) << ", max = " << num(x.max) << ", relative = " << num(x.relative) << " }";
+    }
     o << "]\nchemotaxis = [";
     for (std::size_t i = 0; i < f.chemotaxis.size(); ++i) {
       const auto& x = f.chemotaxis[i];
@@ -975,7 +1001,7 @@ std::string describe_model_keys() {
   out += describe_parameters("[initializers] kind = \"blob\"", blob_spec::parameters);
   out += describe_parameters("[initializers] kind = \"uniform\"", uniform_spec::parameters);
   out += describe_parameters("[initializers] kind = \"pif\"", pif_spec::parameters);
-  out += describe_parameters("field (secretion = [{type, rate, on_contact_with}], chemotaxis = [{type, lambda, formula, saturation, towards}])",
+  out += describe_parameters("field (secretion = [{type, rate, on_contact_with}], uptake = [{type, max, relative}], chemotaxis = [{type, lambda, formula, saturation, towards}])",
                              field_spec::parameters);
   out += describe_parameters("[rules] kind = \"growth\"", growth_rule::parameters);
   out += describe_parameters("[rules] kind = \"division\"", division_rule::parameters);

@@ -170,6 +170,14 @@ void check(const tissue_spec& s) {
       if (!f.secretion[i].on_contact_with.empty()) known(key + ".on_contact_with", f.secretion[i].on_contact_with);
       require_number(key + ".rate", declared(FP, "secretion.rate"), f.secretion[i].rate);
     }
+    std::set<std::string> uptaking;
+    for (std::size_t i = 0; i < f.uptake.size(); ++i) {
+      const std::string key = "field.uptake[" + std::to_string(i) + "]";
+      known(key + ".type", f.uptake[i].type);
+      if (!uptaking.insert(f.uptake[i].type).second) refuse(key + ".type", "\"" + f.uptake[i].type + "\" is given twice");
+      require_number(key + ".max", declared(FP, "uptake.max"), f.uptake[i].max);
+      require_number(key + ".relative", declared(FP, "uptake.relative"), f.uptake[i].relative);
+    }
     std::set<std::string> chemotaxing;
     for (std::size_t i = 0; i < f.chemotaxis.size(); ++i) {
       const auto& c = f.chemotaxis[i];
@@ -295,6 +303,7 @@ class engine_of final : public tissue_engine<Dim> {
       for (const auto& src : f.secretion)
         p.sources.push_back({type_of(src.type), src.rate,
                              src.on_contact_with.empty() ? std::optional<type_id>() : std::optional<type_id>(type_of(src.on_contact_with))});
+      for (const auto& u : f.uptake) p.sinks.push_back({type_of(u.type), u.max, u.relative});
       solver_.emplace(lat.geo(), std::move(p));
       for (const auto& c : f.chemotaxis) {
         chemotaxis_parameters cp{c.lambda, c.formula, c.saturation, {}};

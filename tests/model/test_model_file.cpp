@@ -475,6 +475,64 @@ TEST_CASE("tissue: a field with secretion and chemotaxis; checkpoints carry it",
   CHECK_THAT(error_of(bad), Contains("the medium never chemotaxes"));
 }
 
+TEST_CASE("tissue: uptake by type (CompuCell3D's Uptake) balances the field's mass exactly", "[model][tissue][uptake]") {
+  auto m = model::read_model_file(models / "chemotaxis_2d.toml");
+  REQUIRE(m.spec.field);
+  // Without diffusion: a Source site that secretes 1 and takes up min(1, 1 x F) holds exactly 1
+  // from the first MCS on (0 + 1 - min(1, 0), then 1 + 1 - min(1, 1)); the medium, taking up,
+  // stays at 0.
+  auto still = m;
+  still.spec.field->diffusion = 0, still.spec.field->decay = 0;
+  still.spec.field->uptake = {{"Source", 1.0, 1.0}, {"Medium", 0.3, 0.5}};
+  model::tissue<2> s(still.spec);
+  std::int64_t medium_sites = 0;
+  for (int k = 0; k < 4; ++k) {
+    s.step();
+    const auto f = s.field_storage();
+    s.lattice().for_each_site([&](cp::site_index x) {
+      const auto type = s.lattice().type_name(s.lattice().type_of(s.lattice()[x]));
+      if (type == "Source") CHECK(f[x] == 1.0);
+      else CHECK(f[x] == 0.0);
+      if (s.lattice().type_of(s.lattice()[x]) == cp::medium_type) ++medium_sites;
+    });
+  }
+  CHECK(medium_sites > 4 * 6000);
+  // With diffusion (one substep: D <= 0.23 in 2D) on a no-flux lattice the total changes by
+  // the secretion, minus the decay, minus the uptake read from the field before the MCS.
+  auto moving = m;
+  moving.spec.field->diffusion = 0.2, moving.spec.field->decay = 0.01;
+  moving.spec.field->uptake = {{"Mobile", 0.05, 0.2}, {"Medium", 0.002, 0.01}};
+  model::tissue<2> t(moving.spec);
+  for (int k = 0; k < 30; ++k) t.step();
+  for (int k = 0; k < 5; ++k) {
+    // The solver reads the sources after the sweep (and before the rules: none here), so the
+    // types are the stepped lattice's and the field values those before the step.
+    const std::vector<double> f(t.field_storage().begin(), t.field_storage().end());
+    t.step();
+    const auto g = t.field_storage();
+    double before = 0, after = 0, change = 0;
+    t.lattice().for_each_site([&](cp::site_index x) {
+      before += f[x];
+      after += g[x];
+      const auto type = t.lattice().type_name(t.lattice().type_of(t.lattice()[x]));
+      change -= 0.01 * f[x];
+      if (type == "Source") change += 1.0;
+      if (type == "Mobile") change -= std::min(0.05, 0.2 * f[x]);
+      if (t.lattice().type_of(t.lattice()[x]) == cp::medium_type) change -= std::min(0.002, 0.01 * f[x]);
+    });
+    CHECK(after - before == Approx(change).margin(1e-9 * std::fabs(before)));
+  }
+  // Bad uptakes are refused with the key.
+  using Catch::Matchers::Contains;
+  auto bad = moving;
+  bad.spec.field->uptake = {{"Mobile", 0.05, 1.5}};
+  CHECK_THAT(error_of(model::to_toml(bad)), Contains("field.uptake[0].relative"));
+  bad.spec.field->uptake = {{"Nobody", 0.05, 0.5}};
+  CHECK_THAT(error_of(model::to_toml(bad)), Contains("field.uptake[0].type"));
+  bad.spec.field->uptake = {{"Mobile", 0.05, 0.5}, {"Mobile", 0.1, 0.5}};
+  CHECK_THAT(error_of(model::to_toml(bad)), Contains("given twice"));
+}
+
 TEST_CASE("model file: CompuCell3D's Chemotaxis, DiffusionSolverFE and Secretion read as the TOML field", "[model][model_file]") {
   const auto xml = model::read_model_file(data / "chemotaxis_2d.xml");
   auto toml = model::read_model_file(models / "chemotaxis_2d.toml");
@@ -496,6 +554,21 @@ TEST_CASE("model file: CompuCell3D's Chemotaxis, DiffusionSolverFE and Secretion
   CHECK_THAT(xml_error_of(with("<NeighborOrder>2</NeighborOrder>\n    </Plugin>", "<Depth>2</Depth>\n    </Plugin>")),
              Contains("<Depth>: not supported inside <Plugin>"));
   CHECK_THAT(xml_error_of(with("Lambda=\"50\"", "Lambda=\"fifty\"")), Contains("Lambda = \"fifty\" is not a finite number"));
+  // <Uptake> in SecretionData: read, written out as the TOML field's uptake, read back the same.
+  const std::string uptake = "<Secretion Type=\"Source\">1.0</Secretion>";
+  const auto with_uptake = model::parse_cc3d_xml(
+      with(uptake, uptake + "<Uptake Type=\"Mobile\" MaxUptake=\"0.5\" RelativeUptakeRate=\"0.1\"/><Uptake Type=\"Medium\" MaxUptake=\"0.01\"/>"),
+      "m.xml", data.string());
+  REQUIRE(with_uptake.spec.field->uptake.size() == 2);
+  CHECK(with_uptake.spec.field->uptake[0].type == "Mobile");
+  CHECK(with_uptake.spec.field->uptake[0].max == 0.5);
+  CHECK(with_uptake.spec.field->uptake[0].relative == 0.1);
+  CHECK(with_uptake.spec.field->uptake[1].relative == 0.0);  // CompuCell3D's default: no uptake at all
+  const auto again = model::parse_model_toml(model::to_toml(with_uptake), "again.toml", data.string());
+  CHECK(model::to_toml(again) == model::to_toml(with_uptake));
+  CHECK_THAT(xml_error_of(with(uptake, uptake + "<Uptake Type=\"Mobile\" MaxUptake=\"0.5\" MichaelisMentenCoef=\"2\"/>")),
+             Contains("MichaelisMentenCoef"));
+  CHECK_THAT(xml_error_of(with(uptake, uptake + "<Uptake Type=\"Mobile\" MaxUptake=\"-1\"/>")), Contains("uptake[0].max"));
 }
 
 TEST_CASE("tissue: the Act model (Artistoo's conventions); its activities are in the checkpoint", "[model][tissue]") {

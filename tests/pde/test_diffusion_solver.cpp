@@ -239,3 +239,91 @@ TEST_CASE("every restricted substep equals the full-lattice update cut at neglig
     CHECK(emptied > 0);    // and the field did die out between bursts
   }
 }
+
+TEST_CASE("uptake removes min(max, relative * F) per MCS, CompuCell3D's Uptake", "[pde][uptake]") {
+  // No diffusion, no decay: each uptaking site follows the map F <- F - min(u_max, u_rel F)
+  // alone, linear while u_rel F > u_max, geometric after — a closed form to compare with.
+  auto lat = medium_lattice({5, 5, 5}, {boundary::periodic, boundary::periodic, boundary::periodic});
+  const auto eater_type = lat.add_type("eater");
+  const auto eater = lat.add_compartment(lat.new_cell(), eater_type);
+  lat.set_label(lat.index({1, 1, 1}), eater);
+  cp::diffusion_parameters p{0.0, 0.0, {}};
+  p.sinks.push_back({eater_type, 0.5, 0.1});
+  cp::diffusion_solver<3> solver(lat.geo(), p);
+  cp::scalar_field<3> f(lat.geo());
+  f.fill(10.0);
+  for (int t = 1; t <= 30; ++t) {
+    solver.step(lat, f);
+    const double expected = t <= 10 ? 10.0 - 0.5 * t : 5.0 * std::pow(0.9, t - 10);
+    INFO("MCS " << t);
+    CHECK(f.at({1, 1, 1}) == Approx(expected).epsilon(1e-13));
+    CHECK(f.at({2, 1, 1}) == 10.0);  // medium does not take up
+  }
+  REQUIRE(solver.sinks().size() == 1);
+
+  SECTION("the medium takes up when named, and substeps divide both rates") {
+    cp::diffusion_parameters q{0.3, 0.0, {}};  // 0.3 > 0.14: three substeps
+    q.sinks.push_back({cp::medium_type, 0.3, 0.05});
+    cp::diffusion_solver<3> s3(lat.geo(), q);
+    REQUIRE(s3.substeps() == 3);
+    auto all = medium_lattice({5, 5, 5}, {boundary::periodic, boundary::periodic, boundary::periodic});
+    cp::scalar_field<3> g(all.geo());
+    g.fill(100.0);  // uniform: diffusion does nothing, every substep removes min(0.1, 0.05/3 F) = 0.1
+    s3.step(all, g);
+    CHECK(g.at({0, 0, 0}) == Approx(100.0 - 0.3).epsilon(1e-14));
+    g.fill(1.0);  // geometric: three factors (1 - 0.05/3)
+    s3.invalidate();
+    s3.step(all, g);
+    CHECK(g.at({3, 2, 1}) == Approx(std::pow(1.0 - 0.05 / 3, 3)).epsilon(1e-14));
+  }
+}
+
+TEST_CASE("with diffusion, the mass lost is exactly the uptake read at the substep's start", "[pde][uptake]") {
+  // Periodic, no decay: Σ F changes only by the secretion added and the uptake removed; the
+  // uptake is recomputed here from the field before the step (one substep: D <= 0.14).
+  auto lat = medium_lattice({10, 8, 6}, {boundary::periodic, boundary::periodic, boundary::periodic});
+  const auto a = lat.add_type("a");
+  const auto b = lat.add_type("b");
+  const auto ca = lat.add_compartment(lat.new_cell(), a);
+  const auto cb = lat.add_compartment(lat.new_cell(), b);
+  cp::rng g(7);
+  lat.for_each_site([&](cp::site_index s) {
+    const double u = cp::uniform01(g);
+    if (u < 0.3) lat.set_label(s, ca);
+    else if (u < 0.5) lat.set_label(s, cb);
+  });
+  cp::diffusion_parameters p{0.12, 0.0, {{b, 0.2, std::nullopt}}};
+  p.sinks.push_back({a, 0.4, 0.25});
+  p.sinks.push_back({b, 0.05, 1.0});  // a site may take up and secrete
+  cp::diffusion_solver<3> solver(lat.geo(), p);
+  cp::scalar_field<3> f(lat.geo());
+  lat.for_each_site([&](cp::site_index s) { f[s] = 3.0 * cp::uniform01(g); });
+  for (int t = 0; t < 5; ++t) {
+    double before = 0, expected_change = 0;
+    lat.for_each_site([&](cp::site_index s) {
+      before += f[s];
+      const auto type = lat.type_of(lat[s]);
+      if (type == a) expected_change -= std::min(0.4, 0.25 * f[s]);
+      if (type == b) expected_change += 0.2 - std::min(0.05, 1.0 * f[s]);
+    });
+    solver.step(lat, f);
+    double after = 0;
+    lat.for_each_site([&](cp::site_index s) { after += f[s]; });
+    CHECK(after - before == Approx(expected_change).margin(1e-10));
+  }
+}
+
+TEST_CASE("uptake's parameters are checked, and the restricted region refuses it", "[pde][uptake][errors]") {
+  auto lat = medium_lattice({5, 5, 5}, {boundary::periodic, boundary::periodic, boundary::periodic});
+  const auto t = lat.add_type("t");
+  auto with = [&](double max_uptake, double relative, cp::solve_region region = cp::solve_region::full) {
+    cp::diffusion_parameters p{0.1, 0.0, {}};
+    p.sinks.push_back({t, max_uptake, relative});
+    return cp::diffusion_solver<3>(lat.geo(), p, region);
+  };
+  CHECK_THROWS_WITH(with(-1.0, 0.1), Catch::Matchers::Contains("max_uptake"));
+  CHECK_THROWS_WITH(with(std::nan(""), 0.1), Catch::Matchers::Contains("max_uptake"));
+  CHECK_THROWS_WITH(with(1.0, 1.5), Catch::Matchers::Contains("relative_rate"));
+  CHECK_THROWS_WITH(with(1.0, 0.5, cp::solve_region::restricted), Catch::Matchers::Contains("restricted"));
+  CHECK_NOTHROW(with(0.0, 1.0));
+}

@@ -186,6 +186,31 @@ def test_the_field_is_a_live_read_only_view():
     assert cellpotts.Model.from_dict(SMALL).field is None
 
 
+def test_uptake_by_type_from_a_dict_and_per_cell_through_set_field():
+    # CompuCell3D's <Uptake>: a Source site that secretes 1 and takes up min(1, 1 x F) holds
+    # exactly 1 from the first MCS (no diffusion); a type that only takes up, on a field
+    # set by hand, loses min(max, relative x F) per MCS.
+    d = cellpotts.Model(path=os.path.join(ROOT, "examples", "models", "chemotaxis_2d.toml")).to_dict()
+    d["field"].update(diffusion=0.0, decay=0.0,
+                      uptake=[{"type": "Source", "max": 1.0, "relative": 1.0}, {"type": "Mobile", "max": 0.3, "relative": 0.5}])
+    m = cellpotts.Model.from_dict(d)
+    m.step(3)
+    c = m.cells()
+    source = np.isin(m.labels, c["label"][np.array(c["type"]) == "Source"])
+    assert source.sum() == 200
+    assert np.all(m.field[source] == 1.0) and np.all(m.field[~source] == 0.0)
+    mobile = np.isin(m.labels, c["label"][np.array(c["type"]) == "Mobile"])
+    f = m.field.copy()
+    f[mobile] = 2.0  # CompuCell3D's per-cell uptakeInsideCell: edit the cell's sites, commit
+    m.set_field(f)
+    m.step(1)
+    moved = mobile & np.isin(m.labels, c["label"][np.array(c["type"]) == "Mobile"])
+    assert np.allclose(m.field[moved], 2.0 - 0.3)
+    d["field"]["uptake"][1]["relative"] = 1.5
+    with pytest.raises(cellpotts.ConfigError, match=r"field.uptake\[1\].relative"):
+        cellpotts.Model.from_dict(d)
+
+
 def test_set_field_is_a_validated_commit():
     m = cellpotts.Model(path=os.path.join(ROOT, "examples", "models", "chemotaxis_2d.toml"))
     m.step(5)

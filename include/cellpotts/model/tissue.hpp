@@ -180,6 +180,13 @@ struct field_secretion {
   double rate = 0;  ///< amount per site per MCS
   std::string on_contact_with;  ///< empty: every site of the type
 };
+/// Uptake from the field by every site of a type, the medium included (CompuCell3D's
+/// <Uptake Type MaxUptake RelativeUptakeRate>): min(max, relative · F) per site per MCS.
+struct field_uptake {
+  std::string type;
+  double max = 0;       ///< amount per site per MCS
+  double relative = 0;  ///< fraction of the site's value per MCS
+};
 /// Chemotaxis of a type on the field (CompuCell3D's ChemotaxisByType: Lambda, SaturationCoef,
 /// SaturationLinearCoef, ChemotactTowards); λ > 0 attracts up the gradient (hamiltonian/chemotaxis.hpp).
 struct field_chemotaxis {
@@ -195,16 +202,20 @@ struct field_spec {
   std::string name = "field";
   double diffusion = 0, decay = 0;
   std::vector<field_secretion> secretion;
+  std::vector<field_uptake> uptake;
   std::vector<field_chemotaxis> chemotaxis;
   chemotaxis_algorithm algorithm = chemotaxis_algorithm::regular;  ///< CompuCell3D's default
 
-  static constexpr std::array<parameter_info, 10> parameters{{
+  static constexpr std::array<parameter_info, 13> parameters{{
       {"name", parameter_kind::text, 0, 0, "field", "", "the field's name (outputs, VTI arrays)", "DiffusionField@Name", ""},
       {"diffusion", parameter_kind::real, 0, 1e6, "0", "sites^2/MCS", "diffusion constant D", "DiffusionData/DiffusionConstant", ""},
       {"decay", parameter_kind::real, 0, 1, "0", "1/MCS", "decay rate", "DiffusionData/DecayConstant", ""},
       {"secretion.type", parameter_kind::text, 0, 0, "", "", "the secreting type", "SecretionData/Secretion@Type", ""},
       {"secretion.rate", parameter_kind::real, -1e6, 1e6, "", "amount/site/MCS", "secretion rate (negative: a constant sink)", "SecretionData/Secretion", ""},
       {"secretion.on_contact_with", parameter_kind::text, 0, 0, "", "", "only sites touching this type", "SecretionOnContact@SecreteOnContactWith", ""},
+      {"uptake.type", parameter_kind::text, 0, 0, "", "", "the uptaking type (Medium allowed)", "Uptake@Type", ""},
+      {"uptake.max", parameter_kind::real, 0, 1e6, "0", "amount/site/MCS", "the most a site takes up per MCS", "Uptake@MaxUptake", ""},
+      {"uptake.relative", parameter_kind::real, 0, 1, "0", "1/MCS", "the fraction of a site's value taken up per MCS (capped by max)", "Uptake@RelativeUptakeRate", ""},
       {"chemotaxis.type", parameter_kind::text, 0, 0, "", "", "the chemotaxing type", "ChemotaxisByType@Type", ""},
       {"chemotaxis.lambda", parameter_kind::real, -1e9, 1e9, "", "energy/amount", "lambda (> 0: attraction up the gradient)", "ChemotaxisByType@Lambda", ""},
       {"chemotaxis.saturation", parameter_kind::real, 0, 1e9, "0", "", "saturation coefficient (formula saturation or saturation_linear)", "ChemotaxisByType@SaturationCoef", ""},

@@ -5,6 +5,9 @@
 //   rates divided by n; in every substep
 //     1. diffusion + decay:  F ← F + D (Σ_faces F_n − 2·Dim·F) − k_d F
 //     2. secretion:          F ← F + k_s on the source sites;
+//     3. uptake:             F ← F − min(u_max, u_rel · F_before) on the sites of an uptaking type
+//        (CompuCell3D's <Uptake MaxUptake RelativeUptakeRate>, both divided by n; F_before is the
+//        site's value at the start of the substep, as CC3D reads it before its secretion pass);
 //   periodic axes wrap, bounded axes are no-flux (a missing neighbour counts as F itself).
 // Sources are given by compartment type, optionally only on sites with a face neighbour of
 // another given type (the F-actin source: lamellipodium touching the substrate).
@@ -49,6 +52,14 @@ struct secretion {
   std::optional<type_id> only_touching; ///< if set: only sites with a face neighbour of this type
 };
 
+/// Uptake by every site of a type (CompuCell3D's SecretionData <Uptake>): per MCS,
+/// min(max_uptake, relative_rate · F) is removed from the site.
+struct uptake {
+  type_id type;
+  double max_uptake;     ///< amount per site per MCS, >= 0
+  double relative_rate;  ///< fraction of the site's value per MCS, in [0, 1]
+};
+
 struct diffusion_parameters {
   double diffusion = 0.0;
   double decay = 0.0;
@@ -57,6 +68,7 @@ struct diffusion_parameters {
   /// DiffusionSolverFE bound on a square lattice, 0.23 in 2D and 0.14 in 3D; if set, it must
   /// lie in (0, 1/(2·Dim)], the explicit scheme's stability limit.
   std::optional<double> max_stable_diffusion = std::nullopt;
+  std::vector<uptake> sinks = {};  ///< the full region only
 };
 
 enum class solve_region : std::uint8_t { full, restricted };
@@ -82,6 +94,15 @@ class diffusion_solver {
       require_finite(piece, "secretion rate", src.rate);
       if (src.type == outside_type) invalid_parameter(piece, "secretion type", "outside", "a type of the lattice's cells or medium");
     }
+    for (const uptake& u : p_.sinks) {
+      require_non_negative(piece, "uptake max_uptake", u.max_uptake);
+      require_in(piece, "uptake relative_rate", u.relative_rate, 0.0, 1.0);
+      if (u.type == outside_type) invalid_parameter(piece, "uptake type", "outside", "a type of the lattice's cells or medium");
+    }
+    // The restricted region skips sites at 0 and cuts small values: uptake there would need
+    // its own bookkeeping, and only tissues (full region) take it up.
+    if (!p_.sinks.empty() && region_ == solve_region::restricted)
+      invalid_parameter(piece, "uptake", "given with the restricted region", "uptake with solve_region::full only");
     const double bound = p_.max_stable_diffusion.value_or(cc3d_max_stable_diffusion);
     require_in(piece, "max_stable_diffusion", bound, std::nextafter(0.0, 1.0), 1.0 / (2 * Dim));
     const double n = std::ceil(p_.diffusion / bound);
@@ -170,6 +191,8 @@ class diffusion_solver {
 
   /// The source sites of the last step() with their rates per MCS (not divided by substeps).
   [[nodiscard]] const std::vector<std::pair<site_index, double>>& sources() const noexcept { return source_sites_; }
+  /// The uptaking sites of the last step(), each with its index in parameters().sinks.
+  [[nodiscard]] const std::vector<std::pair<site_index, std::uint32_t>>& sinks() const noexcept { return sink_sites_; }
 
  private:
   /// Sites x = lo … hi (empty when lo > hi); also used for ranges of row numbers.
@@ -220,6 +243,13 @@ class diffusion_solver {
         }
       }
     }
+    sink_sites_.clear();
+    for (std::uint32_t i = 0; i < p_.sinks.size(); ++i)
+      for (std::size_t l = 0; l < lat.label_count(); ++l) {
+        const auto label = static_cast<typename Lattice::label_type>(l);
+        if (lat.type_of(label) != p_.sinks[i].type) continue;
+        for (site_index s : lat.members(label)) sink_sites_.emplace_back(s, i);
+      }
   }
 
   /// The sources with their row, x and total secretion per substep: the rates of a site
@@ -316,6 +346,10 @@ class diffusion_solver {
       for (int x = 0; x < geo.extent(0); ++x) next_[row + x] = updated(cur, row + x, d, k);
     });
     for (const auto& [s, rate] : source_sites_) next_[s] += rate / substeps_;
+    for (const auto& [s, i] : sink_sites_) {
+      const uptake& u = p_.sinks[i];
+      next_[s] -= std::min(u.max_uptake / substeps_, u.relative_rate / substeps_ * cur[s]);
+    }
     for (site_index s : edge_sites_) write(next_, s, next_[s]);
     f.swap_storage(next_);
     primed_for_ = &f.values();
@@ -440,6 +474,7 @@ class diffusion_solver {
     double rate;  ///< per substep
   };
   std::vector<secreting> secreting_;      ///< the restricted region's sources (gather_secretion)
+  std::vector<std::pair<site_index, std::uint32_t>> sink_sites_;  ///< the uptaking sites (collect_sources)
   geometry<Dim> geo_;
   // The restricted region, by rows along axis 0 (row r holds the sites row_start_[r] + x,
   // x = 0 … extent(0) − 1). Each span covers every nonzero site of its row (it may cover

@@ -122,8 +122,17 @@ def _model_from_dict(d, set=()):
     return Model(toml=_to_toml(d), set=list(set))
 
 
+def _model_to_dict(self):
+    """The model resolved, as the dict from_dict takes (every key with its value): edit and
+    rebuild, e.g. d = m.to_dict(); d["field"]["uptake"] = [...]; Model.from_dict(d)."""
+    import tomllib
+
+    return tomllib.loads(self.toml)
+
+
 Model.from_dict = staticmethod(_model_from_dict)
 Model.to_toml_text = staticmethod(_to_toml)
+Model.to_dict = _model_to_dict
 
 
 class _Stop:

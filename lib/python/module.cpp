@@ -853,9 +853,12 @@ PYBIND11_MODULE(_core, m) {
           "load",
           [](const std::string& path) {
             const auto a = io::read_checkpoint(path);
-            auto r = a.read("model");
+            // Model.save's "model" section, or the "run" section of `cellpotts run model.toml`'s
+            // checkpoint.bin (the model text first): a CLI run continues in Python.
+            if (!a.has("model") && !a.has("run")) throw io::io_error(path + ": a checkpoint without a model (neither Model.save's nor cellpotts run's)");
+            auto r = a.read(a.has("model") ? "model" : "run");
             const std::string text = r.get_string();
-            r.finish();
+            if (a.has("model")) r.finish();
             auto s = std::make_unique<py_model>(cm::parse_model_toml(text, path + " (its model)", "."));
             s->with([&](auto& t) {
               if (a.model() != t.checkpoint_model()) throw io::io_error(path + ": a checkpoint of '" + a.model() + "', not of a tissue model");
@@ -863,5 +866,5 @@ PYBIND11_MODULE(_core, m) {
             });
             return s;
           },
-          "path"_a, "A model restored from Model.save: it continues exactly as the saved one would have.");
+          "path"_a, "A model restored from Model.save (or from `cellpotts run`'s checkpoint.bin): it continues exactly as the saved one would have.");
 }

@@ -51,6 +51,42 @@ def test_the_same_model_as_cellpotts_run(tmp_path):
     assert [r["type"] for r in rows] == c["type"]
 
 
+@pytest.mark.parametrize("name", ["cellsort_2d", "act_cell_2d", "growing_tissue"])
+def test_the_python_model_is_the_cli_s_lattice_site_for_site(tmp_path, name):
+    # `cellpotts run` (C++ alone) and the same model built in Python from a dict: after N MCS
+    # the CLI's final checkpoint, loaded in Python, holds the lattice the Python model has.
+    cli = os.environ.get("CELLPOTTS_CLI")
+    if not cli:
+        pytest.fail("CELLPOTTS_CLI is not set (run through ctest)")
+    path = os.path.join(ROOT, "examples", "models", name + ".toml")
+    subprocess.run([cli, "--log-level", "warn", "run", path, "--out", str(tmp_path / "run"), "--steps", "300",
+                    "--set", "output.frame_every=0"], check=True)
+    cpp = cellpotts.Model.load(str(tmp_path / "run" / "checkpoint.bin"))
+    py = cellpotts.Model.from_dict(cellpotts.Model(path=path).to_dict())
+    py.step(300)
+    assert cpp.mcs == py.mcs == 300
+    assert np.array_equal(cpp.labels, py.labels)
+    assert cpp.total_energy() == py.total_energy()
+    assert cpp.cells()["type"] == py.cells()["type"]
+
+
+def test_the_act_cell_from_python_migrates():
+    # Artistoo's Act model (examples/models/act_cell_2d.toml) built from a dict: over 300 MCS its
+    # path (centres every 10 MCS) is several times that of the same cell with lambda_act = 0.
+    d = cellpotts.Model(path=os.path.join(ROOT, "examples", "models", "act_cell_2d.toml")).to_dict()
+    def path_length(lambda_act):
+        d["cell_types"][0]["act"]["lambda"] = lambda_act
+        m = cellpotts.Model.from_dict(d)
+        centres = []
+        for _ in range(30):
+            m.step(10)
+            centres.append(m.cells()["centre"][0].copy())
+            assert abs(m.cells()["volume"][0] - 500) < 40  # the volume constraint holds
+        return float(np.sum(np.linalg.norm(np.diff(centres, axis=0), axis=1)))
+    active, passive = path_length(300.0), path_length(0.0)
+    assert active > 25 and active > 4 * passive, (active, passive)
+
+
 def test_compucell3d_xml_and_its_toml_twin():
     xml = cellpotts.Model(path=os.path.join(DATA, "cc3d", "cellsort_2D.xml"))
     toml = cellpotts.Model(path=CELLSORT_2D)

@@ -228,8 +228,8 @@ int batch_command(const std::vector<std::string>& args) {
 namespace {
 
 // `cellpotts batch --model MODEL`: every grid point × seed is `cellpotts run MODEL --set ... --seed
-// N --out OUT/<point>/seed-<N>`; a run is complete when its cells.csv exists, resumed when its
-// checkpoint and cells.csv.part do.
+// N --out OUT/<point>/seed-<N>`; a run is complete when its cells.csv (the paper's cell:
+// trajectory.csv) exists, resumed when its checkpoint and the .part file do.
 int model_batch(const std::string& model_path, const std::vector<std::string>& varies, const std::vector<std::string>& sets,
                 const std::vector<std::uint64_t>& seeds, const std::string& mcs, const std::string& out,
                 std::pair<std::size_t, std::size_t> shard, unsigned jobs) {
@@ -238,12 +238,25 @@ int model_batch(const std::string& model_path, const std::vector<std::string>& v
   if (grid.size() * seeds.size() > max_batch_runs)
     throw io::config_error("batch: " + std::to_string(grid.size() * seeds.size()) + " runs, more than " + std::to_string(max_batch_runs));
   const std::string model_abs = fs::absolute(model_path).string();
+  if (!model::is_model_file(model_abs)) throw io::config_error(model_path + ": not a model file (a .xml, or a .toml with a [model] table)");
+  // The paper's cell (kind "crawling_cell") runs with its own schema, counts and outputs.
+  const bool crawling = model::kind_of_model_file(model_abs) == model::model_kind::crawling_cell;
   for (const auto& point : grid) {  // every point is a valid model before any child starts
     auto all = sets;
     all.insert(all.end(), point.begin(), point.end());
+    if (crawling) {
+      model::run_config probe = model::default_config();
+      model::apply_file(probe, model_abs);
+      for (const auto& a : all) model::apply_override(probe, a);
+      if (!mcs.empty()) model::check_count("mcs", parse_count("--mcs", mcs), "--mcs");
+      model::validate(probe);
+      continue;
+    }
     if (!mcs.empty()) all.push_back("potts.steps=" + mcs);
     (void)model::read_model_file(model_abs, all);
   }
+  const char* done_file = crawling ? "trajectory.csv" : "cells.csv";
+  const std::string part_file = std::string(done_file) + ".part";
   auto make_plan = [&] {
     batch_plan plan;
     std::size_t position = 0;
@@ -252,10 +265,10 @@ int model_batch(const std::string& model_path, const std::vector<std::string>& v
         if (position++ % shard.second != shard.first - 1) continue;
         const fs::path dir = fs::path(out) / point_name(point) / ("seed-" + std::to_string(seed));
         std::vector<std::string> fresh{model_abs, "--seed", std::to_string(seed), "--out", dir.string()};
-        if (!mcs.empty()) fresh.insert(fresh.end(), {"--steps", mcs});
+        if (!mcs.empty()) fresh.insert(fresh.end(), {crawling ? "--mcs" : "--steps", mcs});
         for (const auto& s : sets) fresh.insert(fresh.end(), {"--set", s});
         for (const auto& s : point) fresh.insert(fresh.end(), {"--set", s});
-        plan_run(plan, dir, point_name(point) + " seed " + std::to_string(seed), "cells.csv", "cells.csv.part", fresh);
+        plan_run(plan, dir, point_name(point) + " seed " + std::to_string(seed), done_file, part_file.c_str(), fresh);
       }
     if (shard.second > 1) spdlog::info("batch: shard {}/{}", shard.first, shard.second);
     return plan;
@@ -263,9 +276,10 @@ int model_batch(const std::string& model_path, const std::vector<std::string>& v
   batch_plan plan;
   const batch_outcome done = execute(make_plan, jobs, plan);
   if (!done.reporter) return 0;
-  spdlog::info("batch: {} completed, {} failed, {} skipped, {} in use elsewhere", done.completed, done.failed, plan.skipped, plan.busy);
+  spdlog::info("batch: {} completed, {} stopped by a detachment, {} failed, {} skipped, {} in use elsewhere", done.completed,
+               done.stopped, done.failed, plan.skipped, plan.busy);
   if (done.interrupted) return 130;
-  return done.failed || plan.busy ? 1 : 0;
+  return done.failed || plan.busy ? 1 : (done.stopped ? 3 : 0);
 }
 
 }  // namespace

@@ -167,8 +167,10 @@ int run_command(const std::vector<std::string>& args) {
     apply_counts(cfg, opt);
   } else {
     out.dir = *opt.out;
-    if (opt.preset) model::apply_preset(cfg, *opt.preset);
+    // The file, then the command line over it: a preset's three keys, the --set keys, the counts
+    // (so that every preset is examples/models/crawling_cell.toml with its three keys changed).
     if (opt.config_path) model::apply_file(cfg, *opt.config_path);
+    if (opt.preset) model::apply_preset(cfg, *opt.preset);
     for (const auto& s : opt.sets) model::apply_override(cfg, s);
     apply_counts(cfg, opt);
     model::validate(cfg);

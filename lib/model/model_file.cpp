@@ -319,9 +319,16 @@ model_file read_document(const toml::table& doc, std::string_view source, const 
   if (const auto* t = top.table("model")) {
     fields f(*t, "model", source);
     static constexpr parameter_info name_decl{"name", parameter_kind::text, 0, 0, "tissue", "", "the model's name", "", ""};
+    static constexpr parameter_info kind_decl{"kind", parameter_kind::text, 0, 0, "tissue", "", "what the file describes", "", "",
+                                              "tissue|crawling_cell"};
+    std::string kind = "tissue";
+    f.text("kind", kind_decl, kind);
+    if (kind == "crawling_cell")
+      throw config_error(std::string(source) + ": [model] kind = \"crawling_cell\" is the paper's crawling cell, not a tissue model: "
+                         "run it with `cellpotts run FILE` (its keys: `cellpotts run --help-keys`)");
     f.text("name", name_decl, s.name);
     f.text("conventions", decl(P, "conventions"), m.conventions);
-    f.finish("name, conventions");
+    f.finish("kind, name, conventions");
   } else {
     throw config_error(std::string(source) + ": a model file needs a [model] table (name, conventions)");
   }
@@ -858,6 +865,19 @@ bool is_model_file(const std::filesystem::path& path) {
   } catch (const std::exception&) {
     return false;
   }
+}
+
+model_kind kind_of_model_file(const std::filesystem::path& path) {
+  const auto ext = path.extension().string();
+  if (ext == ".xml" || ext == ".cc3dml") return model_kind::tissue;
+  const auto doc = toml_input::parse(toml_input::read_file(path.string(), "model file"), path.string());
+  const toml::node* kind = doc.at_path("model.kind").node();
+  if (!kind) return model_kind::tissue;
+  const auto k = kind->value<std::string>();
+  if (k == "tissue") return model_kind::tissue;
+  if (k == "crawling_cell") return model_kind::crawling_cell;
+  throw config_error(toml_input::where(path.string(), *kind) + ": key 'model.kind' = " + toml_input::show(*kind) +
+                     ": not an allowed value (allowed: one of \"tissue\" \"crawling_cell\")");
 }
 
 model_file read_model_file(const std::filesystem::path& path, const std::vector<std::string>& overrides) {

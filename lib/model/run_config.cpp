@@ -230,6 +230,25 @@ void apply_table(run_config& c, const toml::table& t, const std::string& prefix,
   for (auto&& [name, node] : t) {
     const std::string key = prefix + std::string(name.str());
     if (key == "variant.all") continue;
+    if (key == "model") {
+      // The model-file header (examples/models/crawling_cell.toml): this schema is the kind
+      // "crawling_cell"; a name is free text.
+      if (!node.is_table()) throw config_error(where(source, node) + ": 'model' must be a table (kind, name)");
+      for (auto&& [field, v] : *node.as_table()) {
+        const std::string f(field.str());
+        if (f == "kind") {
+          if (!v.is_string() || *v.value<std::string>() != "crawling_cell")
+            throw config_error(where(source, v) + ": key 'model.kind' = " + show(v) +
+                               ": not allowed here (the paper's cell's configuration is kind \"crawling_cell\"; a tissue model "
+                               "file is run by `cellpotts run MODEL.toml`, its keys in --help-model-keys)");
+        } else if (f == "name") {
+          if (!v.is_string()) throw config_error(where(source, v) + ": key 'model.name' = " + show(v) + ": not a string");
+        } else {
+          throw config_error(where(source, v) + ": unknown key 'model." + f + "' (known here: model.kind, model.name)");
+        }
+      }
+      continue;
+    }
     if (key == "provenance") {
       if (!node.is_table()) throw config_error(where(source, node) + ": 'provenance' must be a table");
       // Written by cellpotts for the record, not an input to the model; the preset's name is
@@ -368,6 +387,7 @@ std::string to_toml(const run_config& c) {
   std::vector<const key_spec*> top, nested;
   for (const auto& k : schema()) (k.key.find('.') == std::string::npos ? top : nested).push_back(&k);
   for (const auto* k : top) os << k->key << " = " << toml_value(k->get(c)) << "\n";
+  os << "\n[model]\nkind = \"crawling_cell\"    # a model file: `cellpotts run` this file\n";
   for (const auto* k : nested) {
     const auto dot = k->key.find('.');
     const std::string t = k->key.substr(0, dot);
@@ -388,6 +408,7 @@ std::string describe_keys() {
   for (const auto& k : schema())
     os << k.key << " = " << toml_value(k.get(d)) << "    # " << k.help << "; " << allowed(k) << "\n";
   os << "variant.all = \"cc3d\"    # sets all seven variant switches at once; one of \"cc3d\" \"paper\"\n";
+  os << "model.kind = \"crawling_cell\"    # the model-file header (examples/models/crawling_cell.toml); only \"crawling_cell\"\n";
   return os.str();
 }
 

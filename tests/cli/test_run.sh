@@ -30,6 +30,28 @@ cmp -s "$work/a/trajectory.csv" "$work/b/trajectory.csv" && ok "same seed: byte-
 "$bin" --log-level warn run "$work/a/config.toml" --out "$work/d"
 cmp -s "$work/a/trajectory.csv" "$work/d/trajectory.csv" && ok "config.toml alone reproduces the run" || bad "config.toml reproduces"
 
+# --- the paper's cell as a model file ------------------------------------------------------
+# examples/models/crawling_cell.toml is the built-in default: the same outputs for the same seed;
+# a preset over it is the preset; `batch --model` sweeps any of its keys; config.toml is one too.
+cell_file="$(dirname "$0")/../../examples/models/crawling_cell.toml"
+"$bin" --log-level warn run "$cell_file" --out "$work/file" --mcs 400 --seed 5 "${small[@]}" \
+  && cmp -s "$work/a/trajectory.csv" "$work/file/trajectory.csv" && cmp -s "$work/a/config.toml" "$work/file/config.toml" \
+  && ok "crawling_cell.toml is the built-in default (trajectory and config.toml byte-identical)" || bad "crawling_cell.toml = default"
+grep -q '^kind = "crawling_cell"' "$work/a/config.toml" && ok "config.toml is a model file of kind crawling_cell" || bad "config.toml kind"
+p=(--preset R10-phi0.30-lambda150 --mcs 200 --seed 3 --set lattice.lx=48 --set lattice.ly=48 --set snapshot_every=0)
+"$bin" --log-level warn run "$cell_file" "${p[@]}" --out "$work/fp" && "$bin" --log-level warn run "${p[@]}" --out "$work/pp" \
+  && cmp -s "$work/fp/trajectory.csv" "$work/pp/trajectory.csv" && ok "a preset over the file is the preset" || bad "file + preset"
+"$bin" --log-level warn batch --model "$cell_file" --vary cell.phi=0.2,0.3 --seeds 4 --mcs 200 --jobs 2 --out "$work/mb" \
+  --set cell.radius=10 --set lattice.lx=48 --set lattice.ly=48 --set snapshot_every=0 \
+  && "$bin" --log-level warn run --out "$work/mb1" --mcs 200 --seed 4 --set cell.radius=10 --set lattice.lx=48 --set lattice.ly=48 \
+       --set snapshot_every=0 --set cell.phi=0.3 \
+  && cmp -s "$work/mb/cell.phi=0.3/seed-4/trajectory.csv" "$work/mb1/trajectory.csv" \
+  && ok "batch --model crawling_cell.toml --vary: each point is its run" || bad "batch --model crawling_cell.toml"
+sed 's/^kind = "crawling_cell".*/kind = "crawler"/' "$cell_file" > "$work/badkind.toml"
+out=$("$bin" run "$work/badkind.toml" --out "$work/bk" 2>&1); rc=$?
+[[ $rc -eq 2 && "$out" == *"model.kind"* && "$out" == *crawling_cell* && ! -e "$work/bk" ]] \
+  && ok "an unknown model kind is refused by name (exit 2, nothing written)" || bad "bad kind (rc $rc): $out"
+
 # --- detachment ---------------------------------------------------------------------------
 # With no lamellipodium ever created, the C-L contact is 0 from the start: a detachment at MCS 11.
 "$bin" --log-level error run --out "$work/det" --mcs 200 "${small[@]}" --set lamellipodium.creation_prefactor=0

@@ -184,6 +184,14 @@ def test_bad_input_is_refused_naming_the_key():
         m.set_volume(int(m.cells()["label"][0]), float("nan"), 25)
     with pytest.raises(cellpotts.ConfigError, match="step: mcs = -1 is not allowed"):
         m.step(-1)
+    # The paper's cell as a model file is Simulation's, not a tissue: refused by Model, run by Simulation.
+    cell_file = os.path.join(ROOT, "examples", "models", "crawling_cell.toml")
+    with pytest.raises(cellpotts.ConfigError, match="crawling_cell"):
+        cellpotts.Model(path=cell_file)
+    a = cellpotts.Simulation(config=cell_file, set=["lattice.lx=48", "lattice.ly=48", "cell.radius=10"], seed=2)
+    b = cellpotts.Simulation(set=["lattice.lx=48", "lattice.ly=48", "cell.radius=10"], seed=2)
+    a.step(30), b.step(30)
+    assert np.array_equal(a.labels, b.labels)
 
 
 def test_rules_in_the_file_are_the_python_steppable():

@@ -24,8 +24,9 @@ class switchable {
 
   template <class Lattice>
     requires EnergyTerm<Term, Lattice>
-  [[nodiscard]] double delta(const Lattice& lat, const attempt_of<Lattice>& a) const {
-    return on_ ? static_cast<double>(term_.delta(lat, a)) : 0.0;
+  [[nodiscard, gnu::always_inline]] double delta(const Lattice& lat, const attempt_of<Lattice>& a) const {
+    if (!on_) [[likely]] return 0.0;
+    return delta_when_on(lat, a);
   }
   template <class Lattice>
     requires ConservativeTerm<Term, Lattice>
@@ -34,13 +35,14 @@ class switchable {
   }
   template <class Lattice>
     requires HardConstraint<Term, Lattice>
-  [[nodiscard]] bool allowed(const Lattice& lat, const attempt_of<Lattice>& a) const {
-    return !on_ || term_.allowed(lat, a);
+  [[nodiscard, gnu::always_inline]] bool allowed(const Lattice& lat, const attempt_of<Lattice>& a) const {
+    if (!on_) [[likely]] return true;
+    return allowed_when_on(lat, a);
   }
   template <class Lattice>
     requires CopyListener<Term, Lattice>
-  void after_copy(const Lattice& lat, const attempt_of<Lattice>& a) {
-    if (on_) term_.after_copy(lat, a);
+  [[gnu::always_inline]] void after_copy(const Lattice& lat, const attempt_of<Lattice>& a) {
+    if (on_) [[unlikely]] after_copy_when_on(lat, a);
   }
   template <class Lattice>
     requires ChangeListener<Term, Lattice>
@@ -71,6 +73,22 @@ class switchable {
   }
 
  private:
+  // The term's own code out of line: the sweep's loop, where it is off, stays as small as the
+  // loop without it (inlined, an unused surface or chemotaxis term bloated the attempt loop and
+  // cost cellsort_2D 8 %).
+  template <class Lattice>
+  [[gnu::noinline]] double delta_when_on(const Lattice& lat, const attempt_of<Lattice>& a) const {
+    return static_cast<double>(term_.delta(lat, a));
+  }
+  template <class Lattice>
+  [[gnu::noinline]] bool allowed_when_on(const Lattice& lat, const attempt_of<Lattice>& a) const {
+    return term_.allowed(lat, a);
+  }
+  template <class Lattice>
+  [[gnu::noinline]] void after_copy_when_on(const Lattice& lat, const attempt_of<Lattice>& a) {
+    term_.after_copy(lat, a);
+  }
+
   Term term_;
   bool on_;
 };

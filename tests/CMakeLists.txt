@@ -14,6 +14,7 @@ add_executable(cellpotts_tests
   hamiltonian/test_energy_conservation.cpp
   hamiltonian/test_surface.cpp
   hamiltonian/test_connectivity.cpp
+  hamiltonian/test_switchable.cpp
   hamiltonian/test_chemotaxis.cpp
   hamiltonian/test_activity.cpp
   hamiltonian/test_persistence.cpp

@@ -270,19 +270,21 @@ class engine_of final : public tissue_engine<Dim> {
   using typename base::label_type;
   using typename base::lattice_type;
   using field_type = scalar_field<Dim>;
-  // The terms a file may leave unused are switchable: off, they cost a branch (bench_model_file).
-  using energy = hamiltonian<interface_energy<Dim, ContactOrder>, volume_constraint, switchable<surface_constraint<Dim, SurfaceOrder>>,
-                             switchable<connectivity_constraint<Dim>>, switchable<chemotaxis<field_type, true>>,
-                             switchable<activity_constraint<Dim>>>;
+  // The terms a file may leave unused are one switchable set: all off, they cost a branch
+  // (bench_model_file). Its members: 0 surface, 1 connectivity, 2 chemotaxis, 3 Act.
+  using optional_terms = switchable_set<surface_constraint<Dim, SurfaceOrder>, connectivity_constraint<Dim>, chemotaxis<field_type, true>,
+                                        activity_constraint<Dim>>;
+  using energy = hamiltonian<interface_energy<Dim, ContactOrder>, volume_constraint, optional_terms>;
+  enum member : std::size_t { surface_term, connectivity_term, chemotaxis_term, act_term };
 
  public:
   engine_of(lattice_type& lat, const tissue_spec& s, const std::vector<type_id>& types)
       : lat_(lat),
         field_(lat.geo()),
         h_(interface_energy<Dim, ContactOrder>(lat.geo(), lat.type_count()), volume_constraint{},
-           switchable(surface_constraint<Dim, SurfaceOrder>(lat)), switchable(connectivity_constraint<Dim>(lat)),
-           switchable(chemotaxis<field_type, true>(field_, lat.type_count(), s.field ? s.field->algorithm : chemotaxis_algorithm::regular)),
-           switchable(activity_constraint<Dim>(lat, s.act_mean))),
+           optional_terms(surface_constraint<Dim, SurfaceOrder>(lat), connectivity_constraint<Dim>(lat),
+                          chemotaxis<field_type, true>(field_, lat.type_count(), s.field ? s.field->algorithm : chemotaxis_algorithm::regular),
+                          activity_constraint<Dim>(lat, s.act_mean))),
         mc_(lat, h_, s.temperature, s.copy_order, chosen_sampler(s.sampler)) {
     auto type_of = [&](const std::string& name) {
       if (is_medium(name)) return medium_type;
@@ -293,8 +295,8 @@ class engine_of final : public tissue_engine<Dim> {
     for (const auto& e : s.contact) h_.template term<0>().set_external(type_of(e.a), type_of(e.b), e.j);
     for (std::size_t i = 0; i < s.types.size(); ++i)  // the Act model is by type (Artistoo's): on for the whole run
       if (s.types[i].lambda_act > 0) {
-        h_.template term<5>().term().set(types[i], s.types[i].lambda_act, s.types[i].max_act);
-        h_.template term<5>().switch_on();
+        extras().template term<act_term>().set(types[i], s.types[i].lambda_act, s.types[i].max_act);
+        extras().template switch_on<act_term>();
       }
     if (s.field) {
       const auto& f = *s.field;
@@ -308,8 +310,8 @@ class engine_of final : public tissue_engine<Dim> {
       for (const auto& c : f.chemotaxis) {
         chemotaxis_parameters cp{c.lambda, c.formula, c.saturation, {}};
         for (const auto& t : c.towards) cp.towards.push_back(type_of(t));
-        h_.template term<4>().term().set(type_of(c.type), cp);
-        h_.template term<4>().switch_on();
+        extras().template term<chemotaxis_term>().set(type_of(c.type), cp);
+        extras().template switch_on<chemotaxis_term>();
       }
     }
   }
@@ -335,29 +337,29 @@ class engine_of final : public tissue_engine<Dim> {
   }
   void set_chemotaxis(label_type l, double lambda) override {
     if (!solver_) throw std::invalid_argument("tissue::set_cell_chemotaxis: the model has no field");
-    h_.template term<4>().term().set_cell_lambda(l, lambda);
-    if (!std::isnan(lambda)) h_.template term<4>().switch_on();
+    extras().template term<chemotaxis_term>().set_cell_lambda(l, lambda);
+    if (!std::isnan(lambda)) extras().template switch_on<chemotaxis_term>();
   }
-  [[nodiscard]] double chemotaxis_of(label_type l) const override { return h_.template term<4>().term().cell_lambda(l); }
+  [[nodiscard]] double chemotaxis_of(label_type l) const override { return extras().template term<chemotaxis_term>().cell_lambda(l); }
   void set_volume(label_type l, double lambda, double target) override { h_.template term<1>().set(l, lambda, target); }
   void set_surface(label_type l, double lambda, double target) override {
-    auto& surface = h_.template term<2>();
-    surface.term().set(l, lambda, target);
-    if (lambda > 0 && !surface.on()) surface.switch_on();  // recount() follows: it was not kept while off
+    extras().template term<surface_term>().set(l, lambda, target);
+    if (lambda > 0 && !extras().template on<surface_term>())
+      extras().template switch_on<surface_term>();  // recount() follows: it was not kept while off
   }
   void constrain(label_type l) override {
-    h_.template term<3>().term().constrain(l);
-    h_.template term<3>().switch_on();
+    extras().template term<connectivity_term>().constrain(l);
+    extras().template switch_on<connectivity_term>();
   }
-  void release(label_type l) override { h_.template term<3>().term().release(l); }
+  void release(label_type l) override { extras().template term<connectivity_term>().release(l); }
   [[nodiscard]] std::pair<double, double> volume_of(label_type l) const override {
     return {h_.template term<1>().lambda(l), h_.template term<1>().target(l)};
   }
   [[nodiscard]] std::pair<double, double> surface_of(label_type l) const override {
-    return {h_.template term<2>().term().lambda(l), h_.template term<2>().term().target(l)};
+    return {extras().template term<surface_term>().lambda(l), extras().template term<surface_term>().target(l)};
   }
-  [[nodiscard]] bool constrained(label_type l) const override { return h_.template term<3>().term().constrained(l); }
-  void recount() override { h_.template term<2>().term().recount(lat_); }
+  [[nodiscard]] bool constrained(label_type l) const override { return extras().template term<connectivity_term>().constrained(l); }
+  void recount() override { extras().template term<surface_term>().recount(lat_); }
   [[nodiscard]] double total() const override { return h_.total(lat_); }
   void save(io::checkpoint_archive& a) const override {
     io::save_sweep(a, mc_);
@@ -371,15 +373,15 @@ class engine_of final : public tissue_engine<Dim> {
     // On exactly when the saved state uses them (a run may have switched them on).
     bool surface = false, connected = false;
     for (std::size_t l = 2; l < lat_.label_count(); ++l) {
-      surface = surface || h_.template term<2>().term().lambda(l) > 0;
-      connected = connected || h_.template term<3>().term().constrained(l);
+      surface = surface || extras().template term<surface_term>().lambda(l) > 0;
+      connected = connected || extras().template term<connectivity_term>().constrained(l);
     }
-    h_.template term<2>().switch_on(surface);
-    h_.template term<3>().switch_on(connected);
+    extras().template switch_on<surface_term>(surface);
+    extras().template switch_on<connectivity_term>(connected);
     bool own_chemotaxis = false;
     for (std::size_t l = 2; l < lat_.label_count() && !own_chemotaxis; ++l)
-      own_chemotaxis = !std::isnan(h_.template term<4>().term().cell_lambda(l));
-    if (own_chemotaxis) h_.template term<4>().switch_on();
+      own_chemotaxis = !std::isnan(extras().template term<chemotaxis_term>().cell_lambda(l));
+    if (own_chemotaxis) extras().template switch_on<chemotaxis_term>();
     if (solver_) {
       io::load_field(a, field_name_, lat_, field_);
       solver_->invalidate();
@@ -387,6 +389,9 @@ class engine_of final : public tissue_engine<Dim> {
   }
 
  private:
+  [[nodiscard]] optional_terms& extras() noexcept { return h_.template term<2>(); }
+  [[nodiscard]] const optional_terms& extras() const noexcept { return h_.template term<2>(); }
+
   lattice_type& lat_;
   field_type field_;  // before h_: the chemotaxis term keeps its address
   std::optional<diffusion_solver<Dim>> solver_;

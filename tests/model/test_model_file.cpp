@@ -251,7 +251,8 @@ TEST_CASE("tissue: one-call checkpoints resume to the same lattice, connectivity
   for (int i = 0; i < 15; ++i) a.step();
   cp::io::checkpoint_archive saved(model::tissue<2>::checkpoint_model());
   a.save(saved);
-  REQUIRE(saved.has("term.3"));  // the connectivity term's constrained cells
+  REQUIRE(saved.has("term.2"));  // the optional terms: surface, connectivity's constrained cells, chemotaxis, Act
+  REQUIRE(!saved.has("term.3"));
   model::tissue<2> b(m.spec);
   b.load(saved);
   CHECK(b.mcs() == 15);

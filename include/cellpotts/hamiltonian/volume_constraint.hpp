@@ -51,8 +51,10 @@ class volume_constraint {
     return label < params_.size() ? params_[label].lambda : 0.0;
   }
 
+  // Always inlined: a few loads and multiplies, which GCC left as a call (3 % of cellsort_2D) in
+  // the larger model::tissue unit.
   template <class Lattice>
-  [[nodiscard]] double delta(const Lattice& lat, const copy_attempt<typename Lattice::label_type>& a) const noexcept {
+  [[nodiscard, gnu::always_inline]] double delta(const Lattice& lat, const copy_attempt<typename Lattice::label_type>& a) const noexcept {
     double e = 0.0;
     if (a.new_label < params_.size()) {
       const parameters& p = params_[a.new_label];

@@ -285,8 +285,9 @@ class tissue {
   using lattice_type = cellpotts::lattice<Dim>;
   using label_type = typename lattice_type::label_type;
   static constexpr std::size_t dimension = Dim;
-  /// The model name checkpoints carry ("tissue-2d", "tissue-3d").
-  static std::string checkpoint_model() { return "tissue-" + std::to_string(Dim) + "d"; }
+  /// The model name checkpoints carry ("tissue-2d-v2", "tissue-3d-v2"; v2: the optional terms in
+  /// one section, term.2 — a v1 checkpoint is refused by its name rather than misread).
+  static std::string checkpoint_model() { return "tissue-" + std::to_string(Dim) + "d-v2"; }
 
   /// Builds the lattice, the types, the terms and the sweep, then runs the initialisers (with
   /// the generator seeded from spec.seed, which the sweeps then continue).

@@ -391,16 +391,20 @@ model_file read_document(const toml::table& doc, std::string_view source, const 
     fields f(*t, "contact", source);
     int order = 0;
     if (t->get("order")) f.number("order", decl(P, "contact_order"), order), contact_order = order;
-    if (const auto* n = f.get("energies")) {
-      if (!n->is_array()) f.fail(*n, "energies", "not a list of [type, type, J]");
+    auto table = [&](std::string_view name, std::vector<type_pair_energy>& out) {
+      const auto* n = f.get(name);
+      if (!n) return;
+      if (!n->is_array()) f.fail(*n, name, "not a list of [type, type, J]");
       for (const auto& e : *n->as_array()) {
         const auto* row = e.as_array();
         if (!row || row->size() != 3 || !(*row)[0].is_string() || !(*row)[1].is_string())
-          f.fail(e, "energies", "each entry is [\"TypeA\", \"TypeB\", J]");
-        s.contact.push_back({*(*row)[0].value<std::string>(), *(*row)[1].value<std::string>(), f.number_of((*row)[2], "energies", decl(P, "J"))});
+          f.fail(e, name, "each entry is [\"TypeA\", \"TypeB\", J]");
+        out.push_back({*(*row)[0].value<std::string>(), *(*row)[1].value<std::string>(), f.number_of((*row)[2], name, decl(P, "J"))});
       }
-    }
-    f.finish("order, energies");
+    };
+    table("energies", s.contact);
+    table("internal", s.contact_internal);
+    f.finish("order, energies, internal");
   }
   if (const auto* t = top.table("surface")) {
     fields f(*t, "surface", source);
@@ -543,7 +547,8 @@ model_file parse_cc3d_xml(std::string_view text, std::string_view source, const 
   std::optional<std::pair<double, double>> volume_all, surface_all;
   std::map<std::string, std::pair<double, double>> volume_by, surface_by;
   std::set<std::string> connected;
-  std::optional<int> contact_order, surface_order;
+  std::optional<int> contact_order, surface_order, internal_order;
+  pugi::xml_node internal_order_at;
   bool have_potts = false, connect_all = false;
   // The field: CompuCell3D splits it over DiffusionSolverFE (the PDE, SecretionData), the
   // Secretion plugin and the Chemotaxis plugin; each names the field.
@@ -674,6 +679,22 @@ model_file parse_cc3d_xml(std::string_view text, std::string_view source, const 
             s.contact.push_back({c.attribute("Type1").value(), c.attribute("Type2").value(), r.value(c)});
           }
         }
+      } else if (plugin == "ContactInternal") {
+        // J between compartments of one cell; one interface term here, so its neighbour order
+        // must be Contact's.
+        r.only_children(el, {"Energy", "NeighborOrder"});
+        for (const auto& c : el.children()) {
+          if (c.type() != pugi::node_element) continue;
+          if (std::string_view(c.name()) == "NeighborOrder") {
+            const auto v = r.whole(c, r.value(c), "NeighborOrder");
+            if (v < 1 || v > 4) r.refuse(c, std::to_string(v) + " is not allowed: 1 to 4");
+            internal_order = static_cast<int>(v);
+            internal_order_at = c;
+          } else {
+            r.only_attributes(c, {"Type1", "Type2"});
+            s.contact_internal.push_back({c.attribute("Type1").value(), c.attribute("Type2").value(), r.value(c)});
+          }
+        }
       } else if (plugin == "ConnectivityGlobal" || plugin == "Connectivity") {
         r.only_children(el, {"Penalty", "FastAlgorithm", "DoNotPrecheckConnectivity"});
         if (plugin == "Connectivity") connect_all = true;  // CC3D's 2D plugin: every cell (a penalty; here a hard constraint)
@@ -729,7 +750,7 @@ model_file parse_cc3d_xml(std::string_view text, std::string_view source, const 
           r.only_children(el, {});
         }
       } else {
-        r.refuse(el, "the plugin \"" + plugin + "\" is not supported (supported: CellType, Volume, Surface, Contact, ConnectivityGlobal, "
+        r.refuse(el, "the plugin \"" + plugin + "\" is not supported (supported: CellType, Volume, Surface, Contact, ContactInternal, ConnectivityGlobal, "
                      "Connectivity, Chemotaxis, Secretion, and the trackers CenterOfMass, NeighborTracker, PixelTracker, BoundaryPixelTracker, VolumeTracker, "
                      "SurfaceTracker, SimpleVolumeTracker, MomentOfInertia)");
       }
@@ -839,6 +860,9 @@ model_file parse_cc3d_xml(std::string_view text, std::string_view source, const 
   s.contact.erase(std::remove_if(s.contact.begin(), s.contact.end(), [](const type_pair_energy& e) { return e.a == "Medium" && e.b == "Medium"; }),
                   s.contact.end());
   s.contact_order = contact_order.value_or(1);  // CompuCell3D's defaults
+  if (internal_order && *internal_order != s.contact_order)
+    r.refuse(internal_order_at, "ContactInternal's NeighborOrder " + std::to_string(*internal_order) + " differs from Contact's " +
+                                    std::to_string(s.contact_order) + " (cellpotts has one interface term: give both the same order)");
   s.surface_order = surface_order.value_or(1);
   try {
     check(s);
@@ -940,6 +964,8 @@ std::string to_toml(const model_file& m) {
   }
   o << "[contact]\norder = " << s.contact_order << "\nenergies = [\n";
   for (const auto& e : s.contact) o << "  [" << q(e.a) << ", " << q(e.b) << ", " << num(e.j) << "],\n";
+  o << "]\ninternal = [\n";
+  for (const auto& e : s.contact_internal) o << "  [" << q(e.a) << ", " << q(e.b) << ", " << num(e.j) << "],\n";
   o << "]\n\n[surface]\norder = " << s.surface_order << "\n\n";
   for (const auto& init : s.initializers) {
     o << "[[initializers]]\n";
@@ -1015,7 +1041,7 @@ std::string describe_model_keys() {
     if (p.name == "conventions") out += describe_parameters("model", std::span<const parameter_info>(&p, 1));
   out += describe_parameters("potts", potts);
   out += describe_parameters("[cell_types]", tissue_type::parameters);
-  out += describe_parameters("contact (order; energies = [[A, B, J], ...])", contact);
+  out += describe_parameters("contact (order; energies = [[A, B, J], ...] between cells; internal = [[A, B, J], ...] between compartments of one cell, CompuCell3D's ContactInternal)", contact);
   for (const auto& p : tissue_spec::parameters)
     if (p.name == "surface_order") out += describe_parameters("surface (order)", std::span<const parameter_info>(&p, 1));
   out += describe_parameters("[initializers] kind = \"blob\"", blob_spec::parameters);

@@ -123,17 +123,24 @@ void check(const tissue_spec& s) {
   auto known = [&](const std::string& key, const std::string& name) {
     if (!is_medium(name) && !names.count(name)) refuse(key, "\"" + printable_name(name) + "\" is not a type of the model (nor Medium)");
   };
-  std::set<std::pair<std::string, std::string>> pairs;
-  for (std::size_t i = 0; i < s.contact.size(); ++i) {
-    const auto& e = s.contact[i];
-    const std::string key = "contact.energies[" + std::to_string(i) + "]";
-    known(key, e.a);
-    known(key, e.b);
-    require_number(key, declared(P, "J"), e.j);
-    auto a = is_medium(e.a) ? std::string("Medium") : e.a, b = is_medium(e.b) ? std::string("Medium") : e.b;
-    if (b < a) std::swap(a, b);
-    if (!pairs.insert({a, b}).second) refuse(key, "the pair " + a + "-" + b + " is given twice");
-  }
+  auto check_pairs = [&](const std::vector<type_pair_energy>& table, const std::string& name) {
+    std::set<std::pair<std::string, std::string>> pairs;
+    for (std::size_t i = 0; i < table.size(); ++i) {
+      const auto& e = table[i];
+      const std::string key = name + "[" + std::to_string(i) + "]";
+      known(key, e.a);
+      known(key, e.b);
+      require_number(key, declared(P, "J"), e.j);
+      auto a = is_medium(e.a) ? std::string("Medium") : e.a, b = is_medium(e.b) ? std::string("Medium") : e.b;
+      if (b < a) std::swap(a, b);
+      if (!pairs.insert({a, b}).second) refuse(key, "the pair " + a + "-" + b + " is given twice");
+    }
+  };
+  check_pairs(s.contact, "contact.energies");
+  check_pairs(s.contact_internal, "contact.internal");
+  for (std::size_t i = 0; i < s.contact_internal.size(); ++i)
+    if (is_medium(s.contact_internal[i].a) || is_medium(s.contact_internal[i].b))
+      refuse("contact.internal[" + std::to_string(i) + "]", "the medium is no compartment of a cell");
   for (std::size_t i = 0; i < s.rules.size(); ++i) {
     const std::string key = "rules[" + std::to_string(i) + "]";
     auto types = [&](const std::vector<std::string>& ts) {
@@ -293,6 +300,7 @@ class engine_of final : public tissue_engine<Dim> {
       throw std::logic_error("tissue: unchecked type name");
     };
     for (const auto& e : s.contact) h_.template term<0>().set_external(type_of(e.a), type_of(e.b), e.j);
+    for (const auto& e : s.contact_internal) h_.template term<0>().set_internal(type_of(e.a), type_of(e.b), e.j);
     for (std::size_t i = 0; i < s.types.size(); ++i)  // the Act model is by type (Artistoo's): on for the whole run
       if (s.types[i].lambda_act > 0) {
         extras().template term<act_term>().set(types[i], s.types[i].lambda_act, s.types[i].max_act);
@@ -574,18 +582,22 @@ std::optional<typename tissue<Dim>::label_type> tissue<Dim>::divide(label_type l
   const cell_id c = lat_.cell_of(l);
   const auto d = divide_cell(lat_, c, axis, g_);
   if (!d) return std::nullopt;
-  const label_type daughter = d->compartments.front().second;
-  // CompuCell3D's default update_attributes: the mother's target volume halved, then copied.
-  const auto [lv, tv] = engine_->volume_of(l);
-  engine_->set_volume(l, lv, tv / 2.0);
-  engine_->set_volume(daughter, lv, tv / 2.0);
-  const auto [ls, ts] = engine_->surface_of(l);
-  if (ls > 0) {
-    engine_->set_surface(daughter, ls, ts);
-    engine_->recount();
+  // Every compartment is cut by the plane (model/life_cycle.hpp); each pair (mother's
+  // compartment, daughter's) gets CompuCell3D's default update_attributes: the mother's target
+  // volume halved, then copied, and the rest copied.
+  label_type daughter = d->compartments.front().second;
+  bool recount = false;
+  for (const auto& [m, x] : d->compartments) {
+    if (m == l) daughter = x;
+    const auto [lv, tv] = engine_->volume_of(m);
+    engine_->set_volume(m, lv, tv / 2.0);
+    engine_->set_volume(x, lv, tv / 2.0);
+    const auto [ls, ts] = engine_->surface_of(m);
+    if (ls > 0) engine_->set_surface(x, ls, ts), recount = true;
+    if (engine_->constrained(m)) engine_->constrain(x);
+    if (const double own = engine_->chemotaxis_of(m); !std::isnan(own)) engine_->set_chemotaxis(x, own);
   }
-  if (engine_->constrained(l)) engine_->constrain(daughter);
-  if (const double own = engine_->chemotaxis_of(l); !std::isnan(own)) engine_->set_chemotaxis(daughter, own);
+  if (recount) engine_->recount();
   return daughter;
 }
 

@@ -14,6 +14,10 @@
 #include "cellpotts/hamiltonian/hamiltonian.hpp"
 #include "cellpotts/io/files.hpp"
 #include "cellpotts/io/model_state.hpp"
+#include "cellpotts/io/pif.hpp"
+#include "cellpotts/hamiltonian/interface_energy.hpp"
+#include "cellpotts/hamiltonian/volume_constraint.hpp"
+#include "cellpotts/model/life_cycle.hpp"
 #include "cellpotts/mc/metropolis.hpp"
 #include "cellpotts/model/cell_sorting.hpp"
 #include "cellpotts/model/model_file.hpp"
@@ -532,6 +536,105 @@ TEST_CASE("tissue: uptake by type (CompuCell3D's Uptake) balances the field's ma
   CHECK_THAT(error_of(model::to_toml(bad)), Contains("field.uptake[0].type"));
   bad.spec.field->uptake = {{"Mobile", 0.05, 0.5}, {"Mobile", 0.1, 0.5}};
   CHECK_THAT(error_of(model::to_toml(bad)), Contains("given twice"));
+}
+
+TEST_CASE("tissue: cells with compartments (PIF clusters) and internal J are the hand-assembled chain", "[model][tissue][compartments]") {
+  // Six two-compartment cells (a Cytoplasm 4 x 6 beside a Nucleus 3 x 6) from a PIF with
+  // clusters; J inside a cell from contact.internal (CompuCell3D's ContactInternal), between
+  // cells from contact.energies. The tissue's chain is the hand assembly of the same pieces.
+  const fs::path dir = fs::temp_directory_path() / "cellpotts-compartments";
+  fs::create_directories(dir);
+  {
+    std::ofstream pif(dir / "cells.piff");
+    pif << "Include Clusters\n";
+    int id = 1;
+    for (int k = 0; k < 6; ++k) {
+      const int x0 = 4 + 11 * (k % 3), y0 = 6 + 14 * (k / 3);
+      pif << k + 1 << " " << id++ << " Cytoplasm " << x0 << " " << x0 + 3 << " " << y0 << " " << y0 + 5 << " 0 0\n";
+      pif << k + 1 << " " << id++ << " Nucleus " << x0 + 4 << " " << x0 + 6 << " " << y0 << " " << y0 + 5 << " 0 0\n";
+    }
+  }
+  const std::string text = R"([model]
+name = "compartments"
+[potts]
+dimensions = [40, 40]
+temperature = 8
+copy_order = 2
+steps = 60
+seed = 7
+[[cell_types]]
+name = "Cytoplasm"
+volume = { target = 24, lambda = 2 }
+[[cell_types]]
+name = "Nucleus"
+volume = { target = 18, lambda = 3 }
+[contact]
+order = 2
+energies = [["Medium", "Cytoplasm", 14], ["Medium", "Nucleus", 20], ["Cytoplasm", "Cytoplasm", 10], ["Nucleus", "Nucleus", 16], ["Cytoplasm", "Nucleus", 16]]
+internal = [["Cytoplasm", "Nucleus", 3], ["Nucleus", "Nucleus", 2]]
+[[initializers]]
+kind = "pif"
+file = "cells.piff"
+)";
+  const auto m = model::parse_model_toml(text, "compartments.toml", dir);
+  REQUIRE(m.spec.contact_internal.size() == 2);
+  model::tissue<2> t(m.spec);
+  REQUIRE(t.cell_count() == 12);
+  // The hand assembly: the same lattice, J tables, volume constraints and generator.
+  cp::lattice<2> lat(cp::geometry<2>({40, 40}, {cp::boundary::bounded, cp::boundary::bounded}));
+  const auto cyto = lat.add_type("Cytoplasm"), nucleus = lat.add_type("Nucleus");
+  {
+    std::ifstream in(dir / "cells.piff");
+    (void)cp::io::read_pif(in, "cells.piff", lat);
+  }
+  cp::interface_energy<2, 2> contact(lat.geo(), lat.type_count());
+  contact.set_external(cp::medium_type, cyto, 14), contact.set_external(cp::medium_type, nucleus, 20);
+  contact.set_external(cyto, cyto, 10), contact.set_external(nucleus, nucleus, 16), contact.set_external(cyto, nucleus, 16);
+  contact.set_internal(cyto, nucleus, 3), contact.set_internal(nucleus, nucleus, 2);
+  cp::volume_constraint volume;
+  for (std::size_t l = 2; l < lat.label_count(); ++l) {
+    const auto type = lat.type_of(static_cast<std::uint16_t>(l));
+    volume.set(l, type == cyto ? 2.0 : 3.0, type == cyto ? 24.0 : 18.0);
+  }
+  cp::hamiltonian<decltype(contact), cp::volume_constraint> h(contact, volume);
+  cp::metropolis<decltype(lat), decltype(h)> mc(lat, h, 8.0, 2);
+  cp::rng g(7);
+  CHECK(same_labels(t.lattice(), lat));
+  CHECK(t.total_energy() == Approx(h.total(lat)).epsilon(1e-12));
+  for (int i = 0; i < 60; ++i) t.step(), mc.sweep(g);
+  CHECK(same_labels(t.lattice(), lat));
+  CHECK(t.total_energy() == Approx(h.total(lat)).epsilon(1e-12));
+  // Without the internal table the chain differs (the test sees internal J).
+  auto plain = m;
+  plain.spec.contact_internal.clear();
+  model::tissue<2> u(plain.spec);
+  for (int i = 0; i < 60; ++i) u.step();
+  CHECK_FALSE(same_labels(u.lattice(), lat));
+  // Division cuts every compartment: each pair gets half the mother's target.
+  model::tissue<2> d(m.spec);
+  const auto mother = cellpotts::model::labels_of(d.lattice(), d.lattice().cell_of(2));
+  REQUIRE(mother.size() == 2);
+  const auto daughter = d.divide(2, model::division_axis::major);
+  REQUIRE(daughter);
+  CHECK(d.cell_count() == 14);
+  for (const auto l : mother) CHECK(d.cell_volume(l).second == (d.lattice().type_of(l) == cyto ? 12.0 : 9.0));
+  // ContactInternal in CompuCell3D's XML is the same table; its NeighborOrder must be Contact's.
+  using Catch::Matchers::Contains;
+  const std::string xml_head = R"(<CompuCell3D><Potts><Dimensions x="40" y="40" z="1"/><NeighborOrder>2</NeighborOrder></Potts>
+<Plugin Name="CellType"><CellType TypeName="Medium" TypeId="0"/><CellType TypeName="Cytoplasm" TypeId="1"/><CellType TypeName="Nucleus" TypeId="2"/></Plugin>
+<Plugin Name="Contact"><Energy Type1="Medium" Type2="Cytoplasm">14</Energy><NeighborOrder>2</NeighborOrder></Plugin>
+<Plugin Name="ContactInternal"><Energy Type1="Cytoplasm" Type2="Nucleus">3</Energy>)";
+  const std::string xml_tail = "<Steppable Type=\"PIFInitializer\"><PIFName>cells.piff</PIFName></Steppable></CompuCell3D>";
+  const auto xml = model::parse_cc3d_xml(xml_head + "<NeighborOrder>2</NeighborOrder></Plugin>" + xml_tail, "c.xml", dir);
+  REQUIRE(xml.spec.contact_internal.size() == 1);
+  CHECK(xml.spec.contact_internal[0].j == 3.0);
+  CHECK(model::to_toml(model::parse_model_toml(model::to_toml(xml), "again.toml", dir)) == model::to_toml(xml));
+  CHECK_THAT(xml_error_of(xml_head + "<NeighborOrder>1</NeighborOrder></Plugin>" + xml_tail), Contains("differs from Contact's"));
+  std::string bad = text;
+  const std::string pair = "[\"Nucleus\", \"Nucleus\", 2]";
+  bad.replace(bad.find(pair), pair.size(), "[\"Medium\", \"Nucleus\", 2]");
+  CHECK_THAT(error_of(bad), Contains("contact.internal[1]"));
+  fs::remove_all(dir);
 }
 
 TEST_CASE("model file: CompuCell3D's Chemotaxis, DiffusionSolverFE and Secretion read as the TOML field", "[model][model_file]") {

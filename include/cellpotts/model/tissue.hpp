@@ -240,6 +240,9 @@ struct tissue_spec {
   std::uint64_t anneal = 0;    ///< then MCS at T = 0 (CompuCell3D's Anneal)
   std::vector<tissue_type> types;  ///< the medium is implicit (type 0)
   std::vector<type_pair_energy> contact;
+  /// J between compartments of one cell (CompuCell3D's ContactInternal; 0 where not given, as
+  /// without that plugin): a cell has several compartments when a PIF with clusters makes them.
+  std::vector<type_pair_energy> contact_internal;
   std::vector<initializer_spec> initializers;
   std::vector<rule_spec> rules;
   std::optional<field_spec> field;  ///< one field at most (solved after the sweep, before the rules)

@@ -260,6 +260,8 @@ class tissue_engine {
   virtual void constrain(label_type l) = 0;
   virtual void release(label_type l) = 0;
   [[nodiscard]] virtual std::pair<double, double> volume_of(label_type l) const = 0;
+  /// The surface the surface term keeps for label l, when it keeps one (the term on, l constrained).
+  [[nodiscard]] virtual std::optional<std::int64_t> kept_surface(label_type l) const = 0;
   [[nodiscard]] virtual std::pair<double, double> surface_of(label_type l) const = 0;
   [[nodiscard]] virtual bool constrained(label_type l) const = 0;
   virtual void recount() = 0;
@@ -367,6 +369,11 @@ class engine_of final : public tissue_engine<Dim> {
     return {extras().template term<surface_term>().lambda(l), extras().template term<surface_term>().target(l)};
   }
   [[nodiscard]] bool constrained(label_type l) const override { return extras().template term<connectivity_term>().constrained(l); }
+  [[nodiscard]] std::optional<std::int64_t> kept_surface(label_type l) const override {
+    const auto& surface = extras().template term<surface_term>();
+    if (!extras().template on<surface_term>() || !(surface.lambda(l) > 0)) return std::nullopt;
+    return surface.surface(l);  // compartment scope: the key is the label
+  }
   void recount() override { extras().template term<surface_term>().recount(lat_); }
   [[nodiscard]] double total() const override { return h_.total(lat_); }
   void save(io::checkpoint_archive& a) const override {
@@ -573,6 +580,28 @@ std::pair<double, double> tissue<Dim>::cell_volume(label_type l) const {
 template <std::size_t Dim>
 std::pair<double, double> tissue<Dim>::cell_surface(label_type l) const {
   return engine_->surface_of(l);
+}
+
+template <std::size_t Dim>
+std::vector<std::int64_t> tissue<Dim>::surfaces() const {
+  // CompuCell3D's SurfaceTracker: per label, the neighbours (of the surface order) of its sites
+  // that belong to another label, the lattice's outside excluded; the surface term's own
+  // count where it keeps one (the same number while its state is exact).
+  std::vector<std::int64_t> out(lat_.label_count(), 0);
+  std::vector<std::int32_t> offsets;
+  for (const auto& o : stencil_of_order<Dim>(spec_.surface_order)) offsets.push_back(static_cast<std::int32_t>(lat_.geo().linear_offset(o)));
+  std::vector<bool> kept(lat_.label_count(), false);
+  for (std::size_t l = 2; l < lat_.label_count(); ++l)
+    if (const auto k = engine_->kept_surface(static_cast<label_type>(l))) out[l] = *k, kept[l] = true;
+  lat_.for_each_site([&](site_index s) {
+    const auto l = lat_[s];
+    if (kept[l]) return;
+    for (const auto d : offsets) {
+      const auto n = lat_[static_cast<site_index>(static_cast<std::int64_t>(s) + d)];
+      if (n != lattice_type::outside && n != l) ++out[l];
+    }
+  });
+  return out;
 }
 
 template <std::size_t Dim>

@@ -331,6 +331,8 @@ struct py_model {
       std::vector<std::int64_t> label, cell, volume;
       std::vector<std::string> type;
       std::vector<double> centre, lv, tv, ls, ts, chem;
+      std::vector<std::int64_t> surface;
+      const auto surfaces = t.surfaces();
       for (std::size_t l = 2; l < lat.label_count(); ++l) {
         const auto x = static_cast<typename std::decay_t<decltype(lat)>::label_type>(l);
         if (lat.cell_of(x) == cellpotts::environment || lat.volume(x) == 0) continue;
@@ -338,6 +340,7 @@ struct py_model {
         cell.push_back(cellpotts::index_of(lat.cell_of(x)));
         type.push_back(lat.type_name(lat.type_of(x)));
         volume.push_back(lat.volume(x));
+        surface.push_back(surfaces[l]);
         for (double c : lat.center_of_mass(x)) centre.push_back(c);
         const auto v = t.cell_volume(x), f = t.cell_surface(x);
         lv.push_back(v.first), tv.push_back(v.second), ls.push_back(f.first), ts.push_back(f.second);
@@ -346,6 +349,7 @@ struct py_model {
       py::array_t<double> c({static_cast<py::ssize_t>(label.size()), static_cast<py::ssize_t>(dimension())});
       std::copy(centre.begin(), centre.end(), c.mutable_data());
       return py::dict("label"_a = to_numpy(label), "cell"_a = to_numpy(cell), "type"_a = type, "volume"_a = to_numpy(volume),
+                      "surface"_a = to_numpy(surface),
                       "centre"_a = c, "lambda_volume"_a = to_numpy(lv), "target_volume"_a = to_numpy(tv),
                       "lambda_surface"_a = to_numpy(ls), "target_surface"_a = to_numpy(ts),
                       "chemotaxis_lambda"_a = to_numpy(chem));
@@ -780,7 +784,7 @@ PYBIND11_MODULE(_core, m) {
           "view"_a = "frame", "level"_a = -1, "colours"_a = "type", "scale"_a = 4, "borders"_a = true, "legend"_a = true,
           "The lattice as an RGB image, a numpy array (height, width, 3) of uint8 — the PNG frames' picture (io::render); "
           "show it with matplotlib's imshow.")
-      .def("cells", &py_model::cells, "Every living cell: dict of arrays label, cell, type, volume, centre (unwrapped), lambda_volume, target_volume, lambda_surface, target_surface, chemotaxis_lambda (nan: its type's).")
+      .def("cells", &py_model::cells, "Every living cell: dict of arrays label, cell, type, volume, surface (CompuCell3D's SurfaceTracker count), centre (unwrapped), lambda_volume, target_volume, lambda_surface, target_surface, chemotaxis_lambda (nan: its type's).")
       .def("total_energy", [](const py_model& s) { return s.with([](const auto& t) { return t.total_energy(); }); },
            "Σ of the conservative terms' totals, counted from the lattice.")
       .def("set_volume",

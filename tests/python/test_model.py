@@ -34,6 +34,21 @@ def recounted_volumes(m):
     return c["volume"], counts[c["label"]]
 
 
+def recounted_surfaces(m):
+    """Every cell's surface counted from the labels in numpy (face neighbours of another label,
+    nothing beyond the bounded edges): for the cells the surface term constrains, cells()
+    reports the term's kept count, so this checks the term's incremental state."""
+    lab = m.labels.astype(np.int64)
+    padded = np.pad(lab, 1, constant_values=-1)
+    h, w = lab.shape
+    counts = np.zeros(lab.max() + 1, dtype=np.int64)
+    for dy, dx in ((0, 1), (0, -1), (1, 0), (-1, 0)):
+        n = padded[1 + dy:1 + dy + h, 1 + dx:1 + dx + w]
+        counts += np.bincount(lab[(n != lab) & (n != -1)], minlength=counts.size)
+    c = m.cells()
+    return c["surface"], counts[c["label"]]
+
+
 def test_the_same_model_as_cellpotts_run(tmp_path):
     cli = os.environ.get("CELLPOTTS_CLI")
     if not cli:
@@ -141,6 +156,8 @@ def test_a_steppable_grows_divides_and_removes_cells_keeping_every_invariant():
             removed = 1
         kept, counted = recounted_volumes(m)
         assert np.array_equal(kept, counted)  # the engine's volumes are the labels' after every callback
+        kept, counted = recounted_surfaces(m)
+        assert np.array_equal(kept, counted)  # and the surface term's kept surfaces (type A) too
     assert divided >= 5
     assert m.cell_count == start + divided - removed
     c = m.cells()

@@ -330,6 +330,10 @@ class tissue {
   /// A cell's current (λ, target) of the volume and of the surface constraint.
   [[nodiscard]] std::pair<double, double> cell_volume(label_type l) const;
   [[nodiscard]] std::pair<double, double> cell_surface(label_type l) const;
+  /// Every label's surface now (index = label): the neighbour pairs of the surface order with
+  /// another label, as CompuCell3D's SurfaceTracker counts them — the surface term's kept count
+  /// for the cells it constrains, a scan of the lattice for the others (O(sites)).
+  [[nodiscard]] std::vector<std::int64_t> surfaces() const;
   /// Divides the cell of label `l` by a plane through its centre of mass (life_cycle.hpp:
   /// CompuCell3D's random / major / minor axis orientation) and, as CompuCell3D's
   /// MitosisSteppable does by default, halves the mother's target volume and gives the

@@ -341,6 +341,27 @@ def test_render_is_the_png_frames_picture():
         m.render(view="side")
 
 
+def test_the_driver_s_triggers_every_at_after_and_stop_when():
+    # The C++ driver's triggers (run::every, at, after, stop_when) from Python: each steppable is
+    # called exactly at the MCS its trigger names, and the lattice is that of plain steps.
+    m = cellpotts.Model.from_dict(SMALL)
+    calls = {"at": [], "after": [], "every": []}
+    end = m.run(30, (cellpotts.at(5, 12, 99), lambda m: calls["at"].append(m.mcs)),
+                (cellpotts.after(25), lambda m: calls["after"].append(m.mcs)),
+                (3, lambda m: calls["every"].append(m.mcs)))
+    assert end == 30
+    assert calls == {"at": [5, 12], "after": [26, 27, 28, 29, 30], "every": list(range(3, 31, 3))}
+    plain = cellpotts.Model.from_dict(SMALL)
+    plain.step(30)
+    assert np.array_equal(plain.labels, m.labels)
+    stopped = cellpotts.Model.from_dict(SMALL)
+    assert stopped.run(100, cellpotts.stop_when(lambda m: m.mcs >= 17)) == 17
+    for bad in (lambda: cellpotts.at(0), lambda: cellpotts.after(-1), lambda: cellpotts.every(0),
+                lambda: m.run(5, ("often", print)), lambda: m.run(5, (2,)), lambda: cellpotts.stop_when(3)):
+        with pytest.raises(cellpotts.ConfigError):
+            bad()
+
+
 def test_a_steppable_stops_the_run():
     m = cellpotts.Model(path=os.path.join(ROOT, "examples", "models", "growing_tissue.toml"))
     start = m.cell_count

@@ -142,28 +142,106 @@ class _Stop:
         return "cellpotts.Model.STOP"
 
 
+class every:
+    """A steppable's trigger: after every MCS that is a multiple of `period` (CompuCell3D's
+    frequency; the C++ driver's run::every). A bare int in Model.run means every(int)."""
+
+    def __init__(self, period):
+        if isinstance(period, bool) or not isinstance(period, int) or period < 1:
+            raise ConfigError(f"Model.run: a steppable's every = {period!r} is not allowed: an integer >= 1 (MCS between calls)")
+        self.period = period
+
+    def next_after(self, now):
+        return now + self.period - now % self.period
+
+    def fires(self, t):
+        return t % self.period == 0
+
+    def __repr__(self):
+        return f"cellpotts.every({self.period})"
+
+
+class at:
+    """A steppable's trigger: after the given MCS (run::at)."""
+
+    def __init__(self, *times):
+        for t in times:
+            if isinstance(t, bool) or not isinstance(t, int) or t < 1:
+                raise ConfigError(f"at: time {t!r} is not allowed: an integer >= 1 (an MCS count after a step)")
+        if not times:
+            raise ConfigError("at: no time given")
+        self.times = sorted(set(times))
+
+    def next_after(self, now):
+        return next((t for t in self.times if t > now), None)
+
+    def fires(self, t):
+        return t in self.times
+
+    def __repr__(self):
+        return f"cellpotts.at({', '.join(map(str, self.times))})"
+
+
+class after:
+    """A steppable's trigger: after every MCS later than `mcs` (run::after)."""
+
+    def __init__(self, mcs):
+        if isinstance(mcs, bool) or not isinstance(mcs, int) or mcs < 0:
+            raise ConfigError(f"after: mcs = {mcs!r} is not allowed: an integer >= 0")
+        self.mcs = mcs
+
+    def next_after(self, now):
+        return max(now, self.mcs) + 1
+
+    def fires(self, t):
+        return t > self.mcs
+
+    def __repr__(self):
+        return f"cellpotts.after({self.mcs})"
+
+
+def stop_when(predicate):
+    """A steppable that ends Model.run at the first MCS where predicate(model) is true
+    (run::stop_when; CompuCell3D's self.stop_simulation() in a steppable of frequency 1)."""
+    if not callable(predicate):
+        raise ConfigError("stop_when: the predicate is not callable")
+    return (every(1), lambda m: Model.STOP if predicate(m) else None)
+
+
+def _trigger(t):
+    if isinstance(t, (every, at, after)):
+        return t
+    if isinstance(t, int) and not isinstance(t, bool):
+        return every(t)
+    raise ConfigError(f"Model.run: a steppable's trigger {t!r} is not allowed: an integer >= 1, every(k), at(t, ...) or after(t)")
+
+
 def _model_run(self, mcs, *steppables):
-    """Advance by `mcs` MCS, calling each steppable `(every, function)` as `function(model)` after
-    every MCS that is a multiple of `every` (CompuCell3D's steppable frequency), in the order
-    given. A steppable that returns `Model.STOP` ends the run there (the later steppables of that
-    MCS are not called). Between calls the engine runs in C++ without Python. Returns the MCS
-    reached."""
-    for every, _ in steppables:
-        if not isinstance(every, int) or every < 1:
-            raise ConfigError(f"Model.run: a steppable's every = {every!r} is not allowed: an integer >= 1")
-    if not isinstance(mcs, int) or mcs < 0:
+    """Advance by `mcs` MCS, calling each steppable `(trigger, function)` as `function(model)`
+    after every MCS at which its trigger fires — an int k or every(k) (CompuCell3D's frequency),
+    at(t1, t2, ...), after(t) — in the order given; stop_when(predicate) is a steppable too. A
+    steppable that returns `Model.STOP` ends the run there (the later steppables of that MCS are
+    not called). Between calls the engine runs in C++ without Python. Returns the MCS reached."""
+    if isinstance(mcs, bool) or not isinstance(mcs, int) or mcs < 0:
         raise ConfigError(f"Model.run: mcs = {mcs!r} is not allowed: an integer >= 0")
+    plan = []
+    for s in steppables:
+        if not (isinstance(s, tuple) and len(s) == 2 and callable(s[1])):
+            raise ConfigError(f"Model.run: a steppable is (trigger, function), not {s!r}")
+        plan.append((_trigger(s[0]), s[1]))
     end = self.mcs + mcs
     while self.mcs < end:
         now = self.mcs
-        due = [now + every - now % every for every, _ in steppables]
+        due = [n for n in (t.next_after(now) for t, _ in plan) if n is not None]
         nxt = min(due + [end])
         self.step(nxt - now)
-        for every, function in steppables:
-            if self.mcs % every == 0 and function(self) is Model.STOP:
+        for trigger, function in plan:
+            if trigger.fires(self.mcs) and function(self) is Model.STOP:
                 return self.mcs
     return self.mcs
 
 
 Model.run = _model_run
 Model.STOP = _Stop()
+
+__all__ += ["every", "at", "after", "stop_when"]

@@ -680,6 +680,40 @@ void tissue<Dim>::set_field(std::span<const double> values) {
 }
 
 template <std::size_t Dim>
+typename tissue<Dim>::label_type tissue<Dim>::new_cell(std::string_view name) {
+  const type_id t = type(name);
+  if (index_of(t) < 2) throw std::invalid_argument("tissue::new_cell: \"" + std::string(name) + "\" is no cell type");
+  const label_type l = lat_.add_compartment(lat_.new_cell(), t);
+  adopt(l, false);  // no sites yet: nothing to recount
+  return l;
+}
+
+template <std::size_t Dim>
+void tissue<Dim>::set_labels(std::span<const std::int64_t> labels) {
+  const auto& g = lat_.geo();
+  if (labels.size() != g.site_count())
+    throw std::invalid_argument("tissue::set_labels: " + std::to_string(labels.size()) + " labels for a lattice of " +
+                                std::to_string(g.site_count()) + " sites (one per site, x fastest)");
+  for (std::size_t k = 0; k < labels.size(); ++k) {
+    const std::int64_t l = labels[k];
+    const auto x = static_cast<label_type>(l);
+    const bool released = l > lattice_type::outside && static_cast<std::uint64_t>(l) < lat_.label_count() && lat_.cell_of(x) == environment &&
+                          lat_.type_of(x) == medium_type;  // a removed cell's label, free for reuse
+    if (l < 0 || static_cast<std::uint64_t>(l) >= lat_.label_count() || x == lattice_type::outside || released)
+      throw std::invalid_argument("tissue::set_labels: site " + std::to_string(k) + " has label " + std::to_string(l) +
+                                  ", which is no label of the lattice (medium, a cell's from new_cell or the initialisers); "
+                                  "the lattice is unchanged");
+  }
+  bool changed = false;
+  for (std::size_t k = 0; k < labels.size(); ++k) {
+    const site_index s = g.real_site(k);
+    const auto l = static_cast<label_type>(labels[k]);
+    if (lat_[s] != l) lat_.set_label(s, l), changed = true;
+  }
+  if (changed) engine_->recount();  // the surfaces of cells whose term was off are counted afresh too
+}
+
+template <std::size_t Dim>
 double tissue<Dim>::total_energy() const {
   return engine_->total();
 }

@@ -763,6 +763,39 @@ PYBIND11_MODULE(_core, m) {
           "Replace the field (CompuCell3D: editing a field in a steppable): an array shaped as Model.field, every value finite "
           "and >= 0, checked before anything is written. Edit a copy: f = m.field.copy(); f[...] = ...; m.set_field(f).")
       .def(
+          "new_cell",
+          [](py_model& s, const std::string& type) {
+            try {
+              return s.with([&](auto& t) { return static_cast<std::int64_t>(t.new_cell(type)); });
+            } catch (const std::invalid_argument& e) {
+              throw io::config_error(e.what());
+            }
+          },
+          "type"_a,
+          "A new cell of `type` with its type's defaults and no sites yet (CompuCell3D's self.new_cell): paint it with set_labels. "
+          "Returns its label.")
+      .def(
+          "set_labels",
+          [](py_model& s, const py::array& values) {
+            s.with([&](auto& t) {
+              const auto shape = numpy_shape(t.lattice().geo());
+              if (values.ndim() != static_cast<py::ssize_t>(shape.size()) || !std::equal(shape.begin(), shape.end(), values.shape()))
+                throw io::config_error("set_labels: an array of the lattice's shape (that of Model.labels) is needed");
+              const char kind = values.dtype().kind();
+              if (kind != 'i' && kind != 'u') throw io::config_error("set_labels: the labels must be integers (an integer numpy array)");
+              const auto c = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(values);
+              try {
+                t.set_labels({c.data(), static_cast<std::size_t>(c.size())});
+              } catch (const std::invalid_argument& e) {
+                throw io::config_error(e.what());
+              }
+            });
+          },
+          "labels"_a,
+          "Replace the labels (CompuCell3D: cell_field[x, y, z] = cell): an integer array shaped as Model.labels, every value a "
+          "label of the lattice (0 the medium, a cell's from cells() or new_cell), checked before any site changes; the terms "
+          "follow every change. Edit a copy: lab = m.labels.copy(); lab[5:10, 5:10] = m.new_cell('A'); m.set_labels(lab).")
+      .def(
           "render",
           [](const py_model& s, const std::string& view, int level, const std::string& colours, int scale, bool borders, bool legend) {
             cellpotts::io::view_options o;

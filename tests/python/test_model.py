@@ -341,6 +341,49 @@ def test_render_is_the_png_frames_picture():
         m.render(view="side")
 
 
+def test_new_cell_and_set_labels_paint_cells_keeping_every_invariant():
+    # CompuCell3D's cell = self.new_cell(A); cell_field[x0:x1, y0:y1, 0] = cell: a validated
+    # commit of the whole label array; the new cell has its type's defaults and the engine's
+    # volumes and surfaces follow (recounted in numpy).
+    m = cellpotts.Model.from_dict(SMALL)
+    m.step(10)
+    lab = m.labels.copy()
+    new = m.new_cell("A")
+    lab[2:7, 2:7] = new           # a 5 x 5 square in the medium corner
+    lab[lab == lab[12, 12]] = 0   # and one cell painted over with medium
+    gone = int(m.labels[12, 12])
+    m.set_labels(lab)
+    assert np.array_equal(m.labels, lab)
+    c = m.cells()
+    row = list(c["label"]).index(new)
+    assert c["type"][row] == "A" and c["volume"][row] == 25
+    assert c["target_volume"][row] == 25 and c["lambda_surface"][row] == 0.5
+    assert gone not in list(c["label"])
+    for check in (recounted_volumes, recounted_surfaces):
+        kept, counted = check(m)
+        assert np.array_equal(kept, counted)
+    # The same paint on a twin gives the same run.
+    twin = cellpotts.Model.from_dict(SMALL)
+    twin.step(10)
+    assert twin.new_cell("A") == new
+    twin.set_labels(lab)
+    m.step(30), twin.step(30)
+    assert np.array_equal(m.labels, twin.labels)
+    for check in (recounted_volumes, recounted_surfaces):
+        kept, counted = check(m)
+        assert np.array_equal(kept, counted)
+    # Refused whole, the lattice unchanged: a wrong shape, floats, a label that is no label.
+    before = m.labels.copy()
+    bad_label = before.astype(np.int64)
+    bad_label[0, 0] = 9999
+    for bad, message in ((before[:-1], "shape"), (before.astype(float), "integers"), (bad_label, "no label")):
+        with pytest.raises(cellpotts.ConfigError, match=message):
+            m.set_labels(bad)
+    assert np.array_equal(m.labels, before)
+    with pytest.raises(cellpotts.ConfigError, match="no cell type"):
+        m.new_cell("Medium")
+
+
 def test_the_driver_s_triggers_every_at_after_and_stop_when():
     # The C++ driver's triggers (run::every, at, after, stop_when) from Python: each steppable is
     # called exactly at the MCS its trigger names, and the lattice is that of plain steps.

@@ -351,6 +351,16 @@ class tissue {
   /// array), each a concentration (finite, >= 0) — checked whole before anything is written.
   /// The terms read the field where they need it, so nothing else is to update.
   void set_field(std::span<const double> values);
+  /// A new cell of type `type` (no sites yet) with its type's defaults, as CompuCell3D's
+  /// self.new_cell(type): paint its sites with set_labels. std::invalid_argument for Medium or
+  /// an unknown type.
+  label_type new_cell(std::string_view type);
+  /// Replaces the labels (one per site, x fastest, as lattice().geo().real_site(k)): every value
+  /// checked (a label of the lattice — medium, a cell's, a frozen environment's — never the
+  /// outside) before any site changes; then each changed site is set, the terms following every
+  /// change (CompuCell3D's cell_field[x, y, z] = cell). std::invalid_argument otherwise, the
+  /// lattice unchanged.
+  void set_labels(std::span<const std::int64_t> labels);
   /// Σ of the conservative terms' totals, counted from the lattice.
   [[nodiscard]] double total_energy() const;
 

@@ -444,3 +444,40 @@ def test_a_cell_s_own_chemotaxis_steers_it_and_is_saved(tmp_path):
         m.set_chemotaxis(movers[0], float("inf"))
     m.set_chemotaxis(movers[0], float("nan"))
     assert np.isnan(dict(zip(m.cells()["label"], m.cells()["chemotaxis_lambda"]))[movers[0]])
+
+
+def test_the_side_by_side_snippets_of_docs_python_md_run():
+    # docs/python.md's CompuCell3D side by side, as written there: growth and division, then
+    # per-cell secretion and chemotaxis.
+    m = cellpotts.Model(path=CELLSORT_2D)
+
+    def grow(m):
+        c = m.cells()
+        for label, typ, lam, target in zip(c["label"], c["type"], c["lambda_volume"], c["target_volume"]):
+            if typ == "Condensing":
+                m.set_volume(int(label), lam, target + 1)
+
+    def divide(m):
+        c = m.cells()
+        for label in c["label"][c["volume"] > 50]:
+            m.divide(int(label), "random")
+
+    start = m.cell_count
+    m.run(100, (1, grow), (10, divide))
+    assert m.cell_count > start
+    m = cellpotts.Model(path=os.path.join(ROOT, "examples", "models", "chemotaxis_2d.toml"))
+    plain = cellpotts.Model(path=os.path.join(ROOT, "examples", "models", "chemotaxis_2d.toml"))
+
+    def secrete_and_steer(m):
+        c = m.cells()
+        types = np.array(c["type"])
+        f = m.field.copy()
+        f[np.isin(m.labels, c["label"][types == "Source"])] += 0.5
+        m.set_field(f)
+        for label, volume in zip(c["label"][types == "Mobile"], c["volume"][types == "Mobile"]):
+            m.set_chemotaxis(int(label), 100.0 if volume > 30 else 0.0)
+
+    m.run(20, (1, secrete_and_steer))
+    plain.step(20)
+    assert m.field.sum() > plain.field.sum() * 1.4  # 1.5 per Source site per MCS instead of 1
+    assert set(m.cells()["chemotaxis_lambda"][np.array(m.cells()["type"]) == "Mobile"]) <= {0.0, 100.0}

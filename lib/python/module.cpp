@@ -267,6 +267,23 @@ py::array storage_view(const cellpotts::geometry<Dim>& g, const T* data, const p
   return out;
 }
 
+/// A text argument given from Python: a str (or, with `path`, an os.PathLike such as
+/// pathlib.Path); ConfigError naming the parameter otherwise.
+std::string text_arg(const std::string& function, const std::string& name, const py::object& value, bool path) {
+  py::object text = value;
+  if (path) {
+    try {
+      text = py::module_::import("os").attr("fspath")(value);
+    } catch (const py::error_already_set&) {
+      text = py::none();
+    }
+  }
+  if (!py::isinstance<py::str>(text))
+    throw io::config_error(function + ": " + name + " = " + py::repr(value).cast<std::string>() + " is not allowed: " +
+                           (path ? "a str or a pathlib.Path" : "a str"));
+  return text.cast<std::string>();
+}
+
 struct py_simulation {
   cellpotts::model::run_config config;
   std::unique_ptr<cellpotts::model::simulation> sim;
@@ -274,8 +291,9 @@ struct py_simulation {
   py_simulation(const py::object& preset, const py::object& config_file, const std::vector<std::string>& overrides,
                 std::int64_t seed)
       : config(cellpotts::model::default_config()) {
-    if (!preset.is_none()) cellpotts::model::apply_preset(config, preset.cast<std::string>());
-    if (!config_file.is_none()) cellpotts::model::apply_file(config, config_file.cast<std::string>());
+    // As `cellpotts run`: the file, then the preset's three keys over it, then the overrides.
+    if (!config_file.is_none()) cellpotts::model::apply_file(config, text_arg("Simulation", "config", config_file, true));
+    if (!preset.is_none()) cellpotts::model::apply_preset(config, text_arg("Simulation", "preset", preset, false));
     for (const auto& s : overrides) cellpotts::model::apply_override(config, s);
     cellpotts::model::set_count(config, "seed", count_arg("Simulation", "seed", seed), "Simulation(seed=...)");
     cellpotts::model::validate(config);
@@ -723,8 +741,8 @@ PYBIND11_MODULE(_core, m) {
   py::class_<py_model>(m, "Model", "A tissue model from a model file (TOML or CompuCell3D XML) or TOML text, stepped from Python.")
       .def(py::init([](const py::object& path, const py::object& toml, const std::vector<std::string>& set) {
              if (path.is_none() == toml.is_none()) throw io::config_error("Model: give exactly one of path= and toml=");
-             if (!path.is_none()) return std::make_unique<py_model>(cm::read_model_file(path.cast<std::string>(), set));
-             return std::make_unique<py_model>(cm::parse_model_toml(toml.cast<std::string>(), "Model(toml=...)", ".", set));
+             if (!path.is_none()) return std::make_unique<py_model>(cm::read_model_file(text_arg("Model", "path", path, true), set));
+             return std::make_unique<py_model>(cm::parse_model_toml(text_arg("Model", "toml", toml, false), "Model(toml=...)", ".", set));
            }),
            "path"_a = py::none(), "toml"_a = py::none(), "set"_a = std::vector<std::string>{},
            "From a model file (path=, TOML or CompuCell3D XML) or TOML text (toml=; Model.from_dict builds it from a dict), with KEY=VALUE overrides as `cellpotts run --set`.")

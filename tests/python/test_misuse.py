@@ -42,3 +42,35 @@ def test_a_small_radius_in_range_builds():
     assert s.labels.shape[0] == 11
     s.step(5)
     assert s.record()["cell"]["volume"] > 0
+
+
+@pytest.mark.parametrize("call, names", [
+    (lambda t: cellpotts.msd("tracks"), "msd"),
+    (lambda t: cellpotts.msd(t, max_lag=2.5), "msd"),
+    (lambda t: cellpotts.analyze(t, bootstrap="many"), "analyze"),
+    (lambda t: cellpotts.Model(path=3), "Model: path = 3"),
+    (lambda t: cellpotts.Model(toml=b"[model]"), "Model: toml"),
+    (lambda t: cellpotts.Model.load(3), "Model.load"),
+    (lambda t: cellpotts.Simulation(seed="x"), "Simulation"),
+    (lambda t: cellpotts.Simulation(preset=3), "Simulation: preset = 3"),
+    (lambda t: cellpotts.Simulation(config=3.0), "Simulation: config = 3.0"),
+    (lambda t: cellpotts.Model.from_dict(SMALL_MODEL).step(1.5), "Model.step"),
+    (lambda t: cellpotts.Model.from_dict(SMALL_MODEL).set_volume(2, "a", 3), "Model.set_volume"),
+    (lambda t: cellpotts.Model.from_dict(SMALL_MODEL).divide("2"), "Model.divide"),
+])
+def test_a_value_of_the_wrong_type_is_a_config_error_naming_the_function(tracks, call, names):
+    # Never pybind11's own TypeError ("incompatible function arguments"): the library's error,
+    # with the function, what it takes and what it was given.
+    with pytest.raises(cellpotts.ConfigError) as e:
+        call(tracks)
+    assert names in str(e.value)
+    assert "incompatible function arguments" not in str(e.value)
+
+
+SMALL_MODEL = {
+    "model": {"name": "small"},
+    "potts": {"dimensions": [30, 30], "temperature": 10, "copy_order": 2},
+    "cell_types": [{"name": "A", "volume": {"target": 16, "lambda": 2}}],
+    "contact": {"order": 2, "energies": [["Medium", "A", 12], ["A", "A", 4]]},
+    "initializers": [{"kind": "uniform", "box_min": [8, 8], "box_max": [20, 20], "width": 4, "types": ["A"]}],
+}

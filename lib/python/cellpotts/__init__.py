@@ -70,6 +70,49 @@ def tracks_from_dataframe(df, id="track_id", t="t", pos=("x", "y"), polarization
 
 TrackSet.from_dataframe = staticmethod(tracks_from_dataframe)
 
+
+# ----- a value of the wrong type is the library's ConfigError, naming what is allowed ----------
+# pybind11 refuses arguments of the wrong type with its own TypeError ("incompatible function
+# arguments") before any C++ runs; every entry point of the module turns it into ConfigError
+# with the function's name, what it takes (parameter names and types) and what it was given.
+def _typed(function, name):
+    import functools
+
+    @functools.wraps(function)
+    def call(*args, **kwargs):
+        try:
+            return function(*args, **kwargs)
+        except TypeError as e:
+            text = str(e)
+            if "incompatible function arguments" not in text and "incompatible constructor arguments" not in text:
+                raise
+            allowed = text.split("supported:", 1)[-1].split("Invoked with:", 1)[0].strip()
+            given = text.split("Invoked with:", 1)[-1].strip() if "Invoked with:" in text else "?"
+            raise ConfigError(f"{name}: an argument of the wrong type (given: {given}); allowed: {allowed}") from None
+
+    return call
+
+
+def _type_checked_module():
+    import inspect
+
+    here = globals()
+    for name in ("analyze", "fit_classic", "fit_modified", "generate_aou", "mean_speed", "msd", "optimal_interval",
+                 "optimal_slope", "per_cell_fits", "permutation_test", "polarization_statistics", "power_law_interval",
+                 "read_runs", "read_trackmate_xml", "read_tracks_csv", "summarize", "theory_msd", "theory_slope"):
+        here[name] = _typed(here[name], name)
+    for cls in (Model, Simulation, TrackSet, Population):
+        for attr, raw in list(vars(cls).items()):
+            if attr.startswith("__") and attr != "__init__":
+                continue
+            if isinstance(raw, staticmethod):
+                setattr(cls, attr, staticmethod(_typed(raw.__func__, f"{cls.__name__}.{attr}")))
+            elif type(raw).__name__ == "instancemethod" or inspect.isbuiltin(raw) or type(raw).__name__ == "builtin_function_or_method":
+                setattr(cls, attr, _typed(raw, f"{cls.__name__}.{attr}" if attr != "__init__" else cls.__name__))
+
+
+_type_checked_module()
+
 __all__ = [name for name in dir() if not name.startswith("_")]
 
 

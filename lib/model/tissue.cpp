@@ -344,6 +344,7 @@ class engine_of final : public tissue_engine<Dim> {
         throw std::invalid_argument("tissue::set_field: value " + std::to_string(k) + " is " + std::to_string(values[k]) +
                            " (a concentration: finite and >= 0); the field is unchanged");
     for (std::size_t k = 0; k < values.size(); ++k) field_[g.real_site(k)] = values[k];
+    solver_->invalidate();  // its halos (and restricted spans) are re-read from the new values
   }
   void set_chemotaxis(label_type l, double lambda) override {
     if (!solver_) throw std::invalid_argument("tissue::set_cell_chemotaxis: the model has no field");

@@ -469,6 +469,15 @@ TEST_CASE("tissue: a field with secretion and chemotaxis; checkpoints carry it",
     CHECK_THROWS_AS(a.set_field(with_nan), std::invalid_argument);
     CHECK_THROWS_AS(a.set_field(std::vector<double>(sites - 1, 1.0)), std::invalid_argument);
     CHECK(a.field_storage()[g.real_site(11)] == values[11]);
+    // The solver re-reads an edited field whole (its edge halos too): stepping on equals stepping
+    // a copy restored from a checkpoint of the edited state (a restore re-reads the field).
+    cp::io::checkpoint_archive edited(model::tissue<2>::checkpoint_model());
+    a.save(edited);
+    model::tissue<2> restored(m.spec);
+    restored.load(edited);
+    for (int i = 0; i < 3; ++i) a.step(), restored.step();
+    const auto fa2 = a.field_storage(), fr = restored.field_storage();
+    CHECK(std::equal(fa2.begin(), fa2.end(), fr.begin(), fr.end()));
   }
   // Bad fields are refused with the key.
   using Catch::Matchers::Contains;

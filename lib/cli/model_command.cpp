@@ -182,7 +182,10 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume)
   auto frame = [&](std::uint64_t at) {
     const std::string name = "mcs_" + std::to_string(at);
     std::vector<io::vti_field> fields;
-    if (const auto f = t.field_storage(); !f.empty()) fields.push_back({m.spec.field->name, [f](site_index s) { return f[s]; }});
+    for (std::size_t k = 0; k < t.field_count(); ++k) {
+      const auto f = t.field_storage(k);
+      fields.push_back({m.spec.fields[k].name, [f](site_index s) { return f[s]; }});
+    }
     io::write_file_atomically(out.frames() / (name + ".vti"), io::vti_of(lat, fields, at, m.spec.name, {true, true, true}));
     const auto img = io::render(lat, {io::view_kind::frame, -1, io::colour_mode::type, Dim == 2 ? 4 : 3, true, true});
     io::write_png(out.frames() / (name + ".png"), img.width, img.height, img.pixels,

@@ -249,8 +249,8 @@ rule_spec read_rule(const toml::table& t, const std::string& path, std::string_v
   return d;
 }
 
-field_spec read_field(const toml::table& t, std::string_view source) {
-  fields f(t, "field", source);
+field_spec read_field(const toml::table& t, const std::string& path, std::string_view source) {
+  fields f(t, path, source);
   field_spec fs;
   const auto& P = field_spec::parameters;
   f.text("name", decl(P, "name"), fs.name);
@@ -267,7 +267,7 @@ field_spec read_field(const toml::table& t, std::string_view source) {
     if (!n->is_array() || !(n->as_array()->empty() || n->is_array_of_tables()))
       f.fail(*n, name, "not a list of tables ([{ type = ..., ... }, ...])");
     std::size_t i = 0;
-    for (const auto& e : *n->as_array()) read(fields(*e.as_table(), "field." + std::string(name) + "[" + std::to_string(i++) + "]", source));
+    for (const auto& e : *n->as_array()) read(fields(*e.as_table(), path + "." + std::string(name) + "[" + std::to_string(i++) + "]", source));
   };
   static constexpr parameter_info type_decl{"type", parameter_kind::text, 0, 0, "", "", "a type", "", ""};
   static constexpr parameter_info formula_decl{"formula", parameter_kind::text, 0, 0, "simple", "", "the chemotaxis formula", "", "",
@@ -417,7 +417,17 @@ model_file read_document(const toml::table& doc, std::string_view source, const 
     std::size_t i = 0;
     for (const auto& e : *n->as_array()) s.initializers.push_back(read_initializer(*e.as_table(), "initializers[" + std::to_string(i++) + "]", source, folder));
   }
-  if (const auto* t = top.table("field")) s.field = read_field(*t, source);
+  // One field as the table [field], several as the array of tables [[fields]] (not both).
+  if (const auto* t = top.table("field")) s.fields.push_back(read_field(*t, "field", source));
+  if (const auto* n = top.get("fields")) {
+    if (!s.fields.empty()) top.fail(*n, "fields", "give [field] (one field) or [[fields]] (several), not both");
+    if (!n->is_array_of_tables()) top.fail(*n, "fields", "not an array of tables ([[fields]])");
+    std::size_t i = 0;
+    for (const auto& e : *n->as_array()) {
+      s.fields.push_back(read_field(*e.as_table(), "fields[" + std::to_string(i) + "]", source));
+      ++i;
+    }
+  }
   if (const auto* n = top.get("rules")) {
     if (!n->is_array_of_tables()) top.fail(*n, "rules", "not an array of tables ([[rules]])");
     std::size_t i = 0;
@@ -441,7 +451,7 @@ model_file read_document(const toml::table& doc, std::string_view source, const 
     f.number("check_every", decl(SP, "check_every"), m.stop.check_every);
     f.finish(names_of(SP));
   }
-  top.finish("model, potts, cell_types, contact, surface, field, initializers, rules, output, stop");
+  top.finish("model, potts, cell_types, contact, surface, field, fields, initializers, rules, output, stop");
   // The conventions' neighbour orders where the file names none (docs/extending.md).
   const int moore = s.extent.size() == 3 ? 3 : 2;
   const int fallback = m.conventions == "artistoo" ? moore : 1;
@@ -550,15 +560,15 @@ model_file parse_cc3d_xml(std::string_view text, std::string_view source, const 
   std::optional<int> contact_order, surface_order, internal_order;
   pugi::xml_node internal_order_at;
   bool have_potts = false, connect_all = false;
-  // The field: CompuCell3D splits it over DiffusionSolverFE (the PDE, SecretionData), the
-  // Secretion plugin and the Chemotaxis plugin; each names the field.
-  std::optional<field_spec> field;
-  std::string chemotaxis_field, secretion_field;
-  std::vector<field_chemotaxis> chemotaxes;
-  std::vector<field_secretion> secretions;
-  std::vector<field_uptake> uptakes;
+  // The fields: CompuCell3D splits each over DiffusionSolverFE (the PDE, SecretionData), the
+  // Secretion plugin and the Chemotaxis plugin; each names its field.
+  std::vector<field_spec> solved;  // DiffusionSolverFE's fields, in its order
+  std::map<std::string, std::vector<field_chemotaxis>> chemotaxes;
+  std::map<std::string, std::vector<field_secretion>> secretions;
+  std::map<std::string, std::vector<field_uptake>> uptakes;
+  std::map<std::string, pugi::xml_node> named_at;  // where the plugins name a field
   // <Secretion Type=..>rate, <SecretionOnContact Type=.. SecreteOnContactWith=..>rate, <Uptake Type=.. MaxUptake=.. RelativeUptakeRate=../>
-  auto secretion_of = [&](const pugi::xml_node& data) {
+  auto secretion_of = [&](const pugi::xml_node& data, const std::string& field) {
     r.only_children(data, {"Secretion", "SecretionOnContact", "Uptake"});
     for (const auto& c : data.children()) {
       if (c.type() != pugi::node_element) continue;
@@ -568,7 +578,7 @@ model_file parse_cc3d_xml(std::string_view text, std::string_view source, const 
         field_uptake u{c.attribute("Type").value(), 0, 0};
         if (c.attribute("MaxUptake")) u.max = r.attribute(c, "MaxUptake");
         if (c.attribute("RelativeUptakeRate")) u.relative = r.attribute(c, "RelativeUptakeRate");
-        uptakes.push_back(u);
+        uptakes[field].push_back(u);
         continue;
       }
       const bool contact = std::string_view(c.name()) == "SecretionOnContact";
@@ -578,7 +588,7 @@ model_file parse_cc3d_xml(std::string_view text, std::string_view source, const 
       field_secretion x{c.attribute("Type").value(), r.value(c), contact ? c.attribute("SecreteOnContactWith").value() : ""};
       if (contact && x.on_contact_with.find(',') != std::string::npos)
         r.refuse(c, "SecreteOnContactWith names one type here (several are not supported)");
-      secretions.push_back(x);
+      secretions[field].push_back(x);
     }
   };
   int z_extent = 1;
@@ -709,8 +719,11 @@ model_file parse_cc3d_xml(std::string_view text, std::string_view source, const 
         r.only_children(el, {"ChemicalField"});
         for (const auto& cf : el.children("ChemicalField")) {
           r.only_attributes(cf, {"Name", "Source"});
-          if (!chemotaxis_field.empty()) r.refuse(cf, "a second chemical field (cellpotts models have one field)");
-          chemotaxis_field = cf.attribute("Name").value();
+          const std::string field = cf.attribute("Name").value();
+          if (field.empty()) r.refuse(cf, "needs the attribute Name");
+          if (chemotaxes.count(field)) r.refuse(cf, "the chemical field \"" + field + "\" is given twice");
+          chemotaxes[field];
+          named_at.emplace(field, cf);
           r.only_children(cf, {"ChemotaxisByType"});
           for (const auto& c : cf.children("ChemotaxisByType")) {
             r.only_attributes(c, {"Type", "Lambda", "SaturationCoef", "SaturationLinearCoef", "ChemotactTowards"});
@@ -724,17 +737,17 @@ model_file parse_cc3d_xml(std::string_view text, std::string_view source, const 
             std::stringstream list(c.attribute("ChemotactTowards").value());
             for (std::string t; std::getline(list, t, ',');)
               if (!cc3d_reader::trimmed(t).empty()) x.towards.push_back(cc3d_reader::trimmed(t));
-            chemotaxes.push_back(x);
+            chemotaxes[field].push_back(x);
           }
         }
       } else if (plugin == "Secretion") {
         r.only_children(el, {"Field"});
         for (const auto& f : el.children("Field")) {
           r.only_attributes(f, {"Name"});
-          if (!secretion_field.empty() && secretion_field != f.attribute("Name").value())
-            r.refuse(f, "a second field (cellpotts models have one field)");
-          secretion_field = f.attribute("Name").value();
-          secretion_of(f);
+          const std::string field = f.attribute("Name").value();
+          if (field.empty()) r.refuse(f, "needs the attribute Name");
+          named_at.emplace(field, f);
+          secretion_of(f, field);
         }
       } else if (plugin == "CenterOfMass" || plugin == "NeighborTracker" || plugin == "PixelTracker" || plugin == "BoundaryPixelTracker" ||
                  plugin == "VolumeTracker" || plugin == "SurfaceTracker" || plugin == "SimpleVolumeTracker" || plugin == "MomentOfInertia") {
@@ -798,7 +811,6 @@ model_file parse_cc3d_xml(std::string_view text, std::string_view source, const 
         r.only_children(el, {"DiffusionField"});
         for (const auto& df : el.children("DiffusionField")) {
           r.only_attributes(df, {"Name"});
-          if (field) r.refuse(df, "a second diffusion field (cellpotts models have one field)");
           r.only_children(df, {"DiffusionData", "SecretionData"});
           const auto data = df.child("DiffusionData");
           if (!data) r.refuse(df, "needs <DiffusionData>");
@@ -811,8 +823,10 @@ model_file parse_cc3d_xml(std::string_view text, std::string_view source, const 
             if (data.child(d)) f.diffusion = r.value(data.child(d));
           for (const char* d : {"DecayConstant", "GlobalDecayConstant"})
             if (data.child(d)) f.decay = r.value(data.child(d));
-          if (const auto sd = df.child("SecretionData")) secretion_of(sd);
-          field = f;
+          for (const auto& other : solved)
+            if (other.name == f.name) r.refuse(df, "the diffusion field \"" + f.name + "\" is given twice");
+          if (const auto sd = df.child("SecretionData")) secretion_of(sd, f.name);
+          solved.push_back(f);
         }
       } else if (type == "PIFInitializer") {
         r.only_children(el, {"PIFName"});
@@ -827,19 +841,21 @@ model_file parse_cc3d_xml(std::string_view text, std::string_view source, const 
     }
   }
   if (!have_potts) throw config_error(std::string(source) + ": no <Potts> element");
-  if ((!chemotaxis_field.empty() || !secretion_field.empty()) && !field)
-    throw config_error(std::string(source) + ": Chemotaxis or Secretion names the field \"" + (chemotaxis_field.empty() ? secretion_field : chemotaxis_field) +
-                       "\", which no DiffusionSolverFE solves");
-  if (field) {
-    for (const auto& named : {chemotaxis_field, secretion_field})
-      if (!named.empty() && named != field->name)
-        throw config_error(std::string(source) + ": the field \"" + named + "\" is not DiffusionSolverFE's \"" + field->name +
-                           "\" (cellpotts models have one field)");
-    field->chemotaxis = chemotaxes;
-    field->secretion = secretions;
-    field->uptake = uptakes;
-    s.field = field;
+  for (const auto& [name, at] : named_at) {
+    bool solved_here = false;
+    for (const auto& f : solved) solved_here = solved_here || f.name == name;
+    if (!solved_here) {
+      std::string names;
+      for (const auto& f : solved) names += (names.empty() ? "\"" : ", \"") + f.name + "\"";
+      r.refuse(at, "the field \"" + name + "\" is not solved by DiffusionSolverFE" + (names.empty() ? std::string(" (it solves none)") : " (it solves " + names + ")"));
+    }
   }
+  for (auto& f : solved) {
+    f.chemotaxis = chemotaxes[f.name];
+    f.secretion = secretions[f.name];
+    f.uptake = uptakes[f.name];
+  }
+  s.fields = solved;
   // CompuCell3D's Volume/Surface: the global form for every type, the by-type form per type.
   for (auto& t : s.types) {
     if (volume_all) t.target_volume = volume_all->first, t.lambda_volume = volume_all->second;
@@ -984,10 +1000,9 @@ std::string to_toml(const model_file& m) {
       o << "kind = \"pif\"\nfile = " << q(std::get<pif_spec>(init).file) << "\n\n";
     }
   }
-  if (s.field) {
-    const auto& f = *s.field;
+  for (const auto& f : s.fields) {
     const char* algorithm = f.algorithm == chemotaxis_algorithm::merks ? "merks" : f.algorithm == chemotaxis_algorithm::reciprocated ? "reciprocated" : "regular";
-    o << "[field]\nname = " << q(f.name) << "\ndiffusion = " << num(f.diffusion) << "\ndecay = " << num(f.decay) << "\nalgorithm = \""
+    o << (s.fields.size() == 1 ? "[field]" : "[[fields]]") << "\nname = " << q(f.name) << "\ndiffusion = " << num(f.diffusion) << "\ndecay = " << num(f.decay) << "\nalgorithm = \""
       << algorithm << "\"\nsecretion = [";
     for (std::size_t i = 0; i < f.secretion.size(); ++i) {
       const auto& x = f.secretion[i];
@@ -1047,7 +1062,7 @@ std::string describe_model_keys() {
   out += describe_parameters("[initializers] kind = \"blob\"", blob_spec::parameters);
   out += describe_parameters("[initializers] kind = \"uniform\"", uniform_spec::parameters);
   out += describe_parameters("[initializers] kind = \"pif\"", pif_spec::parameters);
-  out += describe_parameters("field (secretion = [{type, rate, on_contact_with}], uptake = [{type, max, relative}], chemotaxis = [{type, lambda, formula, saturation, towards}])",
+  out += describe_parameters("field, or [[fields]] for several (secretion = [{type, rate, on_contact_with}], uptake = [{type, max, relative}], chemotaxis = [{type, lambda, formula, saturation, towards}])",
                              field_spec::parameters);
   out += describe_parameters("[rules] kind = \"growth\"", growth_rule::parameters);
   out += describe_parameters("[rules] kind = \"division\"", division_rule::parameters);

@@ -165,21 +165,25 @@ void check(const tissue_spec& s) {
       if (death.volume_below == 0 && death.probability == 0) refuse(key, "a death rule needs volume_below > 0 or probability > 0");
     }
   }
-  if (s.field) {
-    const auto& f = *s.field;
+  // One field is the table [field] of a file, several the array [[fields]]: the keys follow.
+  std::set<std::string> field_names;
+  for (std::size_t k = 0; k < s.fields.size(); ++k) {
+    const auto& f = s.fields[k];
+    const std::string at = s.fields.size() == 1 ? std::string("field") : "fields[" + std::to_string(k) + "]";
     const auto& FP = field_spec::parameters;
-    require_name("field.name", f.name);
-    require_number("field.diffusion", declared(FP, "diffusion"), f.diffusion);
-    require_number("field.decay", declared(FP, "decay"), f.decay);
+    require_name(at + ".name", f.name);
+    if (!field_names.insert(f.name).second) refuse(at + ".name", "\"" + f.name + "\" names two fields");
+    require_number(at + ".diffusion", declared(FP, "diffusion"), f.diffusion);
+    require_number(at + ".decay", declared(FP, "decay"), f.decay);
     for (std::size_t i = 0; i < f.secretion.size(); ++i) {
-      const std::string key = "field.secretion[" + std::to_string(i) + "]";
+      const std::string key = at + ".secretion[" + std::to_string(i) + "]";
       known(key + ".type", f.secretion[i].type);
       if (!f.secretion[i].on_contact_with.empty()) known(key + ".on_contact_with", f.secretion[i].on_contact_with);
       require_number(key + ".rate", declared(FP, "secretion.rate"), f.secretion[i].rate);
     }
     std::set<std::string> uptaking;
     for (std::size_t i = 0; i < f.uptake.size(); ++i) {
-      const std::string key = "field.uptake[" + std::to_string(i) + "]";
+      const std::string key = at + ".uptake[" + std::to_string(i) + "]";
       known(key + ".type", f.uptake[i].type);
       if (!uptaking.insert(f.uptake[i].type).second) refuse(key + ".type", "\"" + f.uptake[i].type + "\" is given twice");
       require_number(key + ".max", declared(FP, "uptake.max"), f.uptake[i].max);
@@ -188,7 +192,7 @@ void check(const tissue_spec& s) {
     std::set<std::string> chemotaxing;
     for (std::size_t i = 0; i < f.chemotaxis.size(); ++i) {
       const auto& c = f.chemotaxis[i];
-      const std::string key = "field.chemotaxis[" + std::to_string(i) + "]";
+      const std::string key = at + ".chemotaxis[" + std::to_string(i) + "]";
       known(key + ".type", c.type);
       if (is_medium(c.type)) refuse(key + ".type", "the medium never chemotaxes (CompuCell3D's)");
       if (!chemotaxing.insert(c.type).second) refuse(key + ".type", "\"" + c.type + "\" is given twice");
@@ -199,7 +203,7 @@ void check(const tissue_spec& s) {
     // The solver's own limit (substeps per MCS), with the key named.
     const double bound = dim == 2 ? diffusion_solver<2>::cc3d_max_stable_diffusion : diffusion_solver<3>::cc3d_max_stable_diffusion;
     if (!(std::ceil(f.diffusion / bound) <= diffusion_solver<3>::max_substeps))
-      refuse("field.diffusion", format_value(f.diffusion) + " needs more than " + format_value(diffusion_solver<3>::max_substeps) +
+      refuse(at + ".diffusion", format_value(f.diffusion) + " needs more than " + format_value(diffusion_solver<3>::max_substeps) +
                                     " substeps per MCS (D / " + format_value(bound) + ")");
   }
   if (s.initializers.empty()) refuse("initializers", "the model has no initialiser (blob, uniform or pif)");
@@ -250,11 +254,11 @@ class tissue_engine {
   virtual ~tissue_engine() = default;
   virtual sweep_counts sweep(rng& g) = 0;
   virtual void quench() = 0;
-  virtual void solve() = 0;  ///< one MCS of the field, if any
-  [[nodiscard]] virtual std::span<const double> field_storage() const noexcept = 0;
-  virtual void set_field(std::span<const double> values) = 0;
-  virtual void set_chemotaxis(label_type l, double lambda) = 0;
-  [[nodiscard]] virtual double chemotaxis_of(label_type l) const = 0;
+  virtual void solve() = 0;  ///< one MCS of every field, in the spec's order
+  [[nodiscard]] virtual std::span<const double> field_storage(std::size_t field) const noexcept = 0;
+  virtual void set_field(std::size_t field, std::span<const double> values) = 0;
+  virtual void set_chemotaxis(label_type l, double lambda, std::size_t field) = 0;
+  [[nodiscard]] virtual double chemotaxis_of(label_type l, std::size_t field) const = 0;
   virtual void set_volume(label_type l, double lambda, double target) = 0;
   virtual void set_surface(label_type l, double lambda, double target) = 0;
   virtual void constrain(label_type l) = 0;
@@ -273,6 +277,46 @@ class tissue_engine {
 
 namespace {
 
+/// The chemotaxis of every field as one term: ΔE summed over the fields' chemotaxis terms
+/// (CompuCell3D's Chemotaxis plugin with one ChemicalField per field). Each term reads its own
+/// field; the fields live in the engine, which outlives this term.
+template <class Field>
+class chemotaxis_on_fields {
+ public:
+  using term = chemotaxis<Field, true>;
+  chemotaxis_on_fields() = default;
+  void add(term t) { terms_.push_back(std::move(t)); }
+  [[nodiscard]] std::size_t size() const noexcept { return terms_.size(); }
+  [[nodiscard]] term& operator[](std::size_t i) { return terms_.at(i); }
+  [[nodiscard]] const term& operator[](std::size_t i) const { return terms_.at(i); }
+
+  template <class Lattice>
+  [[nodiscard]] double delta(const Lattice& lat, const copy_attempt<typename Lattice::label_type>& a) const noexcept {
+    double e = 0.0;
+    for (const auto& t : terms_) e += t.delta(lat, a);
+    return e;
+  }
+  template <class Lattice>
+  void check(const Lattice& lat) const {
+    for (const auto& t : terms_) t.check(lat);
+  }
+  /// The number of fields, then each field's cells' own λ.
+  template <class Writer>
+  void save_state(Writer& w) const {
+    w.put(static_cast<std::uint64_t>(terms_.size()));
+    for (const auto& t : terms_) t.save_state(w);
+  }
+  template <class Reader, class Lattice>
+  void load_state(Reader& r, const Lattice& lat) {
+    if (r.template get<std::uint64_t>() != terms_.size())
+      throw std::invalid_argument("chemotaxis: saved for another number of fields");
+    for (auto& t : terms_) t.load_state(r, lat);
+  }
+
+ private:
+  std::vector<term> terms_;
+};
+
 template <std::size_t Dim, int ContactOrder, int SurfaceOrder>
 class engine_of final : public tissue_engine<Dim> {
   using base = tissue_engine<Dim>;
@@ -280,8 +324,8 @@ class engine_of final : public tissue_engine<Dim> {
   using typename base::lattice_type;
   using field_type = scalar_field<Dim>;
   // The terms a file may leave unused are one switchable set: all off, they cost a branch
-  // (bench_model_file). Its members: 0 surface, 1 connectivity, 2 chemotaxis, 3 Act.
-  using optional_terms = switchable_set<surface_constraint<Dim, SurfaceOrder>, connectivity_constraint<Dim>, chemotaxis<field_type, true>,
+  // (bench_model_file). Its members: 0 surface, 1 connectivity, 2 chemotaxis (every field's), 3 Act.
+  using optional_terms = switchable_set<surface_constraint<Dim, SurfaceOrder>, connectivity_constraint<Dim>, chemotaxis_on_fields<field_type>,
                                         activity_constraint<Dim>>;
   using energy = hamiltonian<interface_energy<Dim, ContactOrder>, volume_constraint, optional_terms>;
   enum member : std::size_t { surface_term, connectivity_term, chemotaxis_term, act_term };
@@ -289,10 +333,9 @@ class engine_of final : public tissue_engine<Dim> {
  public:
   engine_of(lattice_type& lat, const tissue_spec& s, const std::vector<type_id>& types)
       : lat_(lat),
-        field_(lat.geo()),
+        fields_(make_fields(lat, s.fields.size())),
         h_(interface_energy<Dim, ContactOrder>(lat.geo(), lat.type_count()), volume_constraint{},
-           optional_terms(surface_constraint<Dim, SurfaceOrder>(lat), connectivity_constraint<Dim>(lat),
-                          chemotaxis<field_type, true>(field_, lat.type_count(), s.field ? s.field->algorithm : chemotaxis_algorithm::regular),
+           optional_terms(surface_constraint<Dim, SurfaceOrder>(lat), connectivity_constraint<Dim>(lat), chemotaxis_on_fields<field_type>{},
                           activity_constraint<Dim>(lat, s.act_mean))),
         mc_(lat, h_, s.temperature, s.copy_order, chosen_sampler(s.sampler)) {
     auto type_of = [&](const std::string& name) {
@@ -308,19 +351,20 @@ class engine_of final : public tissue_engine<Dim> {
         extras().template term<act_term>().set(types[i], s.types[i].lambda_act, s.types[i].max_act);
         extras().template switch_on<act_term>();
       }
-    if (s.field) {
-      const auto& f = *s.field;
-      field_name_ = "field." + f.name;
+    for (std::size_t k = 0; k < s.fields.size(); ++k) {
+      const auto& f = s.fields[k];
+      field_names_.push_back("field." + f.name);
       diffusion_parameters p{f.diffusion, f.decay, {}, std::nullopt};
       for (const auto& src : f.secretion)
         p.sources.push_back({type_of(src.type), src.rate,
                              src.on_contact_with.empty() ? std::optional<type_id>() : std::optional<type_id>(type_of(src.on_contact_with))});
       for (const auto& u : f.uptake) p.sinks.push_back({type_of(u.type), u.max, u.relative});
-      solver_.emplace(lat.geo(), std::move(p));
+      solvers_.emplace_back(lat.geo(), std::move(p));
+      chemotaxes().add(chemotaxis<field_type, true>(*fields_[k], lat.type_count(), f.algorithm));
       for (const auto& c : f.chemotaxis) {
         chemotaxis_parameters cp{c.lambda, c.formula, c.saturation, {}};
         for (const auto& t : c.towards) cp.towards.push_back(type_of(t));
-        extras().template term<chemotaxis_term>().set(type_of(c.type), cp);
+        chemotaxes()[k].set(type_of(c.type), cp);
         extras().template switch_on<chemotaxis_term>();
       }
     }
@@ -328,14 +372,16 @@ class engine_of final : public tissue_engine<Dim> {
   sweep_counts sweep(rng& g) override { return mc_.sweep(g); }
   void quench() override { mc_.quench(); }
   void solve() override {
-    if (solver_) solver_->step(lat_, field_);
+    for (std::size_t k = 0; k < solvers_.size(); ++k) solvers_[k].step(lat_, *fields_[k]);
   }
-  [[nodiscard]] std::span<const double> field_storage() const noexcept override {
-    return solver_ ? field_.storage() : std::span<const double>();
+  [[nodiscard]] std::span<const double> field_storage(std::size_t field) const noexcept override {
+    return field < fields_.size() ? fields_[field]->storage() : std::span<const double>();
   }
-  void set_field(std::span<const double> values) override {
-    if (!solver_) throw std::invalid_argument("tissue::set_field: the model has no field");
-    const auto& g = field_.geo();
+  void set_field(std::size_t field, std::span<const double> values) override {
+    if (field >= fields_.size())
+      throw std::invalid_argument("tissue::set_field: the model has " + std::to_string(fields_.size()) + " field(s), no field " + std::to_string(field));
+    auto& f = *fields_[field];
+    const auto& g = f.geo();
     if (values.size() != g.site_count())
       throw std::invalid_argument("tissue::set_field: " + std::to_string(values.size()) + " values for a field of " + std::to_string(g.site_count()) +
                          " sites (one per site, x fastest)");
@@ -343,15 +389,19 @@ class engine_of final : public tissue_engine<Dim> {
       if (!(std::isfinite(values[k]) && values[k] >= 0))
         throw std::invalid_argument("tissue::set_field: value " + std::to_string(k) + " is " + std::to_string(values[k]) +
                            " (a concentration: finite and >= 0); the field is unchanged");
-    for (std::size_t k = 0; k < values.size(); ++k) field_[g.real_site(k)] = values[k];
-    solver_->invalidate();  // its halos (and restricted spans) are re-read from the new values
+    for (std::size_t k = 0; k < values.size(); ++k) f[g.real_site(k)] = values[k];
+    solvers_[field].invalidate();  // its halos (and restricted spans) are re-read from the new values
   }
-  void set_chemotaxis(label_type l, double lambda) override {
-    if (!solver_) throw std::invalid_argument("tissue::set_cell_chemotaxis: the model has no field");
-    extras().template term<chemotaxis_term>().set_cell_lambda(l, lambda);
+  void set_chemotaxis(label_type l, double lambda, std::size_t field) override {
+    if (field >= fields_.size())
+      throw std::invalid_argument("tissue::set_cell_chemotaxis: the model has " + std::to_string(fields_.size()) + " field(s), no field " +
+                                  std::to_string(field));
+    chemotaxes()[field].set_cell_lambda(l, lambda);
     if (!std::isnan(lambda)) extras().template switch_on<chemotaxis_term>();
   }
-  [[nodiscard]] double chemotaxis_of(label_type l) const override { return extras().template term<chemotaxis_term>().cell_lambda(l); }
+  [[nodiscard]] double chemotaxis_of(label_type l, std::size_t field) const override {
+    return field < fields_.size() ? extras().template term<chemotaxis_term>()[field].cell_lambda(l) : NAN;
+  }
   void set_volume(label_type l, double lambda, double target) override { h_.template term<1>().set(l, lambda, target); }
   void set_surface(label_type l, double lambda, double target) override {
     extras().template term<surface_term>().set(l, lambda, target);
@@ -381,7 +431,7 @@ class engine_of final : public tissue_engine<Dim> {
     io::save_sweep(a, mc_);
     io::save_lattice(a, lat_);
     io::save_terms(a, h_);
-    if (solver_) io::save_field(a, field_name_, lat_, field_);
+    for (std::size_t k = 0; k < fields_.size(); ++k) io::save_field(a, field_names_[k], lat_, *fields_[k]);
   }
   void load_sweep(const io::checkpoint_archive& a) override { io::load_sweep(a, mc_); }
   void load_terms(const io::checkpoint_archive& a) override {
@@ -395,23 +445,32 @@ class engine_of final : public tissue_engine<Dim> {
     extras().template switch_on<surface_term>(surface);
     extras().template switch_on<connectivity_term>(connected);
     bool own_chemotaxis = false;
-    for (std::size_t l = 2; l < lat_.label_count() && !own_chemotaxis; ++l)
-      own_chemotaxis = !std::isnan(extras().template term<chemotaxis_term>().cell_lambda(l));
+    for (std::size_t k = 0; k < fields_.size(); ++k)
+      for (std::size_t l = 2; l < lat_.label_count() && !own_chemotaxis; ++l)
+        own_chemotaxis = !std::isnan(chemotaxes()[k].cell_lambda(l));
     if (own_chemotaxis) extras().template switch_on<chemotaxis_term>();
-    if (solver_) {
-      io::load_field(a, field_name_, lat_, field_);
-      solver_->invalidate();
+    for (std::size_t k = 0; k < fields_.size(); ++k) {
+      io::load_field(a, field_names_[k], lat_, *fields_[k]);
+      solvers_[k].invalidate();
     }
   }
 
  private:
+  /// The fields, each at a fixed address (the chemotaxis terms point at them).
+  static std::vector<std::unique_ptr<field_type>> make_fields(const lattice_type& lat, std::size_t n) {
+    std::vector<std::unique_ptr<field_type>> out;
+    for (std::size_t k = 0; k < n; ++k) out.push_back(std::make_unique<field_type>(lat.geo()));
+    return out;
+  }
   [[nodiscard]] optional_terms& extras() noexcept { return h_.template term<2>(); }
   [[nodiscard]] const optional_terms& extras() const noexcept { return h_.template term<2>(); }
+  [[nodiscard]] chemotaxis_on_fields<field_type>& chemotaxes() noexcept { return extras().template term<chemotaxis_term>(); }
+  [[nodiscard]] const chemotaxis_on_fields<field_type>& chemotaxes() const noexcept { return extras().template term<chemotaxis_term>(); }
 
   lattice_type& lat_;
-  field_type field_;  // before h_: the chemotaxis term keeps its address
-  std::optional<diffusion_solver<Dim>> solver_;
-  std::string field_name_;
+  std::vector<std::unique_ptr<field_type>> fields_;  // before h_: the chemotaxis terms keep their addresses
+  std::vector<diffusion_solver<Dim>> solvers_;
+  std::vector<std::string> field_names_;  // the checkpoint sections, "field.<name>"
   energy h_;
   metropolis<lattice_type, energy, chosen_sampler> mc_;
 };
@@ -450,7 +509,7 @@ template <std::size_t Dim>
 tissue<Dim>::tissue(tissue_spec spec) : spec_(std::move(spec)), lat_(geometry_of<Dim>(spec_)), g_(spec_.seed) {
   std::vector<type_id> types;
   for (const auto& t : spec_.types) types.push_back(lat_.add_type(t.name, t.frozen));
-  if (spec_.field) lat_.track_members();  // the field's sources are read from the members
+  if (!spec_.fields.empty()) lat_.track_members();  // the fields' sources are read from the members
   auto ids = [&](const std::vector<std::string>& names) {
     std::vector<type_id> out;
     for (const auto& n : names) out.push_back(type(n));
@@ -625,7 +684,8 @@ std::optional<typename tissue<Dim>::label_type> tissue<Dim>::divide(label_type l
     const auto [ls, ts] = engine_->surface_of(m);
     if (ls > 0) engine_->set_surface(x, ls, ts), recount = true;
     if (engine_->constrained(m)) engine_->constrain(x);
-    if (const double own = engine_->chemotaxis_of(m); !std::isnan(own)) engine_->set_chemotaxis(x, own);
+    for (std::size_t k = 0; k < spec_.fields.size(); ++k)
+      if (const double own = engine_->chemotaxis_of(m, k); !std::isnan(own)) engine_->set_chemotaxis(x, own, k);
   }
   if (recount) engine_->recount();
   return daughter;
@@ -639,7 +699,8 @@ void tissue<Dim>::remove(label_type l) {
   engine_->set_volume(l, 0, 0);  // a reused label starts from its new type's defaults (adopt)
   if (engine_->surface_of(l).first > 0) engine_->set_surface(l, 0, 0);
   engine_->release(l);
-  if (!std::isnan(engine_->chemotaxis_of(l))) engine_->set_chemotaxis(l, NAN);
+  for (std::size_t k = 0; k < spec_.fields.size(); ++k)
+    if (!std::isnan(engine_->chemotaxis_of(l, k))) engine_->set_chemotaxis(l, NAN, k);
 }
 
 template <std::size_t Dim>
@@ -655,29 +716,39 @@ void tissue<Dim>::set_type(label_type l, std::string_view type_name) {
   if (d.lambda_surface > 0) engine_->recount();
   if (d.connected) engine_->constrain(l);
   else engine_->release(l);
-  if (!std::isnan(engine_->chemotaxis_of(l))) engine_->set_chemotaxis(l, NAN);  // the new type's chemotaxis
+  for (std::size_t k = 0; k < spec_.fields.size(); ++k)  // the new type's chemotaxis
+    if (!std::isnan(engine_->chemotaxis_of(l, k))) engine_->set_chemotaxis(l, NAN, k);
 }
 
 template <std::size_t Dim>
-void tissue<Dim>::set_cell_chemotaxis(label_type l, double lambda) {
+void tissue<Dim>::set_cell_chemotaxis(label_type l, double lambda, std::size_t field) {
   if (!lat_.registry().contains(l) || lat_.cell_of(l) == environment || lat_.volume(l) == 0)
     throw std::invalid_argument("tissue::set_cell_chemotaxis: label " + std::to_string(l) + " is no living cell's");
-  engine_->set_chemotaxis(l, lambda);
+  engine_->set_chemotaxis(l, lambda, field);
 }
 
 template <std::size_t Dim>
-double tissue<Dim>::cell_chemotaxis(label_type l) const {
-  return engine_->chemotaxis_of(l);
+double tissue<Dim>::cell_chemotaxis(label_type l, std::size_t field) const {
+  return engine_->chemotaxis_of(l, field);
 }
 
 template <std::size_t Dim>
-std::span<const double> tissue<Dim>::field_storage() const noexcept {
-  return engine_->field_storage();
+std::span<const double> tissue<Dim>::field_storage(std::size_t field) const noexcept {
+  return engine_->field_storage(field);
 }
 
 template <std::size_t Dim>
-void tissue<Dim>::set_field(std::span<const double> values) {
-  engine_->set_field(values);
+void tissue<Dim>::set_field(std::span<const double> values, std::size_t field) {
+  engine_->set_field(field, values);
+}
+
+template <std::size_t Dim>
+std::size_t tissue<Dim>::field_index(std::string_view name) const {
+  for (std::size_t k = 0; k < spec_.fields.size(); ++k)
+    if (spec_.fields[k].name == name) return k;
+  std::string names;
+  for (const auto& f : spec_.fields) names += (names.empty() ? "" : ", ") + f.name;
+  throw std::invalid_argument("tissue: no field called \"" + std::string(name) + "\" (the model's fields: " + (names.empty() ? "none" : names) + ")");
 }
 
 template <std::size_t Dim>

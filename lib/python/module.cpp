@@ -284,6 +284,25 @@ std::string text_arg(const std::string& function, const std::string& name, const
   return text.cast<std::string>();
 }
 
+/// The field a Python call means: `name` (None: the model's only field), as its number.
+template <class Tissue>
+std::size_t field_arg(const Tissue& t, const std::string& function, const py::object& name) {
+  if (t.field_count() == 0) throw io::config_error(function + ": the model has no field");
+  if (name.is_none()) {
+    if (t.field_count() > 1) {
+      std::string names;
+      for (const auto& f : t.spec().fields) names += (names.empty() ? "" : ", ") + f.name;
+      throw io::config_error(function + ": the model has several fields (" + names + "): name one (field=...)");
+    }
+    return 0;
+  }
+  try {
+    return t.field_index(text_arg(function, "field", name, false));
+  } catch (const std::invalid_argument& e) {
+    throw io::config_error(function + ": " + e.what());
+  }
+}
+
 struct py_simulation {
   cellpotts::model::run_config config;
   std::unique_ptr<cellpotts::model::simulation> sim;
@@ -334,12 +353,21 @@ struct py_model {
   py::array labels(const py::object& owner) const {
     return with([&](const auto& t) { return storage_view(t.lattice().geo(), t.lattice().data(), owner); });
   }
-  /// The field as a read-only view shaped like labels(); None without a field.
+  /// The only field as a read-only view shaped like labels(); None without a field.
   py::object field(const py::object& owner) const {
     return with([&](const auto& t) -> py::object {
-      const auto f = t.field_storage();
-      if (f.empty()) return py::none();
+      if (t.field_count() == 0) return py::none();
+      const auto f = t.field_storage(field_arg(t, "Model.field", py::none()));
       return storage_view(t.lattice().geo(), f.data(), owner);
+    });
+  }
+  /// Every field by name, each a read-only view.
+  py::dict fields(const py::object& owner) const {
+    return with([&](const auto& t) {
+      py::dict out;
+      for (std::size_t k = 0; k < t.field_count(); ++k)
+        out[py::str(t.spec().fields[k].name)] = storage_view(t.lattice().geo(), t.field_storage(k).data(), owner);
+      return out;
     });
   }
   /// One row per living cell: label, cell, type, volume, centre, volume and surface (λ, target).
@@ -351,6 +379,7 @@ struct py_model {
       std::vector<double> centre, lv, tv, ls, ts, chem;
       std::vector<std::int64_t> surface;
       const auto surfaces = t.surfaces();
+      std::vector<std::vector<double>> chem_by_field(t.field_count());
       for (std::size_t l = 2; l < lat.label_count(); ++l) {
         const auto x = static_cast<typename std::decay_t<decltype(lat)>::label_type>(l);
         if (lat.cell_of(x) == cellpotts::environment || lat.volume(x) == 0) continue;
@@ -362,15 +391,19 @@ struct py_model {
         for (double c : lat.center_of_mass(x)) centre.push_back(c);
         const auto v = t.cell_volume(x), f = t.cell_surface(x);
         lv.push_back(v.first), tv.push_back(v.second), ls.push_back(f.first), ts.push_back(f.second);
-        chem.push_back(t.cell_chemotaxis(x));
+        chem.push_back(t.field_count() ? t.cell_chemotaxis(x, 0) : NAN);
+        for (std::size_t k = 1; k < t.field_count(); ++k) chem_by_field[k].push_back(t.cell_chemotaxis(x, k));
       }
       py::array_t<double> c({static_cast<py::ssize_t>(label.size()), static_cast<py::ssize_t>(dimension())});
       std::copy(centre.begin(), centre.end(), c.mutable_data());
-      return py::dict("label"_a = to_numpy(label), "cell"_a = to_numpy(cell), "type"_a = type, "volume"_a = to_numpy(volume),
+      py::dict out("label"_a = to_numpy(label), "cell"_a = to_numpy(cell), "type"_a = type, "volume"_a = to_numpy(volume),
                       "surface"_a = to_numpy(surface),
                       "centre"_a = c, "lambda_volume"_a = to_numpy(lv), "target_volume"_a = to_numpy(tv),
                       "lambda_surface"_a = to_numpy(ls), "target_surface"_a = to_numpy(ts),
                       "chemotaxis_lambda"_a = to_numpy(chem));
+      // With several fields: chemotaxis_lambda is the first field's, each other's is keyed by its name.
+      for (std::size_t k = 1; k < t.field_count(); ++k) out[py::str("chemotaxis_lambda." + t.spec().fields[k].name)] = to_numpy(chem_by_field[k]);
+      return out;
     });
   }
 };
@@ -762,22 +795,25 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("labels", [](py::object self) { return self.cast<const py_model&>().labels(self); },
                              "Read-only numpy view of the labels ((y, x) or (z, y, x)), no copy; valid while the model lives.")
       .def_property_readonly("field", [](py::object self) { return self.cast<const py_model&>().field(self); },
-                             "Read-only numpy view of the model's field (shaped as labels), no copy; None without a field.")
+                             "Read-only numpy view of the model's only field (shaped as labels), no copy; None without a field; "
+                             "with several, Model.fields.")
+      .def_property_readonly("fields", [](py::object self) { return self.cast<const py_model&>().fields(self); },
+                             "Every field by name: read-only numpy views shaped as labels, no copy.")
       .def(
           "set_field",
-          [](py_model& s, const py::array& values) {
+          [](py_model& s, const py::array& values, const py::object& name) {
             s.with([&](auto& t) {
-              if (t.field_storage().empty()) throw io::config_error("set_field: the model has no field");
+              const std::size_t field = field_arg(t, "set_field", name);
               const auto shape = numpy_shape(t.lattice().geo());
               if (values.ndim() != static_cast<py::ssize_t>(shape.size()) ||
                   !std::equal(shape.begin(), shape.end(), values.shape()))
                 throw io::config_error("set_field: an array of the field's shape (that of Model.field) is needed");
               const auto c = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(values);
               if (!c) throw io::config_error("set_field: the values must be numbers");
-              t.set_field({c.data(), static_cast<std::size_t>(c.size())});
+              t.set_field({c.data(), static_cast<std::size_t>(c.size())}, field);
             });
           },
-          "values"_a,
+          "values"_a, "field"_a = py::none(),
           "Replace the field (CompuCell3D: editing a field in a steppable): an array shaped as Model.field, every value finite "
           "and >= 0, checked before anything is written. Edit a copy: f = m.field.copy(); f[...] = ...; m.set_field(f).")
       .def(
@@ -849,10 +885,10 @@ PYBIND11_MODULE(_core, m) {
            },
            "label"_a, "lambda_"_a, "target"_a, "A cell's own surface constraint (recounts the surfaces: O(sites)).")
       .def("set_chemotaxis",
-           [](py_model& s, std::int64_t l, double lambda) {
-             s.with([&](auto& t) { t.set_cell_chemotaxis(cell_label(t, l), lambda); });
+           [](py_model& s, std::int64_t l, double lambda, const py::object& field) {
+             s.with([&](auto& t) { t.set_cell_chemotaxis(cell_label(t, l), lambda, field_arg(t, "set_chemotaxis", field)); });
            },
-           "label"_a, "lambda_"_a,
+           "label"_a, "lambda_"_a, "field"_a = py::none(),
            "A cell's own chemotaxis lambda on the field (CompuCell3D: cd = chemotaxisPlugin.addChemotaxisData(cell, F); "
            "cd.setLambda(x)); formula, saturation and towards stay its type's; nan gives it back its type's. A daughter "
            "inherits it; set_type and remove clear it.")

@@ -425,11 +425,11 @@ TEST_CASE("model file: stop conditions", "[model][model_file]") {
 
 TEST_CASE("tissue: a field with secretion and chemotaxis; checkpoints carry it", "[model][tissue]") {
   auto m = model::read_model_file(models / "chemotaxis_2d.toml");
-  REQUIRE(m.spec.field);
-  CHECK(m.spec.field->chemotaxis.at(0).lambda == 50);
+  REQUIRE(m.spec.fields.size() == 1);
+  CHECK(m.spec.fields.at(0).chemotaxis.at(0).lambda == 50);
   // Secretion alone (no diffusion, no decay): after k MCS every Source site holds k x rate.
   auto still = m;
-  still.spec.field->diffusion = 0, still.spec.field->decay = 0;
+  still.spec.fields.at(0).diffusion = 0, still.spec.fields.at(0).decay = 0;
   model::tissue<2> s(still.spec);
   for (int i = 0; i < 3; ++i) s.step();
   const auto f = s.field_storage();
@@ -491,13 +491,13 @@ TEST_CASE("tissue: a field with secretion and chemotaxis; checkpoints carry it",
 
 TEST_CASE("tissue: uptake by type (CompuCell3D's Uptake) balances the field's mass exactly", "[model][tissue][uptake]") {
   auto m = model::read_model_file(models / "chemotaxis_2d.toml");
-  REQUIRE(m.spec.field);
+  REQUIRE(m.spec.fields.size() == 1);
   // Without diffusion: a Source site that secretes 1 and takes up min(1, 1 x F) holds exactly 1
   // from the first MCS on (0 + 1 - min(1, 0), then 1 + 1 - min(1, 1)); the medium, taking up,
   // stays at 0.
   auto still = m;
-  still.spec.field->diffusion = 0, still.spec.field->decay = 0;
-  still.spec.field->uptake = {{"Source", 1.0, 1.0}, {"Medium", 0.3, 0.5}};
+  still.spec.fields.at(0).diffusion = 0, still.spec.fields.at(0).decay = 0;
+  still.spec.fields.at(0).uptake = {{"Source", 1.0, 1.0}, {"Medium", 0.3, 0.5}};
   model::tissue<2> s(still.spec);
   std::int64_t medium_sites = 0;
   for (int k = 0; k < 4; ++k) {
@@ -514,8 +514,8 @@ TEST_CASE("tissue: uptake by type (CompuCell3D's Uptake) balances the field's ma
   // With diffusion (one substep: D <= 0.23 in 2D) on a no-flux lattice the total changes by
   // the secretion, minus the decay, minus the uptake read from the field before the MCS.
   auto moving = m;
-  moving.spec.field->diffusion = 0.2, moving.spec.field->decay = 0.01;
-  moving.spec.field->uptake = {{"Mobile", 0.05, 0.2}, {"Medium", 0.002, 0.01}};
+  moving.spec.fields.at(0).diffusion = 0.2, moving.spec.fields.at(0).decay = 0.01;
+  moving.spec.fields.at(0).uptake = {{"Mobile", 0.05, 0.2}, {"Medium", 0.002, 0.01}};
   model::tissue<2> t(moving.spec);
   for (int k = 0; k < 30; ++k) t.step();
   for (int k = 0; k < 5; ++k) {
@@ -539,11 +539,11 @@ TEST_CASE("tissue: uptake by type (CompuCell3D's Uptake) balances the field's ma
   // Bad uptakes are refused with the key.
   using Catch::Matchers::Contains;
   auto bad = moving;
-  bad.spec.field->uptake = {{"Mobile", 0.05, 1.5}};
+  bad.spec.fields.at(0).uptake = {{"Mobile", 0.05, 1.5}};
   CHECK_THAT(error_of(model::to_toml(bad)), Contains("field.uptake[0].relative"));
-  bad.spec.field->uptake = {{"Nobody", 0.05, 0.5}};
+  bad.spec.fields.at(0).uptake = {{"Nobody", 0.05, 0.5}};
   CHECK_THAT(error_of(model::to_toml(bad)), Contains("field.uptake[0].type"));
-  bad.spec.field->uptake = {{"Mobile", 0.05, 0.5}, {"Mobile", 0.1, 0.5}};
+  bad.spec.fields.at(0).uptake = {{"Mobile", 0.05, 0.5}, {"Mobile", 0.1, 0.5}};
   CHECK_THAT(error_of(model::to_toml(bad)), Contains("given twice"));
 }
 
@@ -646,6 +646,82 @@ file = "cells.piff"
   fs::remove_all(dir);
 }
 
+TEST_CASE("tissue: several fields ([[fields]]), each with its sources, uptake and chemotaxis", "[model][tissue][fields]") {
+  auto one = model::read_model_file(models / "chemotaxis_2d.toml");
+  REQUIRE(one.spec.fields.size() == 1);
+  // The attractant twice under two names, the chemotaxis split between them: the same energy
+  // change for every copy (lambda/2 + lambda/2 of the same field values), so the same chain.
+  auto two = one;
+  two.spec.fields.push_back(one.spec.fields[0]);
+  two.spec.fields[1].name = "copy";
+  for (auto* f : {&two.spec.fields[0], &two.spec.fields[1]}) f->chemotaxis.at(0).lambda = one.spec.fields[0].chemotaxis.at(0).lambda / 2;
+  const std::string text = model::to_toml(two);
+  CHECK(text.find("[[fields]]") != std::string::npos);
+  CHECK(text.find("[field]") == std::string::npos);
+  const auto again = model::parse_model_toml(text, "two.toml", models);
+  CHECK(model::to_toml(again) == text);
+  model::tissue<2> a(one.spec), b(again.spec);
+  REQUIRE(b.field_count() == 2);
+  CHECK(b.field_index("copy") == 1);
+  CHECK_THROWS_AS((void)b.field_index("nothing"), std::invalid_argument);
+  // A gradient along x from the start, so that the chemotaxis acts at once.
+  const auto& geo = a.lattice().geo();
+  std::vector<double> gradient(geo.site_count());
+  for (std::size_t k = 0; k < gradient.size(); ++k) gradient[k] = 50.0 - 0.4 * static_cast<double>(k % static_cast<std::size_t>(geo.extent(0)));
+  a.set_field(gradient), b.set_field(gradient, 0), b.set_field(gradient, 1);
+  for (int i = 0; i < 150; ++i) a.step(), b.step();
+  CHECK(same_labels(a.lattice(), b.lattice()));
+  const auto fa = a.field_storage(), f0 = b.field_storage(0), f1 = b.field_storage(1);
+  CHECK(std::equal(fa.begin(), fa.end(), f0.begin(), f0.end()));
+  CHECK(std::equal(fa.begin(), fa.end(), f1.begin(), f1.end()));
+  // Without the copy's half the chain differs: the second field's chemotaxis is in the sum.
+  auto half = again;
+  half.spec.fields[1].chemotaxis.clear();
+  model::tissue<2> c(half.spec);
+  c.set_field(gradient, 0), c.set_field(gradient, 1);
+  for (int i = 0; i < 150; ++i) c.step();
+  CHECK_FALSE(same_labels(a.lattice(), c.lattice()));
+  // Each field its own sources (no diffusion): after k MCS the Source sites hold k x rate in each.
+  auto still = again;
+  for (auto& f : still.spec.fields) f.diffusion = 0, f.decay = 0;
+  still.spec.fields[1].secretion.at(0).rate = 2.5;
+  model::tissue<2> d(still.spec);
+  for (int i = 0; i < 4; ++i) d.step();
+  d.lattice().for_each_site([&](cp::site_index x) {
+    if (d.lattice().type_name(d.lattice().type_of(d.lattice()[x])) != "Source") return;
+    CHECK(d.field_storage(0)[x] == 4.0);
+    CHECK(d.field_storage(1)[x] == 10.0);
+  });
+  // A cell's own lambda per field, and every field in the checkpoint.
+  const auto mobile = b.lattice()[b.lattice().index({95, 30})];
+  REQUIRE(b.lattice().type_name(b.lattice().type_of(mobile)) == "Mobile");
+  b.set_cell_chemotaxis(mobile, 80.0, 1);
+  CHECK(std::isnan(b.cell_chemotaxis(mobile, 0)));
+  CHECK(b.cell_chemotaxis(mobile, 1) == 80.0);
+  cp::io::checkpoint_archive saved(model::tissue<2>::checkpoint_model());
+  b.save(saved);
+  CHECK(saved.has("field.attractant"));
+  CHECK(saved.has("field.copy"));
+  model::tissue<2> e(again.spec);
+  e.load(saved);
+  CHECK(e.cell_chemotaxis(mobile, 1) == 80.0);
+  for (int i = 0; i < 40; ++i) b.step(), e.step();
+  CHECK(same_labels(b.lattice(), e.lattice()));
+  const auto g0 = b.field_storage(1), h0 = e.field_storage(1);
+  CHECK(std::equal(g0.begin(), g0.end(), h0.begin(), h0.end()));
+  // A checkpoint of the one-field model is refused by the two-field one, naming what differs.
+  cp::io::checkpoint_archive single(model::tissue<2>::checkpoint_model());
+  a.save(single);
+  model::tissue<2> f(again.spec);
+  CHECK_THROWS_AS(f.load(single), cp::io::io_error);
+  // Bad files name the field's key.
+  using Catch::Matchers::Contains;
+  std::string bad = text;
+  bad.replace(bad.find("name = \"copy\""), 13, "name = \"attractant\"");
+  CHECK_THAT(error_of(bad), Contains("fields[1].name"));
+  CHECK_THAT(error_of(text + "\n[field]\nname = \"x\"\n"), Contains("not both"));
+}
+
 TEST_CASE("model file: CompuCell3D's Chemotaxis, DiffusionSolverFE and Secretion read as the TOML field", "[model][model_file]") {
   const auto xml = model::read_model_file(data / "chemotaxis_2d.xml");
   auto toml = model::read_model_file(models / "chemotaxis_2d.toml");
@@ -663,20 +739,43 @@ TEST_CASE("model file: CompuCell3D's Chemotaxis, DiffusionSolverFE and Secretion
   CHECK_THAT(xml_error_of(with("<DecayConstant>0.0005</DecayConstant>", "<DecayConstant>0.0005</DecayConstant><DiffusionCoefficient CellType=\"Source\">0</DiffusionCoefficient>")),
              Contains("<DiffusionCoefficient>: not supported inside <DiffusionData>"));
   CHECK_THAT(xml_error_of(with("<ChemicalField Name=\"attractant\">", "<ChemicalField Name=\"other\">")),
-             Contains("the field \"other\" is not DiffusionSolverFE's \"attractant\""));
+             Contains("<ChemicalField>: the field \"other\" is not solved by DiffusionSolverFE (it solves \"attractant\")"));
   CHECK_THAT(xml_error_of(with("<NeighborOrder>2</NeighborOrder>\n    </Plugin>", "<Depth>2</Depth>\n    </Plugin>")),
              Contains("<Depth>: not supported inside <Plugin>"));
   CHECK_THAT(xml_error_of(with("Lambda=\"50\"", "Lambda=\"fifty\"")), Contains("Lambda = \"fifty\" is not a finite number"));
+  // Two DiffusionFields: each plugin's entries go to the field they name.
+  const std::string second_field =
+      "<DiffusionField Name=\"repellent\"><DiffusionData><FieldName>repellent</FieldName><DiffusionConstant>0.1</DiffusionConstant>"
+      "</DiffusionData></DiffusionField>\n    </Steppable>";
+  std::string two = with("</DiffusionField>\n    </Steppable>", "</DiffusionField>\n" + second_field);
+  two.replace(two.find("</ChemicalField>"), 16,
+              "</ChemicalField><ChemicalField Name=\"repellent\"><ChemotaxisByType Type=\"Mobile\" Lambda=\"-30\"/></ChemicalField>");
+  two.replace(two.find("<Plugin Name=\"Chemotaxis\">"), 26,
+              "<Plugin Name=\"Secretion\"><Field Name=\"repellent\"><Secretion Type=\"Mobile\">0.2</Secretion></Field></Plugin>\n"
+              "<Plugin Name=\"Chemotaxis\">");
+  const auto fields2 = model::parse_cc3d_xml(two, "two.xml", data.string());
+  REQUIRE(fields2.spec.fields.size() == 2);
+  CHECK(fields2.spec.fields[0].name == "attractant");
+  CHECK(fields2.spec.fields[0].chemotaxis.at(0).lambda == 50);
+  CHECK(fields2.spec.fields[0].secretion.at(0).type == "Source");
+  CHECK(fields2.spec.fields[1].name == "repellent");
+  CHECK(fields2.spec.fields[1].diffusion == 0.1);
+  CHECK(fields2.spec.fields[1].chemotaxis.at(0).lambda == -30);
+  CHECK(fields2.spec.fields[1].secretion.at(0).type == "Mobile");
+  CHECK(model::to_toml(model::parse_model_toml(model::to_toml(fields2), "two.toml", data.string())) == model::to_toml(fields2));
+  CHECK_THAT(xml_error_of(with("</DiffusionField>\n    </Steppable>", "</DiffusionField>\n" +
+                                   std::string("<DiffusionField Name=\"attractant\"><DiffusionData><FieldName>attractant</FieldName></DiffusionData></DiffusionField></Steppable>"))),
+             Contains("the diffusion field \"attractant\" is given twice"));
   // <Uptake> in SecretionData: read, written out as the TOML field's uptake, read back the same.
   const std::string uptake = "<Secretion Type=\"Source\">1.0</Secretion>";
   const auto with_uptake = model::parse_cc3d_xml(
       with(uptake, uptake + "<Uptake Type=\"Mobile\" MaxUptake=\"0.5\" RelativeUptakeRate=\"0.1\"/><Uptake Type=\"Medium\" MaxUptake=\"0.01\"/>"),
       "m.xml", data.string());
-  REQUIRE(with_uptake.spec.field->uptake.size() == 2);
-  CHECK(with_uptake.spec.field->uptake[0].type == "Mobile");
-  CHECK(with_uptake.spec.field->uptake[0].max == 0.5);
-  CHECK(with_uptake.spec.field->uptake[0].relative == 0.1);
-  CHECK(with_uptake.spec.field->uptake[1].relative == 0.0);  // CompuCell3D's default: no uptake at all
+  REQUIRE(with_uptake.spec.fields.at(0).uptake.size() == 2);
+  CHECK(with_uptake.spec.fields.at(0).uptake[0].type == "Mobile");
+  CHECK(with_uptake.spec.fields.at(0).uptake[0].max == 0.5);
+  CHECK(with_uptake.spec.fields.at(0).uptake[0].relative == 0.1);
+  CHECK(with_uptake.spec.fields.at(0).uptake[1].relative == 0.0);  // CompuCell3D's default: no uptake at all
   const auto again = model::parse_model_toml(model::to_toml(with_uptake), "again.toml", data.string());
   CHECK(model::to_toml(again) == model::to_toml(with_uptake));
   CHECK_THAT(xml_error_of(with(uptake, uptake + "<Uptake Type=\"Mobile\" MaxUptake=\"0.5\" MichaelisMentenCoef=\"2\"/>")),
@@ -708,7 +807,7 @@ TEST_CASE("model file: what the fuzzers found — an empty list of tables, names
   // fuzz_model_toml: a field without secretion was written back as `secretion = []`, which the
   // reader then refused (an empty array is no array of tables): the resolved form must read back.
   const auto m = model::read_model_file(models / "chemotaxis_2d.toml", {"field.secretion=[]"});
-  CHECK(m.spec.field->secretion.empty());
+  CHECK(m.spec.fields.at(0).secretion.empty());
   CHECK(model::to_toml(model::parse_model_toml(model::to_toml(m), "again.toml", ".")) == model::to_toml(m));
   // fuzz_cc3d_xml: a TypeName of bytes that are not UTF-8 was accepted and written into TOML it
   // could not parse. Names are now letters, digits, '_', '-', '.' (they are CSV columns too).

@@ -272,6 +272,35 @@ def test_uptake_by_type_from_a_dict_and_per_cell_through_set_field():
         cellpotts.Model.from_dict(d)
 
 
+def test_several_fields_by_name():
+    # [[fields]]: m.fields by name, set_field and set_chemotaxis name the field; m.field and an
+    # unnamed call are refused when there are several (never a silent first field).
+    d = cellpotts.Model(path=os.path.join(ROOT, "examples", "models", "chemotaxis_2d.toml")).to_dict()
+    repellent = dict(d["field"], name="repellent", diffusion=0.1, secretion=[{"type": "Mobile", "rate": 0.2}],
+                     chemotaxis=[{"type": "Mobile", "lambda": -30.0}], uptake=[])
+    d["fields"] = [d.pop("field"), repellent]
+    m = cellpotts.Model.from_dict(d)
+    assert sorted(m.fields) == ["attractant", "repellent"]
+    m.step(5)
+    mobile_sites = np.isin(m.labels, m.cells()["label"][np.array(m.cells()["type"]) == "Mobile"])
+    assert m.fields["repellent"][mobile_sites].min() > 0  # the Mobile cells secrete it
+    with pytest.raises(cellpotts.ConfigError, match="several fields"):
+        m.field
+    f = m.fields["repellent"].copy()
+    f[:] = 1.0
+    m.set_field(f, field="repellent")
+    assert np.all(m.fields["repellent"] == 1.0) and not np.all(m.fields["attractant"] == 1.0)
+    with pytest.raises(cellpotts.ConfigError, match="several fields"):
+        m.set_field(f)
+    with pytest.raises(cellpotts.ConfigError, match="no field called"):
+        m.set_field(f, field="nothing")
+    label = int(m.cells()["label"][np.array(m.cells()["type"]) == "Mobile"][0])
+    m.set_chemotaxis(label, 70.0, field="repellent")
+    c = m.cells()
+    row = list(c["label"]).index(label)
+    assert np.isnan(c["chemotaxis_lambda"][row]) and c["chemotaxis_lambda.repellent"][row] == 70.0
+
+
 def test_set_field_is_a_validated_commit():
     m = cellpotts.Model(path=os.path.join(ROOT, "examples", "models", "chemotaxis_2d.toml"))
     m.step(5)

@@ -245,7 +245,7 @@ struct tissue_spec {
   std::vector<type_pair_energy> contact_internal;
   std::vector<initializer_spec> initializers;
   std::vector<rule_spec> rules;
-  std::optional<field_spec> field;  ///< one field at most (solved after the sweep, before the rules)
+  std::vector<field_spec> fields;  ///< the diffusing fields, solved in this order after the sweep, before the rules
 
   static constexpr std::array<parameter_info, 13> parameters{{
       {"act_mean", parameter_kind::text, 0, 0, "geometric", "", "the Act model's mean over a site's Moore neighbours of its cell", "", "ACT_MEAN",
@@ -324,9 +324,9 @@ class tissue {
   /// A cell's own chemotaxis λ on the field (CompuCell3D: its ChemotaxisData, cd.setLambda);
   /// formula, saturation and ChemotactTowards stay its type's. NaN: back to its type's. A
   /// daughter inherits it; set_type and remove clear it. In the checkpoint.
-  void set_cell_chemotaxis(label_type l, double lambda);
+  void set_cell_chemotaxis(label_type l, double lambda, std::size_t field = 0);
   /// The cell's own λ, NaN when it chemotaxes as its type.
-  [[nodiscard]] double cell_chemotaxis(label_type l) const;
+  [[nodiscard]] double cell_chemotaxis(label_type l, std::size_t field = 0) const;
   /// A cell's current (λ, target) of the volume and of the surface constraint.
   [[nodiscard]] std::pair<double, double> cell_volume(label_type l) const;
   [[nodiscard]] std::pair<double, double> cell_surface(label_type l) const;
@@ -345,12 +345,16 @@ class tissue {
   /// Changes the type of the cell of label `l` (CompuCell3D's cell.type = …) and gives it the
   /// new type's defaults, as CompuCell3D's by-type plugins read the new type's values.
   void set_type(label_type l, std::string_view type_name);
-  /// The field's padded storage (index it with lattice().index()); empty without a field.
-  [[nodiscard]] std::span<const double> field_storage() const noexcept;
-  /// Replaces the field at every site (values in site order, x fastest: a C-order (z, y, x)
+  /// Field `field`'s padded storage (index it with lattice().index()); empty if there is no
+  /// such field (fields are numbered in the spec's order; field_index finds one by name).
+  [[nodiscard]] std::span<const double> field_storage(std::size_t field = 0) const noexcept;
+  [[nodiscard]] std::size_t field_count() const noexcept { return spec_.fields.size(); }
+  /// The number of the field called `name`; std::invalid_argument naming the fields otherwise.
+  [[nodiscard]] std::size_t field_index(std::string_view name) const;
+  /// Replaces field `field` at every site (values in site order, x fastest: a C-order (z, y, x)
   /// array), each a concentration (finite, >= 0) — checked whole before anything is written.
   /// The terms read the field where they need it, so nothing else is to update.
-  void set_field(std::span<const double> values);
+  void set_field(std::span<const double> values, std::size_t field = 0);
   /// A new cell of type `type` (no sites yet) with its type's defaults, as CompuCell3D's
   /// self.new_cell(type): paint its sites with set_labels. std::invalid_argument for Medium or
   /// an unknown type.

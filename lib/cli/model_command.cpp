@@ -63,6 +63,8 @@ std::string cell_rows(const Tissue& tissue, const model::model_outputs& o, std::
   const bool contacts = std::any_of(o.cell_columns.begin(), o.cell_columns.end(),
                                     [](const std::string& c) { return c == "neighbours" || c == "medium_contact"; });
   const auto table = contacts ? neighbour_table(lat) : decltype(neighbour_table(lat)){};
+  const bool surface = std::find(o.cell_columns.begin(), o.cell_columns.end(), "surface") != o.cell_columns.end();
+  const auto surfaces = surface ? tissue.surfaces() : std::vector<std::int64_t>{};
   std::string out;
   for (std::size_t l = 2; l < lat.label_count(); ++l) {
     const auto label = static_cast<label_type>(l);
@@ -72,6 +74,7 @@ std::string cell_rows(const Tissue& tissue, const model::model_outputs& o, std::
     out += std::to_string(t) + "," + std::to_string(index_of(lat.cell_of(label))) + "," + type;
     for (const auto& c : o.cell_columns) {
       if (c == "volume") out += "," + std::to_string(lat.volume(label));
+      else if (c == "surface") out += "," + std::to_string(surfaces[l]);
       else if (c == "centre")
         for (const double x : lat.center_of_mass(label)) out += "," + format_value(x);
       else if (c == "target_volume") out += "," + format_value(tissue.cell_volume(label).second);

@@ -48,11 +48,11 @@ n0=$(awk -F, 'NR > 1 && $1 == 0' "$work/grow/cells.csv" | wc -l)
 n1=$(grep -o '"cells": [0-9]*' "$work/grow/summary.json" | grep -o '[0-9]*$')
 [[ "$n0" -gt 10 && "$n1" -gt $((2 * n0)) ]] && ok "growing_tissue.toml: $n0 cells -> $n1 after 2 000 MCS of growth and division" || bad "growth ($n0 -> $n1)"
 # cells.csv's columns and followed types are the modeller's choice.
-"$bin" --log-level warn run "$root/examples/models/growing_tissue.toml" --set 'output.cell_columns=["volume","target_volume","neighbours","medium_contact","centre"]' \
+"$bin" --log-level warn run "$root/examples/models/growing_tissue.toml" --set 'output.cell_columns=["volume","target_volume","neighbours","medium_contact","centre","surface"]' \
   --set 'output.cell_types=["Dividing"]' --set output.frame_every=0 --set potts.steps=200 --out "$work/cols" \
-  && [[ $(head -1 "$work/cols/cells.csv") == "mcs,cell,type,volume,target_volume,neighbours,medium_contact,x,y" ]] \
+  && [[ $(head -1 "$work/cols/cells.csv") == "mcs,cell,type,volume,target_volume,neighbours,medium_contact,x,y,surface" ]] \
   && [[ $(tail -n +2 "$work/cols/cells.csv" | cut -d, -f3 | sort -u) == "Dividing" ]] \
-  && awk -F, 'NR > 1 && ($6 < 0 || $7 < 0 || $7 > 4 * $4) {bad = 1} END {exit bad}' "$work/cols/cells.csv" \
+  && awk -F, 'NR > 1 && ($6 < 0 || $7 < 0 || $7 > 4 * $4 || $10 < $7 || $10 <= 0 || $10 > 4 * $4) {bad = 1} END {exit bad}' "$work/cols/cells.csv" \
   && ok "output.cell_columns / cell_types: the chosen columns, the Dividing cells only" || bad "chosen cells.csv columns"
 out=$("$bin" run "$root/examples/models/growing_tissue.toml" --set 'output.cell_columns=["volume","bogus"]' --out "$work/cx" 2>&1)
 [[ $? -eq 2 && "$out" == *"'output.cell_columns' = \"bogus\": not an allowed value"* && ! -e "$work/cx/cells.csv" ]] \

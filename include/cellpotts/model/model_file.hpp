@@ -40,13 +40,14 @@ struct model_outputs {
   std::vector<std::string> cell_types;   ///< the types cells.csv follows (empty: every type)
 
   static constexpr std::string_view column_choices =
-      "volume|centre|target_volume|lambda_volume|target_surface|lambda_surface|chemotaxis_lambda|neighbours|medium_contact";
+      "volume|surface|centre|target_volume|lambda_volume|target_surface|lambda_surface|chemotaxis_lambda|neighbours|medium_contact";
   static constexpr std::array<parameter_info, 5> parameters{{
       {"record_every", parameter_kind::integer, 1, 1e12, "100", "MCS", "a row per cell in cells.csv, and one in contacts.csv", "", ""},
       {"frame_every", parameter_kind::integer, 0, 1e12, "0", "MCS", "PNG and VTI frames (0: the final state only)", "", ""},
       {"checkpoint_every", parameter_kind::integer, 0, 1e12, "1000", "MCS", "checkpoint for --resume (0: never)", "", ""},
       {"cell_columns", parameter_kind::texts, 0, 0, "[\"volume\", \"centre\"]", "",
-       "cells.csv's columns after mcs, cell, type (centre: x, y[, z] unwrapped; neighbours: distinct neighbour cells; "
+       "cells.csv's columns after mcs, cell, type (surface: CompuCell3D's SurfaceTracker count of the surface order; "
+       "centre: x, y[, z] unwrapped; neighbours: distinct neighbour cells; "
        "medium_contact: face bonds with the medium; chemotaxis_lambda: the cell's own, nan: its type's)",
        "", "", column_choices},
       {"cell_types", parameter_kind::texts, 0, 0, "[]", "", "the types whose cells cells.csv records (empty: every type)", "", ""},

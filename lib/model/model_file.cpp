@@ -249,6 +249,13 @@ rule_spec read_rule(const toml::table& t, const std::string& path, std::string_v
   return d;
 }
 
+/// The [model] table's own keys (the conventions are tissue_spec's).
+constexpr std::array<parameter_info, 2> model_header{{
+    {"kind", parameter_kind::text, 0, 0, "tissue", "", "what the file describes: a tissue of the generic pieces, or the paper's crawling cell "
+     "(examples/models/crawling_cell.toml, whose keys are `cellpotts run --help-keys`)", "", "", "tissue|crawling_cell"},
+    {"name", parameter_kind::text, 0, 0, "tissue", "", "the model's name (outputs)", "", ""},
+}};
+
 field_spec read_field(const toml::table& t, const std::string& path, std::string_view source) {
   fields f(t, path, source);
   field_spec fs;
@@ -318,11 +325,9 @@ model_file read_document(const toml::table& doc, std::string_view source, const 
   std::optional<int> copy_order, contact_order, surface_order;
   if (const auto* t = top.table("model")) {
     fields f(*t, "model", source);
-    static constexpr parameter_info name_decl{"name", parameter_kind::text, 0, 0, "tissue", "", "the model's name", "", ""};
-    static constexpr parameter_info kind_decl{"kind", parameter_kind::text, 0, 0, "tissue", "", "what the file describes", "", "",
-                                              "tissue|crawling_cell"};
+    const auto& name_decl = model_header[1];
     std::string kind = "tissue";
-    f.text("kind", kind_decl, kind);
+    f.text("kind", model_header[0], kind);
     if (kind == "crawling_cell")
       throw config_error(std::string(source) + ": [model] kind = \"crawling_cell\" is the paper's crawling cell, not a tissue model: "
                          "run it with `cellpotts run FILE` (its keys: `cellpotts run --help-keys`)");
@@ -1052,8 +1057,10 @@ std::string describe_model_keys() {
     if (p.name == "J" || p.name == "contact_order") contact.push_back(p);
     else if (p.name != "surface_order" && p.name != "conventions") potts.push_back(p);
   }
+  std::vector<parameter_info> header(model_header.begin(), model_header.end());
   for (const auto& p : tissue_spec::parameters)
-    if (p.name == "conventions") out += describe_parameters("model", std::span<const parameter_info>(&p, 1));
+    if (p.name == "conventions") header.push_back(p);
+  out += describe_parameters("model", header);
   out += describe_parameters("potts", potts);
   out += describe_parameters("[cell_types]", tissue_type::parameters);
   out += describe_parameters("contact (order; energies = [[A, B, J], ...] between cells; internal = [[A, B, J], ...] between compartments of one cell, CompuCell3D's ContactInternal)", contact);

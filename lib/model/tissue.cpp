@@ -577,8 +577,11 @@ void tissue<Dim>::apply(const rule_spec& r) {
       engine_->set_volume(l, lambda, std::max(0.0, target + g->rate * static_cast<double>(g->every)));
     }
   } else if (const auto* d = std::get_if<division_rule>(&r)) {
+    // A cell divides at most once per run of the rule, however many of its compartments qualify
+    // (a division cuts them all).
+    std::set<cell_id> divided;
     for (const auto l : cells)
-      if (static_cast<double>(lat_.volume(l)) >= d->volume) (void)divide(l, d->axis);
+      if (static_cast<double>(lat_.volume(l)) >= d->volume && divided.insert(lat_.cell_of(l)).second) (void)divide(l, d->axis);
   } else {
     const auto& death = std::get<death_rule>(r);
     for (const auto l : cells)

@@ -627,6 +627,12 @@ file = "cells.piff"
   REQUIRE(daughter);
   CHECK(d.cell_count() == 14);
   for (const auto l : mother) CHECK(d.cell_volume(l).second == (d.lattice().type_of(l) == cyto ? 12.0 : 9.0));
+  // A division rule over both compartment types divides each cell once, not once per compartment.
+  auto rule = m;
+  rule.spec.rules.push_back(model::division_rule{{"Cytoplasm", "Nucleus"}, 10, model::division_axis::major, 1});
+  model::tissue<2> r(rule.spec);
+  r.step();
+  CHECK(r.cell_count() == 24);  // 6 cells of 2 compartments -> 12 cells of 2
   // ContactInternal in CompuCell3D's XML is the same table; its NeighborOrder must be Contact's.
   using Catch::Matchers::Contains;
   const std::string xml_head = R"(<CompuCell3D><Potts><Dimensions x="40" y="40" z="1"/><NeighborOrder>2</NeighborOrder></Potts>

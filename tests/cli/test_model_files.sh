@@ -71,6 +71,17 @@ read -r x0 x1 < <(awk -F, '$3 == "Mobile" {s[$1] += $5; n[$1]++} END {printf "%.
 awk -v a="$x0" -v b="$x1" 'BEGIN{exit !(a - b > 30)}' && grep -q 'Name="attractant"' "$work/chemo/frames/mcs_3000.vti" \
   && ok "chemotaxis_2d.toml: the Mobile cells move up the gradient (mean x $x0 -> $x1); the field is in the VTI" || bad "chemotaxis (x $x0 -> $x1)"
 
+# Cells with a nucleus (PIF clusters, internal J) and two fields (an attractant taken up by the
+# cytoplasm, a repellent it secretes): they climb the attractant and keep their nuclei inside.
+"$bin" --log-level warn run "$root/examples/models/nucleated_cells_2d.toml" --out "$work/nuc" --set output.frame_every=0 \
+  || bad "nucleated_cells_2d.toml"
+read -r x0 x1 share n1 < <(awk -F, '$3 == "Cytoplasm" {s[$1] += $7; n[$1]++} $3 == "Nucleus" && $1 == 3000 {m += $6 / $5; k++}
+  END {printf "%.1f %.1f %.3f %d\n", s[0] / n[0], s[3000] / n[3000], m / k, n[3000] + k}' "$work/nuc/cells.csv")
+awk -v a="$x0" -v b="$x1" -v s="$share" -v n="$n1" 'BEGIN{exit !(a - b > 30 && s < 0.2 && n == 16)}' \
+  && grep -q 'Name="repellent"' "$work/nuc/frames/mcs_3000.vti" \
+  && ok "nucleated_cells_2d.toml: the cells climb the attractant (mean x $x0 -> $x1), nuclei inside (medium share $share), 16 compartments; both fields in the VTI" \
+  || bad "nucleated cells (x $x0 -> $x1, nucleus medium share $share, $n1 compartments)"
+
 # The Act cell as a model file is examples/040-act-cell-2d.cpp's model, site for site: the same
 # track (040 prints 6 significant digits; the centres agree to that).
 if [[ -n "${ACT_EXAMPLE:-}" && -x "$ACT_EXAMPLE" ]]; then

@@ -681,33 +681,21 @@ model_file parse_cc3d_xml(std::string_view text, std::string_view source, const 
           r.only_attributes(c, {"CellType", target, lambda});
           by[c.attribute("CellType").value()] = {r.attribute(c, target), r.attribute(c, lambda)};
         }
-      } else if (plugin == "Contact") {
+      } else if (plugin == "Contact" || plugin == "ContactInternal") {
+        // ContactInternal: J between compartments of one cell; one interface term here, so its
+        // neighbour order must be Contact's (checked below).
+        const bool internal = plugin == "ContactInternal";
         r.only_children(el, {"Energy", "NeighborOrder"});
         for (const auto& c : el.children()) {
           if (c.type() != pugi::node_element) continue;
           if (std::string_view(c.name()) == "NeighborOrder") {
             const auto v = r.whole(c, r.value(c), "NeighborOrder");
             if (v < 1 || v > 4) r.refuse(c, std::to_string(v) + " is not allowed: 1 to 4");
-            contact_order = static_cast<int>(v);
+            (internal ? internal_order : contact_order) = static_cast<int>(v);
+            if (internal) internal_order_at = c;
           } else {
             r.only_attributes(c, {"Type1", "Type2"});
-            s.contact.push_back({c.attribute("Type1").value(), c.attribute("Type2").value(), r.value(c)});
-          }
-        }
-      } else if (plugin == "ContactInternal") {
-        // J between compartments of one cell; one interface term here, so its neighbour order
-        // must be Contact's.
-        r.only_children(el, {"Energy", "NeighborOrder"});
-        for (const auto& c : el.children()) {
-          if (c.type() != pugi::node_element) continue;
-          if (std::string_view(c.name()) == "NeighborOrder") {
-            const auto v = r.whole(c, r.value(c), "NeighborOrder");
-            if (v < 1 || v > 4) r.refuse(c, std::to_string(v) + " is not allowed: 1 to 4");
-            internal_order = static_cast<int>(v);
-            internal_order_at = c;
-          } else {
-            r.only_attributes(c, {"Type1", "Type2"});
-            s.contact_internal.push_back({c.attribute("Type1").value(), c.attribute("Type2").value(), r.value(c)});
+            (internal ? s.contact_internal : s.contact).push_back({c.attribute("Type1").value(), c.attribute("Type2").value(), r.value(c)});
           }
         }
       } else if (plugin == "ConnectivityGlobal" || plugin == "Connectivity") {

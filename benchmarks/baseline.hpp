@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "cellpotts/model/crawling_cell.hpp"
+#include "cellpotts/model/crawling_cell/cell.hpp"
 
 namespace cellpotts::bench {
 

@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "cellpotts/model/crawling_output.hpp"
-#include "cellpotts/model/simulation.hpp"
+#include "cellpotts/model/crawling_cell/output.hpp"
+#include "cellpotts/model/crawling_cell/simulation.hpp"
 
 namespace cp = cellpotts;
 namespace m = cellpotts::model;

@@ -14,7 +14,7 @@
 
 #include "baseline.hpp"
 #include "cellpotts/mc/metropolis.hpp"
-#include "cellpotts/model/crawling_cell.hpp"
+#include "cellpotts/model/crawling_cell/cell.hpp"
 #include "cellpotts/run/driver.hpp"
 
 namespace cp = cellpotts;

@@ -6,7 +6,7 @@
 #include <cellpotts/io/logging.hpp>
 #include <cellpotts/io/progress.hpp>
 #include <cellpotts/mc/metropolis.hpp>
-#include <cellpotts/model/crawling_cell.hpp>
+#include <cellpotts/model/crawling_cell/cell.hpp>
 #include <cellpotts/version.hpp>
 #include <spdlog/spdlog.h>
 

@@ -7,7 +7,7 @@
 // built-in contact and volume terms.
 #include <cellpotts/core/random.hpp>
 #include <cellpotts/mc/metropolis.hpp>
-#include <cellpotts/model/crawling_cell.hpp>
+#include <cellpotts/model/crawling_cell/cell.hpp>
 #include <cellpotts/testing/conformance.hpp>
 
 #include <cmath>

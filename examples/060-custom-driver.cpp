@@ -12,7 +12,7 @@
 #include <fstream>
 #include <string>
 
-#include <cellpotts/model/simulation.hpp>
+#include <cellpotts/model/crawling_cell/simulation.hpp>
 #include <cellpotts/run/driver.hpp>
 #include <cellpotts/run/trajectory.hpp>
 

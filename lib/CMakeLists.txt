@@ -29,10 +29,10 @@ add_library(cellpotts
   io/progress.cpp
   io/png.cpp
   io/trajectory.cpp
-  model/crawling_output.cpp
-  model/crawling_tracks.cpp
+  model/crawling_cell/output.cpp
+  model/crawling_cell/tracks.cpp
   model/model_file.cpp
-  model/run_config.cpp
+  model/crawling_cell/config.cpp
   model/tissue.cpp
   model/toml_input.cpp)
 add_library(cellpotts::cellpotts ALIAS cellpotts)
@@ -47,9 +47,13 @@ target_link_libraries(cellpotts PUBLIC cellpotts::core spdlog::spdlog
                                 PRIVATE tomlplusplus::tomlplusplus pugixml::pugixml PNG::PNG Eigen3::Eigen Boost::boost PkgConfig::PLPLOT)
 
 # The command-line driver.
+# The kinds of model with commands of their own register themselves from their folders
+# (cli/model_kinds.hpp): their adapters are compiled into the executable, not the library.
 add_executable(cellpotts_cli cli/main.cpp cli/run_command.cpp cli/analyze_command.cpp cli/batch_command.cpp cli/batch_mpi.cpp
-  cli/model_command.cpp
-  cli/compare_command.cpp cli/theory_command.cpp)
+  cli/model_command.cpp cli/model_kinds.cpp
+  cli/compare_command.cpp cli/theory_command.cpp
+  model/crawling_cell/commands.cpp)
+target_include_directories(cellpotts_cli PRIVATE cli)
 set_target_properties(cellpotts_cli PROPERTIES OUTPUT_NAME cellpotts RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 cellpotts_configure_target(cellpotts_cli)
 target_link_libraries(cellpotts_cli PRIVATE cellpotts::cellpotts)
@@ -93,9 +97,10 @@ if(CELLPOTTS_WITH_PYTHON)
   endif()
   set(CELLPOTTS_PYTHON_DIR ${PROJECT_BINARY_DIR}/python CACHE INTERNAL "the importable cellpotts package of this build")
   set(CELLPOTTS_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "the interpreter the module is built for")
-  pybind11_add_module(cellpotts_python NO_EXTRAS python/module.cpp)  # no LTO: a minute of link time for nothing measurable
+  pybind11_add_module(cellpotts_python NO_EXTRAS python/module.cpp model/crawling_cell/python.cpp)  # no LTO: a minute of link time for nothing measurable
   set_target_properties(cellpotts_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${CELLPOTTS_PYTHON_DIR}/cellpotts)
   target_link_libraries(cellpotts_python PRIVATE cellpotts::cellpotts)
+  target_include_directories(cellpotts_python PRIVATE python)
   configure_file(python/cellpotts/__init__.py ${CELLPOTTS_PYTHON_DIR}/cellpotts/__init__.py COPYONLY)
   set(CELLPOTTS_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
       CACHE STRING "Where `cmake --install` puts the Python package (relative to the prefix)")

@@ -14,9 +14,9 @@
 #include "cellpotts/io/files.hpp"
 #include "cellpotts/io/tracks_csv.hpp"
 #include "cellpotts/io/tracks_trackmate.hpp"
-#include "cellpotts/model/crawling_tracks.hpp"
 #include "arguments.hpp"
 #include "commands.hpp"
+#include "model_kinds.hpp"
 
 namespace fs = std::filesystem;
 
@@ -25,7 +25,7 @@ namespace cellpotts::cli {
 namespace {
 
 constexpr const char* analyze_usage = R"(usage:
-  cellpotts analyze RUN_DIR... --out DIR [--warmup MCS] [--scale R|auto] [--position cell|body] [options]
+  cellpotts analyze RUN_DIR... --out DIR [--warmup MCS] [--scale R|auto] [--position P] [options]
   cellpotts analyze --tracks FILE.csv [--id COL] [--time COL] [--pos COL,COL[,COL]]
                     [--polarization COL,COL] [--time-scale X] --out DIR [options]
   cellpotts analyze --tracks FILE.xml [--time-scale X] --out DIR [options]    (TrackMate)
@@ -50,8 +50,7 @@ per-cell fits (per_cell_fits.csv, population.csv, figures/per_cell_*.png):
   --per-cell-window K    fit each track on [0, min(K·P_pooled, a quarter of it)] (4)
   --per-cell-include-flagged   fits with identifiability flags enter the distributions too
 Runs are the tracks: several runs of one parameter set give the bootstrap its samples.
---position: the point followed in a run: the whole cell's centre of mass (cell, default) or
-that of cytoplasm + nucleus, without the lamellipodium (body).
+--position: the point followed in a run (its values: the runs' kind, below).
 )";
 
 std::vector<std::string> split_commas(const std::string& s) {
@@ -67,13 +66,15 @@ std::vector<std::string> split_commas(const std::string& s) {
 int analyze_command(const std::vector<std::string>& args) {
   if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {
     std::fputs(analyze_usage, stdout);
+    for (const auto& k : model_kinds())
+      if (k.read_run_folders) std::printf("Runs of kind \"%s\":\n%s", k.name.c_str(), k.analyze_usage.c_str());
     return 0;
   }
   std::vector<std::string> runs;
   std::optional<std::string> tracks_file, out, scale_text;
   io::csv_track_columns cols;
   double warmup = 1000;
-  std::string position = "cell";
+  std::string position;  // "": the kind's default
   int run_dimensions = 0;  // 0: not given (runs: 2)
   double interval = 0;  // 0: inferred from the time steps
   analysis::pipeline_options o;
@@ -95,10 +96,7 @@ int analyze_command(const std::vector<std::string>& args) {
     else if (a == "--time-scale") cols.time_scale = parse_number(a, next());
     else if (a == "--warmup") warmup = parse_number(a, next());
     else if (a == "--scale") scale_text = next();
-    else if (a == "--position") {
-      position = next();
-      if (position != "cell" && position != "body") throw io::config_error("--position: '" + position + "' (allowed: cell, body)");
-    }
+    else if (a == "--position") position = next();  // its values: the runs' kind
     else if (a == "--dimensions") {
       const std::string v = next();
       if (v != "2" && v != "3") throw io::config_error("--dimensions: '" + v + "' (allowed: 2, 3)");
@@ -135,7 +133,7 @@ int analyze_command(const std::vector<std::string>& args) {
   if (!out) throw io::config_error(std::string("--out DIR is required\n") + analyze_usage);
   if (out->empty()) throw io::config_error("--out: empty folder name");
   if (tracks_file && !runs.empty()) throw io::config_error("give either run folders or --tracks FILE, not both");
-  if (tracks_file && position != "cell") throw io::config_error("--position applies to run folders, not to --tracks");
+  if (tracks_file && !position.empty()) throw io::config_error("--position applies to run folders, not to --tracks");
   if (tracks_file && run_dimensions) throw io::config_error("--dimensions applies to run folders; for --tracks give two or three --pos columns");
   if (!tracks_file && runs.empty()) throw io::config_error(std::string("nothing to analyze\n") + analyze_usage);
   if (!(o.confidence > 0 && o.confidence < 1)) throw io::config_error("--confidence must be in (0, 1)");
@@ -179,26 +177,24 @@ int analyze_command(const std::vector<std::string>& args) {
     if (rep.unlinked_spots_dropped) settings.emplace_back("unlinked_spots_dropped", std::to_string(rep.unlinked_spots_dropped));
     settings.emplace_back("time_scale", io::json_number(cols.time_scale));
   } else {
-    double scale = 1.0;  // 0: R from the first run's config.toml
-    if (scale_text) scale = *scale_text == "auto" ? 0.0 : parse_number("--scale", *scale_text);
-    if (scale_text && *scale_text != "auto" && !(scale > 0)) throw io::config_error("--scale must be > 0");
+    // The runs' kind reads its folders (all of one kind: the first run's).
     std::vector<std::filesystem::path> dirs(runs.begin(), runs.end());
-    auto loaded = model::load_runs(dirs, warmup, scale, position == "body" ? model::followed_point::body : model::followed_point::cell);
-    if (scale == 0) scale = model::run_radius(dirs.front());
-    for (const auto& why : loaded.left_out) spdlog::warn("{} (left out)", why);
-    settings.emplace_back("runs_too_short", std::to_string(loaded.too_short));
+    const std::string kind_name = kind_of_run_folder(dirs.front());
+    if (kind_name == "tissue" || fs::exists(dirs.front() / "model.toml"))
+      throw io::config_error(runs.front() + ": a tissue run: analyze its cells' tracks with --tracks (cells.csv)");
+    const model_kind& kind = kind_name.empty() ? default_model_kind() : model_kind_named(kind_name, runs.front() + "/config.toml");
+    if (!kind.read_run_folders) throw io::config_error(runs.front() + ": runs of kind \"" + kind.name + "\" are analysed with --tracks");
+    run_folder_options ro;
+    ro.warmup = warmup;
+    ro.scale = scale_text.value_or("");
+    ro.position = position;
+    ro.dimensions = run_dimensions == 3 ? 3 : 2;
+    auto loaded = kind.read_run_folders(dirs, ro);
     data = std::move(loaded.tracks);
     for (auto& p : loaded.polarized) polarized.push_back(std::move(p));
-    const std::size_t analysed = loaded.runs;
-    data.dims = run_dimensions == 3 ? 3 : 2;
     s.time_unit = "MCS";
-    s.length_unit = scale == 1.0 ? "sites" : "R";
-    settings.emplace_back("runs", std::to_string(analysed));
-    settings.emplace_back("warmup_mcs", io::json_number(warmup));
-    settings.emplace_back("length_scale", io::json_number(scale));
-    const std::string where = data.dims == 3 ? "in space (x, y, z)" : "projected on the substrate plane";
-    settings.emplace_back("position", position == "body" ? "\"centre of mass of cytoplasm + nucleus (no lamellipodium), " + where + "\""
-                                                         : "\"centre of mass of the whole cell, " + where + "\"");
+    s.length_unit = loaded.length_unit;
+    for (auto& e : loaded.settings) settings.push_back(std::move(e));
   }
   data.dt = interval > 0 ? interval : analysis::infer_interval(data);
   for (auto& [name, set] : polarized) set.dt = data.dt, set.dims = data.dims;

@@ -19,10 +19,10 @@
 #include <vector>
 
 #include "cellpotts/model/model_file.hpp"
-#include "cellpotts/model/run_config.hpp"
 #include "cellpotts/io/files.hpp"
 #include "arguments.hpp"
 #include "batch.hpp"
+#include "model_kinds.hpp"
 #include "commands.hpp"
 
 namespace fs = std::filesystem;
@@ -40,7 +40,8 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text) {
   std::string item;
   auto number = [](const std::string& s) {
     const auto v = parse_count("--seeds", s);
-    model::check_count("seed", v, "--seeds");  // the range a config.toml can hold
+    if (static_cast<double>(v) > 9.2e18)  // the range a TOML integer (a run's config) holds
+      throw io::config_error("--seeds: " + s + ": out of range (allowed: 0 to 9.2e18)");
     return v;
   };
   while (std::getline(ss, item, ',')) {
@@ -82,7 +83,7 @@ namespace {
 /// Plans the run in `dir` (named `name`): left to another process holding it, skipped when its
 /// `finished` file exists, resumed when its checkpoint and `part` file do, else started afresh with
 /// `fresh` (a folder killed before its first checkpoint is cleared).
-void plan_run(batch_plan& plan, const fs::path& dir, const std::string& name, const char* finished, const char* part,
+void plan_run(batch_plan& plan, const fs::path& dir, const std::string& name, const std::string& finished, const std::string& part,
               const std::vector<std::string>& fresh) {
   if (io::folder_lock::held_by_another(dir)) {  // a live run (of another batch) owns it
     ++plan.busy;
@@ -175,12 +176,16 @@ int batch_command(const std::vector<std::string>& args) {
       return args[++i];
     };
     if (a == "--preset") presets.push_back(next());
-    else if (a == "--all-presets") presets = model::preset_names();
+    else if (a == "--all-presets") {
+      const auto& presetting = default_model_kind();
+      if (!presetting.preset_names) throw io::config_error("--all-presets: the kind \"" + presetting.name + "\" has no presets");
+      presets = presetting.preset_names();
+    }
     else if (a == "--seeds") seeds = parse_seeds(next());
     else if (a == "--jobs") jobs = static_cast<unsigned>(std::max<std::uint64_t>(1, parse_count(a, next())));
     else if (a == "--mcs") {
       mcs = next();
-      model::check_count("mcs", parse_count(a, mcs), "--mcs");
+      (void)parse_count(a, mcs);  // its range: the kind's check below
     }
     else if (a == "--set") sets.push_back(next());
     else if (a == "--model") model_path = next();
@@ -194,12 +199,11 @@ int batch_command(const std::vector<std::string>& args) {
   if (out.empty() || presets.empty()) throw io::config_error("cellpotts batch needs --out DIR and --preset NAME (or --all-presets)");
   if (presets.size() * seeds.size() > max_batch_runs)
     throw io::config_error("batch: " + std::to_string(presets.size() * seeds.size()) + " runs, more than " + std::to_string(max_batch_runs));
-  for (const auto& p : presets) {  // every combination is valid before any child starts
-    model::run_config probe = model::default_config();
-    model::apply_preset(probe, p);
-    for (const auto& s : sets) model::apply_override(probe, s);
-    model::validate(probe);
-  }
+  // Presets are the kind's that runs without a model file; every combination is valid before
+  // any child starts.
+  const model_kind& kind = default_model_kind();
+  if (!kind.check_run) throw io::config_error("--preset: the kind \"" + kind.name + "\" has no presets");
+  for (const auto& p : presets) kind.check_run("", p, sets, mcs);
   auto make_plan = [&] {
     batch_plan plan;
     std::size_t position = 0;
@@ -209,9 +213,9 @@ int batch_command(const std::vector<std::string>& args) {
         if (position++ % shard.second != shard.first - 1) continue;
         const fs::path dir = fs::path(out) / p / ("seed-" + std::to_string(seed));
         std::vector<std::string> fresh{"--preset", p, "--seed", std::to_string(seed), "--out", dir.string()};
-        if (!mcs.empty()) fresh.insert(fresh.end(), {"--mcs", mcs});
+        if (!mcs.empty()) fresh.insert(fresh.end(), {kind.length_option, mcs});
         for (const auto& s : sets) fresh.insert(fresh.end(), {"--set", s});
-        plan_run(plan, dir, p + " seed " + std::to_string(seed), "trajectory.csv", "trajectory.csv.part", fresh);
+        plan_run(plan, dir, p + " seed " + std::to_string(seed), kind.completed_file, kind.completed_file + ".part", fresh);
       }
     if (shard.second > 1) spdlog::info("batch: shard {}/{}", shard.first, shard.second);
     return plan;
@@ -228,8 +232,8 @@ int batch_command(const std::vector<std::string>& args) {
 namespace {
 
 // `cellpotts batch --model MODEL`: every grid point × seed is `cellpotts run MODEL --set ... --seed
-// N --out OUT/<point>/seed-<N>`; a run is complete when its cells.csv (the paper's cell:
-// trajectory.csv) exists, resumed when its checkpoint and the .part file do.
+// N --out OUT/<point>/seed-<N>`; a run is complete when its cells.csv (a kind of its own: the
+// kind's completed file) exists, resumed when its checkpoint and the .part file do.
 int model_batch(const std::string& model_path, const std::vector<std::string>& varies, const std::vector<std::string>& sets,
                 const std::vector<std::uint64_t>& seeds, const std::string& mcs, const std::string& out,
                 std::pair<std::size_t, std::size_t> shard, unsigned jobs) {
@@ -239,24 +243,23 @@ int model_batch(const std::string& model_path, const std::vector<std::string>& v
     throw io::config_error("batch: " + std::to_string(grid.size() * seeds.size()) + " runs, more than " + std::to_string(max_batch_runs));
   const std::string model_abs = fs::absolute(model_path).string();
   if (!model::is_model_file(model_abs)) throw io::config_error(model_path + ": not a model file (a .xml, or a .toml with a [model] table)");
-  // The paper's cell (kind "crawling_cell") runs with its own schema, counts and outputs.
-  const bool crawling = model::kind_of_model_file(model_abs) == model::model_kind::crawling_cell;
+  // A kind of its own (model_kinds.hpp) runs with its own schema, counts and outputs.
+  const std::string kind_name = kind_of_model_file(model_abs);
+  const model_kind* kind = kind_name == "tissue" ? nullptr : &model_kind_named(kind_name, model_path);
+  if (kind && !kind->check_run) throw io::config_error(model_path + ": the kind \"" + kind_name + "\" cannot be run by batch");
   for (const auto& point : grid) {  // every point is a valid model before any child starts
     auto all = sets;
     all.insert(all.end(), point.begin(), point.end());
-    if (crawling) {
-      model::run_config probe = model::default_config();
-      model::apply_file(probe, model_abs);
-      for (const auto& a : all) model::apply_override(probe, a);
-      if (!mcs.empty()) model::check_count("mcs", parse_count("--mcs", mcs), "--mcs");
-      model::validate(probe);
+    if (kind) {
+      kind->check_run(model_abs, "", all, mcs);
       continue;
     }
     if (!mcs.empty()) all.push_back("potts.steps=" + mcs);
     (void)model::read_model_file(model_abs, all);
   }
-  const char* done_file = crawling ? "trajectory.csv" : "cells.csv";
-  const std::string part_file = std::string(done_file) + ".part";
+  const std::string done_file = kind ? kind->completed_file : "cells.csv";
+  const std::string part_file = done_file + ".part";
+  const std::string length_option = kind ? kind->length_option : "--steps";
   auto make_plan = [&] {
     batch_plan plan;
     std::size_t position = 0;
@@ -265,10 +268,10 @@ int model_batch(const std::string& model_path, const std::vector<std::string>& v
         if (position++ % shard.second != shard.first - 1) continue;
         const fs::path dir = fs::path(out) / point_name(point) / ("seed-" + std::to_string(seed));
         std::vector<std::string> fresh{model_abs, "--seed", std::to_string(seed), "--out", dir.string()};
-        if (!mcs.empty()) fresh.insert(fresh.end(), {crawling ? "--mcs" : "--steps", mcs});
+        if (!mcs.empty()) fresh.insert(fresh.end(), {length_option, mcs});
         for (const auto& s : sets) fresh.insert(fresh.end(), {"--set", s});
         for (const auto& s : point) fresh.insert(fresh.end(), {"--set", s});
-        plan_run(plan, dir, point_name(point) + " seed " + std::to_string(seed), done_file, part_file.c_str(), fresh);
+        plan_run(plan, dir, point_name(point) + " seed " + std::to_string(seed), done_file, part_file, fresh);
       }
     if (shard.second > 1) spdlog::info("batch: shard {}/{}", shard.first, shard.second);
     return plan;

@@ -8,15 +8,14 @@
 namespace cellpotts::cli {
 
 int run_command(const std::vector<std::string>& args);
-int presets_command(const std::vector<std::string>& args);
 int analyze_command(const std::vector<std::string>& args);
 int theory_command(const std::vector<std::string>& args);
 int compare_command(const std::vector<std::string>& args);
 int batch_command(const std::vector<std::string>& args);
-/// True when `cellpotts run ARGS` runs a model file (a TOML model or CompuCell3D XML, or the
-/// --resume of such a run) rather than the crawling cell's configuration.
-bool is_model_run(const std::vector<std::string>& args);
+/// `cellpotts run` of a tissue model file (a TOML model or CompuCell3D XML, or the --resume of
+/// such a run); other kinds of model: model_kinds.hpp.
 int model_run_command(const std::vector<std::string>& args);
+[[nodiscard]] const char* model_run_usage();
 int convert_command(const std::vector<std::string>& args);
 
 }  // namespace cellpotts::cli

@@ -9,44 +9,37 @@
 #include <vector>
 
 #include "cellpotts/analysis/tracks.hpp"
-#include "cellpotts/model/run_config.hpp"
 #include "cellpotts/io/files.hpp"
 #include "cellpotts/io/logging.hpp"
-#include "cellpotts/model/crawling_cell.hpp"
 #include "cellpotts/version.hpp"
 #include "batch.hpp"
 #include "commands.hpp"
-
-namespace cellpotts::cli {
-
-int presets_command(const std::vector<std::string>&) {
-  std::printf("%-24s %-6s %-6s %-8s %s\n", "preset", "R", "phi", "lambda_F", "lattice");
-  for (const auto& name : model::preset_names()) {
-    model::run_config c = model::default_config();
-    model::apply_preset(c, name);
-    const auto e = model::paper_extent(c.model.cell.radius, c.model.cell.phi);
-    std::printf("%-24s %-6g %-6.2f %-8g %dx%dx%d\n", name.c_str(), c.model.cell.radius, c.model.cell.phi,
-                c.model.lambda_factin, e[0], e[1], e[2]);
-  }
-  return 0;
-}
-
-}  // namespace cellpotts::cli
+#include "model_kinds.hpp"
 
 namespace {
 constexpr const char* usage = R"(cellpotts — cellular Potts simulations of migrating cells
 
 usage: cellpotts [--log-level LEVEL] COMMAND [ARGS]
 commands:
-  run        run the crawling-cell model, or a model file (cellpotts run --help)
+  run        run a model file, or the model that runs without one (cellpotts run --help)
   convert    a model file (CompuCell3D XML or TOML) written out as a resolved TOML model file
   batch      many runs (presets x seeds) on many cores; repeat to resume
   analyze    analyze runs or cell tracks (cellpotts analyze --help)
   compare    one point per parameter set from several analyses (the paper's Fig. 6)
   theory     the optimal interval: theory --S VALUE | theory --table
-  presets    list the paper's 36 parameter sets
   version    print the version
 )";
+
+// The usage with the commands of the registered kinds of model, and the kinds.
+std::string full_usage() {
+  std::string u = usage;
+  for (const auto& k : cellpotts::cli::model_kinds())
+    for (const auto& c : k.commands) u += "  " + c.name + std::string(c.name.size() < 11 ? 11 - c.name.size() : 1, ' ') + c.summary + "\n";
+  u += "kinds of model (a model file's [model] kind):\n  tissue\n             any tissue of the generic pieces (cellpotts run --help-model-keys)\n";
+  for (const auto& k : cellpotts::cli::model_kinds())
+    u += "  " + k.name + "\n             " + k.summary + (k.runs_without_a_model_file ? ";\n             `cellpotts run` without a model file runs it" : "") + "\n";
+  return u;
+}
 }
 
 namespace cellpotts::cli {
@@ -61,13 +54,12 @@ int dispatch(std::vector<std::string> args) {
     }
     cellpotts::io::configure_logging(level);
     if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
-      std::fputs(usage, args.empty() ? stderr : stdout);
+      std::fputs(full_usage().c_str(), args.empty() ? stderr : stdout);
       return args.empty() ? 2 : 0;
     }
     const std::string command = args[0];
     args.erase(args.begin());
     if (command == "run") return run_command(args);
-    if (command == "presets") return presets_command(args);
     if (command == "analyze") return analyze_command(args);
     if (command == "theory") return theory_command(args);
     if (command == "compare") return compare_command(args);
@@ -77,7 +69,10 @@ int dispatch(std::vector<std::string> args) {
       std::printf("cellpotts %s\n", cellpotts::version_string);
       return 0;
     }
-    throw cellpotts::io::config_error("unknown command '" + command + "'\n" + usage);
+    for (const auto& k : cellpotts::cli::model_kinds())
+      for (const auto& c : k.commands)
+        if (c.name == command) return c.run(args);
+    throw cellpotts::io::config_error("unknown command '" + command + "'\n" + full_usage());
   } catch (const std::exception& e) {
     // Bad input (a config, an option, a data file) is 2; I/O failures 4; anything else 1.
     // Messages quote outside input: printable() keeps them valid text on any terminal.

@@ -292,14 +292,7 @@ checkpoint.bin and summary.json.
 
 }  // namespace
 
-bool is_model_run(const std::vector<std::string>& args) {
-  if (args.empty()) return false;
-  if (args[0] == "--help-model-keys") return true;
-  for (std::size_t i = 0; i + 1 < args.size(); ++i)
-    if (args[i] == "--resume") return fs::exists(fs::path(args[i + 1]) / "model.toml");
-  // A model file of kind "crawling_cell" is the paper's cell's configuration: `cellpotts run`'s own.
-  return args[0].rfind("--", 0) != 0 && model::is_model_file(args[0]) && model::kind_of_model_file(args[0]) == model::model_kind::tissue;
-}
+const char* model_run_usage() { return model_usage; }
 
 int model_run_command(const std::vector<std::string>& args) {
   if (!args.empty() && args[0] == "--help-model-keys") {

@@ -1,22 +1,15 @@
-// `cellpotts run`: a thin driver over model::simulation and lib/io.
-#include <spdlog/spdlog.h>
-
-#include <csignal>
+// `cellpotts run`: a model file of the generic tissue (model_command.cpp), or a model of a kind
+// with its own schema (model_kinds.hpp), chosen by the file's `[model] kind`, by a resumed
+// folder's config, or — with no model file — the kind that runs without one.
+#include <cstdio>
 #include <filesystem>
-#include <memory>
-#include <optional>
 #include <string>
 #include <vector>
 
-#include "cellpotts/run/driver.hpp"
-#include "cellpotts/model/run_config.hpp"
 #include "cellpotts/io/files.hpp"
-#include "cellpotts/io/progress.hpp"
-#include "cellpotts/io/trajectory.hpp"
-#include "cellpotts/model/crawling_output.hpp"
-#include "cellpotts/version.hpp"
-#include "arguments.hpp"
+#include "cellpotts/model/model_file.hpp"
 #include "commands.hpp"
+#include "model_kinds.hpp"
 
 namespace fs = std::filesystem;
 
@@ -24,246 +17,55 @@ namespace cellpotts::cli {
 
 namespace {
 
-volatile std::sig_atomic_t interrupted = 0;
-extern "C" void on_signal(int) { interrupted = 1; }
-
-constexpr const char* run_usage = R"(usage:
-  cellpotts run [CONFIG.toml] [--preset NAME] [--set key=value]... [--seed N] [--mcs N] --out DIR
-  cellpotts run --resume DIR
-  cellpotts run --help-keys        every configuration key, its default and allowed values
-  cellpotts run MODEL.toml|MODEL.xml --out DIR   any tissue model from a model file (--help-model-keys)
-
-Without CONFIG the built-in default runs: the paper's cell, R = 15, phi = 0.10, lambda_F = 200,
-cc3d variant. Outputs in DIR: trajectory.csv, config.toml, summary.json, snapshots/,
-checkpoint.bin (with --resume a killed run continues from it).
-Exit codes: 0 completed, 2 bad input, 3 stopped by a detachment, 4 I/O error, 130 interrupted.
-)";
-
-struct run_options {
-  std::optional<std::string> config_path, preset, out, resume;
-  std::vector<std::string> sets;
-  std::optional<std::uint64_t> seed, mcs;
-};
-
-/// Applies --seed and --mcs through the schema, so that config.toml can hold them.
-void apply_counts(model::run_config& cfg, const run_options& o) {
-  if (o.seed) model::set_count(cfg, "seed", *o.seed, "--seed");
-  if (o.mcs) model::set_count(cfg, "mcs", *o.mcs, "--mcs");
-}
-
-run_options parse(const std::vector<std::string>& args) {
-  run_options o;
+// Every option of `cellpotts run` takes one value, so the first word that neither is one nor
+// follows one is the model file.
+const std::string* model_file_argument(const std::vector<std::string>& args) {
   for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto next = [&]() -> const std::string& {
-      if (i + 1 >= args.size()) throw io::config_error(a + ": missing value");
-      return args[++i];
-    };
-    if (a == "--out") o.out = next();
-    else if (a == "--resume") o.resume = next();
-    else if (a == "--preset") o.preset = next();
-    else if (a == "--set") o.sets.push_back(next());
-    else if (a == "--seed") o.seed = parse_count(a, next());
-    else if (a == "--mcs") o.mcs = parse_count(a, next());
-    else if (!a.empty() && a[0] == '-') throw io::config_error("unknown option '" + a + "'\n" + run_usage);
-    else if (!o.config_path) o.config_path = a;
-    else throw io::config_error("more than one config file: '" + *o.config_path + "' and '" + a + "'");
+    if (args[i].rfind("--", 0) == 0) {
+      ++i;
+      continue;
+    }
+    return &args[i];
   }
-  if (o.resume && (o.out || o.config_path || o.preset || !o.sets.empty() || o.seed))
-    throw io::config_error("--resume DIR takes no other input (only --mcs to change the length)");
-  if (!o.resume && !o.out) throw io::config_error(std::string("--out DIR is required\n") + run_usage);
-  if ((o.out && o.out->empty()) || (o.resume && o.resume->empty()))
-    throw io::config_error(std::string(o.out ? "--out" : "--resume") + ": empty folder name");
-  return o;
+  return nullptr;
 }
 
-struct run_outputs {
-  fs::path dir;
-  fs::path trajectory_part() const { return dir / "trajectory.csv.part"; }
-  fs::path trajectory() const { return dir / "trajectory.csv"; }
-  fs::path checkpoint() const { return dir / "checkpoint.bin"; }
-  fs::path config() const { return dir / "config.toml"; }
-  fs::path summary() const { return dir / "summary.json"; }
-  fs::path snapshots() const { return dir / "snapshots"; }
-};
-
-void snapshot(const run_outputs& out, const model::simulation& sim) {
-  char name[64];
-  std::snprintf(name, sizeof name, "mcs_%09llu", static_cast<unsigned long long>(sim.mcs()));
-  model::write_vti(out.snapshots() / (std::string(name) + ".vti"), sim);
-  model::write_snapshot_png(out.snapshots() / (std::string(name) + ".png"), sim);
+const std::string* resumed_folder(const std::vector<std::string>& args) {
+  for (std::size_t i = 0; i + 1 < args.size(); ++i)
+    if (args[i] == "--resume") return &args[i + 1];
+  return nullptr;
 }
 
-std::string summary_json(const model::run_config& cfg, const model::simulation& sim, const std::string& status,
-                         double wall, double wall_this_session, std::uint64_t resumed_from) {
-  const auto& c = sim.counts();
-  const auto r = sim.record();
-  const auto& l = sim.cell().labels;
-  const auto& v = sim.volume();
-  std::string j = "{\n";
-  j += "  \"cellpotts_version\": " + io::json_string(version_string) + ",\n";
-  j += "  \"status\": " + io::json_string(status) + ",\n";
-  j += "  \"mcs_done\": " + std::to_string(sim.mcs()) + ",\n";
-  j += "  \"mcs_requested\": " + std::to_string(cfg.mcs) + ",\n";
-  j += "  \"seed\": " + std::to_string(cfg.seed) + ",\n";
-  j += "  \"variant\": " + io::json_string(cfg.model.variant.name()) + ",\n";
-  j += "  \"preset\": " + io::json_string(cfg.preset) + ",\n";
-  j += "  \"wall_seconds\": " + io::json_number(wall) + ",\n";
-  j += "  \"mcs_per_second\": " + io::json_number(wall_this_session > 0 ? static_cast<double>(sim.mcs() - resumed_from) / wall_this_session : 0.0) + ",\n";
-  j += "  \"copy_attempts\": " + std::to_string(c.attempts) + ",\n";
-  j += "  \"evaluated_attempts\": " + std::to_string(c.evaluated) + ",\n";
-  j += "  \"accepted_copies\": " + std::to_string(c.accepted) + ",\n";
-  j += "  \"acceptance_of_evaluated\": " + io::json_number(c.evaluated ? double(c.accepted) / double(c.evaluated) : 0.0) + ",\n";
-  j += "  \"acceptance_of_attempts\": " + io::json_number(c.attempts ? double(c.accepted) / double(c.attempts) : 0.0) + ",\n";
-  j += "  \"final_volumes\": {\"nucleus\": " + std::to_string(r.nucleus.volume) + ", \"cytoplasm\": " +
-       std::to_string(r.cytoplasm.volume) + ", \"lamellipodium\": " + std::to_string(r.lamellipodium.volume) + "},\n";
-  j += "  \"final_targets\": {\"nucleus\": " + io::json_number(v.target(l.nucleus)) + ", \"cytoplasm\": " +
-       io::json_number(v.target(l.cytoplasm)) + ", \"lamellipodium\": " + io::json_number(v.target(l.lamellipodium)) + "},\n";
-  j += "  \"events\": [";
-  bool first = true;
-  if (resumed_from > 0) {
-    j += "{\"type\": \"resumed\", \"mcs\": " + std::to_string(resumed_from) + "}";
-    first = false;
-  }
-  if (sim.first_detachment() > 0) {
-    j += std::string(first ? "" : ", ") + "{\"type\": \"detachment\", \"mcs\": " + std::to_string(sim.first_detachment()) +
-         ", \"detail\": \"cytoplasm-lamellipodium contact area dropped to 0\"}";
-  }
-  j += "]\n}\n";
-  return j;
+void print_usage() {
+  std::fputs(model_run_usage(), stdout);
+  for (const auto& k : model_kinds())
+    std::printf("\nA model file of [model] kind = \"%s\", %s:\n%s", k.name.c_str(), k.summary.c_str(), k.run_usage.c_str());
 }
 
 }  // namespace
 
 int run_command(const std::vector<std::string>& args) {
-  if (is_model_run(args)) return model_run_command(args);
   if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {
-    std::fputs(run_usage, stdout);
+    print_usage();
     return 0;
   }
+  if (!args.empty() && args[0] == "--help-model-keys") return model_run_command(args);
   if (!args.empty() && args[0] == "--help-keys") {
-    std::fputs(model::describe_keys().c_str(), stdout);
+    std::fputs(default_model_kind().describe_keys().c_str(), stdout);
     return 0;
   }
-  const run_options opt = parse(args);
-  run_outputs out;
-  model::run_config cfg = model::default_config();
-  std::optional<model::run_checkpoint> resume_from;
-  std::optional<io::folder_lock> lock;  // held for the whole run: one process per folder
-
-  if (opt.resume) {
-    out.dir = *opt.resume;
-    if (!fs::exists(out.config()))
-      throw io::config_error(out.dir.string() + ": no config.toml here: not a cellpotts run folder");
-    lock.emplace(out.dir);
-    if (fs::exists(out.trajectory()) && !fs::exists(out.trajectory_part()))
-      throw io::config_error(out.dir.string() + ": this run is already complete (trajectory.csv exists)");
-    model::apply_file(cfg, out.config().string());
-    if (!fs::exists(out.checkpoint()))
-      throw io::config_error(out.dir.string() + ": no checkpoint.bin to resume from (the run was killed before its first checkpoint)");
-    resume_from = model::read_run_checkpoint(out.checkpoint());
-    if (resume_from->position.config_toml != io::read_file(out.config()))
-      throw io::config_error(out.config().string() + ": changed since the checkpoint was written");
-    apply_counts(cfg, opt);
-  } else {
-    out.dir = *opt.out;
-    // The file, then the command line over it: a preset's three keys, the --set keys, the counts
-    // (so that every preset is examples/models/crawling_cell.toml with its three keys changed).
-    if (opt.config_path) model::apply_file(cfg, *opt.config_path);
-    if (opt.preset) model::apply_preset(cfg, *opt.preset);
-    for (const auto& s : opt.sets) model::apply_override(cfg, s);
-    apply_counts(cfg, opt);
-    model::validate(cfg);
+  if (const auto* dir = resumed_folder(args)) {
+    if (fs::exists(fs::path(*dir) / "model.toml")) return model_run_command(args);
+    const std::string kind = kind_of_run_folder(*dir);
+    return (kind.empty() ? default_model_kind() : model_kind_named(kind, (fs::path(*dir) / "config.toml").string())).run(args);
   }
-
-  // Built before anything is written, so that a model that cannot be made leaves nothing.
-  std::unique_ptr<model::simulation> sim;
-  try {
-    sim = std::make_unique<model::simulation>(cfg.model, cfg.seed);
-  } catch (const std::bad_alloc&) {
-    throw io::config_error("not enough memory for this lattice (see docs/running.md: about 140 bytes per site)");
+  if (const auto* file = model_file_argument(args); file && model::is_model_file(*file)) {
+    const std::string kind = kind_of_model_file(*file);
+    if (kind == "tissue") return model_run_command(args);
+    return model_kind_named(kind, *file).run(args);
   }
-
-  if (!opt.resume) {
-    lock.emplace(out.dir);
-    if (fs::exists(out.trajectory()) || fs::exists(out.trajectory_part()) || fs::exists(out.checkpoint()))
-      throw io::config_error(out.dir.string() + ": already holds a run (use --resume, or another --out)");
-  }
-  if (const auto n = io::remove_stale_temporaries(out.dir)) spdlog::info("removed {} temporary file(s) left by a killed run", n);
-  if (!opt.resume) io::write_file_atomically(out.config(), model::to_toml(cfg));
-  std::error_code ec;
-  fs::create_directories(out.snapshots(), ec);
-  if (ec) throw io::io_error(out.snapshots().string() + ": cannot create the folder: " + ec.message());
-  const std::string config_text = io::read_file(out.config());
-
-  const auto& ext = sim->lattice().geo().extent();
-  spdlog::info("cellpotts {} run: R = {}, phi = {}, lambda_F = {}, lattice {}x{}x{}, variant {}, seed {}, {} MCS -> {}",
-               version_string, cfg.model.cell.radius, cfg.model.cell.phi, cfg.model.lambda_factin, ext[0], ext[1],
-               ext[2], cfg.model.variant.name(), cfg.seed, cfg.mcs, out.dir.string());
-
-  io::trajectory_file trajectory(out.trajectory_part());
-  double wall_before = 0.0;
-  std::uint64_t resumed_at = 0;
-  if (resume_from) {
-    sim->restore(resume_from->state);
-    trajectory.resume(resume_from->position.trajectory_bytes, resume_from->position.trajectory_hash);
-    wall_before = resume_from->position.wall_seconds;
-    resumed_at = sim->mcs();
-    spdlog::info("resumed at MCS {}", resumed_at);
-  } else {
-    trajectory.start();
-    trajectory.write(model::trajectory_header() + model::trajectory_row(sim->record()));
-  }
-
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
-  io::progress_meter meter(cfg.mcs > sim->mcs() ? cfg.mcs - sim->mcs() : 0);
-  auto save_checkpoint = [&] {
-    trajectory.sync();  // the rows the checkpoint counts are on disk before it is
-    model::write_run_checkpoint(out.checkpoint(), *sim,
-                                {trajectory.bytes(), trajectory.hash(), wall_before + meter.elapsed_seconds(), config_text});
-  };
-
-  std::string status = "completed";
-  bool reported_detachment = sim->first_detachment() > 0;
-  // One MCS: the simulation steps, then these observers, in this order (docs/design.md).
-  run::run_until(
-      *sim, cfg.mcs,
-      run::on(run::every{cfg.record_every}, [&](const auto& s, std::uint64_t) { trajectory.write(model::trajectory_row(s.record())); }),
-      run::on(run::every{cfg.snapshot_every}, [&](const auto& s, std::uint64_t) { snapshot(out, s); }),
-      run::on(run::always{},
-              [&](const auto& s, std::uint64_t t) {
-                if (!s.detached_now() || reported_detachment) return run::verdict::proceed;
-                reported_detachment = true;
-                const bool stop = cfg.on_detachment == model::detachment_policy::stop;
-                spdlog::warn("MCS {}: the lamellipodium detached (cytoplasm-lamellipodium contact area 0){}", t,
-                             stop ? "; stopping (on_detachment = \"stop\")" : "");
-                // No extra row at the detachment MCS: the trajectory stays on its sampling grid
-                // (the event and its MCS are in summary.json).
-                if (stop) status = "stopped: detachment";
-                return stop ? run::verdict::stop : run::verdict::proceed;
-              }),
-      run::on(run::every{cfg.checkpoint_every}, [&](const auto&, std::uint64_t) { save_checkpoint(); }),
-      run::on(run::always{},
-              [&](const auto&, std::uint64_t) {
-                if (!interrupted) return run::verdict::proceed;
-                save_checkpoint();
-                status = "interrupted";
-                return run::verdict::stop;
-              }),
-      run::on(run::always{}, [&](const auto&, std::uint64_t t) { meter.update(t - resumed_at); }));
-  meter.finish();
-  if (status != "interrupted") {
-    snapshot(out, *sim);
-    save_checkpoint();
-  }
-  if (status != "interrupted") trajectory.finish(out.trajectory());
-  io::write_file_atomically(out.summary(),
-                            summary_json(cfg, *sim, status, wall_before + meter.elapsed_seconds(), meter.elapsed_seconds(), resumed_at));
-  spdlog::info("{} after {} MCS; outputs in {}", status, sim->mcs(), out.dir.string());
-  if (status == "interrupted") return 130;
-  if (status != "completed") return 3;
-  return 0;
+  // No model file, or a configuration of the default kind's keys alone.
+  return default_model_kind().run(args);
 }
 
 }  // namespace cellpotts::cli

@@ -251,8 +251,8 @@ rule_spec read_rule(const toml::table& t, const std::string& path, std::string_v
 
 /// The [model] table's own keys (the conventions are tissue_spec's).
 constexpr std::array<parameter_info, 2> model_header{{
-    {"kind", parameter_kind::text, 0, 0, "tissue", "", "what the file describes: a tissue of the generic pieces, or the paper's crawling cell "
-     "(examples/models/crawling_cell.toml, whose keys are `cellpotts run --help-keys`)", "", "", "tissue|crawling_cell"},
+    {"kind", parameter_kind::text, 0, 0, "tissue", "", "what the file describes: a tissue of the generic pieces (these keys), or "
+     "a model with its own schema that the program provides (`cellpotts --help` lists them)", "", ""},
     {"name", parameter_kind::text, 0, 0, "tissue", "", "the model's name (outputs)", "", ""},
 }};
 
@@ -328,9 +328,9 @@ model_file read_document(const toml::table& doc, std::string_view source, const 
     const auto& name_decl = model_header[1];
     std::string kind = "tissue";
     f.text("kind", model_header[0], kind);
-    if (kind == "crawling_cell")
-      throw config_error(std::string(source) + ": [model] kind = \"crawling_cell\" is the paper's crawling cell, not a tissue model: "
-                         "run it with `cellpotts run FILE` (its keys: `cellpotts run --help-keys`)");
+    if (kind != "tissue")
+      throw config_error(std::string(source) + ": [model] kind = \"" + kind + "\" is not a tissue model (these keys): "
+                         "it has its own schema; run it with `cellpotts run FILE`");
     f.text("name", name_decl, s.name);
     f.text("conventions", decl(P, "conventions"), m.conventions);
     f.finish("kind, name, conventions");
@@ -900,17 +900,21 @@ bool is_model_file(const std::filesystem::path& path) {
   }
 }
 
-model_kind kind_of_model_file(const std::filesystem::path& path) {
+std::string kind_of_model_file(const std::filesystem::path& path, const std::vector<std::string>& known) {
   const auto ext = path.extension().string();
-  if (ext == ".xml" || ext == ".cc3dml") return model_kind::tissue;
+  if (ext == ".xml" || ext == ".cc3dml") return "tissue";
   const auto doc = toml_input::parse(toml_input::read_file(path.string(), "model file"), path.string());
   const toml::node* kind = doc.at_path("model.kind").node();
-  if (!kind) return model_kind::tissue;
+  if (!kind) return "tissue";
   const auto k = kind->value<std::string>();
-  if (k == "tissue") return model_kind::tissue;
-  if (k == "crawling_cell") return model_kind::crawling_cell;
+  if (!k || k->empty())
+    throw config_error(toml_input::where(path.string(), *kind) + ": key 'model.kind' = " + toml_input::show(*kind) +
+                       ": must be a kind's name (\"tissue\", or one of `cellpotts --help`)");
+  if (*k == "tissue" || known.empty() || std::find(known.begin(), known.end(), *k) != known.end()) return *k;
+  std::string allowed = "\"tissue\"";
+  for (const auto& n : known) allowed += " \"" + n + "\"";
   throw config_error(toml_input::where(path.string(), *kind) + ": key 'model.kind' = " + toml_input::show(*kind) +
-                     ": not an allowed value (allowed: one of \"tissue\" \"crawling_cell\")");
+                     ": not a kind of model this program runs (allowed: one of " + allowed + ")");
 }
 
 model_file read_model_file(const std::filesystem::path& path, const std::vector<std::string>& overrides) {

@@ -1,6 +1,7 @@
 // The Python module `cellpotts` (its compiled part, `cellpotts._core`): the analysis on tracks
-// from numpy arrays or files, and the crawling-cell simulation with numpy views of its lattice
-// and field. Thin: every computation is the C++ library's; this file only converts.
+// from numpy arrays or files, and tissue models from model files with numpy views of their
+// lattices and fields; kinds of model with bindings of their own add them (bindings.hpp).
+// Thin: every computation is the C++ library's; this file only converts.
 // Errors keep the library's messages: analysis_error → cellpotts.AnalysisError (a ValueError),
 // config_error → cellpotts.ConfigError (a ValueError), io_error → cellpotts.IOError (an OSError).
 #include <pybind11/numpy.h>
@@ -26,19 +27,16 @@
 #include "cellpotts/analysis/statistics.hpp"
 #include "cellpotts/analysis/synthetic.hpp"
 #include "cellpotts/analysis/theory.hpp"
-#include "cellpotts/model/crawling_output.hpp"
-#include "cellpotts/model/crawling_tracks.hpp"
-#include "cellpotts/model/run_config.hpp"
 #include "cellpotts/io/files.hpp"
 #include "cellpotts/io/tracks_csv.hpp"
 #include "cellpotts/io/tracks_trackmate.hpp"
 #include "cellpotts/model/model_file.hpp"
-#include "cellpotts/model/simulation.hpp"
 #include "cellpotts/model/tissue.hpp"
 #include "cellpotts/lattice/contacts.hpp"
 #include "cellpotts/io/lattice_image.hpp"
 #include "cellpotts/io/checkpoint.hpp"
 #include "cellpotts/version.hpp"
+#include "bindings.hpp"
 
 namespace py = pybind11;
 namespace a = cellpotts::analysis;
@@ -47,6 +45,7 @@ using namespace py::literals;
 
 namespace {
 
+using namespace cellpotts::python;
 using f64 = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
 template <class T>
@@ -54,16 +53,6 @@ py::array_t<T> to_numpy(const std::vector<T>& v) {
   py::array_t<T> out(static_cast<py::ssize_t>(v.size()));
   std::copy(v.begin(), v.end(), out.mutable_data());
   return out;
-}
-
-/// A count given from Python as an int: a negative one is a ConfigError naming the function and
-/// the parameter (pybind11's unsigned conversion would raise a bare TypeError).
-template <class T = std::uint64_t>
-T count_arg(std::string_view function, std::string_view name, std::int64_t v, std::string_view meaning = "") {
-  if (v < 0)
-    throw io::config_error(std::string(function) + ": " + std::string(name) + " = " + std::to_string(v) +
-                           " is not allowed: an integer >= 0" + (meaning.empty() ? "" : " (" + std::string(meaning) + ")"));
-  return static_cast<T>(v);
 }
 
 // ----- tracks -------------------------------------------------------------------------------
@@ -231,59 +220,6 @@ py::dict summary_dict(const a::distribution_summary& d) {
 
 // ----- the simulation -------------------------------------------------------------------------
 
-/// Runs `one_mcs` `count` times without the GIL, in slices of 50 MCS so that Ctrl-C reaches Python.
-template <class Step>
-void step_released(std::int64_t count, Step&& one_mcs) {
-  const auto n = count_arg("step", "mcs", count);
-  for (std::uint64_t done = 0; done < n;) {
-    const std::uint64_t k = std::min<std::uint64_t>(50, n - done);
-    {
-      py::gil_scoped_release release;
-      for (std::uint64_t i = 0; i < k; ++i) one_mcs();
-    }
-    done += k;
-    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-  }
-}
-
-/// The (z, y, x) or (y, x) shape of a lattice's sites, as numpy orders them.
-template <std::size_t Dim>
-std::vector<py::ssize_t> numpy_shape(const cellpotts::geometry<Dim>& g) {
-  std::vector<py::ssize_t> shape;
-  for (std::size_t a = Dim; a-- > 0;) shape.push_back(g.extent(a));
-  return shape;
-}
-
-/// A read-only numpy view of `data`, laid out like the padded storage of geometry `g`, shaped
-/// (z, y, x) or (y, x); `owner` keeps the memory alive. No copy: the engine owns the data.
-template <class T, std::size_t Dim>
-py::array storage_view(const cellpotts::geometry<Dim>& g, const T* data, const py::object& owner) {
-  const auto shape = numpy_shape(g);
-  std::vector<py::ssize_t> strides;
-  for (std::size_t a = Dim; a-- > 0;)
-    strides.push_back(static_cast<py::ssize_t>((a == 0 ? 1 : g.stride(a)) * static_cast<std::int64_t>(sizeof(T))));
-  py::array out(py::dtype::of<T>(), shape, strides, data + g.index(cellpotts::coord<Dim>{}), owner);
-  py::detail::array_proxy(out.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
-  return out;
-}
-
-/// A text argument given from Python: a str (or, with `path`, an os.PathLike such as
-/// pathlib.Path); ConfigError naming the parameter otherwise.
-std::string text_arg(const std::string& function, const std::string& name, const py::object& value, bool path) {
-  py::object text = value;
-  if (path) {
-    try {
-      text = py::module_::import("os").attr("fspath")(value);
-    } catch (const py::error_already_set&) {
-      text = py::none();
-    }
-  }
-  if (!py::isinstance<py::str>(text))
-    throw io::config_error(function + ": " + name + " = " + py::repr(value).cast<std::string>() + " is not allowed: " +
-                           (path ? "a str or a pathlib.Path" : "a str"));
-  return text.cast<std::string>();
-}
-
 /// The field a Python call means: `name` (None: the model's only field), as its number.
 template <class Tissue>
 std::size_t field_arg(const Tissue& t, const std::string& function, const py::object& name) {
@@ -302,29 +238,6 @@ std::size_t field_arg(const Tissue& t, const std::string& function, const py::ob
     throw io::config_error(function + ": " + e.what());
   }
 }
-
-struct py_simulation {
-  cellpotts::model::run_config config;
-  std::unique_ptr<cellpotts::model::simulation> sim;
-
-  py_simulation(const py::object& preset, const py::object& config_file, const std::vector<std::string>& overrides,
-                std::int64_t seed)
-      : config(cellpotts::model::default_config()) {
-    // As `cellpotts run`: the file, then the preset's three keys over it, then the overrides.
-    if (!config_file.is_none()) cellpotts::model::apply_file(config, text_arg("Simulation", "config", config_file, true));
-    if (!preset.is_none()) cellpotts::model::apply_preset(config, text_arg("Simulation", "preset", preset, false));
-    for (const auto& s : overrides) cellpotts::model::apply_override(config, s);
-    cellpotts::model::set_count(config, "seed", count_arg("Simulation", "seed", seed), "Simulation(seed=...)");
-    cellpotts::model::validate(config);
-    sim = std::make_unique<cellpotts::model::simulation>(config.model, config.seed);
-  }
-
-  // A numpy view of `data` laid out like the lattice's padded storage, shaped (z, y, x).
-  template <class T>
-  py::array view(const T* data, const py::object& owner) const {
-    return storage_view(sim->lattice().geo(), data, owner);
-  }
-};
 
 // ----- a tissue model (model/tissue.hpp) from a model file, TOML text or a dict ----------------
 namespace cm = cellpotts::model;
@@ -416,10 +329,6 @@ typename Tissue::label_type cell_label(const Tissue& t, std::int64_t l) {
       lat.cell_of(static_cast<typename Tissue::label_type>(l)) == cellpotts::environment)
     throw io::config_error("label " + std::to_string(l) + " is no cell's (labels of cells: Model.cells()['label'])");
   return static_cast<typename Tissue::label_type>(l);
-}
-
-py::dict compartment_dict(const cellpotts::model::compartment_record& c) {
-  return py::dict("volume"_a = c.volume, "centre"_a = py::make_tuple(c.com[0], c.com[1], c.com[2]));
 }
 
 }  // namespace
@@ -612,27 +521,6 @@ PYBIND11_MODULE(_core, m) {
       "each named set of `polarized`, as read_runs gives them).");
 
   m.def(
-      "read_runs",
-      [](const std::vector<std::string>& dirs, double warmup, const std::string& scale, const std::string& position) {
-        double length = 0.0;  // "auto": R from the first run's config.toml
-        if (scale != "auto") {
-          char* end = nullptr;
-          length = std::strtod(scale.c_str(), &end);
-          if (scale.empty() || *end != '\0' || !(length > 0)) throw py::value_error("scale: 'auto' or a number > 0, not '" + scale + "'");
-        }
-        if (position != "cell" && position != "body") throw py::value_error("position: 'cell' or 'body', not '" + position + "'");
-        if (!(warmup >= 0)) throw py::value_error("warmup: a number >= 0");
-        const std::vector<std::filesystem::path> paths(dirs.begin(), dirs.end());
-        auto r = cellpotts::model::load_runs(paths, warmup, length,
-                                             position == "body" ? cellpotts::model::followed_point::body : cellpotts::model::followed_point::cell);
-        std::map<std::string, a::track_set> pol(std::make_move_iterator(r.polarized.begin()), std::make_move_iterator(r.polarized.end()));
-        return py::make_tuple(std::move(r.tracks), pol);
-      },
-      "dirs"_a, "warmup"_a = 1000.0, "scale"_a = "auto", "position"_a = "cell",
-      "Run folders of `cellpotts run` (one parameter set) as (tracks, {polarization kind: tracks}): "
-      "cellpotts.analyze(*cellpotts.read_runs(dirs)) is `cellpotts analyze DIRS --scale auto`.");
-
-  m.def(
       "mean_speed",
       [](const a::track_set& s, const std::vector<std::int64_t>& lags) { return speed_table(a::mean_speed(with_interval(s), lags)); },
       "tracks"_a, "lags"_a, "<|u|>_delta at lags (in frames).");
@@ -711,64 +599,6 @@ PYBIND11_MODULE(_core, m) {
       "D"_a, "P"_a, "S"_a, "dt"_a = 0.1, "points"_a = 1000, "tracks"_a = 10, "seed"_a = 1, "rotational_share"_a = 0.5,
       "Synthetic tracks whose MSD is exactly the modified Fürth equation (anisotropic OU).");
 
-  // The crawling cell.
-  py::class_<py_simulation>(m, "Simulation", "The paper's crawling cell (as `cellpotts run`), stepped from Python.")
-      .def(py::init<const py::object&, const py::object&, const std::vector<std::string>&, std::int64_t>(),
-           "preset"_a = py::none(), "config"_a = py::none(), "set"_a = std::vector<std::string>{}, "seed"_a = 1,
-           "The built-in default (R = 15, phi = 0.10, lambda_F = 200) or a preset (see presets()), an optional TOML file, KEY=VALUE overrides as `--set`, a seed.")
-      .def(
-          "step",
-          [](py_simulation& s, std::int64_t count) { step_released(count, [&] { s.sim->step(); }); },
-          "mcs"_a = 1, "Advance by `mcs` Monte Carlo steps (sweep, F-actin PDE, lamellipodium creation, detachment check).")
-      .def_property_readonly("mcs", [](const py_simulation& s) { return s.sim->mcs(); })
-      .def_property_readonly("detached", [](const py_simulation& s) { return s.sim->detached_now(); })
-      .def_property_readonly("first_detachment", [](const py_simulation& s) { return s.sim->first_detachment(); })
-      .def_property_readonly("seed", [](const py_simulation& s) { return s.config.seed; })
-      .def_property_readonly("config_toml", [](const py_simulation& s) { return cellpotts::model::to_toml(s.config); })
-      .def("record",
-           [](const py_simulation& s) {
-             const auto r = s.sim->record();
-             return py::dict("mcs"_a = r.mcs, "nucleus"_a = compartment_dict(r.nucleus), "cytoplasm"_a = compartment_dict(r.cytoplasm),
-                             "lamellipodium"_a = compartment_dict(r.lamellipodium), "body"_a = compartment_dict(r.body),
-                             "cell"_a = compartment_dict(r.cell));
-           },
-           "Volumes and unwrapped centres of mass of the compartments (a trajectory row).")
-      .def_property_readonly("labels",
-                             [](py::object self) {
-                               const auto& s = self.cast<const py_simulation&>();
-                               return s.view(s.sim->lattice().data(), self);
-                             },
-                             "Read-only numpy view (z, y, x) of the lattice labels, no copy; valid while the simulation lives.")
-      .def_property_readonly("factin",
-                             [](py::object self) {
-                               const auto& s = self.cast<const py_simulation&>();
-                               return s.view(s.sim->factin().storage().data(), self);
-                             },
-                             "Read-only numpy view (z, y, x) of the F-actin field, no copy.")
-      .def_property_readonly("compartment_labels",
-                             [](const py_simulation& s) {
-                               const auto& l = s.sim->cell().labels;
-                               return py::dict("substrate"_a = l.substrate, "lid"_a = l.lid, "cytoplasm"_a = l.cytoplasm,
-                                               "lamellipodium"_a = l.lamellipodium, "nucleus"_a = l.nucleus);
-                             })
-      .def("save",
-           [](const py_simulation& s, const std::string& path) {
-             cellpotts::model::write_run_checkpoint(path, *s.sim, {0, io::content_hash_basis, 0.0, cellpotts::model::to_toml(s.config)});
-           },
-           "path"_a, "Write a checkpoint (the format of `cellpotts run`), atomically.")
-      .def_static(
-          "load",
-          [](const std::string& path) {
-            const auto c = cellpotts::model::read_run_checkpoint(path);
-            auto s = std::make_unique<py_simulation>(py::none(), py::none(), std::vector<std::string>{}, 1);
-            cellpotts::model::apply_toml(s->config, c.position.config_toml, path);
-            cellpotts::model::validate(s->config);
-            s->sim = std::make_unique<cellpotts::model::simulation>(s->config.model, s->config.seed);
-            s->sim->restore(c.state);
-            return s;
-          },
-          "path"_a, "A simulation restored from a checkpoint: it continues exactly as the saved one would have.");
-  m.def("presets", &cellpotts::model::preset_names, "The paper's 36 parameter sets, by name.");
 
   // Any tissue model (docs/models.md), stepped from Python; steppables are Python code between steps.
   py::class_<py_model>(m, "Model", "A tissue model from a model file (TOML or CompuCell3D XML) or TOML text, stepped from Python.")
@@ -958,4 +788,25 @@ PYBIND11_MODULE(_core, m) {
             return s;
           },
           "path"_a, "A model restored from Model.save (or from `cellpotts run`'s checkpoint.bin): it continues exactly as the saved one would have.");
+  add_registered_bindings(m);
 }
+
+namespace cellpotts::python {
+
+namespace {
+std::vector<binder>& binders() {
+  static std::vector<binder> all;
+  return all;
+}
+}  // namespace
+
+bool register_bindings(binder b) {
+  binders().push_back(b);
+  return true;
+}
+
+void add_registered_bindings(py::module_& m) {
+  for (binder b : binders()) b(m);
+}
+
+}  // namespace cellpotts::python

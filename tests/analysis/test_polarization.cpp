@@ -8,8 +8,8 @@
 #include "cellpotts/analysis/polarization.hpp"
 #include "cellpotts/analysis/synthetic.hpp"
 #include "cellpotts/core/random.hpp"
-#include "cellpotts/model/crawling_tracks.hpp"
-#include "cellpotts/model/simulation.hpp"
+#include "cellpotts/model/crawling_cell/tracks.hpp"
+#include "cellpotts/model/crawling_cell/simulation.hpp"
 #include "support/catch.hpp"
 #include "support/reference_data.hpp"
 

@@ -1,6 +1,6 @@
 // Uses only the header-only engine: no outside package is needed.
 #include <cellpotts/mc/metropolis.hpp>
-#include <cellpotts/model/crawling_cell.hpp>
+#include <cellpotts/model/crawling_cell/cell.hpp>
 #include <cstdio>
 
 int main() {

@@ -10,7 +10,7 @@
 
 #include "cellpotts/io/checkpoint.hpp"
 #include "cellpotts/io/files.hpp"
-#include "cellpotts/model/simulation.hpp"
+#include "cellpotts/model/crawling_cell/simulation.hpp"
 
 namespace {
 cellpotts::model::simulation_params corpus_model() {

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "cellpotts/io/files.hpp"
-#include "cellpotts/model/crawling_tracks.hpp"
+#include "cellpotts/model/crawling_cell/tracks.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::istringstream in(std::string(reinterpret_cast<const char*>(data), size));

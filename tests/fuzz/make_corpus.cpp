@@ -2,7 +2,7 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "cellpotts/model/crawling_output.hpp"
+#include "cellpotts/model/crawling_cell/output.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) return 2;

@@ -3,7 +3,7 @@
 // (λ_F (F_t − F_s) on extension, and on retraction in the cc3d variant) number for number.
 #include "cellpotts/hamiltonian/chemotaxis.hpp"
 #include "cellpotts/io/checkpoint.hpp"
-#include "cellpotts/model/simulation.hpp"
+#include "cellpotts/model/crawling_cell/simulation.hpp"
 #include "cellpotts/pde/field.hpp"
 #include "support/catch.hpp"
 #include "support/random_system.hpp"

@@ -13,7 +13,7 @@
 
 #include "cellpotts/io/checkpoint.hpp"
 #include "cellpotts/io/files.hpp"
-#include "cellpotts/model/crawling_output.hpp"
+#include "cellpotts/model/crawling_cell/output.hpp"
 #include "support/catch.hpp"
 
 namespace cp = cellpotts;

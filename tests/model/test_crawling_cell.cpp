@@ -1,6 +1,6 @@
 #include <cmath>
 
-#include "cellpotts/model/crawling_cell.hpp"
+#include "cellpotts/model/crawling_cell/cell.hpp"
 #include "support/catch.hpp"
 #include "support/invariants.hpp"
 

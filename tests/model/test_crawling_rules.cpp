@@ -5,7 +5,7 @@
 #include <set>
 
 #include "cellpotts/hamiltonian/hamiltonian.hpp"
-#include "cellpotts/model/crawling_rules.hpp"
+#include "cellpotts/model/crawling_cell/rules.hpp"
 #include "support/catch.hpp"
 #include "support/invariants.hpp"
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <vector>
 
-#include "cellpotts/model/simulation.hpp"
+#include "cellpotts/model/crawling_cell/simulation.hpp"
 #include "support/catch.hpp"
 #include "support/invariants.hpp"
 

@@ -10,9 +10,9 @@
 #include "cellpotts/analysis/population.hpp"
 #include "cellpotts/analysis/statistics.hpp"
 #include "cellpotts/analysis/theory.hpp"
-#include "cellpotts/model/run_config.hpp"
+#include "cellpotts/model/crawling_cell/config.hpp"
 #include "cellpotts/io/tracks_csv.hpp"
-#include "cellpotts/model/simulation.hpp"
+#include "cellpotts/model/crawling_cell/simulation.hpp"
 
 namespace a = cellpotts::analysis;
 namespace io = cellpotts::io;

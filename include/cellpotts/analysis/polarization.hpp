@@ -112,6 +112,6 @@ struct speed_polarization_point {
 [[nodiscard]] std::vector<speed_polarization_point> speed_against_polarization(const track_set& s, std::int64_t lag,
                                                                                double tolerance = 1e-3);
 
-// The paper's five polarization vectors from its compartments: model/crawling_tracks.hpp.
+// The paper's five polarization vectors from its compartments: model/crawling_cell/tracks.hpp.
 
 }  // namespace cellpotts::analysis

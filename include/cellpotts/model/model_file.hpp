@@ -81,12 +81,12 @@ struct model_file {
 /// True for a CompuCell3D XML file (.xml, .cc3dml) or a TOML file with a [model] table.
 [[nodiscard]] bool is_model_file(const std::filesystem::path& path);
 
-/// What a model file describes, by its `[model] kind`: a tissue of the generic pieces (the
-/// default, and every CompuCell3D XML file), or the paper's crawling cell
-/// (examples/models/crawling_cell.toml, read by model/run_config.hpp's schema).
-enum class model_kind { tissue, crawling_cell };
-/// The kind of a model file (is_model_file(path) must hold); an unknown kind is a config_error.
-[[nodiscard]] model_kind kind_of_model_file(const std::filesystem::path& path);
+/// What a model file describes, by its `[model] kind`: "tissue", a tissue of the generic
+/// pieces (the default, and every CompuCell3D XML file), or a model with its own schema that a
+/// program provides (the command line's kinds: lib/cli/model_kinds.hpp). is_model_file(path)
+/// must hold; a kind that is not a non-empty string is a config_error, and so is one neither
+/// "tissue" nor in `known` (when `known` is given), naming the file, line and allowed kinds.
+[[nodiscard]] std::string kind_of_model_file(const std::filesystem::path& path, const std::vector<std::string>& known = {});
 
 /// Reads a model file (TOML or CompuCell3D XML, by its extension), applies `overrides`
 /// ("potts.temperature=12", "cell_types.Condensing.volume.target=30", values in TOML syntax)

@@ -2,8 +2,9 @@
 
 The analysis (MSD in every convention, classic and modified Fürth fits with a bootstrap over
 tracks, the optimal interval, speeds, polarization statistics, per-cell fits and permutation
-tests) and the paper's crawling cell, from Python. Every computation is the C++ library's:
-the numbers are those of `cellpotts analyze` and `cellpotts run` for the same input.
+tests) and the simulations (any tissue model from a file; the model kinds with their own
+bindings), from Python. Every computation is the C++ library's: the numbers are those of
+`cellpotts analyze` and `cellpotts run` for the same input.
 
     import cellpotts
     tracks, report = cellpotts.read_trackmate_xml("tracks.xml")
@@ -13,37 +14,13 @@ the numbers are those of `cellpotts analyze` and `cellpotts run` for the same in
 Errors raise cellpotts.AnalysisError / cellpotts.ConfigError (both ValueError) and
 cellpotts.IOError (an OSError), with the library's messages. See docs/python.md.
 """
-from ._core import (  # noqa: F401
-    AnalysisError,
-    ClassicFit,
-    ConfigError,
-    IOError,
-    Model,
-    ModifiedFit,
-    Population,
-    Simulation,
-    TrackSet,
-    __version__,
-    analyze,
-    fit_classic,
-    fit_modified,
-    generate_aou,
-    mean_speed,
-    msd,
-    optimal_interval,
-    optimal_slope,
-    per_cell_fits,
-    permutation_test,
-    polarization_statistics,
-    power_law_interval,
-    presets,
-    read_runs,
-    read_trackmate_xml,
-    read_tracks_csv,
-    summarize,
-    theory_msd,
-    theory_slope,
-)
+from . import _core
+from ._core import AnalysisError, ConfigError, IOError, Model, TrackSet  # noqa: F401  (used below)
+
+# Every public name of the compiled part: the analysis, tissue models, and what kinds of model
+# with bindings of their own add (lib/python/bindings.hpp).
+globals().update({name: value for name, value in vars(_core).items() if not name.startswith("_")})
+__version__ = _core.__version__
 
 
 def tracks_from_dataframe(df, id="track_id", t="t", pos=("x", "y"), polarization=None, sort=True, dims=0, dt=0.0):
@@ -97,18 +74,19 @@ def _type_checked_module():
     import inspect
 
     here = globals()
-    for name in ("analyze", "fit_classic", "fit_modified", "generate_aou", "mean_speed", "msd", "optimal_interval",
-                 "optimal_slope", "per_cell_fits", "permutation_test", "polarization_statistics", "power_law_interval",
-                 "read_runs", "read_trackmate_xml", "read_tracks_csv", "summarize", "theory_msd", "theory_slope"):
-        here[name] = _typed(here[name], name)
-    for cls in (Model, Simulation, TrackSet, Population):
-        for attr, raw in list(vars(cls).items()):
-            if attr.startswith("__") and attr != "__init__":
-                continue
-            if isinstance(raw, staticmethod):
-                setattr(cls, attr, staticmethod(_typed(raw.__func__, f"{cls.__name__}.{attr}")))
-            elif type(raw).__name__ == "instancemethod" or inspect.isbuiltin(raw) or type(raw).__name__ == "builtin_function_or_method":
-                setattr(cls, attr, _typed(raw, f"{cls.__name__}.{attr}" if attr != "__init__" else cls.__name__))
+    for name, value in vars(_core).items():
+        if name.startswith("_"):
+            continue
+        if inspect.isclass(value) and not issubclass(value, BaseException):
+            for attr, raw in list(vars(value).items()):
+                if attr.startswith("__") and attr != "__init__":
+                    continue
+                if isinstance(raw, staticmethod):
+                    setattr(value, attr, staticmethod(_typed(raw.__func__, f"{name}.{attr}")))
+                elif type(raw).__name__ == "instancemethod" or inspect.isbuiltin(raw):
+                    setattr(value, attr, _typed(raw, f"{name}.{attr}" if attr != "__init__" else name))
+        elif inspect.isbuiltin(value):
+            here[name] = _typed(value, name)
 
 
 _type_checked_module()

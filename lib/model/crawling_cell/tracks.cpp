@@ -1,10 +1,10 @@
-#include "cellpotts/model/crawling_tracks.hpp"
+#include "cellpotts/model/crawling_cell/tracks.hpp"
 
 #include <cmath>
 #include <fstream>
 
 #include "cellpotts/io/tracks_csv.hpp"
-#include "cellpotts/model/run_config.hpp"
+#include "cellpotts/model/crawling_cell/config.hpp"
 
 namespace cellpotts::model {
 

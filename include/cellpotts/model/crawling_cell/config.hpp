@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "cellpotts/io/files.hpp"
-#include "cellpotts/model/simulation.hpp"
+#include "cellpotts/model/crawling_cell/simulation.hpp"
 
 namespace cellpotts::model {
 

@@ -21,7 +21,7 @@
 
 #include "cellpotts/core/random.hpp"
 #include "cellpotts/hamiltonian/volume_constraint.hpp"
-#include "cellpotts/model/crawling_cell.hpp"
+#include "cellpotts/model/crawling_cell/cell.hpp"
 #include "cellpotts/pde/diffusion_solver.hpp"
 #include "cellpotts/pde/field.hpp"
 

@@ -1,5 +1,5 @@
 // The paper's cell's trajectories read back for the analysis: the trajectory.csv that
-// `cellpotts run` writes (model/crawling_output.hpp writes it; this header is its reader, so
+// `cellpotts run` writes (model/crawling_cell/output.hpp writes it; this header is its reader, so
 // the format has one owner), the five polarization vectors of Eq. 10 from its compartments,
 // and run folders loaded as the analysis's track sets in one call (what `cellpotts analyze
 // RUN...` does).

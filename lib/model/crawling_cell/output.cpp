@@ -1,4 +1,4 @@
-#include "cellpotts/model/crawling_output.hpp"
+#include "cellpotts/model/crawling_cell/output.hpp"
 
 #include <array>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "cellpotts/model/run_config.hpp"
+#include "cellpotts/model/crawling_cell/config.hpp"
 
 #include <toml++/toml.h>
 
@@ -14,7 +14,7 @@
 
 
 #include "cellpotts/core/memory.hpp"
-#include "toml_input.hpp"
+#include "../toml_input.hpp"
 #include "cellpotts/version.hpp"
 
 namespace cellpotts::model {

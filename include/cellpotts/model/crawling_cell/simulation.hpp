@@ -1,6 +1,6 @@
 // The crawling cell, complete (docs/model.md): a short assembly of the set-up of
-// crawling_cell.hpp, one copy sweep (the sampler chosen once), the F-actin field with the
-// protrusion term, and the model rules of crawling_rules.hpp. The order of one MCS is step():
+// cell.hpp, one copy sweep (the sampler chosen once), the F-actin field with the
+// protrusion term, and the model rules of rules.hpp. The order of one MCS is step():
 // copy sweep → F-actin update → lamellipodium creation → detachment check → (recording, by
 // the driver).
 //
@@ -22,8 +22,8 @@
 #include "cellpotts/hamiltonian/chemotaxis.hpp"
 #include "cellpotts/io/model_state.hpp"
 #include "cellpotts/mc/metropolis.hpp"
-#include "cellpotts/model/crawling_cell.hpp"
-#include "cellpotts/model/crawling_rules.hpp"
+#include "cellpotts/model/crawling_cell/cell.hpp"
+#include "cellpotts/model/crawling_cell/rules.hpp"
 #include "cellpotts/pde/diffusion_solver.hpp"
 
 namespace cellpotts::model {

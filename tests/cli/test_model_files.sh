@@ -130,4 +130,9 @@ err=$("$bin" run "$root/examples/models/cellsort_3d.toml" --out "$work/huge" --s
 err=$("$bin" run "$root/examples/models/cellsort_3d.toml" --out "$work/big" --set 'potts.dimensions=[10000, 10000, 16]' --set 'initializers.0.centre=[50, 50, 8]' --set initializers.0.radius=6 2>&1); code=$?
 [[ $code -eq 2 && "$err" == *"potts.dimensions: the lattice"*"MiB"* && ! -e "$work/big" ]] && ok "a lattice beyond the memory: exit 2, $err" || bad "big lattice (exit $code: $err)"
 "$bin" run --help-model-keys > "$work/keys.txt" && grep -q "LambdaVolume" "$work/keys.txt" && grep -q 'kind = "division"' "$work/keys.txt" && ok "--help-model-keys names CompuCell3D's keys" || bad "--help-model-keys"
+# The kinds of model: the commands dispatch on the registry (lib/cli/model_kinds.hpp).
+"$bin" --help > "$work/help.txt" && grep -q "^  tissue" "$work/help.txt" && grep -q "^  crawling_cell" "$work/help.txt" \
+  && grep -q "^  presets" "$work/help.txt" && ok "cellpotts --help lists the kinds and the kinds' commands" || bad "--help: $(cat "$work/help.txt")"
+err=$("$bin" analyze "$work/x2" --out "$work/an-tissue" 2>&1); code=$?
+[[ $code -eq 2 && "$err" == *"tissue run"*"--tracks"* && ! -e "$work/an-tissue" ]] && ok "analyze of a tissue run folder points to --tracks" || bad "analyze tissue folder (exit $code: $err)"
 finish

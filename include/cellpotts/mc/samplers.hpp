@@ -122,7 +122,7 @@ concept Sampler = requires(S& s, const Lattice& lat, rng& g, sampler_visit_arche
 struct uniform_sampler {
   static constexpr bool needs_boundary = false;
   template <class Lattice, class Generator, class Visit>
-  void sweep(const Lattice& lat, Generator& g, Visit&& visit) const {
+  [[gnu::always_inline]] void sweep(const Lattice& lat, Generator& g, Visit&& visit) const {
     const uniform_pair_draw<Lattice::dimension> draw(lat.geo(), visit.directions());
     if (lat.geo().storage_size() * sizeof(typename Lattice::label_type) <= cached_labels) plain(lat, g, visit, draw);
     else blocked(lat, g, visit, draw);

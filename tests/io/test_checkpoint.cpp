@@ -225,3 +225,27 @@ TEST_CASE("checkpoint: truncated, corrupted, foreign or old files are refused", 
   std::memcpy(many.data() + count_at, &huge, 8);
   CHECK(refusal(with_checksum(many)).find("truncated") != std::string::npos);
 }
+
+TEST_CASE("checkpoint: the streamed file is encode()'s bytes, its checksum that of a plain FNV-1a over them", "[io][checkpoint]") {
+  io::checkpoint_archive a("stream-test");
+  std::string big(300000, '\0');  // larger than the writer's buffer: written past it
+  for (std::size_t i = 0; i < big.size(); ++i) big[i] = static_cast<char>((i * 131) % 251);
+  a.add("small").put(std::uint64_t{42});
+  a.add("big").put_string(big);
+  a.add("empty");
+  const fs::path path = fs::temp_directory_path() / ("cellpotts-stream-" + std::to_string(::getpid()) + ".bin");
+  io::write_checkpoint(path, a);
+  const std::string file = io::read_file(path);
+  fs::remove(path);
+  CHECK(file == a.encode());
+  // Independent of the encoder: the layout read by hand, and the checksum over the rest.
+  REQUIRE(file.size() > 8);
+  std::uint64_t stored = 0;
+  std::memcpy(&stored, file.data() + file.size() - 8, 8);
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (std::size_t i = 0; i + 8 < file.size(); ++i) h = (h ^ static_cast<unsigned char>(file[i])) * 0x100000001b3ULL;
+  CHECK(stored == h);
+  const auto back = io::checkpoint_archive::decode(file, "streamed", "stream-test");
+  CHECK(back.section_names() == std::vector<std::string>{"small", "big", "empty"});
+  CHECK(back.read("big").get_string() == big);
+}

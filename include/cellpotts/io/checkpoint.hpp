@@ -15,6 +15,7 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -40,6 +41,22 @@ class byte_writer {
   void put_vector(const std::vector<T>& v) {
     put(static_cast<std::uint64_t>(v.size()));
     if (!v.empty()) bytes_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+  }
+  /// put_vector's layout for the `n` values that `each(emit)` passes to emit(const T&), written
+  /// in place: no temporary vector of a lattice's size (a checkpoint's peak memory).
+  /// std::logic_error when `each` emits another count.
+  template <class T, class Each>
+    requires std::is_trivially_copyable_v<T>
+  void put_sequence(std::size_t n, Each&& each) {
+    put(static_cast<std::uint64_t>(n));
+    const std::size_t start = bytes_.size();
+    bytes_.resize(start + n * sizeof(T));
+    std::size_t k = 0;
+    each([&](const T& v) {
+      if (k == n) throw std::logic_error("checkpoint: more values than declared");
+      std::memcpy(bytes_.data() + start + k++ * sizeof(T), &v, sizeof v);
+    });
+    if (k != n) throw std::logic_error("checkpoint: fewer values than declared");
   }
   void put_string(std::string_view s) {
     put(static_cast<std::uint64_t>(s.size()));
@@ -134,25 +151,40 @@ class checkpoint_archive {
   [[nodiscard]] std::string where() const { return source_.empty() ? std::string("checkpoint") : source_.string(); }
   [[nodiscard]] const std::vector<std::string>& section_names() const noexcept { return order_; }
 
-  /// The file's bytes (sections in the order they were added).
-  [[nodiscard]] std::string encode() const {
-    // Into one buffer of the file's exact size: the checkpoint of a large lattice is tens of
-    // MB, and a growing buffer plus a copy of it would hold it three to four times at once.
-    constexpr std::size_t size_field = sizeof(std::uint64_t);
-    std::size_t size = sizeof checkpoint_magic + size_field + model_.size() + size_field + size_field;
-    for (const auto& name : order_) size += 2 * size_field + name.size() + sections_.at(name).bytes().size();
-    byte_writer w;
-    w.reserve(size);
-    w.put_bytes({checkpoint_magic, sizeof checkpoint_magic});
-    w.put_string(model_);
-    w.put(static_cast<std::uint64_t>(order_.size()));
+  /// The file's bytes, in pieces, to `emit(std::string_view)`: the magic, the model, the
+  /// sections in the order they were added (each name and bytes with their sizes), then the
+  /// FNV-1a checksum of everything before it. The sections are passed as they are, not copied.
+  template <class Emit>
+  void encode_to(Emit&& emit) const {
+    std::uint64_t h = content_hash_basis;
+    auto out = [&](std::string_view piece) {
+      h = content_hash(piece, h);
+      emit(piece);
+    };
+    auto size_of = [&](std::uint64_t n) { out({reinterpret_cast<const char*>(&n), sizeof n}); };
+    out({checkpoint_magic, sizeof checkpoint_magic});
+    size_of(model_.size());
+    out(model_);
+    size_of(order_.size());
     for (const auto& name : order_) {
-      w.put_string(name);
-      w.put_string(sections_.at(name).bytes());
+      const std::string& bytes = sections_.at(name).bytes();
+      size_of(name.size());
+      out(name);
+      size_of(bytes.size());
+      out(bytes);
     }
-    const std::uint64_t h = content_hash(w.bytes());
-    w.put(h);
-    return std::move(w).take();
+    emit({reinterpret_cast<const char*>(&h), sizeof h});
+  }
+
+  /// The file's bytes in one string (write_checkpoint streams them to the file instead: the
+  /// checkpoint of a large lattice is tens of MB, and a copy would double the peak memory).
+  [[nodiscard]] std::string encode() const {
+    std::string bytes;
+    std::size_t size = 0;
+    encode_to([&](std::string_view piece) { size += piece.size(); });
+    bytes.reserve(size);
+    encode_to([&](std::string_view piece) { bytes += piece; });
+    return bytes;
   }
 
   /// Parses a file's bytes; `path` names it in errors. io_error when it is not a checkpoint,

@@ -74,16 +74,11 @@ void save_lattice(checkpoint_archive& a, const lattice<Dim, Label>& lat) {
   w.put(static_cast<std::uint32_t>(Dim));
   w.put(static_cast<std::uint32_t>(sizeof(Label)));
   for (std::size_t d = 0; d < Dim; ++d) w.put(static_cast<std::int32_t>(lat.geo().extent(d)));
-  std::vector<Label> labels;
-  std::vector<typename lattice<Dim, Label>::image_type> images;
-  labels.reserve(lat.site_count());
-  images.reserve(lat.site_count());
-  lat.for_each_site([&](site_index s) {
-    labels.push_back(lat[s]);
-    images.push_back(lat.image(s));
-  });
-  w.put_vector(labels);
-  w.put_vector(images);
+  // Written in place (put_vector's layout): no per-site temporaries at the checkpoint's peak.
+  w.reserve(2 * sizeof(std::uint64_t) + lat.site_count() * (sizeof(Label) + sizeof(typename lattice<Dim, Label>::image_type)) + 64);
+  w.put_sequence<Label>(lat.site_count(), [&](auto&& emit) { lat.for_each_site([&](site_index s) { emit(lat[s]); }); });
+  w.put_sequence<typename lattice<Dim, Label>::image_type>(lat.site_count(),
+                                                           [&](auto&& emit) { lat.for_each_site([&](site_index s) { emit(lat.image(s)); }); });
 
   auto& t = a.add("labels");
   // Field by field (label_info has padding, whose bytes would make files differ).
@@ -212,10 +207,7 @@ void load_observer(const checkpoint_archive& a, const std::string& name, Observe
 /// A field's values at the real sites (geometry order); halos are the solver's to refill.
 template <class Lattice, class Field>
 void save_field(checkpoint_archive& a, const std::string& name, const Lattice& lat, const Field& f) {
-  std::vector<double> v;
-  v.reserve(lat.site_count());
-  lat.for_each_site([&](site_index s) { v.push_back(f[s]); });
-  a.add(name).put_vector(v);
+  a.add(name).put_sequence<double>(lat.site_count(), [&](auto&& emit) { lat.for_each_site([&](site_index s) { emit(f[s]); }); });
 }
 template <class Lattice, class Field>
 void load_field(const checkpoint_archive& a, const std::string& name, const Lattice& lat, Field& f) {

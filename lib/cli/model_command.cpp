@@ -189,7 +189,8 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume)
       const auto f = t.field_storage(k);
       fields.push_back({m.spec.fields[k].name, [f](site_index s) { return f[s]; }});
     }
-    io::write_file_atomically(out.frames() / (name + ".vti"), io::vti_of(lat, fields, at, m.spec.name, {true, true, true}));
+    io::write_file_streamed(out.frames() / (name + ".vti"),
+                            [&](const auto& emit) { io::vti_to(lat, fields, at, m.spec.name, {true, true, true}, emit); });
     const auto img = io::render(lat, {io::view_kind::frame, -1, io::colour_mode::type, Dim == 2 ? 4 : 3, true, true});
     io::write_png(out.frames() / (name + ".png"), img.width, img.height, img.pixels,
                   "cellpotts " + std::string(version_string) + ", " + m.spec.name + ", MCS " + std::to_string(at));
@@ -208,15 +209,16 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume)
   }
   io::progress_meter meter(total > t.mcs() ? total - t.mcs() : 0);
   auto save = [&] {
-    io::checkpoint_archive a(tissue::checkpoint_model());
-    io::save_observer(a, "observer.cells", cells);  // the rows on disk before the state that follows them
-    io::save_observer(a, "observer.contacts", contacts);
-    t.save(a);
-    auto& w = a.add("run");
-    w.put_string(stored_model);
-    w.put_vector(frames);
-    w.put(wall_before + meter.elapsed_seconds());
-    io::write_checkpoint(out.checkpoint(), a);
+    const double wall = wall_before + meter.elapsed_seconds();  // one value for both passes of the stream
+    io::write_checkpoint(out.checkpoint(), tissue::checkpoint_model(), [&](io::checkpoint_archive& a) {
+      io::save_observer(a, "observer.cells", cells);  // the rows on disk before the state that follows them
+      io::save_observer(a, "observer.contacts", contacts);
+      t.save(a);
+      auto& w = a.add("run");
+      w.put_string(stored_model);
+      w.put_vector(frames);
+      w.put(wall);
+    });
   };
   model_interrupted = 0;
   std::signal(SIGINT, on_model_signal);

@@ -61,6 +61,32 @@ void write_all(int fd, std::string_view data, const std::filesystem::path& path)
   }
 }
 
+void write_file_streamed(const std::filesystem::path& path,
+                         const std::function<void(const std::function<void(std::string_view)>&)>& fill) {
+  produce_file_atomically(path, [&](const std::filesystem::path& tmp) {
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) throw io_error(tmp.string() + ": cannot create file: " + errno_text());
+    std::string buffer;
+    constexpr std::size_t chunk = 1 << 16;
+    buffer.reserve(chunk);
+    try {
+      fill([&](std::string_view piece) {
+        if (buffer.size() + piece.size() > chunk) {
+          write_all(fd, buffer, tmp);
+          buffer.clear();
+        }
+        if (piece.size() > chunk) write_all(fd, piece, tmp);
+        else buffer += piece;
+      });
+      write_all(fd, buffer, tmp);
+    } catch (...) {
+      ::close(fd);
+      throw;
+    }
+    if (::close(fd) != 0) throw io_error(tmp.string() + ": close failed: " + errno_text());
+  });
+}
+
 void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
   const std::filesystem::path tmp = temporary_path_for(path);
   int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);

@@ -763,10 +763,10 @@ PYBIND11_MODULE(_core, m) {
       .def("save",
            [](const py_model& s, const std::string& path) {
              s.with([&](const auto& t) {
-               io::checkpoint_archive a(t.checkpoint_model());
-               a.add("model").put_string(s.toml);
-               t.save(a);
-               io::write_checkpoint(path, a);
+               io::write_checkpoint(path, t.checkpoint_model(), [&](io::checkpoint_archive& a) {
+                 a.add("model").put_string(s.toml);
+                 t.save(a);
+               });
              });
            },
            "path"_a, "Write the whole model (its TOML and its state) to a checkpoint, atomically.")

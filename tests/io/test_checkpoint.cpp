@@ -249,3 +249,35 @@ TEST_CASE("checkpoint: the streamed file is encode()'s bytes, its checksum that 
   CHECK(back.section_names() == std::vector<std::string>{"small", "big", "empty"});
   CHECK(back.read("big").get_string() == big);
 }
+
+TEST_CASE("checkpoint: a streamed checkpoint is encode()'s bytes, one section in memory at a time", "[io][checkpoint]") {
+  auto sim = m::simulation(small_cell(), 7);
+  for (int i = 0; i < 30; ++i) sim.step();
+  io::checkpoint_archive whole(m::simulation::checkpoint_model);
+  sim.save(whole);
+  whole.add("extra").put_string("after the model's sections");
+  auto save = [&](io::checkpoint_archive& a) {
+    sim.save(a);
+    a.add("extra").put_string("after the model's sections");
+  };
+  std::string streamed;
+  io::checkpoint_archive::stream(m::simulation::checkpoint_model, save, [&](std::string_view p) { streamed += p; });
+  CHECK(streamed == whole.encode());
+  const fs::path path = fs::temp_directory_path() / ("cellpotts-streamed-" + std::to_string(::getpid()) + ".bin");
+  io::write_checkpoint(path, m::simulation::checkpoint_model, save);
+  CHECK(io::read_file(path) == whole.encode());
+  fs::remove(path);
+
+  // Misuse is a logic_error, never a silently different file.
+  auto stale_writer = [](io::checkpoint_archive& a) {
+    auto& first = a.add("first");
+    a.add("second").put(1);
+    first.put(2);  // the first section was already written out
+  };
+  CHECK_THROWS_AS(io::checkpoint_archive::stream("m", stale_writer, [](std::string_view) {}), std::logic_error);
+  int pass = 0;
+  auto unsteady = [&](io::checkpoint_archive& a) { a.add(++pass == 1 ? "one" : "two").put(1); };
+  CHECK_THROWS_AS(io::checkpoint_archive::stream("m", unsteady, [](std::string_view) {}), std::logic_error);
+  auto reads_back = [](io::checkpoint_archive& a) { (void)a.has("x"); };
+  CHECK_THROWS_AS(io::checkpoint_archive::stream("m", reads_back, [](std::string_view) {}), std::logic_error);
+}

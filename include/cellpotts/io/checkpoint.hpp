@@ -11,6 +11,9 @@
 //   per section: name (size, bytes), payload (size, bytes) · FNV-1a of all preceding bytes (u64)
 #pragma once
 
+#include <algorithm>
+#include <functional>
+#include <memory>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -28,19 +31,22 @@ namespace cellpotts::io {
 
 inline constexpr char checkpoint_magic[8] = {'C', 'P', 'C', 'K', 'P', 'T', '0', '3'};
 
+class checkpoint_archive;
+
 /// Appends plain data to a section.
 class byte_writer {
  public:
   template <class T>
     requires std::is_trivially_copyable_v<T>
   void put(const T& v) {
+    if (!writable()) return;
     bytes_.append(reinterpret_cast<const char*>(&v), sizeof v);
   }
   template <class T>
     requires std::is_trivially_copyable_v<T>
   void put_vector(const std::vector<T>& v) {
     put(static_cast<std::uint64_t>(v.size()));
-    if (!v.empty()) bytes_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+    if (writable() && !v.empty()) bytes_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
   }
   /// put_vector's layout for the `n` values that `each(emit)` passes to emit(const T&), written
   /// in place: no temporary vector of a lattice's size (a checkpoint's peak memory).
@@ -49,6 +55,7 @@ class byte_writer {
     requires std::is_trivially_copyable_v<T>
   void put_sequence(std::size_t n, Each&& each) {
     put(static_cast<std::uint64_t>(n));
+    if (!writable()) return;
     const std::size_t start = bytes_.size();
     bytes_.resize(start + n * sizeof(T));
     std::size_t k = 0;
@@ -60,17 +67,32 @@ class byte_writer {
   }
   void put_string(std::string_view s) {
     put(static_cast<std::uint64_t>(s.size()));
-    bytes_ += s;
+    if (writable()) bytes_ += s;
   }
   /// Raw bytes, no size before them.
-  void put_bytes(std::string_view s) { bytes_ += s; }
+  void put_bytes(std::string_view s) {
+    if (writable()) bytes_ += s;
+  }
   [[nodiscard]] const std::string& bytes() const noexcept { return bytes_; }
-  void reserve(std::size_t n) { bytes_.reserve(n); }
+  void reserve(std::size_t n) {
+    if (writable()) bytes_.reserve(n);
+  }
   /// The bytes, moved out.
   [[nodiscard]] std::string take() && noexcept { return std::move(bytes_); }
 
  private:
+  friend class checkpoint_archive;
+  // A streamed checkpoint (checkpoint_archive::stream) counts its sections first with
+  // discarding writers, then writes each section out when the next one starts: a writer used
+  // after that is a programming error, never a silently lost value.
+  enum class state : std::uint8_t { open, discarding, closed };
+  [[nodiscard]] bool writable() const {
+    if (state_ == state::open) [[likely]] return true;
+    if (state_ == state::closed) throw std::logic_error("checkpoint: a section written to after the next one was added (streamed checkpoint)");
+    return false;
+  }
   std::string bytes_;
+  state state_ = state::open;
 };
 
 /// Reads a section back; any read past its end is an io_error naming file and section,
@@ -127,21 +149,28 @@ class checkpoint_archive {
   explicit checkpoint_archive(std::string model, std::filesystem::path source = {})
       : model_(std::move(model)), source_(std::move(source)) {}
 
-  /// A new section (io_error if the name is taken).
+  /// A new section (io_error if the name is taken). In a streamed checkpoint (stream()) the
+  /// writer returned is valid until the next add().
   byte_writer& add(const std::string& name) {
+    if (mode_ != mode::memory) return add_streamed(name);
     if (sections_.count(name)) throw io_error("checkpoint: section '" + name + "' written twice");
     order_.push_back(name);
     return sections_[name];
   }
-  [[nodiscard]] bool has(const std::string& name) const { return sections_.count(name) != 0; }
+  [[nodiscard]] bool has(const std::string& name) const {
+    in_memory("has");
+    return sections_.count(name) != 0;
+  }
   /// A reader of section `name`; io_error naming the file when it is missing.
   [[nodiscard]] byte_reader read(const std::string& name) const {
+    in_memory("read");
     const auto it = sections_.find(name);
     if (it == sections_.end()) throw io_error(where() + ": checkpoint has no section '" + name + "'");
     return byte_reader(it->second.bytes(), where() + ": checkpoint section '" + name + "'");
   }
   /// The bytes of section `name` (io_error when missing), e.g. for tools that copy sections.
   [[nodiscard]] const std::string& raw(const std::string& name) const {
+    in_memory("raw");
     const auto it = sections_.find(name);
     if (it == sections_.end()) throw io_error(where() + ": checkpoint has no section '" + name + "'");
     return it->second.bytes();
@@ -156,6 +185,7 @@ class checkpoint_archive {
   /// FNV-1a checksum of everything before it. The sections are passed as they are, not copied.
   template <class Emit>
   void encode_to(Emit&& emit) const {
+    in_memory("encode");
     std::uint64_t h = content_hash_basis;
     auto out = [&](std::string_view piece) {
       h = content_hash(piece, h);
@@ -173,6 +203,33 @@ class checkpoint_archive {
       size_of(bytes.size());
       out(bytes);
     }
+    emit({reinterpret_cast<const char*>(&h), sizeof h});
+  }
+
+  /// The checkpoint that `save(checkpoint_archive&)` fills, in pieces to `emit(std::string_view)`
+  /// with one section in memory at a time: encode()'s bytes without holding the whole file.
+  /// `save` runs twice — first with writers that discard (the layout needs the section count
+  /// before the sections), then for real — and must add the same sections both times
+  /// (std::logic_error otherwise).
+  template <class Save, class Emit>
+  static void stream(const std::string& model, Save&& save, Emit&& emit) {
+    checkpoint_archive count(model);
+    count.mode_ = mode::count;
+    save(count);
+    std::uint64_t h = content_hash_basis;
+    checkpoint_archive out(model);
+    out.mode_ = mode::stream;
+    out.emit_ = [&](std::string_view piece) {
+      h = content_hash(piece, h);
+      emit(piece);
+    };
+    out.emit_({checkpoint_magic, sizeof checkpoint_magic});
+    out.emit_size(model.size());
+    out.emit_(model);
+    out.emit_size(count.order_.size());
+    save(out);
+    out.flush_streamed();
+    if (out.order_ != count.order_) throw std::logic_error("checkpoint: the save added other sections on its second pass");
     emit({reinterpret_cast<const char*>(&h), sizeof h});
   }
 
@@ -218,14 +275,49 @@ class checkpoint_archive {
   }
 
  private:
+  enum class mode : std::uint8_t { memory, count, stream };
+  void in_memory(const char* what) const {
+    if (mode_ != mode::memory) throw std::logic_error(std::string("checkpoint: ") + what + " of a streamed checkpoint");
+  }
+  byte_writer& add_streamed(const std::string& name) {
+    if (std::find(order_.begin(), order_.end(), name) != order_.end())
+      throw io_error("checkpoint: section '" + name + "' written twice");
+    flush_streamed();
+    order_.push_back(name);
+    auto& w = *streamed_.emplace_back(std::make_unique<byte_writer>());
+    if (mode_ == mode::count) w.state_ = byte_writer::state::discarding;
+    return w;
+  }
+  /// Writes out the section being filled (stream mode) and closes its writer.
+  void flush_streamed() {
+    if (streamed_.empty() || streamed_.back()->state_ == byte_writer::state::closed) return;
+    byte_writer& w = *streamed_.back();
+    if (mode_ == mode::stream) {
+      emit_size(order_.back().size());
+      emit_(order_.back());
+      emit_size(w.bytes_.size());
+      emit_(w.bytes_);
+    }
+    std::string().swap(w.bytes_);
+    w.state_ = byte_writer::state::closed;
+  }
+  void emit_size(std::uint64_t n) { emit_({reinterpret_cast<const char*>(&n), sizeof n}); }
+
   std::string model_;
   std::filesystem::path source_;
   std::vector<std::string> order_;
   std::map<std::string, byte_writer> sections_;
+  mode mode_ = mode::memory;
+  std::vector<std::unique_ptr<byte_writer>> streamed_;  ///< stream / count: every section's writer, closed once written
+  std::function<void(std::string_view)> emit_;
 };
 
 /// Writes the archive atomically (temporary file, fsync, rename).
 void write_checkpoint(const std::filesystem::path& path, const checkpoint_archive& a);
+/// Writes the checkpoint that `save` fills (checkpoint_archive::stream: one section in memory at
+/// a time, `save` called twice), atomically. What a driver uses for a large lattice.
+void write_checkpoint(const std::filesystem::path& path, const std::string& model,
+                      const std::function<void(checkpoint_archive&)>& save);
 /// Reads and checks a checkpoint file (see checkpoint_archive::decode).
 [[nodiscard]] checkpoint_archive read_checkpoint(const std::filesystem::path& path, std::string_view expected_model = {});
 

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -32,6 +33,12 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
 /// PNG libraries), then checks it is non-empty, fsyncs and renames it into place.
 template <class Producer>
 void produce_file_atomically(const std::filesystem::path& path, Producer&& producer);
+
+/// Writes a file atomically from pieces: `fill(emit)` passes emit(std::string_view) the file's
+/// bytes in order, written through a small buffer — for files of tens of MB (checkpoints,
+/// snapshots of large lattices) that should not be held in memory whole.
+void write_file_streamed(const std::filesystem::path& path,
+                         const std::function<void(const std::function<void(std::string_view)>&)>& fill);
 
 /// Writes all of `data` to the open file `fd` (retrying short writes and EINTR); io_error
 /// naming `path` otherwise.

@@ -33,12 +33,6 @@ struct vti_arrays {
 
 namespace detail {
 template <class T>
-void append_block(std::string& data, const std::vector<T>& values) {
-  const std::uint64_t bytes = values.size() * sizeof(T);
-  data.append(reinterpret_cast<const char*>(&bytes), sizeof bytes);
-  data.append(reinterpret_cast<const char*>(values.data()), bytes);
-}
-template <class T>
 constexpr const char* vtk_type() {
   if constexpr (std::is_same_v<T, std::uint8_t>) return "UInt8";
   else if constexpr (std::is_same_v<T, std::uint16_t>) return "UInt16";
@@ -47,43 +41,33 @@ constexpr const char* vtk_type() {
 }
 }  // namespace detail
 
-/// The whole .vti file. `comment` goes into an XML comment after the declaration (provenance).
-template <std::size_t Dim, class Label>
-std::string vti_of(const lattice<Dim, Label>& lat, const std::vector<vti_field>& fields, std::uint64_t mcs,
-                   const std::string& comment, vti_arrays arrays = {}) {
+/// The .vti file in pieces to `emit(std::string_view)`, each array produced in chunks: a
+/// snapshot of a large lattice (tens of MB) is never held whole. `comment` goes into an XML
+/// comment after the declaration (provenance).
+template <std::size_t Dim, class Label, class Emit>
+void vti_to(const lattice<Dim, Label>& lat, const std::vector<vti_field>& fields, std::uint64_t mcs, const std::string& comment,
+            vti_arrays arrays, Emit&& emit) {
   static_assert(Dim == 2 || Dim == 3);
   const auto& ext = lat.geo().extent();
-  // The file is built in one buffer of its final size (the snapshot of a large lattice is
-  // tens of MB): the arrays' sizes give their offsets before any of them is copied.
-  const std::size_t n = lat.site_count();
-  std::vector<std::uint8_t> type;
-  std::vector<Label> label;
-  std::vector<std::uint32_t> cell;
-  std::vector<std::vector<double>> values(fields.size());
-  if (arrays.type) type.reserve(n);
-  if (arrays.label) label.reserve(n);
-  if (arrays.cell) cell.reserve(n);
-  for (auto& v : values) v.reserve(n);
-  lat.for_each_site([&](site_index s) {
-    if (arrays.type) type.push_back(static_cast<std::uint8_t>(index_of(lat.type_of(lat[s]))));
-    if (arrays.label) label.push_back(lat[s]);
-    if (arrays.cell) cell.push_back(index_of(lat.cell_of(lat[s])));
-    for (std::size_t f = 0; f < fields.size(); ++f) values[f].push_back(fields[f].value(s));
-  });
-  auto each_array = [&](auto&& visit) {  // in the file's order
-    if (arrays.type) visit(type, "type");
-    if (arrays.label) visit(label, "label");
-    if (arrays.cell) visit(cell, "cell");
-    for (std::size_t f = 0; f < fields.size(); ++f) visit(values[f], fields[f].name);
+  const std::uint64_t n = lat.site_count();
+  // The arrays in the file's order: name, VTK type, element size, and the value at a site.
+  struct array {
+    std::string name;
+    const char* vtk;
+    std::size_t width;
   };
+  std::vector<array> order;
+  if (arrays.type) order.push_back({"type", detail::vtk_type<std::uint8_t>(), 1});
+  if (arrays.label) order.push_back({"label", detail::vtk_type<Label>(), sizeof(Label)});
+  if (arrays.cell) order.push_back({"cell", detail::vtk_type<std::uint32_t>(), 4});
+  for (const auto& f : fields) order.push_back({f.name, detail::vtk_type<double>(), 8});
   std::string entries;
   std::uint64_t offset = 0;
-  each_array([&](const auto& v, const std::string& name) {
-    using T = typename std::decay_t<decltype(v)>::value_type;
-    entries += std::string("        <DataArray type=\"") + detail::vtk_type<T>() + "\" Name=\"" + name +
-               "\" format=\"appended\" offset=\"" + std::to_string(offset) + "\"/>\n";
-    offset += sizeof(std::uint64_t) + v.size() * sizeof(T);
-  });
+  for (const auto& a : order) {
+    entries += std::string("        <DataArray type=\"") + a.vtk + "\" Name=\"" + a.name + "\" format=\"appended\" offset=\"" +
+               std::to_string(offset) + "\"/>\n";
+    offset += sizeof(std::uint64_t) + n * a.width;
+  }
   const int z = Dim == 3 ? ext[2] - 1 : 0;
   std::ostringstream xml;
   xml << "<?xml version=\"1.0\"?>\n<!-- " << comment << " -->\n"
@@ -96,11 +80,37 @@ std::string vti_of(const lattice<Dim, Label>& lat, const std::vector<vti_field>&
       << "      <PointData Scalars=\"" << (arrays.type ? "type" : arrays.label ? "label" : "cell") << "\">\n"
       << entries << "      </PointData>\n    </Piece>\n  </ImageData>\n"
       << "  <AppendedData encoding=\"raw\">\n   _";
-  constexpr std::string_view trailer = "\n  </AppendedData>\n</VTKFile>\n";
-  std::string out = xml.str();
-  out.reserve(out.size() + offset + trailer.size());
-  each_array([&](const auto& v, const std::string&) { detail::append_block(out, v); });
-  out += trailer;
+  emit(std::string_view(xml.str()));
+  // One array: its size, then its values a chunk at a time.
+  auto block = [&]<class T>(T, auto&& value_at) {
+    const std::uint64_t bytes = n * sizeof(T);
+    emit(std::string_view(reinterpret_cast<const char*>(&bytes), sizeof bytes));
+    std::vector<T> chunk;
+    constexpr std::size_t chunk_size = 8192;
+    chunk.reserve(chunk_size);
+    auto out = [&] {
+      emit(std::string_view(reinterpret_cast<const char*>(chunk.data()), chunk.size() * sizeof(T)));
+      chunk.clear();
+    };
+    lat.for_each_site([&](site_index s) {
+      chunk.push_back(value_at(s));
+      if (chunk.size() == chunk_size) out();
+    });
+    if (!chunk.empty()) out();
+  };
+  if (arrays.type) block(std::uint8_t{}, [&](site_index s) { return static_cast<std::uint8_t>(index_of(lat.type_of(lat[s]))); });
+  if (arrays.label) block(Label{}, [&](site_index s) { return lat[s]; });
+  if (arrays.cell) block(std::uint32_t{}, [&](site_index s) { return index_of(lat.cell_of(lat[s])); });
+  for (const auto& f : fields) block(double{}, [&](site_index s) { return f.value(s); });
+  emit(std::string_view("\n  </AppendedData>\n</VTKFile>\n"));
+}
+
+/// The whole .vti file in one string (vti_to's bytes).
+template <std::size_t Dim, class Label>
+std::string vti_of(const lattice<Dim, Label>& lat, const std::vector<vti_field>& fields, std::uint64_t mcs,
+                   const std::string& comment, vti_arrays arrays = {}) {
+  std::string out;
+  vti_to(lat, fields, mcs, comment, arrays, [&](std::string_view piece) { out += piece; });
   return out;
 }
 

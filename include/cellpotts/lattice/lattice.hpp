@@ -380,6 +380,9 @@ class lattice {
   /// implementation detail but deterministic). Needed by field sources and model rules.
   void track_members() {
     members_.assign(registry_.size(), {});
+    // Each list at its exact size (the medium's holds most of the lattice: growing it by
+    // doubling would leave up to its size again unused).
+    for (std::size_t l = 0; l < members_.size(); ++l) members_[l].reserve(static_cast<std::size_t>(volume(static_cast<Label>(l))));
     member_pos_.assign(geo_.storage_size(), 0);
     for_each_site([&](site_index s) { add_member(s, labels_[s]); });
     tracking_members_ = true;

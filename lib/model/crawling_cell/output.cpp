@@ -47,7 +47,9 @@ std::string trajectory_row(const cell_record& r) {
 
 void write_vti(const std::filesystem::path& path, const simulation& sim) {
   const auto& field = sim.factin();
-  io::write_file_atomically(path, io::vti_of(sim.lattice(), {{"factin", [&](site_index s) { return field[s]; }}}, sim.mcs(), provenance(sim)));
+  io::write_file_streamed(path, [&](const auto& emit) {
+    io::vti_to(sim.lattice(), {{"factin", [&](site_index s) { return field[s]; }}}, sim.mcs(), provenance(sim), {}, emit);
+  });
 }
 
 void write_snapshot_png(const std::filesystem::path& path, const simulation& sim, int scale) {
@@ -64,14 +66,15 @@ void write_snapshot_png(const std::filesystem::path& path, const simulation& sim
 }
 
 void write_run_checkpoint(const std::filesystem::path& path, const simulation& sim, const run_position& at) {
-  io::checkpoint_archive a(simulation::checkpoint_model);
-  sim.save(a);
-  auto& w = a.add("run");
-  w.put(at.trajectory_bytes);
-  w.put(at.trajectory_hash);
-  w.put(at.wall_seconds);
-  w.put_string(at.config_toml);
-  io::write_checkpoint(path, a);
+  // Streamed: one section in memory at a time (a lattice of 10^6-10^7 sites).
+  io::write_checkpoint(path, simulation::checkpoint_model, [&](io::checkpoint_archive& a) {
+    sim.save(a);
+    auto& w = a.add("run");
+    w.put(at.trajectory_bytes);
+    w.put(at.trajectory_hash);
+    w.put(at.wall_seconds);
+    w.put_string(at.config_toml);
+  });
 }
 
 run_checkpoint read_run_checkpoint(const std::filesystem::path& path) {

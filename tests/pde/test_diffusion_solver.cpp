@@ -327,3 +327,21 @@ TEST_CASE("uptake's parameters are checked, and the restricted region refuses it
   CHECK_THROWS_WITH(with(1.0, 0.5, cp::solve_region::restricted), Catch::Matchers::Contains("restricted"));
   CHECK_NOTHROW(with(0.0, 1.0));
 }
+
+TEST_CASE("a field's storage starts zero without writing it, and is an ordinary vector after", "[pde]") {
+  // zeroed_allocator: calloc's zeros, value-initialisation a no-op (the pages stay untouched).
+  cp::field_storage big(std::size_t{1} << 21);
+  std::size_t nonzero = 0;
+  for (double v : big) nonzero += v != 0.0;
+  CHECK(nonzero == 0);
+  big.resize(big.size() + 5, 3.0);  // a value is written where one is given
+  CHECK(big.back() == 3.0);
+  CHECK(big[big.size() - 6] == 0.0);
+  const cp::geometry<3> g({12, 10, 6}, {boundary::periodic, boundary::bounded, boundary::bounded});
+  const cp::scalar_field<3> zero(g), filled(g, 2.5);
+  CHECK(zero.total() == 0.0);
+  CHECK(filled.total() == 2.5 * 12 * 10 * 6);
+  std::size_t halo_nonzero = 0;
+  for (std::size_t k = 0; k < filled.storage().size(); ++k) halo_nonzero += filled.storage()[k] != 0.0;
+  CHECK(halo_nonzero == 12u * 10u * 6u);  // the halo stays 0: only real sites are filled
+}

@@ -380,9 +380,12 @@ class lattice {
   /// implementation detail but deterministic). Needed by field sources and model rules.
   void track_members() {
     members_.assign(registry_.size(), {});
-    // Each list at its exact size (the medium's holds most of the lattice: growing it by
-    // doubling would leave up to its size again unused).
-    for (std::size_t l = 0; l < members_.size(); ++l) members_[l].reserve(static_cast<std::size_t>(volume(static_cast<Label>(l))));
+    // Each list at its size and a little more (the medium's holds most of the lattice: grown by
+    // doubling it would hold up to its size again, and copy itself whenever it grows).
+    for (std::size_t l = 0; l < members_.size(); ++l) {
+      const auto v = static_cast<std::size_t>(volume(static_cast<Label>(l)));
+      members_[l].reserve(v + v / 16 + 64);
+    }
     member_pos_.assign(geo_.storage_size(), 0);
     for_each_site([&](site_index s) { add_member(s, labels_[s]); });
     tracking_members_ = true;

@@ -84,7 +84,7 @@ class diffusion_solver {
   diffusion_solver(const geometry<Dim>& geo, diffusion_parameters p, solve_region region = solve_region::full,
                    double negligible = 1e-15)
       : p_(std::move(p)), region_(region), negligible_(negligible),
-        faces_(geo.linear_offsets(stencil<Dim, 1>)), next_(geo.storage_size(), 0.0),
+        faces_(geo.linear_offsets(stencil<Dim, 1>)), next_(geo.storage_size()),
         edge_(geo.storage_size(), 0), geo_(geo) {
     constexpr std::string_view piece = "diffusion_solver";
     require_non_negative(piece, "diffusion", p_.diffusion);
@@ -206,10 +206,10 @@ class diffusion_solver {
   };
 
   void prime(scalar_field<Dim>& f) {
-    std::vector<double>& cur = f.values();
+    field_storage& cur = f.values();
     for (site_index s : edge_sites_) write(cur, s, cur[s]);
     for (auto* spans : {&live_, &fresh_, &stale_, &candidates_}) std::fill(spans->begin(), spans->end(), span{});
-    std::fill(next_.begin(), next_.end(), 0.0);  // the second buffer: exactly 0 off the live set
+    next_ = field_storage(next_.size());  // the second buffer: exactly 0 off the live set (untouched zero pages)
     live_rows_ = stale_rows_ = span{};
     if (region_ == solve_region::restricted) {  // the full region keeps no spans
       for (std::size_t r = 0; r < row_start_.size(); ++r)
@@ -278,7 +278,7 @@ class diffusion_solver {
   }
 
   /// F + D·Laplacian − k·F at one real site, reading current values (halos valid).
-  double updated(const std::vector<double>& cur, site_index s, double d, double k) const noexcept {
+  double updated(const field_storage& cur, site_index s, double d, double k) const noexcept {
     return updated(cur.data() + s, faces_, d, k);
   }
   static double updated(const double* p, const std::array<std::int32_t, 2 * Dim>& faces, double d, double k) noexcept {
@@ -297,7 +297,7 @@ class diffusion_solver {
   /// updated()'s order, so the values are those of a site-by-site loop). Sources are redone
   /// with their secretion afterwards. Returns the kept sites' span: a kept value is never 0
   /// (its size exceeds `negligible`).
-  span update_row(const std::vector<double>& cur, std::size_t r, span c, double d, double k) noexcept {
+  span update_row(const field_storage& cur, std::size_t r, span c, double d, double k) noexcept {
     const site_index base = row_start_[r];
     const double* p = cur.data() + base;
     double* o = next_.data() + base;
@@ -330,7 +330,7 @@ class diffusion_solver {
   }
 
   /// Stores v at real site s and in the face halos that mirror it.
-  void write(std::vector<double>& v, site_index s, double value) const noexcept {
+  void write(field_storage& v, site_index s, double value) const noexcept {
     v[s] = value;
     for (std::uint8_t bits = edge_[s]; bits; bits &= static_cast<std::uint8_t>(bits - 1)) {
       const int b = std::countr_zero(bits);
@@ -340,7 +340,7 @@ class diffusion_solver {
 
   template <class Lattice>
   void full_substep(const Lattice& lat, scalar_field<Dim>& f, double d, double k) {
-    std::vector<double>& cur = f.values();
+    field_storage& cur = f.values();
     const auto& geo = lat.geo();
     for_each_row(geo, [&](site_index row) {
       for (int x = 0; x < geo.extent(0); ++x) next_[row + x] = updated(cur, row + x, d, k);
@@ -357,7 +357,7 @@ class diffusion_solver {
   }
 
   void restricted_substep(scalar_field<Dim>& f, double d, double k) {
-    const std::vector<double>& cur = f.values();
+    const field_storage& cur = f.values();
     // Candidates = (live sites ∪ sources) and their face neighbours, row by row along
     // axis 0: each row's span of possibly nonzero sites, one site wider (the whole row when
     // that wraps a periodic axis 0), and the spans of its face-neighbour rows. A candidate
@@ -462,12 +462,12 @@ class diffusion_solver {
   double negligible_;
   int substeps_ = 1;
   std::array<std::int32_t, 2 * Dim> faces_;
-  std::vector<double> next_;
+  field_storage next_;
   bool primed_ = false;
   std::vector<std::uint8_t> edge_;     ///< per real site: bit 2a low edge of axis a, 2a+1 high edge
   std::array<std::int32_t, 2 * Dim> mirror_{};
   std::vector<site_index> edge_sites_;
-  const std::vector<double>* primed_for_ = nullptr;
+  const field_storage* primed_for_ = nullptr;
   struct secreting {
     site_index site;
     std::int32_t row, x;

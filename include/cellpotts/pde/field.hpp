@@ -3,7 +3,10 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdlib>
+#include <new>
 #include <span>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -11,12 +14,41 @@
 
 namespace cellpotts {
 
+/// An allocator whose memory starts zeroed (calloc) and whose value-initialisation writes
+/// nothing: a large zero buffer takes the system's untouched zero pages, which cost no physical
+/// memory until written. A field that is zero away from a few cells (the paper's F-actin) and
+/// its solver's second buffer then hold memory where they are nonzero only.
+template <class T>
+struct zeroed_allocator {
+  static_assert(std::is_trivially_copyable_v<T>);
+  using value_type = T;
+  zeroed_allocator() = default;
+  template <class U>
+  zeroed_allocator(const zeroed_allocator<U>&) noexcept {}
+  [[nodiscard]] T* allocate(std::size_t n) {
+    if (void* p = std::calloc(n, sizeof(T))) return static_cast<T*>(p);
+    throw std::bad_alloc();
+  }
+  void deallocate(T* p, std::size_t) noexcept { std::free(p); }
+  template <class U>
+  void construct(U*) noexcept {}  // already zero: calloc's
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+  template <class U>
+  bool operator==(const zeroed_allocator<U>&) const noexcept { return true; }
+};
+
+/// A field's padded storage (and its solver's second buffer).
+using field_storage = std::vector<double, zeroed_allocator<double>>;
+
 template <std::size_t Dim>
 class scalar_field {
  public:
   explicit scalar_field(const geometry<Dim>& geo, double value = 0.0)
-      : geo_(geo), values_(geo.storage_size(), 0.0) {
-    fill(value);
+      : geo_(geo), values_(geo.storage_size()) {  // zero, untouched
+    if (value != 0.0) fill(value);
   }
 
   [[nodiscard]] double operator[](site_index s) const noexcept { return values_[s]; }
@@ -37,13 +69,13 @@ class scalar_field {
     for (std::size_t k = 0; k < geo_.site_count(); ++k) s += values_[geo_.real_site(k)];
     return s;
   }
-  void swap_storage(std::vector<double>& other) noexcept { values_.swap(other); }
+  void swap_storage(field_storage& other) noexcept { values_.swap(other); }
   /// The padded storage itself, for solvers.
-  [[nodiscard]] std::vector<double>& values() noexcept { return values_; }
+  [[nodiscard]] field_storage& values() noexcept { return values_; }
 
  private:
   geometry<Dim> geo_;
-  std::vector<double> values_;
+  field_storage values_;
 };
 
 }  // namespace cellpotts

@@ -173,7 +173,7 @@ int run_crawling_cell(const std::vector<std::string>& args) {
   try {
     sim = std::make_unique<model::simulation>(cfg.model, cfg.seed);
   } catch (const std::bad_alloc&) {
-    throw io::config_error("not enough memory for this lattice (see docs/running.md: about 140 bytes per site)");
+    throw io::config_error("not enough memory for this lattice (see docs/running.md: about 55-64 bytes per site)");
   }
 
   if (!opt.resume) {

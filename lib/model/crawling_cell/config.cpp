@@ -297,7 +297,11 @@ std::map<std::string, preset> presets() {
 /// Memory a run on an lx × ly × lz lattice needs, in bytes: measured at about 130 bytes
 /// per stored site (labels, images, two field buffers, boundary set, member lists), halo
 /// of 2 included, rounded up.
-double run_memory_bytes(double lx, double ly, double lz) { return 140.0 * (lx + 4) * (ly + 4) * (lz + 4) + 64e6; }
+// Every structure touched everywhere (a field nonzero on the whole lattice), per storage site:
+// labels, images, canonical sites 12 B, members 8, boundary set 5, F-actin and its solver's
+// second buffer 16, the solver's edges 1, the largest checkpoint section in flight 8
+// (docs/benchmarks.md, "Memory per site"); with margin.
+double run_memory_bytes(double lx, double ly, double lz) { return 64.0 * (lx + 4) * (ly + 4) * (lz + 4) + 64e6; }
 
 }  // namespace
 

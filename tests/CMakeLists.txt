@@ -22,6 +22,7 @@ add_executable(cellpotts_tests
   mc/test_acceptance.cpp
   model/test_crawling_cell.cpp
   pde/test_diffusion_solver.cpp
+  pde/test_row_kernel.cpp
   model/test_simulation.cpp
   model/test_crawling_rules.cpp
   model/test_initializers.cpp

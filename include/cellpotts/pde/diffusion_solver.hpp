@@ -43,6 +43,7 @@
 #include "cellpotts/lattice/lattice.hpp"
 #include "cellpotts/lattice/stencil.hpp"
 #include "cellpotts/pde/field.hpp"
+#include "cellpotts/pde/row_kernel.hpp"
 
 namespace cellpotts {
 
@@ -175,6 +176,16 @@ class diffusion_solver {
   [[nodiscard]] std::size_t last_updated() const noexcept { return last_updated_; }
   /// Call after changing the field by hand between steps: the next step re-reads it whole.
   void invalidate() noexcept { primed_ = false; }
+  /// The row kernel's version (row_kernel.hpp: chosen from the CPU, or CELLPOTTS_ISA); every
+  /// version gives the same values. use_kernel() picks one (std::invalid_argument when the CPU
+  /// lacks it), for tests and benchmarks.
+  [[nodiscard]] kernel_isa kernel() const noexcept { return isa_; }
+  void use_kernel(kernel_isa isa) {
+    if (!cpu_supports(isa)) throw std::invalid_argument("diffusion_solver: this CPU has no " + std::string(name_of(isa)));
+    isa_ = isa;
+    cut_kernel_ = diffuse_span_kernel<2 * Dim, true>(isa);
+    full_kernel_ = diffuse_span_kernel<2 * Dim, false>(isa);
+  }
 
   /// One MCS of the PDE on `f`, with the sources read from `lat` (which must track members).
   template <class Lattice>
@@ -301,9 +312,7 @@ class diffusion_solver {
     const site_index base = row_start_[r];
     const double* p = cur.data() + base;
     double* o = next_.data() + base;
-    const auto faces = faces_;
-    const double level = negligible_;
-    for (std::int32_t x = c.lo; x <= c.hi; ++x) o[x] = cut(updated(p + x, faces, d, k), level);
+    cut_kernel_(p, o, c.lo, c.hi, faces_, d, k, negligible_);
     store_halos(r, c);
     span kept = c;
     while (kept.lo <= kept.hi && o[kept.lo] == 0.0) ++kept.lo;
@@ -342,9 +351,8 @@ class diffusion_solver {
   void full_substep(const Lattice& lat, scalar_field<Dim>& f, double d, double k) {
     field_storage& cur = f.values();
     const auto& geo = lat.geo();
-    for_each_row(geo, [&](site_index row) {
-      for (int x = 0; x < geo.extent(0); ++x) next_[row + x] = updated(cur, row + x, d, k);
-    });
+    const std::int32_t last = geo.extent(0) - 1;
+    for_each_row(geo, [&](site_index row) { full_kernel_(cur.data() + row, next_.data() + row, 0, last, faces_, d, k, 0.0); });
     for (const auto& [s, rate] : source_sites_) next_[s] += rate / substeps_;
     for (const auto& [s, i] : sink_sites_) {
       const uptake& u = p_.sinks[i];
@@ -463,6 +471,9 @@ class diffusion_solver {
   int substeps_ = 1;
   std::array<std::int32_t, 2 * Dim> faces_;
   field_storage next_;
+  kernel_isa isa_ = chosen_kernel_isa();
+  diffuse_span_fn<2 * Dim, true> cut_kernel_ = diffuse_span_kernel<2 * Dim, true>(isa_);
+  diffuse_span_fn<2 * Dim, false> full_kernel_ = diffuse_span_kernel<2 * Dim, false>(isa_);
   bool primed_ = false;
   std::vector<std::uint8_t> edge_;     ///< per real site: bit 2a low edge of axis a, 2a+1 high edge
   std::array<std::int32_t, 2 * Dim> mirror_{};

@@ -242,13 +242,11 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume)
                 return run::verdict::stop;
               }),
       run::on(run::every{m.output.checkpoint_every}, [&](const auto&, std::uint64_t) { save(); }),
-      run::on(run::always{},
-              [&](const auto&, std::uint64_t) {
-                if (!model_interrupted) return run::verdict::proceed;
-                save();
-                status = "interrupted";
-                return run::verdict::stop;
-              }),
+      run::stop_on_flag(model_interrupted,
+                        [&] {
+                          save();
+                          status = "interrupted";
+                        }),
       run::on(run::always{}, [&](const auto&, std::uint64_t at) { meter.update(at - resumed_at); }));
   meter.finish();
   std::signal(SIGINT, SIG_DFL);

@@ -1,6 +1,7 @@
 // The driver: triggers, observer order, stops (which observer, and that later observers of the
 // stopping MCS are not called), the sweeper adaptor on a real sweep, and `cellpotts run`'s MCS
 // order on the crawling cell.
+#include <csignal>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,25 @@ TEST_CASE("driver: observers in order, a stop ends the MCS at once", "[run][driv
   CHECK_FALSE(full.stopped());
   const auto again = run::run_until(d, 10);  // already past: nothing happens
   CHECK(again.mcs == 25);
+}
+
+TEST_CASE("driver: stop_on_flag runs its action once and stops the MCS the flag is seen in", "[run][driver]") {
+  counter c;
+  volatile std::sig_atomic_t flag = 0;
+  int saved = 0;
+  std::uint64_t saved_at = 0;
+  const auto r = run::run_until(c, 100, run::on(run::at{{7}}, [&](const counter&, std::uint64_t) { flag = 1; }),
+                                run::stop_on_flag(flag, [&] { ++saved, saved_at = c.mcs(); }),
+                                run::on(run::always{}, [&](const counter& s, std::uint64_t) { CHECK(s.mcs() < 7); }));
+  CHECK(r.mcs == 7);
+  CHECK(r.stopped_by == 1);
+  CHECK(saved == 1);
+  CHECK(saved_at == 7);
+  counter d;  // never set: never stops, never acts
+  flag = 0;
+  const auto r2 = run::run_until(d, 20, run::stop_on_flag(flag, [&] { ++saved; }));
+  CHECK(r2.mcs == 20);
+  CHECK(saved == 1);
 }
 
 TEST_CASE("driver: a sweep through the driver equals a hand loop, draw for draw", "[run][driver]") {

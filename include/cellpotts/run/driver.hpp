@@ -70,6 +70,17 @@ template <class Predicate>
   });
 }
 
+/// Stops the run after the MCS in which `flag` (a signal handler's) became set, first calling
+/// `before_stop()` — a driver's checkpoint on SIGINT/SIGTERM.
+template <class Flag, class Action>
+[[nodiscard]] constexpr auto stop_on_flag(const Flag& flag, Action&& before_stop) {
+  return on(always{}, [&flag, act = std::forward<Action>(before_stop)](const auto&, std::uint64_t) mutable {
+    if (!flag) return verdict::proceed;
+    act();
+    return verdict::stop;
+  });
+}
+
 struct outcome {
   std::uint64_t mcs = 0;                                        ///< the stepper's count at the end
   std::size_t stopped_by = std::numeric_limits<std::size_t>::max();  ///< index of the observer that stopped the run

@@ -236,13 +236,11 @@ int run_crawling_cell(const std::vector<std::string>& args) {
                 return stop ? run::verdict::stop : run::verdict::proceed;
               }),
       run::on(run::every{cfg.checkpoint_every}, [&](const auto&, std::uint64_t) { save_checkpoint(); }),
-      run::on(run::always{},
-              [&](const auto&, std::uint64_t) {
-                if (!interrupted) return run::verdict::proceed;
-                save_checkpoint();
-                status = "interrupted";
-                return run::verdict::stop;
-              }),
+      run::stop_on_flag(interrupted,
+                        [&] {
+                          save_checkpoint();
+                          status = "interrupted";
+                        }),
       run::on(run::always{}, [&](const auto&, std::uint64_t t) { meter.update(t - resumed_at); }));
   meter.finish();
   if (status != "interrupted") {

@@ -180,7 +180,7 @@ int analyze_command(const std::vector<std::string>& args) {
     // The runs' kind reads its folders (all of one kind: the first run's).
     std::vector<std::filesystem::path> dirs(runs.begin(), runs.end());
     const std::string kind_name = kind_of_run_folder(dirs.front());
-    if (kind_name == "tissue" || fs::exists(dirs.front() / "model.toml"))
+    if (kind_name == "tissue")
       throw io::config_error(runs.front() + ": a tissue run: analyze its cells' tracks with --tracks (cells.csv)");
     const model_kind& kind = kind_name.empty() ? default_model_kind() : model_kind_named(kind_name, runs.front() + "/config.toml");
     if (!kind.read_run_folders) throw io::config_error(runs.front() + ": runs of kind \"" + kind.name + "\" are analysed with --tracks");

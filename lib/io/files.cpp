@@ -63,36 +63,22 @@ void write_all(int fd, std::string_view data, const std::filesystem::path& path)
 
 void write_file_streamed(const std::filesystem::path& path,
                          const std::function<void(const std::function<void(std::string_view)>&)>& fill) {
-  produce_file_atomically(path, [&](const std::filesystem::path& tmp) {
-    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd < 0) throw io_error(tmp.string() + ": cannot create file: " + errno_text());
-    std::string buffer;
-    constexpr std::size_t chunk = 1 << 16;
-    buffer.reserve(chunk);
-    try {
-      fill([&](std::string_view piece) {
-        if (buffer.size() + piece.size() > chunk) {
-          write_all(fd, buffer, tmp);
-          buffer.clear();
-        }
-        if (piece.size() > chunk) write_all(fd, piece, tmp);
-        else buffer += piece;
-      });
-      write_all(fd, buffer, tmp);
-    } catch (...) {
-      ::close(fd);
-      throw;
-    }
-    if (::close(fd) != 0) throw io_error(tmp.string() + ": close failed: " + errno_text());
-  });
-}
-
-void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
   const std::filesystem::path tmp = temporary_path_for(path);
   int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw io_error(tmp.string() + ": cannot create file: " + errno_text());
   try {
-    write_all(fd, content, tmp);
+    // Small pieces through a buffer; a piece larger than it is written as it is (no copy).
+    std::string buffer;
+    constexpr std::size_t chunk = 1 << 16;
+    fill([&](std::string_view piece) {
+      if (buffer.size() + piece.size() > chunk) {
+        write_all(fd, buffer, tmp);
+        buffer.clear();
+      }
+      if (piece.size() > chunk) write_all(fd, piece, tmp);
+      else buffer += piece;
+    });
+    write_all(fd, buffer, tmp);
     if (::fsync(fd) != 0) throw io_error(tmp.string() + ": fsync failed: " + errno_text());
     const int closed = ::close(std::exchange(fd, -1));
     if (closed != 0) throw io_error(tmp.string() + ": close failed: " + errno_text());
@@ -103,6 +89,10 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
     std::filesystem::remove(tmp, ec);
     throw;
   }
+}
+
+void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
+  write_file_streamed(path, [&](const auto& emit) { emit(content); });
 }
 
 std::size_t remove_stale_temporaries(const std::filesystem::path& dir) {

@@ -186,24 +186,10 @@ class checkpoint_archive {
   template <class Emit>
   void encode_to(Emit&& emit) const {
     in_memory("encode");
-    std::uint64_t h = content_hash_basis;
-    auto out = [&](std::string_view piece) {
-      h = content_hash(piece, h);
-      emit(piece);
-    };
-    auto size_of = [&](std::uint64_t n) { out({reinterpret_cast<const char*>(&n), sizeof n}); };
-    out({checkpoint_magic, sizeof checkpoint_magic});
-    size_of(model_.size());
-    out(model_);
-    size_of(order_.size());
-    for (const auto& name : order_) {
-      const std::string& bytes = sections_.at(name).bytes();
-      size_of(name.size());
-      out(name);
-      size_of(bytes.size());
-      out(bytes);
-    }
-    emit({reinterpret_cast<const char*>(&h), sizeof h});
+    file_layout<Emit> file{emit};
+    file.header(model_, order_.size());
+    for (const auto& name : order_) file.section(name, sections_.at(name).bytes());
+    file.finish();
   }
 
   /// The checkpoint that `save(checkpoint_archive&)` fills, in pieces to `emit(std::string_view)`
@@ -216,21 +202,15 @@ class checkpoint_archive {
     checkpoint_archive count(model);
     count.mode_ = mode::count;
     save(count);
-    std::uint64_t h = content_hash_basis;
+    file_layout<Emit> file{emit};
+    file.header(model, count.order_.size());
     checkpoint_archive out(model);
     out.mode_ = mode::stream;
-    out.emit_ = [&](std::string_view piece) {
-      h = content_hash(piece, h);
-      emit(piece);
-    };
-    out.emit_({checkpoint_magic, sizeof checkpoint_magic});
-    out.emit_size(model.size());
-    out.emit_(model);
-    out.emit_size(count.order_.size());
+    out.write_section_ = [&](const std::string& name, const std::string& bytes) { file.section(name, bytes); };
     save(out);
     out.flush_streamed();
     if (out.order_ != count.order_) throw std::logic_error("checkpoint: the save added other sections on its second pass");
-    emit({reinterpret_cast<const char*>(&h), sizeof h});
+    file.finish();
   }
 
   /// The file's bytes in one string (write_checkpoint streams them to the file instead: the
@@ -292,16 +272,35 @@ class checkpoint_archive {
   void flush_streamed() {
     if (streamed_.empty() || streamed_.back()->state_ == byte_writer::state::closed) return;
     byte_writer& w = *streamed_.back();
-    if (mode_ == mode::stream) {
-      emit_size(order_.back().size());
-      emit_(order_.back());
-      emit_size(w.bytes_.size());
-      emit_(w.bytes_);
-    }
+    if (mode_ == mode::stream) write_section_(order_.back(), w.bytes_);
     std::string().swap(w.bytes_);
     w.state_ = byte_writer::state::closed;
   }
-  void emit_size(std::uint64_t n) { emit_({reinterpret_cast<const char*>(&n), sizeof n}); }
+  /// The file layout (format 03), piece by piece to `emit`, with the running checksum: the one
+  /// writer of the layout, for encode_to() and stream() alike.
+  template <class Emit>
+  struct file_layout {
+    Emit& emit;
+    std::uint64_t hash = content_hash_basis;
+    void piece(std::string_view p) {
+      hash = content_hash(p, hash);
+      emit(p);
+    }
+    void size(std::uint64_t n) { piece({reinterpret_cast<const char*>(&n), sizeof n}); }
+    void header(const std::string& model, std::size_t sections) {
+      piece({checkpoint_magic, sizeof checkpoint_magic});
+      size(model.size());
+      piece(model);
+      size(sections);
+    }
+    void section(const std::string& name, const std::string& bytes) {
+      size(name.size());
+      piece(name);
+      size(bytes.size());
+      piece(bytes);
+    }
+    void finish() { emit(std::string_view(reinterpret_cast<const char*>(&hash), sizeof hash)); }
+  };
 
   std::string model_;
   std::filesystem::path source_;
@@ -309,7 +308,7 @@ class checkpoint_archive {
   std::map<std::string, byte_writer> sections_;
   mode mode_ = mode::memory;
   std::vector<std::unique_ptr<byte_writer>> streamed_;  ///< stream / count: every section's writer, closed once written
-  std::function<void(std::string_view)> emit_;
+  std::function<void(const std::string&, const std::string&)> write_section_;  ///< stream mode
 };
 
 /// Writes the archive atomically (temporary file, fsync, rename).

@@ -50,24 +50,20 @@ void vti_to(const lattice<Dim, Label>& lat, const std::vector<vti_field>& fields
   static_assert(Dim == 2 || Dim == 3);
   const auto& ext = lat.geo().extent();
   const std::uint64_t n = lat.site_count();
-  // The arrays in the file's order: name, VTK type, element size, and the value at a site.
-  struct array {
-    std::string name;
-    const char* vtk;
-    std::size_t width;
+  // The arrays in the file's order: visit(name, a value of the element type, value at a site).
+  auto each_array = [&](auto&& visit) {
+    if (arrays.type) visit("type", std::uint8_t{}, [&](site_index s) { return static_cast<std::uint8_t>(index_of(lat.type_of(lat[s]))); });
+    if (arrays.label) visit("label", Label{}, [&](site_index s) { return lat[s]; });
+    if (arrays.cell) visit("cell", std::uint32_t{}, [&](site_index s) { return index_of(lat.cell_of(lat[s])); });
+    for (const auto& f : fields) visit(f.name, double{}, [&](site_index s) { return f.value(s); });
   };
-  std::vector<array> order;
-  if (arrays.type) order.push_back({"type", detail::vtk_type<std::uint8_t>(), 1});
-  if (arrays.label) order.push_back({"label", detail::vtk_type<Label>(), sizeof(Label)});
-  if (arrays.cell) order.push_back({"cell", detail::vtk_type<std::uint32_t>(), 4});
-  for (const auto& f : fields) order.push_back({f.name, detail::vtk_type<double>(), 8});
   std::string entries;
   std::uint64_t offset = 0;
-  for (const auto& a : order) {
-    entries += std::string("        <DataArray type=\"") + a.vtk + "\" Name=\"" + a.name + "\" format=\"appended\" offset=\"" +
+  each_array([&]<class T>(const std::string& name, T, auto&&) {
+    entries += std::string("        <DataArray type=\"") + detail::vtk_type<T>() + "\" Name=\"" + name + "\" format=\"appended\" offset=\"" +
                std::to_string(offset) + "\"/>\n";
-    offset += sizeof(std::uint64_t) + n * a.width;
-  }
+    offset += sizeof(std::uint64_t) + n * sizeof(T);
+  });
   const int z = Dim == 3 ? ext[2] - 1 : 0;
   std::ostringstream xml;
   xml << "<?xml version=\"1.0\"?>\n<!-- " << comment << " -->\n"
@@ -81,8 +77,8 @@ void vti_to(const lattice<Dim, Label>& lat, const std::vector<vti_field>& fields
       << entries << "      </PointData>\n    </Piece>\n  </ImageData>\n"
       << "  <AppendedData encoding=\"raw\">\n   _";
   emit(std::string_view(xml.str()));
-  // One array: its size, then its values a chunk at a time.
-  auto block = [&]<class T>(T, auto&& value_at) {
+  // Each array: its size, then its values a chunk at a time.
+  each_array([&]<class T>(const std::string&, T, auto&& value_at) {
     const std::uint64_t bytes = n * sizeof(T);
     emit(std::string_view(reinterpret_cast<const char*>(&bytes), sizeof bytes));
     std::vector<T> chunk;
@@ -97,11 +93,7 @@ void vti_to(const lattice<Dim, Label>& lat, const std::vector<vti_field>& fields
       if (chunk.size() == chunk_size) out();
     });
     if (!chunk.empty()) out();
-  };
-  if (arrays.type) block(std::uint8_t{}, [&](site_index s) { return static_cast<std::uint8_t>(index_of(lat.type_of(lat[s]))); });
-  if (arrays.label) block(Label{}, [&](site_index s) { return lat[s]; });
-  if (arrays.cell) block(std::uint32_t{}, [&](site_index s) { return index_of(lat.cell_of(lat[s])); });
-  for (const auto& f : fields) block(double{}, [&](site_index s) { return f.value(s); });
+  });
   emit(std::string_view("\n  </AppendedData>\n</VTKFile>\n"));
 }
 

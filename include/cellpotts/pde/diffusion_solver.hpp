@@ -288,20 +288,13 @@ class diffusion_solver {
     return false;
   }
 
-  /// F + D·Laplacian − k·F at one real site, reading current values (halos valid).
+  /// F + D·Laplacian − k·F at one real site, reading current values (halos valid): the row
+  /// kernel's arithmetic (row_kernel.hpp) at a single site.
   double updated(const field_storage& cur, site_index s, double d, double k) const noexcept {
-    return updated(cur.data() + s, faces_, d, k);
+    double v;
+    detail::diffuse_span_body<2 * Dim, false>(cur.data() + s, &v, 0, 0, faces_, d, k, 0.0);
+    return v;
   }
-  static double updated(const double* p, const std::array<std::int32_t, 2 * Dim>& faces, double d, double k) noexcept {
-    const double fs = *p;
-    double sum = 0.0;
-#pragma GCC unroll 6
-    for (std::int32_t off : faces) sum += p[off];
-    return fs + d * (sum - static_cast<double>(2 * Dim) * fs) - k * fs;
-  }
-
-  /// The restricted region's cut: values of size `negligible` or less become 0.
-  [[nodiscard]] static double cut(double v, double negligible) noexcept { return std::fabs(v) > negligible ? v : 0.0; }
 
   /// updated(), cut at `negligible`, into the second buffer for the sites x = lo..hi of row
   /// r: consecutive sites, a loop the compiler vectorises (each site's arithmetic in
@@ -430,7 +423,7 @@ class diffusion_solver {
     // The sources again, now with their secretion: F + D·Laplacian − k·F + k_s, then the cut
     // (a site without secretion adds nothing: v + 0 is v, and a −0 is cut to 0 anyway).
     for (const secreting& src : secreting_) {
-      const double v = cut(updated(cur, src.site, d, k) + src.rate, negligible_);
+      const double v = negligible_cut(updated(cur, src.site, d, k) + src.rate, negligible_);
       write(next_, src.site, v);
       if (v != 0.0) {
         fresh_[static_cast<std::size_t>(src.row)].cover(src.x, src.x);

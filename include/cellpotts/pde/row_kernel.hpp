@@ -69,11 +69,14 @@ enum class kernel_isa : std::uint8_t { portable, avx2, avx512 };
   return chosen;
 }
 
+/// The restricted region's cut: a value of size `negligible` or less becomes 0.
+[[nodiscard, gnu::always_inline]] inline double negligible_cut(double v, double negligible) noexcept { return std::fabs(v) > negligible ? v : 0.0; }
+
 namespace detail {
 
 /// o[x] = F + d·(Σ_faces F − Faces·F) − k·F at x = lo..hi (p, o: the row's first site in the
 /// current and the next buffer), the faces summed in `faces`' order; with Cut, a value of size
-/// `negligible` or less is 0. The scalar diffusion_solver::updated() is this arithmetic.
+/// `negligible` or less is 0 (negligible_cut). diffusion_solver::updated() is this at one site.
 template <std::size_t Faces, bool Cut>
 [[gnu::always_inline]] inline void diffuse_span_body(const double* p, double* o, std::int32_t lo, std::int32_t hi,
                                                      const std::array<std::int32_t, Faces>& faces, double d, double k,
@@ -87,7 +90,7 @@ template <std::size_t Faces, bool Cut>
 #pragma GCC unroll 6
     for (std::int32_t off : faces) sum += p[x + off];
     const double v = fs + d * (sum - static_cast<double>(Faces) * fs) - k * fs;
-    if constexpr (Cut) o[x] = std::fabs(v) > negligible ? v : 0.0;
+    if constexpr (Cut) o[x] = negligible_cut(v, negligible);
     else o[x] = v;
   }
 }

@@ -279,13 +279,10 @@ void check_run(const std::string& model_file, const std::string& preset, const s
 }
 
 run_folder_tracks read_run_folders(const std::vector<fs::path>& dirs, const run_folder_options& o) {
-  if (!o.position.empty() && o.position != "cell" && o.position != "body")
-    throw io::config_error("--position: '" + o.position + "' (allowed: cell, body)");
-  const bool body = o.position == "body";
-  double scale = 1.0;  // 0: R from the first run's config.toml
-  if (!o.scale.empty()) scale = o.scale == "auto" ? 0.0 : parse_number("--scale", o.scale);
-  if (!o.scale.empty() && o.scale != "auto" && !(scale > 0)) throw io::config_error("--scale must be > 0");
-  auto loaded = model::load_runs(dirs, o.warmup, scale, body ? model::followed_point::body : model::followed_point::cell);
+  const auto point = model::followed_point_named(o.position, "--position");
+  const bool body = point == model::followed_point::body;
+  double scale = model::length_scale_named(o.scale, "--scale");  // 0: R from the first run's config.toml
+  auto loaded = model::load_runs(dirs, o.warmup, scale, point);
   if (scale == 0) scale = model::run_radius(dirs.front());
   for (const auto& why : loaded.left_out) spdlog::warn("{} (left out)", why);
   run_folder_tracks r;

@@ -6,7 +6,6 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <iterator>
 #include <map>
@@ -60,17 +59,13 @@ void bind_crawling_cell(py::module_& m) {
   m.def(
       "read_runs",
       [](const std::vector<std::string>& dirs, double warmup, const std::string& scale, const std::string& position) {
-        double length = 0.0;  // "auto": R from the first run's config.toml
-        if (scale != "auto") {
-          char* end = nullptr;
-          length = std::strtod(scale.c_str(), &end);
-          if (scale.empty() || *end != '\0' || !(length > 0)) throw py::value_error("scale: 'auto' or a number > 0, not '" + scale + "'");
-        }
-        if (position != "cell" && position != "body") throw py::value_error("position: 'cell' or 'body', not '" + position + "'");
+        if (scale.empty()) throw io::config_error("read_runs: scale: '' is not allowed: 'auto' or a number > 0");
+        const double length = cellpotts::model::length_scale_named(scale, "read_runs: scale");  // 0: "auto"
+        if (position.empty()) throw io::config_error("read_runs: position: '' is not allowed: cell or body");
+        const auto point = cellpotts::model::followed_point_named(position, "read_runs: position");
         if (!(warmup >= 0)) throw py::value_error("warmup: a number >= 0");
         const std::vector<std::filesystem::path> paths(dirs.begin(), dirs.end());
-        auto r = cellpotts::model::load_runs(paths, warmup, length,
-                                             position == "body" ? cellpotts::model::followed_point::body : cellpotts::model::followed_point::cell);
+        auto r = cellpotts::model::load_runs(paths, warmup, length, point);
         std::map<std::string, a::track_set> pol(std::make_move_iterator(r.polarized.begin()), std::make_move_iterator(r.polarized.end()));
         return py::make_tuple(std::move(r.tracks), pol);
       },

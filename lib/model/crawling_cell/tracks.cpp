@@ -1,5 +1,6 @@
 #include "cellpotts/model/crawling_cell/tracks.hpp"
 
+#include <cstdlib>
 #include <cmath>
 #include <fstream>
 
@@ -104,6 +105,23 @@ compartment_track read_run_trajectory(std::istream& in, const std::filesystem::p
   if (c.cell.t.size() < 3)
     throw short_run_error(path.string() + ": fewer than 3 rows after the warm-up of " + std::to_string(rr.warmup) + " MCS");
   return c;
+}
+
+followed_point followed_point_named(std::string_view name, std::string_view key) {
+  if (name.empty() || name == "cell") return followed_point::cell;
+  if (name == "body") return followed_point::body;
+  throw io::config_error(std::string(key) + ": '" + std::string(name) + "' is not allowed: cell or body");
+}
+
+double length_scale_named(std::string_view text, std::string_view key) {
+  if (text.empty()) return 1.0;
+  if (text == "auto") return 0.0;
+  const std::string s(text);
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (*end != '\0' || !(v > 0) || !std::isfinite(v))
+    throw io::config_error(std::string(key) + ": '" + s + "' is not allowed: 'auto' or a number > 0");
+  return v;
 }
 
 double run_radius(const std::filesystem::path& dir) {

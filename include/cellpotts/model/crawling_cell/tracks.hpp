@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <istream>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -56,6 +57,12 @@ class short_run_error : public io::config_error {
 
 /// Which point of the cell is followed.
 enum class followed_point : std::uint8_t { cell, body };
+
+/// The inputs of load_runs by name, as the command line and Python give them: the followed
+/// point ("cell" or "body"; "" is "cell") and the length scale ("" is 1, "auto" is 0 — R from
+/// the first run's config.toml —, else a number > 0). config_error naming `key` otherwise.
+[[nodiscard]] followed_point followed_point_named(std::string_view name, std::string_view key);
+[[nodiscard]] double length_scale_named(std::string_view text, std::string_view key);
 
 /// Run folders of one parameter set as the analysis's inputs: the tracks of the followed point
 /// (projected on the substrate plane: dims 2) and, per polarization kind, the whole cell's

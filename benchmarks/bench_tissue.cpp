@@ -9,6 +9,9 @@
 //     the uniform sweep's draws, and draws + null test, alone (floor_part)
 //   energy/2d, energy/3d
 //     ns per ΔE of random valid attempts
+//   parallel/3d/<side>/<subdomains>/<threads>, serial/3d/<side>
+//     cellsort_3D at side 100 (2 103 cells) or 200 (radius 80: 16 786 cells): the parallel
+//     sweep (mc/parallel_sweep.hpp) and, as its baseline in the same run, the serial uniform sweep
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -17,6 +20,7 @@
 
 #include "cellpotts/hamiltonian/hamiltonian.hpp"
 #include "cellpotts/mc/metropolis.hpp"
+#include "cellpotts/mc/parallel_sweep.hpp"
 #include "cellpotts/model/cell_sorting.hpp"
 
 namespace cp = cellpotts;
@@ -25,11 +29,19 @@ namespace {
 
 /// The demo of dimension Dim, freshly built, with its Hamiltonian.
 template <std::size_t Dim>
+cp::model::cell_sorting_params demo_params(int side) {
+  auto p = Dim == 2 ? cp::model::cell_sorting_params{} : cp::model::cellsort_3d_params();
+  p.extent = side, p.radius = 0.4 * side;
+  return p;
+}
+
+template <std::size_t Dim>
 struct demo {
   using tissue_type = cp::model::cell_sorting<Dim>;
   using lattice_type = typename tissue_type::lattice_type;
+  explicit demo(int side = 100) : p(demo_params<Dim>(side)) {}
   cp::rng g{2024};
-  cp::model::cell_sorting_params p = Dim == 2 ? cp::model::cell_sorting_params{} : cp::model::cellsort_3d_params();
+  cp::model::cell_sorting_params p;
   tissue_type s = cp::model::make_cell_sorting<Dim>(p, g);
   cp::hamiltonian<typename tissue_type::contact_type, cp::volume_constraint> h{s.contact, s.volume};
 
@@ -131,6 +143,32 @@ void floor_part(benchmark::State& state) {
                                                     benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
+/// cellsort_3D of side range(0) swept by the parallel sweep: range(1) subdomains on range(2) threads.
+void parallel(benchmark::State& state) {
+  demo<3> d(static_cast<int>(state.range(0)));
+  auto& [g, p, s, h] = d;
+  using lattice_type = typename demo<3>::lattice_type;
+  cp::metropolis<lattice_type, decltype(h), cp::uniform_sampler> mc(s.lat, h, p.temperature, p.order);
+  cp::parallel_sweep<decltype(mc)> sweep(mc, static_cast<int>(state.range(1)), static_cast<int>(state.range(2)));
+  std::uint64_t t = 0;
+  for (; t < 20; ++t) sweep.sweep(7, t);
+  for (auto _ : state) sweep.sweep(7, t++);
+  state.counters["cells"] = static_cast<double>(s.cells);
+  state.counters["MCS/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.SetLabel(sweep.layout().describe());
+}
+/// The same lattice swept serially (uniform sampler): the parallel sweep's baseline.
+void serial(benchmark::State& state) {
+  demo<3> d(static_cast<int>(state.range(0)));
+  auto& [g, p, s, h] = d;
+  using lattice_type = typename demo<3>::lattice_type;
+  cp::metropolis<lattice_type, decltype(h), cp::uniform_sampler> mc(s.lat, h, p.temperature, p.order);
+  for (int t = 0; t < 20; ++t) mc.sweep(g);
+  for (auto _ : state) mc.sweep(g);
+  state.counters["cells"] = static_cast<double>(s.cells);
+  state.counters["MCS/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
 }  // namespace
 
 BENCHMARK(floor_part<2, false>)->Name("floor/2d/draws")->Unit(benchmark::kMicrosecond);
@@ -147,5 +185,8 @@ BENCHMARK(tissue<3, cp::pair_sampler>)->Name("tissue/3d/pairs")->Unit(benchmark:
 BENCHMARK(tissue<3, cp::uniform_sampler>)->Name("tissue/3d/uniform")->Unit(benchmark::kMillisecond);
 BENCHMARK(tissue<3, cp::boundary_sampler>)->Name("tissue/3d/boundary")->Unit(benchmark::kMillisecond);
 BENCHMARK(tissue<3, cp::auto_sampler>)->Name("tissue/3d/auto")->Unit(benchmark::kMillisecond);
+
+BENCHMARK(serial)->Name("serial/3d")->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(parallel)->Name("parallel/3d")->Args({100, 2, 1})->Args({100, 2, 2})->Args({200, 2, 1})->Args({200, 2, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

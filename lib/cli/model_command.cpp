@@ -125,7 +125,7 @@ std::string contacts_row(const Lattice& lat, std::uint64_t t) {
 struct model_run_options {
   std::optional<fs::path> model, out, resume;
   std::vector<std::string> sets;
-  std::optional<std::uint64_t> seed, steps;
+  std::optional<std::uint64_t> seed, steps, threads;
 };
 
 template <std::size_t Dim>
@@ -179,6 +179,8 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume)
   spdlog::info("cellpotts {} model '{}': {}D {} sites, {} types, {} cells, T = {}, seed {}, {} MCS{} -> {}", version_string,
                m.spec.name, Dim, lat.site_count(), m.spec.types.size(), t.cell_count(), m.spec.temperature, m.spec.seed,
                m.spec.steps, m.spec.anneal ? " + " + std::to_string(m.spec.anneal) + " at T = 0" : std::string(), out.dir.string());
+  if (const auto layout = t.sweep_layout(); !layout.empty())
+    spdlog::info("parallel sweep: {} on {} thread(s)", layout, std::min(m.spec.threads, m.spec.subdomains > 0 ? m.spec.subdomains : m.spec.threads));
 
   io::trajectory_file cells(out.dir / "cells.csv.part"), contacts(out.dir / "contacts.csv.part");
   const std::uint64_t resumed_at = t.mcs();
@@ -277,17 +279,22 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume)
                 t.cell_count(), static_cast<unsigned long long>(c.attempts), static_cast<unsigned long long>(c.accepted),
                 t.total_energy(), wall, static_cast<unsigned long long>(resumed_at));
   io::write_file_atomically(out.summary(), json);
+  if (!t.sweep_layout().empty())
+    spdlog::info("parallel sweep: {} attempts held back this session (a cell in two blocks' zones)", t.held_back());
   spdlog::info("{} after {} MCS: {} cells; outputs in {}", status, t.mcs(), t.cell_count(), out.dir.string());
   return 0;
 }
 
 constexpr const char* model_usage = R"(usage:
-  cellpotts run MODEL.toml|MODEL.xml --out DIR [--set key=value]... [--seed N] [--steps N]
-  cellpotts run --resume DIR
+  cellpotts run MODEL.toml|MODEL.xml --out DIR [--set key=value]... [--seed N] [--steps N] [--threads N]
+  cellpotts run --resume DIR [--threads N]
   cellpotts run --help-model-keys     every key of a model file
 A model file (docs/models.md) describes any tissue the pieces make; CompuCell3D's XML is read
 with its own semantics. DIR gets model.toml (resolved), cells.csv, contacts.csv, frames/,
 checkpoint.bin and summary.json.
+--threads N sweeps on N threads (potts.threads): the lattice in potts.subdomains pieces, one per
+thread unless the file says otherwise. The output depends on the subdomains, not the threads, so
+a run resumed with another --threads continues to the same bytes.
 )";
 
 }  // namespace
@@ -311,6 +318,7 @@ int model_run_command(const std::vector<std::string>& args) {
     else if (a == "--set") o.sets.push_back(next());
     else if (a == "--seed") o.seed = parse_count(a, next());
     else if (a == "--steps" || a == "--mcs") o.steps = parse_count(a, next());
+    else if (a == "--threads") o.threads = parse_count(a, next());
     else if (a.rfind("--", 0) == 0) throw io::config_error("unknown option '" + a + "'\n" + model_usage);
     else if (!o.model) o.model = a;
     else throw io::config_error("a second model file '" + a + "'\n" + model_usage);
@@ -318,9 +326,11 @@ int model_run_command(const std::vector<std::string>& args) {
   model::model_file m;
   model_folder out;
   if (o.resume) {
-    if (o.model || o.out || !o.sets.empty() || o.seed || o.steps) throw io::config_error("--resume DIR takes no other input");
+    if (o.model || o.out || !o.sets.empty() || o.seed || o.steps) throw io::config_error("--resume DIR takes no other input but --threads");
     out.dir = *o.resume;
-    m = model::read_model_file(out.model());
+    // --threads N on a resumed run: the same subdomains (the same output) on N threads.
+    m = model::read_model_file(out.model(), o.threads ? std::vector<std::string>{"potts.threads=" + std::to_string(*o.threads)}
+                                                      : std::vector<std::string>{});
   } else {
     if (!o.out) throw io::config_error(std::string("--out DIR is required\n") + model_usage);
     if (o.out->empty()) throw io::config_error("--out: empty folder name");
@@ -328,6 +338,7 @@ int model_run_command(const std::vector<std::string>& args) {
     std::vector<std::string> sets = o.sets;
     if (o.seed) sets.push_back("potts.seed=" + std::to_string(*o.seed));
     if (o.steps) sets.push_back("potts.steps=" + std::to_string(*o.steps));
+    if (o.threads) sets.push_back("potts.threads=" + std::to_string(*o.threads));
     m = model::read_model_file(*o.model, sets);
   }
   if (m.spec.extent.size() == 2) return run_tissue<2>(m, out, o.resume.has_value());

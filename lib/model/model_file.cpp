@@ -352,10 +352,12 @@ model_file read_document(const toml::table& doc, std::string_view source, const 
     f.number("steps", decl(P, "steps"), s.steps);
     f.number("anneal", decl(P, "anneal"), s.anneal);
     f.number("seed", decl(P, "seed"), s.seed);
+    f.number("threads", decl(P, "threads"), s.threads);
+    f.number("subdomains", decl(P, "subdomains"), s.subdomains);
     std::string mean = "geometric";
     f.text("act_mean", decl(P, "act_mean"), mean);
     s.act_mean = mean == "arithmetic" ? activity_mean::arithmetic : activity_mean::geometric;
-    f.finish("dimensions, boundaries, temperature, copy_order, sampler, steps, anneal, seed, act_mean");
+    f.finish("dimensions, boundaries, temperature, copy_order, sampler, steps, anneal, seed, threads, subdomains, act_mean");
     if (s.extent.empty()) f.missing("dimensions", "2 or 3 extents");
   } else {
     throw config_error(std::string(source) + ": a model file needs a [potts] table (dimensions, temperature, ...)");
@@ -968,7 +970,8 @@ std::string to_toml(const model_file& m) {
   for (auto b : s.boundaries) bcs.push_back(b == boundary::periodic ? "periodic" : "bounded");
   o << "[potts]\ndimensions = " << ints(s.extent) << "\nboundaries = " << words(bcs) << "\ntemperature = " << num(s.temperature)
     << "\ncopy_order = " << s.copy_order << "\nsampler = " << q(sampler) << "\nsteps = " << s.steps << "\nanneal = " << s.anneal
-    << "\nseed = " << s.seed << "\nact_mean = \"" << (s.act_mean == activity_mean::arithmetic ? "arithmetic" : "geometric") << "\"\n\n";
+    << "\nseed = " << s.seed << "\nthreads = " << s.threads << "\nsubdomains = " << (s.subdomains > 0 ? s.subdomains : s.threads)
+    << "\nact_mean = \"" << (s.act_mean == activity_mean::arithmetic ? "arithmetic" : "geometric") << "\"\n\n";
   for (const auto& t : s.types) {
     o << "[[cell_types]]\nname = " << q(t.name) << "\nfrozen = " << (t.frozen ? "true" : "false") << "\nvolume = { target = " << num(t.target_volume)
       << ", lambda = " << num(t.lambda_volume) << " }\nsurface = { target = " << num(t.target_surface) << ", lambda = " << num(t.lambda_surface)

@@ -18,6 +18,7 @@
 #include "cellpotts/hamiltonian/volume_constraint.hpp"
 #include "cellpotts/io/model_state.hpp"
 #include "cellpotts/io/pif.hpp"
+#include "cellpotts/mc/parallel_sweep.hpp"
 #include "cellpotts/model/initializers.hpp"
 #include "cellpotts/pde/diffusion_solver.hpp"
 #include "cellpotts/pde/field.hpp"
@@ -68,6 +69,27 @@ void require_text(const std::string& key, const std::string& text) {
   }
 }
 
+/// The lattice's geometry (of a spec whose extents and boundaries are checked).
+template <std::size_t Dim>
+geometry<Dim> geometry_checked(const tissue_spec& s) {
+  coord<Dim> e{};
+  std::array<boundary, Dim> bc{};
+  for (std::size_t a = 0; a < Dim; ++a) e[a] = s.extent[a], bc[a] = s.boundaries[a];
+  return geometry<Dim>(e, bc);
+}
+/// The whole spec checked, then its lattice's geometry.
+template <std::size_t Dim>
+geometry<Dim> geometry_of(const tissue_spec& s) {
+  check(s);
+  if (s.extent.size() != Dim) throw std::invalid_argument("tissue<" + std::to_string(Dim) + ">: the model has " + std::to_string(s.extent.size()) + " axes");
+  return geometry_checked<Dim>(s);
+}
+
+/// The subdomains of the parallel sweep (0: one per thread); 1: the serial sweep.
+int subdomains_of(const tissue_spec& s) { return s.subdomains > 0 ? s.subdomains : s.threads; }
+template <std::size_t Dim>
+int separation_of(int copy_order) { return block_separation(reach_of_order<Dim>(copy_order)); }
+
 /// The (contact, surface) neighbour orders a tissue can be compiled with.
 bool supported_orders(std::size_t dim, int contact, int surface) {
   if (surface == 1) return contact >= 1 && contact <= 4;
@@ -89,13 +111,23 @@ void check(const tissue_spec& s) {
       refuse("dimensions[" + std::to_string(a) + "]", std::to_string(s.extent[a]) + " is too small for a periodic axis: at least " +
                                                           std::to_string(geometry<3>::min_periodic_extent));
   try {  // the geometry's own limits (storage sites addressable by a site index)
-    if (dim == 2) (void)geometry<2>({s.extent[0], s.extent[1]}, {s.boundaries[0], s.boundaries[1]});
-    else (void)geometry<3>({s.extent[0], s.extent[1], s.extent[2]}, {s.boundaries[0], s.boundaries[1], s.boundaries[2]});
+    if (dim == 2) (void)geometry_checked<2>(s);
+    else (void)geometry_checked<3>(s);
   } catch (const std::invalid_argument& e) {
     refuse("dimensions", e.what());
   }
   require_number("temperature", declared(P, "temperature"), s.temperature);
   require_number("copy_order", declared(P, "copy_order"), s.copy_order);
+  require_number("threads", declared(P, "threads"), s.threads);
+  require_number("subdomains", declared(P, "subdomains"), s.subdomains);
+  if (const int n = subdomains_of(s); n > 1 && s.copy_order >= 1 && s.copy_order <= 4) {
+    try {  // the parallel sweep's decomposition fits the lattice
+      if (dim == 2) (void)decomposition<2>::grid_for(geometry_checked<2>(s), n, separation_of<2>(s.copy_order));
+      else (void)decomposition<3>::grid_for(geometry_checked<3>(s), n, separation_of<3>(s.copy_order));
+    } catch (const std::invalid_argument& e) {
+      refuse("subdomains", e.what());
+    }
+  }
   require_number("contact_order", declared(P, "contact_order"), s.contact_order);
   require_number("surface_order", declared(P, "surface_order"), s.surface_order);
   if (!supported_orders(dim, s.contact_order, s.surface_order))
@@ -252,7 +284,11 @@ class tissue_engine {
   using lattice_type = lattice<Dim>;
   using label_type = typename lattice_type::label_type;
   virtual ~tissue_engine() = default;
-  virtual sweep_counts sweep(rng& g) = 0;
+  /// MCS number `mcs` (it keys the parallel sweep's blocks).
+  virtual sweep_counts sweep(rng& g, std::uint64_t mcs) = 0;
+  virtual void set_threads(int threads) = 0;
+  [[nodiscard]] virtual std::string sweep_layout() const = 0;
+  [[nodiscard]] virtual std::uint64_t held_back() const = 0;
   virtual void quench() = 0;
   virtual void solve() = 0;  ///< one MCS of every field, in the spec's order
   [[nodiscard]] virtual std::span<const double> field_storage(std::size_t field) const noexcept = 0;
@@ -337,7 +373,9 @@ class engine_of final : public tissue_engine<Dim> {
         h_(interface_energy<Dim, ContactOrder>(lat.geo(), lat.type_count()), volume_constraint{},
            optional_terms(surface_constraint<Dim, SurfaceOrder>(lat), connectivity_constraint<Dim>(lat), chemotaxis_on_fields<field_type>{},
                           activity_constraint<Dim>(lat, s.act_mean))),
-        mc_(lat, h_, s.temperature, s.copy_order, chosen_sampler(s.sampler)) {
+        mc_(lat, h_, s.temperature, s.copy_order, chosen_sampler(s.sampler)),
+        block_seed_(s.seed ^ 0x6a09e667f3bcc909ULL) {
+    if (const int n = subdomains_of(s); n > 1) parallel_ = std::make_unique<parallel_type>(mc_, n, std::min(s.threads, n));
     auto type_of = [&](const std::string& name) {
       if (is_medium(name)) return medium_type;
       for (std::size_t i = 0; i < s.types.size(); ++i)
@@ -369,7 +407,14 @@ class engine_of final : public tissue_engine<Dim> {
       }
     }
   }
-  sweep_counts sweep(rng& g) override { return mc_.sweep(g); }
+  sweep_counts sweep(rng& g, std::uint64_t mcs) override { return parallel_ ? parallel_->sweep(block_seed_, mcs) : mc_.sweep(g); }
+  void set_threads(int threads) override {
+    if (!parallel_) return;  // one subdomain: the serial sweep, on one thread
+    held_before_ += parallel_->held_back();
+    parallel_ = std::make_unique<parallel_type>(mc_, parallel_->layout(), std::min(threads, parallel_->layout().subdomains()));
+  }
+  [[nodiscard]] std::string sweep_layout() const override { return parallel_ ? parallel_->layout().describe() : std::string(); }
+  [[nodiscard]] std::uint64_t held_back() const override { return held_before_ + (parallel_ ? parallel_->held_back() : 0); }
   void quench() override { mc_.quench(); }
   void solve() override {
     for (std::size_t k = 0; k < solvers_.size(); ++k) solvers_[k].step(lat_, *fields_[k]);
@@ -472,7 +517,12 @@ class engine_of final : public tissue_engine<Dim> {
   std::vector<diffusion_solver<Dim>> solvers_;
   std::vector<std::string> field_names_;  // the checkpoint sections, "field.<name>"
   energy h_;
-  metropolis<lattice_type, energy, chosen_sampler> mc_;
+  using sweep_type = metropolis<lattice_type, energy, chosen_sampler>;
+  using parallel_type = parallel_sweep<sweep_type>;
+  sweep_type mc_;
+  std::uint64_t block_seed_;                 ///< the parallel sweep's key: the seed, apart from the model generator's
+  std::unique_ptr<parallel_type> parallel_;  ///< when the spec asks for more than one subdomain
+  std::uint64_t held_before_ = 0;
 };
 
 template <std::size_t Dim>
@@ -492,15 +542,6 @@ std::unique_ptr<tissue_engine<Dim>> make_engine(lattice<Dim>& lat, const tissue_
   throw std::logic_error("tissue: unchecked neighbour orders");
 }
 
-template <std::size_t Dim>
-geometry<Dim> geometry_of(const tissue_spec& s) {
-  check(s);
-  if (s.extent.size() != Dim) throw std::invalid_argument("tissue<" + std::to_string(Dim) + ">: the model has " + std::to_string(s.extent.size()) + " axes");
-  coord<Dim> e{};
-  std::array<boundary, Dim> bc{};
-  for (std::size_t a = 0; a < Dim; ++a) e[a] = s.extent[a], bc[a] = s.boundaries[a];
-  return geometry<Dim>(e, bc);
-}
 
 }  // namespace
 
@@ -551,9 +592,24 @@ template <std::size_t Dim>
 tissue<Dim>::~tissue() = default;
 
 template <std::size_t Dim>
+std::string tissue<Dim>::sweep_layout() const {
+  return engine_->sweep_layout();
+}
+template <std::size_t Dim>
+std::uint64_t tissue<Dim>::held_back() const {
+  return engine_->held_back();
+}
+template <std::size_t Dim>
+void tissue<Dim>::set_threads(int threads) {
+  require_number("threads", declared(tissue_spec::parameters, "threads"), threads);
+  spec_.threads = threads;
+  engine_->set_threads(threads);
+}
+
+template <std::size_t Dim>
 void tissue<Dim>::step() {
   if (mcs_ == spec_.steps && spec_.anneal > 0) engine_->quench();  // CompuCell3D's Anneal: the steps after Steps at T = 0
-  counts_ += engine_->sweep(g_);
+  counts_ += engine_->sweep(g_, mcs_);
   ++mcs_;
   engine_->solve();
   for (const auto& r : spec_.rules) apply(r);

@@ -13,6 +13,14 @@
 //   check(lattice)                 throws std::invalid_argument when the term does not fit the
 //                                  lattice (types, geometry, labels): metropolis calls it when
 //                                  it is assembled and whenever the lattice's types or labels change
+//   prepare(lattice) const         makes the term's lazily built tables current (a sweep in
+//                                  blocks calls it before blocks run at once, so none rebuilds one)
+//   check_parallel(lattice)        throws std::invalid_argument when the term cannot be used by a
+//                                  parallel sweep (the volume constraint: on an environment label)
+// In a parallel sweep (mc/parallel_sweep.hpp) blocks run at once: a term's delta, allowed and
+// after_copy may read the lattice within its halo reach of the target and the source, and
+// per-label (or per-cell) state of the attempt's two labels only — never the volume, centre
+// or members of an environment label (medium, walls), which are brought up to date between blocks.
 // A term that reads a field (F-actin, a chemoattractant) holds a pointer to it; the field
 // must outlive the term, and the driver decides when the field is updated (see docs/extending.md).
 #pragma once
@@ -55,5 +63,9 @@ template <class T, class Lattice>
 concept CheckedTerm = requires(const T& term, const Lattice& lat) { term.check(lat); };
 template <class T, class Lattice>
 concept SweepListener = requires(T& term, const Lattice& lat) { term.after_sweep(lat); };
+template <class T, class Lattice>
+concept PreparedTerm = requires(const T& term, const Lattice& lat) { term.prepare(lat); };
+template <class T, class Lattice>
+concept ParallelCheckedTerm = requires(const T& term, const Lattice& lat) { term.check_parallel(lat); };
 
 }  // namespace cellpotts

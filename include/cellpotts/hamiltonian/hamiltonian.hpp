@@ -82,6 +82,20 @@ class hamiltonian {
     }, terms_);
   }
 
+  /// The terms' tables made current, and whether they allow a parallel sweep (concepts.hpp).
+  template <class Lattice>
+  void prepare(const Lattice& lat) const {
+    std::apply([&](const auto&... t) {
+      ([&] { if constexpr (PreparedTerm<Terms, Lattice>) t.prepare(lat); }(), ...);
+    }, terms_);
+  }
+  template <class Lattice>
+  void check_parallel(const Lattice& lat) const {
+    std::apply([&](const auto&... t) {
+      ([&] { if constexpr (ParallelCheckedTerm<Terms, Lattice>) t.check_parallel(lat); }(), ...);
+    }, terms_);
+  }
+
   /// True when some term can veto a copy (lets the sweep skip the check entirely).
   template <class Lattice>
   static constexpr bool has_constraints = (HardConstraint<Terms, Lattice> || ...);

@@ -76,6 +76,13 @@ class interface_energy {
     return (cluster ? internal_ : external_)[index_of(ia.type) * types_ + index_of(ib.type)];
   }
 
+  /// The table delta() will read, made current (before blocks of a sweep run at once).
+  template <class Lattice>
+  void prepare(const Lattice& lat) const {
+    if (lat.label_count() <= max_dense_labels) refresh_dense(lat);
+    else refresh_rows(lat);
+  }
+
   template <class Lattice>
   [[nodiscard]] double delta(const Lattice& lat, const copy_attempt<typename Lattice::label_type>& a) const noexcept {
     const auto* site = lat.data() + a.target;

@@ -106,6 +106,12 @@ class surface_constraint {
     for (auto& k : keys_) k.refresh();
   }
 
+  /// The label-to-key table made current (before blocks of a sweep run at once).
+  template <class Lattice>
+  void prepare(const Lattice& lat) const {
+    refresh_slots(lat);
+  }
+
   template <class Lattice>
   [[nodiscard]] double delta(const Lattice& lat, const copy_attempt<typename Lattice::label_type>& a) const noexcept {
     // The constrained key of each side, 0 when unconstrained (medium, walls, λ = 0): keys_[0]

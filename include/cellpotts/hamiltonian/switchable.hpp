@@ -85,6 +85,21 @@ class switchable_set {
       }(), ...);
     }(indices);
   }
+  /// Every member, on or off (one may be switched on before the next sweep).
+  template <class Lattice>
+    requires(PreparedTerm<Terms, Lattice> || ...)
+  void prepare(const Lattice& lat) const {
+    std::apply([&](const auto&... t) {
+      ([&] { if constexpr (PreparedTerm<Terms, Lattice>) t.prepare(lat); }(), ...);
+    }, terms_);
+  }
+  template <class Lattice>
+    requires(ParallelCheckedTerm<Terms, Lattice> || ...)
+  void check_parallel(const Lattice& lat) const {
+    std::apply([&](const auto&... t) {
+      ([&] { if constexpr (ParallelCheckedTerm<Terms, Lattice>) t.check_parallel(lat); }(), ...);
+    }, terms_);
+  }
   template <class Lattice>
     requires(SweepListener<Terms, Lattice> || ...)
   void after_sweep(const Lattice& lat) {

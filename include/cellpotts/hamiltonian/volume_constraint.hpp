@@ -13,6 +13,7 @@
 
 #include "cellpotts/core/checks.hpp"
 #include "cellpotts/hamiltonian/copy_attempt.hpp"
+#include "cellpotts/lattice/label_registry.hpp"
 
 namespace cellpotts {
 
@@ -43,6 +44,15 @@ class volume_constraint {
     if (params_.size() > lat.label_count())
       invalid_parameter("volume_constraint", "label", std::to_string(params_.size() - 1),
                         "a label of the lattice (it has " + std::to_string(lat.label_count()) + ")");
+  }
+  /// A parallel sweep brings the environment's volumes up to date between blocks only: an
+  /// environment label (medium, a wall) must not be constrained there.
+  template <class Lattice>
+  void check_parallel(const Lattice& lat) const {
+    for (std::size_t l = 0; l < params_.size() && l < lat.label_count(); ++l)
+      if (params_[l].lambda > 0 && lat.cell_of(static_cast<typename Lattice::label_type>(l)) == environment)
+        invalid_parameter("volume_constraint", "lambda of label " + std::to_string(l), params_[l].lambda,
+                          "0 for an environment label (medium, a wall) in a parallel sweep");
   }
   [[nodiscard]] double target(std::size_t label) const noexcept {
     return label < params_.size() ? params_[label].target : 0.0;

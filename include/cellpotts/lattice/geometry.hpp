@@ -27,6 +27,24 @@ using site_index = std::uint32_t;
 template <std::size_t Dim>
 using coord = std::array<int, Dim>;
 
+/// A box of real sites: [lo, lo + extent) per axis (a subdomain, a block of a sweep).
+template <std::size_t Dim>
+struct site_box {
+  coord<Dim> lo{};
+  coord<Dim> extent{};
+  [[nodiscard]] std::size_t site_count() const noexcept {
+    std::size_t n = 1;
+    for (int e : extent) n *= static_cast<std::size_t>(e);
+    return n;
+  }
+  [[nodiscard]] bool contains(const coord<Dim>& c) const noexcept {
+    for (std::size_t a = 0; a < Dim; ++a)
+      if (c[a] < lo[a] || c[a] >= lo[a] + extent[a]) return false;
+    return true;
+  }
+  friend bool operator==(const site_box&, const site_box&) = default;
+};
+
 template <std::size_t Dim>
 class geometry {
  public:
@@ -95,6 +113,8 @@ class geometry {
   /// Number of real sites (Lx·Ly·Lz): the number of copy attempts in one MCS.
   [[nodiscard]] std::size_t site_count() const noexcept { return site_count_; }
   [[nodiscard]] std::size_t storage_size() const noexcept { return storage_size_; }
+  /// Every real site as one box.
+  [[nodiscard]] site_box<Dim> whole() const noexcept { return {coord<Dim>{}, extent_}; }
   /// Storage step of one site along `axis` (axis 0 is contiguous), and the padded extent.
   [[nodiscard]] std::int64_t stride(std::size_t axis) const noexcept { return stride_[axis]; }
   [[nodiscard]] int padded_extent(std::size_t axis) const noexcept { return padded_[axis]; }

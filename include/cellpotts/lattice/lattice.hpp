@@ -42,6 +42,26 @@ struct compartment_stats {
   friend bool operator==(const compartment_stats&, const compartment_stats&) = default;
 };
 
+/// What the copies of one block of a parallel sweep (mc/parallel_sweep.hpp) did to the
+/// environment's labels (medium and walls, cell `environment`): every block may touch them at
+/// once, so their volumes and centre sums are summed here and added to the lattice after the
+/// block (lattice::apply), and their member lists rebuilt then. No term reads an environment
+/// label's volume, centre or members during a sweep (the parallel sweep checks its terms).
+template <std::size_t Dim>
+struct environment_changes {
+  std::vector<std::pair<std::uint32_t, compartment_stats<Dim>>> stats;  ///< (label, change), a few labels
+  bool members_stale = false;
+  [[nodiscard]] compartment_stats<Dim>& of(std::uint32_t label) {
+    for (auto& [l, c] : stats)
+      if (l == label) return c;
+    return stats.emplace_back(label, compartment_stats<Dim>{}).second;
+  }
+  void clear() noexcept {
+    stats.clear();
+    members_stale = false;
+  }
+};
+
 template <std::size_t Dim, std::unsigned_integral Label = std::uint16_t>
 class lattice {
  public:
@@ -291,7 +311,30 @@ class lattice {
 
   /// Copies the label of real site `source` onto its neighbour, real site `target`
   /// (the Potts copy). The target takes the image nearest to the source's.
-  void copy(site_index source, site_index target) {
+  void copy(site_index source, site_index target) { copy_deferring<false>(source, target, nullptr); }
+  /// The copy of a block of a parallel sweep: the environment's share of it goes to `env`
+  /// (environment_changes). Requires no boundary set (a parallel sweep stops it).
+  void copy(site_index source, site_index target, environment_changes<Dim>& env) { copy_deferring<true>(source, target, &env); }
+  /// Adds a block's environment changes (and rebuilds the environment's member lists, in
+  /// geometry order, when it touched them); `env` is then cleared.
+  void apply(environment_changes<Dim>& env) {
+    for (const auto& [l, c] : env.stats) {
+      stats_[l].volume += c.volume;
+      for (std::size_t a = 0; a < Dim; ++a) stats_[l].sum[a] += c.sum[a];
+    }
+    if (env.members_stale && tracking_members_) {
+      for (std::size_t l = 0; l < members_.size(); ++l)
+        if (registry_[static_cast<Label>(l)].cell == environment) members_[l].clear();
+      for_each_site([&](site_index s) {
+        if (registry_[labels_[s]].cell == environment) add_member(s, labels_[s]);
+      });
+    }
+    env.clear();
+  }
+
+ private:
+  template <bool Deferring>
+  void copy_deferring(site_index source, site_index target, environment_changes<Dim>* env) {
     const coord<Dim> ct = geo_.coordinate(target);
     // Neighbours: per periodic axis the target's image differs from the source's by the
     // wrap between them (−1, 0 or +1), no division needed; away from the seams, by nothing.
@@ -304,8 +347,10 @@ class lattice {
         img[a] = static_cast<std::int16_t>(img[a] + (d < -half) - (d > half));
       }
     }
-    move_site(target, labels_[target], labels_[source], img, ct);
+    move_site<Deferring>(target, labels_[target], labels_[source], img, ct, env);
   }
+
+ public:
 
   // ----- a saved state (checkpoints) -----------------------------------------------------
   /// Replaces the label table and every real site by a saved state: `info` per label, the
@@ -507,24 +552,36 @@ class lattice {
   void move_site(site_index s, Label old_label, Label new_label, const image_type& img) {
     move_site(s, old_label, new_label, img, geo_.coordinate(s));
   }
-  void move_site(site_index s, Label old_label, Label new_label, const image_type& img, const coord<Dim>& c) {
+  /// Deferring: a copy of a parallel block, whose environment labels' stats go to `env` and
+  /// whose environment member lists are left to lattice::apply.
+  template <bool Deferring = false>
+  void move_site(site_index s, Label old_label, Label new_label, const image_type& img, const coord<Dim>& c,
+                 environment_changes<Dim>* env = nullptr) {
     // Without a periodic axis every image is 0 (and an image on a bounded axis is refused),
     // so the per-site image array, the largest one, is neither read nor written.
     const auto before = unwrapped_at(c, periodic_ ? image_[s] : image_type{});
-    auto& o = stats_[old_label];
+    [[maybe_unused]] const bool old_shared = Deferring && registry_[old_label].cell == environment;
+    [[maybe_unused]] const bool new_shared = Deferring && registry_[new_label].cell == environment;
+    auto& o = Deferring && old_shared ? env->of(old_label) : stats_[old_label];
     --o.volume;
     for (std::size_t a = 0; a < Dim; ++a) o.sum[a] -= before[a];
     if (periodic_) image_[s] = img;
     const auto after = unwrapped_at(c, img);
-    auto& n = stats_[new_label];
+    auto& n = Deferring && new_shared ? env->of(new_label) : stats_[new_label];
     ++n.volume;
     for (std::size_t a = 0; a < Dim; ++a) n.sum[a] += after[a];
     write(s, new_label, c);
     if (tracking_members_) {
-      remove_member(s, old_label);
-      add_member(s, new_label);
+      if constexpr (Deferring) {
+        if (!old_shared) remove_member(s, old_label);
+        if (!new_shared) add_member(s, new_label);
+        env->members_stale = env->members_stale || old_shared || new_shared;
+      } else {
+        remove_member(s, old_label);
+        add_member(s, new_label);
+      }
     }
-    if (tracking_) {
+    if (!Deferring && tracking_) {
       // The directions that can change: s's own (recounted), and those of the sites that
       // reach s (the copy stencil is symmetric, so they are s's copy neighbours), each only
       // in its one direction towards s.

@@ -106,4 +106,13 @@ constexpr std::span<const offset<Dim>> stencil_of_order(int order) noexcept {
   }
 }
 
+/// The largest per-axis step of the stencil of `order` (1 for orders 1–3, 2 for order 4).
+template <std::size_t Dim>
+[[nodiscard]] int reach_of_order(int order) {
+  int reach = 0;
+  for (const auto& o : stencil_of_order<Dim>(order))
+    for (int v : o) reach = std::max(reach, v < 0 ? -v : v);
+  return reach;
+}
+
 }  // namespace cellpotts

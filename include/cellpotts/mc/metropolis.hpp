@@ -33,6 +33,16 @@ struct sweep_counts {
   }
 };
 
+/// What a copy attempt may change and how its copy is made: the serial sweep's (everything;
+/// lattice::copy). A block of a parallel sweep holds back some cells and defers the
+/// environment's bookkeeping (mc/parallel_sweep.hpp).
+struct unguarded_copies {
+  template <class Label>
+  [[nodiscard, gnu::always_inline]] bool may_change(Label, Label) const noexcept { return true; }
+  template <class Lattice>
+  [[gnu::always_inline]] void copy(Lattice& lat, site_index source, site_index target) const { lat.copy(source, target); }
+};
+
 /// Sampler: auto_sampler (the default: pair or uniform, chosen from the lattice), or one of
 /// pair_sampler, boundary_sampler, uniform_sampler (samplers.hpp).
 template <class Lattice, class Hamiltonian, class Sampler = auto_sampler>
@@ -98,22 +108,24 @@ class metropolis {
   }
 
   /// One copy attempt from `source` (a real site) in a uniformly drawn direction.
-  template <class Generator>
-  void attempt(site_index source, Generator& g, sweep_counts& c) {
+  template <class Generator, class Guard = unguarded_copies>
+  void attempt(site_index source, Generator& g, sweep_counts& c, const Guard& guard = {}) {
     if (lat_.frozen(lat_[source])) return;
-    attempt_along(source, uniform_below(g, copy_offsets_.size()), g, c);
+    attempt_along(source, uniform_below(g, copy_offsets_.size()), g, c, guard);
   }
 
   /// One copy attempt from `source` along copy direction `direction` (stencil index).
   /// `KnownLive`: the sampler guarantees the pair is not null (skips re-checking it).
   /// True when the target took the source's label (the copy's only change to the lattice).
-  template <bool KnownLive = false, class Generator>
-  bool attempt_along(site_index source, std::size_t direction, Generator& g, sweep_counts& c) {
+  /// `guard`: which labels may change and how the copy is made (unguarded_copies: all, lattice::copy).
+  template <bool KnownLive = false, class Generator, class Guard = unguarded_copies>
+  bool attempt_along(site_index source, std::size_t direction, Generator& g, sweep_counts& c, const Guard& guard = {}) {
     const label_type src = lat_[source];
     const site_index target = target_of(source, direction);
     const label_type tgt = lat_[target];
     // The common null first (same label: most attempts in a tissue), the label table after.
     if (!KnownLive && (tgt == src || lat_.frozen(src) || lat_.frozen(tgt))) return false;
+    if (!guard.may_change(src, tgt)) return false;
     lat_.prefetch_copy(source, target);  // loads that overlap with the energy's
     const copy_attempt<label_type> a{source, target, src, tgt};
     if constexpr (Hamiltonian::template has_constraints<Lattice>) {
@@ -124,11 +136,32 @@ class metropolis {
     // Written so that a NaN ΔE (a term's bug: parameters are checked where they enter) is a
     // rejection: NaN fails `de <= 0` and every comparison of the acceptance test.
     if (!(de <= 0.0) && !accept_uphill_(de, uniform01(g))) return false;
-    lat_.copy(source, target);
+    guard.copy(lat_, source, target);
     h_.after_copy(lat_, a);
     ++c.accepted;
     return true;
   }
+
+  // ----- a sweep in blocks (mc/parallel_sweep.hpp) ---------------------------------------
+  /// Before blocks are swept from several threads: the terms checked against the lattice
+  /// and their lazily built tables made current, so that no block rebuilds one.
+  void prepare_blocks() {
+    if (lat_.type_count() != checked_types_ || lat_.label_version() != checked_labels_) check_terms();
+    if constexpr (requires { h_.prepare(lat_); }) h_.prepare(lat_);
+  }
+  /// One block: as many attempts as `box` has sites, each source uniform in the box and a
+  /// uniform direction (uniform_sampler::sweep_box), each copy made through `guard`.
+  /// Blocks of one MCS may run at once when no attempt of one reads what another writes.
+  template <class Generator, class Guard>
+  void sweep_block(const site_box<Lattice::dimension>& box, Generator& g, sweep_counts& c, const Guard& guard) {
+    with_local_copy(g, [&](Generator& local) { uniform_sampler{}.sweep_box(lat_, local, visitor<Generator, Guard>{*this, local, c, guard}, box); });
+    c.attempts += box.site_count();
+  }
+  /// The end of an MCS swept in blocks: the terms' after_sweep hooks.
+  void end_blocks() { h_.after_sweep(lat_); }
+  /// The largest per-axis step of a copy (1 for orders 1–3, 2 for order 4).
+  [[nodiscard]] int copy_reach() const { return reach_of_order<Lattice::dimension>(copy_order_); }
+  [[nodiscard]] int copy_order() const noexcept { return copy_order_; }
 
   /// Checkpoints (io/model_state.hpp): the temperature and the sampler's state. Load it
   /// before the lattice: the lattice's boundary set is then kept or not as when saved.
@@ -166,30 +199,34 @@ class metropolis {
     s.choose(l, o);
     s.review(l, o);
   };
+  /// The sampler's view of a sweep (samplers.hpp), its copies made through `guard`.
+  template <class Generator, class Guard>
+  struct visitor {
+    metropolis& m;
+    Generator& g;
+    sweep_counts& c;
+    const Guard& guard;
+    [[nodiscard]] std::size_t directions() const noexcept { return m.copy_offsets_.size(); }
+    void site(site_index source) { m.attempt(source, g, c, guard); }
+    bool pair(site_index source, std::size_t direction) { return m.attempt_along(source, direction, g, c, guard); }
+    [[nodiscard]] site_index target(site_index source, std::size_t direction) const noexcept { return m.target_of(source, direction); }
+    /// A hint: the labels pair(source, direction) will read (s + d: a halo index near a seam).
+    void prefetch(site_index source, std::size_t direction) const noexcept {
+      const auto* labels = m.lat_.data();
+      __builtin_prefetch(labels + source);
+      __builtin_prefetch(labels + static_cast<std::int64_t>(source) + m.copy_offsets_[direction]);
+    }
+    /// A hint: the sites the energy of a copy onto `target` will read.
+    void prefetch_around(site_index target) const noexcept {
+      const auto* t = m.lat_.data() + target;
+      for (std::int32_t r : m.rows_) __builtin_prefetch(t + r);
+    }
+    void live_pair(site_index source, std::size_t direction) { m.template attempt_along<true>(source, direction, g, c, guard); }
+  };
   template <class Generator>
   void sweep_with(Generator& g, sweep_counts& c) {
-    struct visitor {  // the sampler's view of this step (samplers.hpp)
-      metropolis& m;
-      Generator& g;
-      sweep_counts& c;
-      [[nodiscard]] std::size_t directions() const noexcept { return m.copy_offsets_.size(); }
-      void site(site_index source) { m.attempt(source, g, c); }
-      bool pair(site_index source, std::size_t direction) { return m.attempt_along(source, direction, g, c); }
-      [[nodiscard]] site_index target(site_index source, std::size_t direction) const noexcept { return m.target_of(source, direction); }
-      /// A hint: the labels pair(source, direction) will read (s + d: a halo index near a seam).
-      void prefetch(site_index source, std::size_t direction) const noexcept {
-        const auto* labels = m.lat_.data();
-        __builtin_prefetch(labels + source);
-        __builtin_prefetch(labels + static_cast<std::int64_t>(source) + m.copy_offsets_[direction]);
-      }
-      /// A hint: the sites the energy of a copy onto `target` will read.
-      void prefetch_around(site_index target) const noexcept {
-        const auto* t = m.lat_.data() + target;
-        for (std::int32_t r : m.rows_) __builtin_prefetch(t + r);
-      }
-      void live_pair(site_index source, std::size_t direction) { m.template attempt_along<true>(source, direction, g, c); }
-    };
-    sampler_.sweep(lat_, g, visitor{*this, g, c});
+    static constexpr unguarded_copies everything{};
+    sampler_.sweep(lat_, g, visitor<Generator, unguarded_copies>{*this, g, c, everything});
   }
   /// The target of a copy from `source` along copy direction `direction`.
   [[nodiscard]] site_index target_of(site_index source, std::size_t direction) const noexcept {

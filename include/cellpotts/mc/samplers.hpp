@@ -60,21 +60,24 @@ namespace cellpotts {
 /// give f·(L1·L2) = (y·L2 + z)·2^64 + f″), and in 3D the row's first storage index comes
 /// from a table (L1·L2 entries, built per sweep) instead of two multiplies by the strides
 /// (measured in docs/benchmarks.md, seventh round).
+/// Over a box of the lattice (a block of a parallel sweep), the same with the box's extents and
+/// its corner's storage index.
 template <std::size_t Dim>
 class uniform_pair_draw {
  public:
-  uniform_pair_draw(const geometry<Dim>& geo, std::uint64_t directions)
-      : radix_{static_cast<std::uint64_t>(geo.extent(0)), 1, directions}, pairs_(geo.site_count() * directions) {
-    for (std::size_t a = 1; a < Dim; ++a) radix_[1] *= static_cast<std::uint64_t>(geo.extent(a));
+  uniform_pair_draw(const geometry<Dim>& geo, std::uint64_t directions) : uniform_pair_draw(geo, directions, geo.whole()) {}
+  uniform_pair_draw(const geometry<Dim>& geo, std::uint64_t directions, const site_box<Dim>& box)
+      : radix_{static_cast<std::uint64_t>(box.extent[0]), 1, directions}, sites_(box.site_count()), pairs_(sites_ * directions) {
+    for (std::size_t a = 1; a < Dim; ++a) radix_[1] *= static_cast<std::uint64_t>(box.extent[a]);
     if constexpr (Dim <= 2) {
-      first_ = geo.index(coord<Dim>{});
+      first_ = geo.index(box.lo);
       if constexpr (Dim == 2) stride_ = geo.stride(1);
     } else {
       rows_.resize(radix_[1]);
-      coord<Dim> c{};  // the rows in the order of r: the last axis fastest
+      coord<Dim> c = box.lo;  // the rows in the order of r: the last axis fastest
       for (site_index& row : rows_) {
         row = geo.index(c);
-        for (std::size_t a = Dim - 1; a > 0 && ++c[a] == geo.extent(a); --a) c[a] = 0;
+        for (std::size_t a = Dim - 1; a > 0 && ++c[a] == box.lo[a] + box.extent[a]; --a) c[a] = box.lo[a];
       }
     }
   }
@@ -84,8 +87,9 @@ class uniform_pair_draw {
     const auto d = uniform_digits(g, radix_, pairs_);
     return {row_start(d[1]) + static_cast<site_index>(d[0]), static_cast<std::size_t>(d[2])};
   }
-  /// The number of (site, direction) pairs.
+  /// The number of (site, direction) pairs, and of sites.
   [[nodiscard]] std::uint64_t pairs() const noexcept { return pairs_; }
+  [[nodiscard]] std::size_t sites() const noexcept { return sites_; }
 
  private:
   [[nodiscard, gnu::always_inline]] site_index row_start(std::uint64_t r) const noexcept {
@@ -94,6 +98,7 @@ class uniform_pair_draw {
     else return first_;
   }
   std::array<std::uint64_t, 3> radix_;
+  std::size_t sites_;
   std::uint64_t pairs_;
   site_index first_ = 0;          ///< 1D, 2D: the storage index of site 0
   std::int64_t stride_ = 0;       ///< 2D: the storage step from one row to the next
@@ -123,7 +128,13 @@ struct uniform_sampler {
   static constexpr bool needs_boundary = false;
   template <class Lattice, class Generator, class Visit>
   [[gnu::always_inline]] void sweep(const Lattice& lat, Generator& g, Visit&& visit) const {
-    const uniform_pair_draw<Lattice::dimension> draw(lat.geo(), visit.directions());
+    sweep_box(lat, g, visit, lat.geo().whole());
+  }
+  /// As many attempts as `box` has sites, each source uniform in the box (a block of a
+  /// parallel sweep, mc/parallel_sweep.hpp); the targets may lie outside it.
+  template <class Lattice, class Generator, class Visit>
+  [[gnu::always_inline]] void sweep_box(const Lattice& lat, Generator& g, Visit&& visit, const site_box<Lattice::dimension>& box) const {
+    const uniform_pair_draw<Lattice::dimension> draw(lat.geo(), visit.directions(), box);
     if (lat.geo().storage_size() * sizeof(typename Lattice::label_type) <= cached_labels) plain(lat, g, visit, draw);
     else blocked(lat, g, visit, draw);
   }
@@ -141,7 +152,7 @@ struct uniform_sampler {
       // A null attempt draws nothing and changes nothing, so the run is unchanged.
       const auto* labels = lat.data();
       Generator local = g;
-      for (std::size_t i = 0, n = lat.site_count(); i < n; ++i) {
+      for (std::size_t i = 0, n = draw.sites(); i < n; ++i) {
         const auto [source, direction] = draw(local);
         if (labels[source] == labels[visit.target(source, direction)]) continue;
         g = local;
@@ -150,7 +161,7 @@ struct uniform_sampler {
       }
       g = local;
     } else {
-      for (std::size_t i = 0, n = lat.site_count(); i < n; ++i) {
+      for (std::size_t i = 0, n = draw.sites(); i < n; ++i) {
         const auto [source, direction] = draw(g);
         visit.pair(source, direction);
       }
@@ -202,7 +213,7 @@ struct uniform_sampler {
     std::array<site_index, block> source;
     std::array<std::uint8_t, block> direction;
     last_reader readers;
-    for (std::size_t done = 0, n = lat.site_count(); done < n; done += block) {
+    for (std::size_t done = 0, n = draw.sites(); done < n; done += block) {
       const std::size_t m = n - done < block ? n - done : block;
       draw_block(g, visit, draw, source, direction, m);
       if constexpr (requires { { visit.pair(source[0], direction[0]) } -> std::same_as<bool>; visit.target(source[0], direction[0]); })

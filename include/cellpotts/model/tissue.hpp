@@ -236,6 +236,11 @@ struct tissue_spec {
   chosen_sampler::kind sampler = chosen_sampler::kind::automatic;
   activity_mean act_mean = activity_mean::geometric;  ///< Artistoo's ACT_MEAN
   std::uint64_t seed = 1;
+  /// The parallel sweep (mc/parallel_sweep.hpp) when threads or subdomains > 1: the lattice in
+  /// `subdomains` pieces (0: one per thread) swept on `threads` threads. The output depends on
+  /// the subdomains, never on the threads; 1 and 1 (the default) is the serial sweep.
+  int threads = 1;
+  int subdomains = 0;
   std::uint64_t steps = 1000;  ///< MCS at `temperature`
   std::uint64_t anneal = 0;    ///< then MCS at T = 0 (CompuCell3D's Anneal)
   std::vector<tissue_type> types;  ///< the medium is implicit (type 0)
@@ -247,7 +252,7 @@ struct tissue_spec {
   std::vector<rule_spec> rules;
   std::vector<field_spec> fields;  ///< the diffusing fields, solved in this order after the sweep, before the rules
 
-  static constexpr std::array<parameter_info, 13> parameters{{
+  static constexpr std::array<parameter_info, 15> parameters{{
       {"act_mean", parameter_kind::text, 0, 0, "geometric", "", "the Act model's mean over a site's Moore neighbours of its cell", "", "ACT_MEAN",
        "geometric|arithmetic"},
       {"steps", parameter_kind::integer, 0, 1e12, "1000", "MCS", "Monte Carlo steps at the temperature", "Potts/Steps", ""},
@@ -267,6 +272,9 @@ struct tissue_spec {
        "", "compucell3d|artistoo"},
       {"sampler", parameter_kind::text, 0, 0, "auto", "", "copy-attempt sampler: auto, pairs, boundary, uniform (all N exact attempts per MCS) or artistoo (Artistoo's clock: attempts until the sum of 1/|border| reaches 1)", "", "CPM.timeStep", "auto|pairs|boundary|uniform|artistoo"},
       {"seed", parameter_kind::integer, 0, 9.2e18, "1", "", "random seed (initialisers, then the sweeps)", "Potts/RandomSeed", "seed"},
+      {"threads", parameter_kind::integer, 1, 1024, "1", "", "threads of the sweep (more than 1: the parallel sweep; the output does not depend on them)", "", ""},
+      {"subdomains", parameter_kind::integer, 0, 65535, "0: one per thread", "",
+       "pieces of the lattice for the parallel sweep: the output depends on them (1 with 1 thread: the serial sweep)", "", ""},
       {"J", parameter_kind::real, -1e9, 1e9, "0 for a pair not listed (CompuCell3D's)", "energy/bond",
        "contact energy of a type pair: [contact] energies = [[\"A\", \"B\", J], ...]", "Contact/Energy", "J"},
   }};
@@ -303,6 +311,12 @@ class tissue {
   void step();
   [[nodiscard]] std::uint64_t mcs() const noexcept { return mcs_; }
   [[nodiscard]] const sweep_counts& counts() const noexcept { return counts_; }
+  /// The parallel sweep's layout ("2 x 1 x 1 subdomains, 2 colours"), empty for the serial
+  /// sweep; and the attempts it held back (a cell in two blocks' zones) so far in this process.
+  [[nodiscard]] std::string sweep_layout() const;
+  [[nodiscard]] std::uint64_t held_back() const;
+  /// Sweeps on `threads` threads from now on (the parallel sweep's; the output is unchanged).
+  void set_threads(int threads);
 
   [[nodiscard]] const tissue_spec& spec() const noexcept { return spec_; }
   [[nodiscard]] const lattice_type& lattice() const noexcept { return lat_; }

@@ -1,0 +1,409 @@
+// One lattice swept by several threads: a domain decomposition with checkerboard blocks
+// (Chen, Glazier, Izaguirre & Alber, Comput. Phys. Commun. 176 (2007) 670, in its essentials).
+//
+// The lattice is cut into subdomains (a grid: `counts[a]` along axis a), and every subdomain
+// into two halves along each cut axis: 2^k blocks of 2^k colours when k axes are cut. An MCS
+// visits the colours in an order drawn for it; in the phase of one colour, the blocks of that
+// colour — one per subdomain — are swept at once, each with as many attempts as it has sites,
+// sources uniform in the block and targets anywhere the copy stencil reaches. Two blocks of one
+// colour are a half apart along some cut axis, and a half is at least 2·(copy reach) + halo
+// sites thick, so no attempt of one block reads a site another writes (docs/design.md).
+//
+// Cell-level state (volumes, centres, members, the terms' per-label and per-cell state) is
+// changed by one block at a time: at the start of each phase the blocks' zones (block + copy
+// reach) are scanned, and a cell with sites in several zones gets one owner among their blocks
+// for the phase, drawn from (MCS, colour, cell); the other blocks' attempts that would change
+// it are held back (rejected before anything of it is read: a fixed constraint of the phase).
+// The terms read only labels around a target, which no other block writes. The environment's
+// labels (medium, walls), which every block touches, are brought up to date after each phase
+// (environment_changes). So a phase is exactly the serial sweep of its blocks one after the
+// other — which of them goes first does not matter — and the outcome depends only on the seed,
+// the MCS and the decomposition, never on the threads' timing or number: each block draws from
+// its own generator, a pure function of (seed, MCS, colour, subdomain) (block_stream).
+//
+// Which chain this is (docs/design.md "Parallel sweep"): per phase, the serial modified Metropolis
+// restricted to the colour's blocks, with the held-back cells fixed; each such kernel leaves the
+// Boltzmann distribution as invariant as the serial one does, and so does their product, in the
+// random order of the MCS. What differs from the serial sweep: each block gets exactly its
+// number of sites in attempts per MCS (the serial sweep: Binomial), and a cell spanning several
+// zones moves only at its owner's side in that phase — which slows cells that are large next to
+// the gap between zones, so a decomposition's halves should be several cell diameters thick. The statistics are compared with the serial sweep's in
+// tests/mc/test_parallel_sweep.cpp.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <barrier>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "cellpotts/core/checks.hpp"
+#include "cellpotts/core/random.hpp"
+#include "cellpotts/lattice/geometry.hpp"
+#include "cellpotts/lattice/lattice.hpp"
+#include "cellpotts/mc/metropolis.hpp"
+
+namespace cellpotts {
+
+/// The generator of one block of one phase: a pure function of its key, so that a run's
+/// blocks are reproducible from the seed and the MCS alone (a checkpoint needs nothing more,
+/// and may be resumed with another number of threads).
+[[nodiscard]] inline rng block_stream(std::uint64_t seed, std::uint64_t mcs, std::uint64_t colour, std::uint64_t subdomain) noexcept {
+  std::uint64_t key = seed;
+  for (const std::uint64_t part : {mcs, colour, subdomain}) {
+    std::uint64_t state = key ^ part;
+    key = splitmix64(state);
+  }
+  return rng(key);
+}
+
+/// The least half thickness of a decomposition for copies reaching `copy_reach` sites per axis:
+/// a target beyond each of two blocks, and the halo between them (what the terms read around a target).
+[[nodiscard]] constexpr int block_separation(int copy_reach) noexcept { return 2 * copy_reach + stencil_reach; }
+
+/// How a lattice is cut for a parallel sweep (see the top of this file).
+template <std::size_t Dim>
+class decomposition {
+ public:
+  /// `counts[a]` subdomains along axis a (≥ 1); every half of a cut axis at least
+  /// `separation` sites thick (std::invalid_argument naming the axis otherwise).
+  decomposition(const geometry<Dim>& geo, const std::array<int, Dim>& counts, int separation) : counts_(counts), separation_(separation) {
+    if (separation < 1) invalid_parameter("decomposition", "separation", std::to_string(separation), "an integer >= 1");
+    for (std::size_t a = 0; a < Dim; ++a) {
+      const int n = counts[a], L = geo.extent(a);
+      if (n < 1) invalid_parameter("decomposition", "counts[" + std::to_string(a) + "]", std::to_string(n), "an integer >= 1");
+      if (n > 1 && L / n / 2 < separation)
+        invalid_parameter("decomposition", "counts[" + std::to_string(a) + "]", std::to_string(n),
+                          "at most " + std::to_string(std::max(1, L / (2 * separation))) + " along an axis of " + std::to_string(L) +
+                              " sites (each half of a subdomain at least " + std::to_string(separation) + " sites thick)");
+      if (n > 1) cut_.push_back(a);
+      cuts_[a].resize(static_cast<std::size_t>(n) + 1);
+      for (int k = 0; k <= n; ++k) cuts_[a][static_cast<std::size_t>(k)] = static_cast<int>(static_cast<std::int64_t>(L) * k / n);
+      extent_[a] = L;
+    }
+    subdomains_ = 1;
+    for (int n : counts) subdomains_ *= n;
+  }
+
+  /// The grid for `subdomains` subdomains on `geo`: the fewest cut axes (fewest phases), then the
+  /// thickest halves, then the slower axes cut. std::invalid_argument when no grid has halves
+  /// `separation` thick, naming the most subdomains the lattice allows along one axis.
+  [[nodiscard]] static std::array<int, Dim> grid_for(const geometry<Dim>& geo, int subdomains, int separation) {
+    if (subdomains < 1) invalid_parameter("decomposition", "subdomains", std::to_string(subdomains), "an integer >= 1");
+    std::array<int, Dim> best{}, grid{};
+    bool found = false;
+    int best_cut = 0, best_thin = 0;
+    const auto consider = [&] {
+      int cut = 0, thin = 1 << 30;
+      for (std::size_t a = 0; a < Dim; ++a) {
+        if (grid[a] == 1) continue;
+        ++cut;
+        thin = std::min(thin, geo.extent(a) / grid[a] / 2);
+      }
+      if (thin < separation) return;
+      // Ties go to the first grid of the enumeration (axis 0's count rising slowest): the slower
+      // axes cut, so that a block is one contiguous run of storage rows.
+      if (!found || cut < best_cut || (cut == best_cut && thin > best_thin)) best = grid, best_cut = cut, best_thin = thin, found = true;
+    };
+    const auto fill = [&](auto&& self, std::size_t a, int rest) -> void {
+      if (a + 1 == Dim) {
+        grid[a] = rest;
+        consider();
+        return;
+      }
+      for (int n = 1; n <= rest; ++n)
+        if (rest % n == 0) grid[a] = n, self(self, a + 1, rest / n);
+    };
+    fill(fill, 0, subdomains);
+    if (!found) {
+      int most = 1;
+      for (std::size_t a = 0; a < Dim; ++a) most = std::max(most, geo.extent(a) / (2 * separation));
+      invalid_parameter("decomposition", "subdomains", std::to_string(subdomains),
+                        "a number this " + geo.describe() + " lattice can be cut into with halves at least " + std::to_string(separation) +
+                            " sites thick (e.g. up to " + std::to_string(most) + " along its longest axis)");
+    }
+    return best;
+  }
+
+  [[nodiscard]] int subdomains() const noexcept { return subdomains_; }
+  [[nodiscard]] int colours() const noexcept { return 1 << cut_.size(); }
+  [[nodiscard]] const std::array<int, Dim>& counts() const noexcept { return counts_; }
+  [[nodiscard]] int separation() const noexcept { return separation_; }
+
+  /// Block `colour` of subdomain `subdomain` (subdomains numbered axis 0 fastest).
+  [[nodiscard]] site_box<Dim> block(int subdomain, int colour) const {
+    site_box<Dim> b{};
+    int rest = subdomain;
+    for (std::size_t a = 0; a < Dim; ++a) {
+      const int k = rest % counts_[a];
+      rest /= counts_[a];
+      const int lo = cuts_[a][static_cast<std::size_t>(k)], hi = cuts_[a][static_cast<std::size_t>(k) + 1];
+      b.lo[a] = lo, b.extent[a] = hi - lo;
+      const auto bit = std::find(cut_.begin(), cut_.end(), a);
+      if (bit == cut_.end()) continue;
+      const int mid = lo + (hi - lo) / 2;
+      if ((colour >> (bit - cut_.begin())) & 1) b.lo[a] = mid, b.extent[a] = hi - mid;
+      else b.extent[a] = mid - lo;
+    }
+    return b;
+  }
+  /// The sites a block's attempts may write: the block grown by `reach` along the cut axes
+  /// (coordinates beyond an edge stand for the halo: the periodic image, or outside).
+  [[nodiscard]] site_box<Dim> zone(int subdomain, int colour, int reach) const {
+    site_box<Dim> z = block(subdomain, colour);
+    for (std::size_t a : cut_) z.lo[a] -= reach, z.extent[a] += 2 * reach;
+    return z;
+  }
+  /// "2 x 1 x 1 subdomains, 2 colours".
+  [[nodiscard]] std::string describe() const {
+    std::string s;
+    for (std::size_t a = 0; a < Dim; ++a) s += (a ? " x " : "") + std::to_string(counts_[a]);
+    return s + " subdomains, " + std::to_string(colours()) + " colour" + (colours() > 1 ? "s" : "");
+  }
+
+ private:
+  std::array<int, Dim> counts_{};
+  std::array<int, Dim> extent_{};
+  std::array<std::vector<int>, Dim> cuts_{};
+  std::vector<std::size_t> cut_;  ///< the axes cut (more than one subdomain), in axis order
+  int subdomains_ = 1;
+  int separation_ = 1;
+};
+
+/// Runs f(worker) on `threads` threads at once (the caller is worker 0) and returns when all
+/// are done; the workers wait between calls on two barriers.
+class worker_team {
+ public:
+  explicit worker_team(int threads) : start_(threads), done_(threads) {
+    if (threads < 1) invalid_parameter("parallel_sweep", "threads", std::to_string(threads), "an integer >= 1");
+    for (int t = 1; t < threads; ++t)
+      workers_.emplace_back([this, t] {
+        for (;;) {
+          start_.arrive_and_wait();
+          if (stop_) return;
+          job_(t);
+          done_.arrive_and_wait();
+        }
+      });
+  }
+  ~worker_team() {
+    stop_ = true;
+    if (!workers_.empty()) start_.arrive_and_wait();
+    for (auto& w : workers_) w.join();
+  }
+  worker_team(const worker_team&) = delete;
+  worker_team& operator=(const worker_team&) = delete;
+
+  [[nodiscard]] int size() const noexcept { return static_cast<int>(workers_.size()) + 1; }
+  void run(const std::function<void(int)>& f) {
+    if (workers_.empty()) return f(0);
+    job_ = f;
+    start_.arrive_and_wait();
+    f(0);
+    done_.arrive_and_wait();
+  }
+
+ private:
+  std::barrier<> start_, done_;
+  std::function<void(int)> job_;
+  bool stop_ = false;
+  std::vector<std::thread> workers_;
+};
+
+/// A metropolis sweep (mc/metropolis.hpp) in blocks on several threads. Its MCS is another chain
+/// than metropolis::sweep's, reproducible from (seed, MCS, decomposition) alone; the serial
+/// sweep stays the reference.
+template <class Metropolis>
+class parallel_sweep {
+ public:
+  using lattice_type = std::remove_reference_t<decltype(std::declval<Metropolis&>().lattice())>;
+  using label_type = typename lattice_type::label_type;
+  static constexpr std::size_t dimension = lattice_type::dimension;
+
+  [[nodiscard]] static int separation_for(const Metropolis& mc) { return block_separation(mc.copy_reach()); }
+
+  /// `subdomains` subdomains (decomposition::grid_for) on `threads` threads; holds a
+  /// reference to `mc`, which must outlive it. The terms are checked (check_parallel), and the
+  /// lattice's boundary set is dropped (blocks draw their sources uniformly).
+  parallel_sweep(Metropolis& mc, int subdomains, int threads)
+      : parallel_sweep(mc, decomposition<dimension>(mc.lattice().geo(),
+                                                    decomposition<dimension>::grid_for(mc.lattice().geo(), subdomains, separation_for(mc)),
+                                                    separation_for(mc)),
+                       threads) {}
+  parallel_sweep(Metropolis& mc, decomposition<dimension> layout, int threads)
+      : mc_(mc), layout_(std::move(layout)), team_(threads), blocks_(static_cast<std::size_t>(layout_.subdomains())) {
+    // Each block's environment changes in an allocation of their own, beyond its few entries:
+    // small buffers of two blocks side by side would share a cache line written at every copy.
+    for (auto& b : blocks_) b.env.stats.reserve(64);
+    if (layout_.separation() < separation_for(mc))
+      invalid_parameter("parallel_sweep", "separation", std::to_string(layout_.separation()),
+                        "at least " + std::to_string(separation_for(mc)) + " sites for this sweep (2 x copy reach + halo)");
+    if constexpr (requires { mc.energy().check_parallel(mc.lattice()); }) mc.energy().check_parallel(mc.lattice());
+  }
+
+  /// One MCS (number `mcs` of the run; it keys the blocks' generators with `seed`).
+  sweep_counts sweep(std::uint64_t seed, std::uint64_t mcs) {
+    auto& lat = mc_.lattice();
+    if (lat.tracks_boundary()) lat.stop_tracking_boundary();  // e.g. turned on by loading a serial sweep's state
+    if constexpr (requires { mc_.energy().check_parallel(lat); })
+      if (lat.label_version() != checked_labels_) mc_.energy().check_parallel(lat), checked_labels_ = lat.label_version();
+    mc_.prepare_blocks();
+    held_.resize(lat.label_count());
+    owner_.resize(static_cast<std::size_t>(lat.last_cell()) + 1);
+    for (auto& b : blocks_) b.counts = {}, b.held = 0;
+
+    // The colours in an order drawn for this MCS (Fisher-Yates).
+    std::vector<int> order(static_cast<std::size_t>(layout_.colours()));
+    std::iota(order.begin(), order.end(), 0);
+    rng pick = block_stream(seed, mcs, static_cast<std::uint64_t>(layout_.colours()), 0);
+    for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[uniform_below(pick, i)]);
+
+    for (const int colour : order) {
+      ++stamp_;
+      each_block([&](std::size_t d) { scan_zone(static_cast<int>(d), colour); });
+      hold_back_shared_cells(mcs, colour);
+      each_block([&](std::size_t d) {
+        rng g = block_stream(seed, mcs, static_cast<std::uint64_t>(colour), d);
+        const guard gd{held_.data(), stamp_, static_cast<std::uint32_t>(d), &blocks_[d].env, &blocks_[d].held};
+        mc_.sweep_block(layout_.block(static_cast<int>(d), colour), g, blocks_[d].counts, gd);
+      });
+      for (auto& b : blocks_) lat.apply(b.env);
+    }
+    mc_.end_blocks();
+    sweep_counts c;
+    for (const auto& b : blocks_) c += b.counts, held_back_ += b.held;
+    return c;
+  }
+
+  [[nodiscard]] const decomposition<dimension>& layout() const noexcept { return layout_; }
+  [[nodiscard]] int threads() const noexcept { return team_.size(); }
+  /// Attempts held back so far: their cell had sites in several blocks' zones and another block owned it.
+  [[nodiscard]] std::uint64_t held_back() const noexcept { return held_back_; }
+
+ private:
+  /// Per label: the phase (stamp) in which its cell is in several zones, and the one block
+  /// that may change it then.
+  struct hold {
+    std::uint64_t stamp = 0;
+    std::uint32_t owner = 0;
+  };
+  /// The copies of one block: a cell in several zones may change in its owner's block only;
+  /// the environment's share of each copy goes to the block's environment_changes.
+  struct guard {
+    const hold* held;
+    std::uint64_t stamp;
+    std::uint32_t block;
+    environment_changes<dimension>* env;
+    std::uint64_t* held_count;
+    [[nodiscard, gnu::always_inline]] bool may_change(label_type src, label_type tgt) const noexcept {
+      const hold& a = held[src];
+      const hold& b = held[tgt];
+      if (((a.stamp == stamp) & (a.owner != block)) | ((b.stamp == stamp) & (b.owner != block))) [[unlikely]] {
+        ++*held_count;
+        return false;
+      }
+      return true;
+    }
+    [[gnu::always_inline]] void copy(lattice_type& lat, site_index source, site_index target) const { lat.copy(source, target, *env); }
+  };
+  struct alignas(64) block_state {  // a cache line of its own: its counters change at every attempt
+    environment_changes<dimension> env;
+    sweep_counts counts;
+    std::uint64_t held = 0;
+    std::vector<std::uint64_t> seen;      ///< per label: the stamp of the last phase this block's zone held it
+    std::vector<std::uint32_t> present;   ///< the cells in this block's zone this phase
+  };
+
+  /// f(subdomain) for every subdomain, subdomain d on thread d mod threads.
+  template <class F>
+  void each_block(F&& f) {
+    const auto n = blocks_.size();
+    const auto t = static_cast<std::size_t>(team_.size());
+    team_.run([&](int worker) {
+      for (std::size_t d = static_cast<std::size_t>(worker); d < n; d += t) f(d);
+    });
+  }
+
+  /// The cells (environment excepted) with a site in block (d, colour)'s zone, read from the
+  /// labels row by row (halo rows stand for the periodic image; outside is environment). Each
+  /// site stamps its label without a branch (a branch on "same label as the last site" is
+  /// mispredicted at every cell border); the stamped labels are then gathered per cell.
+  void scan_zone(int d, int colour) {
+    const auto& lat = mc_.lattice();
+    auto& b = blocks_[static_cast<std::size_t>(d)];
+    b.present.clear();
+    b.seen.resize(lat.label_count());
+    const auto zone = layout_.zone(d, colour, mc_.copy_reach());
+    const auto& geo = lat.geo();
+    const auto* labels = lat.data();
+    std::uint64_t* seen = b.seen.data();
+    const std::uint64_t stamp = stamp_;
+    std::array<int, dimension> c = zone.lo;
+    const std::size_t rows = zone.site_count() / static_cast<std::size_t>(zone.extent[0]);
+    for (std::size_t r = 0; r < rows; ++r) {
+      const label_type* row = labels + geo.index(c);
+      for (int x = 0; x < zone.extent[0]; ++x) seen[row[x]] = stamp;
+      for (std::size_t a = 1; a < dimension && ++c[a] == zone.lo[a] + zone.extent[a]; ++a) c[a] = zone.lo[a];
+    }
+    // A cell with several labels in the zone is listed once per label: hold_back_shared_cells
+    // compares blocks, not counts.
+    for (std::size_t l = 0; l < lat.label_count(); ++l)
+      if (seen[l] == stamp) {
+        const std::uint32_t cell = index_of(lat.cell_of(static_cast<label_type>(l)));
+        if (cell != index_of(environment)) b.present.push_back(cell);
+      }
+  }
+
+  /// A cell present in several zones this phase gets one owner among their blocks, drawn
+  /// uniformly and reproducibly from (MCS, colour, cell) (reservoir sampling over the blocks in
+  /// order): only its owner's attempts may change it, so that no two blocks touch its state at
+  /// once, and the others' attempts on it are held back without reading it. Its labels are marked.
+  void hold_back_shared_cells(std::uint64_t mcs, int colour) {
+    bool shared = false;
+    for (std::size_t d = 0; d < blocks_.size(); ++d)
+      for (const std::uint32_t cell : blocks_[d].present) {
+        auto& o = owner_[cell];
+        if (o.stamp != stamp_) {
+          o = {stamp_, static_cast<std::uint32_t>(d), 1};
+        } else if (o.block != d && o.last != d) {
+          ++o.blocks;
+          std::uint64_t key = (mcs * 0x9e3779b97f4a7c15ULL) ^ (static_cast<std::uint64_t>(colour) << 48) ^ (std::uint64_t{cell} << 8) ^ o.blocks;
+          if (splitmix64(key) % o.blocks == 0) o.block = static_cast<std::uint32_t>(d);
+          shared = true;
+        }
+        o.last = static_cast<std::uint32_t>(d);
+      }
+    if (!shared) return;
+    const auto& lat = mc_.lattice();
+    for (std::size_t l = 0; l < lat.label_count(); ++l) {
+      const auto& o = owner_[index_of(lat.cell_of(static_cast<label_type>(l)))];
+      if (o.stamp == stamp_ && o.blocks > 1) held_[l] = {stamp_, o.block};
+    }
+  }
+
+  struct claim {
+    std::uint64_t stamp = 0;
+    std::uint32_t block = 0;   ///< the owner so far
+    std::uint32_t blocks = 0;  ///< the zones holding the cell so far
+    std::uint32_t last = 0;    ///< the last block that listed it (a cell's labels are listed one by one)
+  };
+  Metropolis& mc_;
+  decomposition<dimension> layout_;
+  worker_team team_;
+  std::vector<block_state> blocks_;
+  std::vector<hold> held_;           ///< per label
+  std::vector<claim> owner_;         ///< per cell: the block whose zone holds it this phase
+  std::uint64_t stamp_ = 0;  ///< numbers the phases (0: none yet)
+  std::uint64_t held_back_ = 0;
+  std::uint64_t checked_labels_ = ~std::uint64_t{0};
+};
+
+}  // namespace cellpotts

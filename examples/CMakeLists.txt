@@ -2,7 +2,7 @@
 # (they are installed to share/cellpotts/examples):
 #   cmake -S <prefix>/share/cellpotts/examples -B build -DCMAKE_PREFIX_PATH=<prefix> && cmake --build build
 # starter/ is the smallest project of one's own: copy it, rename it, build it the same way.
-set(cellpotts_examples 010-single-cell 020-custom-term 030-cell-sorting-2d 040-act-cell-2d 050-growing-cluster 060-custom-driver)
+set(cellpotts_examples 010-single-cell 020-custom-term 030-cell-sorting-2d 040-act-cell-2d 050-growing-cluster 060-custom-driver 070-large-tissue)
 if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)  # on their own
   cmake_minimum_required(VERSION 3.20)
   project(cellpotts_examples LANGUAGES CXX)

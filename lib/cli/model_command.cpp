@@ -280,7 +280,7 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume)
                 t.total_energy(), wall, static_cast<unsigned long long>(resumed_at));
   io::write_file_atomically(out.summary(), json);
   if (!t.sweep_layout().empty())
-    spdlog::info("parallel sweep: {} attempts held back this session (a cell in two blocks' zones)", t.held_back());
+    spdlog::info("parallel sweep: {} attempts held back this session (a cell in several blocks' zones, owned by another)", t.held_back());
   spdlog::info("{} after {} MCS: {} cells; outputs in {}", status, t.mcs(), t.cell_count(), out.dir.string());
   return 0;
 }

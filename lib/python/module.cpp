@@ -614,6 +614,16 @@ PYBIND11_MODULE(_core, m) {
           [](py_model& s, std::int64_t count) { s.with([&](auto& t) { step_released(count, [&] { t.step(); }); }); },
           "mcs"_a = 1, "Advance by `mcs` Monte Carlo steps (the last `anneal` of the model's steps at T = 0).")
       .def_property_readonly("mcs", [](const py_model& s) { return s.with([](const auto& t) { return t.mcs(); }); })
+      .def_property(
+          "threads", [](const py_model& s) { return s.with([](const auto& t) { return t.spec().threads; }); },
+          [](py_model& s, std::int64_t n) {
+            if (n < 1 || n > 1024) throw io::config_error("Model.threads = " + std::to_string(n) + " is not allowed: an integer in 1..1024");
+            s.with([&](auto& t) { t.set_threads(static_cast<int>(n)); });
+          },
+          "Threads of the parallel sweep (as potts.threads / cellpotts run --threads): settable between steps; the output "
+          "depends on potts.subdomains only, never on the threads.")
+      .def_property_readonly("sweep_layout", [](const py_model& s) { return s.with([](const auto& t) { return t.sweep_layout(); }); },
+                             "The parallel sweep's decomposition ('1 x 2 subdomains, 2 colours'), '' for the serial sweep.")
       .def_property_readonly("dimension", &py_model::dimension)
       .def_property_readonly("toml", [](const py_model& s) { return s.toml; }, "The model resolved, as a TOML model file.")
       .def_property_readonly("cell_count", [](const py_model& s) { return s.with([](const auto& t) { return t.cell_count(); }); })

@@ -7,7 +7,7 @@ set -uo pipefail
 dir=$1
 source "$(dirname "$0")/common.sh"
 cd "$work"
-for ex in 010-single-cell 030-cell-sorting-2d 040-act-cell-2d 050-growing-cluster 060-custom-driver; do
+for ex in 010-single-cell 030-cell-sorting-2d 040-act-cell-2d 050-growing-cluster 060-custom-driver 070-large-tissue; do
   bin="$dir/$ex"
   [[ -x $bin ]] || { bad "$ex not built"; continue; }
   out=$(timeout 20 "$bin" --help 2>&1); code=$?

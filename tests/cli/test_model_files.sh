@@ -115,6 +115,35 @@ done
 [[ $same == 1 ]] && ok "resumed after kill -9: cells.csv, contacts.csv and every frame identical" || bad "resumed run differs"
 "$bin" run --resume "$work/killed" > "$work/again.log" 2>&1 && grep -q "complete" "$work/again.log" && ok "resuming a finished run says so" || bad "resume of a finished run"
 
+# The parallel sweep: 2 subdomains on 2 threads or on 1 give the same bytes; a run on 2 threads
+# killed with SIGKILL and resumed on 1 thread (--resume DIR --threads 1) ends as the uninterrupted one.
+popts=(--steps 6000 --seed 4 --set output.checkpoint_every=300 --set output.frame_every=3000)
+"$bin" --log-level warn run "$root/examples/models/cellsort_2d.toml" "${popts[@]}" --threads 2 --out "$work/p2" || bad "run --threads 2"
+"$bin" --log-level warn run "$root/examples/models/cellsort_2d.toml" "${popts[@]}" --set potts.subdomains=2 --out "$work/p1" || bad "run, 2 subdomains on 1 thread"
+grep -q "^threads = 2$" "$work/p2/model.toml" && grep -q "^subdomains = 2$" "$work/p2/model.toml" && ok "model.toml records threads and subdomains" \
+  || bad "model.toml: $(grep -E 'threads|subdomains' "$work/p2/model.toml")"
+cmp -s "$work/p1/cells.csv" "$work/p2/cells.csv" && cmp -s "$work/p1/contacts.csv" "$work/p2/contacts.csv" \
+  && ok "2 subdomains: 1 thread and 2 threads give the same cells.csv and contacts.csv" || bad "the output depends on the threads"
+cmp -s "$work/ref/cells.csv" "$work/p2/cells.csv" && bad "the parallel sweep gave the serial sweep's bytes" || true
+"$bin" --log-level warn run "$root/examples/models/cellsort_2d.toml" "${popts[@]}" --threads 2 --out "$work/pk" &
+pid=$!
+for _ in $(seq 1 1000); do [[ -s "$work/pk/checkpoint.bin" ]] && break; sleep 0.01; done
+sleep 0.2
+kill -9 "$pid" 2> /dev/null
+wait "$pid" 2> /dev/null
+[[ ! -e "$work/pk/cells.csv" && -s "$work/pk/checkpoint.bin" ]] && ok "parallel run killed mid-run" || bad "the parallel run was not killed mid-run"
+"$bin" run --resume "$work/pk" --threads 1 > "$work/presume.log" 2>&1 || bad "resume --threads 1 (exit $?): $(tail -1 "$work/presume.log")"
+same=1
+for f in cells.csv contacts.csv frames.pvd model.toml $(cd "$work/p2" && ls frames/*); do
+  cmp -s "$work/p2/$f" "$work/pk/$f" || { same=0; echo "  differs: $f"; }
+done
+[[ $same == 1 ]] && ok "killed on 2 threads, resumed on 1: every output identical" || bad "the resumed parallel run differs"
+err=$("$bin" run "$root/examples/models/cellsort_2d.toml" --out "$work/p1000" --set potts.subdomains=1000 2>&1); code=$?
+[[ $code == 2 && "$err" == *"subdomains"* && ! -e "$work/p1000" ]] && ok "too many subdomains: exit 2 naming potts.subdomains, nothing written" \
+  || bad "subdomains=1000: exit $code: $err"
+err=$("$bin" run "$root/examples/models/cellsort_2d.toml" --out "$work/p0" --threads 0 2>&1); code=$?
+[[ $code == 2 && "$err" == *"threads"* ]] && ok "--threads 0: exit 2 naming threads" || bad "--threads 0: exit $code: $err"
+
 # Bad files: exit 2, file and line named, nothing written.
 printf '[model]\nname = "x"\n[potts]\ndimensions = [20, 20]\ntemprature = 3\n' > "$work/bad.toml"
 err=$("$bin" run "$work/bad.toml" --out "$work/bad" 2>&1); code=$?

@@ -510,3 +510,29 @@ def test_the_side_by_side_snippets_of_docs_python_md_run():
     plain.step(20)
     assert m.field.sum() > plain.field.sum() * 1.4  # 1.5 per Source site per MCS instead of 1
     assert set(m.cells()["chemotaxis_lambda"][np.array(m.cells()["type"]) == "Mobile"]) <= {0.0, 100.0}
+
+
+def test_the_parallel_sweep_from_python_is_the_cli_s_and_ignores_the_threads(tmp_path):
+    """potts.subdomains / potts.threads as in a model file (and Model.threads between steps): the
+    output depends on the subdomains only; `cellpotts run --threads 2` gives the same lattice."""
+    one = cellpotts.Model(path=CELLSORT_2D, set=["potts.subdomains=2", "potts.threads=1"])
+    two = cellpotts.Model(path=CELLSORT_2D, set=["potts.threads=2"])
+    assert one.sweep_layout == two.sweep_layout == "1 x 2 subdomains, 2 colours"
+    assert cellpotts.Model(path=CELLSORT_2D).sweep_layout == ""
+    one.step(40), two.step(40)
+    two.threads = 1
+    one.step(40), two.step(40)
+    assert two.threads == 1
+    assert np.array_equal(one.labels, two.labels)
+    cli = os.environ.get("CELLPOTTS_CLI")
+    if not cli:
+        pytest.fail("CELLPOTTS_CLI is not set (run through ctest)")
+    subprocess.run([cli, "--log-level", "warn", "run", CELLSORT_2D, "--out", str(tmp_path / "run"), "--steps", "80",
+                    "--threads", "2", "--set", "output.frame_every=0"], check=True)
+    with open(tmp_path / "run" / "cells.csv") as f:
+        rows = [r for r in csv.DictReader(f) if r["mcs"] == "80"]
+    assert [int(r["volume"]) for r in rows] == one.cells()["volume"].tolist()
+    with pytest.raises(cellpotts.ConfigError, match="threads"):
+        one.threads = 0
+    with pytest.raises(cellpotts.ConfigError, match="subdomains"):
+        cellpotts.Model(path=CELLSORT_2D, set=["potts.subdomains=1000"])

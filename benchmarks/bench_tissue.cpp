@@ -187,6 +187,6 @@ BENCHMARK(tissue<3, cp::boundary_sampler>)->Name("tissue/3d/boundary")->Unit(ben
 BENCHMARK(tissue<3, cp::auto_sampler>)->Name("tissue/3d/auto")->Unit(benchmark::kMillisecond);
 
 BENCHMARK(serial)->Name("serial/3d")->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(parallel)->Name("parallel/3d")->Args({100, 2, 1})->Args({100, 2, 2})->Args({200, 2, 1})->Args({200, 2, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(parallel)->Name("parallel/3d")->ArgsProduct({{100, 200}, {2, 4, 8}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

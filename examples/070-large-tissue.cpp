@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
       .option("--width", width, "side of each initial cube")
       .option("--mcs", mcs, "Monte Carlo steps")
       .option("--threads", threads, "threads of the sweep")
-      .option("--subdomains", subdomains, "pieces of the lattice (0: one per thread); the output depends on these only")
+      .option("--subdomains", subdomains, "pieces of the lattice (0: up to four per thread); the output depends on these only")
       .option("--seed", seed, "random seed")
       .option("--every", every, "MCS between rows of sorting.csv")
       .option("--out", out, "output folder");
@@ -73,7 +73,9 @@ int main(int argc, char** argv) {
     for (const auto l : cells) volume.set(l, 2, static_cast<double>(width * width * width));
     cp::hamiltonian<cp::interface_energy<3, 2>, cp::volume_constraint> h{contact, volume};
     cp::metropolis<lattice_type, decltype(h), cp::uniform_sampler> mc(lat, h, 10.0, 2);
-    cp::parallel_sweep<decltype(mc)> sweep(mc, subdomains > 0 ? subdomains : threads, threads);
+    using sweep_type = cp::parallel_sweep<decltype(mc)>;
+    const int pieces = subdomains > 0 ? subdomains : cp::decomposition<3>::default_count(lat.geo(), threads, sweep_type::separation_for(mc));
+    sweep_type sweep(mc, pieces, threads);
     std::printf("%d^3 = %zu sites, %zu cells, %s on %d thread(s); built in %.1f s\n", side, lat.site_count(), cells.size(),
                 sweep.layout().describe().c_str(), sweep.threads(),
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t_build).count());

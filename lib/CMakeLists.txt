@@ -50,7 +50,7 @@ target_link_libraries(cellpotts PUBLIC cellpotts::core spdlog::spdlog
 # The kinds of model with commands of their own register themselves from their folders
 # (cli/model_kinds.hpp): their adapters are compiled into the executable, not the library.
 add_executable(cellpotts_cli cli/main.cpp cli/run_command.cpp cli/analyze_command.cpp cli/batch_command.cpp cli/batch_mpi.cpp
-  cli/model_command.cpp cli/model_kinds.cpp
+  cli/model_command.cpp cli/model_kinds.cpp cli/sweep_mpi.cpp
   cli/compare_command.cpp cli/theory_command.cpp
   model/crawling_cell/commands.cpp)
 target_include_directories(cellpotts_cli PRIVATE cli)

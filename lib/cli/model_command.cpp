@@ -10,6 +10,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,7 +30,9 @@
 #include "cellpotts/model/tissue.hpp"
 #include "cellpotts/run/driver.hpp"
 #include "cellpotts/version.hpp"
+#include "batch.hpp"  // launched_by_mpi
 #include "commands.hpp"
+#include "sweep_mpi.hpp"
 
 namespace cellpotts::cli {
 
@@ -128,8 +131,10 @@ struct model_run_options {
   std::optional<std::uint64_t> seed, steps, threads;
 };
 
+/// `peers`: the MPI ranks of `mpirun -np N cellpotts run` (rank 0 runs this; follow_tissue the
+/// others), or none.
 template <std::size_t Dim>
-int run_tissue(const model::model_file& m, const model_folder& out, bool resume) {
+int run_tissue(const model::model_file& m, const model_folder& out, bool resume, mpi_sweep* peers) {
   using tissue = model::tissue<Dim>;
   const std::string model_text = model::to_toml(m);
   {  // A lattice beyond this machine's memory is a clear error, not an allocation failure later.
@@ -144,6 +149,7 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume)
   }
   // Built before anything is written: a model that cannot be made leaves nothing behind.
   tissue t(m.spec);
+  if (peers) t.spread_over(peers);
   const std::uint64_t total = m.spec.steps + m.spec.anneal;
   std::optional<io::folder_lock> lock;
   lock.emplace(out.dir);
@@ -222,6 +228,10 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume)
       w.put(wall);
     });
   };
+  if (peers) {
+    peers->begin(true, saved.has_value());
+    spdlog::info("spread over {} MPI ranks", peers->size());
+  }
   model_interrupted = 0;
   std::signal(SIGINT, on_model_signal);
   std::signal(SIGTERM, on_model_signal);
@@ -285,6 +295,32 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume)
   return 0;
 }
 
+/// The ranks of an MPI run but rank 0: rank 0 decides and writes; these hold the same model and
+/// step it in lock-step (their share of the subdomains swept, the others' replayed). Signals are
+/// left to rank 0, which checkpoints and then ends every rank.
+template <std::size_t Dim>
+int follow_tissue(const model::model_file& m, const model_folder& out, mpi_sweep& peers) {
+  std::signal(SIGINT, SIG_IGN);
+  std::signal(SIGTERM, SIG_IGN);
+  const auto start = peers.wait_for_start();
+  if (!start.go) return 0;
+  try {
+    model::tissue<Dim> t(m.spec);
+    t.spread_over(&peers);
+    if (start.resumed) t.load(io::read_checkpoint(out.checkpoint(), model::tissue<Dim>::checkpoint_model()));
+    const std::uint64_t total = m.spec.steps + m.spec.anneal;
+    const bool stops = m.stop.max_cells > 0 || m.stop.min_cells > 0;
+    while (t.mcs() < total) {  // rank 0's run_until, its stop condition included
+      t.step();
+      if (stops && m.stop.check_every != 0 && t.mcs() % m.stop.check_every == 0 && !m.stop.met(t.cell_count()).empty()) break;
+    }
+  } catch (const std::exception& e) {
+    spdlog::error("MPI rank {}: {}", peers.rank(), e.what());
+    peers.abort(2);
+  }
+  return 0;
+}
+
 constexpr const char* model_usage = R"(usage:
   cellpotts run MODEL.toml|MODEL.xml --out DIR [--set key=value]... [--seed N] [--steps N] [--threads N]
   cellpotts run --resume DIR [--threads N]
@@ -294,7 +330,8 @@ with its own semantics. DIR gets model.toml (resolved), cells.csv, contacts.csv,
 checkpoint.bin and summary.json.
 --threads N sweeps on N threads (potts.threads): the lattice in potts.subdomains pieces, one per
 thread unless the file says otherwise. The output depends on the subdomains, not the threads, so
-a run resumed with another --threads continues to the same bytes.
+a run resumed with another --threads continues to the same bytes. `mpirun -np R cellpotts run ...`
+spreads the subdomains over R processes (each with --threads threads): the same bytes again.
 )";
 
 }  // namespace
@@ -341,8 +378,15 @@ int model_run_command(const std::vector<std::string>& args) {
     if (o.threads) sets.push_back("potts.threads=" + std::to_string(*o.threads));
     m = model::read_model_file(*o.model, sets);
   }
-  if (m.spec.extent.size() == 2) return run_tissue<2>(m, out, o.resume.has_value());
-  return run_tissue<3>(m, out, o.resume.has_value());
+  // Under mpirun: one model spread over the ranks (its subdomains), rank 0 writing.
+  std::unique_ptr<mpi_sweep> peers = launched_by_mpi() ? mpi_sweep::start() : nullptr;
+  if (peers && peers->size() > 1 && peers->rank() > 0)
+    return m.spec.extent.size() == 2 ? follow_tissue<2>(m, out, *peers) : follow_tissue<3>(m, out, *peers);
+  mpi_sweep* shared = peers && peers->size() > 1 ? peers.get() : nullptr;
+  const int code = m.spec.extent.size() == 2 ? run_tissue<2>(m, out, o.resume.has_value(), shared)
+                                             : run_tissue<3>(m, out, o.resume.has_value(), shared);
+  if (code == 130 && shared) shared->abort(130);  // interrupted: its checkpoint is written; the others wait in the sweep
+  return code;
 }
 
 int convert_command(const std::vector<std::string>& args) {

@@ -931,6 +931,19 @@ model_file read_model_file(const std::filesystem::path& path, const std::vector<
   return parse_model_toml(text, path.string(), folder, overrides);
 }
 
+namespace {
+/// The subdomains a run folder's model.toml records: resolved (a resumed run keeps the
+/// decomposition whatever its --threads), or as given when the spec cannot be resolved (it
+/// cannot run either; to_toml does not check).
+int subdomains_written(const tissue_spec& s) {
+  try {
+    return resolved_subdomains(s);
+  } catch (const std::invalid_argument&) {
+    return s.subdomains;
+  }
+}
+}  // namespace
+
 std::string to_toml(const model_file& m) {
   const auto& s = m.spec;
   auto q = [](const std::string& v) {
@@ -970,7 +983,7 @@ std::string to_toml(const model_file& m) {
   for (auto b : s.boundaries) bcs.push_back(b == boundary::periodic ? "periodic" : "bounded");
   o << "[potts]\ndimensions = " << ints(s.extent) << "\nboundaries = " << words(bcs) << "\ntemperature = " << num(s.temperature)
     << "\ncopy_order = " << s.copy_order << "\nsampler = " << q(sampler) << "\nsteps = " << s.steps << "\nanneal = " << s.anneal
-    << "\nseed = " << s.seed << "\nthreads = " << s.threads << "\nsubdomains = " << (s.subdomains > 0 ? s.subdomains : s.threads)
+    << "\nseed = " << s.seed << "\nthreads = " << s.threads << "\nsubdomains = " << subdomains_written(s)
     << "\nact_mean = \"" << (s.act_mean == activity_mean::arithmetic ? "arithmetic" : "geometric") << "\"\n\n";
   for (const auto& t : s.types) {
     o << "[[cell_types]]\nname = " << q(t.name) << "\nfrozen = " << (t.frozen ? "true" : "false") << "\nvolume = { target = " << num(t.target_volume)

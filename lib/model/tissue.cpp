@@ -85,10 +85,16 @@ geometry<Dim> geometry_of(const tissue_spec& s) {
   return geometry_checked<Dim>(s);
 }
 
-/// The subdomains of the parallel sweep (0: one per thread); 1: the serial sweep.
-int subdomains_of(const tissue_spec& s) { return s.subdomains > 0 ? s.subdomains : s.threads; }
 template <std::size_t Dim>
 int separation_of(int copy_order) { return block_separation(reach_of_order<Dim>(copy_order)); }
+/// The subdomains of the parallel sweep (0: decomposition::default_count for the threads); 1: the
+/// serial sweep. Of a spec whose extents, boundaries and copy order are checked.
+int subdomains_of(const tissue_spec& s) {
+  if (s.subdomains > 0) return s.subdomains;
+  if (s.threads <= 1) return 1;
+  if (s.extent.size() == 2) return decomposition<2>::default_count(geometry_checked<2>(s), s.threads, separation_of<2>(s.copy_order));
+  return decomposition<3>::default_count(geometry_checked<3>(s), s.threads, separation_of<3>(s.copy_order));
+}
 
 /// The (contact, surface) neighbour orders a tissue can be compiled with.
 bool supported_orders(std::size_t dim, int contact, int surface) {
@@ -120,7 +126,10 @@ void check(const tissue_spec& s) {
   require_number("copy_order", declared(P, "copy_order"), s.copy_order);
   require_number("threads", declared(P, "threads"), s.threads);
   require_number("subdomains", declared(P, "subdomains"), s.subdomains);
-  if (const int n = subdomains_of(s); n > 1 && s.copy_order >= 1 && s.copy_order <= 4) {
+  if (subdomains_of(s) > 1 && s.sampler != chosen_sampler::kind::automatic && s.sampler != chosen_sampler::kind::uniform)
+    refuse("sampler", std::string("\"") + std::string(name_of(s.sampler)) +
+                          "\" with more than one subdomain: the parallel sweep draws its sources uniformly (auto or uniform)");
+  if (const int n = subdomains_of(s); n > 1) {
     try {  // the parallel sweep's decomposition fits the lattice
       if (dim == 2) (void)decomposition<2>::grid_for(geometry_checked<2>(s), n, separation_of<2>(s.copy_order));
       else (void)decomposition<3>::grid_for(geometry_checked<3>(s), n, separation_of<3>(s.copy_order));
@@ -287,6 +296,7 @@ class tissue_engine {
   /// MCS number `mcs` (it keys the parallel sweep's blocks).
   virtual sweep_counts sweep(rng& g, std::uint64_t mcs) = 0;
   virtual void set_threads(int threads) = 0;
+  virtual void spread_over(sweep_peers* peers) = 0;
   [[nodiscard]] virtual std::string sweep_layout() const = 0;
   [[nodiscard]] virtual std::uint64_t held_back() const = 0;
   virtual void quench() = 0;
@@ -373,7 +383,9 @@ class engine_of final : public tissue_engine<Dim> {
         h_(interface_energy<Dim, ContactOrder>(lat.geo(), lat.type_count()), volume_constraint{},
            optional_terms(surface_constraint<Dim, SurfaceOrder>(lat), connectivity_constraint<Dim>(lat), chemotaxis_on_fields<field_type>{},
                           activity_constraint<Dim>(lat, s.act_mean))),
-        mc_(lat, h_, s.temperature, s.copy_order, chosen_sampler(s.sampler)),
+        // The parallel sweep draws its sources uniformly: no sampler that keeps the boundary set
+        // (its checkpoint then says so, and a resumed run finds it so).
+        mc_(lat, h_, s.temperature, s.copy_order, chosen_sampler(subdomains_of(s) > 1 ? chosen_sampler::kind::uniform : s.sampler)),
         block_seed_(s.seed ^ 0x6a09e667f3bcc909ULL) {
     if (const int n = subdomains_of(s); n > 1) parallel_ = std::make_unique<parallel_type>(mc_, n, std::min(s.threads, n));
     auto type_of = [&](const std::string& name) {
@@ -412,6 +424,17 @@ class engine_of final : public tissue_engine<Dim> {
     if (!parallel_) return;  // one subdomain: the serial sweep, on one thread
     held_before_ += parallel_->held_back();
     parallel_ = std::make_unique<parallel_type>(mc_, parallel_->layout(), std::min(threads, parallel_->layout().subdomains()));
+    parallel_->spread_over(peers_);
+  }
+  void spread_over(sweep_peers* peers) override {
+    if (!parallel_) {
+      if (peers && peers->size() > 1)
+        throw std::invalid_argument("tissue: the model has one subdomain (potts.subdomains): it cannot be spread over " +
+                                    std::to_string(peers->size()) + " processes");
+      return;
+    }
+    parallel_->spread_over(peers);
+    peers_ = peers;
   }
   [[nodiscard]] std::string sweep_layout() const override { return parallel_ ? parallel_->layout().describe() : std::string(); }
   [[nodiscard]] std::uint64_t held_back() const override { return held_before_ + (parallel_ ? parallel_->held_back() : 0); }
@@ -523,6 +546,7 @@ class engine_of final : public tissue_engine<Dim> {
   std::uint64_t block_seed_;                 ///< the parallel sweep's key: the seed, apart from the model generator's
   std::unique_ptr<parallel_type> parallel_;  ///< when the spec asks for more than one subdomain
   std::uint64_t held_before_ = 0;
+  sweep_peers* peers_ = nullptr;
 };
 
 template <std::size_t Dim>
@@ -591,6 +615,11 @@ tissue<Dim>::tissue(tissue_spec spec) : spec_(std::move(spec)), lat_(geometry_of
 template <std::size_t Dim>
 tissue<Dim>::~tissue() = default;
 
+int resolved_subdomains(const tissue_spec& spec) {
+  check(spec);
+  return subdomains_of(spec);
+}
+
 template <std::size_t Dim>
 std::string tissue<Dim>::sweep_layout() const {
   return engine_->sweep_layout();
@@ -598,6 +627,10 @@ std::string tissue<Dim>::sweep_layout() const {
 template <std::size_t Dim>
 std::uint64_t tissue<Dim>::held_back() const {
   return engine_->held_back();
+}
+template <std::size_t Dim>
+void tissue<Dim>::spread_over(sweep_peers* peers) {
+  engine_->spread_over(peers);
 }
 template <std::size_t Dim>
 void tissue<Dim>::set_threads(int threads) {

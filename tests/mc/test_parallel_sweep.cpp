@@ -13,15 +13,19 @@
 #include <boost/math/distributions/students_t.hpp>
 
 #include <algorithm>
+#include <memory>
 #include <array>
 #include <cmath>
+#include <barrier>
 #include <set>
+#include <thread>
 #include <string>
 #include <vector>
 
 #include "cellpotts/hamiltonian/hamiltonian.hpp"
 #include "cellpotts/hamiltonian/interface_energy.hpp"
 #include "cellpotts/hamiltonian/volume_constraint.hpp"
+#include "cellpotts/io/checkpoint.hpp"
 #include "cellpotts/lattice/contacts.hpp"
 #include "cellpotts/mc/metropolis.hpp"
 #include "cellpotts/mc/parallel_sweep.hpp"
@@ -214,6 +218,109 @@ TEST_CASE("parallel sweep: the output depends on the subdomains, never on the th
   tissue two(rich_spec(2, 1)), four(rich_spec(4, 1));
   for (int t = 0; t < 20; ++t) two.step(), four.step();
   CHECK(labels_of(two.lattice()) != labels_of(four.lattice()));
+}
+
+namespace {
+
+/// `size` processes played by threads of this one: an all-gather through shared slots.
+class shared_exchange {
+ public:
+  explicit shared_exchange(int size) : slots_(static_cast<std::size_t>(size)), barrier_(size) {}
+  std::vector<std::vector<std::uint64_t>> gather(int rank, const std::vector<std::uint64_t>& mine) {
+    slots_[static_cast<std::size_t>(rank)] = mine;
+    barrier_.arrive_and_wait();
+    auto all = slots_;
+    barrier_.arrive_and_wait();  // every process has its copy before any slot is written again
+    return all;
+  }
+
+ private:
+  std::vector<std::vector<std::uint64_t>> slots_;
+  std::barrier<> barrier_;
+};
+class in_process_peers final : public cp::sweep_peers {
+ public:
+  in_process_peers(shared_exchange& x, int rank, int size) : x_(x), rank_(rank), size_(size) {}
+  [[nodiscard]] int rank() const override { return rank_; }
+  [[nodiscard]] int size() const override { return size_; }
+  [[nodiscard]] std::vector<std::vector<std::uint64_t>> gather(const std::vector<std::uint64_t>& mine) override { return x_.gather(rank_, mine); }
+
+ private:
+  shared_exchange& x_;
+  int rank_, size_;
+};
+
+}  // namespace
+
+TEST_CASE("parallel sweep: spread over processes, every replica is the one-process sweep, bit for bit", "[parallel]") {
+  using tissue = cp::model::tissue<2>;
+  tissue one(rich_spec(4, 1));
+  for (int t = 0; t < 50; ++t) one.step();
+  for (const int size : {2, 3, 4}) {
+    INFO(size << " processes");
+    shared_exchange x(size);
+    std::vector<std::unique_ptr<tissue>> replicas;
+    std::vector<in_process_peers> peers;
+    for (int r = 0; r < size; ++r) replicas.push_back(std::make_unique<tissue>(rich_spec(4, r == 0 ? 2 : 1))), peers.emplace_back(x, r, size);
+    std::vector<std::thread> processes;
+    for (int r = 0; r < size; ++r)
+      processes.emplace_back([&, r] {
+        replicas[static_cast<std::size_t>(r)]->spread_over(&peers[static_cast<std::size_t>(r)]);
+        for (int t = 0; t < 50; ++t) replicas[static_cast<std::size_t>(r)]->step();
+      });
+    for (auto& p : processes) p.join();
+    for (const auto& m : replicas) {
+      REQUIRE(labels_of(m->lattice()) == labels_of(one.lattice()));
+      REQUIRE(m->cell_count() == one.cell_count());
+      REQUIRE(m->counts().accepted == one.counts().accepted);
+      REQUIRE(m->counts().evaluated == one.counts().evaluated);
+      const auto f1 = one.field_storage(0), f2 = m->field_storage(0);
+      REQUIRE(std::equal(f1.begin(), f1.end(), f2.begin(), f2.end()));
+      REQUIRE(m->surfaces() == one.surfaces());
+      cp::testing::require_invariants(m->lattice());
+    }
+  }
+  // More processes than subdomains, or a serial model, cannot be spread.
+  shared_exchange x(8);
+  in_process_peers eight(x, 0, 8);
+  tissue four(rich_spec(4, 1)), serial(rich_spec(1, 1));
+  CHECK_THROWS_WITH(four.spread_over(&eight), Catch::Matchers::Contains("at most the number of subdomains (4)"));
+  CHECK_THROWS_WITH(serial.spread_over(&eight), Catch::Matchers::Contains("one subdomain"));
+}
+
+TEST_CASE("parallel sweep: a checkpoint continues to the uninterrupted run's bytes, on any number of threads", "[parallel]") {
+  using tissue = cp::model::tissue<2>;
+  tissue whole(rich_spec(4, 2));
+  for (int t = 0; t < 60; ++t) whole.step();
+  tissue first(rich_spec(4, 2));
+  for (int t = 0; t < 25; ++t) first.step();
+  cp::io::checkpoint_archive a(tissue::checkpoint_model());
+  first.save(a);
+  const auto bytes = a.encode();
+  for (const int threads : {1, 4}) {
+    tissue resumed(rich_spec(4, threads));
+    resumed.load(cp::io::checkpoint_archive::decode(bytes, "memory", tissue::checkpoint_model()));
+    REQUIRE(resumed.mcs() == 25);
+    for (int t = 25; t < 60; ++t) resumed.step();
+    REQUIRE(labels_of(resumed.lattice()) == labels_of(whole.lattice()));
+    REQUIRE(resumed.counts().accepted == whole.counts().accepted);
+  }
+}
+
+TEST_CASE("parallel sweep: the default subdomains, and what a parallel model refuses", "[parallel]") {
+  const int sep = cp::block_separation(1);
+  // Up to four per thread while halves stay >= 16 sites; else fewer; 1 thread: the serial sweep.
+  CHECK(cp::decomposition<3>::default_count(cp::geometry<3>({200, 200, 200}, {}), 2, sep) == 6);   // 8: halves of 12
+  CHECK(cp::decomposition<3>::default_count(cp::geometry<3>({256, 256, 256}, {}), 2, sep) == 8);   // halves of 16
+  CHECK(cp::decomposition<2>::default_count(cp::geometry<2>({100, 100}, {}), 2, sep) == 2);
+  CHECK(cp::decomposition<2>::default_count(cp::geometry<2>({100, 100}, {}), 1, sep) == 1);
+  CHECK(cp::model::resolved_subdomains(rich_spec(0, 2)) == 2);  // 64 x 48: no finer cut keeps halves of 16
+  CHECK(cp::model::resolved_subdomains(rich_spec(0, 1)) == 1);
+  auto pairs = rich_spec(2, 1);
+  pairs.sampler = cp::chosen_sampler::kind::pairs;
+  CHECK_THROWS_WITH(cp::model::check(pairs), Catch::Matchers::Contains("sampler") && Catch::Matchers::Contains("uniformly"));
+  pairs.subdomains = 1;
+  CHECK_NOTHROW(cp::model::check(pairs));
 }
 
 TEST_CASE("parallel sweep: volumes, centres, members and surfaces equal a recount after every MCS", "[parallel]") {

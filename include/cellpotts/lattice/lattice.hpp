@@ -45,7 +45,7 @@ struct compartment_stats {
 /// What the copies of one block of a parallel sweep (mc/parallel_sweep.hpp) did to the
 /// environment's labels (medium and walls, cell `environment`): every block may touch them at
 /// once, so their volumes and centre sums are summed here and added to the lattice after the
-/// block (lattice::apply), and their member lists rebuilt then. No term reads an environment
+/// block (lattice::apply), and their member lists rebuilt at the end of the MCS. No term reads an environment
 /// label's volume, centre or members during a sweep (the parallel sweep checks its terms).
 template <std::size_t Dim>
 struct environment_changes {
@@ -315,21 +315,26 @@ class lattice {
   /// The copy of a block of a parallel sweep: the environment's share of it goes to `env`
   /// (environment_changes). Requires no boundary set (a parallel sweep stops it).
   void copy(site_index source, site_index target, environment_changes<Dim>& env) { copy_deferring<true>(source, target, &env); }
-  /// Adds a block's environment changes (and rebuilds the environment's member lists, in
-  /// geometry order, when it touched them); `env` is then cleared.
-  void apply(environment_changes<Dim>& env) {
+  /// Adds a block's environment changes to the volumes and centre sums; `env` is then cleared.
+  /// True when the block changed an environment label's members: then, before they are read,
+  /// rebuild_environment_members().
+  bool apply(environment_changes<Dim>& env) {
     for (const auto& [l, c] : env.stats) {
       stats_[l].volume += c.volume;
       for (std::size_t a = 0; a < Dim; ++a) stats_[l].sum[a] += c.sum[a];
     }
-    if (env.members_stale && tracking_members_) {
-      for (std::size_t l = 0; l < members_.size(); ++l)
-        if (registry_[static_cast<Label>(l)].cell == environment) members_[l].clear();
-      for_each_site([&](site_index s) {
-        if (registry_[labels_[s]].cell == environment) add_member(s, labels_[s]);
-      });
-    }
+    const bool stale = env.members_stale && tracking_members_;
     env.clear();
+    return stale;
+  }
+  /// The environment labels' member lists made again from the labels, in geometry order.
+  void rebuild_environment_members() {
+    if (!tracking_members_) return;
+    for (std::size_t l = 0; l < members_.size(); ++l)
+      if (registry_[static_cast<Label>(l)].cell == environment) members_[l].clear();
+    for_each_site([&](site_index s) {
+      if (registry_[labels_[s]].cell == environment) add_member(s, labels_[s]);
+    });
   }
 
  private:

@@ -136,10 +136,16 @@ class metropolis {
     // Written so that a NaN ΔE (a term's bug: parameters are checked where they enter) is a
     // rejection: NaN fails `de <= 0` and every comparison of the acceptance test.
     if (!(de <= 0.0) && !accept_uphill_(de, uniform01(g))) return false;
-    guard.copy(lat_, source, target);
-    h_.after_copy(lat_, a);
+    make_copy(a, guard);
     ++c.accepted;
     return true;
+  }
+
+  /// An accepted copy made again (another process's, mc/parallel_sweep.hpp's sweep_peers):
+  /// the lattice and every term's state change exactly as when it was accepted.
+  template <class Guard = unguarded_copies>
+  void replay_copy(site_index source, site_index target, const Guard& guard = {}) {
+    make_copy(copy_attempt<label_type>{source, target, lat_[source], lat_[target]}, guard);
   }
 
   // ----- a sweep in blocks (mc/parallel_sweep.hpp) ---------------------------------------
@@ -199,6 +205,11 @@ class metropolis {
     s.choose(l, o);
     s.review(l, o);
   };
+  template <class Guard>
+  [[gnu::always_inline]] void make_copy(const copy_attempt<label_type>& a, const Guard& guard) {
+    guard.copy(lat_, a.source, a.target);
+    h_.after_copy(lat_, a);
+  }
   /// The sampler's view of a sweep (samplers.hpp), its copies made through `guard`.
   template <class Generator, class Guard>
   struct visitor {

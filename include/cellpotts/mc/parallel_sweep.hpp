@@ -33,6 +33,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <barrier>
 #include <cstddef>
 #include <cstdint>
@@ -133,6 +134,26 @@ class decomposition {
     return best;
   }
 
+  /// The subdomains for `threads` threads when none are asked for: four per thread, else three
+  /// or two, while every half stays at least `comfortable` sites thick (and `separation`), else one
+  /// per thread. More blocks than threads even out their work (a blob's middle against its caps);
+  /// thick halves keep rare the cells that span two zones (parallel_sweep.hpp's top comment).
+  static constexpr int comfortable = 16;
+  [[nodiscard]] static int default_count(const geometry<Dim>& geo, int threads, int separation) {
+    if (threads <= 1) return 1;
+    for (int per = 4; per > 1; --per) {
+      try {
+        const auto grid = grid_for(geo, per * threads, separation);
+        int thin = 1 << 30;
+        for (std::size_t a = 0; a < Dim; ++a)
+          if (grid[a] > 1) thin = std::min(thin, geo.extent(a) / grid[a] / 2);
+        if (thin >= std::max(comfortable, separation)) return per * threads;
+      } catch (const std::invalid_argument&) {
+      }
+    }
+    return threads;
+  }
+
   [[nodiscard]] int subdomains() const noexcept { return subdomains_; }
   [[nodiscard]] int colours() const noexcept { return 1 << cut_.size(); }
   [[nodiscard]] const std::array<int, Dim>& counts() const noexcept { return counts_; }
@@ -218,6 +239,20 @@ class worker_team {
   std::vector<std::thread> workers_;
 };
 
+/// The processes a parallel sweep's subdomains are spread over (MPI ranks: the command line's
+/// implementation is lib/cli/sweep_mpi.cpp). Every process holds the whole lattice: it sweeps the
+/// blocks of its own subdomains (d mod size = rank) and replays the other processes' accepted
+/// copies, so that every copy of the lattice — and of every term's state — stays the same, and
+/// the output is that of the same subdomains on one process, bit for bit.
+class sweep_peers {
+ public:
+  virtual ~sweep_peers() = default;
+  [[nodiscard]] virtual int rank() const = 0;
+  [[nodiscard]] virtual int size() const = 0;
+  /// Every process's `mine`, in rank order (an all-gather); every process calls it in step.
+  [[nodiscard]] virtual std::vector<std::vector<std::uint64_t>> gather(const std::vector<std::uint64_t>& mine) = 0;
+};
+
 /// A metropolis sweep (mc/metropolis.hpp) in blocks on several threads. Its MCS is another chain
 /// than metropolis::sweep's, reproducible from (seed, MCS, decomposition) alone; the serial
 /// sweep stays the reference.
@@ -243,10 +278,23 @@ class parallel_sweep {
     // Each block's environment changes in an allocation of their own, beyond its few entries:
     // small buffers of two blocks side by side would share a cache line written at every copy.
     for (auto& b : blocks_) b.env.stats.reserve(64);
+    spread_over(nullptr);
     if (layout_.separation() < separation_for(mc))
       invalid_parameter("parallel_sweep", "separation", std::to_string(layout_.separation()),
                         "at least " + std::to_string(separation_for(mc)) + " sites for this sweep (2 x copy reach + halo)");
     if constexpr (requires { mc.energy().check_parallel(mc.lattice()); }) mc.energy().check_parallel(mc.lattice());
+  }
+
+  /// From now on this process sweeps its share of the subdomains and replays the others'
+  /// (sweep_peers); `peers` must outlive the sweep or be replaced (nullptr: this process alone).
+  void spread_over(sweep_peers* peers) {
+    if (peers && peers->size() > layout_.subdomains())
+      invalid_parameter("parallel_sweep", "processes", std::to_string(peers->size()),
+                        "at most the number of subdomains (" + std::to_string(layout_.subdomains()) + ")");
+    peers_ = peers && peers->size() > 1 ? peers : nullptr;
+    local_.clear();
+    for (std::size_t d = 0; d < blocks_.size(); ++d)
+      if (!peers_ || static_cast<int>(d % static_cast<std::size_t>(peers_->size())) == peers_->rank()) local_.push_back(d);
   }
 
   /// One MCS (number `mcs` of the run; it keys the blocks' generators with `seed`).
@@ -259,6 +307,7 @@ class parallel_sweep {
     held_.resize(lat.label_count());
     owner_.resize(static_cast<std::size_t>(lat.last_cell()) + 1);
     for (auto& b : blocks_) b.counts = {}, b.held = 0;
+    bool members_stale = false;
 
     // The colours in an order drawn for this MCS (Fisher-Yates).
     std::vector<int> order(static_cast<std::size_t>(layout_.colours()));
@@ -269,14 +318,19 @@ class parallel_sweep {
     for (const int colour : order) {
       ++stamp_;
       each_block([&](std::size_t d) { scan_zone(static_cast<int>(d), colour); });
+      if (peers_) share_present();
       hold_back_shared_cells(mcs, colour);
       each_block([&](std::size_t d) {
         rng g = block_stream(seed, mcs, static_cast<std::uint64_t>(colour), d);
-        const guard gd{held_.data(), stamp_, static_cast<std::uint32_t>(d), &blocks_[d].env, &blocks_[d].held};
-        mc_.sweep_block(layout_.block(static_cast<int>(d), colour), g, blocks_[d].counts, gd);
+        auto& b = blocks_[d];
+        b.copies.clear();
+        const guard gd{held_.data(), stamp_, static_cast<std::uint32_t>(d), &b.env, &b.held, peers_ ? &b.copies : nullptr};
+        mc_.sweep_block(layout_.block(static_cast<int>(d), colour), g, b.counts, gd);
       });
-      for (auto& b : blocks_) lat.apply(b.env);
+      if (peers_) replay_others();
+      for (auto& b : blocks_) members_stale = lat.apply(b.env) || members_stale;
     }
+    if (members_stale) lat.rebuild_environment_members();  // once per MCS: nothing reads them during it
     mc_.end_blocks();
     sweep_counts c;
     for (const auto& b : blocks_) c += b.counts, held_back_ += b.held;
@@ -303,6 +357,7 @@ class parallel_sweep {
     std::uint32_t block;
     environment_changes<dimension>* env;
     std::uint64_t* held_count;
+    std::vector<std::uint64_t>* copies;  ///< the accepted copies in order, for the other processes (or none)
     [[nodiscard, gnu::always_inline]] bool may_change(label_type src, label_type tgt) const noexcept {
       const hold& a = held[src];
       const hold& b = held[tgt];
@@ -312,7 +367,10 @@ class parallel_sweep {
       }
       return true;
     }
-    [[gnu::always_inline]] void copy(lattice_type& lat, site_index source, site_index target) const { lat.copy(source, target, *env); }
+    [[gnu::always_inline]] void copy(lattice_type& lat, site_index source, site_index target) const {
+      lat.copy(source, target, *env);
+      if (copies) copies->push_back(std::uint64_t{source} << 32 | target);
+    }
   };
   struct alignas(64) block_state {  // a cache line of its own: its counters change at every attempt
     environment_changes<dimension> env;
@@ -320,15 +378,60 @@ class parallel_sweep {
     std::uint64_t held = 0;
     std::vector<std::uint64_t> seen;      ///< per label: the stamp of the last phase this block's zone held it
     std::vector<std::uint32_t> present;   ///< the cells in this block's zone this phase
+    std::vector<std::uint64_t> copies;    ///< this phase's accepted copies (source << 32 | target), with peers
   };
 
-  /// f(subdomain) for every subdomain, subdomain d on thread d mod threads.
+  /// The zones' cells of every process's blocks, so that each decides the same owners.
+  void share_present() {
+    std::vector<std::uint64_t> mine;
+    for (const std::size_t d : local_) {
+      mine.push_back(d);
+      mine.push_back(blocks_[d].present.size());
+      mine.insert(mine.end(), blocks_[d].present.begin(), blocks_[d].present.end());
+    }
+    for (const auto& theirs : peers_->gather(mine))
+      for (std::size_t i = 0; i < theirs.size();) {
+        auto& b = blocks_.at(theirs.at(i));
+        const auto n = static_cast<std::size_t>(theirs.at(i + 1));
+        b.present.assign(theirs.begin() + static_cast<std::ptrdiff_t>(i + 2), theirs.begin() + static_cast<std::ptrdiff_t>(i + 2 + n));
+        i += 2 + n;
+      }
+  }
+  /// The other processes' blocks of this phase made here: their counts taken, their accepted
+  /// copies replayed in order (blocks of one phase commute, so in any block order).
+  void replay_others() {
+    std::vector<std::uint64_t> mine;
+    for (const std::size_t d : local_) {
+      const auto& b = blocks_[d];
+      mine.insert(mine.end(), {d, b.counts.attempts, b.counts.evaluated, b.counts.accepted, b.held, b.copies.size()});
+      mine.insert(mine.end(), b.copies.begin(), b.copies.end());
+    }
+    const auto all = peers_->gather(mine);
+    for (int r = 0; r < peers_->size(); ++r) {
+      if (r == peers_->rank()) continue;
+      const auto& theirs = all[static_cast<std::size_t>(r)];
+      for (std::size_t i = 0; i < theirs.size();) {
+        const std::size_t d = theirs.at(i);
+        auto& b = blocks_.at(d);
+        b.counts = {theirs.at(i + 1), theirs.at(i + 2), theirs.at(i + 3)};
+        b.held = theirs.at(i + 4);
+        const auto n = static_cast<std::size_t>(theirs.at(i + 5));
+        const guard gd{held_.data(), stamp_, static_cast<std::uint32_t>(d), &b.env, &b.held, nullptr};
+        for (std::size_t k = i + 6; k < i + 6 + n; ++k)
+          mc_.replay_copy(static_cast<site_index>(theirs.at(k) >> 32), static_cast<site_index>(theirs.at(k) & 0xffffffffu), gd);
+        i += 6 + n;
+      }
+    }
+  }
+
+  /// f(subdomain) for every subdomain of this process, each taken by the next thread free: blocks differ in
+  /// work (a blob's middle against its caps), and which thread runs a block changes nothing.
   template <class F>
   void each_block(F&& f) {
-    const auto n = blocks_.size();
-    const auto t = static_cast<std::size_t>(team_.size());
-    team_.run([&](int worker) {
-      for (std::size_t d = static_cast<std::size_t>(worker); d < n; d += t) f(d);
+    const auto n = local_.size();
+    std::atomic<std::size_t> next{0};
+    team_.run([&](int) {
+      for (std::size_t i = next.fetch_add(1, std::memory_order_relaxed); i < n; i = next.fetch_add(1, std::memory_order_relaxed)) f(local_[i]);
     });
   }
 
@@ -399,6 +502,8 @@ class parallel_sweep {
   decomposition<dimension> layout_;
   worker_team team_;
   std::vector<block_state> blocks_;
+  sweep_peers* peers_ = nullptr;
+  std::vector<std::size_t> local_;  ///< the subdomains this process sweeps
   std::vector<hold> held_;           ///< per label
   std::vector<claim> owner_;         ///< per cell: the block whose zone holds it this phase
   std::uint64_t stamp_ = 0;  ///< numbers the phases (0: none yet)

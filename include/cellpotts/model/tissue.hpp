@@ -39,6 +39,10 @@
 #include "cellpotts/mc/samplers.hpp"
 #include "cellpotts/model/life_cycle.hpp"
 
+namespace cellpotts {
+class sweep_peers;  // mc/parallel_sweep.hpp
+}  // namespace cellpotts
+
 namespace cellpotts::model {
 
 /// A cell type and the defaults every cell of it gets (λ = 0: that constraint is off).
@@ -236,9 +240,10 @@ struct tissue_spec {
   chosen_sampler::kind sampler = chosen_sampler::kind::automatic;
   activity_mean act_mean = activity_mean::geometric;  ///< Artistoo's ACT_MEAN
   std::uint64_t seed = 1;
-  /// The parallel sweep (mc/parallel_sweep.hpp) when threads or subdomains > 1: the lattice in
-  /// `subdomains` pieces (0: one per thread) swept on `threads` threads. The output depends on
-  /// the subdomains, never on the threads; 1 and 1 (the default) is the serial sweep.
+  /// The parallel sweep (mc/parallel_sweep.hpp) when the subdomains (resolved_subdomains) are more
+  /// than one: the lattice in `subdomains` pieces (0: up to four per thread) swept on `threads`
+  /// threads. The output depends on the subdomains, never on the threads; 1 thread and no
+  /// subdomains given (the default) is the serial sweep.
   int threads = 1;
   int subdomains = 0;
   std::uint64_t steps = 1000;  ///< MCS at `temperature`
@@ -273,7 +278,7 @@ struct tissue_spec {
       {"sampler", parameter_kind::text, 0, 0, "auto", "", "copy-attempt sampler: auto, pairs, boundary, uniform (all N exact attempts per MCS) or artistoo (Artistoo's clock: attempts until the sum of 1/|border| reaches 1)", "", "CPM.timeStep", "auto|pairs|boundary|uniform|artistoo"},
       {"seed", parameter_kind::integer, 0, 9.2e18, "1", "", "random seed (initialisers, then the sweeps)", "Potts/RandomSeed", "seed"},
       {"threads", parameter_kind::integer, 1, 1024, "1", "", "threads of the sweep (more than 1: the parallel sweep; the output does not depend on them)", "", ""},
-      {"subdomains", parameter_kind::integer, 0, 65535, "0: one per thread", "",
+      {"subdomains", parameter_kind::integer, 0, 65535, "0: up to four per thread (halves >= 16 sites)", "",
        "pieces of the lattice for the parallel sweep: the output depends on them (1 with 1 thread: the serial sweep)", "", ""},
       {"J", parameter_kind::real, -1e9, 1e9, "0 for a pair not listed (CompuCell3D's)", "energy/bond",
        "contact energy of a type pair: [contact] energies = [[\"A\", \"B\", J], ...]", "Contact/Energy", "J"},
@@ -284,6 +289,11 @@ struct tissue_spec {
 /// axis at least 5 sites), T, orders and their combination, every type name known and unique,
 /// every number finite and in range, initialisers' sizes. std::invalid_argument names the key.
 void check(const tissue_spec& spec);
+
+/// The subdomains the parallel sweep of `spec` uses: spec.subdomains, or for 0 the default for
+/// its threads (decomposition::default_count: up to four per thread, halves ≥ 16 sites); 1 is the
+/// serial sweep. Checks the spec first (std::invalid_argument).
+[[nodiscard]] int resolved_subdomains(const tissue_spec& spec);
 
 /// The runtime Hamiltonian and sweep of a tissue (contact, volume, surface, connectivity with the
 /// chosen orders); one per model (lib/model/tissue.cpp).
@@ -317,6 +327,12 @@ class tissue {
   [[nodiscard]] std::uint64_t held_back() const;
   /// Sweeps on `threads` threads from now on (the parallel sweep's; the output is unchanged).
   void set_threads(int threads);
+  /// Shares the parallel sweep's subdomains with other processes (MPI ranks) from now on: each
+  /// process holds the whole model and steps it in step with the others, sweeping its share and
+  /// replaying theirs (mc/parallel_sweep.hpp); the output is unchanged. `peers` must outlive the
+  /// model or be replaced (nullptr: this process alone). std::invalid_argument for a model of
+  /// one subdomain or more processes than subdomains.
+  void spread_over(sweep_peers* peers);
 
   [[nodiscard]] const tissue_spec& spec() const noexcept { return spec_; }
   [[nodiscard]] const lattice_type& lattice() const noexcept { return lat_; }

@@ -1,0 +1,93 @@
+// One tissue's parallel sweep over MPI ranks (`mpirun -np N cellpotts run MODEL --out DIR`,
+// docs/cluster.md): every rank holds the whole model; each sweeps the blocks of its subdomains
+// and replays the other ranks' accepted copies (mc/parallel_sweep.hpp's sweep_peers), so the
+// run is the one-process run of the same subdomains, byte for byte. Rank 0 writes the outputs.
+#include "sweep_mpi.hpp"
+
+#include <cstdlib>
+#include <string>
+
+#include "cellpotts/io/files.hpp"
+
+#ifdef CELLPOTTS_HAVE_MPI
+#include <mpi.h>
+#endif
+
+namespace cellpotts::cli {
+
+#ifndef CELLPOTTS_HAVE_MPI
+
+std::unique_ptr<mpi_sweep> mpi_sweep::start() { return nullptr; }
+mpi_sweep::~mpi_sweep() = default;
+void mpi_sweep::begin(bool, bool) {}
+mpi_sweep::start_message mpi_sweep::wait_for_start() { return {}; }
+void mpi_sweep::abort(int code) { std::exit(code); }
+std::vector<std::vector<std::uint64_t>> mpi_sweep::gather(const std::vector<std::uint64_t>&) { return {}; }
+
+#else
+
+namespace {
+
+void check(int rc, const char* what) {
+  if (rc != MPI_SUCCESS) throw io::io_error(std::string("run: MPI ") + what + " failed");
+}
+
+}  // namespace
+
+std::unique_ptr<mpi_sweep> mpi_sweep::start() {
+  int ready = 0;
+  check(MPI_Initialized(&ready), "initialized");
+  if (ready) return nullptr;  // MPI is another command's (a batch's run on its rank): the run is whole here
+  check(MPI_Init(nullptr, nullptr), "init");
+  auto s = std::unique_ptr<mpi_sweep>(new mpi_sweep());
+  MPI_Comm_rank(MPI_COMM_WORLD, &s->rank_);
+  MPI_Comm_size(MPI_COMM_WORLD, &s->size_);
+  return s;
+}
+
+mpi_sweep::~mpi_sweep() {
+  // Rank 0 leaving before it began the run (an error, a finished run): the others stop too.
+  if (rank_ == 0 && !begun_ && size_ > 1) {
+    try {
+      begin(false, false);
+    } catch (...) {
+    }
+  }
+  MPI_Finalize();
+}
+
+void mpi_sweep::begin(bool go, bool resumed) {
+  begun_ = true;
+  std::uint64_t msg[2] = {go ? 1u : 0u, resumed ? 1u : 0u};
+  check(MPI_Bcast(msg, 2, MPI_UINT64_T, 0, MPI_COMM_WORLD), "broadcast");
+}
+
+mpi_sweep::start_message mpi_sweep::wait_for_start() {
+  std::uint64_t msg[2] = {0, 0};
+  check(MPI_Bcast(msg, 2, MPI_UINT64_T, 0, MPI_COMM_WORLD), "broadcast");
+  return {msg[0] == 1, msg[1] == 1};
+}
+
+void mpi_sweep::abort(int code) {
+  MPI_Abort(MPI_COMM_WORLD, code);
+  std::exit(code);  // MPI_Abort does not return; its declaration does not say so
+}
+
+std::vector<std::vector<std::uint64_t>> mpi_sweep::gather(const std::vector<std::uint64_t>& mine) {
+  const int n = static_cast<int>(mine.size());
+  std::vector<int> counts(static_cast<std::size_t>(size_)), offsets(static_cast<std::size_t>(size_));
+  check(MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD), "allgather");
+  int total = 0;
+  for (int r = 0; r < size_; ++r) offsets[static_cast<std::size_t>(r)] = total, total += counts[static_cast<std::size_t>(r)];
+  std::vector<std::uint64_t> all(static_cast<std::size_t>(total));
+  check(MPI_Allgatherv(mine.data(), n, MPI_UINT64_T, all.data(), counts.data(), offsets.data(), MPI_UINT64_T, MPI_COMM_WORLD), "allgatherv");
+  std::vector<std::vector<std::uint64_t>> out(static_cast<std::size_t>(size_));
+  for (int r = 0; r < size_; ++r)
+    out[static_cast<std::size_t>(r)].assign(all.begin() + offsets[static_cast<std::size_t>(r)],
+                                            all.begin() + offsets[static_cast<std::size_t>(r)] + counts[static_cast<std::size_t>(r)]);
+  return out;
+}
+
+#endif
+
+}  // namespace cellpotts::cli

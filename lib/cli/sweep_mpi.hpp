@@ -1,0 +1,44 @@
+// MPI ranks as the parallel sweep's peers (lib/cli/sweep_mpi.cpp).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "cellpotts/mc/parallel_sweep.hpp"
+
+namespace cellpotts::cli {
+
+/// MPI_COMM_WORLD as sweep_peers: MPI initialised by start() — nullptr when this cellpotts was
+/// built without MPI, or when MPI is up already (a batch over ranks runs whole runs on each) —
+/// and finalised by the destructor. Rank 0 runs the command (outputs, decisions)
+/// and begin()s the stepping; the other ranks wait_for_start() and then step in lock-step.
+class mpi_sweep final : public sweep_peers {
+ public:
+  [[nodiscard]] static std::unique_ptr<mpi_sweep> start();
+  ~mpi_sweep() override;
+  mpi_sweep(const mpi_sweep&) = delete;
+  mpi_sweep& operator=(const mpi_sweep&) = delete;
+
+  [[nodiscard]] int rank() const override { return rank_; }
+  [[nodiscard]] int size() const override { return size_; }
+  [[nodiscard]] std::vector<std::vector<std::uint64_t>> gather(const std::vector<std::uint64_t>& mine) override;
+
+  /// Rank 0: the run goes ahead (or not: the others leave) and whether it resumes from the
+  /// folder's checkpoint. Called once; the destructor says "no" if it was not.
+  void begin(bool go, bool resumed);
+  struct start_message {
+    bool go = false, resumed = false;
+  };
+  /// The other ranks: rank 0's begin().
+  [[nodiscard]] start_message wait_for_start();
+  /// Ends every rank (a rank that cannot follow, or rank 0 interrupted mid-run).
+  [[noreturn]] void abort(int code);
+
+ private:
+  mpi_sweep() = default;
+  int rank_ = 0, size_ = 1;
+  bool begun_ = false;
+};
+
+}  // namespace cellpotts::cli

@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# One tissue spread over MPI ranks (`mpirun -np R cellpotts run MODEL`, docs/cluster.md): 4
+# subdomains on 1, 2 and 4 ranks (with 1 or 2 threads each) give the one-process run's bytes; a
+# 4-rank run killed with SIGKILL and resumed on 2 ranks ends as the uninterrupted one; more ranks
+# than subdomains, or a serial model, is refused with exit 2 and nothing written.
+# usage: test_mpi_sweep.sh PATH/TO/cellpotts PATH/TO/mpirun SOURCE_ROOT
+set -uo pipefail
+bin=$1
+mpirun=$2
+root=$3
+source "$(dirname "$0")/common.sh"
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+model="$root/examples/models/growing_tissue.toml"  # division and growth rules between the sweeps
+opts=(--steps 600 --seed 2 --set potts.subdomains=4 --set output.checkpoint_every=50 --set output.frame_every=300)
+"$bin" --log-level warn run "$model" "${opts[@]}" --out "$work/one" || bad "one process"
+# The same outputs; model.toml too, but for its threads line (what --threads sets: not the output).
+same() {
+  local a=$1 b=$2 f ok=1
+  for f in cells.csv contacts.csv frames.pvd $(cd "$a" && ls frames/*); do cmp -s "$a/$f" "$b/$f" || { ok=0; echo "  differs: $f"; }; done
+  cmp -s <(grep -v '^threads = ' "$a/model.toml") <(grep -v '^threads = ' "$b/model.toml") || { ok=0; echo "  differs: model.toml"; }
+  [[ $ok == 1 ]]
+}
+for ranks in 1 2 4; do
+  "$mpirun" -np "$ranks" "$bin" --log-level warn run "$model" "${opts[@]}" --out "$work/r$ranks" || bad "mpirun -np $ranks (exit $?)"
+  same "$work/one" "$work/r$ranks" && ok "$ranks rank(s): the one-process run's outputs, byte for byte" || bad "$ranks ranks differ"
+done
+"$mpirun" -np 2 "$bin" --log-level warn run "$model" "${opts[@]}" --threads 2 --out "$work/r2t2" || bad "mpirun -np 2 --threads 2"
+same "$work/one" "$work/r2t2" && ok "2 ranks x 2 threads: the same bytes" || bad "2 ranks x 2 threads differ"
+# Killed mid-run on 4 ranks, resumed on 2: the outputs of the uninterrupted one-process run.
+long=(--steps 4000 --seed 2 --set potts.subdomains=4 --set output.checkpoint_every=100 --set output.frame_every=2000)
+"$bin" --log-level warn run "$model" "${long[@]}" --out "$work/long" || bad "one process, 4000 MCS"
+"$mpirun" -np 4 "$bin" --log-level warn run "$model" "${long[@]}" --out "$work/killed" &
+pid=$!
+for _ in $(seq 1 2000); do [[ -s "$work/killed/checkpoint.bin" ]] && break; sleep 0.01; done
+sleep 0.3
+kill -9 "$pid" 2> /dev/null
+pkill -9 -f "run $model .*--out $work/killed" 2> /dev/null
+wait "$pid" 2> /dev/null
+sleep 0.5
+[[ ! -e "$work/killed/cells.csv" && -s "$work/killed/checkpoint.bin" ]] && ok "4-rank run killed mid-run" || bad "the 4-rank run was not killed mid-run"
+rm -f "$work/killed/.lock"
+"$mpirun" -np 2 "$bin" run --resume "$work/killed" > "$work/resume.log" 2>&1 || bad "resume on 2 ranks (exit $?): $(tail -3 "$work/resume.log")"
+grep -q "resumed at MCS" "$work/resume.log" || bad "resume: $(tail -1 "$work/resume.log")"
+same "$work/long" "$work/killed" && ok "killed on 4 ranks, resumed on 2: every output identical" || bad "the resumed MPI run differs"
+# Refusals.
+err=$("$mpirun" -np 8 "$bin" run "$model" "${opts[@]}" --out "$work/eight" 2>&1); code=$?
+[[ $code -ne 0 && "$err" == *"at most the number of subdomains (4)"* && ! -e "$work/eight/cells.csv" ]] \
+  && ok "8 ranks for 4 subdomains: refused, naming the limit" || bad "8 ranks: exit $code: $(echo "$err" | head -3)"
+err=$("$mpirun" -np 2 "$bin" run "$model" --steps 20 --out "$work/serial" 2>&1); code=$?
+[[ $code -ne 0 && "$err" == *"one subdomain"* ]] && ok "a serial model on 2 ranks: refused" || bad "serial model on 2 ranks: exit $code: $(echo "$err" | head -3)"
+finish

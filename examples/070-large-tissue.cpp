@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
       .option("--every", every, "MCS between rows of sorting.csv")
       .option("--out", out, "output folder");
   if (!cl.parse(argc, argv)) return cl.exit_code();
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // a line as each row is measured, also into a file
   try {
     if (every < 1) throw std::invalid_argument("--every must be >= 1");
     fs::create_directories(out);
@@ -87,7 +88,7 @@ int main(int argc, char** argv) {
       return like / (like + static_cast<double>(m[c * n + nc]));
     };
     const auto section = [&](std::uint64_t t) {
-      const auto img = cp::io::render(lat, {cp::io::view_kind::section, side / 2, cp::io::colour_mode::type, 2, false, true});
+      const auto img = cp::io::render(lat, {cp::io::view_kind::section, side / 2, cp::io::colour_mode::type, 3, true, true});
       cp::io::write_png(fs::path(out) / ("section_mcs_" + std::to_string(t) + ".png"), img.width, img.height, img.pixels,
                         "cellpotts 070-large-tissue, MCS " + std::to_string(t));
     };

@@ -3,7 +3,7 @@
 //   - the decomposition tiles the lattice, and blocks of one colour are a separation apart;
 //   - the output depends on the subdomains and the seed only: 1, 2 or 4 threads give the same
 //     lattice, bit for bit, for a model with every local term (contact, volume, surface,
-//     connectivity, a diffusing field with chemotaxis, division);
+//     connectivity, Act, a diffusing field with chemotaxis, growth and division);
 //   - the incremental bookkeeping (volumes, centres, members, the surface term's surfaces)
 //     equals a recount after every MCS, the held-back rule included;
 //   - a cell in two blocks' zones is held back, and nothing else is;
@@ -57,6 +57,7 @@ connected = true
 [[cell_types]]
 name = "B"
 volume = { target = 30, lambda = 2 }
+act = { lambda = 30, max = 20 }
 [contact]
 order = 2
 energies = [["Medium", "A", 12], ["Medium", "B", 12], ["A", "A", 4], ["B", "B", 10], ["A", "B", 9]]

@@ -73,8 +73,15 @@ class activity_constraint {
   void after_copy(const Lattice& lat, const copy_attempt<typename Lattice::label_type>& a) {
     const double v = lat.cell_of(a.new_label) == environment ? 0.0 : by_type_[index_of(lat.type_of(a.new_label))].max_act;
     act_[a.target] = v;
-    if (v > 0 && !listed_[a.target]) listed_[a.target] = 1, active_.push_back(a.target);
+    if (v > 0 && !listed_[a.target]) {
+      if (in_blocks_) listed_[a.target] = newly_listed;  // blocks on several threads: listed at the end of the MCS
+      else listed_[a.target] = 1, active_.push_back(a.target);
+    }
   }
+  /// This MCS is swept in blocks that run at once (mc/parallel_sweep.hpp): until after_sweep,
+  /// after_copy marks the sites it activates instead of appending them to the shared list;
+  /// after_sweep appends them in storage order (one pass over the sites).
+  void begin_blocks() noexcept { in_blocks_ = true; }
 
   /// A site changed outside the copy (division, a model rule): it takes the new cell's max_act.
   template <class Lattice>
@@ -84,6 +91,11 @@ class activity_constraint {
 
   template <class Lattice>
   void after_sweep(const Lattice&) {
+    if (in_blocks_) {
+      for (site_index s = 0; s < listed_.size(); ++s)
+        if (listed_[s] == newly_listed) listed_[s] = 1, active_.push_back(s);
+      in_blocks_ = false;
+    }
     for (std::size_t i = 0; i < active_.size();) {
       const site_index s = active_[i];
       act_[s] = std::max(0.0, act_[s] - 1.0);
@@ -151,6 +163,8 @@ class activity_constraint {
   std::vector<double> act_;          ///< by real site (storage index)
   std::vector<std::uint8_t> listed_;
   std::vector<site_index> active_;   ///< the sites with activity > 0
+  static constexpr std::uint8_t newly_listed = 2;  ///< listed_: activated by a block, not yet in active_
+  bool in_blocks_ = false;
 };
 
 }  // namespace cellpotts

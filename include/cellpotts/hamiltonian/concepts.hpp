@@ -15,6 +15,9 @@
 //                                  it is assembled and whenever the lattice's types or labels change
 //   prepare(lattice) const         makes the term's lazily built tables current (a sweep in
 //                                  blocks calls it before blocks run at once, so none rebuilds one)
+//   begin_blocks()                 the MCS that follows is swept in blocks that run at once: until
+//                                  after_sweep, after_copy runs on several threads (for sites and
+//                                  cells no two of them share); a shared list must wait for after_sweep
 //   check_parallel(lattice)        throws std::invalid_argument when the term cannot be used by a
 //                                  parallel sweep (the volume constraint: on an environment label)
 // In a parallel sweep (mc/parallel_sweep.hpp) blocks run at once: a term's delta, allowed and
@@ -65,6 +68,8 @@ template <class T, class Lattice>
 concept SweepListener = requires(T& term, const Lattice& lat) { term.after_sweep(lat); };
 template <class T, class Lattice>
 concept PreparedTerm = requires(const T& term, const Lattice& lat) { term.prepare(lat); };
+template <class T>
+concept BlockAwareTerm = requires(T& term) { term.begin_blocks(); };
 template <class T, class Lattice>
 concept ParallelCheckedTerm = requires(const T& term, const Lattice& lat) { term.check_parallel(lat); };
 

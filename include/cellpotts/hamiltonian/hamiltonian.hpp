@@ -89,6 +89,11 @@ class hamiltonian {
       ([&] { if constexpr (PreparedTerm<Terms, Lattice>) t.prepare(lat); }(), ...);
     }, terms_);
   }
+  void begin_blocks() {
+    std::apply([&](auto&... t) {
+      ([&] { if constexpr (BlockAwareTerm<Terms>) t.begin_blocks(); }(), ...);
+    }, terms_);
+  }
   template <class Lattice>
   void check_parallel(const Lattice& lat) const {
     std::apply([&](const auto&... t) {

@@ -93,6 +93,17 @@ class switchable_set {
       ([&] { if constexpr (PreparedTerm<Terms, Lattice>) t.prepare(lat); }(), ...);
     }, terms_);
   }
+  /// The members on only: after_sweep, which ends the blocks' MCS, reaches only those.
+  void begin_blocks()
+    requires(BlockAwareTerm<Terms> || ...)
+  {
+    [&]<std::size_t... I>(std::index_sequence<I...>) {
+      ([&] {
+        if constexpr (BlockAwareTerm<std::tuple_element_t<I, std::tuple<Terms...>>>)
+          if (on<I>()) std::get<I>(terms_).begin_blocks();
+      }(), ...);
+    }(indices);
+  }
   template <class Lattice>
     requires(ParallelCheckedTerm<Terms, Lattice> || ...)
   void check_parallel(const Lattice& lat) const {

@@ -154,6 +154,7 @@ class metropolis {
   void prepare_blocks() {
     if (lat_.type_count() != checked_types_ || lat_.label_version() != checked_labels_) check_terms();
     if constexpr (requires { h_.prepare(lat_); }) h_.prepare(lat_);
+    if constexpr (requires { h_.begin_blocks(); }) h_.begin_blocks();
   }
   /// One block: as many attempts as `box` has sites, each source uniform in the box and a
   /// uniform direction (uniform_sampler::sweep_box), each copy made through `guard`.

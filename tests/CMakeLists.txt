@@ -103,6 +103,16 @@ if(CELLPOTTS_SANITIZE)
   set_tests_properties(cli_run cli_analyze cli_faults cli_model_files PROPERTIES ENVIRONMENT "CELLPOTTS_SANITIZED=1")
 endif()
 
+# The parallel sweep's blocks under ThreadSanitizer (header-only: no TSan build of the library).
+if(NOT CELLPOTTS_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_executable(parallel_sweep_tsan sanitizers/tsan_parallel_sweep.cpp)
+  target_link_libraries(parallel_sweep_tsan PRIVATE cellpotts::core)
+  target_compile_options(parallel_sweep_tsan PRIVATE -fsanitize=thread -O1 -g)
+  target_link_options(parallel_sweep_tsan PRIVATE -fsanitize=thread)
+  add_test(NAME parallel_sweep_tsan COMMAND parallel_sweep_tsan)
+  set_tests_properties(parallel_sweep_tsan PROPERTIES ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1:exitcode=66")
+endif()
+
 # The Python module (lib/python) against the C++ API, with Debian's pytest.
 if(TARGET cellpotts_python)
   add_executable(cellpotts_python_reference python/reference.cpp)

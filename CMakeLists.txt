@@ -50,9 +50,6 @@ target_include_directories(cellpotts_core INTERFACE
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(cellpotts_core INTERFACE cxx_std_20)
-# The parallel sweep's threads (mc/parallel_sweep.hpp).
-find_package(Threads REQUIRED)
-target_link_libraries(cellpotts_core INTERFACE Threads::Threads)
 
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/cellpotts/version.hpp @ONLY)
 

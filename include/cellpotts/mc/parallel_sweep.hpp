@@ -29,6 +29,9 @@
 // zones moves only at its owner's side in that phase — which slows cells that are large next to
 // the gap between zones, so a decomposition's halves should be several cell diameters thick. The statistics are compared with the serial sweep's in
 // tests/mc/test_parallel_sweep.cpp.
+//
+// Threads are std::thread (a C library before glibc 2.34 needs -pthread: link Threads::Threads);
+// the core stays standard-library only.
 #pragma once
 
 #include <algorithm>

@@ -97,8 +97,9 @@ int main(int argc, char** argv) {
     csv << 0 << ',' << like_share() << ",0\n";
     section(0);
     const auto t0 = std::chrono::steady_clock::now();
+    cp::sweep_counts counts;
     for (std::uint64_t t = 0; t < mcs; ++t) {
-      sweep.sweep(seed, t);
+      counts += sweep.sweep(seed, t);
       if ((t + 1) % static_cast<std::uint64_t>(every) == 0 || t + 1 == mcs) {
         const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const double share = like_share();
@@ -108,7 +109,9 @@ int main(int argc, char** argv) {
     }
     section(mcs);
     const double peak = peak_resident_bytes();
-    std::printf("peak resident memory %.0f MB: %.1f bytes per site; %llu attempts held back (a cell in two blocks' zones)\n", peak / 1e6,
+    std::printf("per MCS: %.0f evaluated, %.0f accepted attempts of %zu\n", static_cast<double>(counts.evaluated) / static_cast<double>(mcs),
+                static_cast<double>(counts.accepted) / static_cast<double>(mcs), lat.site_count());
+    std::printf("peak resident memory %.0f MB: %.1f bytes per site; %llu attempts held back (a cell in several blocks' zones)\n", peak / 1e6,
                 peak / static_cast<double>(lat.site_count()), static_cast<unsigned long long>(sweep.held_back()));
     return 0;
   } catch (const std::exception& e) {

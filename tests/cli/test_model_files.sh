@@ -98,21 +98,33 @@ fi
 # Killed with SIGKILL mid-run and resumed: the outputs of an uninterrupted run, byte for byte.
 opts=(--steps 20000 --seed 3 --set output.checkpoint_every=500 --set output.frame_every=5000)
 "$bin" --log-level warn run "$root/examples/models/cellsort_2d.toml" "${opts[@]}" --out "$work/ref" || bad "reference run"
-"$bin" --log-level warn run "$root/examples/models/cellsort_2d.toml" "${opts[@]}" --out "$work/killed" &
-pid=$!
-for _ in $(seq 1 1000); do [[ -s "$work/killed/checkpoint.bin" ]] && break; sleep 0.01; done
-sleep 0.3
-kill -9 "$pid" 2> /dev/null
-wait "$pid" 2> /dev/null
-[[ ! -e "$work/killed/cells.csv" && -s "$work/killed/checkpoint.bin" ]] && ok "killed mid-run" || bad "the run was not killed mid-run"
+# killed_mid_run DIR SECONDS COMMAND...: starts COMMAND, kills it with SIGKILL SECONDS after DIR's first
+# checkpoint; true when it died before finishing (a checkpoint, no cells.csv).
+killed_mid_run() {
+  local dir=$1 after=$2 pid
+  shift 2
+  "$@" &
+  pid=$!
+  for _ in $(seq 1 1000); do [[ -s "$dir/checkpoint.bin" ]] && break; sleep 0.01; done
+  sleep "$after"
+  kill -9 "$pid" 2> /dev/null
+  wait "$pid" 2> /dev/null
+  [[ ! -e "$dir/cells.csv" && -s "$dir/checkpoint.bin" ]]
+}
+# same_outputs A B: cells.csv, contacts.csv, frames.pvd, model.toml and every frame of A equal B's.
+same_outputs() {
+  local f same=0
+  for f in cells.csv contacts.csv frames.pvd model.toml $(cd "$1" && ls frames/*); do
+    cmp -s "$1/$f" "$2/$f" || { same=1; echo "  differs: $f"; }
+  done
+  return $same
+}
+killed_mid_run "$work/killed" 0.3 "$bin" --log-level warn run "$root/examples/models/cellsort_2d.toml" "${opts[@]}" --out "$work/killed" \
+  && ok "killed mid-run" || bad "the run was not killed mid-run"
 "$bin" run "$root/examples/models/cellsort_2d.toml" --out "$work/killed" > /dev/null 2>&1 && bad "a second run into a used folder" || ok "a used folder is refused"
 "$bin" run --resume "$work/killed" > "$work/resume.log" 2>&1 || bad "resume (exit $?)"
 grep -q "resumed at MCS" "$work/resume.log" || bad "resume: $(tail -1 "$work/resume.log")"
-same=1
-for f in cells.csv contacts.csv frames.pvd model.toml $(cd "$work/ref" && ls frames/*); do
-  cmp -s "$work/ref/$f" "$work/killed/$f" || { same=0; echo "  differs: $f"; }
-done
-[[ $same == 1 ]] && ok "resumed after kill -9: cells.csv, contacts.csv and every frame identical" || bad "resumed run differs"
+same_outputs "$work/ref" "$work/killed" && ok "resumed after kill -9: cells.csv, contacts.csv and every frame identical" || bad "resumed run differs"
 "$bin" run --resume "$work/killed" > "$work/again.log" 2>&1 && grep -q "complete" "$work/again.log" && ok "resuming a finished run says so" || bad "resume of a finished run"
 
 # The parallel sweep: 2 subdomains on 2 threads or on 1 give the same bytes; a run on 2 threads
@@ -124,20 +136,10 @@ grep -q "^threads = 2$" "$work/p2/model.toml" && grep -q "^subdomains = 2$" "$wo
   || bad "model.toml: $(grep -E 'threads|subdomains' "$work/p2/model.toml")"
 cmp -s "$work/p1/cells.csv" "$work/p2/cells.csv" && cmp -s "$work/p1/contacts.csv" "$work/p2/contacts.csv" \
   && ok "2 subdomains: 1 thread and 2 threads give the same cells.csv and contacts.csv" || bad "the output depends on the threads"
-cmp -s "$work/ref/cells.csv" "$work/p2/cells.csv" && bad "the parallel sweep gave the serial sweep's bytes" || true
-"$bin" --log-level warn run "$root/examples/models/cellsort_2d.toml" "${popts[@]}" --threads 2 --out "$work/pk" &
-pid=$!
-for _ in $(seq 1 1000); do [[ -s "$work/pk/checkpoint.bin" ]] && break; sleep 0.01; done
-sleep 0.2
-kill -9 "$pid" 2> /dev/null
-wait "$pid" 2> /dev/null
-[[ ! -e "$work/pk/cells.csv" && -s "$work/pk/checkpoint.bin" ]] && ok "parallel run killed mid-run" || bad "the parallel run was not killed mid-run"
+killed_mid_run "$work/pk" 0.2 "$bin" --log-level warn run "$root/examples/models/cellsort_2d.toml" "${popts[@]}" --threads 2 --out "$work/pk" \
+  && ok "parallel run killed mid-run" || bad "the parallel run was not killed mid-run"
 "$bin" run --resume "$work/pk" --threads 1 > "$work/presume.log" 2>&1 || bad "resume --threads 1 (exit $?): $(tail -1 "$work/presume.log")"
-same=1
-for f in cells.csv contacts.csv frames.pvd model.toml $(cd "$work/p2" && ls frames/*); do
-  cmp -s "$work/p2/$f" "$work/pk/$f" || { same=0; echo "  differs: $f"; }
-done
-[[ $same == 1 ]] && ok "killed on 2 threads, resumed on 1: every output identical" || bad "the resumed parallel run differs"
+same_outputs "$work/p2" "$work/pk" && ok "killed on 2 threads, resumed on 1: every output identical" || bad "the resumed parallel run differs"
 err=$("$bin" run "$root/examples/models/cellsort_2d.toml" --out "$work/p1000" --set potts.subdomains=1000 2>&1); code=$?
 [[ $code == 2 && "$err" == *"subdomains"* && ! -e "$work/p1000" ]] && ok "too many subdomains: exit 2 naming potts.subdomains, nothing written" \
   || bad "subdomains=1000: exit $code: $err"

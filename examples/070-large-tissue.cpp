@@ -4,8 +4,9 @@
 // swept by the parallel sweep (mc/parallel_sweep.hpp: --subdomains pieces on --threads threads).
 //
 // Every --every MCS it writes the like–like share of cell–cell contacts and the speed to
-// DIR/sorting.csv; at the start and the end, the section through the middle coloured by type
-// (DIR/section_mcs_<t>.png). At the end it reports the peak resident memory per site.
+// DIR/sorting.csv (and at the end as DIR/sorting.png); at the start and the end, the section
+// through the middle coloured by type (DIR/section_mcs_<t>.png). At the end it reports the
+// attempts per MCS and the peak resident memory per site.
 //
 // usage: 070-large-tissue [--side N] [--width W] [--mcs N] [--threads T] [--subdomains S] [--seed S] [--every K] [--out DIR]
 #include <chrono>
@@ -17,6 +18,7 @@
 #include "cellpotts/hamiltonian/hamiltonian.hpp"
 #include "cellpotts/hamiltonian/interface_energy.hpp"
 #include "cellpotts/hamiltonian/volume_constraint.hpp"
+#include "cellpotts/io/figures.hpp"
 #include "cellpotts/io/lattice_image.hpp"
 #include "cellpotts/io/png.hpp"
 #include "cellpotts/lattice/contacts.hpp"
@@ -93,8 +95,9 @@ int main(int argc, char** argv) {
                         "cellpotts 070-large-tissue, MCS " + std::to_string(t));
     };
     std::ofstream csv(fs::path(out) / "sorting.csv");
+    cp::io::plot_series shares{"like-like share of cell-cell contacts", {0.0}, {like_share()}, cp::io::plot_series::style::line_points, 9};
     csv << "mcs,like_share,seconds\n";
-    csv << 0 << ',' << like_share() << ",0\n";
+    csv << 0 << ',' << shares.y[0] << ",0\n";
     section(0);
     const auto t0 = std::chrono::steady_clock::now();
     cp::sweep_counts counts;
@@ -104,10 +107,14 @@ int main(int argc, char** argv) {
         const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const double share = like_share();
         csv << t + 1 << ',' << share << ',' << s << '\n' << std::flush;
+        shares.x.push_back(static_cast<double>(t + 1)), shares.y.push_back(share);
         std::printf("MCS %llu: like-like share %.4f, %.2f MCS/s\n", static_cast<unsigned long long>(t + 1), share, static_cast<double>(t + 1) / s);
       }
     }
     section(mcs);
+    cp::io::write_plot_png(fs::path(out) / "sorting.png",
+                           {std::to_string(cells.size()) + " cells on " + std::to_string(side) + "^3 sites, " + sweep.layout().describe(), "MCS",
+                            "like-like share", false, false, {shares}, {}, 900, 650});
     const double peak = peak_resident_bytes();
     std::printf("per MCS: %.0f evaluated, %.0f accepted attempts of %zu\n", static_cast<double>(counts.evaluated) / static_cast<double>(mcs),
                 static_cast<double>(counts.accepted) / static_cast<double>(mcs), lat.site_count());

@@ -126,6 +126,9 @@ void check(const tissue_spec& s) {
   require_number("copy_order", declared(P, "copy_order"), s.copy_order);
   require_number("threads", declared(P, "threads"), s.threads);
   require_number("subdomains", declared(P, "subdomains"), s.subdomains);
+  if (s.subdomains > 0 && s.threads > s.subdomains)
+    refuse("threads", std::to_string(s.threads) + " with subdomains = " + std::to_string(s.subdomains) + ": at most " +
+                          std::to_string(s.subdomains) + " (a subdomain's block is swept by one thread; 1 subdomain: the serial sweep)");
   if (subdomains_of(s) > 1 && s.sampler != chosen_sampler::kind::automatic && s.sampler != chosen_sampler::kind::uniform)
     refuse("sampler", std::string("\"") + std::string(name_of(s.sampler)) +
                           "\" with more than one subdomain: the parallel sweep draws its sources uniformly (auto or uniform)");
@@ -421,7 +424,7 @@ class engine_of final : public tissue_engine<Dim> {
   }
   sweep_counts sweep(rng& g, std::uint64_t mcs) override { return parallel_ ? parallel_->sweep(block_seed_, mcs) : mc_.sweep(g); }
   void set_threads(int threads) override {
-    if (!parallel_) return;  // one subdomain: the serial sweep, on one thread
+    if (!parallel_) return;  // one subdomain (threads 1, checked): the serial sweep
     held_before_ += parallel_->held_back();
     parallel_ = std::make_unique<parallel_type>(mc_, parallel_->layout(), std::min(threads, parallel_->layout().subdomains()));
     parallel_->spread_over(peers_);
@@ -634,8 +637,11 @@ void tissue<Dim>::spread_over(sweep_peers* peers) {
 }
 template <std::size_t Dim>
 void tissue<Dim>::set_threads(int threads) {
-  require_number("threads", declared(tissue_spec::parameters, "threads"), threads);
-  spec_.threads = threads;
+  auto changed = spec_;
+  changed.threads = threads;
+  if (changed.subdomains == 0) changed.subdomains = resolved_subdomains(spec_);  // the decomposition stays
+  check(changed);  // in range, and no more than the subdomains
+  spec_ = std::move(changed);
   engine_->set_threads(threads);
 }
 

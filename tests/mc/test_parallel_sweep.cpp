@@ -322,6 +322,16 @@ TEST_CASE("parallel sweep: the default subdomains, and what a parallel model ref
   CHECK_THROWS_WITH(cp::model::check(pairs), Catch::Matchers::Contains("sampler") && Catch::Matchers::Contains("uniformly"));
   pairs.subdomains = 1;
   CHECK_NOTHROW(cp::model::check(pairs));
+  // More threads than subdomains: refused, in the spec and between steps.
+  CHECK_THROWS_WITH(cp::model::check(rich_spec(2, 4)), Catch::Matchers::Contains("threads") && Catch::Matchers::Contains("at most 2"));
+  CHECK_THROWS_WITH(cp::model::check(rich_spec(1, 2)), Catch::Matchers::Contains("at most 1"));
+  cp::model::tissue<2> t(rich_spec(2, 1));
+  CHECK_THROWS_WITH(t.set_threads(3), Catch::Matchers::Contains("at most 2"));
+  CHECK_THROWS_WITH(t.set_threads(0), Catch::Matchers::Contains("threads"));
+  t.set_threads(2);
+  CHECK(t.spec().threads == 2);
+  cp::model::tissue<2> serial(rich_spec(0, 1));
+  CHECK_THROWS_WITH(serial.set_threads(2), Catch::Matchers::Contains("at most 1"));
 }
 
 TEST_CASE("parallel sweep: volumes, centres, members and surfaces equal a recount after every MCS", "[parallel]") {

@@ -91,7 +91,6 @@ class decomposition {
       if (n > 1) cut_.push_back(a);
       cuts_[a].resize(static_cast<std::size_t>(n) + 1);
       for (int k = 0; k <= n; ++k) cuts_[a][static_cast<std::size_t>(k)] = static_cast<int>(static_cast<std::int64_t>(L) * k / n);
-      extent_[a] = L;
     }
     subdomains_ = 1;
     for (int n : counts) subdomains_ *= n;
@@ -195,7 +194,6 @@ class decomposition {
 
  private:
   std::array<int, Dim> counts_{};
-  std::array<int, Dim> extent_{};
   std::array<std::vector<int>, Dim> cuts_{};
   std::vector<std::size_t> cut_;  ///< the axes cut (more than one subdomain), in axis order
   int subdomains_ = 1;

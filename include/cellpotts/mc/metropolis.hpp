@@ -218,18 +218,19 @@ class metropolis {
     Generator& g;
     sweep_counts& c;
     const Guard& guard;
+    // Always inlined, as the local visitor they replace was: a call per attempt shows (callgrind).
     [[nodiscard]] std::size_t directions() const noexcept { return m.copy_offsets_.size(); }
     void site(site_index source) { m.attempt(source, g, c, guard); }
     bool pair(site_index source, std::size_t direction) { return m.attempt_along(source, direction, g, c, guard); }
-    [[nodiscard]] site_index target(site_index source, std::size_t direction) const noexcept { return m.target_of(source, direction); }
+    [[nodiscard, gnu::always_inline]] site_index target(site_index source, std::size_t direction) const noexcept { return m.target_of(source, direction); }
     /// A hint: the labels pair(source, direction) will read (s + d: a halo index near a seam).
-    void prefetch(site_index source, std::size_t direction) const noexcept {
+    [[gnu::always_inline]] void prefetch(site_index source, std::size_t direction) const noexcept {
       const auto* labels = m.lat_.data();
       __builtin_prefetch(labels + source);
       __builtin_prefetch(labels + static_cast<std::int64_t>(source) + m.copy_offsets_[direction]);
     }
     /// A hint: the sites the energy of a copy onto `target` will read.
-    void prefetch_around(site_index target) const noexcept {
+    [[gnu::always_inline]] void prefetch_around(site_index target) const noexcept {
       const auto* t = m.lat_.data() + target;
       for (std::int32_t r : m.rows_) __builtin_prefetch(t + r);
     }
@@ -241,7 +242,7 @@ class metropolis {
     sampler_.sweep(lat_, g, visitor<Generator, unguarded_copies>{*this, g, c, everything});
   }
   /// The target of a copy from `source` along copy direction `direction`.
-  [[nodiscard]] site_index target_of(site_index source, std::size_t direction) const noexcept {
+  [[nodiscard, gnu::always_inline]] site_index target_of(site_index source, std::size_t direction) const noexcept {
     return lat_.neighbour(source, copy_offsets_[direction]);
   }
   template <class Writer>

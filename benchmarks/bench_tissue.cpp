@@ -12,6 +12,9 @@
 //   parallel/3d/<side>/<subdomains>/<threads>, serial/3d/<side>
 //     cellsort_3D at side 100 (2 103 cells) or 200 (radius 80: 16 786 cells): the parallel
 //     sweep (mc/parallel_sweep.hpp) and, as its baseline in the same run, the serial uniform sweep
+//   field/3d/<side>/<threads>
+//     one MCS of a diffusing field (full region, secretion by the condensing cells, one
+//     substep) on that lattice, its rows shared out among a worker_team (1: the caller alone)
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -22,6 +25,7 @@
 #include "cellpotts/mc/metropolis.hpp"
 #include "cellpotts/mc/parallel_sweep.hpp"
 #include "cellpotts/model/cell_sorting.hpp"
+#include "cellpotts/pde/diffusion_solver.hpp"
 
 namespace cp = cellpotts;
 
@@ -169,6 +173,20 @@ void serial(benchmark::State& state) {
   state.counters["MCS/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
+/// One MCS of a field on cellsort_3D's lattice of side range(0), on range(1) threads.
+void field(benchmark::State& state) {
+  demo<3> d(static_cast<int>(state.range(0)));
+  auto& lat = d.s.lat;
+  lat.track_members();
+  cp::diffusion_solver<3> solver(lat.geo(), {0.1, 0.01, {{d.s.condensing, 1.0, std::nullopt}}});
+  cp::scalar_field<3> f(lat.geo());
+  cp::worker_team team(static_cast<int>(state.range(1)));
+  for (int t = 0; t < 5; ++t) solver.step(lat, f, &team);
+  for (auto _ : state) solver.step(lat, f, &team);
+  state.counters["sites/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * static_cast<double>(lat.site_count()),
+                                                 benchmark::Counter::kIsRate);
+}
+
 }  // namespace
 
 BENCHMARK(floor_part<2, false>)->Name("floor/2d/draws")->Unit(benchmark::kMicrosecond);
@@ -188,5 +206,6 @@ BENCHMARK(tissue<3, cp::auto_sampler>)->Name("tissue/3d/auto")->Unit(benchmark::
 
 BENCHMARK(serial)->Name("serial/3d")->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(parallel)->Name("parallel/3d")->ArgsProduct({{100, 200}, {2, 4, 8}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(field)->Name("field/3d")->ArgsProduct({{100, 200}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

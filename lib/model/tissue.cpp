@@ -443,7 +443,10 @@ class engine_of final : public tissue_engine<Dim> {
   [[nodiscard]] std::uint64_t held_back() const override { return held_before_ + (parallel_ ? parallel_->held_back() : 0); }
   void quench() override { mc_.quench(); }
   void solve() override {
-    for (std::size_t k = 0; k < solvers_.size(); ++k) solvers_[k].step(lat_, *fields_[k]);
+    // On the parallel sweep's threads (the same field on any number of them); every MPI
+    // process solves the whole field, as it holds the whole lattice.
+    worker_team* team = parallel_ ? &parallel_->team() : nullptr;
+    for (std::size_t k = 0; k < solvers_.size(); ++k) solvers_[k].step(lat_, *fields_[k], team);
   }
   [[nodiscard]] std::span<const double> field_storage(std::size_t field) const noexcept override {
     return field < fields_.size() ? fields_[field]->storage() : std::span<const double>();

@@ -1,7 +1,9 @@
 // The forward-Euler diffusion solver against exact discrete solutions: the decay of a
 // Fourier mode, mass conservation, the steady state of a point source (by discrete Fourier
 // sum), the convergence order, and the restricted region against the full one.
+#include <algorithm>
 #include <bit>
+#include <cstring>
 #include <cmath>
 #include <numbers>
 
@@ -143,12 +145,15 @@ TEST_CASE("secretion only on sites touching the given type", "[pde]") {
   for (int y = 0; y < 6; ++y)
     for (int x = 0; x < 6; ++x) lat.set_label(lat.index({x, y, 0}), floor_label);
   for (int z = 1; z <= 3; ++z) lat.set_label(lat.index({2, 2, z}), src);
-  cp::diffusion_solver<3> solver(lat.geo(), {0.0, 0.9, {{src_type, 0.9, floor_type}}});
-  cp::scalar_field<3> f(lat.geo());
-  for (int t = 0; t < 40; ++t) solver.step(lat, f);
-  REQUIRE(solver.sources().size() == 1);
-  CHECK(f.at({2, 2, 1}) == Approx(1.0).epsilon(1e-12));  // c <- 0.1 c + 0.9 converges to 1
-  CHECK(f.at({2, 2, 2}) == 0.0);
+  for (auto region : {cp::solve_region::full, cp::solve_region::restricted}) {
+    cp::diffusion_solver<3> solver(lat.geo(), {0.0, 0.9, {{src_type, 0.9, floor_type}}}, region);
+    cp::scalar_field<3> f(lat.geo());
+    for (int t = 0; t < 40; ++t) solver.step(lat, f);
+    if (region == cp::solve_region::restricted) REQUIRE(solver.sources().size() == 1);  // the full region keeps no list
+    CHECK(f.at({2, 2, 1}) == Approx(1.0).epsilon(1e-12));  // c <- 0.1 c + 0.9 converges to 1
+    CHECK(f.at({2, 2, 2}) == 0.0);
+    CHECK(f.at({2, 2, 3}) == 0.0);
+  }
 }
 
 TEST_CASE("the restricted region treats a negligible starting value as 0 and never resurrects it", "[pde][restricted]") {
@@ -259,7 +264,6 @@ TEST_CASE("uptake removes min(max, relative * F) per MCS, CompuCell3D's Uptake",
     CHECK(f.at({1, 1, 1}) == Approx(expected).epsilon(1e-13));
     CHECK(f.at({2, 1, 1}) == 10.0);  // medium does not take up
   }
-  REQUIRE(solver.sinks().size() == 1);
 
   SECTION("the medium takes up when named, and substeps divide both rates") {
     cp::diffusion_parameters q{0.3, 0.0, {}};  // 0.3 > 0.14: three substeps
@@ -344,4 +348,64 @@ TEST_CASE("a field's storage starts zero without writing it, and is an ordinary 
   std::size_t halo_nonzero = 0;
   for (std::size_t k = 0; k < filled.storage().size(); ++k) halo_nonzero += filled.storage()[k] != 0.0;
   CHECK(halo_nonzero == 12u * 10u * 6u);  // the halo stays 0: only real sites are filled
+}
+
+namespace {
+using pass = cp::source_pass;
+/// Random labels of two secreting/uptaking types on a share `acting` of the sites and a random
+/// field; then `mcs` steps of the full region on `team` (none: the caller's thread), with the
+/// sources found by `how`; the field's storage after.
+template <std::size_t Dim>
+std::vector<double> solved_on(cp::worker_team* team, const cp::geometry<Dim>& geo, double acting, pass how, int mcs = 6) {
+  cp::lattice<Dim> lat(geo);
+  lat.track_members();
+  const auto a = lat.add_type("a");
+  const auto b = lat.add_type("b");
+  const auto la = lat.add_compartment(lat.new_cell(), a);
+  const auto lb = lat.add_compartment(lat.new_cell(), b);
+  cp::rng g(11);
+  cp::scalar_field<Dim> f(lat.geo());
+  lat.for_each_site([&](cp::site_index s) {
+    const double u = cp::uniform01(g);
+    if (u < 0.6 * acting) lat.set_label(s, la);
+    else if (u < acting) lat.set_label(s, lb);
+    f[s] = cp::uniform01(g) < 0.5 ? 0.0 : 3.0 * cp::uniform01(g);
+  });
+  // D 0.5: several substeps; two secretions on one type (added in order) and uptake by two.
+  cp::diffusion_parameters p{0.5, 0.01, {{a, 0.7, std::nullopt}, {a, 0.3, b}, {b, 0.2, std::nullopt}}};
+  p.sinks.push_back({b, 0.05, 0.2});
+  p.sinks.push_back({a, 0.01, 0.02});
+  cp::diffusion_solver<Dim> solver(lat.geo(), p);
+  solver.use_source_pass(how);
+  for (int t = 0; t < mcs; ++t) solver.step(lat, f, team);
+  const auto v = f.storage();
+  return {v.begin(), v.end()};
+}
+bool same_bits(const std::vector<double>& x, const std::vector<double>& y) {
+  return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(double)) == 0;
+}
+}  // namespace
+
+TEST_CASE("the full region on a team of threads, its sources listed or found by rows, gives one field bit for bit", "[pde][threads]") {
+  using cp::boundary;
+  const cp::geometry<3> g3({13, 9, 7}, {boundary::periodic, boundary::bounded, boundary::periodic});
+  const cp::geometry<2> g2({17, 11}, {boundary::bounded, boundary::periodic});
+  for (double acting : {0.04, 0.5}) {  // below and above the automatic choice's 1/8
+    INFO("sources and sinks on a share " << acting << " of the sites");
+    const auto alone3 = solved_on<3>(nullptr, g3, acting, pass::listed);
+    const auto alone2 = solved_on<2>(nullptr, g2, acting, pass::listed);
+    // The fields move, and the sources act: a test of equal zeros, or of a field without its
+    // secretion, would not be one.
+    REQUIRE(std::count(alone3.begin(), alone3.end(), 0.0) < static_cast<std::ptrdiff_t>(alone3.size() / 2));
+    REQUIRE_FALSE(same_bits(alone3, solved_on<3>(nullptr, g3, acting / 2, pass::listed)));
+    for (int threads : {1, 2, 3, 4}) {
+      INFO(threads << " threads (63 and 11 rows: uneven shares)");
+      cp::worker_team team(threads);
+      for (pass how : {pass::listed, pass::by_row, pass::automatic}) {
+        INFO("source pass " << static_cast<int>(how));
+        CHECK(same_bits(solved_on<3>(&team, g3, acting, how), alone3));
+        CHECK(same_bits(solved_on<2>(&team, g2, acting, how), alone2));
+      }
+    }
+  }
 }

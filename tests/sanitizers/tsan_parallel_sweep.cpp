@@ -1,8 +1,10 @@
 // The parallel sweep under ThreadSanitizer (built with -fsanitize=thread by tests/CMakeLists.txt):
 // every header-only local term at once — contact, volume, surface, connectivity, Act — with
 // member lists, on a 3D lattice periodic on every axis (cells cross the seams), 4 subdomains on
-// 2 threads, cells held back in zones they share. Any data race is a TSan report and a failure.
-// (It found the Act model's shared list of active sites, fixed by begin_blocks().)
+// 2 threads, cells held back in zones they share; after every MCS a diffusing field (secretion,
+// uptake, substeps) is solved on the sweep's threads, as model::tissue does. Any data race is a
+// TSan report and a failure. (It found the Act model's shared list of active sites, fixed by
+// begin_blocks().)
 #include <cstdio>
 #include "cellpotts/hamiltonian/activity_constraint.hpp"
 #include "cellpotts/hamiltonian/connectivity_constraint.hpp"
@@ -13,6 +15,7 @@
 #include "cellpotts/mc/metropolis.hpp"
 #include "cellpotts/mc/parallel_sweep.hpp"
 #include "cellpotts/model/initializers.hpp"
+#include "cellpotts/pde/diffusion_solver.hpp"
 namespace cp = cellpotts;
 int main() {
   using L = cp::lattice<3>;
@@ -34,8 +37,15 @@ int main() {
   h.template term<2>().recount(lat);
   cp::metropolis<L, decltype(h), cp::uniform_sampler> mc(lat, h, 8.0, 2);
   cp::parallel_sweep<decltype(mc)> sweep(mc, 4, 2);
+  cp::diffusion_parameters pde{0.3, 0.01, {{a, 0.5, std::nullopt}}};
+  pde.sinks.push_back({b, 0.05, 0.1});
+  cp::diffusion_solver<3> solver(lat.geo(), pde);
+  cp::scalar_field<3> field(lat.geo());
   std::uint64_t acc = 0;
-  for (std::uint64_t t = 0; t < 30; ++t) acc += sweep.sweep(3, t).accepted;
+  for (std::uint64_t t = 0; t < 30; ++t) {
+    acc += sweep.sweep(3, t).accepted;
+    solver.step(lat, field, &sweep.team());
+  }
   std::printf("%s: accepted %llu, held back %llu\n", sweep.layout().describe().c_str(), (unsigned long long)acc, (unsigned long long)sweep.held_back());
-  return acc > 0 && sweep.held_back() > 0 ? 0 : 1;  // copies made, and the shared-cell rule exercised
+  return acc > 0 && sweep.held_back() > 0 && field.at({5, 5, 5}) > 0.0 ? 0 : 1;  // copies made, the shared-cell rule exercised, the field moved
 }

@@ -30,27 +30,24 @@
 // the gap between zones, so a decomposition's halves should be several cell diameters thick. The statistics are compared with the serial sweep's in
 // tests/mc/test_parallel_sweep.cpp.
 //
-// Threads are std::thread (a C library before glibc 2.34 needs -pthread: link Threads::Threads);
-// the core stays standard-library only.
+// The threads are a worker_team (core/worker_team.hpp), which the model's diffusion solvers share.
 #pragma once
 
 #include <algorithm>
 #include <array>
 #include <atomic>
-#include <barrier>
 #include <cstddef>
 #include <cstdint>
-#include <functional>
 #include <numeric>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "cellpotts/core/checks.hpp"
 #include "cellpotts/core/random.hpp"
+#include "cellpotts/core/worker_team.hpp"
 #include "cellpotts/lattice/geometry.hpp"
 #include "cellpotts/lattice/lattice.hpp"
 #include "cellpotts/mc/metropolis.hpp"
@@ -200,46 +197,6 @@ class decomposition {
   int separation_ = 1;
 };
 
-/// Runs f(worker) on `threads` threads at once (the caller is worker 0) and returns when all
-/// are done; the workers wait between calls on two barriers.
-class worker_team {
- public:
-  explicit worker_team(int threads) : start_(threads), done_(threads) {
-    if (threads < 1) invalid_parameter("parallel_sweep", "threads", std::to_string(threads), "an integer >= 1");
-    for (int t = 1; t < threads; ++t)
-      workers_.emplace_back([this, t] {
-        for (;;) {
-          start_.arrive_and_wait();
-          if (stop_) return;
-          job_(t);
-          done_.arrive_and_wait();
-        }
-      });
-  }
-  ~worker_team() {
-    stop_ = true;
-    if (!workers_.empty()) start_.arrive_and_wait();
-    for (auto& w : workers_) w.join();
-  }
-  worker_team(const worker_team&) = delete;
-  worker_team& operator=(const worker_team&) = delete;
-
-  [[nodiscard]] int size() const noexcept { return static_cast<int>(workers_.size()) + 1; }
-  void run(const std::function<void(int)>& f) {
-    if (workers_.empty()) return f(0);
-    job_ = f;
-    start_.arrive_and_wait();
-    f(0);
-    done_.arrive_and_wait();
-  }
-
- private:
-  std::barrier<> start_, done_;
-  std::function<void(int)> job_;
-  bool stop_ = false;
-  std::vector<std::thread> workers_;
-};
-
 /// The processes a parallel sweep's subdomains are spread over (MPI ranks: the command line's
 /// implementation is lib/cli/sweep_mpi.cpp). Every process holds the whole lattice: it sweeps the
 /// blocks of its own subdomains (d mod size = rank) and replays the other processes' accepted
@@ -340,6 +297,8 @@ class parallel_sweep {
 
   [[nodiscard]] const decomposition<dimension>& layout() const noexcept { return layout_; }
   [[nodiscard]] int threads() const noexcept { return team_.size(); }
+  /// Its threads, for the model's other per-MCS work (the diffusion solvers' rows).
+  [[nodiscard]] worker_team& team() noexcept { return team_; }
   /// Attempts held back so far: their cell had sites in several blocks' zones and another block owned it.
   [[nodiscard]] std::uint64_t held_back() const noexcept { return held_back_; }
 

@@ -10,7 +10,9 @@
 //        site's value at the start of the substep, as CC3D reads it before its secretion pass);
 //   periodic axes wrap, bounded axes are no-flux (a missing neighbour counts as F itself).
 // Sources are given by compartment type, optionally only on sites with a face neighbour of
-// another given type (the F-actin source: lamellipodium touching the substrate).
+// another given type (the F-actin source: lamellipodium touching the substrate). The full
+// region reads each site's type in its row pass (rows can be shared out among threads); the
+// restricted one lists the source sites from the lattice's members once per step.
 //
 // Two regions, one kernel. `full` updates every site (the reference). `restricted` updates
 // only where F can be non-negligible: the sites with |F| > `negligible`, the sources, and
@@ -40,6 +42,7 @@
 #include <vector>
 
 #include "cellpotts/core/checks.hpp"
+#include "cellpotts/core/worker_team.hpp"
 #include "cellpotts/lattice/lattice.hpp"
 #include "cellpotts/lattice/stencil.hpp"
 #include "cellpotts/pde/field.hpp"
@@ -74,6 +77,14 @@ struct diffusion_parameters {
 
 enum class solve_region : std::uint8_t { full, restricted };
 
+/// How the full region finds its secreting and uptaking sites: from the lattice's member lists
+/// after the rows (`listed`: cheap when they are few, as in a single cell's model, but on the
+/// caller's thread) or by reading every site's label in the row pass (`by_row`: shared among a
+/// team's threads; what a tissue needs). `automatic`: by rows when those sites are more than
+/// 1/8 of the lattice or the lattice keeps no member lists. The field is the same bits either
+/// way (tested).
+enum class source_pass : std::uint8_t { automatic, listed, by_row };
+
 template <std::size_t Dim>
 class diffusion_solver {
  public:
@@ -104,6 +115,8 @@ class diffusion_solver {
     // its own bookkeeping, and only tissues (full region) take it up.
     if (!p_.sinks.empty() && region_ == solve_region::restricted)
       invalid_parameter(piece, "uptake", "given with the restricted region", "uptake with solve_region::full only");
+    for (const secretion& src : p_.sources) mark_acting(src.type);
+    for (const uptake& u : p_.sinks) mark_acting(u.type);
     const double bound = p_.max_stable_diffusion.value_or(cc3d_max_stable_diffusion);
     require_in(piece, "max_stable_diffusion", bound, std::nextafter(0.0, 1.0), 1.0 / (2 * Dim));
     const double n = std::ceil(p_.diffusion / bound);
@@ -187,23 +200,34 @@ class diffusion_solver {
     full_kernel_ = diffuse_span_kernel<2 * Dim, false>(isa);
   }
 
-  /// One MCS of the PDE on `f`, with the sources read from `lat` (which must track members).
+  /// How the full region finds its secreting and uptaking sites (source_pass): for tests and
+  /// benchmarks; the field is the same bits either way.
+  void use_source_pass(source_pass pass) noexcept { pass_ = pass; }
+
+  /// One MCS of the PDE on `f`, with the sources read from `lat` (which must track members for
+  /// the restricted region).
+  /// With a `team`, the full region's rows are shared out among its threads: each site's new
+  /// value reads only the old buffer, so the field is the same bits on any number of threads
+  /// (the restricted region, a single cell's neighbourhood, stays on the caller's thread).
   template <class Lattice>
-  void step(const Lattice& lat, scalar_field<Dim>& f) {
+  void step(const Lattice& lat, scalar_field<Dim>& f, worker_team* team = nullptr) {
     if (&f.values() != primed_for_ || !primed_) prime(f);
-    collect_sources(lat);
-    if (region_ == solve_region::restricted) gather_secretion();
+    if (region_ == solve_region::restricted) {
+      collect_sources(lat);
+      gather_secretion();
+    } else {
+      note_acting_labels(lat);
+    }
     const double d = p_.diffusion / substeps_, k = p_.decay / substeps_;
     for (int n = 0; n < substeps_; ++n) {
-      if (region_ == solve_region::full) full_substep(lat, f, d, k);
+      if (region_ == solve_region::full) full_substep(lat, f, d, k, team);
       else restricted_substep(f, d, k);
     }
   }
 
-  /// The source sites of the last step() with their rates per MCS (not divided by substeps).
+  /// The restricted region's source sites of the last step() with their rates per MCS (not
+  /// divided by substeps). The full region keeps no list: its row pass reads each site's type.
   [[nodiscard]] const std::vector<std::pair<site_index, double>>& sources() const noexcept { return source_sites_; }
-  /// The uptaking sites of the last step(), each with its index in parameters().sinks.
-  [[nodiscard]] const std::vector<std::pair<site_index, std::uint32_t>>& sinks() const noexcept { return sink_sites_; }
 
  private:
   /// Sites x = lo … hi (empty when lo > hi); also used for ranges of row numbers.
@@ -254,13 +278,6 @@ class diffusion_solver {
         }
       }
     }
-    sink_sites_.clear();
-    for (std::uint32_t i = 0; i < p_.sinks.size(); ++i)
-      for (std::size_t l = 0; l < lat.label_count(); ++l) {
-        const auto label = static_cast<typename Lattice::label_type>(l);
-        if (lat.type_of(label) != p_.sinks[i].type) continue;
-        for (site_index s : lat.members(label)) sink_sites_.emplace_back(s, i);
-      }
   }
 
   /// The sources with their row, x and total secretion per substep: the rates of a site
@@ -341,20 +358,66 @@ class diffusion_solver {
   }
 
   template <class Lattice>
-  void full_substep(const Lattice& lat, scalar_field<Dim>& f, double d, double k) {
+  void full_substep(const Lattice& lat, scalar_field<Dim>& f, double d, double k, worker_team* team) {
     field_storage& cur = f.values();
     const auto& geo = lat.geo();
     const std::int32_t last = geo.extent(0) - 1;
-    for_each_row(geo, [&](site_index row) { full_kernel_(cur.data() + row, next_.data() + row, 0, last, faces_, d, k, 0.0); });
-    for (const auto& [s, rate] : source_sites_) next_[s] += rate / substeps_;
-    for (const auto& [s, i] : sink_sites_) {
-      const uptake& u = p_.sinks[i];
-      next_[s] -= std::min(u.max_uptake / substeps_, u.relative_rate / substeps_ * cur[s]);
-    }
+    // A row writes only its own sites of the second buffer (the halos follow below, serially).
+    for_each_range(team, row_start_.size(), [&](std::size_t lo, std::size_t hi) {
+      for (std::size_t r = lo; r < hi; ++r) {
+        full_kernel_(cur.data() + row_start_[r], next_.data() + row_start_[r], 0, last, faces_, d, k, 0.0);
+        if (by_row_) secrete_and_take_up(lat, cur, row_start_[r], last);
+      }
+    });
+    for (site_index s : acting_sites_) secrete_and_take_up(lat, cur, s);
     for (site_index s : edge_sites_) write(next_, s, next_[s]);
     f.swap_storage(next_);
     primed_for_ = &f.values();
     last_updated_ = geo.site_count();
+  }
+
+  /// Which labels secrete or take up, by their types now (labels and types change between steps).
+  /// ... and how they are found this step (source_pass), listing them if by the member lists.
+  template <class Lattice>
+  void note_acting_labels(const Lattice& lat) {
+    using label = typename Lattice::label_type;
+    acting_labels_.assign(lat.label_count(), 0);
+    std::int64_t sites = 0;
+    for (std::size_t l = 0; l < lat.label_count(); ++l) {
+      const std::size_t t = index_of(lat.type_of(static_cast<label>(l)));
+      acting_labels_[l] = t < acting_types_.size() ? acting_types_[t] : 0;
+      if (acting_labels_[l]) sites += lat.volume(static_cast<label>(l));
+    }
+    const bool many = static_cast<std::size_t>(sites) > lat.site_count() / 8;
+    by_row_ = sites > 0 && (pass_ == source_pass::by_row || !lat.tracks_members() || (pass_ == source_pass::automatic && many));
+    acting_sites_.clear();
+    if (sites == 0 || by_row_) return;
+    for (std::size_t l = 0; l < lat.label_count(); ++l)
+      if (acting_labels_[l])
+        for (site_index s : lat.members(static_cast<label>(l))) acting_sites_.push_back(s);
+  }
+
+  /// The full region's secretion and uptake at the sites x = 0..last of the row from `row`, by
+  /// their type: every secretion of it in the order given, then every uptake (read from the
+  /// substep's start), each divided by the substeps — per site the same additions in the same
+  /// order as a pass over a list of source sites would make.
+  template <class Lattice>
+  void secrete_and_take_up(const Lattice& lat, const field_storage& cur, site_index row, std::int32_t last) noexcept {
+    const auto* labels = lat.data() + row;
+    const std::uint8_t* acting = acting_labels_.data();
+    for (std::int32_t x = 0; x <= last; ++x)
+      if (acting[labels[x]]) secrete_and_take_up(lat, cur, row + static_cast<site_index>(x));
+  }
+  /// ... at one site of a secreting or uptaking type.
+  template <class Lattice>
+  void secrete_and_take_up(const Lattice& lat, const field_storage& cur, site_index s) noexcept {
+    const std::size_t t = index_of(lat.type_of(lat[s]));
+    double v = next_[s];
+    for (const secretion& src : p_.sources)
+      if (index_of(src.type) == t && (!src.only_touching || touches(lat, s, *src.only_touching))) v += src.rate / substeps_;
+    for (const uptake& u : p_.sinks)
+      if (index_of(u.type) == t) v -= std::min(u.max_uptake / substeps_, u.relative_rate / substeps_ * cur[s]);
+    next_[s] = v;
   }
 
   void restricted_substep(scalar_field<Dim>& f, double d, double k) {
@@ -439,23 +502,16 @@ class diffusion_solver {
     last_updated_ = updated_sites;
   }
 
+  void mark_acting(type_id t) {
+    if (acting_types_.size() <= index_of(t)) acting_types_.resize(index_of(t) + 1, 0);
+    acting_types_[index_of(t)] = 1;
+  }
+
   /// The row (along axis 0) of a real coordinate.
   [[nodiscard]] std::int32_t row_of(const coord<Dim>& c) const noexcept {
     std::int32_t r = 0;
     for (std::size_t a = Dim; a-- > 1;) r = r * geo_.extent(a) + c[a];
     return r;
-  }
-
-  /// Calls row(index of (0, y, z, …)) for every row of real sites along axis 0.
-  template <class F>
-  static void for_each_row(const geometry<Dim>& geo, F&& row) {
-    coord<Dim> c{};
-    for (;;) {
-      row(geo.index(c));
-      std::size_t a = 1;
-      while (a < Dim && ++c[a] == geo.extent(a)) c[a++] = 0;
-      if (a == Dim) return;
-    }
   }
 
   diffusion_parameters p_;
@@ -478,7 +534,11 @@ class diffusion_solver {
     double rate;  ///< per substep
   };
   std::vector<secreting> secreting_;      ///< the restricted region's sources (gather_secretion)
-  std::vector<std::pair<site_index, std::uint32_t>> sink_sites_;  ///< the uptaking sites (collect_sources)
+  std::vector<std::uint8_t> acting_types_;   ///< by type: 1 if a secretion or an uptake names it (the full region)
+  std::vector<std::uint8_t> acting_labels_;  ///< the same by label, for the current step
+  std::vector<site_index> acting_sites_;     ///< their sites, when listed this step
+  bool by_row_ = false;                      ///< found by the row pass this step
+  source_pass pass_ = source_pass::automatic;
   geometry<Dim> geo_;
   // The restricted region, by rows along axis 0 (row r holds the sites row_start_[r] + x,
   // x = 0 … extent(0) − 1). Each span covers every nonzero site of its row (it may cover

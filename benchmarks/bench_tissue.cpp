@@ -15,6 +15,9 @@
 //   field/3d/<side>/<threads>
 //     one MCS of a diffusing field (full region, secretion by the condensing cells, one
 //     substep) on that lattice, its rows shared out among a worker_team (1: the caller alone)
+//   parallel_field/3d/<side>/<subdomains>/<threads>
+//     a tissue with a field as model::tissue runs it: the parallel sweep with member lists, then
+//     the field's MCS on the sweep's threads
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -187,6 +190,27 @@ void field(benchmark::State& state) {
                                                  benchmark::Counter::kIsRate);
 }
 
+/// cellsort_3D of side range(0) with a secreted field: range(1) subdomains on range(2) threads.
+void parallel_field(benchmark::State& state) {
+  demo<3> d(static_cast<int>(state.range(0)));
+  auto& [g, p, s, h] = d;
+  s.lat.track_members();
+  using lattice_type = typename demo<3>::lattice_type;
+  cp::metropolis<lattice_type, decltype(h), cp::uniform_sampler> mc(s.lat, h, p.temperature, p.order);
+  cp::parallel_sweep<decltype(mc)> sweep(mc, static_cast<int>(state.range(1)), static_cast<int>(state.range(2)));
+  cp::diffusion_solver<3> solver(s.lat.geo(), {0.1, 0.01, {{s.condensing, 1.0, std::nullopt}}});
+  cp::scalar_field<3> f(s.lat.geo());
+  std::uint64_t t = 0;
+  const auto mcs = [&] {
+    sweep.sweep(7, t++);
+    solver.step(s.lat, f, &sweep.team());
+  };
+  for (int k = 0; k < 20; ++k) mcs();
+  for (auto _ : state) mcs();
+  state.counters["MCS/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.SetLabel(sweep.layout().describe());
+}
+
 }  // namespace
 
 BENCHMARK(floor_part<2, false>)->Name("floor/2d/draws")->Unit(benchmark::kMicrosecond);
@@ -207,5 +231,6 @@ BENCHMARK(tissue<3, cp::auto_sampler>)->Name("tissue/3d/auto")->Unit(benchmark::
 BENCHMARK(serial)->Name("serial/3d")->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(parallel)->Name("parallel/3d")->ArgsProduct({{100, 200}, {2, 4, 8}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(field)->Name("field/3d")->ArgsProduct({{100, 200}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(parallel_field)->Name("parallel_field/3d")->ArgsProduct({{200}, {8}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -202,6 +202,7 @@ TEST_CASE("parallel sweep: the output depends on the subdomains, never on the th
       tissue many(rich_spec(subdomains, threads));
       for (int t = 0; t < 60; ++t) many.step();
       REQUIRE(labels_of(many.lattice()) == labels_of(one.lattice()));
+      REQUIRE(many.lattice().member_order() == one.lattice().member_order());  // the environment's too (saved in checkpoints)
       REQUIRE(many.cell_count() == one.cell_count());
       REQUIRE(many.counts().accepted == one.counts().accepted);
       REQUIRE(many.counts().evaluated == one.counts().evaluated);
@@ -272,6 +273,7 @@ TEST_CASE("parallel sweep: spread over processes, every replica is the one-proce
     for (auto& p : processes) p.join();
     for (const auto& m : replicas) {
       REQUIRE(labels_of(m->lattice()) == labels_of(one.lattice()));
+      REQUIRE(m->lattice().member_order() == one.lattice().member_order());
       REQUIRE(m->cell_count() == one.cell_count());
       REQUIRE(m->counts().accepted == one.counts().accepted);
       REQUIRE(m->counts().evaluated == one.counts().evaluated);
@@ -347,6 +349,16 @@ TEST_CASE("parallel sweep: volumes, centres, members and surfaces equal a recoun
   }
   CHECK(t.cell_count() > divided);  // the division rule ran between parallel sweeps
   CHECK(t.counts().attempts == 80 * t.lattice().site_count());
+  // The positions behind the lists (the environment's kept apart by the parallel sweep): later
+  // changes through them leave consistent lists — a stale position would take out another site.
+  auto lat = t.lattice();
+  cp::rng g(4);
+  std::vector<cp::lattice<2>::label_type> labels;
+  for (std::size_t l = 0; l < lat.label_count(); ++l)
+    if (l != cp::lattice<2>::outside && lat.volume(static_cast<cp::lattice<2>::label_type>(l)) > 0) labels.push_back(static_cast<cp::lattice<2>::label_type>(l));
+  for (int k = 0; k < 2000; ++k)
+    lat.set_label(lat.geo().real_site(cp::uniform_below(g, lat.site_count())), labels[cp::uniform_below(g, labels.size())]);
+  cp::testing::require_invariants(lat);
 }
 
 TEST_CASE("parallel sweep: a cell in several blocks' zones changes in one block only; small cells are never held back", "[parallel]") {

@@ -27,11 +27,15 @@ class hamiltonian {
     }, terms_);
   }
 
+  // Always inlined, the fold written out without std::apply: the sum is the hot path of every
+  // attempt, and GCC's inliner let std::apply's call go out of line in a tissue's sweep after
+  // unrelated growth of the lattice code (callgrind: +8 % instructions in cellsort_2D's attempt).
   template <class Lattice>
-  [[nodiscard]] double delta(const Lattice& lat, const attempt_of<Lattice>& a) const {
+  [[nodiscard, gnu::always_inline]] double delta(const Lattice& lat, const attempt_of<Lattice>& a) const {
     static_assert((EnergyTerm<Terms, Lattice> && ...), "every term needs delta(lattice, attempt)");
-    return std::apply([&](const auto&... t) { return (0.0 + ... + static_cast<double>(t.delta(lat, a))); },
-                      terms_);
+    return [&]<std::size_t... I>(std::index_sequence<I...>) __attribute__((always_inline)) {
+      return (0.0 + ... + static_cast<double>(std::get<I>(terms_).delta(lat, a)));
+    }(std::index_sequence_for<Terms...>{});
   }
 
   /// Sum of the totals of the conservative terms (non-conservative ones have none).

@@ -44,13 +44,19 @@ struct compartment_stats {
 
 /// What the copies of one block of a parallel sweep (mc/parallel_sweep.hpp) did to the
 /// environment's labels (medium and walls, cell `environment`): every block may touch them at
-/// once, so their volumes and centre sums are summed here and added to the lattice after the
-/// block (lattice::apply), and their member lists rebuilt at the end of the MCS. No term reads an environment
-/// label's volume, centre or members during a sweep (the parallel sweep checks its terms).
+/// once, so their volumes and centre sums are summed here, and their sites' joining and leaving
+/// their member lists recorded in order, and both are made on the lattice after the block
+/// (lattice::apply). No term reads an environment label's volume, centre or members during a
+/// sweep (the parallel sweep checks its terms).
 template <std::size_t Dim>
 struct environment_changes {
+  struct member_change {
+    site_index site;
+    std::uint32_t label;
+    bool joins;  ///< joins the label's list (else leaves it)
+  };
   std::vector<std::pair<std::uint32_t, compartment_stats<Dim>>> stats;  ///< (label, change), a few labels
-  bool members_stale = false;
+  std::vector<member_change> members;                                  ///< in the order they happened
   [[nodiscard]] compartment_stats<Dim>& of(std::uint32_t label) {
     for (auto& [l, c] : stats)
       if (l == label) return c;
@@ -58,7 +64,7 @@ struct environment_changes {
   }
   void clear() noexcept {
     stats.clear();
-    members_stale = false;
+    members.clear();
   }
 };
 
@@ -315,26 +321,29 @@ class lattice {
   /// The copy of a block of a parallel sweep: the environment's share of it goes to `env`
   /// (environment_changes). Requires no boundary set (a parallel sweep stops it).
   void copy(site_index source, site_index target, environment_changes<Dim>& env) { copy_deferring<true>(source, target, &env); }
-  /// Adds a block's environment changes to the volumes and centre sums; `env` is then cleared.
-  /// True when the block changed an environment label's members: then, before they are read,
-  /// rebuild_environment_members().
-  bool apply(environment_changes<Dim>& env) {
+  /// Makes a block's environment changes (volumes, centre sums, then its member changes in
+  /// their order); `env` is then cleared. Blocks applied in the same order give the same lists.
+  void apply(environment_changes<Dim>& env) {
     for (const auto& [l, c] : env.stats) {
       stats_[l].volume += c.volume;
       for (std::size_t a = 0; a < Dim; ++a) stats_[l].sum[a] += c.sum[a];
     }
-    const bool stale = env.members_stale && tracking_members_;
+    for (const auto& m : env.members) {
+      if (m.joins) add_member(m.site, static_cast<Label>(m.label));
+      else remove_member(m.site, static_cast<Label>(m.label));
+    }
     env.clear();
-    return stale;
   }
-  /// The environment labels' member lists made again from the labels, in geometry order.
-  void rebuild_environment_members() {
-    if (!tracking_members_) return;
+  /// Before copies that defer the environment's member changes (copy(s, t, env)), when members
+  /// are kept: the environment labels' sites get list positions of their own, so that a site
+  /// that leaves the environment for a cell during a block (and joins the cell's list at once)
+  /// keeps its place in the environment's list until apply(). One more u32 per site from then on.
+  void separate_environment_positions() {
+    if (!tracking_members_ || !environment_pos_.empty()) return;
+    environment_pos_.assign(geo_.storage_size(), 0);
     for (std::size_t l = 0; l < members_.size(); ++l)
-      if (registry_[static_cast<Label>(l)].cell == environment) members_[l].clear();
-    for_each_site([&](site_index s) {
-      if (registry_[labels_[s]].cell == environment) add_member(s, labels_[s]);
-    });
+      if (registry_[static_cast<Label>(l)].cell == environment)
+        for (std::size_t i = 0; i < members_[l].size(); ++i) environment_pos_[members_[l][i]] = static_cast<std::uint32_t>(i);
   }
 
  private:
@@ -419,8 +428,10 @@ class lattice {
       at += n;
     }
     at = 0;
-    for (auto& m : members_) {
-      for (std::size_t i = 0; i < m.size(); ++i) m[i] = order[at + i], member_pos_[m[i]] = static_cast<std::uint32_t>(i);
+    for (std::size_t l = 0; l < members_.size(); ++l) {
+      auto& m = members_[l];
+      auto& pos = positions_of(static_cast<Label>(l));
+      for (std::size_t i = 0; i < m.size(); ++i) m[i] = order[at + i], pos[m[i]] = static_cast<std::uint32_t>(i);
       at += m.size();
     }
   }
@@ -437,6 +448,7 @@ class lattice {
       members_[l].reserve(v + v / 16 + 64);
     }
     member_pos_.assign(geo_.storage_size(), 0);
+    if (!environment_pos_.empty()) environment_pos_.assign(geo_.storage_size(), 0);
     for_each_site([&](site_index s) { add_member(s, labels_[s]); });
     tracking_members_ = true;
   }
@@ -578,9 +590,10 @@ class lattice {
     write(s, new_label, c);
     if (tracking_members_) {
       if constexpr (Deferring) {
-        if (!old_shared) remove_member(s, old_label);
-        if (!new_shared) add_member(s, new_label);
-        env->members_stale = env->members_stale || old_shared || new_shared;
+        if (old_shared) env->members.push_back({s, old_label, false});
+        else remove_member(s, old_label);
+        if (new_shared) env->members.push_back({s, new_label, true});
+        else add_member(s, new_label);
       } else {
         remove_member(s, old_label);
         add_member(s, new_label);
@@ -617,17 +630,24 @@ class lattice {
     boundary_.assign(s, mask, weight);
   }
 
-  void add_member(site_index s, Label l) {
+  /// Where a site of label l stands in l's list: the environment's labels have positions of
+  /// their own once a parallel sweep has asked for them (separate_environment_positions).
+  [[nodiscard, gnu::always_inline]] std::vector<std::uint32_t>& positions_of(Label l) noexcept {
+    return !environment_pos_.empty() && registry_[l].cell == environment ? environment_pos_ : member_pos_;
+  }
+  // Always inlined: a copy's bookkeeping (GCC outlined add_member once positions_of was added).
+  [[gnu::always_inline]] void add_member(site_index s, Label l) {
     if (l >= members_.size()) members_.resize(registry_.size());
-    member_pos_[s] = static_cast<std::uint32_t>(members_[l].size());
+    positions_of(l)[s] = static_cast<std::uint32_t>(members_[l].size());
     members_[l].push_back(s);
   }
-  void remove_member(site_index s, Label l) noexcept {
+  [[gnu::always_inline]] void remove_member(site_index s, Label l) noexcept {
     auto& list = members_[l];
-    const std::uint32_t p = member_pos_[s];
+    auto& pos = positions_of(l);
+    const std::uint32_t p = pos[s];
     const site_index last = list.back();
     list[p] = last;
-    member_pos_[last] = p;
+    pos[last] = p;
     list.pop_back();
   }
 
@@ -685,6 +705,7 @@ class lattice {
   bool tracking_members_ = false;
   std::vector<std::vector<site_index>> members_;
   std::vector<std::uint32_t> member_pos_;
+  std::vector<std::uint32_t> environment_pos_;  ///< the environment labels' positions (empty: in member_pos_)
   std::vector<std::int32_t> copy_offsets_;
   std::vector<int> opposite_;  ///< copy direction k's reverse, by index
   boundary_set boundary_;

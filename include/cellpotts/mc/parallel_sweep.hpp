@@ -265,7 +265,7 @@ class parallel_sweep {
     held_.resize(lat.label_count());
     owner_.resize(static_cast<std::size_t>(lat.last_cell()) + 1);
     for (auto& b : blocks_) b.counts = {}, b.held = 0;
-    bool members_stale = false;
+    lat.separate_environment_positions();
 
     // The colours in an order drawn for this MCS (Fisher-Yates).
     std::vector<int> order(static_cast<std::size_t>(layout_.colours()));
@@ -286,9 +286,8 @@ class parallel_sweep {
         mc_.sweep_block(layout_.block(static_cast<int>(d), colour), g, b.counts, gd);
       });
       if (peers_) replay_others();
-      for (auto& b : blocks_) members_stale = lat.apply(b.env) || members_stale;
+      for (auto& b : blocks_) lat.apply(b.env);  // in block order: the same lists on any threads and processes
     }
-    if (members_stale) lat.rebuild_environment_members();  // once per MCS: nothing reads them during it
     mc_.end_blocks();
     sweep_counts c;
     for (const auto& b : blocks_) c += b.counts, held_back_ += b.held;

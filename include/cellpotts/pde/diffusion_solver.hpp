@@ -80,9 +80,10 @@ enum class solve_region : std::uint8_t { full, restricted };
 /// How the full region finds its secreting and uptaking sites: from the lattice's member lists
 /// after the rows (`listed`: cheap when they are few, as in a single cell's model, but on the
 /// caller's thread) or by reading every site's label in the row pass (`by_row`: shared among a
-/// team's threads; what a tissue needs). `automatic`: by rows when those sites are more than
-/// 1/8 of the lattice or the lattice keeps no member lists. The field is the same bits either
-/// way (tested).
+/// team's threads; what a tissue on threads needs). `automatic`: by rows when those sites are
+/// more than 1/8 of the lattice and a team of several threads shares the rows, or when the
+/// lattice keeps no member lists (on one thread the list measured faster). The field is the
+/// same bits either way (tested).
 enum class source_pass : std::uint8_t { automatic, listed, by_row };
 
 template <std::size_t Dim>
@@ -216,7 +217,7 @@ class diffusion_solver {
       collect_sources(lat);
       gather_secretion();
     } else {
-      note_acting_labels(lat);
+      note_acting_labels(lat, team != nullptr && team->size() > 1);
     }
     const double d = p_.diffusion / substeps_, k = p_.decay / substeps_;
     for (int n = 0; n < substeps_; ++n) {
@@ -379,7 +380,7 @@ class diffusion_solver {
   /// Which labels secrete or take up, by their types now (labels and types change between steps).
   /// ... and how they are found this step (source_pass), listing them if by the member lists.
   template <class Lattice>
-  void note_acting_labels(const Lattice& lat) {
+  void note_acting_labels(const Lattice& lat, bool shared_rows) {
     using label = typename Lattice::label_type;
     acting_labels_.assign(lat.label_count(), 0);
     std::int64_t sites = 0;
@@ -389,7 +390,7 @@ class diffusion_solver {
       if (acting_labels_[l]) sites += lat.volume(static_cast<label>(l));
     }
     const bool many = static_cast<std::size_t>(sites) > lat.site_count() / 8;
-    by_row_ = sites > 0 && (pass_ == source_pass::by_row || !lat.tracks_members() || (pass_ == source_pass::automatic && many));
+    by_row_ = sites > 0 && (pass_ == source_pass::by_row || !lat.tracks_members() || (pass_ == source_pass::automatic && many && shared_rows));
     acting_sites_.clear();
     if (sites == 0 || by_row_) return;
     for (std::size_t l = 0; l < lat.label_count(); ++l)

@@ -277,7 +277,7 @@ struct tissue_spec {
        "", "compucell3d|artistoo"},
       {"sampler", parameter_kind::text, 0, 0, "auto", "", "copy-attempt sampler: auto, pairs, boundary, uniform (all N exact attempts per MCS) or artistoo (Artistoo's clock: attempts until the sum of 1/|border| reaches 1)", "", "CPM.timeStep", "auto|pairs|boundary|uniform|artistoo"},
       {"seed", parameter_kind::integer, 0, 9.2e18, "1", "", "random seed (initialisers, then the sweeps)", "Potts/RandomSeed", "seed"},
-      {"threads", parameter_kind::integer, 1, 1024, "1", "", "threads of the sweep (more than 1: the parallel sweep; the output does not depend on them)", "", ""},
+      {"threads", parameter_kind::integer, 1, 1024, "1", "", "threads of the sweep and the fields' solver (more than 1: the parallel sweep; the output does not depend on them)", "", ""},
       {"subdomains", parameter_kind::integer, 0, 65535, "0: up to four per thread (halves >= 16 sites)", "",
        "pieces of the lattice for the parallel sweep: the output depends on them (1 with 1 thread: the serial sweep)", "", ""},
       {"J", parameter_kind::real, -1e9, 1e9, "0 for a pair not listed (CompuCell3D's)", "energy/bond",

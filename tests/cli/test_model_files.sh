@@ -140,6 +140,61 @@ killed_mid_run "$work/pk" 0.2 "$bin" --log-level warn run "$root/examples/models
   && ok "parallel run killed mid-run" || bad "the parallel run was not killed mid-run"
 "$bin" run --resume "$work/pk" --threads 1 > "$work/presume.log" 2>&1 || bad "resume --threads 1 (exit $?): $(tail -1 "$work/presume.log")"
 same_outputs "$work/p2" "$work/pk" && ok "killed on 2 threads, resumed on 1: every output identical" || bad "the resumed parallel run differs"
+# A tissue with a field whose sources are dense (the medium secretes, the cells take up):
+# on 2 threads its rows and sources are shared out (by rows), on 1 thread the sources are listed
+# from the members; the environment's members change per block. Every output and frame (the
+# field included) is the same, and a run killed on 2 threads resumes on 1 to the same bytes.
+cat > "$work/field.toml" << 'MODEL'
+[model]
+name = "field-threads"
+conventions = "compucell3d"
+[potts]
+dimensions = [64, 48]
+temperature = 10
+copy_order = 2
+steps = 1200
+seed = 3
+subdomains = 2
+[[cell_types]]
+name = "Mobile"
+volume = { target = 25, lambda = 2 }
+[contact]
+order = 2
+energies = [["Medium", "Mobile", 10], ["Mobile", "Mobile", 14]]
+[field]
+name = "signal"
+diffusion = 0.5
+decay = 0.001
+secretion = [{ type = "Medium", rate = 0.02 }]
+uptake = [{ type = "Mobile", max = 0.01, relative = 0.1 }]
+chemotaxis = [{ type = "Mobile", lambda = 30, towards = ["Medium"] }]
+[[initializers]]
+kind = "uniform"
+box_min = [10, 10]
+box_max = [54, 38]
+width = 5
+types = ["Mobile"]
+[output]
+record_every = 100
+frame_every = 400
+checkpoint_every = 100
+MODEL
+# same_files A B: cells.csv, contacts.csv and every .vti frame of A equal B's (model.toml records the threads).
+same_files() {
+  local f same=0
+  for f in cells.csv contacts.csv $(cd "$1" && ls frames/*.vti); do
+    cmp -s "$1/$f" "$2/$f" || { same=1; echo "  differs: $f"; }
+  done
+  return $same
+}
+"$bin" --log-level warn run "$work/field.toml" --threads 2 --out "$work/f2" || bad "field model on 2 threads"
+"$bin" --log-level warn run "$work/field.toml" --threads 1 --out "$work/f1" || bad "field model on 1 thread"
+[[ $(ls "$work/f2/frames/"*.vti | wc -l) -ge 3 ]] && same_files "$work/f1" "$work/f2" \
+  && ok "a field with dense sources: 1 and 2 threads give the same cells, contacts and frames" || bad "field model: the output depends on the threads"
+killed_mid_run "$work/fk" 0.1 "$bin" --log-level warn run "$work/field.toml" --threads 2 --out "$work/fk" \
+  && ok "field model killed mid-run" || bad "the field model was not killed mid-run"
+"$bin" run --resume "$work/fk" --threads 1 > "$work/fresume.log" 2>&1 || bad "field model resume --threads 1 (exit $?): $(tail -1 "$work/fresume.log")"
+same_files "$work/f2" "$work/fk" && ok "field model killed on 2 threads, resumed on 1: cells, contacts and frames identical" || bad "the resumed field model differs"
 err=$("$bin" run "$root/examples/models/cellsort_2d.toml" --out "$work/p1000" --set potts.subdomains=1000 2>&1); code=$?
 [[ $code == 2 && "$err" == *"subdomains"* && ! -e "$work/p1000" ]] && ok "too many subdomains: exit 2 naming potts.subdomains, nothing written" \
   || bad "subdomains=1000: exit $code: $err"

@@ -129,10 +129,10 @@ void check(const tissue_spec& s) {
   if (s.subdomains > 0 && s.threads > s.subdomains)
     refuse("threads", std::to_string(s.threads) + " with subdomains = " + std::to_string(s.subdomains) + ": at most " +
                           std::to_string(s.subdomains) + " (a subdomain's block is swept by one thread; 1 subdomain: the serial sweep)");
-  if (subdomains_of(s) > 1 && s.sampler != chosen_sampler::kind::automatic && s.sampler != chosen_sampler::kind::uniform)
-    refuse("sampler", std::string("\"") + std::string(name_of(s.sampler)) +
-                          "\" with more than one subdomain: the parallel sweep draws its sources uniformly (auto or uniform)");
   if (const int n = subdomains_of(s); n > 1) {
+    if (s.sampler != chosen_sampler::kind::automatic && s.sampler != chosen_sampler::kind::uniform)
+      refuse("sampler", std::string("\"") + std::string(name_of(s.sampler)) +
+                            "\" with more than one subdomain: the parallel sweep draws its sources uniformly (auto or uniform)");
     try {  // the parallel sweep's decomposition fits the lattice
       if (dim == 2) (void)decomposition<2>::grid_for(geometry_checked<2>(s), n, separation_of<2>(s.copy_order));
       else (void)decomposition<3>::grid_for(geometry_checked<3>(s), n, separation_of<3>(s.copy_order));

@@ -282,7 +282,7 @@ class parallel_sweep {
         rng g = block_stream(seed, mcs, static_cast<std::uint64_t>(colour), d);
         auto& b = blocks_[d];
         b.copies.clear();
-        const guard gd{held_.data(), stamp_, static_cast<std::uint32_t>(d), &b.env, &b.held, peers_ ? &b.copies : nullptr};
+        const guard gd = guard_for(d, peers_ ? &b.copies : nullptr);
         mc_.sweep_block(layout_.block(static_cast<int>(d), colour), g, b.counts, gd);
       });
       if (peers_) replay_others();
@@ -331,6 +331,11 @@ class parallel_sweep {
       if (copies) copies->push_back(std::uint64_t{source} << 32 | target);
     }
   };
+  /// The guard of block d's attempts this phase; `copies` records its accepted copies (or none).
+  [[nodiscard]] guard guard_for(std::size_t d, std::vector<std::uint64_t>* copies) {
+    auto& b = blocks_[d];
+    return {held_.data(), stamp_, static_cast<std::uint32_t>(d), &b.env, &b.held, copies};
+  }
   struct alignas(64) block_state {  // a cache line of its own: its counters change at every attempt
     environment_changes<dimension> env;
     sweep_counts counts;
@@ -375,7 +380,7 @@ class parallel_sweep {
         b.counts = {theirs.at(i + 1), theirs.at(i + 2), theirs.at(i + 3)};
         b.held = theirs.at(i + 4);
         const auto n = static_cast<std::size_t>(theirs.at(i + 5));
-        const guard gd{held_.data(), stamp_, static_cast<std::uint32_t>(d), &b.env, &b.held, nullptr};
+        const guard gd = guard_for(d, nullptr);
         for (std::size_t k = i + 6; k < i + 6 + n; ++k)
           mc_.replay_copy(static_cast<site_index>(theirs.at(k) >> 32), static_cast<site_index>(theirs.at(k) & 0xffffffffu), gd);
         i += 6 + n;

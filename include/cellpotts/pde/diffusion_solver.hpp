@@ -11,8 +11,9 @@
 //   periodic axes wrap, bounded axes are no-flux (a missing neighbour counts as F itself).
 // Sources are given by compartment type, optionally only on sites with a face neighbour of
 // another given type (the F-actin source: lamellipodium touching the substrate). The full
-// region reads each site's type in its row pass (rows can be shared out among threads); the
-// restricted one lists the source sites from the lattice's members once per step.
+// region finds its secreting and uptaking sites per step from the lattice's members, or, when
+// its rows are shared among threads and those sites are many, by their labels in the row pass
+// (source_pass); the restricted one lists its source sites from the members.
 //
 // Two regions, one kernel. `full` updates every site (the reference). `restricted` updates
 // only where F can be non-negligible: the sites with |F| > `negligible`, the sources, and
@@ -227,7 +228,7 @@ class diffusion_solver {
   }
 
   /// The restricted region's source sites of the last step() with their rates per MCS (not
-  /// divided by substeps). The full region keeps no list: its row pass reads each site's type.
+  /// divided by substeps); the full region keeps none (source_pass).
   [[nodiscard]] const std::vector<std::pair<site_index, double>>& sources() const noexcept { return source_sites_; }
 
  private:
@@ -377,8 +378,9 @@ class diffusion_solver {
     last_updated_ = geo.site_count();
   }
 
-  /// Which labels secrete or take up, by their types now (labels and types change between steps).
-  /// ... and how they are found this step (source_pass), listing them if by the member lists.
+  /// Which labels secrete or take up, by their types now (labels and types change between
+  /// steps), and how their sites are found this step (source_pass): listed here from the
+  /// members, or left to the row pass.
   template <class Lattice>
   void note_acting_labels(const Lattice& lat, bool shared_rows) {
     using label = typename Lattice::label_type;

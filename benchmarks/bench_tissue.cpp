@@ -176,12 +176,15 @@ void serial(benchmark::State& state) {
   state.counters["MCS/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
+/// The benchmarks' field: secreted by the condensing cells, one substep.
+cp::diffusion_parameters secreted_field(const demo<3>& d) { return {0.1, 0.01, {{d.s.condensing, 1.0, std::nullopt}}}; }
+
 /// One MCS of a field on cellsort_3D's lattice of side range(0), on range(1) threads.
 void field(benchmark::State& state) {
   demo<3> d(static_cast<int>(state.range(0)));
   auto& lat = d.s.lat;
   lat.track_members();
-  cp::diffusion_solver<3> solver(lat.geo(), {0.1, 0.01, {{d.s.condensing, 1.0, std::nullopt}}});
+  cp::diffusion_solver<3> solver(lat.geo(), secreted_field(d));
   cp::scalar_field<3> f(lat.geo());
   cp::worker_team team(static_cast<int>(state.range(1)));
   for (int t = 0; t < 5; ++t) solver.step(lat, f, &team);
@@ -198,7 +201,7 @@ void parallel_field(benchmark::State& state) {
   using lattice_type = typename demo<3>::lattice_type;
   cp::metropolis<lattice_type, decltype(h), cp::uniform_sampler> mc(s.lat, h, p.temperature, p.order);
   cp::parallel_sweep<decltype(mc)> sweep(mc, static_cast<int>(state.range(1)), static_cast<int>(state.range(2)));
-  cp::diffusion_solver<3> solver(s.lat.geo(), {0.1, 0.01, {{s.condensing, 1.0, std::nullopt}}});
+  cp::diffusion_solver<3> solver(s.lat.geo(), secreted_field(d));
   cp::scalar_field<3> f(s.lat.geo());
   std::uint64_t t = 0;
   const auto mcs = [&] {

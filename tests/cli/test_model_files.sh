@@ -111,10 +111,12 @@ killed_mid_run() {
   wait "$pid" 2> /dev/null
   [[ ! -e "$dir/cells.csv" && -s "$dir/checkpoint.bin" ]]
 }
-# same_outputs A B: cells.csv, contacts.csv, frames.pvd, model.toml and every frame of A equal B's.
+# same_outputs A B [--not-model]: cells.csv, contacts.csv, frames.pvd, model.toml (not with
+# --not-model: it records the threads) and every frame of A equal B's.
 same_outputs() {
-  local f same=0
-  for f in cells.csv contacts.csv frames.pvd model.toml $(cd "$1" && ls frames/*); do
+  local f same=0 model=model.toml
+  [[ ${3-} == --not-model ]] && model=
+  for f in cells.csv contacts.csv frames.pvd $model $(cd "$1" && ls frames/*); do
     cmp -s "$1/$f" "$2/$f" || { same=1; echo "  differs: $f"; }
   done
   return $same
@@ -179,22 +181,14 @@ record_every = 100
 frame_every = 400
 checkpoint_every = 100
 MODEL
-# same_files A B: cells.csv, contacts.csv and every .vti frame of A equal B's (model.toml records the threads).
-same_files() {
-  local f same=0
-  for f in cells.csv contacts.csv $(cd "$1" && ls frames/*.vti); do
-    cmp -s "$1/$f" "$2/$f" || { same=1; echo "  differs: $f"; }
-  done
-  return $same
-}
 "$bin" --log-level warn run "$work/field.toml" --threads 2 --out "$work/f2" || bad "field model on 2 threads"
 "$bin" --log-level warn run "$work/field.toml" --threads 1 --out "$work/f1" || bad "field model on 1 thread"
-[[ $(ls "$work/f2/frames/"*.vti | wc -l) -ge 3 ]] && same_files "$work/f1" "$work/f2" \
+[[ $(ls "$work/f2/frames/"*.vti | wc -l) -ge 3 ]] && same_outputs "$work/f1" "$work/f2" --not-model \
   && ok "a field with dense sources: 1 and 2 threads give the same cells, contacts and frames" || bad "field model: the output depends on the threads"
 killed_mid_run "$work/fk" 0.1 "$bin" --log-level warn run "$work/field.toml" --threads 2 --out "$work/fk" \
   && ok "field model killed mid-run" || bad "the field model was not killed mid-run"
 "$bin" run --resume "$work/fk" --threads 1 > "$work/fresume.log" 2>&1 || bad "field model resume --threads 1 (exit $?): $(tail -1 "$work/fresume.log")"
-same_files "$work/f2" "$work/fk" && ok "field model killed on 2 threads, resumed on 1: cells, contacts and frames identical" || bad "the resumed field model differs"
+same_outputs "$work/f2" "$work/fk" && ok "field model killed on 2 threads, resumed on 1: every output identical" || bad "the resumed field model differs"
 err=$("$bin" run "$root/examples/models/cellsort_2d.toml" --out "$work/p1000" --set potts.subdomains=1000 2>&1); code=$?
 [[ $code == 2 && "$err" == *"subdomains"* && ! -e "$work/p1000" ]] && ok "too many subdomains: exit 2 naming potts.subdomains, nothing written" \
   || bad "subdomains=1000: exit $code: $err"

@@ -11,7 +11,6 @@
 #include <functional>
 #include <string>
 #include <thread>
-#include <utility>
 #include <vector>
 
 #include "cellpotts/core/checks.hpp"
@@ -58,11 +57,6 @@ class worker_team {
   std::vector<std::thread> workers_;
 };
 
-/// Part `part` of [0, n) cut into `parts` contiguous ranges, in order: [lo, hi).
-[[nodiscard]] constexpr std::pair<std::size_t, std::size_t> range_of(std::size_t n, std::size_t part, std::size_t parts) noexcept {
-  return {n * part / parts, n * (part + 1) / parts};
-}
-
 /// f(lo, hi) over [0, n) in contiguous ranges, one per worker of `team` (all of it on the
 /// caller without a team). For work whose items are independent, so that the result cannot
 /// depend on how [0, n) is cut.
@@ -71,8 +65,8 @@ void for_each_range(worker_team* team, std::size_t n, F&& f) {
   if (team == nullptr || team->size() == 1 || n < 2) return f(std::size_t{0}, n);
   const auto parts = static_cast<std::size_t>(team->size());
   team->run([&](int worker) {
-    const auto [lo, hi] = range_of(n, static_cast<std::size_t>(worker), parts);
-    f(lo, hi);
+    const auto w = static_cast<std::size_t>(worker);
+    f(n * w / parts, n * (w + 1) / parts);
   });
 }
 

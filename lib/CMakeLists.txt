@@ -34,6 +34,7 @@ add_library(cellpotts
   model/model_file.cpp
   model/crawling_cell/config.cpp
   model/tissue.cpp
+  model/tissue_wide_labels.cpp
   model/toml_input.cpp)
 add_library(cellpotts::cellpotts ALIAS cellpotts)
 set_target_properties(cellpotts PROPERTIES EXPORT_NAME cellpotts POSITION_INDEPENDENT_CODE ON)

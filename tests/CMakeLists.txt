@@ -29,6 +29,7 @@ add_executable(cellpotts_tests
   model/test_initializers.cpp
   model/test_life_cycle.cpp
   model/test_model_file.cpp
+  model/test_tissue_labels.cpp
   analysis/test_msd.cpp
   analysis/test_furth.cpp
   analysis/test_synthetic.cpp

@@ -133,16 +133,17 @@ struct model_run_options {
 
 /// `peers`: the MPI ranks of `mpirun -np N cellpotts run` (rank 0 runs this; follow_tissue the
 /// others), or none.
-template <std::size_t Dim>
+template <class Tissue>
 int run_tissue(const model::model_file& m, const model_folder& out, bool resume, mpi_sweep* peers) {
-  using tissue = model::tissue<Dim>;
+  using tissue = Tissue;
+  constexpr std::size_t Dim = Tissue::dimension;
   const std::string model_text = model::to_toml(m);
   {  // A lattice beyond this machine's memory is a clear error, not an allocation failure later.
     coord<Dim> e{};
     std::array<boundary, Dim> bc{};
     for (std::size_t a = 0; a < Dim; ++a) e[a] = m.spec.extent[a], bc[a] = m.spec.boundaries[a];
     // The per-site arrays, about as much again for the boundary set and the sampler, 64 MB else.
-    const double need = 2.0 * static_cast<double>(cellpotts::lattice<Dim>::bytes_needed(geometry<Dim>(e, bc))) + 64e6;
+    const double need = 2.0 * static_cast<double>(Tissue::lattice_type::bytes_needed(geometry<Dim>(e, bc))) + 64e6;
     if (need > available_memory_bytes())
       throw io::config_error("potts.dimensions: the lattice " + geometry<Dim>(e, bc).describe() + " needs about " +
                              std::to_string(static_cast<long long>(need / 1048576.0)) + " MiB; " + available_memory_text() + " available");
@@ -182,8 +183,8 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
   const std::string stored_model = io::read_file(out.model());
 
   const auto& lat = t.lattice();
-  spdlog::info("cellpotts {} model '{}': {}D {} sites, {} types, {} cells, T = {}, seed {}, {} MCS{} -> {}", version_string,
-               m.spec.name, Dim, lat.site_count(), m.spec.types.size(), t.cell_count(), m.spec.temperature, m.spec.seed,
+  spdlog::info("cellpotts {} model '{}': {}D {} sites ({}-bit labels), {} types, {} cells, T = {}, seed {}, {} MCS{} -> {}", version_string,
+               m.spec.name, Dim, lat.site_count(), 8 * sizeof(typename Tissue::label_type), m.spec.types.size(), t.cell_count(), m.spec.temperature, m.spec.seed,
                m.spec.steps, m.spec.anneal ? " + " + std::to_string(m.spec.anneal) + " at T = 0" : std::string(), out.dir.string());
   if (const auto layout = t.sweep_layout(); !layout.empty())
     spdlog::info("parallel sweep: {} on {} thread(s)", layout, std::min(m.spec.threads, m.spec.subdomains > 0 ? m.spec.subdomains : m.spec.threads));
@@ -298,16 +299,16 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
 /// The ranks of an MPI run but rank 0: rank 0 decides and writes; these hold the same model and
 /// step it in lock-step (their share of the subdomains swept, the others' replayed). Signals are
 /// left to rank 0, which checkpoints and then ends every rank.
-template <std::size_t Dim>
+template <class Tissue>
 int follow_tissue(const model::model_file& m, const model_folder& out, mpi_sweep& peers) {
   std::signal(SIGINT, SIG_IGN);
   std::signal(SIGTERM, SIG_IGN);
   const auto start = peers.wait_for_start();
   if (!start.go) return 0;
   try {
-    model::tissue<Dim> t(m.spec);
+    Tissue t(m.spec);
     t.spread_over(&peers);
-    if (start.resumed) t.load(io::read_checkpoint(out.checkpoint(), model::tissue<Dim>::checkpoint_model()));
+    if (start.resumed) t.load(io::read_checkpoint(out.checkpoint(), Tissue::checkpoint_model()));
     const std::uint64_t total = m.spec.steps + m.spec.anneal;
     const bool stops = m.stop.max_cells > 0 || m.stop.min_cells > 0;
     while (t.mcs() < total) {  // rank 0's run_until, its stop condition included
@@ -381,10 +382,9 @@ int model_run_command(const std::vector<std::string>& args) {
   // Under mpirun: one model spread over the ranks (its subdomains), rank 0 writing.
   std::unique_ptr<mpi_sweep> peers = launched_by_mpi() ? mpi_sweep::start() : nullptr;
   if (peers && peers->size() > 1 && peers->rank() > 0)
-    return m.spec.extent.size() == 2 ? follow_tissue<2>(m, out, *peers) : follow_tissue<3>(m, out, *peers);
+    return model::with_tissue_type(m.spec, [&]<class T>(std::type_identity<T>) { return follow_tissue<T>(m, out, *peers); });
   mpi_sweep* shared = peers && peers->size() > 1 ? peers.get() : nullptr;
-  const int code = m.spec.extent.size() == 2 ? run_tissue<2>(m, out, o.resume.has_value(), shared)
-                                             : run_tissue<3>(m, out, o.resume.has_value(), shared);
+  const int code = model::with_tissue_type(m.spec, [&]<class T>(std::type_identity<T>) { return run_tissue<T>(m, out, o.resume.has_value(), shared); });
   if (code == 130 && shared) shared->abort(130);  // interrupted: its checkpoint is written; the others wait in the sweep
   return code;
 }

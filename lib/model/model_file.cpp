@@ -354,10 +354,11 @@ model_file read_document(const toml::table& doc, std::string_view source, const 
     f.number("seed", decl(P, "seed"), s.seed);
     f.number("threads", decl(P, "threads"), s.threads);
     f.number("subdomains", decl(P, "subdomains"), s.subdomains);
+    f.number("label_bits", decl(P, "label_bits"), s.label_bits);
     std::string mean = "geometric";
     f.text("act_mean", decl(P, "act_mean"), mean);
     s.act_mean = mean == "arithmetic" ? activity_mean::arithmetic : activity_mean::geometric;
-    f.finish("dimensions, boundaries, temperature, copy_order, sampler, steps, anneal, seed, threads, subdomains, act_mean");
+    f.finish("dimensions, boundaries, temperature, copy_order, sampler, steps, anneal, seed, threads, subdomains, label_bits, act_mean");
     if (s.extent.empty()) f.missing("dimensions", "2 or 3 extents");
   } else {
     throw config_error(std::string(source) + ": a model file needs a [potts] table (dimensions, temperature, ...)");
@@ -942,6 +943,14 @@ int subdomains_written(const tissue_spec& s) {
     return s.subdomains;
   }
 }
+/// Likewise the label width: resolved (a resumed run rebuilds the lattice it saved).
+int label_bits_written(const tissue_spec& s) {
+  try {
+    return label_bits_of(s);
+  } catch (const std::invalid_argument&) {
+    return s.label_bits;
+  }
+}
 }  // namespace
 
 std::string to_toml(const model_file& m) {
@@ -983,7 +992,7 @@ std::string to_toml(const model_file& m) {
   for (auto b : s.boundaries) bcs.push_back(b == boundary::periodic ? "periodic" : "bounded");
   o << "[potts]\ndimensions = " << ints(s.extent) << "\nboundaries = " << words(bcs) << "\ntemperature = " << num(s.temperature)
     << "\ncopy_order = " << s.copy_order << "\nsampler = " << q(sampler) << "\nsteps = " << s.steps << "\nanneal = " << s.anneal
-    << "\nseed = " << s.seed << "\nthreads = " << s.threads << "\nsubdomains = " << subdomains_written(s)
+    << "\nseed = " << s.seed << "\nthreads = " << s.threads << "\nsubdomains = " << subdomains_written(s) << "\nlabel_bits = " << label_bits_written(s)
     << "\nact_mean = \"" << (s.act_mean == activity_mean::arithmetic ? "arithmetic" : "geometric") << "\"\n\n";
   for (const auto& t : s.types) {
     o << "[[cell_types]]\nname = " << q(t.name) << "\nfrozen = " << (t.frozen ? "true" : "false") << "\nvolume = { target = " << num(t.target_volume)

@@ -17,6 +17,7 @@
 #include <memory>
 #include <numeric>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "cellpotts/analysis/furth.hpp"
@@ -245,22 +246,27 @@ namespace cm = cellpotts::model;
 struct py_model {
   cm::model_file file;
   std::string toml;  ///< the model resolved (what save() stores and load() rebuilds from)
-  std::unique_ptr<cm::tissue<2>> t2;
-  std::unique_ptr<cm::tissue<3>> t3;
+  /// The model, of its dimension and label width (model::with_tissue_type).
+  std::variant<std::unique_ptr<cm::tissue<2>>, std::unique_ptr<cm::tissue<3>>, std::unique_ptr<cm::tissue<2, std::uint32_t>>,
+               std::unique_ptr<cm::tissue<3, std::uint32_t>>>
+      model;
 
   explicit py_model(cm::model_file f) : file(std::move(f)), toml(cm::to_toml(file)) {
-    if (file.spec.extent.size() == 2) t2 = std::make_unique<cm::tissue<2>>(file.spec);
-    else t3 = std::make_unique<cm::tissue<3>>(file.spec);
+    try {  // what only building the model finds (the initialisers' cells against potts.label_bits, a PIF's content)
+      cm::with_tissue_type(file.spec, [&]<class T>(std::type_identity<T>) { model = std::make_unique<T>(file.spec); });
+    } catch (const std::invalid_argument& e) {
+      throw io::config_error(e.what());
+    }
   }
-  [[nodiscard]] std::size_t dimension() const { return t2 ? 2 : 3; }
-  /// Calls f(tissue) with the model of its dimension.
+  [[nodiscard]] std::size_t dimension() const { return file.spec.extent.size(); }
+  /// Calls f(tissue) with the model.
   template <class F>
   decltype(auto) with(F&& f) {
-    return t2 ? f(*t2) : f(*t3);
+    return std::visit([&](auto& t) -> decltype(auto) { return f(*t); }, model);
   }
   template <class F>
   decltype(auto) with(F&& f) const {
-    return t2 ? f(std::as_const(*t2)) : f(std::as_const(*t3));
+    return std::visit([&](const auto& t) -> decltype(auto) { return f(std::as_const(*t)); }, model);
   }
   /// A numpy view (z, y, x) or (y, x) of the padded label storage, read-only, owned by `owner`.
   py::array labels(const py::object& owner) const {
@@ -663,6 +669,8 @@ PYBIND11_MODULE(_core, m) {
               return s.with([&](auto& t) { return static_cast<std::int64_t>(t.new_cell(type)); });
             } catch (const std::invalid_argument& e) {
               throw io::config_error(e.what());
+            } catch (const std::length_error& e) {  // every label in use: the message names potts.label_bits
+              throw io::config_error(e.what());
             }
           },
           "type"_a,
@@ -741,7 +749,12 @@ PYBIND11_MODULE(_core, m) {
                throw io::config_error(std::string("divide: ") + e.what());
              }
              return s.with([&](auto& t) -> py::object {
-               const auto d = t.divide(cell_label(t, l), a);
+               std::optional<typename std::decay_t<decltype(t)>::label_type> d;
+               try {
+                 d = t.divide(cell_label(t, l), a);
+               } catch (const std::length_error& e) {  // every label in use: the message names potts.label_bits
+                 throw io::config_error(e.what());
+               }
                return d ? py::object(py::int_(static_cast<std::int64_t>(*d))) : py::object(py::none());
              });
            },

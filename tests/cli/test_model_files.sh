@@ -41,6 +41,10 @@ for m in cellsort_2d cellsort_3d; do
   "$bin" --log-level warn run "$root/examples/models/$m.toml" --out "$work/$m" --steps 20 --set output.frame_every=10 \
     && [[ -s "$work/$m/frames/mcs_20.png" ]] && ok "examples/models/$m.toml runs" || bad "examples/models/$m.toml"
 done
+# The large tissue's file at 48³ (1 728 cells; its own 224³ is the demonstration, docs/benchmarks.md).
+"$bin" --log-level warn run "$root/examples/models/large_tissue_3d.toml" --out "$work/large" --steps 4 --set 'potts.dimensions=[48, 48, 48]' \
+  --set 'initializers.0.box_max=[48, 48, 48]' && grep -q '"cells": 1728' "$work/large/summary.json" && [[ -s "$work/large/frames/mcs_4.png" ]] \
+  && ok "examples/models/large_tissue_3d.toml runs (at 48³)" || bad "examples/models/large_tissue_3d.toml"
 
 # Rules: the growing, dividing tissue grows from its blob and its cells divide.
 "$bin" --log-level warn run "$root/examples/models/growing_tissue.toml" --out "$work/grow" || bad "growing_tissue.toml"
@@ -189,6 +193,22 @@ killed_mid_run "$work/fk" 0.1 "$bin" --log-level warn run "$work/field.toml" --t
   && ok "field model killed mid-run" || bad "the field model was not killed mid-run"
 "$bin" run --resume "$work/fk" --threads 1 > "$work/fresume.log" 2>&1 || bad "field model resume --threads 1 (exit $?): $(tail -1 "$work/fresume.log")"
 same_outputs "$work/f2" "$work/fk" && ok "field model killed on 2 threads, resumed on 1: every output identical" || bad "the resumed field model differs"
+# potts.label_bits: 32-bit labels give the same run (the frames' label arrays are UInt32, their pictures the same).
+"$bin" --log-level warn run "$work/field.toml" --threads 2 --set potts.label_bits=32 --out "$work/w2" || bad "field model, 32-bit labels"
+same=0
+for f in cells.csv contacts.csv $(cd "$work/f2" && ls frames/*.png); do cmp -s "$work/f2/$f" "$work/w2/$f" || { same=1; echo "  differs: $f"; }; done
+grep -q 'type="UInt32" Name="label"' "$work/w2/frames/mcs_0.vti" && grep -q 'type="UInt16" Name="label"' "$work/f2/frames/mcs_0.vti" && [[ $same == 0 ]] \
+  && ok "32-bit labels: the same cells, contacts and pictures as 16-bit ones" || bad "the output depends on the label width"
+killed_mid_run "$work/wk" 0.1 "$bin" --log-level warn run "$work/field.toml" --threads 2 --set potts.label_bits=32 --out "$work/wk" \
+  && "$bin" run --resume "$work/wk" > "$work/wresume.log" 2>&1 && same_outputs "$work/w2" "$work/wk" \
+  && ok "32-bit labels: killed mid-run, resumed to the same bytes" || bad "the resumed 32-bit run differs: $(tail -1 "$work/wresume.log")"
+# More cells than 16 bits hold: the automatic width is 32.
+"$bin" run "$root/examples/models/cellsort_2d.toml" --out "$work/many" --steps 2 --set 'potts.dimensions=[600, 600]' \
+  --set 'initializers.0.centre=[300, 300]' --set initializers.0.radius=300 --set initializers.0.width=2 \
+  --set output.frame_every=0 > "$work/many.log" 2>&1 || bad "70 000 cells (exit $?): $(tail -1 "$work/many.log")"
+rows=$(grep -c '^0,' "$work/many/cells.csv")
+[[ $rows -gt 65534 ]] && grep -q "32-bit labels" "$work/many.log" && grep -q "label_bits = 32" "$work/many/model.toml" \
+  && ok "$rows cells from a model file: 32-bit labels chosen, every cell in cells.csv" || bad "more cells than 16 bits: $rows rows at MCS 0"
 err=$("$bin" run "$root/examples/models/cellsort_2d.toml" --out "$work/p1000" --set potts.subdomains=1000 2>&1); code=$?
 [[ $code == 2 && "$err" == *"subdomains"* && ! -e "$work/p1000" ]] && ok "too many subdomains: exit 2 naming potts.subdomains, nothing written" \
   || bad "subdomains=1000: exit $code: $err"

@@ -276,7 +276,7 @@ TEST_CASE("uniform sampler on a lattice beyond the caches: the plain pairs, in b
   // sampler drawing its pairs from a copy of the generator would hand the visits the pair
   // draws' numbers again).
   cp::lattice<3> lat(cp::geometry<3>({70, 70, 70}, {boundary::periodic, boundary::periodic, boundary::bounded}));
-  REQUIRE(lat.geo().storage_size() * sizeof(std::uint16_t) > cp::uniform_sampler::cached_labels);
+  REQUIRE(lat.geo().storage_size() > cp::uniform_sampler::cached_sites);
   constexpr std::size_t k = 18;
   cp::rng g(6), h(6);
   std::vector<std::pair<cp::site_index, std::size_t>> visited;
@@ -364,7 +364,7 @@ TEST_CASE("uniform sampler: visiting only the attempts not null is visiting ever
     p.radius = 28;
     cp::rng g(8);
     auto s = cp::model::make_cell_sorting<3>(p, g);
-    REQUIRE(s.lat.geo().storage_size() * sizeof(std::uint16_t) > cp::uniform_sampler::cached_labels);
+    REQUIRE(s.lat.geo().storage_size() > cp::uniform_sampler::cached_sites);
     REQUIRE(s.lat.label_count() > cp::interface_energy<3, 2>::max_dense_labels);
     const cp::hamiltonian<cp::interface_energy<3, 2>, cp::volume_constraint> h{s.contact, s.volume};
     CHECK(uniform_against_every_attempt(s.lat, h, p.temperature, p.order, 12, 21) == 0);
@@ -373,14 +373,14 @@ TEST_CASE("uniform sampler: visiting only the attempts not null is visiting ever
     cp::model::cell_sorting_params p;
     cp::rng g(10);
     auto s = cp::model::make_cell_sorting<2>(p, g);
-    REQUIRE(s.lat.geo().storage_size() * sizeof(std::uint16_t) <= cp::uniform_sampler::cached_labels);
+    REQUIRE(s.lat.geo().storage_size() <= cp::uniform_sampler::cached_sites);
     const cp::hamiltonian<cp::interface_energy<2, 2>, cp::volume_constraint> h{s.contact, s.volume};
     CHECK(uniform_against_every_attempt(s.lat, h, p.temperature, p.order, 60, 23) == 0);
   }
   SECTION("a random lattice of 72³, periodic in x and y, with walls") {
     cp::rng g(9);
     auto sys = cp::testing::make_random_system<3>({72, 72, 72}, {boundary::periodic, boundary::periodic, boundary::bounded}, g);
-    REQUIRE(sys.lat.geo().storage_size() * sizeof(std::uint16_t) > cp::uniform_sampler::cached_labels);
+    REQUIRE(sys.lat.geo().storage_size() > cp::uniform_sampler::cached_sites);
     const cp::hamiltonian<cp::interface_energy<3, 2>, cp::volume_constraint> h{cp::testing::random_contact<3, 2>(sys, g),
                                                                               cp::testing::random_volume(sys, g)};
     CHECK(uniform_against_every_attempt(sys.lat, h, 8.0, 2, 3, 22) == 0);

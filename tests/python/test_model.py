@@ -536,3 +536,27 @@ def test_the_parallel_sweep_from_python_is_the_cli_s_and_ignores_the_threads(tmp
         one.threads = 0
     with pytest.raises(cellpotts.ConfigError, match="subdomains"):
         cellpotts.Model(path=CELLSORT_2D, set=["potts.subdomains=1000"])
+
+
+def test_a_tissue_of_more_than_65534_cells_has_32_bit_labels_and_the_same_run():
+    """potts.label_bits: automatic (32 bits when the initialisers place more cells than 16 bits
+    hold), or given; the run does not depend on it; Model.labels is then a uint32 view."""
+    many = {**SMALL, "potts": {**SMALL["potts"], "dimensions": [600, 600], "steps": 10},
+            "initializers": [{"kind": "uniform", "box_min": [0, 0], "box_max": [600, 600], "width": 2, "types": ["A", "B"]}]}
+    m = cellpotts.Model.from_dict(many)
+    assert m.cell_count == 90000
+    assert m.labels.dtype == np.uint32 and int(m.labels.max()) > 65535
+    assert "label_bits = 32" in m.toml
+    m.step(2)
+    volumes, recounted = recounted_volumes(m)
+    assert np.array_equal(volumes, recounted)
+    narrow = cellpotts.Model.from_dict(SMALL)
+    wide = cellpotts.Model.from_dict({**SMALL, "potts": {**SMALL["potts"], "label_bits": 32}})
+    assert narrow.labels.dtype == np.uint16 and wide.labels.dtype == np.uint32
+    narrow.step(40), wide.step(40)
+    assert np.array_equal(narrow.labels.astype(np.int64), wide.labels.astype(np.int64))
+    assert narrow.total_energy() == wide.total_energy()
+    with pytest.raises(cellpotts.ConfigError, match="potts.label_bits"):
+        cellpotts.Model.from_dict({**many, "potts": {**many["potts"], "label_bits": 16}})
+    with pytest.raises(cellpotts.ConfigError, match="potts.label_bits"):
+        cellpotts.Model.from_dict({**SMALL, "potts": {**SMALL["potts"], "label_bits": 8}})

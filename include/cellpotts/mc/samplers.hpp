@@ -135,12 +135,14 @@ struct uniform_sampler {
   template <class Lattice, class Generator, class Visit>
   [[gnu::always_inline]] void sweep_box(const Lattice& lat, Generator& g, Visit&& visit, const site_box<Lattice::dimension>& box) const {
     const uniform_pair_draw<Lattice::dimension> draw(lat.geo(), visit.directions(), box);
-    if (lat.geo().storage_size() * sizeof(typename Lattice::label_type) <= cached_labels) plain(lat, g, visit, draw);
+    if (lat.geo().storage_size() <= cached_sites) plain(lat, g, visit, draw);
     else blocked(lat, g, visit, draw);
   }
-  /// Labels up to this size (bytes) are taken to stay in cache, where blocks cost more than
-  /// they save (cellsort_2D: 21 KB); larger ones (cellsort_3D: 2 MB) are sampled in blocks.
-  static constexpr std::size_t cached_labels = 512 * 1024;
+  /// Labels of up to this many sites (512 KB at 16 bits) are taken to stay in cache, where
+  /// blocks cost more than they save (cellsort_2D: 21 KB); larger ones (cellsort_3D: 2 MB) are
+  /// sampled in blocks. Counted in sites, not bytes: the choice changes the random stream (a
+  /// block's acceptance draws follow its pair draws), so it must not depend on the label width.
+  static constexpr std::size_t cached_sites = 256 * 1024;
   static constexpr std::size_t block = 256;
 
  private:

@@ -15,7 +15,9 @@
 // attempt. The same J table, volumes and seed give the same lattice, site for site, as the hand
 // assembly of those pieces (tests/model/test_tissue.cpp checks it against make_cell_sorting).
 //
-// Compiled for 2D and 3D in lib/model/tissue.cpp (explicit instantiations).
+// Compiled for 2D and 3D, with 16- and 32-bit labels, in lib/model/ (explicit instantiations:
+// tissue.cpp the 16-bit ones, tissue_wide_labels.cpp the 32-bit ones; tissue_impl.hpp holds
+// the code both compile). with_tissue_type() picks the one a spec needs.
 #pragma once
 
 #include <array>
@@ -26,6 +28,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <variant>
 #include <vector>
 
@@ -246,6 +249,10 @@ struct tissue_spec {
   /// subdomains given (the default) is the serial sweep.
   int threads = 1;
   int subdomains = 0;
+  /// The label width: 16 (up to 65 534 cells at once), 32, or 0 — automatic: 32 when the
+  /// initialisers alone place more cells than 16 bits hold (label_bits_of). The output does not
+  /// depend on it (the frames' label arrays are written at this width).
+  int label_bits = 0;
   std::uint64_t steps = 1000;  ///< MCS at `temperature`
   std::uint64_t anneal = 0;    ///< then MCS at T = 0 (CompuCell3D's Anneal)
   std::vector<tissue_type> types;  ///< the medium is implicit (type 0)
@@ -257,7 +264,7 @@ struct tissue_spec {
   std::vector<rule_spec> rules;
   std::vector<field_spec> fields;  ///< the diffusing fields, solved in this order after the sweep, before the rules
 
-  static constexpr std::array<parameter_info, 15> parameters{{
+  static constexpr std::array<parameter_info, 16> parameters{{
       {"act_mean", parameter_kind::text, 0, 0, "geometric", "", "the Act model's mean over a site's Moore neighbours of its cell", "", "ACT_MEAN",
        "geometric|arithmetic"},
       {"steps", parameter_kind::integer, 0, 1e12, "1000", "MCS", "Monte Carlo steps at the temperature", "Potts/Steps", ""},
@@ -280,6 +287,8 @@ struct tissue_spec {
       {"threads", parameter_kind::integer, 1, 1024, "1", "", "threads of the sweep and the fields' solver (more than 1: the parallel sweep; the output does not depend on them)", "", ""},
       {"subdomains", parameter_kind::integer, 0, 65535, "0: up to four per thread (halves >= 16 sites)", "",
        "pieces of the lattice for the parallel sweep: the output depends on them (1 with 1 thread: the serial sweep)", "", ""},
+      {"label_bits", parameter_kind::integer, 0, 32, "0: 16, or 32 when the initialisers place more than 65 534 cells", "bits",
+       "label width: 16 (up to 65 534 cells at once) or 32 (more cells, 2 more bytes per site); the output does not depend on it", "", ""},
       {"J", parameter_kind::real, -1e9, 1e9, "0 for a pair not listed (CompuCell3D's)", "energy/bond",
        "contact energy of a type pair: [contact] energies = [[\"A\", \"B\", J], ...]", "Contact/Energy", "J"},
   }};
@@ -295,15 +304,25 @@ void check(const tissue_spec& spec);
 /// serial sweep. Checks the spec first (std::invalid_argument).
 [[nodiscard]] int resolved_subdomains(const tissue_spec& spec);
 
+/// The label width in bits (16 or 32) of the lattice of `spec`: spec.label_bits, or for 0 32 when
+/// the initialisers place more cells than 16-bit labels hold (uniform and blob layouts counted,
+/// a PIF file's lines taken as an upper bound), 16 otherwise. Checks the spec first
+/// (std::invalid_argument).
+[[nodiscard]] int label_bits_of(const tissue_spec& spec);
+
 /// The runtime Hamiltonian and sweep of a tissue (contact, volume, surface, connectivity with the
-/// chosen orders); one per model (lib/model/tissue.cpp).
-template <std::size_t Dim>
+/// chosen orders); one per model (lib/model/tissue_impl.hpp).
+template <std::size_t Dim, class Label = std::uint16_t>
 class tissue_engine;
 
-template <std::size_t Dim>
+/// A tissue model. Label is its lattice's label type: std::uint16_t (up to 65 534 cells at
+/// once) or std::uint32_t; the spec's label_bits, when not 0, must be its width, and with 0
+/// the labels must hold the initialisers' cells (std::invalid_argument naming potts.label_bits).
+/// with_tissue_type() picks the type a spec needs.
+template <std::size_t Dim, class Label = std::uint16_t>
 class tissue {
  public:
-  using lattice_type = cellpotts::lattice<Dim>;
+  using lattice_type = cellpotts::lattice<Dim, Label>;
   using label_type = typename lattice_type::label_type;
   static constexpr std::size_t dimension = Dim;
   /// The model name checkpoints carry ("tissue-2d-v2", "tissue-3d-v2"; v2: the optional terms in
@@ -406,15 +425,29 @@ class tissue {
  private:
   void adopt(label_type l, bool recount);
   void apply(const rule_spec& r);
+  /// The labels new cells take must be free: std::length_error naming potts.label_bits otherwise.
+  void require_labels(std::size_t n, const char* what) const;
   tissue_spec spec_;
-  cellpotts::lattice<Dim> lat_;
+  lattice_type lat_;
   rng g_;
-  std::unique_ptr<tissue_engine<Dim>> engine_;
+  std::unique_ptr<tissue_engine<Dim, Label>> engine_;
   std::uint64_t mcs_ = 0;
   sweep_counts counts_{};
 };
 
-extern template class tissue<2>;
-extern template class tissue<3>;
+extern template class tissue<2, std::uint16_t>;
+extern template class tissue<3, std::uint16_t>;
+extern template class tissue<2, std::uint32_t>;
+extern template class tissue<3, std::uint32_t>;
+
+/// Calls f(std::type_identity<T>{}) with T the tissue type `spec` needs — its dimension and its
+/// label width (label_bits_of) — and returns what f returns (every call must return one type).
+template <class F>
+decltype(auto) with_tissue_type(const tissue_spec& spec, F&& f) {
+  const bool wide = label_bits_of(spec) == 32;
+  if (spec.extent.size() == 2)
+    return wide ? f(std::type_identity<tissue<2, std::uint32_t>>{}) : f(std::type_identity<tissue<2, std::uint16_t>>{});
+  return wide ? f(std::type_identity<tissue<3, std::uint32_t>>{}) : f(std::type_identity<tissue<3, std::uint16_t>>{});
+}
 
 }  // namespace cellpotts::model

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "cellpotts/hamiltonian/activity_constraint.hpp"
+#include "cellpotts/io/checkpoint.hpp"
 #include "support/catch.hpp"
 
 namespace cp = cellpotts;
@@ -47,4 +48,38 @@ TEST_CASE("activity: Artistoo's Act model on a hand-made cell", "[hamiltonian][a
     act.after_copy(lat, retract);
     CHECK(act.activity(lat.index({4, 4})) == 0);
   }
+}
+
+TEST_CASE("activity: no per-site arrays until a type is active; a term left so changes nothing", "[hamiltonian][activity]") {
+  cp::lattice<2> lat(cp::geometry<2>({8, 8}, {cp::boundary::periodic, cp::boundary::periodic}));
+  const auto t = lat.add_type("cell");
+  const auto c = lat.add_compartment(lat.new_cell(), t);
+  for (int x = 2; x <= 4; ++x) lat.set_label(lat.index({x, 4}), c);
+  cp::activity_constraint<2> idle(lat);
+  CHECK(idle.site_bytes() == 0);
+  idle.set(t, 200, 0);  // λ without max_act: no activity can arise
+  CHECK(idle.site_bytes() == 0);
+  const cp::copy_attempt<std::uint16_t> extend{lat.index({4, 4}), lat.index({5, 4}), c, cp::lattice<2>::medium};
+  CHECK(idle.delta(lat, extend) == 0.0);
+  idle.after_copy(lat, extend);
+  idle.begin_blocks();
+  idle.after_sweep(lat);
+  CHECK(idle.activity(lat.index({5, 4})) == 0.0);
+  CHECK(idle.local(lat, lat.index({4, 4})) == 0.0);
+  cp::io::checkpoint_archive archive("test");
+  idle.save_state(archive.add("idle"));
+  cp::activity_constraint<2> loaded(lat);
+  auto idle_state = archive.read("idle");
+  loaded.load_state(idle_state, lat);
+  CHECK(loaded.site_bytes() == 0);  // nothing active was saved: nothing allocated
+  cp::activity_constraint<2> active(lat);
+  active.set(t, 200, 80);
+  CHECK(active.site_bytes() == lat.geo().storage_size() * 9);
+  active.after_copy(lat, extend);
+  CHECK(active.activity(lat.index({5, 4})) == 80);
+  active.save_state(archive.add("active"));
+  auto active_state = archive.read("active");
+  loaded.load_state(active_state, lat);  // a saved activity: the arrays come back with it
+  CHECK(loaded.site_bytes() == lat.geo().storage_size() * 9);
+  CHECK(loaded.activity(lat.index({5, 4})) == 80);
 }

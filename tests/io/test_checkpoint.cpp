@@ -280,4 +280,44 @@ TEST_CASE("checkpoint: a streamed checkpoint is encode()'s bytes, one section in
   CHECK_THROWS_AS(io::checkpoint_archive::stream("m", unsteady, [](std::string_view) {}), std::logic_error);
   auto reads_back = [](io::checkpoint_archive& a) { (void)a.has("x"); };
   CHECK_THROWS_AS(io::checkpoint_archive::stream("m", reads_back, [](std::string_view) {}), std::logic_error);
+  pass = 0;
+  auto growing = [&](io::checkpoint_archive& a) {  // the same section, longer on the second pass
+    a.add("one").put_vector(std::vector<int>(++pass == 1 ? 3 : 4, 0));
+  };
+  CHECK_THROWS_WITH(io::checkpoint_archive::stream("m", growing, [](std::string_view) {}), Catch::Matchers::Contains("section 'one' has"));
+  pass = 0;
+  auto fewer = [&](io::checkpoint_archive& a) {
+    a.add("one").put(1);
+    if (++pass == 1) a.add("two").put(2);
+  };
+  CHECK_THROWS_AS(io::checkpoint_archive::stream("m", fewer, [](std::string_view) {}), std::logic_error);
+}
+
+TEST_CASE("checkpoint: a streamed section goes to the file in pieces, never held whole", "[io][checkpoint]") {
+  // A lattice-sized section: small values, an 8 MB sequence written in place, a 3 MB vector.
+  std::vector<std::uint16_t> big(1'500'000);
+  for (std::size_t i = 0; i < big.size(); ++i) big[i] = static_cast<std::uint16_t>(i * 7);
+  auto save = [&](io::checkpoint_archive& a) {
+    auto& w = a.add("lattice");
+    w.put(std::uint32_t{3});
+    w.put_string("labels");
+    w.put_sequence<std::uint32_t>(2'000'000, [](auto&& emit) {
+      for (std::uint32_t i = 0; i < 2'000'000; ++i) emit(i * 2654435761u);
+    });
+    w.put_vector(big);
+    w.put(2.5);
+    a.add("small").put(std::uint64_t{42});
+  };
+  io::checkpoint_archive whole("pieces");
+  save(whole);
+  std::string streamed;
+  std::size_t largest = 0;
+  io::checkpoint_archive::stream("pieces", save, [&](std::string_view p) {
+    streamed += p;
+    largest = std::max(largest, p.size());
+  });
+  CHECK(streamed == whole.encode());
+  CHECK(whole.raw("lattice").size() > 11'000'000);
+  CHECK(largest <= big.size() * sizeof(std::uint16_t));  // the one vector passed as it is; the sequence in pieces
+  CHECK(largest < whole.raw("lattice").size() / 3);
 }

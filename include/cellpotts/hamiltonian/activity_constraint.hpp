@@ -11,7 +11,9 @@
 // makes protrusions self-reinforcing and cells migrate persistently. Not conservative.
 //
 // The activities are kept per site: after_copy and after_sweep update them (the hooks the
-// Metropolis sweep calls), and after_change for changes made outside the copy.
+// Metropolis sweep calls), and after_change for changes made outside the copy. The per-site
+// arrays (9 bytes per site) are allocated when a type first gets max_act > 0: a model without
+// active types (every tissue that does not use Act) holds none.
 #pragma once
 
 #include <algorithm>
@@ -40,8 +42,7 @@ class activity_constraint {
 
   template <class Lattice>
   activity_constraint(const Lattice& lat, activity_mean mean = activity_mean::geometric, scope s = scope::compartment)
-      : mean_(mean), scope_(s), by_type_(lat.type_count()), act_(lat.geo().storage_size(), 0.0),
-        listed_(lat.geo().storage_size(), 0) {
+      : mean_(mean), scope_(s), by_type_(lat.type_count()), sites_(lat.geo().storage_size()) {
     for (const auto& o : stencil<Dim, Order>) offsets_.push_back(lat.geo().linear_offset(o));
   }
 
@@ -49,8 +50,8 @@ class activity_constraint {
   template <class Lattice>
   void check(const Lattice& lat) const {
     require_types_covered("activity_constraint", by_type_.size(), lat.type_count());
-    if (lat.geo().storage_size() != act_.size())
-      invalid_parameter("activity_constraint", "geometry", std::to_string(act_.size()) + " storage sites", "the lattice's, " + lat.geo().describe());
+    if (lat.geo().storage_size() != sites_)
+      invalid_parameter("activity_constraint", "geometry", std::to_string(sites_) + " storage sites", "the lattice's, " + lat.geo().describe());
   }
 
   /// Artistoo's LAMBDA_ACT and MAX_ACT for cells of `type` (max_act: MCS an activity lasts).
@@ -58,9 +59,12 @@ class activity_constraint {
     require_non_negative("activity_constraint", "lambda", lambda);
     require_non_negative("activity_constraint", "max_act", max_act);
     by_type_.at(index_of(type)) = {lambda, max_act};
+    if (max_act > 0) allocate();
   }
+  /// The bytes of the per-site arrays: 0 until a type gets max_act > 0, then 9 per storage site.
+  [[nodiscard]] std::size_t site_bytes() const noexcept { return act_.capacity() * sizeof(double) + listed_.capacity(); }
   /// The activity of a (real) site.
-  [[nodiscard]] double activity(site_index s) const noexcept { return act_[s]; }
+  [[nodiscard]] double activity(site_index s) const noexcept { return act_.empty() ? 0.0 : act_[s]; }
 
   template <class Lattice>
   [[nodiscard]] double delta(const Lattice& lat, const copy_attempt<typename Lattice::label_type>& a) const noexcept {
@@ -71,6 +75,7 @@ class activity_constraint {
 
   template <class Lattice>
   void after_copy(const Lattice& lat, const copy_attempt<typename Lattice::label_type>& a) {
+    if (act_.empty()) return;  // no type has max_act > 0: every activity is 0 and stays so
     const double v = lat.cell_of(a.new_label) == environment ? 0.0 : by_type_[index_of(lat.type_of(a.new_label))].max_act;
     act_[a.target] = v;
     if (v > 0 && !listed_[a.target]) {
@@ -92,7 +97,7 @@ class activity_constraint {
   template <class Lattice>
   void after_sweep(const Lattice&) {
     if (in_blocks_) {
-      for (site_index s = 0; s < listed_.size(); ++s)
+      for (site_index s = 0; s < listed_.size(); ++s)  // (empty without active types)
         if (listed_[s] == newly_listed) listed_[s] = 1, active_.push_back(s);
       in_blocks_ = false;
     }
@@ -114,7 +119,7 @@ class activity_constraint {
   [[nodiscard]] double local(const Lattice& lat, site_index i) const noexcept {
     const auto li = lat[i];
     const std::size_t key = scope_key(lat, li, scope_);
-    if (key == 0) return 0.0;
+    if (key == 0 || act_.empty()) return 0.0;
     double sum = act_[i], product = act_[i];
     int n = 1;
     for (auto d : offsets_) {
@@ -141,6 +146,7 @@ class activity_constraint {
     const auto active = r.template get_vector<site_index>();
     const auto values = r.template get_vector<double>();
     if (active.size() != values.size()) throw std::invalid_argument("activity_constraint: sites and activities differ in number");
+    if (!active.empty()) allocate();
     std::vector<std::uint8_t> listed(listed_.size(), 0);
     for (std::size_t i = 0; i < active.size(); ++i) {
       const site_index s = active[i];
@@ -156,11 +162,15 @@ class activity_constraint {
   }
 
  private:
+  void allocate() {
+    if (act_.empty()) act_.assign(sites_, 0.0), listed_.assign(sites_, 0);
+  }
   activity_mean mean_;
   scope scope_;
   std::vector<parameters> by_type_;
   std::vector<std::int64_t> offsets_;
-  std::vector<double> act_;          ///< by real site (storage index)
+  std::size_t sites_;                ///< the lattice's storage sites
+  std::vector<double> act_;          ///< by real site (storage index); empty while no type has max_act > 0
   std::vector<std::uint8_t> listed_;
   std::vector<site_index> active_;   ///< the sites with activity > 0
   static constexpr std::uint8_t newly_listed = 2;  ///< listed_: activated by a block, not yet in active_

@@ -39,14 +39,13 @@ class byte_writer {
   template <class T>
     requires std::is_trivially_copyable_v<T>
   void put(const T& v) {
-    if (!writable()) return;
-    bytes_.append(reinterpret_cast<const char*>(&v), sizeof v);
+    append(&v, sizeof v);
   }
   template <class T>
     requires std::is_trivially_copyable_v<T>
   void put_vector(const std::vector<T>& v) {
     put(static_cast<std::uint64_t>(v.size()));
-    if (writable() && !v.empty()) bytes_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+    if (!v.empty()) append(v.data(), v.size() * sizeof(T));
   }
   /// put_vector's layout for the `n` values that `each(emit)` passes to emit(const T&), written
   /// in place: no temporary vector of a lattice's size (a checkpoint's peak memory).
@@ -55,7 +54,20 @@ class byte_writer {
     requires std::is_trivially_copyable_v<T>
   void put_sequence(std::size_t n, Each&& each) {
     put(static_cast<std::uint64_t>(n));
-    if (!writable()) return;
+    if (state_ == state::discarding) {  // the count pass: the size is known without the values
+      counted_ += n * sizeof(T);
+      return;
+    }
+    if (state_ == state::direct) {  // streamed out in pieces as the values come
+      std::size_t k = 0;
+      each([&](const T& v) {
+        if (k++ == n) throw std::logic_error("checkpoint: more values than declared");
+        append(&v, sizeof v);
+      });
+      if (k != n) throw std::logic_error("checkpoint: fewer values than declared");
+      return;
+    }
+    (void)writable();
     const std::size_t start = bytes_.size();
     bytes_.resize(start + n * sizeof(T));
     std::size_t k = 0;
@@ -67,32 +79,57 @@ class byte_writer {
   }
   void put_string(std::string_view s) {
     put(static_cast<std::uint64_t>(s.size()));
-    if (writable()) bytes_ += s;
+    append(s.data(), s.size());
   }
   /// Raw bytes, no size before them.
-  void put_bytes(std::string_view s) {
-    if (writable()) bytes_ += s;
-  }
+  void put_bytes(std::string_view s) { append(s.data(), s.size()); }
   [[nodiscard]] const std::string& bytes() const noexcept { return bytes_; }
   void reserve(std::size_t n) {
-    if (writable()) bytes_.reserve(n);
+    if (state_ == state::open) bytes_.reserve(n);
   }
   /// The bytes, moved out.
   [[nodiscard]] std::string take() && noexcept { return std::move(bytes_); }
 
  private:
   friend class checkpoint_archive;
-  // A streamed checkpoint (checkpoint_archive::stream) counts its sections first with
-  // discarding writers, then writes each section out when the next one starts: a writer used
-  // after that is a programming error, never a silently lost value.
-  enum class state : std::uint8_t { open, discarding, closed };
+  // A streamed checkpoint (checkpoint_archive::stream) sizes its sections first with counting
+  // writers (`discarding`), then writes each section's bytes straight to the file (`direct`,
+  // through a staging buffer of `spill_at` bytes), so that no section is ever held whole; a
+  // writer used after the next section was added is a programming error, never a lost value.
+  enum class state : std::uint8_t { open, discarding, direct, closed };
+  static constexpr std::size_t spill_at = std::size_t{1} << 20;
   [[nodiscard]] bool writable() const {
-    if (state_ == state::open) [[likely]] return true;
+    if (state_ == state::open || state_ == state::direct) [[likely]] return true;
     if (state_ == state::closed) throw std::logic_error("checkpoint: a section written to after the next one was added (streamed checkpoint)");
     return false;
   }
+  void append(const void* p, std::size_t n) {
+    if (state_ == state::open) [[likely]] {
+      bytes_.append(static_cast<const char*>(p), n);
+      return;
+    }
+    if (!writable()) {  // counting
+      counted_ += n;
+      return;
+    }
+    counted_ += n;
+    if (n >= spill_at) {  // a large array goes to the file as it is, not through the buffer
+      spill();
+      (*sink_)(std::string_view(static_cast<const char*>(p), n));
+      return;
+    }
+    bytes_.append(static_cast<const char*>(p), n);
+    if (bytes_.size() >= spill_at) spill();
+  }
+  /// Direct: hands the staged bytes to the file.
+  void spill() {
+    if (!bytes_.empty()) (*sink_)(bytes_);
+    bytes_.clear();
+  }
   std::string bytes_;
   state state_ = state::open;
+  std::uint64_t counted_ = 0;                                       ///< discarding, direct: the bytes written so far
+  const std::function<void(std::string_view)>* sink_ = nullptr;    ///< direct: where the bytes go
 };
 
 /// Reads a section back; any read past its end is an io_error naming file and section,
@@ -202,11 +239,14 @@ class checkpoint_archive {
     checkpoint_archive count(model);
     count.mode_ = mode::count;
     save(count);
+    count.flush_streamed();
     file_layout<Emit> file{emit};
     file.header(model, count.order_.size());
     checkpoint_archive out(model);
     out.mode_ = mode::stream;
-    out.write_section_ = [&](const std::string& name, const std::string& bytes) { file.section(name, bytes); };
+    out.sizes_ = count.sizes_;  // a section's size precedes its bytes in the file: known from the count
+    out.begin_section_ = [&](const std::string& name, std::uint64_t size) { file.section_head(name, size); };
+    out.emit_piece_ = [&](std::string_view piece) { file.piece(piece); };
     save(out);
     out.flush_streamed();
     if (out.order_ != count.order_) throw std::logic_error("checkpoint: the save added other sections on its second pass");
@@ -263,16 +303,31 @@ class checkpoint_archive {
     if (std::find(order_.begin(), order_.end(), name) != order_.end())
       throw io_error("checkpoint: section '" + name + "' written twice");
     flush_streamed();
-    order_.push_back(name);
     auto& w = *streamed_.emplace_back(std::make_unique<byte_writer>());
-    if (mode_ == mode::count) w.state_ = byte_writer::state::discarding;
+    if (mode_ == mode::count) {
+      w.state_ = byte_writer::state::discarding;
+    } else {
+      if (order_.size() >= sizes_.size()) throw std::logic_error("checkpoint: the save added other sections on its second pass");
+      begin_section_(name, sizes_[order_.size()]);
+      w.state_ = byte_writer::state::direct;
+      w.sink_ = &emit_piece_;
+    }
+    order_.push_back(name);
     return w;
   }
-  /// Writes out the section being filled (stream mode) and closes its writer.
+  /// Ends the section being filled (count: notes its size; stream: writes its last bytes and
+  /// checks that it is the size counted) and closes its writer.
   void flush_streamed() {
     if (streamed_.empty() || streamed_.back()->state_ == byte_writer::state::closed) return;
     byte_writer& w = *streamed_.back();
-    if (mode_ == mode::stream) write_section_(order_.back(), w.bytes_);
+    if (mode_ == mode::count) {
+      sizes_.push_back(w.counted_);
+    } else {
+      w.spill();
+      if (w.counted_ != sizes_[order_.size() - 1])
+        throw std::logic_error("checkpoint: section '" + order_.back() + "' has " + std::to_string(w.counted_) + " bytes on the save's second pass, " +
+                               std::to_string(sizes_[order_.size() - 1]) + " on its first");
+    }
     std::string().swap(w.bytes_);
     w.state_ = byte_writer::state::closed;
   }
@@ -293,10 +348,13 @@ class checkpoint_archive {
       piece(model);
       size(sections);
     }
-    void section(const std::string& name, const std::string& bytes) {
+    void section_head(const std::string& name, std::uint64_t bytes) {
       size(name.size());
       piece(name);
-      size(bytes.size());
+      size(bytes);
+    }
+    void section(const std::string& name, const std::string& bytes) {
+      section_head(name, bytes.size());
       piece(bytes);
     }
     void finish() { emit(std::string_view(reinterpret_cast<const char*>(&hash), sizeof hash)); }
@@ -308,7 +366,9 @@ class checkpoint_archive {
   std::map<std::string, byte_writer> sections_;
   mode mode_ = mode::memory;
   std::vector<std::unique_ptr<byte_writer>> streamed_;  ///< stream / count: every section's writer, closed once written
-  std::function<void(const std::string&, const std::string&)> write_section_;  ///< stream mode
+  std::vector<std::uint64_t> sizes_;                    ///< count: the sections' sizes so far; stream: the count's
+  std::function<void(const std::string&, std::uint64_t)> begin_section_;  ///< stream: a section's name and size to the file
+  std::function<void(std::string_view)> emit_piece_;                      ///< stream: bytes of the open section to the file
 };
 
 /// Writes the archive atomically (temporary file, fsync, rename).

@@ -26,6 +26,11 @@ for ranks in 1 2 4; do
 done
 "$mpirun" -np 2 "$bin" --log-level warn run "$model" "${opts[@]}" --threads 2 --out "$work/r2t2" || bad "mpirun -np 2 --threads 2"
 same "$work/one" "$work/r2t2" && ok "2 ranks x 2 threads: the same bytes" || bad "2 ranks x 2 threads differ"
+# 32-bit labels over the ranks (potts.label_bits, as a tissue of more than 65 534 cells takes them).
+"$bin" --log-level warn run "$model" "${opts[@]}" --set potts.label_bits=32 --out "$work/wide1" || bad "one process, 32-bit labels"
+"$mpirun" -np 2 "$bin" --log-level warn run "$model" "${opts[@]}" --set potts.label_bits=32 --out "$work/wide2" || bad "mpirun -np 2, 32-bit labels"
+same "$work/wide1" "$work/wide2" && cmp -s "$work/one/cells.csv" "$work/wide2/cells.csv" \
+  && ok "32-bit labels on 2 ranks: the one-process run's bytes, and the 16-bit run's cells" || bad "32-bit labels over MPI differ"
 # Killed mid-run on 4 ranks, resumed on 2: the outputs of the uninterrupted one-process run.
 long=(--steps 4000 --seed 2 --set potts.subdomains=4 --set output.checkpoint_every=100 --set output.frame_every=2000)
 "$bin" --log-level warn run "$model" "${long[@]}" --out "$work/long" || bad "one process, 4000 MCS"

@@ -551,6 +551,7 @@ std::optional<typename tissue<Dim, Label>::label_type> tissue<Dim, Label>::divid
     throw std::invalid_argument("tissue::divide: label " + std::to_string(l) + " is no living cell's");
   const cell_id c = lat_.cell_of(l);
   require_labels(labels_of(lat_, c).size(), "tissue::divide");
+  keep_members();
   const auto d = divide_cell(lat_, c, axis, g_);
   if (!d) return std::nullopt;
   // Every compartment is cut by the plane (model/life_cycle.hpp); each pair (mother's
@@ -577,6 +578,7 @@ template <std::size_t Dim, class Label>
 void tissue<Dim, Label>::remove(label_type l) {
   if (!lat_.registry().contains(l) || lat_.cell_of(l) == environment)
     throw std::invalid_argument("tissue::remove: label " + std::to_string(l) + " is no cell's");
+  keep_members();
   remove_cell(lat_, lat_.cell_of(l));
   engine_->set_volume(l, 0, 0);  // a reused label starts from its new type's defaults (adopt)
   if (engine_->surface_of(l).first > 0) engine_->set_surface(l, 0, 0);
@@ -669,6 +671,15 @@ void tissue<Dim, Label>::set_labels(std::span<const std::int64_t> labels) {
 }
 
 template <std::size_t Dim, class Label>
+void tissue<Dim, Label>::keep_members() {
+  // A division or a removal reads the cell's sites: from the member lists, O(sites of the cell),
+  // rather than a scan of the lattice each time (a tissue of 10^4 dividing cells spent seconds
+  // per MCS in those scans). Started at the first one, O(sites) once; the outputs are the same
+  // (model/life_cycle.hpp reads the sites in storage order either way).
+  if (!lat_.tracks_members()) lat_.track_members();
+}
+
+template <std::size_t Dim, class Label>
 void tissue<Dim, Label>::require_labels(std::size_t n, const char* what) const {
   const auto& r = lat_.registry();
   constexpr std::size_t labels = std::size_t{std::numeric_limits<Label>::max()} + 1;
@@ -693,6 +704,7 @@ void tissue<Dim, Label>::save(io::checkpoint_archive& a) const {
 template <std::size_t Dim, class Label>
 void tissue<Dim, Label>::load(const io::checkpoint_archive& a) {
   engine_->load_sweep(a);  // the order of io/model_state.hpp: sweep, lattice, terms, the rest
+  if (a.has("members")) keep_members();  // saved after a division had started them (keep_members)
   io::load_lattice(a, lat_);
   engine_->load_terms(a);
   io::load_generator(a, "rng", g_);

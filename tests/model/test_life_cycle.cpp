@@ -1,6 +1,8 @@
 // Division and death: the plane through the centre of mass (random, along the major axis,
 // along the minor axis), across a periodic border, compartmental cells, label recycling over
 // long turnover, and every incremental quantity of the lattice against a recount.
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "cellpotts/hamiltonian/hamiltonian.hpp"
@@ -187,4 +189,50 @@ TEST_CASE("life cycle: terms with incremental state follow divisions, deaths and
     if (notify) CHECK(stale == 0);
     else CHECK(stale > 0);  // the stale path the listener closes
   }
+}
+
+TEST_CASE("life cycle: divisions and deaths are the same with and without member lists (sites in storage order)", "[model][life-cycle]") {
+  // Two copies of one run, one keeping member lists (whose order is the copies' history, not
+  // the storage order): every division plane (major, minor, random), daughter and death alike.
+  auto run = [](bool members) {
+    cp::rng g(9);
+    cp::lattice<2> lat(cp::geometry<2>({48, 48}, {cp::boundary::periodic, cp::boundary::periodic}));
+    const auto t = lat.add_type("A");
+    if (members) lat.track_members();
+    std::vector<cp::cell_id> cells;
+    for (int k = 0; k < 9; ++k) {
+      const auto cell = lat.new_cell();
+      const auto l = lat.add_compartment(cell, t);
+      for (int x = 0; x < 7; ++x)
+        for (int y = 0; y < 7; ++y) lat.set_label(lat.index({2 + 16 * (k % 3) + x, 45 + 16 * (k / 3) + y - 48 * ((45 + 16 * (k / 3) + y) >= 48)}), l);
+      cells.push_back(cell);
+    }
+    cp::interface_energy<2, 2> contact(lat.geo(), lat.type_count());
+    contact.set_external(cp::medium_type, t, 10);
+    contact.set_external(t, t, 6);
+    cp::volume_constraint volume;
+    for (std::size_t l = 2; l < lat.label_count(); ++l) volume.set(l, 2, 49);
+    cp::hamiltonian<cp::interface_energy<2, 2>, cp::volume_constraint> h(contact, volume);
+    cp::metropolis<cp::lattice<2>, decltype(h)> mc(lat, h, 8.0, 2);
+    std::vector<std::uint16_t> trace;
+    for (int round = 0; round < 150; ++round) {
+      for (int s = 0; s < 2; ++s) mc.sweep(g);
+      const auto i = cp::uniform_below(g, cells.size());
+      if (cells.size() > 12) {
+        m::remove_cell(lat, cells[i]);
+        cells.erase(cells.begin() + static_cast<std::ptrdiff_t>(i));
+      } else {
+        const auto axis = std::array{m::division_axis::major, m::division_axis::minor, m::division_axis::random}[round % 3];
+        if (auto d = m::divide_cell(lat, cells[i], axis, g)) {
+          for (const auto& [mom, kid] : d->compartments) h.term<cp::volume_constraint>().set(kid, 2, 49);
+          cells.push_back(d->daughter);
+        }
+      }
+    }
+    lat.for_each_site([&](cp::site_index s) { trace.push_back(lat[s]); });
+    return trace;
+  };
+  const auto with = run(true), without = run(false);
+  CHECK(with == without);
+  CHECK(std::count(with.begin(), with.end(), 0) < static_cast<std::ptrdiff_t>(with.size()));
 }

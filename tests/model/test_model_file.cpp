@@ -348,9 +348,18 @@ TEST_CASE("tissue: growth and division rules; a checkpoint mid-growth resumes id
   a.save(saved);
   model::tissue<2> b(m.spec);
   b.load(saved);
+  CHECK_FALSE(a.lattice().tracks_members());  // no division yet: no member lists
   for (int i = 0; i < 700; ++i) a.step(), b.step();
   CHECK(same_labels(a.lattice(), b.lattice()));
   CHECK(a.cell_count() > start + 3);  // the Dividing cells grew (25 -> 50 sites by MCS ~500) and divided
+  CHECK(a.lattice().tracks_members());  // kept since the first division (tissue::divide reads them)
+  cp::io::checkpoint_archive later(model::tissue<2>::checkpoint_model());
+  a.save(later);
+  model::tissue<2> c(m.spec);
+  c.load(later);  // a checkpoint with member lists, into a model that has none yet
+  for (int i = 0; i < 200; ++i) a.step(), b.step(), c.step();
+  CHECK(same_labels(a.lattice(), c.lattice()));
+  CHECK(a.lattice().member_order() == c.lattice().member_order());
   for (std::size_t l = 2; l < a.lattice().label_count(); ++l) {
     const auto label = static_cast<cp::lattice<2>::label_type>(l);
     CHECK(a.cell_volume(label) == b.cell_volume(label));  // targets (grown, halved) are part of the state

@@ -16,6 +16,7 @@
 // listener (hamiltonian::attach; a metropolis sweep sets it).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
@@ -67,12 +68,15 @@ std::vector<typename Lattice::label_type> labels_of(const Lattice& lat, cell_id 
 
 namespace detail {
 
-// The sites of the labels `ls` (their members when tracked, else a scan of the lattice).
+// The sites of the labels `ls` in storage order: from their members when tracked (O(sites of
+// the cell)), else by a scan of the lattice. One order either way, so that a division sums its
+// second moments and moves its sites alike whether or not the lattice keeps member lists.
 template <class Lattice>
 std::vector<site_index> sites_of(const Lattice& lat, const std::vector<typename Lattice::label_type>& ls) {
   std::vector<site_index> out;
   if (lat.tracks_members()) {
     for (auto l : ls) out.insert(out.end(), lat.members(l).begin(), lat.members(l).end());
+    std::sort(out.begin(), out.end());
   } else {
     lat.for_each_site([&](site_index s) {
       for (auto l : ls)

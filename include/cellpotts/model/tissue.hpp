@@ -427,6 +427,8 @@ class tissue {
   void apply(const rule_spec& r);
   /// The labels new cells take must be free: std::length_error naming potts.label_bits otherwise.
   void require_labels(std::size_t n, const char* what) const;
+  /// Member lists from now on (divisions and removals read a cell's sites from them).
+  void keep_members();
   tissue_spec spec_;
   lattice_type lat_;
   rng g_;

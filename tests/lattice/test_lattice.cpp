@@ -206,3 +206,50 @@ TEST_CASE("lattice: set_type changes a compartment's type, never its frozen-ness
   CHECK_THROWS_AS(lat.set_type(static_cast<cp::lattice<2>::label_type>(99), a), std::invalid_argument);
   CHECK(lat.type_of(l) == b);
 }
+
+TEST_CASE("label registry: each cell's labels, kept as lists, equal a scan of the label table", "[lattice][labels]") {
+  // The registry's per-cell lists against the plain scan (every label whose cell is c, in label
+  // order) through random additions, releases and reuses of labels of multi-compartment cells,
+  // and after a restore from a saved table.
+  cp::label_registry<std::uint16_t> r;
+  const auto a = r.add_type("a"), b = r.add_type("b");
+  cp::rng g(5);
+  std::vector<cp::cell_id> cells;
+  auto scan = [&](const cp::label_registry<std::uint16_t>& reg, cp::cell_id c) {
+    std::vector<std::uint16_t> out;
+    if (c == cp::environment) return out;
+    for (std::size_t l = 2; l < reg.size(); ++l)
+      if (reg[static_cast<std::uint16_t>(l)].cell == c) out.push_back(static_cast<std::uint16_t>(l));
+    return out;
+  };
+  std::size_t checked = 0, multi = 0;
+  for (int step = 0; step < 3000; ++step) {
+    const auto u = cp::uniform_below(g, 10);
+    if (u < 4 || cells.empty()) {  // a new cell of 1 to 3 compartments
+      const auto c = r.new_cell();
+      const auto n = 1 + cp::uniform_below(g, 3);
+      for (std::uint64_t k = 0; k < n; ++k) (void)r.add(c, k % 2 ? b : a);
+      cells.push_back(c);
+    } else if (u < 7) {  // a compartment more for a living cell
+      (void)r.add(cells[cp::uniform_below(g, cells.size())], b);
+    } else {  // a cell dies: its labels are released (reused later, by other cells)
+      const auto i = cp::uniform_below(g, cells.size());
+      for (auto l : r.labels_of(cells[i])) r.release(l);
+      cells.erase(cells.begin() + static_cast<std::ptrdiff_t>(i));
+    }
+    for (std::uint32_t c = 0; c <= r.last_cell() + 1; ++c) {
+      const auto listed = r.labels_of(cp::cell_id(c));
+      REQUIRE(listed == scan(r, cp::cell_id(c)));
+      ++checked, multi += listed.size() > 1;
+    }
+  }
+  CHECK(checked > 100000);
+  CHECK(multi > 10000);
+  CHECK(!r.free_labels().empty());
+  std::vector<cp::label_info> table;
+  for (std::size_t l = 0; l < r.size(); ++l) table.push_back(r[static_cast<std::uint16_t>(l)]);
+  cp::label_registry<std::uint16_t> restored;
+  (void)restored.add_type("a"), (void)restored.add_type("b");
+  restored.restore(table, r.free_labels(), r.last_cell());
+  for (std::uint32_t c = 0; c <= r.last_cell(); ++c) CHECK(restored.labels_of(cp::cell_id(c)) == scan(r, cp::cell_id(c)));
+}

@@ -4,6 +4,7 @@
 // arrays (volumes, centres, members) the same length as the label table.
 #pragma once
 
+#include <algorithm>
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
@@ -74,6 +75,7 @@ class label_registry {
       const Label l = free_.back();
       free_.pop_back();
       info_[l] = i;
+      link(l);
       ++version_;
       return l;
     }
@@ -81,7 +83,17 @@ class label_registry {
       throw std::length_error("add_compartment: label type too small for this many compartments");
     info_.push_back(i);
     ++version_;
+    link(static_cast<Label>(info_.size() - 1));
     return static_cast<Label>(info_.size() - 1);
+  }
+  /// The labels of cell `c` (its compartments), in label order; none for the environment.
+  /// O(compartments of the cell): each cell's labels are kept in a list of their own.
+  [[nodiscard]] std::vector<Label> labels_of(cell_id c) const {
+    std::vector<Label> out;
+    if (c == environment || index_of(c) >= first_.size()) return out;
+    for (Label l = first_[index_of(c)]; l != no_label; l = next_[l]) out.push_back(l);
+    std::sort(out.begin(), out.end());
+    return out;
   }
   /// Gives label `l` (a compartment in use, not a reserved one) the type `t`, of the same
   /// frozen-ness (the lattice's boundary set depends on it).
@@ -105,6 +117,7 @@ class label_registry {
   /// Marks `l` free for add() to reuse (require_releasable first).
   void release(Label l) {
     require_releasable(l);
+    unlink(l);
     info_[l] = {environment, medium_type, false};
     free_.push_back(l);
     ++version_;
@@ -155,6 +168,9 @@ class label_registry {
     info_ = std::move(info);
     free_ = std::move(free);
     last_cell_ = last_cell;
+    first_.clear();
+    next_.clear();
+    for (std::size_t l = 2; l < info_.size(); ++l) link(static_cast<Label>(l));
     ++version_;
   }
 
@@ -165,7 +181,28 @@ class label_registry {
   };
   std::vector<type_record> types_;
   std::vector<label_info> info_;
+  /// Each cell's labels as a list: first_[cell] its first label, next_[label] the next one
+  /// (no_label ends it; label 0, the medium, is never a cell's).
+  void link(Label l) {
+    const cell_id c = info_[l].cell;
+    if (c == environment) return;
+    if (next_.size() < info_.size()) next_.resize(info_.size(), no_label);
+    if (first_.size() <= index_of(c)) first_.resize(std::size_t{index_of(c)} + 1, no_label);
+    next_[l] = first_[index_of(c)];
+    first_[index_of(c)] = l;
+  }
+  void unlink(Label l) {
+    const cell_id c = info_[l].cell;
+    if (c == environment) return;
+    Label* at = &first_[index_of(c)];
+    while (*at != l) at = &next_[*at];
+    *at = next_[l];
+    next_[l] = no_label;
+  }
+  static constexpr Label no_label = 0;
   std::vector<Label> free_;
+  std::vector<Label> first_;  ///< by cell number
+  std::vector<Label> next_;   ///< by label
   std::uint64_t version_ = 0;
   std::uint32_t last_cell_ = 0;
 };

@@ -59,11 +59,7 @@ struct division {
 /// The labels of cell `c` (its compartments), in label order.
 template <class Lattice>
 std::vector<typename Lattice::label_type> labels_of(const Lattice& lat, cell_id c) {
-  std::vector<typename Lattice::label_type> out;
-  if (c == environment) return out;
-  for (std::size_t l = 2; l < lat.label_count(); ++l)
-    if (lat.cell_of(static_cast<typename Lattice::label_type>(l)) == c) out.push_back(static_cast<typename Lattice::label_type>(l));
-  return out;
+  return lat.registry().labels_of(c);  // O(compartments): the registry lists each cell's labels
 }
 
 namespace detail {

@@ -287,8 +287,8 @@ struct tissue_spec {
       {"threads", parameter_kind::integer, 1, 1024, "1", "", "threads of the sweep and the fields' solver (more than 1: the parallel sweep; the output does not depend on them)", "", ""},
       {"subdomains", parameter_kind::integer, 0, 65535, "0: up to four per thread (halves >= 16 sites)", "",
        "pieces of the lattice for the parallel sweep: the output depends on them (1 with 1 thread: the serial sweep)", "", ""},
-      {"label_bits", parameter_kind::integer, 0, 32, "0: 16, or 32 when the initialisers place more than 65 534 cells", "bits",
-       "label width: 16 (up to 65 534 cells at once) or 32 (more cells, 2 more bytes per site); the output does not depend on it", "", ""},
+      {"label_bits", parameter_kind::integer, 0, 32, "0: automatic (16, or 32 when the initialisers place more than 65 534 cells)", "bits",
+       "label width, 16 or 32 (0: automatic): 16 holds 65 534 cells at once, 32 more at 2 more bytes per site; the output does not depend on it", "", ""},
       {"J", parameter_kind::real, -1e9, 1e9, "0 for a pair not listed (CompuCell3D's)", "energy/bond",
        "contact energy of a type pair: [contact] energies = [[\"A\", \"B\", J], ...]", "Contact/Energy", "J"},
   }};

@@ -30,6 +30,44 @@ cp::lattice<2> rectangle(int x0, int w, int h, cp::cell_id& cell, std::uint16_t&
   return lat;
 }
 
+/// Nine square cells of `side` sites on a periodic `extent`² lattice (a 3 × 3 grid of step `step`
+/// from `corner`, wrapping), J 10 to the medium and 6 between cells, the volume term at the
+/// squares' size, and the default sweep at T = 8: the set-up of the long life-cycle runs.
+struct nine_cells {
+  nine_cells(int extent, int side, int step, int corner, bool members)
+      : lat(painted(extent, side, step, corner, members, cells)), target(side * side) {
+    auto& contact = h.term<cp::interface_energy<2, 2>>();
+    contact.set_external(cp::medium_type, type, 10);
+    contact.set_external(type, type, 6);
+    for (std::size_t l = 2; l < lat.label_count(); ++l) h.term<cp::volume_constraint>().set(l, 2, target);
+  }
+  /// A daughter's compartments get the volume term too.
+  void adopt(const m::division<std::uint16_t>& d) {
+    for (const auto& [mom, kid] : d.compartments) h.term<cp::volume_constraint>().set(kid, 2, target);
+  }
+  static cp::lattice<2> painted(int extent, int side, int step, int corner, bool members, std::vector<cp::cell_id>& cells) {
+    cp::lattice<2> lat(cp::geometry<2>({extent, extent}, {cp::boundary::periodic, cp::boundary::periodic}));
+    const auto t = lat.add_type("A");
+    if (members) lat.track_members();
+    for (int k = 0; k < 9; ++k) {
+      const auto cell = lat.new_cell();
+      const auto l = lat.add_compartment(cell, t);
+      for (int x = 0; x < side; ++x)
+        for (int y = 0; y < side; ++y)
+          lat.set_label(lat.index({(corner + step * (k % 3) + x) % extent, (corner + step * (k / 3) + y) % extent}), l);
+      cells.push_back(cell);
+    }
+    return lat;
+  }
+  std::vector<cp::cell_id> cells;  // before lat: painted() fills it
+  cp::lattice<2> lat;
+  static constexpr cp::type_id type{2};  // the one type, "A"
+  double target;
+  cp::hamiltonian<cp::interface_energy<2, 2>, cp::volume_constraint> h{cp::interface_energy<2, 2>(lat.geo(), lat.type_count()),
+                                                                       cp::volume_constraint{}};
+  cp::metropolis<cp::lattice<2>, decltype(h)> mc{lat, h, 8.0, 2};
+};
+
 }  // namespace
 
 TEST_CASE("division: along and across the major axis of a rectangle", "[model][life-cycle]") {
@@ -97,24 +135,10 @@ TEST_CASE("division: a compartmental cell is cut compartment by compartment into
 
 TEST_CASE("life cycle: divisions and deaths over a long run recycle labels; everything recounts", "[model][life-cycle]") {
   cp::rng g(4);
-  cp::lattice<2> lat(cp::geometry<2>({40, 40}, {cp::boundary::periodic, cp::boundary::periodic}));
-  const auto t = lat.add_type("A");
-  lat.track_members();
-  std::vector<cp::cell_id> cells;
-  for (int k = 0; k < 9; ++k) {
-    const auto cell = lat.new_cell();
-    const auto l = lat.add_compartment(cell, t);
-    for (int x = 0; x < 6; ++x)
-      for (int y = 0; y < 6; ++y) lat.set_label(lat.index({4 + 12 * (k % 3) + x, 4 + 12 * (k / 3) + y}), l);
-    cells.push_back(cell);
-  }
-  cp::interface_energy<2, 2> contact(lat.geo(), lat.type_count());
-  contact.set_external(cp::medium_type, t, 10);
-  contact.set_external(t, t, 6);
-  cp::volume_constraint volume;
-  for (std::size_t l = 2; l < lat.label_count(); ++l) volume.set(l, 2, 36);
-  cp::hamiltonian<cp::interface_energy<2, 2>, cp::volume_constraint> h(contact, volume);
-  cp::metropolis<cp::lattice<2>, decltype(h)> mc(lat, h, 8.0, 2);
+  nine_cells sys(40, 6, 12, 4, true);
+  auto& lat = sys.lat;
+  auto& cells = sys.cells;
+  auto& mc = sys.mc;
   std::size_t divisions = 0, deaths = 0, largest_label_count = 0;
   for (int round = 0; round < 300; ++round) {
     for (int s = 0; s < 3; ++s) mc.sweep(g);
@@ -125,7 +149,7 @@ TEST_CASE("life cycle: divisions and deaths over a long run recycle labels; ever
       cells.erase(cells.begin() + static_cast<std::ptrdiff_t>(i));
       ++deaths;
     } else if (auto d = m::divide_cell(lat, cells[i], m::division_axis::random, g)) {
-      for (const auto& [mom, kid] : d->compartments) h.term<cp::volume_constraint>().set(kid, 2, 36);
+      sys.adopt(*d);
       cells.push_back(d->daughter);
       ++divisions;
     }
@@ -140,7 +164,7 @@ TEST_CASE("life cycle: divisions and deaths over a long run recycle labels; ever
     CHECK(static_cast<std::size_t>(lat.volume(label)) == lat.members(label).size());
   }
   // The interface term's caches follow reused labels: ΔE equals the recount.
-  const auto check = cp::testing::check_energy_differences(contact, lat, g, 2000, 1);
+  const auto check = cp::testing::check_energy_differences(sys.h.term<cp::interface_energy<2, 2>>(), lat, g, 2000, 1);
   CHECK(check.copies == 2000);
   CHECK(check.worst < 1e-12);
 }
@@ -196,27 +220,12 @@ TEST_CASE("life cycle: divisions and deaths are the same with and without member
   // the storage order): every division plane (major, minor, random), daughter and death alike.
   auto run = [](bool members) {
     cp::rng g(9);
-    cp::lattice<2> lat(cp::geometry<2>({48, 48}, {cp::boundary::periodic, cp::boundary::periodic}));
-    const auto t = lat.add_type("A");
-    if (members) lat.track_members();
-    std::vector<cp::cell_id> cells;
-    for (int k = 0; k < 9; ++k) {
-      const auto cell = lat.new_cell();
-      const auto l = lat.add_compartment(cell, t);
-      for (int x = 0; x < 7; ++x)
-        for (int y = 0; y < 7; ++y) lat.set_label(lat.index({2 + 16 * (k % 3) + x, 45 + 16 * (k / 3) + y - 48 * ((45 + 16 * (k / 3) + y) >= 48)}), l);
-      cells.push_back(cell);
-    }
-    cp::interface_energy<2, 2> contact(lat.geo(), lat.type_count());
-    contact.set_external(cp::medium_type, t, 10);
-    contact.set_external(t, t, 6);
-    cp::volume_constraint volume;
-    for (std::size_t l = 2; l < lat.label_count(); ++l) volume.set(l, 2, 49);
-    cp::hamiltonian<cp::interface_energy<2, 2>, cp::volume_constraint> h(contact, volume);
-    cp::metropolis<cp::lattice<2>, decltype(h)> mc(lat, h, 8.0, 2);
+    nine_cells sys(48, 7, 16, 45, members);
+    auto& lat = sys.lat;
+    auto& cells = sys.cells;
     std::vector<std::uint16_t> trace;
     for (int round = 0; round < 150; ++round) {
-      for (int s = 0; s < 2; ++s) mc.sweep(g);
+      for (int s = 0; s < 2; ++s) sys.mc.sweep(g);
       const auto i = cp::uniform_below(g, cells.size());
       if (cells.size() > 12) {
         m::remove_cell(lat, cells[i]);
@@ -224,7 +233,7 @@ TEST_CASE("life cycle: divisions and deaths are the same with and without member
       } else {
         const auto axis = std::array{m::division_axis::major, m::division_axis::minor, m::division_axis::random}[round % 3];
         if (auto d = m::divide_cell(lat, cells[i], axis, g)) {
-          for (const auto& [mom, kid] : d->compartments) h.term<cp::volume_constraint>().set(kid, 2, 49);
+          sys.adopt(*d);
           cells.push_back(d->daughter);
         }
       }

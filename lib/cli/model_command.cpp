@@ -135,7 +135,6 @@ struct model_run_options {
 /// others), or none.
 template <class Tissue>
 int run_tissue(const model::model_file& m, const model_folder& out, bool resume, mpi_sweep* peers) {
-  using tissue = Tissue;
   constexpr std::size_t Dim = Tissue::dimension;
   const std::string model_text = model::to_toml(m);
   {  // A lattice beyond this machine's memory is a clear error, not an allocation failure later.
@@ -149,7 +148,7 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
                              std::to_string(static_cast<long long>(need / 1048576.0)) + " MiB; " + available_memory_text() + " available");
   }
   // Built before anything is written: a model that cannot be made leaves nothing behind.
-  tissue t(m.spec);
+  Tissue t(m.spec);
   if (peers) t.spread_over(peers);
   const std::uint64_t total = m.spec.steps + m.spec.anneal;
   std::optional<io::folder_lock> lock;
@@ -164,7 +163,7 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
     }
     if (!fs::exists(out.checkpoint()))
       throw io::config_error(out.dir.string() + ": no checkpoint.bin to resume from (the run was killed before its first checkpoint)");
-    saved = io::read_checkpoint(out.checkpoint(), tissue::checkpoint_model());
+    saved = io::read_checkpoint(out.checkpoint(), Tissue::checkpoint_model());
     auto r = saved->read("run");
     if (r.get_string() != io::read_file(out.model())) throw io::config_error(out.model().string() + ": changed since the checkpoint was written");
     frames = r.template get_vector<std::uint64_t>();
@@ -219,7 +218,7 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
   io::progress_meter meter(total > t.mcs() ? total - t.mcs() : 0);
   auto save = [&] {
     const double wall = wall_before + meter.elapsed_seconds();  // one value for both passes of the stream
-    io::write_checkpoint(out.checkpoint(), tissue::checkpoint_model(), [&](io::checkpoint_archive& a) {
+    io::write_checkpoint(out.checkpoint(), Tissue::checkpoint_model(), [&](io::checkpoint_archive& a) {
       io::save_observer(a, "observer.cells", cells);  // the rows on disk before the state that follows them
       io::save_observer(a, "observer.contacts", contacts);
       t.save(a);

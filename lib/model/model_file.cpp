@@ -933,22 +933,16 @@ model_file read_model_file(const std::filesystem::path& path, const std::vector<
 }
 
 namespace {
-/// The subdomains a run folder's model.toml records: resolved (a resumed run keeps the
-/// decomposition whatever its --threads), or as given when the spec cannot be resolved (it
-/// cannot run either; to_toml does not check).
-int subdomains_written(const tissue_spec& s) {
+/// What a run folder's model.toml records of a key the spec may leave to the library (the
+/// subdomains, the label width): the value resolved, so that a resumed run keeps the decomposition
+/// and the lattice it saved whatever its --threads; or as given when the spec cannot be resolved
+/// (it cannot run either; to_toml does not check).
+template <class Resolve>
+int written(Resolve&& resolve, int given) {
   try {
-    return resolved_subdomains(s);
+    return resolve();
   } catch (const std::invalid_argument&) {
-    return s.subdomains;
-  }
-}
-/// Likewise the label width: resolved (a resumed run rebuilds the lattice it saved).
-int label_bits_written(const tissue_spec& s) {
-  try {
-    return label_bits_of(s);
-  } catch (const std::invalid_argument&) {
-    return s.label_bits;
+    return given;
   }
 }
 }  // namespace
@@ -992,7 +986,8 @@ std::string to_toml(const model_file& m) {
   for (auto b : s.boundaries) bcs.push_back(b == boundary::periodic ? "periodic" : "bounded");
   o << "[potts]\ndimensions = " << ints(s.extent) << "\nboundaries = " << words(bcs) << "\ntemperature = " << num(s.temperature)
     << "\ncopy_order = " << s.copy_order << "\nsampler = " << q(sampler) << "\nsteps = " << s.steps << "\nanneal = " << s.anneal
-    << "\nseed = " << s.seed << "\nthreads = " << s.threads << "\nsubdomains = " << subdomains_written(s) << "\nlabel_bits = " << label_bits_written(s)
+    << "\nseed = " << s.seed << "\nthreads = " << s.threads << "\nsubdomains = " << written([&] { return resolved_subdomains(s); }, s.subdomains)
+    << "\nlabel_bits = " << written([&] { return label_bits_of(s); }, s.label_bits)
     << "\nact_mean = \"" << (s.act_mean == activity_mean::arithmetic ? "arithmetic" : "geometric") << "\"\n\n";
   for (const auto& t : s.types) {
     o << "[[cell_types]]\nname = " << q(t.name) << "\nfrozen = " << (t.frozen ? "true" : "false") << "\nvolume = { target = " << num(t.target_volume)

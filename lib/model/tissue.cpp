@@ -255,46 +255,38 @@ int resolved_subdomains(const tissue_spec& spec) {
   return subdomains_of(spec);
 }
 
+namespace {
+
+/// The cells the initialisers of a checked spec place, as the initialisers count them (a PIF
+/// file: its lines, a bound; one that cannot be read counts none and fails later, named),
+/// counted until more than `enough`.
+template <std::size_t Dim>
+std::uint64_t initial_cells(const tissue_spec& spec, std::uint64_t enough) {
+  std::uint64_t cells = 0;
+  for (const auto& init : spec.initializers) {
+    if (const auto* u = std::get_if<uniform_spec>(&init)) {
+      cells += uniform_cell_count(uniform_layout_of<Dim>(*u, {}));
+    } else if (const auto* b = std::get_if<blob_spec>(&init)) {
+      cells += blob_cell_count(extent_of<Dim>(spec), blob_layout_of(*b, {}));
+    } else {
+      std::ifstream in(std::get<pif_spec>(init).file);
+      std::string line;
+      while (cells <= enough && std::getline(in, line)) cells += line.find_first_not_of(" \t\r") != std::string::npos;
+    }
+    if (cells > enough) break;
+  }
+  return cells;
+}
+
+}  // namespace
+
 int label_bits_of(const tissue_spec& spec) {
   check(spec);
   if (spec.label_bits != 0) return spec.label_bits;
   // Labels 0 and 1 are the medium and the outside; 16 bits hold 65 534 cells beside them.
   constexpr std::uint64_t narrow_cells = std::numeric_limits<std::uint16_t>::max() - 1;
-  const std::size_t dim = spec.extent.size();
-  std::uint64_t cells = 0;
-  for (const auto& init : spec.initializers) {
-    if (const auto* u = std::get_if<uniform_spec>(&init)) {  // a cube at every corner of the box's grid
-      const std::uint64_t step = static_cast<std::uint64_t>(u->width + u->gap);
-      std::uint64_t n = 1;
-      for (std::size_t a = 0; a < dim && n <= narrow_cells; ++a)
-        n *= (static_cast<std::uint64_t>(u->box_max[a] - u->box_min[a]) + step - 1) / step;
-      cells += n;
-    } else if (const auto* b = std::get_if<blob_spec>(&init)) {
-      // Corners strictly within the radius (model/initializers.hpp), counted until the count
-      // decides: at least half the corners of the sphere's bounding box are inside it.
-      const int step = b->width + b->gap;
-      std::array<double, 3> centre{};
-      std::array<int, 3> lo{}, hi{};
-      for (std::size_t a = 0; a < dim; ++a) {
-        centre[a] = b->centre.empty() ? spec.extent[a] / 2.0 : b->centre[a];
-        lo[a] = std::max(0, static_cast<int>(std::ceil((centre[a] - b->radius) / step))) * step;
-        hi[a] = std::min(spec.extent[a] - 1, static_cast<int>(std::floor(centre[a] + b->radius)));
-      }
-      const int zlo = dim == 3 ? lo[2] : 0, zhi = dim == 3 ? hi[2] : 0;
-      for (int z = zlo; z <= zhi && cells <= narrow_cells; z += step)
-        for (int y = lo[1]; y <= hi[1] && cells <= narrow_cells; y += step)
-          for (int x = lo[0]; x <= hi[0]; x += step) {
-            const double dx = x - centre[0], dy = y - centre[1], dz = dim == 3 ? z - centre[2] : 0.0;
-            cells += dx * dx + dy * dy + dz * dz < b->radius * b->radius;
-          }
-    } else {  // a PIF file: at most one new cell per line (a file that cannot be read fails later, named)
-      std::ifstream in(std::get<pif_spec>(init).file);
-      std::string line;
-      while (cells <= narrow_cells && std::getline(in, line)) cells += line.find_first_not_of(" \t\r") != std::string::npos;
-    }
-    if (cells > narrow_cells) return 32;
-  }
-  return 16;
+  const auto cells = spec.extent.size() == 2 ? initial_cells<2>(spec, narrow_cells) : initial_cells<3>(spec, narrow_cells);
+  return cells > narrow_cells ? 32 : 16;
 }
 
 template class tissue<2, std::uint16_t>;

@@ -32,13 +32,29 @@ namespace tissue_detail {
 
 inline bool is_medium(std::string_view name) { return name == "Medium" || name == "medium"; }
 
+template <std::size_t Dim>
+coord<Dim> extent_of(const tissue_spec& s) {
+  coord<Dim> e{};
+  for (std::size_t a = 0; a < Dim; ++a) e[a] = s.extent[a];
+  return e;
+}
 /// The lattice's geometry (of a spec whose extents and boundaries are checked).
 template <std::size_t Dim>
 geometry<Dim> geometry_checked(const tissue_spec& s) {
-  coord<Dim> e{};
   std::array<boundary, Dim> bc{};
-  for (std::size_t a = 0; a < Dim; ++a) e[a] = s.extent[a], bc[a] = s.boundaries[a];
-  return geometry<Dim>(e, bc);
+  for (std::size_t a = 0; a < Dim; ++a) bc[a] = s.boundaries[a];
+  return geometry<Dim>(extent_of<Dim>(s), bc);
+}
+/// The initialisers' layouts (model/initializers.hpp) of a checked spec, with the types given.
+inline blob_layout blob_layout_of(const blob_spec& b, std::vector<type_id> types) {
+  return blob_layout{b.radius, b.width, b.gap, std::move(types), b.centre};
+}
+template <std::size_t Dim>
+uniform_layout<Dim> uniform_layout_of(const uniform_spec& u, std::vector<type_id> types) {
+  uniform_layout<Dim> box;
+  for (std::size_t a = 0; a < Dim; ++a) box.lo[a] = u.box_min[a], box.hi[a] = u.box_max[a];
+  box.width = u.width, box.gap = u.gap, box.types = std::move(types);
+  return box;
 }
 /// The whole spec checked, then its lattice's geometry.
 template <std::size_t Dim>
@@ -359,39 +375,36 @@ tissue<Dim, Label>::tissue(tissue_spec spec) : spec_(std::move(spec)), lat_(tiss
     return out;
   };
   constexpr int bits = 8 * sizeof(Label);
-  if (spec_.label_bits != 0 && spec_.label_bits != bits)
-    throw std::invalid_argument("model: potts.label_bits: the model asks for " + std::to_string(spec_.label_bits) + "-bit labels, this tissue has " +
-                                std::to_string(bits) + "-bit ones (model::with_tissue_type builds the type a model needs)");
-  if (spec_.label_bits == 0 && label_bits_of(spec_) > bits)
-    throw std::invalid_argument("model: potts.label_bits: the initialisers place more than 65 534 cells, more than 16-bit labels hold "
-                                "(model::with_tissue_type builds a tissue with 32-bit labels)");
+  if (const int wanted = label_bits_of(spec_); spec_.label_bits != 0 ? wanted != bits : wanted > bits)
+    throw std::invalid_argument(spec_.label_bits != 0
+                                    ? "model: potts.label_bits: the model asks for " + std::to_string(wanted) + "-bit labels, this tissue has " +
+                                          std::to_string(bits) + "-bit ones (model::with_tissue_type builds the type a model needs)"
+                                    : std::string("model: potts.label_bits: the initialisers place more than 65 534 cells, more than 16-bit "
+                                                  "labels hold (model::with_tissue_type builds a tissue with 32-bit labels)"));
   std::vector<label_type> made;
-  try {
-  for (std::size_t i = 0; i < spec_.initializers.size(); ++i) {
-    const auto& init = spec_.initializers[i];
-    std::vector<label_type> these;
-    if (const auto* b = std::get_if<blob_spec>(&init)) {
-      these = blob_initializer(lat_, blob_layout{b->radius, b->width, b->gap, ids(b->types), b->centre}, g_);
-    } else if (const auto* u = std::get_if<uniform_spec>(&init)) {
-      uniform_layout<Dim> box;
-      for (std::size_t a = 0; a < Dim; ++a) box.lo[a] = u->box_min[a], box.hi[a] = u->box_max[a];
-      box.width = u->width, box.gap = u->gap, box.types = ids(u->types);
-      these = uniform_initializer(lat_, box, g_);
-    } else {
-      const auto& file = std::get<pif_spec>(init).file;
-      std::ifstream in(file);
-      if (!in) throw std::invalid_argument("model: initializers[" + std::to_string(i) + "].file: cannot open " + file);
-      const std::size_t labels_before = lat_.label_count(), types_before = lat_.type_count();
-      io::read_pif(in, file, lat_);
-      if (lat_.type_count() != types_before)
-        throw std::invalid_argument("model: " + file + " names the type \"" +
-                                    lat_.type_name(type_id(static_cast<std::uint8_t>(types_before))) +
-                                    "\", which the model does not declare");
-      for (std::size_t l = labels_before; l < lat_.label_count(); ++l) these.push_back(static_cast<label_type>(l));
+  try {  // an explicit 16 bits can still be too few (a PIF's lines only bound its cells): named
+    for (std::size_t i = 0; i < spec_.initializers.size(); ++i) {
+      const auto& init = spec_.initializers[i];
+      std::vector<label_type> these;
+      if (const auto* b = std::get_if<blob_spec>(&init)) {
+        these = blob_initializer(lat_, tissue_detail::blob_layout_of(*b, ids(b->types)), g_);
+      } else if (const auto* u = std::get_if<uniform_spec>(&init)) {
+        these = uniform_initializer(lat_, tissue_detail::uniform_layout_of<Dim>(*u, ids(u->types)), g_);
+      } else {
+        const auto& file = std::get<pif_spec>(init).file;
+        std::ifstream in(file);
+        if (!in) throw std::invalid_argument("model: initializers[" + std::to_string(i) + "].file: cannot open " + file);
+        const std::size_t labels_before = lat_.label_count(), types_before = lat_.type_count();
+        io::read_pif(in, file, lat_);
+        if (lat_.type_count() != types_before)
+          throw std::invalid_argument("model: " + file + " names the type \"" +
+                                      lat_.type_name(type_id(static_cast<std::uint8_t>(types_before))) +
+                                      "\", which the model does not declare");
+        for (std::size_t l = labels_before; l < lat_.label_count(); ++l) these.push_back(static_cast<label_type>(l));
+      }
+      made.insert(made.end(), these.begin(), these.end());
     }
-    made.insert(made.end(), these.begin(), these.end());
-  }
-  } catch (const std::length_error&) {  // the label registry full (an explicit label_bits = 16)
+  } catch (const std::length_error&) {  // the label registry full
     throw std::invalid_argument("model: potts.label_bits: the initialisers place more cells than " + std::to_string(bits) +
                                 "-bit labels hold" + (bits < 32 ? std::string(": set potts.label_bits = 32") : std::string()));
   }
@@ -681,11 +694,9 @@ void tissue<Dim, Label>::keep_members() {
 
 template <std::size_t Dim, class Label>
 void tissue<Dim, Label>::require_labels(std::size_t n, const char* what) const {
-  const auto& r = lat_.registry();
-  constexpr std::size_t labels = std::size_t{std::numeric_limits<Label>::max()} + 1;
-  if (r.free_labels().size() + (labels - r.size()) >= n) return;
+  if (lat_.registry().room() >= n) return;
   throw std::length_error(std::string(what) + ": every " + std::to_string(8 * sizeof(Label)) + "-bit label is in use (" +
-                          std::to_string(labels - 2) + " cells at once at most)" +
+                          std::to_string(std::size_t{std::numeric_limits<Label>::max()} - 1) + " cells at once at most)" +
                           (sizeof(Label) < 4 ? std::string("; set potts.label_bits = 32 for more") : std::string()));
 }
 

@@ -58,22 +58,16 @@ class byte_writer {
       counted_ += n * sizeof(T);
       return;
     }
-    if (state_ == state::direct) {  // streamed out in pieces as the values come
-      std::size_t k = 0;
-      each([&](const T& v) {
-        if (k++ == n) throw std::logic_error("checkpoint: more values than declared");
-        append(&v, sizeof v);
-      });
-      if (k != n) throw std::logic_error("checkpoint: fewer values than declared");
-      return;
-    }
-    (void)writable();
+    // In memory the values go in place; streamed, out in pieces as they come (append).
+    const bool in_place = writable() && state_ == state::open;
     const std::size_t start = bytes_.size();
-    bytes_.resize(start + n * sizeof(T));
+    if (in_place) bytes_.resize(start + n * sizeof(T));
     std::size_t k = 0;
     each([&](const T& v) {
       if (k == n) throw std::logic_error("checkpoint: more values than declared");
-      std::memcpy(bytes_.data() + start + k++ * sizeof(T), &v, sizeof v);
+      if (in_place) std::memcpy(bytes_.data() + start + k * sizeof(T), &v, sizeof v);
+      else append(&v, sizeof v);
+      ++k;
     });
     if (k != n) throw std::logic_error("checkpoint: fewer values than declared");
   }
@@ -108,11 +102,9 @@ class byte_writer {
       bytes_.append(static_cast<const char*>(p), n);
       return;
     }
-    if (!writable()) {  // counting
-      counted_ += n;
-      return;
-    }
+    const bool writing = writable();  // (throws once closed)
     counted_ += n;
+    if (!writing) return;  // counting
     if (n >= spill_at) {  // a large array goes to the file as it is, not through the buffer
       spill();
       (*sink_)(std::string_view(static_cast<const char*>(p), n));

@@ -86,6 +86,10 @@ class label_registry {
     link(static_cast<Label>(info_.size() - 1));
     return static_cast<Label>(info_.size() - 1);
   }
+  /// How many more labels add() can hand out: the released ones and those the width has left.
+  [[nodiscard]] std::size_t room() const noexcept {
+    return free_.size() + (std::size_t{std::numeric_limits<Label>::max()} + 1 - info_.size());
+  }
   /// The labels of cell `c` (its compartments), in label order; none for the environment.
   /// O(compartments of the cell): each cell's labels are kept in a list of their own.
   [[nodiscard]] std::vector<Label> labels_of(cell_id c) const {

@@ -6,9 +6,11 @@
 //   random_cells         `count` non-overlapping cubes at random positions (rejection).
 // Every cell is a new one-compartment cell whose type is drawn uniformly from `types`, in the
 // order the cubes are visited (the last axis outermost). Cubes are clipped at the lattice's
-// (or the box's) far side. Each returns the labels it made. Header-only, standard library only.
+// (or the box's) far side. Each returns the labels it made; blob_cell_count and
+// uniform_cell_count say how many cells they will make. Header-only, standard library only.
 #pragma once
 
+#include <cstdint>
 #include <stdexcept>
 #include <vector>
 
@@ -35,6 +37,14 @@ void for_each_corner(const coord<Dim>& lo, const coord<Dim>& hi, int step, F&& f
     }
   };
   visit(visit, Dim - 1);
+}
+
+// The number of corners for_each_corner(lo, hi, step, ·) visits.
+template <std::size_t Dim>
+std::uint64_t corner_count(const coord<Dim>& lo, const coord<Dim>& hi, int step) {
+  std::uint64_t n = 1;
+  for (std::size_t a = 0; a < Dim; ++a) n *= static_cast<std::uint64_t>((hi[a] - lo[a] + step - 1) / step);
+  return n;
 }
 
 // Paints the cube [corner, corner + width) ∩ [0, limit) with `label`.
@@ -78,23 +88,48 @@ struct blob_layout {
   std::vector<double> centre;
 };
 
+namespace detail {
+
+// The blob's centre: its own, or the lattice's (extent / 2 on every axis).
+template <std::size_t Dim>
+std::vector<double> blob_centre(const coord<Dim>& extent, const blob_layout& b) {
+  std::vector<double> centre = b.centre;
+  if (centre.empty())
+    for (std::size_t a = 0; a < Dim; ++a) centre.push_back(extent[a] / 2.0);
+  return centre;
+}
+// Whether the cube at `corner` is one of the blob's: its corner strictly within the radius.
+template <std::size_t Dim>
+bool in_blob(const coord<Dim>& corner, const std::vector<double>& centre, double radius) {
+  double r2 = 0;
+  for (std::size_t a = 0; a < Dim; ++a) r2 += (corner[a] - centre[a]) * (corner[a] - centre[a]);
+  return r2 < radius * radius;
+}
+
+}  // namespace detail
+
+/// The cells blob_initializer makes on a lattice of `extent` (of a layout it accepts).
+template <std::size_t Dim>
+std::uint64_t blob_cell_count(const coord<Dim>& extent, const blob_layout& b) {
+  const auto centre = detail::blob_centre(extent, b);
+  std::uint64_t n = 0;
+  detail::for_each_corner<Dim>(coord<Dim>{}, extent, b.width + b.gap, [&](const coord<Dim>& corner) { n += detail::in_blob(corner, centre, b.radius); });
+  return n;
+}
+
 template <class Lattice>
 std::vector<typename Lattice::label_type> blob_initializer(Lattice& lat, const blob_layout& b, rng& g) {
   constexpr std::size_t Dim = Lattice::dimension;
   detail::check(b.types, b.width, b.gap);
   const auto& extent = lat.geo().extent();
-  std::vector<double> centre = b.centre;
-  if (centre.empty())
-    for (std::size_t a = 0; a < Dim; ++a) centre.push_back(extent[a] / 2.0);
+  const std::vector<double> centre = detail::blob_centre(extent, b);
   if (centre.size() != Dim) throw std::invalid_argument("blob_initializer: the centre needs one coordinate per axis");
   require_positive("blob_initializer", "radius", b.radius);
   for (std::size_t a = 0; a < Dim; ++a)  // CompuCell3D's BlobInitializer: a Center on the lattice
     require_in("blob_initializer", "centre[" + std::to_string(a) + "]", centre[a], 0.0, extent[a] - 1.0);
   std::vector<typename Lattice::label_type> made;
   detail::for_each_corner<Dim>(coord<Dim>{}, extent, b.width + b.gap, [&](const coord<Dim>& corner) {
-    double r2 = 0;
-    for (std::size_t a = 0; a < Dim; ++a) r2 += (corner[a] - centre[a]) * (corner[a] - centre[a]);
-    if (!(r2 < b.radius * b.radius)) return;
+    if (!detail::in_blob(corner, centre, b.radius)) return;
     const auto l = detail::new_cell_of(lat, b.types, g);
     detail::paint_cube(lat, corner, b.width, extent, l);
     made.push_back(l);
@@ -111,6 +146,12 @@ struct uniform_layout {
   int width = 5, gap = 0;
   std::vector<type_id> types;
 };
+
+/// The cells uniform_initializer makes: one per corner of the box's grid.
+template <std::size_t Dim>
+std::uint64_t uniform_cell_count(const uniform_layout<Dim>& u) {
+  return detail::corner_count(u.lo, u.hi, u.width + u.gap);
+}
 
 template <class Lattice>
 std::vector<typename Lattice::label_type> uniform_initializer(Lattice& lat, const uniform_layout<Lattice::dimension>& u, rng& g) {

@@ -20,6 +20,7 @@ add_executable(cellpotts_tests
   hamiltonian/test_persistence.cpp
   mc/test_samplers.cpp
   mc/test_parallel_sweep.cpp
+  mc/test_distributed_sweep.cpp
   mc/test_acceptance.cpp
   model/test_crawling_cell.cpp
   pde/test_diffusion_solver.cpp

@@ -16,7 +16,6 @@
 #include <memory>
 #include <array>
 #include <cmath>
-#include <barrier>
 #include <set>
 #include <thread>
 #include <string>
@@ -33,9 +32,12 @@
 #include "cellpotts/model/tissue.hpp"
 #include "support/catch.hpp"
 #include "support/invariants.hpp"
+#include "support/in_process_peers.hpp"
 
 namespace cp = cellpotts;
 using cp::boundary;
+using cp::testing::in_process_peers;
+using cp::testing::shared_exchange;
 
 namespace {
 
@@ -221,38 +223,6 @@ TEST_CASE("parallel sweep: the output depends on the subdomains, never on the th
   for (int t = 0; t < 20; ++t) two.step(), four.step();
   CHECK(labels_of(two.lattice()) != labels_of(four.lattice()));
 }
-
-namespace {
-
-/// `size` processes played by threads of this one: an all-gather through shared slots.
-class shared_exchange {
- public:
-  explicit shared_exchange(int size) : slots_(static_cast<std::size_t>(size)), barrier_(size) {}
-  std::vector<std::vector<std::uint64_t>> gather(int rank, const std::vector<std::uint64_t>& mine) {
-    slots_[static_cast<std::size_t>(rank)] = mine;
-    barrier_.arrive_and_wait();
-    auto all = slots_;
-    barrier_.arrive_and_wait();  // every process has its copy before any slot is written again
-    return all;
-  }
-
- private:
-  std::vector<std::vector<std::uint64_t>> slots_;
-  std::barrier<> barrier_;
-};
-class in_process_peers final : public cp::sweep_peers {
- public:
-  in_process_peers(shared_exchange& x, int rank, int size) : x_(x), rank_(rank), size_(size) {}
-  [[nodiscard]] int rank() const override { return rank_; }
-  [[nodiscard]] int size() const override { return size_; }
-  [[nodiscard]] std::vector<std::vector<std::uint64_t>> gather(const std::vector<std::uint64_t>& mine) override { return x_.gather(rank_, mine); }
-
- private:
-  shared_exchange& x_;
-  int rank_, size_;
-};
-
-}  // namespace
 
 TEST_CASE("parallel sweep: spread over processes, every replica is the one-process sweep, bit for bit", "[parallel]") {
   using tissue = cp::model::tissue<2>;

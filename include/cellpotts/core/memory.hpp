@@ -4,6 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <new>
+#include <type_traits>
+#include <utility>
 #include <string>
 #include <cstdio>
 #include <limits>
@@ -38,5 +42,31 @@ namespace cellpotts {
   const double b = available_memory_bytes();
   return std::isfinite(b) ? std::to_string(static_cast<long long>(b / 1048576.0)) + " MiB" : "an unknown amount of memory";
 }
+
+/// An allocator whose memory starts zeroed (calloc) and whose value-initialisation writes
+/// nothing: a large zero buffer takes the system's untouched zero pages, which cost no physical
+/// memory until written. A field that is zero away from a few cells (the paper's F-actin) and
+/// its solver's second buffer then hold memory where they are nonzero only.
+template <class T>
+struct zeroed_allocator {
+  static_assert(std::is_trivially_copyable_v<T>);
+  using value_type = T;
+  zeroed_allocator() = default;
+  template <class U>
+  zeroed_allocator(const zeroed_allocator<U>&) noexcept {}
+  [[nodiscard]] T* allocate(std::size_t n) {
+    if (void* p = std::calloc(n, sizeof(T))) return static_cast<T*>(p);
+    throw std::bad_alloc();
+  }
+  void deallocate(T* p, std::size_t) noexcept { std::free(p); }
+  template <class U>
+  void construct(U*) noexcept {}  // already zero: calloc's
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+  template <class U>
+  bool operator==(const zeroed_allocator<U>&) const noexcept { return true; }
+};
 
 }  // namespace cellpotts

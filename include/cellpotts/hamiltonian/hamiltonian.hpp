@@ -105,6 +105,14 @@ class hamiltonian {
     }, terms_);
   }
 
+  /// True when a term keeps state of its own that the copies or the sweeps change (a surface
+  /// count, an activity per site): a distributed sweep (mc/parallel_sweep.hpp), whose processes
+  /// learn of each other's copies only as labels, cannot keep such state in step (yet).
+  template <class Lattice>
+  [[nodiscard]] bool keeps_copy_state() const {
+    return std::apply([&](const auto&... t) { return (false || ... || keeps_copy_state_of<Lattice>(t)); }, terms_);
+  }
+
   /// True when some term can veto a copy (lets the sweep skip the check entirely).
   template <class Lattice>
   static constexpr bool has_constraints = (HardConstraint<Terms, Lattice> || ...);
@@ -124,6 +132,11 @@ class hamiltonian {
   static double total_of(const T& t, const Lattice& lat) {
     if constexpr (ConservativeTerm<T, Lattice>) return static_cast<double>(t.total(lat));
     else return 0.0;
+  }
+  template <class Lattice, class T>
+  static bool keeps_copy_state_of(const T& t) {
+    if constexpr (requires { t.template keeps_copy_state<Lattice>(); }) return t.template keeps_copy_state<Lattice>();
+    else return CopyListener<T, Lattice> || SweepListener<T, Lattice>;
   }
   template <class T, class Lattice>
   static bool allowed_by(const T& t, const Lattice& lat, const attempt_of<Lattice>& a) {

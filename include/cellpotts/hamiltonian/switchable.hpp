@@ -104,6 +104,15 @@ class switchable_set {
       }(), ...);
     }(indices);
   }
+  /// As hamiltonian::keeps_copy_state, over the members that are on.
+  template <class Lattice>
+  [[nodiscard]] bool keeps_copy_state() const noexcept {
+    return [&]<std::size_t... I>(std::index_sequence<I...>) {
+      using members = std::tuple<Terms...>;
+      return (false || ... ||
+              (on<I>() && (CopyListener<std::tuple_element_t<I, members>, Lattice> || SweepListener<std::tuple_element_t<I, members>, Lattice>)));
+    }(indices);
+  }
   template <class Lattice>
     requires(ParallelCheckedTerm<Terms, Lattice> || ...)
   void check_parallel(const Lattice& lat) const {

@@ -70,6 +70,9 @@ void load_order(const checkpoint_archive& a, const std::string& name, const std:
 // ----- the lattice: sites, label table, member and boundary orders -----------------------------
 template <std::size_t Dim, class Label>
 void save_lattice(checkpoint_archive& a, const lattice<Dim, Label>& lat) {
+  if (lat.windowed())
+    throw std::logic_error("save_lattice: this lattice keeps only a window of its planes (a process of a distributed sweep); "
+                           "a process that keeps every plane saves the run");
   auto& w = a.add("lattice");
   w.put(static_cast<std::uint32_t>(Dim));
   w.put(static_cast<std::uint32_t>(sizeof(Label)));

@@ -68,6 +68,14 @@ struct environment_changes {
   }
 };
 
+/// Planes [lo, hi) along a lattice's last axis (in real coordinates: on a periodic axis they may
+/// reach beyond [0, extent) and wrap, on a bounded one they are clipped); lo == hi: every plane.
+struct plane_window {
+  int lo = 0, hi = 0;
+  [[nodiscard]] bool whole() const noexcept { return lo == hi; }
+  friend bool operator==(const plane_window&, const plane_window&) = default;
+};
+
 template <std::size_t Dim, std::unsigned_integral Label = std::uint16_t>
 class lattice {
  public:
@@ -85,11 +93,18 @@ class lattice {
            geo.storage_size() / 8 + 8;
   }
 
-  explicit lattice(const geometry<Dim>& geo) : geo_(geo) {
+  explicit lattice(const geometry<Dim>& geo) : lattice(geo, plane_window{}) {}
+  /// A lattice of which this process keeps only the planes of `window` along the last (slowest)
+  /// axis — one process's share of a distributed sweep (mc/parallel_sweep.hpp): every label's
+  /// volume and centre stay those of the whole lattice, but the sites of other planes are neither
+  /// stored nor read (their memory pages are never touched). An empty window keeps every plane.
+  lattice(const geometry<Dim>& geo, plane_window window) : geo_(geo) {
     stats_.resize(registry_.size());
     try {
-      labels_.assign(geo.storage_size(), outside);
-      image_.assign(geo.storage_size(), image_type{});
+      // Zeroed storage (label 0 is medium, image 0 the real one): the planes a window leaves out
+      // are never written, so they take no memory.
+      labels_.resize(geo.storage_size());
+      image_.resize(geo.storage_size());
       canonical_.resize(geo.storage_size());
       seam_bits_.assign(geo.storage_size() / 64 + 1, 0);
     } catch (const std::bad_alloc&) {
@@ -99,23 +114,34 @@ class lattice {
                               " bytes per storage site, halo included); the allocation failed with " +
                               available_memory_text() + " available");
     }
+    keep_planes(window);
     for (std::size_t a = 0; a < Dim; ++a) periodic_ |= geo.periodic(a);
     for (site_index s = 0; s < geo.storage_size(); ++s) {
       const coord<Dim> c = geo.coordinate(s);
-      const coord<Dim> w = geo.wrap(c);
-      canonical_[s] = geo.inside(w) ? geo.index(w) : s;
       bool seam = false;  // a stencil neighbour of s may be a periodic halo site
       for (std::size_t a = 0; a < Dim; ++a)
         seam |= geo.periodic(a) && (c[a] < stencil_reach || c[a] >= geo.extent(a) - stencil_reach);
       if (seam) seam_bits_[s >> 6] |= std::uint64_t{1} << (s & 63);
+      if (!keeps(s)) continue;
+      const coord<Dim> w = geo.wrap(c);
+      canonical_[s] = geo.inside(w) ? geo.index(w) : s;
+      // Beyond a bounded axis: outside. A periodic halo site mirrors its real site (medium).
+      if (!geo.inside(w)) labels_[s] = outside;
     }
-    for_each_site([&](site_index s) { write(s, medium); });
     stats_[medium].volume = static_cast<std::int64_t>(geo.site_count());
     for_each_site([&](site_index s) {
       const coord<Dim> c = geo_.coordinate(s);
       for (std::size_t a = 0; a < Dim; ++a) stats_[medium].sum[a] += c[a];
     });
   }
+
+  // ----- the planes this process keeps (a distributed sweep) ---------------------------------
+  /// True unless the lattice keeps a window and `s` lies in a plane outside it.
+  [[nodiscard]] bool keeps(site_index s) const noexcept {
+    return kept_planes_.empty() || kept_planes_[static_cast<std::size_t>(s / static_cast<site_index>(geo_.stride(Dim - 1)))];
+  }
+  [[nodiscard]] bool windowed() const noexcept { return !kept_planes_.empty(); }
+  [[nodiscard]] const plane_window& window() const noexcept { return window_; }
 
   // ----- registry (label_registry.hpp; the lattice keeps its per-label arrays in step) ----
   [[nodiscard]] const registry_type& registry() const noexcept { return registry_; }
@@ -334,6 +360,24 @@ class lattice {
     }
     env.clear();
   }
+  /// A copy made by another process of a distributed sweep (mc/parallel_sweep.hpp): real site
+  /// `target` went from label `was` at image `was_image` to `now` at `now_image`. Volumes and
+  /// centres change as the copy changed them; the site itself only where its plane is kept.
+  /// Neither members, the boundary set nor listeners are involved (a distributed sweep has none:
+  /// a windowed lattice refuses them, and its terms keep no state of their own).
+  void receive_copy(site_index target, Label was, const image_type& was_image, Label now, const image_type& now_image) {
+    CELLPOTTS_ASSERT(target < geo_.storage_size() && registry_.contains(was) && registry_.contains(now), "a copy of this lattice");
+    const coord<Dim> c = geo_.coordinate(target);
+    auto& o = stats_[was];
+    auto& n = stats_[now];
+    const auto before = unwrapped_at(c, was_image), after = unwrapped_at(c, now_image);
+    --o.volume, ++n.volume;
+    for (std::size_t a = 0; a < Dim; ++a) o.sum[a] -= before[a], n.sum[a] += after[a];
+    if (!keeps(target)) return;
+    if (periodic_) image_[target] = now_image;
+    write(target, now, c);
+  }
+
   /// Before copies that defer the environment's member changes (copy(s, t, env)), when members
   /// are kept: the environment labels' sites get list positions of their own, so that a site
   /// that leaves the environment for a cell during a block (and joins the cell's list at once)
@@ -390,8 +434,10 @@ class lattice {
     std::size_t k = 0;
     for_each_site([&](site_index s) {
       const coord<Dim> c = geo_.coordinate(s);
-      write(s, labels[k], c);
-      image_[s] = images[k];
+      if (keeps(s)) {
+        write(s, labels[k], c);
+        image_[s] = images[k];
+      }
       auto& st = stats_[labels[k]];
       ++st.volume;
       const auto u = unwrapped_at(c, images[k]);
@@ -440,6 +486,7 @@ class lattice {
   /// Starts keeping, for every label, the list of its sites (O(1) per copy; order is an
   /// implementation detail but deterministic). Needed by field sources and model rules.
   void track_members() {
+    require_whole("member lists");
     members_.assign(registry_.size(), {});
     // Each list at its size and a little more (the medium's holds most of the lattice: grown by
     // doubling it would hold up to its size again, and copy itself whenever it grows).
@@ -472,6 +519,7 @@ class lattice {
     for (std::size_t k = 0; k < st.size(); ++k)
       for (std::size_t j = 0; j < st.size(); ++j)
         if (copy_offsets_[j] == -copy_offsets_[k]) opposite_[k] = static_cast<int>(j);
+    require_whole("a boundary set");
     boundary_ = boundary_set(geo_.storage_size());
     tracking_ = true;
     for_each_site([&](site_index s) { assign_directions(s); });
@@ -540,12 +588,46 @@ class lattice {
  private:
   /// Model rules and set-up pass storage indices: one that is no real site is an error.
   void require_real_site(const char* what, site_index s) const {
+    if (s < geo_.storage_size() && !keeps(s))
+      throw std::invalid_argument(std::string("lattice::") + what + ": site " + std::to_string(s) + " lies outside the planes " +
+                                  std::to_string(window_.lo) + " to " + std::to_string(window_.hi - 1) + " that this process keeps");
     if (s >= geo_.storage_size() || canonical_[s] != s || labels_[s] == outside)
       throw std::invalid_argument(std::string("lattice::") + what + ": site " + std::to_string(s) +
                                   " is not a real site of this " + geo_.describe() + " lattice (storage indices: geometry::index)");
   }
 
+  void require_whole(const char* what) const {
+    if (windowed()) throw std::logic_error(std::string("lattice: ") + what + " need every plane; this lattice keeps a window of them (a distributed sweep)");
+  }
   void require_label([[maybe_unused]] Label l) const noexcept { CELLPOTTS_ASSERT(registry_.contains(l), "a label of this lattice"); }
+
+  /// Marks the storage planes a window keeps: its real planes (wrapped or clipped) and the halo
+  /// planes next to them (a periodic halo plane mirrors a kept plane; a bounded one borders one).
+  void keep_planes(const plane_window& w) {
+    constexpr std::size_t z = Dim - 1;
+    const int L = geo_.extent(z);
+    if (w.lo > w.hi) invalid_parameter("lattice", "window", std::to_string(w.lo) + ".." + std::to_string(w.hi), "planes lo <= hi");
+    if (w.whole() || w.hi - w.lo >= L) return;  // every plane
+    kept_planes_.assign(static_cast<std::size_t>(geo_.padded_extent(z)), 0);
+    bool any = false;
+    for (int p = w.lo; p < w.hi; ++p) {
+      const int r = geo_.periodic(z) ? ((p % L) + L) % L : p;
+      if (r < 0 || r >= L) continue;
+      kept_planes_[static_cast<std::size_t>(r + halo_width)] = 1;
+      any = true;
+    }
+    if (!any)
+      invalid_parameter("lattice", "window", std::to_string(w.lo) + ".." + std::to_string(w.hi),
+                        "planes that overlap the lattice's 0.." + std::to_string(L - 1));
+    for (int h = 1; h <= halo_width; ++h) {
+      const bool periodic = geo_.periodic(z);
+      kept_planes_[static_cast<std::size_t>(halo_width - h)] = kept_planes_[static_cast<std::size_t>(periodic ? L - h + halo_width : halo_width)];
+      kept_planes_[static_cast<std::size_t>(L - 1 + h + halo_width)] =
+          kept_planes_[static_cast<std::size_t>(periodic ? h - 1 + halo_width : L - 1 + halo_width)];
+    }
+    window_ = w;
+  }
+  static constexpr int halo_width = geometry<Dim>::halo;
 
   std::array<std::int64_t, Dim> unwrapped_at(const coord<Dim>& c, const image_type& img) const noexcept {
     std::array<std::int64_t, Dim> u{};
@@ -696,9 +778,11 @@ class lattice {
   listener_list listeners_;
   registry_type registry_;
   std::vector<compartment_stats<Dim>> stats_;
-  std::vector<Label> labels_;
-  std::vector<image_type> image_;
-  std::vector<site_index> canonical_;
+  std::vector<Label, zeroed_allocator<Label>> labels_;
+  std::vector<image_type, zeroed_allocator<image_type>> image_;
+  std::vector<site_index, zeroed_allocator<site_index>> canonical_;
+  plane_window window_;
+  std::vector<std::uint8_t> kept_planes_;  ///< per storage plane of the last axis; empty: every plane
   std::vector<std::uint64_t> seam_bits_;  ///< sites within stencil reach of a periodic edge
   bool periodic_ = false;                 ///< some axis is periodic (else every image is 0)
   bool tracking_ = false;

@@ -182,6 +182,27 @@ class decomposition {
     for (std::size_t a : cut_) z.lo[a] -= reach, z.extent[a] += 2 * reach;
     return z;
   }
+  // ----- a distributed sweep: each process its own layers of the last axis -----------------
+  /// The layer of subdomains (along the last axis, the slowest in storage) that `subdomain` is in.
+  [[nodiscard]] int layer_of(int subdomain) const noexcept { return subdomain / (subdomains_ / counts_[Dim - 1]); }
+  /// The layers [first, last) of process `rank` of `ranks`: contiguous, as even as they divide
+  /// (std::invalid_argument when there are fewer layers than processes).
+  [[nodiscard]] std::pair<int, int> layers_of(int rank, int ranks) const {
+    const int n = counts_[Dim - 1];
+    if (ranks < 1 || ranks > n)
+      invalid_parameter("decomposition", "processes", std::to_string(ranks),
+                        "at most the " + std::to_string(n) + " layers of subdomains along the last axis (a distributed sweep gives each process whole layers)");
+    return {static_cast<int>(static_cast<std::int64_t>(n) * rank / ranks), static_cast<int>(static_cast<std::int64_t>(n) * (rank + 1) / ranks)};
+  }
+  /// The planes process `rank` of `ranks` keeps: its layers' planes and `ghost` more on either
+  /// side (what its blocks' attempts read); one process keeps them all.
+  [[nodiscard]] plane_window window_of(int rank, int ranks, int ghost) const {
+    if (ranks == 1) return {};
+    const auto [first, last] = layers_of(rank, ranks);
+    const auto& cuts = cuts_[Dim - 1];
+    return {cuts[static_cast<std::size_t>(first)] - ghost, cuts[static_cast<std::size_t>(last)] + ghost};
+  }
+
   /// "2 x 1 x 1 subdomains, 2 colours".
   [[nodiscard]] std::string describe() const {
     std::string s;
@@ -202,6 +223,12 @@ class decomposition {
 /// blocks of its own subdomains (d mod size = rank) and replays the other processes' accepted
 /// copies, so that every copy of the lattice — and of every term's state — stays the same, and
 /// the output is that of the same subdomains on one process, bit for bit.
+/// How the processes of a parallel sweep keep the lattice: each the whole of it, replaying the
+/// others' copies through the copy's code (replicated: any model), or each the planes its blocks
+/// read, learning of the others' copies as labels (distributed: models whose terms keep no state
+/// of their own, without member lists; lattice::receive_copy).
+enum class sharing { replicated, distributed };
+
 class sweep_peers {
  public:
   virtual ~sweep_peers() = default;
@@ -222,6 +249,9 @@ class parallel_sweep {
   static constexpr std::size_t dimension = lattice_type::dimension;
 
   [[nodiscard]] static int separation_for(const Metropolis& mc) { return block_separation(mc.copy_reach()); }
+  /// The planes beyond its layers that a process of a distributed sweep keeps: its zones reach
+  /// `copy_reach` beyond them, and the terms read `stencil_reach` around a target.
+  [[nodiscard]] static int ghost_for(const Metropolis& mc) { return mc.copy_reach() + stencil_reach; }
 
   /// `subdomains` subdomains (decomposition::grid_for) on `threads` threads; holds a
   /// reference to `mc`, which must outlive it. The terms are checked (check_parallel), and the
@@ -236,24 +266,51 @@ class parallel_sweep {
     // Each block's environment changes in an allocation of their own, beyond its few entries:
     // small buffers of two blocks side by side would share a cache line written at every copy.
     for (auto& b : blocks_) b.env.stats.reserve(64);
-    spread_over(nullptr);
+    for (std::size_t d = 0; d < blocks_.size(); ++d) local_.push_back(d);  // alone until spread_over
     if (layout_.separation() < separation_for(mc))
       invalid_parameter("parallel_sweep", "separation", std::to_string(layout_.separation()),
                         "at least " + std::to_string(separation_for(mc)) + " sites for this sweep (2 x copy reach + halo)");
     if constexpr (requires { mc.energy().check_parallel(mc.lattice()); }) mc.energy().check_parallel(mc.lattice());
   }
 
-  /// From now on this process sweeps its share of the subdomains and replays the others'
-  /// (sweep_peers); `peers` must outlive the sweep or be replaced (nullptr: this process alone).
-  void spread_over(sweep_peers* peers) {
+  /// From now on this process sweeps its share of the subdomains and learns of the others'
+  /// copies (sweep_peers, sharing); `peers` must outlive the sweep or be replaced (nullptr: this
+  /// process alone). Replicated: subdomain d is process d mod size's. Distributed: each process
+  /// sweeps whole layers of subdomains along the last axis (decomposition::layers_of) and its
+  /// lattice keeps at least decomposition::window_of's planes (a windowed lattice exactly them).
+  void spread_over(sweep_peers* peers, sharing how = sharing::replicated) {
     if (peers && peers->size() > layout_.subdomains())
       invalid_parameter("parallel_sweep", "processes", std::to_string(peers->size()),
                         "at most the number of subdomains (" + std::to_string(layout_.subdomains()) + ")");
+    const auto& lat = mc_.lattice();
+    const int ranks = peers ? peers->size() : 1, rank = peers ? peers->rank() : 0;
+    if (how == sharing::distributed) {
+      const auto window = layout_.window_of(rank, ranks, ghost_for(mc_));  // checks the layers
+      if (lat.windowed() && !(lat.window() == window))
+        invalid_parameter("parallel_sweep", "window", std::to_string(lat.window().lo) + ".." + std::to_string(lat.window().hi),
+                          "the planes " + std::to_string(window.lo) + ".." + std::to_string(window.hi) + " of process " + std::to_string(rank) +
+                              " of " + std::to_string(ranks) + " (decomposition::window_of)");
+      if (lat.tracks_members())
+        throw std::invalid_argument("parallel_sweep: a distributed sweep keeps no member lists (the model's fields or its divisions need them): "
+                                    "spread it replicated");
+      if constexpr (requires { mc_.energy().template keeps_copy_state<lattice_type>(); })
+        if (mc_.energy().template keeps_copy_state<lattice_type>())
+          throw std::invalid_argument("parallel_sweep: a term keeps state of its own at every copy (a surface constraint, the Act model): "
+                                      "a distributed sweep cannot share it yet; spread it replicated");
+    } else if (lat.windowed()) {
+      throw std::invalid_argument("parallel_sweep: a lattice that keeps a window of its planes can only be spread distributed");
+    }
     peers_ = peers && peers->size() > 1 ? peers : nullptr;
+    distributed_ = peers_ && how == sharing::distributed;
     local_.clear();
-    for (std::size_t d = 0; d < blocks_.size(); ++d)
-      if (!peers_ || static_cast<int>(d % static_cast<std::size_t>(peers_->size())) == peers_->rank()) local_.push_back(d);
+    const auto layers = layout_.layers_of(distributed_ ? rank : 0, distributed_ ? ranks : 1);
+    for (std::size_t d = 0; d < blocks_.size(); ++d) {
+      const bool mine = distributed_ ? layout_.layer_of(static_cast<int>(d)) >= layers.first && layout_.layer_of(static_cast<int>(d)) < layers.second
+                                     : !peers_ || static_cast<int>(d % static_cast<std::size_t>(peers_->size())) == peers_->rank();
+      if (mine) local_.push_back(d);
+    }
   }
+  [[nodiscard]] bool distributed() const noexcept { return distributed_; }
 
   /// One MCS (number `mcs` of the run; it keys the blocks' generators with `seed`).
   sweep_counts sweep(std::uint64_t seed, std::uint64_t mcs) {
@@ -317,6 +374,7 @@ class parallel_sweep {
     environment_changes<dimension>* env;
     std::uint64_t* held_count;
     std::vector<std::uint64_t>* copies;  ///< the accepted copies in order, for the other processes (or none)
+    bool as_labels = false;              ///< distributed: each copy as its target's labels and images before and after
     [[nodiscard, gnu::always_inline]] bool may_change(label_type src, label_type tgt) const noexcept {
       const hold& a = held[src];
       const hold& b = held[tgt];
@@ -327,14 +385,33 @@ class parallel_sweep {
       return true;
     }
     [[gnu::always_inline]] void copy(lattice_type& lat, site_index source, site_index target) const {
+      if (!copies) return lat.copy(source, target, *env);
+      if (!as_labels) {
+        lat.copy(source, target, *env);
+        copies->push_back(std::uint64_t{source} << 32 | target);
+        return;
+      }
+      const label_type was = lat[target];
+      const std::uint64_t was_image = packed(lat.image(target));
       lat.copy(source, target, *env);
-      if (copies) copies->push_back(std::uint64_t{source} << 32 | target);
+      copies->insert(copies->end(), {std::uint64_t{target} << 32 | was, std::uint64_t{lat[target]}, was_image, packed(lat.image(target))});
     }
   };
   /// The guard of block d's attempts this phase; `copies` records its accepted copies (or none).
   [[nodiscard]] guard guard_for(std::size_t d, std::vector<std::uint64_t>* copies) {
     auto& b = blocks_[d];
-    return {held_.data(), stamp_, static_cast<std::uint32_t>(d), &b.env, &b.held, copies};
+    return {held_.data(), stamp_, static_cast<std::uint32_t>(d), &b.env, &b.held, copies, distributed_};
+  }
+  using image_type = typename lattice_type::image_type;
+  [[nodiscard]] static std::uint64_t packed(const image_type& img) noexcept {
+    std::uint64_t w = 0;
+    for (std::size_t a = 0; a < dimension; ++a) w |= std::uint64_t{static_cast<std::uint16_t>(img[a])} << (16 * a);
+    return w;
+  }
+  [[nodiscard]] static image_type unpacked(std::uint64_t w) noexcept {
+    image_type img{};
+    for (std::size_t a = 0; a < dimension; ++a) img[a] = static_cast<std::int16_t>(static_cast<std::uint16_t>(w >> (16 * a)));
+    return img;
   }
   struct alignas(64) block_state {  // a cache line of its own: its counters change at every attempt
     environment_changes<dimension> env;
@@ -380,9 +457,18 @@ class parallel_sweep {
         b.counts = {theirs.at(i + 1), theirs.at(i + 2), theirs.at(i + 3)};
         b.held = theirs.at(i + 4);
         const auto n = static_cast<std::size_t>(theirs.at(i + 5));
-        const guard gd = guard_for(d, nullptr);
-        for (std::size_t k = i + 6; k < i + 6 + n; ++k)
-          mc_.replay_copy(static_cast<site_index>(theirs.at(k) >> 32), static_cast<site_index>(theirs.at(k) & 0xffffffffu), gd);
+        if (distributed_) {
+          // Their copies as labels: volumes and centres here, sites where this process keeps them.
+          auto& lat = mc_.lattice();
+          if (n % 4 != 0) throw std::logic_error("parallel_sweep: a distributed block's copies come in fours");
+          for (std::size_t k = i + 6; k < i + 6 + n; k += 4)
+            lat.receive_copy(static_cast<site_index>(theirs.at(k) >> 32), static_cast<label_type>(theirs.at(k) & 0xffffffffu),
+                             unpacked(theirs.at(k + 2)), static_cast<label_type>(theirs.at(k + 1)), unpacked(theirs.at(k + 3)));
+        } else {
+          const guard gd = guard_for(d, nullptr);
+          for (std::size_t k = i + 6; k < i + 6 + n; ++k)
+            mc_.replay_copy(static_cast<site_index>(theirs.at(k) >> 32), static_cast<site_index>(theirs.at(k) & 0xffffffffu), gd);
+        }
         i += 6 + n;
       }
     }
@@ -467,6 +553,7 @@ class parallel_sweep {
   worker_team team_;
   std::vector<block_state> blocks_;
   sweep_peers* peers_ = nullptr;
+  bool distributed_ = false;
   std::vector<std::size_t> local_;  ///< the subdomains this process sweeps
   std::vector<hold> held_;           ///< per label
   std::vector<claim> owner_;         ///< per cell: the block whose zone holds it this phase

@@ -1,0 +1,296 @@
+// The distributed parallel sweep (mc/parallel_sweep.hpp, sharing::distributed): each process
+// keeps only the planes its blocks read (lattice plane_window) and learns of the others' copies
+// as labels (lattice::receive_copy). Oracles:
+//   - the one-process parallel sweep of the same decomposition: every kept site's label and
+//     image, every label's volume and centre sums and the sweep's counts, bit for bit, for 2–4
+//     processes (windowed ones next to one that keeps everything), 2D bounded and 3D periodic
+//     (windows that wrap around the seam; cells that cross it);
+//   - a checkpoint of the one-process run resumed by 3 windowed processes: the uninterrupted run;
+//   - the memory a window leaves out is never touched (mincore over the label array);
+//   - what cannot be distributed is refused by name.
+#include <sys/mman.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <thread>
+#include <vector>
+
+#include "cellpotts/hamiltonian/hamiltonian.hpp"
+#include "cellpotts/hamiltonian/interface_energy.hpp"
+#include "cellpotts/hamiltonian/surface_constraint.hpp"
+#include "cellpotts/hamiltonian/volume_constraint.hpp"
+#include "cellpotts/io/checkpoint.hpp"
+#include "cellpotts/io/model_state.hpp"
+#include "cellpotts/mc/metropolis.hpp"
+#include "cellpotts/mc/parallel_sweep.hpp"
+#include "cellpotts/model/initializers.hpp"
+#include "support/catch.hpp"
+#include "support/in_process_peers.hpp"
+
+namespace cp = cellpotts;
+using cp::boundary;
+
+namespace {
+
+/// CompuCell3D's cellsort energies (contact and volume: terms that keep no state of their own),
+/// swept in blocks on a lattice that keeps every plane or a window of them.
+template <std::size_t Dim>
+struct sorting_process {
+  using lattice_type = cp::lattice<Dim>;
+  using energy = cp::hamiltonian<cp::interface_energy<Dim, 2>, cp::volume_constraint>;
+  using sweep_type = cp::metropolis<lattice_type, energy, cp::uniform_sampler>;
+  lattice_type lat;
+  energy h;
+  sweep_type mc;
+  cp::parallel_sweep<sweep_type> sweep;
+  std::uint64_t mcs = 0;
+
+  /// From a saved state (io::save_lattice) and the terms' parameters.
+  sorting_process(const cp::io::checkpoint_archive& state, const cp::geometry<Dim>& geo, cp::plane_window window,
+                  const energy& terms, const cp::decomposition<Dim>& layout)
+      : lat(loaded(state, geo, window)), h(terms), mc(lat, h, 10.0, 2), sweep(mc, layout, 1) {
+    mcs = state.read("mcs").template get<std::uint64_t>();
+  }
+  static lattice_type loaded(const cp::io::checkpoint_archive& state, const cp::geometry<Dim>& geo, cp::plane_window window) {
+    lattice_type l(geo, window);
+    l.add_type("Condensing"), l.add_type("NonCondensing");
+    cp::io::load_lattice(state, l);
+    return l;
+  }
+  void step(std::uint64_t seed) { sweep.sweep(seed, mcs++); }
+  void save(cp::io::checkpoint_archive& a) const {
+    cp::io::save_lattice(a, lat);
+    a.add("mcs").put(mcs);
+  }
+};
+
+/// The initial state: cubes of side 4 of the two types over the box, and the terms for it.
+template <std::size_t Dim>
+std::pair<std::unique_ptr<cp::io::checkpoint_archive>, typename sorting_process<Dim>::energy> initial_state(const cp::geometry<Dim>& geo,
+                                                                                                           cp::coord<Dim> lo, cp::coord<Dim> hi) {
+  cp::lattice<Dim> lat(geo);
+  const auto a = lat.add_type("Condensing"), b = lat.add_type("NonCondensing");
+  cp::rng g(7);
+  const auto made = cp::model::uniform_initializer(lat, cp::model::uniform_layout<Dim>{lo, hi, 4, 0, {a, b}}, g);
+  cp::interface_energy<Dim, 2> contact(geo, lat.type_count());
+  contact.set_external(cp::medium_type, a, 16), contact.set_external(cp::medium_type, b, 16);
+  contact.set_external(a, a, 2), contact.set_external(b, b, 16), contact.set_external(a, b, 11);
+  cp::volume_constraint volume;
+  for (const auto l : made) volume.set(l, 2.0, 16.0);
+  auto state = std::make_unique<cp::io::checkpoint_archive>("sorting");
+  cp::io::save_lattice(*state, lat);
+  state->add("mcs").put(std::uint64_t{0});
+  return {std::move(state), typename sorting_process<Dim>::energy{contact, volume}};
+}
+
+/// Every kept site's label and image, every label's volume and centre sums, the sweep's counts.
+template <std::size_t Dim>
+void require_same(const sorting_process<Dim>& part, const sorting_process<Dim>& whole) {
+  std::size_t kept = 0;
+  whole.lat.for_each_site([&](cp::site_index s) {
+    if (!part.lat.keeps(s)) return;
+    ++kept;
+    REQUIRE(part.lat[s] == whole.lat[s]);
+    REQUIRE(part.lat.image(s) == whole.lat.image(s));
+  });
+  REQUIRE(kept > 0);
+  REQUIRE(part.lat.label_count() == whole.lat.label_count());
+  for (std::size_t l = 0; l < whole.lat.label_count(); ++l) REQUIRE(part.lat.stats(static_cast<std::uint16_t>(l)) == whole.lat.stats(static_cast<std::uint16_t>(l)));
+}
+
+/// `ranks` processes from `state`, each on its own thread for `steps` MCS; rank 0 keeps every
+/// plane when `whole_rank0` (a mix of windowed and whole lattices), the others their windows.
+template <std::size_t Dim>
+std::vector<std::unique_ptr<sorting_process<Dim>>> run_distributed(const cp::io::checkpoint_archive& state, const cp::geometry<Dim>& geo,
+                                                                   const typename sorting_process<Dim>::energy& terms,
+                                                                   const cp::decomposition<Dim>& layout, int ranks, bool whole_rank0, int steps) {
+  const int ghost = cp::reach_of_order<Dim>(2) + cp::stencil_reach;
+  cp::testing::shared_exchange x(ranks);
+  std::vector<cp::testing::in_process_peers> peers;
+  std::vector<std::unique_ptr<sorting_process<Dim>>> procs;
+  for (int r = 0; r < ranks; ++r) {
+    peers.emplace_back(x, r, ranks);
+    const auto window = r == 0 && whole_rank0 ? cp::plane_window{} : layout.window_of(r, ranks, ghost);
+    procs.push_back(std::make_unique<sorting_process<Dim>>(state, geo, window, terms, layout));
+  }
+  std::vector<std::thread> threads;
+  for (int r = 0; r < ranks; ++r)
+    threads.emplace_back([&, r] {
+      auto& p = *procs[static_cast<std::size_t>(r)];
+      p.sweep.spread_over(&peers[static_cast<std::size_t>(r)], cp::sharing::distributed);
+      for (int t = 0; t < steps; ++t) p.step(3);
+    });
+  for (auto& t : threads) t.join();
+  return procs;
+}
+
+/// Resident pages of [p, p + bytes) (mincore), and all its pages.
+std::pair<std::size_t, std::size_t> resident_pages(const void* p, std::size_t bytes) {
+  const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
+  const auto begin = reinterpret_cast<std::uintptr_t>(p) / page * page;
+  const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes + page - 1) / page * page;
+  std::vector<unsigned char> in((end - begin) / page);
+  REQUIRE(::mincore(reinterpret_cast<void*>(begin), end - begin, in.data()) == 0);
+  return {static_cast<std::size_t>(std::count_if(in.begin(), in.end(), [](unsigned char c) { return c & 1; })), in.size()};
+}
+
+}  // namespace
+
+TEST_CASE("decomposition: a distributed sweep's layers and windows", "[parallel][distributed]") {
+  const cp::geometry<3> geo({20, 20, 60}, {boundary::periodic, boundary::periodic, boundary::periodic});
+  const cp::decomposition<3> layout(geo, {1, 2, 6}, 4);
+  REQUIRE(layout.layers_of(0, 4) == std::pair{0, 1});
+  REQUIRE(layout.layers_of(1, 4) == std::pair{1, 3});
+  REQUIRE(layout.layers_of(3, 4) == std::pair{4, 6});
+  REQUIRE(layout.layer_of(0) == 0);
+  REQUIRE(layout.layer_of(1) == 0);  // the second subdomain of the first layer (axis 1)
+  REQUIRE(layout.layer_of(11) == 5);
+  REQUIRE(layout.window_of(0, 4, 3) == cp::plane_window{-3, 13});
+  REQUIRE(layout.window_of(3, 4, 3) == cp::plane_window{37, 63});
+  REQUIRE(layout.window_of(0, 1, 3).whole());
+  CHECK_THROWS_WITH(layout.layers_of(0, 7), Catch::Matchers::Contains("at most the 6 layers of subdomains along the last axis"));
+}
+
+TEST_CASE("lattice: a window of planes keeps only them, and pays memory only for them", "[lattice][distributed]") {
+  using lattice_type = cp::lattice<3>;
+  const cp::geometry<3> geo({40, 40, 200}, {boundary::bounded, boundary::periodic, boundary::periodic});
+  lattice_type whole(geo);
+  const auto t = whole.add_type("A");
+  // Cells across the periodic seam of the last axis (z = 0 / 199), some with images.
+  for (int k = 0; k < 6; ++k) {
+    const auto l = whole.add_compartment(whole.new_cell(), t);
+    for (int z = -3; z < 3; ++z)
+      for (int y = 5 * k; y < 5 * k + 4; ++y)
+        for (int x = 1; x < 5; ++x) whole.set_label(whole.index(geo.wrap({x, y, z})), l);
+  }
+  cp::io::checkpoint_archive saved("window");
+  cp::io::save_lattice(saved, whole);
+
+  // A window across the seam: planes 190..209 = 190..199 and 0..9.
+  lattice_type part(geo, {190, 210});
+  part.add_type("A");
+  cp::io::load_lattice(saved, part);
+  REQUIRE(part.windowed());
+  for (int z = -2; z < 202; ++z) {
+    const bool kept = (z >= 190 && z < 200) || (z >= 0 && z < 10) || z == -1 || z == -2 || z == 200 || z == 201;  // halo planes mirror kept ones
+    CHECK(part.keeps(geo.index({3, 3, z})) == kept);
+  }
+  whole.for_each_site([&](cp::site_index s) {
+    if (!part.keeps(s)) return;
+    REQUIRE(part[s] == whole[s]);
+    REQUIRE(part.image(s) == whole.image(s));
+  });
+  for (std::size_t l = 0; l < whole.label_count(); ++l) REQUIRE(part.stats(static_cast<std::uint16_t>(l)) == whole.stats(static_cast<std::uint16_t>(l)));
+
+  // Sites outside the window are not this process's to paint; nor are member lists or a boundary set.
+  CHECK_THROWS_WITH(part.set_label(geo.index({3, 3, 100}), 2), Catch::Matchers::Contains("outside the planes 190 to 209"));
+  CHECK_THROWS_WITH(part.track_members(), Catch::Matchers::Contains("member lists need every plane"));
+  CHECK_THROWS_WITH(part.track_boundary(1), Catch::Matchers::Contains("a boundary set need every plane"));
+  const cp::geometry<3> bounded({10, 10, 20}, {boundary::bounded, boundary::bounded, boundary::bounded});
+  CHECK_THROWS_WITH(lattice_type(bounded, {30, 40}), Catch::Matchers::Contains("planes that overlap the lattice's 0..19"));
+  CHECK_THROWS_WITH(lattice_type(bounded, {5, 2}), Catch::Matchers::Contains("planes lo <= hi"));
+  CHECK(lattice_type(geo, {300, 310}).keeps(geo.index({0, 0, 105})));  // a periodic axis wraps
+}
+
+TEST_CASE("lattice: a window's planes left out take no memory", "[lattice][distributed]") {
+  // 60 x 60 x 400 sites of 2 bytes: 3 MB of labels, allocated as zero pages.
+  const cp::geometry<3> geo({60, 60, 400}, {boundary::bounded, boundary::bounded, boundary::bounded});
+  const cp::lattice<3> part(geo, {100, 140});  // 10 % of the planes
+  const auto [resident, pages] = resident_pages(part.data(), geo.storage_size() * sizeof(std::uint16_t));
+  INFO(resident << " of " << pages << " pages resident");
+  CHECK(resident < pages / 6);
+  CHECK(resident > pages / 20);
+  const cp::lattice<3> whole(geo);
+  const auto [all, pages_too] = resident_pages(whole.data(), geo.storage_size() * sizeof(std::uint16_t));
+  CHECK(all > pages_too * 9 / 10);  // the bounded halos are written on every plane
+}
+
+TEST_CASE("parallel sweep: distributed over processes that keep their planes, the one-process sweep bit for bit", "[parallel][distributed]") {
+  SECTION("2D, bounded: 100 x 100, 1 x 4 subdomains") {
+    const cp::geometry<2> geo({100, 100}, {boundary::bounded, boundary::bounded});
+    auto [state, terms] = initial_state<2>(geo, {10, 10}, {90, 90});
+    const cp::decomposition<2> layout(geo, {1, 4}, cp::block_separation(1));
+    sorting_process<2> one(*state, geo, {}, terms, layout);
+    for (int t = 0; t < 30; ++t) one.step(3);
+    for (const int ranks : {2, 3, 4})
+      for (const bool whole_rank0 : {false, true}) {
+        INFO(ranks << " processes, rank 0 keeping every plane: " << whole_rank0);
+        const auto procs = run_distributed<2>(*state, geo, terms, layout, ranks, whole_rank0, 30);
+        for (const auto& p : procs) {
+          require_same(*p, one);
+          REQUIRE(p->sweep.distributed());
+        }
+        REQUIRE(procs[1]->lat.windowed());
+      }
+  }
+  SECTION("3D, periodic: 24 x 24 x 48 filled with cubes, 1 x 2 x 4 subdomains (windows across the seam)") {
+    const cp::geometry<3> geo({24, 24, 48}, {boundary::periodic, boundary::periodic, boundary::periodic});
+    auto [state, terms] = initial_state<3>(geo, {0, 0, 0}, {24, 24, 48});
+    const cp::decomposition<3> layout(geo, {1, 2, 4}, cp::block_separation(1));
+    sorting_process<3> one(*state, geo, {}, terms, layout);
+    for (int t = 0; t < 12; ++t) one.step(3);
+    bool crossed = false;  // some site sits in another period than its real one: images in play
+    one.lat.for_each_site([&](cp::site_index s) { crossed |= one.lat.image(s) != std::array<std::int16_t, 3>{}; });
+    CHECK(crossed);
+    for (const int ranks : {2, 4}) {
+      INFO(ranks << " processes");
+      const auto procs = run_distributed<3>(*state, geo, terms, layout, ranks, false, 12);
+      for (const auto& p : procs) require_same(*p, one);
+    }
+  }
+}
+
+TEST_CASE("parallel sweep: a one-process checkpoint resumed by three windowed processes continues the same run", "[parallel][distributed]") {
+  const cp::geometry<2> geo({90, 120}, {boundary::periodic, boundary::periodic});
+  auto [state, terms] = initial_state<2>(geo, {0, 0}, {90, 120});
+  const cp::decomposition<2> layout(geo, {1, 6}, cp::block_separation(1));
+  sorting_process<2> whole(*state, geo, {}, terms, layout);
+  for (int t = 0; t < 40; ++t) whole.step(3);
+  sorting_process<2> first(*state, geo, {}, terms, layout);
+  for (int t = 0; t < 15; ++t) first.step(3);
+  cp::io::checkpoint_archive midway("sorting");
+  first.save(midway);
+  const auto procs = run_distributed<2>(midway, geo, terms, layout, 3, false, 25);
+  for (const auto& p : procs) {
+    REQUIRE(p->mcs == 40);
+    require_same(*p, whole);
+  }
+}
+
+TEST_CASE("parallel sweep: what a distributed sweep cannot share is refused by name", "[parallel][distributed]") {
+  const cp::geometry<2> geo({60, 80}, {boundary::bounded, boundary::bounded});
+  auto [state, terms] = initial_state<2>(geo, {4, 4}, {56, 76});
+  const cp::decomposition<2> layout(geo, {1, 4}, cp::block_separation(1));
+  cp::testing::shared_exchange x(2);
+  cp::testing::in_process_peers rank1(x, 1, 2), of5(x, 0, 5);
+  // A window other than the process's own.
+  sorting_process<2> wrong(*state, geo, layout.window_of(0, 2, 3), terms, layout);
+  CHECK_THROWS_WITH(wrong.sweep.spread_over(&rank1, cp::sharing::distributed), Catch::Matchers::Contains("the planes 37..83 of process 1 of 2"));
+  CHECK_THROWS_WITH(wrong.sweep.spread_over(&rank1, cp::sharing::replicated), Catch::Matchers::Contains("can only be spread distributed"));
+  // More processes than layers of subdomains (8 subdomains in 4 layers).
+  sorting_process<2> whole(*state, geo, {}, terms, cp::decomposition<2>(geo, {2, 4}, cp::block_separation(1)));
+  CHECK_THROWS_WITH(whole.sweep.spread_over(&of5, cp::sharing::distributed), Catch::Matchers::Contains("at most the 4 layers"));
+  CHECK_NOTHROW(whole.sweep.spread_over(&of5, cp::sharing::replicated));
+  // Member lists.
+  whole.lat.track_members();
+  CHECK_THROWS_WITH(whole.sweep.spread_over(&rank1, cp::sharing::distributed), Catch::Matchers::Contains("keeps no member lists"));
+
+  // A term with state of its own at every copy (a surface count).
+  using lattice_type = cp::lattice<2>;
+  lattice_type lat(geo);
+  const auto a = lat.add_type("A");
+  const auto l = lat.add_compartment(lat.new_cell(), a);
+  for (int y = 10; y < 20; ++y)
+    for (int x = 10; x < 20; ++x) lat.set_label(lat.index({x, y}), l);
+  cp::interface_energy<2, 1> contact(lat.geo(), lat.type_count());
+  cp::surface_constraint<2, 1> surface(lat);
+  surface.set(l, 1.0, 40);
+  cp::hamiltonian<cp::interface_energy<2, 1>, cp::surface_constraint<2, 1>> h{contact, surface};
+  cp::metropolis<lattice_type, decltype(h), cp::uniform_sampler> mc(lat, h, 6.0, 1);
+  cp::parallel_sweep<decltype(mc)> sweep(mc, layout, 1);
+  CHECK_THROWS_WITH(sweep.spread_over(&rank1, cp::sharing::distributed), Catch::Matchers::Contains("keeps state of its own at every copy"));
+  CHECK_NOTHROW(sweep.spread_over(&rank1, cp::sharing::replicated));
+}

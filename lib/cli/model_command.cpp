@@ -149,7 +149,10 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
   }
   // Built before anything is written: a model that cannot be made leaves nothing behind.
   Tissue t(m.spec);
-  if (peers) t.spread_over(peers);
+  // Distributed where the model allows it (each rank then keeps only the planes it sweeps);
+  // follow_tissue decides the same from the same spec.
+  const std::string not_distributed = peers ? model::distributed_refusal(m.spec) : std::string();
+  if (peers) t.spread_over(peers, not_distributed.empty() ? sharing::distributed : sharing::replicated);
   const std::uint64_t total = m.spec.steps + m.spec.anneal;
   std::optional<io::folder_lock> lock;
   lock.emplace(out.dir);
@@ -230,7 +233,18 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
   };
   if (peers) {
     peers->begin(true, saved.has_value());
-    spdlog::info("spread over {} MPI ranks", peers->size());
+    if (not_distributed.empty()) {
+      for (int r = 1; r < peers->size(); ++r) {  // each other rank starts from its share of this state, streamed
+        const auto window = Tissue::window_of(m.spec, r, peers->size());
+        const auto save_share = [&](io::checkpoint_archive& a) { t.save_share(a, window); };
+        std::uint64_t size = 0;
+        io::checkpoint_archive::stream(Tissue::checkpoint_model(), save_share, [&](std::string_view p) { size += p.size(); });
+        peers->send(r, size, [&](const mpi_sweep::piece_sink& emit) { io::checkpoint_archive::stream(Tissue::checkpoint_model(), save_share, emit); });
+      }
+      spdlog::info("spread over {} MPI ranks, distributed: each keeps the planes it sweeps, rank 0 all of them", peers->size());
+    } else {
+      spdlog::info("spread over {} MPI ranks, replicated (each holds the whole model): {}", peers->size(), not_distributed);
+    }
   }
   model_interrupted = 0;
   std::signal(SIGINT, on_model_signal);
@@ -261,6 +275,13 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
                         }),
       run::on(run::always{}, [&](const auto&, std::uint64_t at) { meter.update(at - resumed_at); }));
   meter.finish();
+  if (peers && status != "interrupted") {  // every rank's peak memory (follow_tissue's gather)
+    std::string peaks, now;
+    const auto mib = [](std::uint64_t b) { return std::to_string(static_cast<long long>(static_cast<double>(b) / 1048576.0 + 0.5)); };
+    for (const auto& p : peers->gather({static_cast<std::uint64_t>(peak_resident_bytes()), static_cast<std::uint64_t>(resident_bytes())}))
+      peaks += (peaks.empty() ? "" : ", ") + mib(p.at(0)), now += (now.empty() ? "" : ", ") + mib(p.at(1));
+    spdlog::info("memory per MPI rank: peak {} MiB; at the end {} MiB", peaks, now);
+  }
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   if (status == "interrupted") {
@@ -305,15 +326,24 @@ int follow_tissue(const model::model_file& m, const model_folder& out, mpi_sweep
   const auto start = peers.wait_for_start();
   if (!start.go) return 0;
   try {
-    Tissue t(m.spec);
-    t.spread_over(&peers);
-    if (start.resumed) t.load(io::read_checkpoint(out.checkpoint(), Tissue::checkpoint_model()));
+    std::unique_ptr<Tissue> t;
+    if (model::distributed_refusal(m.spec).empty()) {  // as run_tissue decides: this rank's planes, rank 0's state
+      t = std::make_unique<Tissue>(m.spec, Tissue::window_of(m.spec, peers.rank(), peers.size()));
+      t->spread_over(&peers, sharing::distributed);
+      const auto share = io::checkpoint_archive::decode(peers.receive(), "rank 0's share of the state", Tissue::checkpoint_model());
+      t->load(share);  // the received bytes gone: the share in memory once, its sites once more while loaded
+    } else {
+      t = std::make_unique<Tissue>(m.spec);
+      t->spread_over(&peers, sharing::replicated);
+      if (start.resumed) t->load(io::read_checkpoint(out.checkpoint(), Tissue::checkpoint_model()));
+    }
     const std::uint64_t total = m.spec.steps + m.spec.anneal;
     const bool stops = m.stop.max_cells > 0 || m.stop.min_cells > 0;
-    while (t.mcs() < total) {  // rank 0's run_until, its stop condition included
-      t.step();
-      if (stops && m.stop.check_every != 0 && t.mcs() % m.stop.check_every == 0 && !m.stop.met(t.cell_count()).empty()) break;
+    while (t->mcs() < total) {  // rank 0's run_until, its stop condition included
+      t->step();
+      if (stops && m.stop.check_every != 0 && t->mcs() % m.stop.check_every == 0 && !m.stop.met(t->cell_count()).empty()) break;
     }
+    (void)peers.gather({static_cast<std::uint64_t>(peak_resident_bytes()), static_cast<std::uint64_t>(resident_bytes())});  // rank 0's report
   } catch (const std::exception& e) {
     spdlog::error("MPI rank {}: {}", peers.rank(), e.what());
     peers.abort(2);
@@ -380,6 +410,13 @@ int model_run_command(const std::vector<std::string>& args) {
   }
   // Under mpirun: one model spread over the ranks (its subdomains), rank 0 writing.
   std::unique_ptr<mpi_sweep> peers = launched_by_mpi() ? mpi_sweep::start() : nullptr;
+  if (peers && peers->size() > 1 && m.spec.subdomains == 0) {
+    // The default counts every rank's threads (up to four subdomains per thread of the whole run):
+    // `mpirun -np 2 ... --threads 1` cuts the lattice as one process on 2 threads does.
+    auto whole_run = m.spec;
+    whole_run.threads = std::min(1024, m.spec.threads * peers->size());
+    m.spec.subdomains = model::resolved_subdomains(whole_run);
+  }
   if (peers && peers->size() > 1 && peers->rank() > 0)
     return model::with_tissue_type(m.spec, [&]<class T>(std::type_identity<T>) { return follow_tissue<T>(m, out, *peers); });
   mpi_sweep* shared = peers && peers->size() > 1 ? peers.get() : nullptr;

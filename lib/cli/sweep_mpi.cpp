@@ -1,10 +1,13 @@
 // One tissue's parallel sweep over MPI ranks (`mpirun -np N cellpotts run MODEL --out DIR`,
-// docs/cluster.md): every rank holds the whole model; each sweeps the blocks of its subdomains
-// and replays the other ranks' accepted copies (mc/parallel_sweep.hpp's sweep_peers), so the
-// run is the one-process run of the same subdomains, byte for byte. Rank 0 writes the outputs.
+// docs/cluster.md): each rank sweeps the blocks of its subdomains and learns of the other ranks'
+// copies (mc/parallel_sweep.hpp's sweep_peers) — replicated (every rank the whole model) or
+// distributed (each rank the planes it sweeps) — so the run is the one-process run of the same
+// subdomains, byte for byte. Rank 0 holds the whole lattice and writes the outputs.
 #include "sweep_mpi.hpp"
 
+#include <algorithm>
 #include <cstdlib>
+#include <stdexcept>
 #include <string>
 
 #include "cellpotts/io/files.hpp"
@@ -22,6 +25,8 @@ mpi_sweep::~mpi_sweep() = default;
 void mpi_sweep::begin(bool, bool) {}
 mpi_sweep::start_message mpi_sweep::wait_for_start() { return {}; }
 void mpi_sweep::abort(int code) { std::exit(code); }
+void mpi_sweep::send(int, std::uint64_t, const std::function<void(const piece_sink&)>&) {}
+std::string mpi_sweep::receive() { return {}; }
 std::vector<std::vector<std::uint64_t>> mpi_sweep::gather(const std::vector<std::uint64_t>&) { return {}; }
 
 #else
@@ -66,6 +71,39 @@ mpi_sweep::start_message mpi_sweep::wait_for_start() {
   std::uint64_t msg[2] = {0, 0};
   check(MPI_Bcast(msg, 2, MPI_UINT64_T, 0, MPI_COMM_WORLD), "broadcast");
   return {msg[0] == 1, msg[1] == 1};
+}
+
+// In pieces: MPI counts are ints, and a piece is all a sender holds of a message at once.
+constexpr std::uint64_t message_piece = std::uint64_t{1} << 22;
+
+void mpi_sweep::send(int to, std::uint64_t size, const std::function<void(const piece_sink&)>& write) {
+  check(MPI_Send(&size, 1, MPI_UINT64_T, to, 1, MPI_COMM_WORLD), "send");
+  std::string chunk;
+  std::uint64_t sent = 0;
+  const auto flush = [&](bool all) {
+    while (chunk.size() >= message_piece || (all && !chunk.empty())) {
+      const auto n = std::min<std::uint64_t>(message_piece, chunk.size());
+      check(MPI_Send(chunk.data(), static_cast<int>(n), MPI_BYTE, to, 1, MPI_COMM_WORLD), "send");
+      chunk.erase(0, n);
+      sent += n;
+    }
+  };
+  write([&](std::string_view piece) {
+    chunk += piece;
+    flush(false);
+  });
+  flush(true);
+  if (sent != size) throw std::logic_error("mpi_sweep::send: the pieces are not the size announced");
+}
+
+std::string mpi_sweep::receive() {
+  std::uint64_t size = 0;
+  check(MPI_Recv(&size, 1, MPI_UINT64_T, 0, 1, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "receive");
+  std::string bytes(size, '\0');
+  for (std::uint64_t at = 0; at < size; at += message_piece)
+    check(MPI_Recv(bytes.data() + at, static_cast<int>(std::min(message_piece, size - at)), MPI_BYTE, 0, 1, MPI_COMM_WORLD, MPI_STATUS_IGNORE),
+          "receive");
+  return bytes;
 }
 
 void mpi_sweep::abort(int code) {

@@ -2,7 +2,10 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "cellpotts/mc/parallel_sweep.hpp"
@@ -32,6 +35,12 @@ class mpi_sweep final : public sweep_peers {
   };
   /// The other ranks: rank 0's begin().
   [[nodiscard]] start_message wait_for_start();
+  /// Rank 0: `size` bytes to rank `to` (a distributed run's share of the state), which receive()s
+  /// them; `write(emit)` passes them in pieces to emit(std::string_view), so that they need not
+  /// be in memory at once.
+  using piece_sink = std::function<void(std::string_view)>;
+  void send(int to, std::uint64_t size, const std::function<void(const piece_sink&)>& write);
+  [[nodiscard]] std::string receive();
   /// Ends every rank (a rank that cannot follow, or rank 0 interrupted mid-run).
   [[noreturn]] void abort(int code);
 

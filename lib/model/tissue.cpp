@@ -255,6 +255,20 @@ int resolved_subdomains(const tissue_spec& spec) {
   return subdomains_of(spec);
 }
 
+std::string distributed_refusal(const tissue_spec& spec) {
+  if (resolved_subdomains(spec) < 2) return "it has one subdomain (potts.subdomains)";
+  if (!spec.fields.empty()) return "its fields read the cells' member lists, which a distributed process does not keep";
+  for (const auto& r : spec.rules)
+    if (!std::holds_alternative<growth_rule>(r))
+      return std::string("its ") + (std::holds_alternative<division_rule>(r) ? "division" : "death") +
+             " rule reads the cells' member lists, which a distributed process does not keep";
+  for (const auto& t : spec.types) {
+    if (t.lambda_surface > 0) return "the surface constraint of type " + t.name + " keeps a count of its own at every copy";
+    if (t.lambda_act > 0 && t.max_act > 0) return "the Act model of type " + t.name + " keeps an activity of its own at every site";
+  }
+  return {};
+}
+
 namespace {
 
 /// The cells the initialisers of a checked spec place, as the initialisers count them (a PIF

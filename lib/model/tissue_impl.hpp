@@ -87,7 +87,7 @@ class tissue_engine {
   /// MCS number `mcs` (it keys the parallel sweep's blocks).
   virtual sweep_counts sweep(rng& g, std::uint64_t mcs) = 0;
   virtual void set_threads(int threads) = 0;
-  virtual void spread_over(sweep_peers* peers) = 0;
+  virtual void spread_over(sweep_peers* peers, sharing how) = 0;
   [[nodiscard]] virtual std::string sweep_layout() const = 0;
   [[nodiscard]] virtual std::uint64_t held_back() const = 0;
   virtual void quench() = 0;
@@ -107,7 +107,8 @@ class tissue_engine {
   [[nodiscard]] virtual bool constrained(label_type l) const = 0;
   virtual void recount() = 0;
   [[nodiscard]] virtual double total() const = 0;
-  virtual void save(io::checkpoint_archive& a) const = 0;
+  /// The whole state, or (a window) what one process of a distributed run needs of it.
+  virtual void save(io::checkpoint_archive& a, const plane_window& share) const = 0;
   virtual void load_sweep(const io::checkpoint_archive& a) = 0;
   virtual void load_terms(const io::checkpoint_archive& a) = 0;
 };
@@ -215,17 +216,17 @@ class engine_of final : public tissue_engine<Dim, Label> {
     if (!parallel_) return;  // one subdomain (threads 1, checked): the serial sweep
     held_before_ += parallel_->held_back();
     parallel_ = std::make_unique<parallel_type>(mc_, parallel_->layout(), std::min(threads, parallel_->layout().subdomains()));
-    parallel_->spread_over(peers_);
+    parallel_->spread_over(peers_, how_);
   }
-  void spread_over(sweep_peers* peers) override {
+  void spread_over(sweep_peers* peers, sharing how) override {
     if (!parallel_) {
       if (peers && peers->size() > 1)
         throw std::invalid_argument("tissue: the model has one subdomain (potts.subdomains): it cannot be spread over " +
                                     std::to_string(peers->size()) + " processes");
       return;
     }
-    parallel_->spread_over(peers);
-    peers_ = peers;
+    parallel_->spread_over(peers, how);
+    peers_ = peers, how_ = how;
   }
   [[nodiscard]] std::string sweep_layout() const override { return parallel_ ? parallel_->layout().describe() : std::string(); }
   [[nodiscard]] std::uint64_t held_back() const override { return held_before_ + (parallel_ ? parallel_->held_back() : 0); }
@@ -289,9 +290,10 @@ class engine_of final : public tissue_engine<Dim, Label> {
   }
   void recount() override { extras().template term<surface_term>().recount(lat_); }
   [[nodiscard]] double total() const override { return h_.total(lat_); }
-  void save(io::checkpoint_archive& a) const override {
+  void save(io::checkpoint_archive& a, const plane_window& share) const override {
     io::save_sweep(a, mc_);
-    io::save_lattice(a, lat_);
+    if (share.whole()) io::save_lattice(a, lat_);
+    else io::save_lattice_share(a, lat_, share);
     io::save_terms(a, h_);
     for (std::size_t k = 0; k < fields_.size(); ++k) io::save_field(a, field_names_[k], lat_, *fields_[k]);
   }
@@ -341,6 +343,7 @@ class engine_of final : public tissue_engine<Dim, Label> {
   std::unique_ptr<parallel_type> parallel_;  ///< when the spec asks for more than one subdomain
   std::uint64_t held_before_ = 0;
   sweep_peers* peers_ = nullptr;
+  sharing how_ = sharing::replicated;
 };
 
 template <std::size_t Dim, class Label>
@@ -365,7 +368,21 @@ std::unique_ptr<tissue_engine<Dim, Label>> make_engine(lattice<Dim, Label>& lat,
 
 // ----- the model ---------------------------------------------------------------------------------
 template <std::size_t Dim, class Label>
-tissue<Dim, Label>::tissue(tissue_spec spec) : spec_(std::move(spec)), lat_(tissue_detail::geometry_of<Dim>(spec_)), g_(spec_.seed) {
+tissue<Dim, Label>::tissue(tissue_spec spec) : tissue(std::move(spec), plane_window{}, true) {}
+template <std::size_t Dim, class Label>
+tissue<Dim, Label>::tissue(tissue_spec spec, plane_window window) : tissue(std::move(spec), window, false) {}
+template <std::size_t Dim, class Label>
+plane_window tissue<Dim, Label>::window_of(const tissue_spec& spec, int rank, int ranks) {
+  const auto geo = tissue_detail::geometry_of<Dim>(spec);
+  const int reach = reach_of_order<Dim>(spec.copy_order), separation = block_separation(reach);
+  const decomposition<Dim> layout(geo, decomposition<Dim>::grid_for(geo, resolved_subdomains(spec), separation), separation);
+  return layout.window_of(rank, ranks, reach + stencil_reach);  // parallel_sweep::ghost_for
+}
+template <std::size_t Dim, class Label>
+tissue<Dim, Label>::tissue(tissue_spec spec, plane_window window, bool initialise)
+    : spec_(std::move(spec)), lat_(tissue_detail::geometry_of<Dim>(spec_), window), g_(spec_.seed) {
+  if (!initialise)  // a process's share of a distributed run
+    if (const auto why = distributed_refusal(spec_); !why.empty()) throw std::invalid_argument("model: cannot be distributed: " + why);
   std::vector<type_id> types;
   for (const auto& t : spec_.types) types.push_back(lat_.add_type(t.name, t.frozen));
   if (!spec_.fields.empty()) lat_.track_members();  // the fields' sources are read from the members
@@ -383,7 +400,7 @@ tissue<Dim, Label>::tissue(tissue_spec spec) : spec_(std::move(spec)), lat_(tiss
                                                   "labels hold (model::with_tissue_type builds a tissue with 32-bit labels)"));
   std::vector<label_type> made;
   try {  // an explicit 16 bits can still be too few (a PIF's lines only bound its cells): named
-    for (std::size_t i = 0; i < spec_.initializers.size(); ++i) {
+    for (std::size_t i = 0; initialise && i < spec_.initializers.size(); ++i) {
       const auto& init = spec_.initializers[i];
       std::vector<label_type> these;
       if (const auto* b = std::get_if<blob_spec>(&init)) {
@@ -428,8 +445,10 @@ std::uint64_t tissue<Dim, Label>::held_back() const {
   return engine_->held_back();
 }
 template <std::size_t Dim, class Label>
-void tissue<Dim, Label>::spread_over(sweep_peers* peers) {
-  engine_->spread_over(peers);
+void tissue<Dim, Label>::spread_over(sweep_peers* peers, sharing how) {
+  if (how == sharing::distributed)
+    if (const auto why = distributed_refusal(spec_); !why.empty()) throw std::invalid_argument("model: cannot be distributed: " + why);
+  engine_->spread_over(peers, how);
 }
 template <std::size_t Dim, class Label>
 void tissue<Dim, Label>::set_threads(int threads) {
@@ -707,7 +726,11 @@ double tissue<Dim, Label>::total_energy() const {
 
 template <std::size_t Dim, class Label>
 void tissue<Dim, Label>::save(io::checkpoint_archive& a) const {
-  engine_->save(a);
+  save_share(a, {});
+}
+template <std::size_t Dim, class Label>
+void tissue<Dim, Label>::save_share(io::checkpoint_archive& a, const plane_window& window) const {
+  engine_->save(a, window);
   io::save_generator(a, "rng", g_);
   io::save_counters(a, mcs_, counts_);
 }

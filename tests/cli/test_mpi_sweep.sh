@@ -2,7 +2,9 @@
 # One tissue spread over MPI ranks (`mpirun -np R cellpotts run MODEL`, docs/cluster.md): 4
 # subdomains on 1, 2 and 4 ranks (with 1 or 2 threads each) give the one-process run's bytes; a
 # 4-rank run killed with SIGKILL and resumed on 2 ranks ends as the uninterrupted one; more ranks
-# than subdomains, or a serial model, is refused with exit 2 and nothing written.
+# than subdomains, or a serial model, is refused with exit 2 and nothing written. A dividing
+# tissue is spread replicated (every rank the whole model); cellsort_2D and a periodic 3D tissue
+# distributed (each rank its planes), with the same bytes, killed on 4 ranks and resumed on 3.
 # usage: test_mpi_sweep.sh PATH/TO/cellpotts PATH/TO/mpirun SOURCE_ROOT
 set -uo pipefail
 bin=$1
@@ -51,6 +53,41 @@ same "$work/long" "$work/killed" && ok "killed on 4 ranks, resumed on 2: every o
 err=$("$mpirun" -np 8 "$bin" run "$model" "${opts[@]}" --out "$work/eight" 2>&1); code=$?
 [[ $code -ne 0 && "$err" == *"at most the number of subdomains (4)"* && ! -e "$work/eight/cells.csv" ]] \
   && ok "8 ranks for 4 subdomains: refused, naming the limit" || bad "8 ranks: exit $code: $(echo "$err" | head -3)"
-err=$("$mpirun" -np 2 "$bin" run "$model" --steps 20 --out "$work/serial" 2>&1); code=$?
+err=$("$mpirun" -np 2 "$bin" run "$model" --steps 20 --set potts.subdomains=1 --out "$work/serial" 2>&1); code=$?
 [[ $code -ne 0 && "$err" == *"one subdomain"* ]] && ok "a serial model on 2 ranks: refused" || bad "serial model on 2 ranks: exit $code: $(echo "$err" | head -3)"
+# Without potts.subdomains the default counts every rank's threads: 2 ranks x 1 thread cut the
+# lattice as 1 process x 2 threads does (the same bytes).
+"$bin" --log-level warn run "$model" --steps 200 --threads 2 --out "$work/t2" || bad "one process, 2 threads"
+"$mpirun" -np 2 "$bin" run "$model" --steps 200 --threads 1 --out "$work/np2" > "$work/np2.log" 2>&1 || bad "mpirun -np 2 --threads 1"
+grep -q "replicated (each holds the whole model): its division rule reads the cells' member lists" "$work/np2.log"   && same "$work/t2" "$work/np2" && ok "the default subdomains over 2 ranks = over 2 threads; a dividing tissue replicated, saying why"   || bad "default subdomains over ranks: $(grep -i spread "$work/np2.log")"
+
+# Distributed (each rank keeps the planes it sweeps): CompuCell3D's cellsort_2D, contact and volume.
+sort2="$root/examples/models/cellsort_2d.toml"
+sopts=(--steps 400 --seed 3 --set potts.subdomains=4 --set output.checkpoint_every=50 --set output.frame_every=200)
+"$bin" --log-level warn run "$sort2" "${sopts[@]}" --out "$work/s1" || bad "cellsort_2d, one process"
+for ranks in 2 4; do
+  "$mpirun" -np "$ranks" "$bin" run "$sort2" "${sopts[@]}" --out "$work/s$ranks" > "$work/s$ranks.log" 2>&1 || bad "cellsort_2d on $ranks ranks (exit $?)"
+  grep -q "distributed: each keeps the planes it sweeps" "$work/s$ranks.log" && grep -q "memory per MPI rank: peak" "$work/s$ranks.log"     && same "$work/s1" "$work/s$ranks" && ok "cellsort_2D distributed over $ranks ranks: the one-process run's bytes"     || bad "cellsort_2D distributed over $ranks ranks: $(grep -iE 'spread|error' "$work/s$ranks.log" | head -2)"
+done
+# 3D, periodic on every axis (windows across the seam): the large tissue's model at 48³, 3 ranks.
+big="$root/examples/models/large_tissue_3d.toml"
+bopts=(--steps 30 --set 'potts.dimensions=[48, 48, 48]' --set 'initializers.0.box_max=[48, 48, 48]' --set potts.subdomains=6 --set output.record_every=10)
+"$bin" --log-level warn run "$big" "${bopts[@]}" --out "$work/b1" || bad "48³ tissue, one process"
+"$mpirun" -np 3 "$bin" run "$big" "${bopts[@]}" --threads 1 --out "$work/b3" > "$work/b3.log" 2>&1 || bad "48³ tissue on 3 ranks"
+grep -q "distributed" "$work/b3.log" && same "$work/b1" "$work/b3" && ok "a periodic 3D tissue distributed over 3 ranks: the same bytes"   || bad "48³ tissue over 3 ranks: $(grep -iE 'spread|error' "$work/b3.log" | head -2)"
+# Killed mid-run on 4 distributed ranks, resumed on 3: the uninterrupted one-process run's bytes.
+klong=(--steps 3000 --seed 3 --set potts.subdomains=4 --set output.checkpoint_every=100 --set output.frame_every=1500)
+"$bin" --log-level warn run "$sort2" "${klong[@]}" --out "$work/slong" || bad "cellsort_2d, 3000 MCS"
+"$mpirun" -np 4 "$bin" --log-level warn run "$sort2" "${klong[@]}" --out "$work/skilled" &
+pid=$!
+for _ in $(seq 1 2000); do [[ -s "$work/skilled/checkpoint.bin" ]] && break; sleep 0.01; done
+sleep 0.3
+kill -9 "$pid" 2> /dev/null
+pkill -9 -f "run $sort2 .*--out $work/skilled" 2> /dev/null
+wait "$pid" 2> /dev/null
+sleep 0.5
+[[ ! -e "$work/skilled/cells.csv" && -s "$work/skilled/checkpoint.bin" ]] && ok "a distributed 4-rank run killed mid-run" || bad "the distributed run was not killed mid-run"
+rm -f "$work/skilled/.lock"
+"$mpirun" -np 3 "$bin" run --resume "$work/skilled" > "$work/sresume.log" 2>&1 || bad "distributed resume on 3 ranks (exit $?): $(tail -3 "$work/sresume.log")"
+grep -q "resumed at MCS" "$work/sresume.log" && grep -q "distributed" "$work/sresume.log" && same "$work/slong" "$work/skilled"   && ok "distributed: killed on 4 ranks, resumed on 3, every output identical" || bad "the resumed distributed run differs"
 finish

@@ -185,6 +185,32 @@ TEST_CASE("lattice: a window of planes keeps only them, and pays memory only for
   });
   for (std::size_t l = 0; l < whole.label_count(); ++l) REQUIRE(part.stats(static_cast<std::uint16_t>(l)) == whole.stats(static_cast<std::uint16_t>(l)));
 
+  // A share (what rank 0 sends a process: its planes, every label's totals) gives the same
+  // lattice; a share of other planes, or one whose totals do not add up, is refused.
+  cp::io::checkpoint_archive share("window");
+  cp::io::save_lattice_share(share, whole, {190, 210});
+  REQUIRE(share.raw("lattice.share").size() < saved.raw("lattice").size() / 5);
+  lattice_type from_share(geo, {190, 210});
+  from_share.add_type("A");
+  cp::io::load_lattice(share, from_share);
+  whole.for_each_site([&](cp::site_index s) {
+    if (!part.keeps(s)) return;
+    REQUIRE(from_share[s] == part[s]);
+    REQUIRE(from_share.image(s) == part.image(s));
+  });
+  for (std::size_t l = 0; l < whole.label_count(); ++l) REQUIRE(from_share.stats(static_cast<std::uint16_t>(l)) == whole.stats(static_cast<std::uint16_t>(l)));
+  lattice_type other(geo, {0, 20});
+  other.add_type("A");
+  CHECK_THROWS_WITH(cp::io::load_lattice(share, other), Catch::Matchers::Contains("a share of other planes than this process keeps"));
+  lattice_type full(geo);
+  full.add_type("A");
+  CHECK_THROWS_WITH(cp::io::load_lattice(share, full), Catch::Matchers::Contains("a share of other planes"));
+  auto bad_stats = whole.stats(2);
+  CHECK_THROWS_WITH(from_share.restore_share({whole.info(0), whole.info(1), whole.info(2)}, {}, 1,
+                                             std::vector<cp::compartment_stats<3>>{whole.stats(0), whole.stats(1), bad_stats}, {}, {}),
+                    Catch::Matchers::Contains("this process keeps"));
+  CHECK_THROWS_WITH(cp::io::save_lattice(saved, part), Catch::Matchers::Contains("keeps only a window of its planes"));
+
   // Sites outside the window are not this process's to paint; nor are member lists or a boundary set.
   CHECK_THROWS_WITH(part.set_label(geo.index({3, 3, 100}), 2), Catch::Matchers::Contains("outside the planes 190 to 209"));
   CHECK_THROWS_WITH(part.track_members(), Catch::Matchers::Contains("member lists need every plane"));

@@ -43,6 +43,25 @@ namespace cellpotts {
   return std::isfinite(b) ? std::to_string(static_cast<long long>(b / 1048576.0)) + " MiB" : "an unknown amount of memory";
 }
 
+/// A line "Name: N kB" of Linux's /proc/self/status, in bytes; 0 when unknown.
+[[nodiscard]] inline double process_status_bytes(const char* name) {
+  double bytes = 0;
+  if (std::FILE* f = std::fopen("/proc/self/status", "r")) {
+    char line[256];
+    const std::string_view key(name);
+    while (std::fgets(line, sizeof line, f)) {
+      unsigned long long kb = 0;
+      if (std::string_view(line).substr(0, key.size()) == key && std::sscanf(line + key.size(), ": %llu kB", &kb) == 1)
+        bytes = static_cast<double>(kb) * 1024.0;
+    }
+    std::fclose(f);
+  }
+  return bytes;
+}
+/// The most memory this process has held resident so far, and what it holds now.
+[[nodiscard]] inline double peak_resident_bytes() { return process_status_bytes("VmHWM"); }
+[[nodiscard]] inline double resident_bytes() { return process_status_bytes("VmRSS"); }
+
 /// An allocator whose memory starts zeroed (calloc) and whose value-initialisation writes
 /// nothing: a large zero buffer takes the system's untouched zero pages, which cost no physical
 /// memory until written. A field that is zero away from a few cells (the paper's F-actin) and

@@ -68,21 +68,9 @@ void load_order(const checkpoint_archive& a, const std::string& name, const std:
 }  // namespace detail
 
 // ----- the lattice: sites, label table, member and boundary orders -----------------------------
+namespace detail {
 template <std::size_t Dim, class Label>
-void save_lattice(checkpoint_archive& a, const lattice<Dim, Label>& lat) {
-  if (lat.windowed())
-    throw std::logic_error("save_lattice: this lattice keeps only a window of its planes (a process of a distributed sweep); "
-                           "a process that keeps every plane saves the run");
-  auto& w = a.add("lattice");
-  w.put(static_cast<std::uint32_t>(Dim));
-  w.put(static_cast<std::uint32_t>(sizeof(Label)));
-  for (std::size_t d = 0; d < Dim; ++d) w.put(static_cast<std::int32_t>(lat.geo().extent(d)));
-  // Written in place (put_vector's layout): no per-site temporaries at the checkpoint's peak.
-  w.reserve(2 * sizeof(std::uint64_t) + lat.site_count() * (sizeof(Label) + sizeof(typename lattice<Dim, Label>::image_type)) + 64);
-  w.put_sequence<Label>(lat.site_count(), [&](auto&& emit) { lat.for_each_site([&](site_index s) { emit(lat[s]); }); });
-  w.put_sequence<typename lattice<Dim, Label>::image_type>(lat.site_count(),
-                                                           [&](auto&& emit) { lat.for_each_site([&](site_index s) { emit(lat.image(s)); }); });
-
+void save_label_table(checkpoint_archive& a, const lattice<Dim, Label>& lat) {
   auto& t = a.add("labels");
   // Field by field (label_info has padding, whose bytes would make files differ).
   std::vector<std::uint32_t> cells;
@@ -99,40 +87,113 @@ void save_lattice(checkpoint_archive& a, const lattice<Dim, Label>& lat) {
   t.put_vector(frozen);
   t.put_vector(lat.free_labels());
   t.put(lat.last_cell());
-
-  if (lat.tracks_members()) a.add("members").put_vector(lat.member_order());
-  if (lat.tracks_boundary()) a.add("boundary").put_vector(lat.boundary_sites().items());
 }
-
-/// Restores onto a lattice built by the model's set-up (same geometry, types registered,
-/// members and boundary tracked as when saved).
+template <class Label>
+struct label_table {
+  std::vector<label_info> info;
+  std::vector<Label> free;
+  std::uint32_t last_cell = 0;
+};
 template <std::size_t Dim, class Label>
-void load_lattice(const checkpoint_archive& a, lattice<Dim, Label>& lat) {
-  using image_type = typename lattice<Dim, Label>::image_type;
-  auto r = a.read("lattice");
-  if (r.template get<std::uint32_t>() != Dim || r.template get<std::uint32_t>() != sizeof(Label))
-    r.fail("a lattice of another dimension or label type");
-  for (std::size_t d = 0; d < Dim; ++d)
-    if (r.template get<std::int32_t>() != lat.geo().extent(d)) r.fail("a lattice of another extent");
-  const auto labels = r.template get_vector<Label>();
-  const auto images = r.template get_vector<image_type>();
-  r.finish();
-
-  auto t = a.read("labels");
+label_table<Label> load_label_table(const lattice<Dim, Label>& lat, byte_reader& t) {
   if (t.template get<std::uint32_t>() != lat.type_count()) t.fail("another number of cell types");
   const auto cells = t.template get_vector<std::uint32_t>();
   const auto types = t.template get_vector<std::uint8_t>();
   const auto frozen = t.template get_vector<std::uint8_t>();
-  auto free = t.template get_vector<Label>();
-  const auto last_cell = t.template get<std::uint32_t>();
+  label_table<Label> out;
+  out.free = t.template get_vector<Label>();
+  out.last_cell = t.template get<std::uint32_t>();
   t.finish();
   if (types.size() != cells.size() || frozen.size() != cells.size()) t.fail("per-label tables differ in length");
-  std::vector<label_info> info;
   for (std::size_t l = 0; l < cells.size(); ++l) {
     if (frozen[l] > 1) t.fail("a frozen flag that is neither 0 nor 1");
-    info.push_back({cell_id(cells[l]), type_id(types[l]), frozen[l] == 1});
+    out.info.push_back({cell_id(cells[l]), type_id(types[l]), frozen[l] == 1});
   }
-  detail::checked(t, [&] { lat.restore(std::move(info), std::move(free), last_cell, labels, images); });
+  return out;
+}
+/// The head of a lattice section: dimension, label width, extents.
+template <std::size_t Dim, class Label>
+void put_lattice_head(byte_writer& w, const lattice<Dim, Label>& lat) {
+  w.put(static_cast<std::uint32_t>(Dim));
+  w.put(static_cast<std::uint32_t>(sizeof(Label)));
+  for (std::size_t d = 0; d < Dim; ++d) w.put(static_cast<std::int32_t>(lat.geo().extent(d)));
+}
+template <std::size_t Dim, class Label>
+void check_lattice_head(byte_reader& r, const lattice<Dim, Label>& lat) {
+  if (r.template get<std::uint32_t>() != Dim || r.template get<std::uint32_t>() != sizeof(Label))
+    r.fail("a lattice of another dimension or label type");
+  for (std::size_t d = 0; d < Dim; ++d)
+    if (r.template get<std::int32_t>() != lat.geo().extent(d)) r.fail("a lattice of another extent");
+}
+}  // namespace detail
+
+template <std::size_t Dim, class Label>
+void save_lattice(checkpoint_archive& a, const lattice<Dim, Label>& lat) {
+  if (lat.windowed())
+    throw std::logic_error("save_lattice: this lattice keeps only a window of its planes (a process of a distributed sweep); "
+                           "a process that keeps every plane saves the run");
+  auto& w = a.add("lattice");
+  detail::put_lattice_head(w, lat);
+  // Written in place (put_vector's layout): no per-site temporaries at the checkpoint's peak.
+  w.reserve(2 * sizeof(std::uint64_t) + lat.site_count() * (sizeof(Label) + sizeof(typename lattice<Dim, Label>::image_type)) + 64);
+  w.put_sequence<Label>(lat.site_count(), [&](auto&& emit) { lat.for_each_site([&](site_index s) { emit(lat[s]); }); });
+  w.put_sequence<typename lattice<Dim, Label>::image_type>(lat.site_count(),
+                                                           [&](auto&& emit) { lat.for_each_site([&](site_index s) { emit(lat.image(s)); }); });
+  detail::save_label_table(a, lat);
+  if (lat.tracks_members()) a.add("members").put_vector(lat.member_order());
+  if (lat.tracks_boundary()) a.add("boundary").put_vector(lat.boundary_sites().items());
+}
+
+/// What one process of a distributed sweep needs of a whole lattice (lattice::restore_share):
+/// the sites of `window`'s planes, every label's totals and the label table, as section
+/// "lattice.share" (and "labels") in place of save_lattice's "lattice". load_lattice reads either.
+template <std::size_t Dim, class Label>
+void save_lattice_share(checkpoint_archive& a, const lattice<Dim, Label>& lat, const plane_window& window) {
+  if (lat.windowed() || lat.tracks_members() || lat.tracks_boundary())
+    throw std::logic_error("save_lattice_share: a share is cut from a whole lattice without member lists or a boundary set");
+  using image_type = typename lattice<Dim, Label>::image_type;
+  auto& w = a.add("lattice.share");
+  detail::put_lattice_head(w, lat);
+  w.put(static_cast<std::int32_t>(window.lo));
+  w.put(static_cast<std::int32_t>(window.hi));
+  std::size_t sites = 0;
+  lat.for_each_site_of(window, [&](site_index) { ++sites; });
+  w.put_sequence<Label>(sites, [&](auto&& emit) { lat.for_each_site_of(window, [&](site_index s) { emit(lat[s]); }); });
+  w.put_sequence<image_type>(sites, [&](auto&& emit) { lat.for_each_site_of(window, [&](site_index s) { emit(lat.image(s)); }); });
+  std::vector<compartment_stats<Dim>> stats;
+  for (std::size_t l = 0; l < lat.label_count(); ++l) stats.push_back(lat.stats(static_cast<Label>(l)));
+  w.put_vector(stats);
+  detail::save_label_table(a, lat);
+}
+
+/// Restores onto a lattice built by the model's set-up (same geometry, types registered,
+/// members and boundary tracked as when saved), from save_lattice's sections, or onto a
+/// lattice that keeps a window of planes from save_lattice_share's for that window.
+template <std::size_t Dim, class Label>
+void load_lattice(const checkpoint_archive& a, lattice<Dim, Label>& lat) {
+  using image_type = typename lattice<Dim, Label>::image_type;
+  if (a.has("lattice.share")) {
+    auto r = a.read("lattice.share");
+    detail::check_lattice_head(r, lat);
+    const plane_window window{r.template get<std::int32_t>(), r.template get<std::int32_t>()};
+    if (!(window == lat.window())) r.fail("a share of other planes than this process keeps");
+    const auto labels = r.template get_vector<Label>();
+    const auto images = r.template get_vector<image_type>();
+    const auto stats = r.template get_vector<compartment_stats<Dim>>();
+    r.finish();
+    auto t = a.read("labels");
+    auto table = detail::load_label_table(lat, t);
+    detail::checked(t, [&] { lat.restore_share(std::move(table.info), std::move(table.free), table.last_cell, stats, labels, images); });
+    return;
+  }
+  auto r = a.read("lattice");
+  detail::check_lattice_head(r, lat);
+  const auto labels = r.template get_vector<Label>();
+  const auto images = r.template get_vector<image_type>();
+  r.finish();
+  auto t = a.read("labels");
+  auto table = detail::load_label_table(lat, t);
+  detail::checked(t, [&] { lat.restore(std::move(table.info), std::move(table.free), table.last_cell, labels, images); });
 
   detail::load_order(a, "members", "member lists", lat.tracks_members(), r, [&](const auto& o) { lat.restore_member_order(o); });
   detail::load_order(a, "boundary", "the boundary set", lat.tracks_boundary(), r, [&](const auto& o) { lat.restore_boundary_order(o); });

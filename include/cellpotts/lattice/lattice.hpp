@@ -142,6 +142,21 @@ class lattice {
   }
   [[nodiscard]] bool windowed() const noexcept { return !kept_planes_.empty(); }
   [[nodiscard]] const plane_window& window() const noexcept { return window_; }
+  /// Calls f(site) for every real site in the planes of `w` (wrapped or clipped as a lattice
+  /// keeps them), plane by plane from w.lo, axis 0 fastest within a plane: the order of a share
+  /// (restore_share). The whole lattice for an empty window, in for_each_site's order.
+  template <class F>
+  void for_each_site_of(const plane_window& w, F&& f) const {
+    if (w.whole()) return for_each_site(f);
+    constexpr std::size_t z = Dim - 1;
+    const int L = geo_.extent(z);
+    const std::size_t per_plane = geo_.site_count() / static_cast<std::size_t>(L);
+    for (int p = w.lo; p < w.hi && p - w.lo < L; ++p) {
+      const int r = geo_.periodic(z) ? ((p % L) + L) % L : p;
+      if (r < 0 || r >= L) continue;
+      for (std::size_t k = 0; k < per_plane; ++k) f(geo_.real_site(static_cast<std::size_t>(r) * per_plane + k));
+    }
+  }
 
   // ----- registry (label_registry.hpp; the lattice keeps its per-label arrays in step) ----
   [[nodiscard]] const registry_type& registry() const noexcept { return registry_; }
@@ -450,6 +465,41 @@ class lattice {
       for_each_site([&](site_index s) { assign_directions(s); });
     }
   }
+  /// A process's share of a saved state (a distributed sweep's start): the label table as for
+  /// restore, every label's volume and centre sums as they are on the whole lattice, and the
+  /// labels and images of this lattice's window's sites (for_each_site_of's order). Everything is
+  /// checked before anything changes (std::invalid_argument).
+  void restore_share(std::vector<label_info> info, std::vector<Label> free, std::uint32_t last_cell,
+                     std::span<const compartment_stats<Dim>> stats, std::span<const Label> labels, std::span<const image_type> images) {
+    auto invalid = [](const std::string& what) { throw std::invalid_argument(what); };
+    const auto is_free = registry_.check_saved(info, free, last_cell);
+    std::size_t sites = 0;
+    for_each_site_of(window_, [&](site_index) { ++sites; });
+    if (labels.size() != sites || images.size() != sites || stats.size() != info.size())
+      invalid("it holds " + std::to_string(labels.size()) + " labels, " + std::to_string(images.size()) + " images and " +
+              std::to_string(stats.size()) + " label totals; this process keeps " + std::to_string(sites) + " sites of " +
+              std::to_string(info.size()) + " labels");
+    std::int64_t volume = 0;
+    for (std::size_t l = 0; l < stats.size(); ++l) {
+      if (stats[l].volume < 0 || (is_free[l] && stats[l].volume != 0)) invalid("label " + std::to_string(l) + " has a volume that cannot be");
+      if (l != outside) volume += stats[l].volume;
+    }
+    if (volume != static_cast<std::int64_t>(site_count())) invalid("the labels' volumes do not add up to the lattice's sites");
+    for (std::size_t k = 0; k < labels.size(); ++k) {
+      if (labels[k] == outside || labels[k] >= info.size() || is_free[labels[k]]) invalid("site " + std::to_string(k) + " has a label outside the table");
+      for (std::size_t a = 0; a < Dim; ++a)
+        if (!geo_.periodic(a) && images[k][a] != 0) invalid("site " + std::to_string(k) + " has an image offset on a bounded axis");
+    }
+    registry_.restore(std::move(info), std::move(free), last_cell);
+    stats_.assign(stats.begin(), stats.end());
+    std::size_t k = 0;
+    for_each_site_of(window_, [&](site_index s) {
+      write(s, labels[k]);
+      image_[s] = images[k];
+      ++k;
+    });
+  }
+
   /// The per-label lists of members (label 0 first), concatenated: what restore_member_order takes.
   [[nodiscard]] std::vector<site_index> member_order() const {
     std::vector<site_index> out;

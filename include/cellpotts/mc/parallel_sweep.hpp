@@ -51,6 +51,7 @@
 #include "cellpotts/lattice/geometry.hpp"
 #include "cellpotts/lattice/lattice.hpp"
 #include "cellpotts/mc/metropolis.hpp"
+#include "cellpotts/mc/sweep_peers.hpp"
 
 namespace cellpotts {
 
@@ -216,26 +217,6 @@ class decomposition {
   std::vector<std::size_t> cut_;  ///< the axes cut (more than one subdomain), in axis order
   int subdomains_ = 1;
   int separation_ = 1;
-};
-
-/// The processes a parallel sweep's subdomains are spread over (MPI ranks: the command line's
-/// implementation is lib/cli/sweep_mpi.cpp). Every process holds the whole lattice: it sweeps the
-/// blocks of its own subdomains (d mod size = rank) and replays the other processes' accepted
-/// copies, so that every copy of the lattice — and of every term's state — stays the same, and
-/// the output is that of the same subdomains on one process, bit for bit.
-/// How the processes of a parallel sweep keep the lattice: each the whole of it, replaying the
-/// others' copies through the copy's code (replicated: any model), or each the planes its blocks
-/// read, learning of the others' copies as labels (distributed: models whose terms keep no state
-/// of their own, without member lists; lattice::receive_copy).
-enum class sharing { replicated, distributed };
-
-class sweep_peers {
- public:
-  virtual ~sweep_peers() = default;
-  [[nodiscard]] virtual int rank() const = 0;
-  [[nodiscard]] virtual int size() const = 0;
-  /// Every process's `mine`, in rank order (an all-gather); every process calls it in step.
-  [[nodiscard]] virtual std::vector<std::vector<std::uint64_t>> gather(const std::vector<std::uint64_t>& mine) = 0;
 };
 
 /// A metropolis sweep (mc/metropolis.hpp) in blocks on several threads. Its MCS is another chain

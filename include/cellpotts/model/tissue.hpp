@@ -40,11 +40,9 @@
 #include "cellpotts/lattice/lattice.hpp"
 #include "cellpotts/mc/metropolis.hpp"
 #include "cellpotts/mc/samplers.hpp"
+#include "cellpotts/mc/sweep_peers.hpp"
 #include "cellpotts/model/life_cycle.hpp"
 
-namespace cellpotts {
-class sweep_peers;  // mc/parallel_sweep.hpp
-}  // namespace cellpotts
 
 namespace cellpotts::model {
 
@@ -310,6 +308,12 @@ void check(const tissue_spec& spec);
 /// (std::invalid_argument).
 [[nodiscard]] int label_bits_of(const tissue_spec& spec);
 
+/// Why the parallel sweep of `spec` cannot be spread over processes distributed (sharing::
+/// distributed: each keeping only the planes it sweeps), or "" when it can: it needs more than one
+/// subdomain, no member lists (fields, divisions and deaths read them) and no term with state of
+/// its own at every copy (the surface constraint, the Act model).
+[[nodiscard]] std::string distributed_refusal(const tissue_spec& spec);
+
 /// The runtime Hamiltonian and sweep of a tissue (contact, volume, surface, connectivity with the
 /// chosen orders); one per model (lib/model/tissue_impl.hpp).
 template <std::size_t Dim, class Label = std::uint16_t>
@@ -332,6 +336,12 @@ class tissue {
   /// Builds the lattice, the types, the terms and the sweep, then runs the initialisers (with
   /// the generator seeded from spec.seed, which the sweeps then continue).
   explicit tissue(tissue_spec spec);
+  /// One process's share of a distributed run (sharing::distributed): its lattice keeps only
+  /// `window`'s planes (window_of) and no initialiser runs — load() then gives it the run's state.
+  tissue(tissue_spec spec, plane_window window);
+  /// The planes process `rank` of `ranks` keeps in a distributed run of `spec`
+  /// (decomposition::window_of with the sweep's ghost planes).
+  [[nodiscard]] static plane_window window_of(const tissue_spec& spec, int rank, int ranks);
   ~tissue();
   tissue(const tissue&) = delete;
   tissue& operator=(const tissue&) = delete;
@@ -351,7 +361,9 @@ class tissue {
   /// replaying theirs (mc/parallel_sweep.hpp); the output is unchanged. `peers` must outlive the
   /// model or be replaced (nullptr: this process alone). std::invalid_argument for a model of
   /// one subdomain or more processes than subdomains.
-  void spread_over(sweep_peers* peers);
+  /// The parallel sweep spread over `peers` (parallel_sweep::spread_over); distributed only when
+  /// distributed_refusal(spec()) is empty.
+  void spread_over(sweep_peers* peers, sharing how = sharing::replicated);
 
   [[nodiscard]] const tissue_spec& spec() const noexcept { return spec_; }
   [[nodiscard]] const lattice_type& lattice() const noexcept { return lat_; }
@@ -421,8 +433,13 @@ class tissue {
   /// counters; load() after building the model afresh from the same spec.
   void save(io::checkpoint_archive& a) const;
   void load(const io::checkpoint_archive& a);
+  /// What process `rank` of a distributed run needs of this (whole) tissue's state: save()'s
+  /// sections with only `window`'s planes of the lattice (window_of(spec(), rank, ranks)); the
+  /// share's tissue, built with that window, load()s it.
+  void save_share(io::checkpoint_archive& a, const plane_window& window) const;
 
  private:
+  tissue(tissue_spec spec, plane_window window, bool initialise);
   void adopt(label_type l, bool recount);
   void apply(const rule_spec& r);
   /// The labels new cells take must be free: std::length_error naming potts.label_bits otherwise.

@@ -214,6 +214,50 @@ void parallel_field(benchmark::State& state) {
   state.SetLabel(sweep.layout().describe());
 }
 
+/// How a process learns of another's copy, per copy: as labels (lattice::receive_copy, the
+/// distributed sweep: two labels' volume and centre sums, and the site where the window keeps it)
+/// or replayed through the copy's own code (metropolis::replay_copy, the replicated sweep: the
+/// lattice's and the terms' bookkeeping). 4 096 copies of the warmed 3D tissue (cellsort_3D),
+/// made and unmade: each iteration applies 8 192 copies.
+template <bool AsLabels>
+void learn_copy(benchmark::State& state) {
+  demo<3> d;
+  d.template warm_up<cp::uniform_sampler>();
+  auto& [g, p, s, h] = d;
+  using lattice_type = typename demo<3>::lattice_type;
+  using image_type = typename lattice_type::image_type;
+  cp::metropolis<lattice_type, decltype(h), cp::uniform_sampler> mc(s.lat, h, p.temperature, p.order);
+  const auto offsets = s.lat.geo().linear_offsets(cp::stencil<3, 2>);
+  struct record {
+    cp::site_index source, target;
+    std::uint16_t was, now;
+    image_type was_image, now_image;
+  };
+  std::vector<record> copies;
+  std::vector<std::uint8_t> used(s.lat.geo().storage_size(), 0);  // each target once: the list undoes in reverse
+  while (copies.size() < 4096) {
+    const cp::site_index src = s.lat.geo().real_site(cp::uniform_below(g, s.lat.site_count()));
+    const cp::site_index t = s.lat.canonical(static_cast<cp::site_index>(static_cast<std::int64_t>(src) + offsets[cp::uniform_below(g, offsets.size())]));
+    if (s.lat[t] == s.lat[src] || s.lat[t] == lattice_type::outside || used[t] || used[src]) continue;
+    used[t] = used[src] = 1;
+    const auto was = s.lat[t];
+    const auto was_image = s.lat.image(t);
+    s.lat.copy(src, t);
+    copies.push_back({src, t, was, s.lat[t], was_image, s.lat.image(t)});
+  }
+  for (auto it = copies.rbegin(); it != copies.rend(); ++it) s.lat.receive_copy(it->target, it->now, it->now_image, it->was, it->was_image);
+  for (auto _ : state) {
+    if constexpr (AsLabels) {
+      for (const auto& c : copies) s.lat.receive_copy(c.target, c.was, c.was_image, c.now, c.now_image);
+    } else {
+      for (const auto& c : copies) mc.replay_copy(c.source, c.target);
+    }
+    for (auto it = copies.rbegin(); it != copies.rend(); ++it) s.lat.receive_copy(it->target, it->now, it->now_image, it->was, it->was_image);
+  }
+  state.counters["ns/copy"] = benchmark::Counter(static_cast<double>(state.iterations()) * 2.0 * static_cast<double>(copies.size()) * 1e-9,
+                                                 benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 }  // namespace
 
 BENCHMARK(floor_part<2, false>)->Name("floor/2d/draws")->Unit(benchmark::kMicrosecond);
@@ -234,6 +278,8 @@ BENCHMARK(tissue<3, cp::auto_sampler>)->Name("tissue/3d/auto")->Unit(benchmark::
 BENCHMARK(serial)->Name("serial/3d")->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(parallel)->Name("parallel/3d")->ArgsProduct({{100, 200}, {2, 4, 8}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(field)->Name("field/3d")->ArgsProduct({{100, 200}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(learn_copy<true>)->Name("distributed/receive_copy")->Unit(benchmark::kMicrosecond);
+BENCHMARK(learn_copy<false>)->Name("distributed/replay_copy")->Unit(benchmark::kMicrosecond);
 BENCHMARK(parallel_field)->Name("parallel_field/3d")->ArgsProduct({{200}, {8}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

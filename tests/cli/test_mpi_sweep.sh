@@ -22,6 +22,20 @@ same() {
   cmp -s <(grep -v '^threads = ' "$a/model.toml") <(grep -v '^threads = ' "$b/model.toml") || { ok=0; echo "  differs: model.toml"; }
   [[ $ok == 1 ]]
 }
+# Starts `command... --out DIR` in the background and kills it and every rank with SIGKILL once
+# its first checkpoint is written.
+kill_mid_run() {
+  local dir=$1 pid
+  shift
+  "$@" --out "$dir" &
+  pid=$!
+  for _ in $(seq 1 2000); do [[ -s "$dir/checkpoint.bin" ]] && break; sleep 0.01; done
+  sleep 0.3
+  kill -9 "$pid" 2> /dev/null
+  pkill -9 -f "run .*--out $dir\$" 2> /dev/null
+  wait "$pid" 2> /dev/null
+  sleep 0.5
+}
 for ranks in 1 2 4; do
   "$mpirun" -np "$ranks" "$bin" --log-level warn run "$model" "${opts[@]}" --out "$work/r$ranks" || bad "mpirun -np $ranks (exit $?)"
   same "$work/one" "$work/r$ranks" && ok "$ranks rank(s): the one-process run's outputs, byte for byte" || bad "$ranks ranks differ"
@@ -36,14 +50,7 @@ same "$work/wide1" "$work/wide2" && cmp -s "$work/one/cells.csv" "$work/wide2/ce
 # Killed mid-run on 4 ranks, resumed on 2: the outputs of the uninterrupted one-process run.
 long=(--steps 4000 --seed 2 --set potts.subdomains=4 --set output.checkpoint_every=100 --set output.frame_every=2000)
 "$bin" --log-level warn run "$model" "${long[@]}" --out "$work/long" || bad "one process, 4000 MCS"
-"$mpirun" -np 4 "$bin" --log-level warn run "$model" "${long[@]}" --out "$work/killed" &
-pid=$!
-for _ in $(seq 1 2000); do [[ -s "$work/killed/checkpoint.bin" ]] && break; sleep 0.01; done
-sleep 0.3
-kill -9 "$pid" 2> /dev/null
-pkill -9 -f "run $model .*--out $work/killed" 2> /dev/null
-wait "$pid" 2> /dev/null
-sleep 0.5
+kill_mid_run "$work/killed" "$mpirun" -np 4 "$bin" --log-level warn run "$model" "${long[@]}"
 [[ ! -e "$work/killed/cells.csv" && -s "$work/killed/checkpoint.bin" ]] && ok "4-rank run killed mid-run" || bad "the 4-rank run was not killed mid-run"
 rm -f "$work/killed/.lock"
 "$mpirun" -np 2 "$bin" run --resume "$work/killed" > "$work/resume.log" 2>&1 || bad "resume on 2 ranks (exit $?): $(tail -3 "$work/resume.log")"
@@ -78,14 +85,7 @@ grep -q "distributed" "$work/b3.log" && same "$work/b1" "$work/b3" && ok "a peri
 # Killed mid-run on 4 distributed ranks, resumed on 3: the uninterrupted one-process run's bytes.
 klong=(--steps 3000 --seed 3 --set potts.subdomains=4 --set output.checkpoint_every=100 --set output.frame_every=1500)
 "$bin" --log-level warn run "$sort2" "${klong[@]}" --out "$work/slong" || bad "cellsort_2d, 3000 MCS"
-"$mpirun" -np 4 "$bin" --log-level warn run "$sort2" "${klong[@]}" --out "$work/skilled" &
-pid=$!
-for _ in $(seq 1 2000); do [[ -s "$work/skilled/checkpoint.bin" ]] && break; sleep 0.01; done
-sleep 0.3
-kill -9 "$pid" 2> /dev/null
-pkill -9 -f "run $sort2 .*--out $work/skilled" 2> /dev/null
-wait "$pid" 2> /dev/null
-sleep 0.5
+kill_mid_run "$work/skilled" "$mpirun" -np 4 "$bin" --log-level warn run "$sort2" "${klong[@]}"
 [[ ! -e "$work/skilled/cells.csv" && -s "$work/skilled/checkpoint.bin" ]] && ok "a distributed 4-rank run killed mid-run" || bad "the distributed run was not killed mid-run"
 rm -f "$work/skilled/.lock"
 "$mpirun" -np 3 "$bin" run --resume "$work/skilled" > "$work/sresume.log" 2>&1 || bad "distributed resume on 3 ranks (exit $?): $(tail -3 "$work/sresume.log")"

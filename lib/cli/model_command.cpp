@@ -278,8 +278,9 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
   if (peers && status != "interrupted") {  // every rank's peak memory (follow_tissue's gather)
     std::string peaks, now;
     const auto mib = [](std::uint64_t b) { return std::to_string(static_cast<long long>(static_cast<double>(b) / 1048576.0 + 0.5)); };
-    for (const auto& p : peers->gather({static_cast<std::uint64_t>(peak_resident_bytes()), static_cast<std::uint64_t>(resident_bytes())}))
-      peaks += (peaks.empty() ? "" : ", ") + mib(p.at(0)), now += (now.empty() ? "" : ", ") + mib(p.at(1));
+    const auto all = peers->gather({static_cast<std::uint64_t>(peak_resident_bytes()), static_cast<std::uint64_t>(resident_bytes())});
+    for (std::size_t r = 0; r < all.size(); ++r)
+      peaks += (peaks.empty() ? "" : ", ") + mib(all.of(r)[0]), now += (now.empty() ? "" : ", ") + mib(all.of(r)[1]);
     spdlog::info("memory per MPI rank: peak {} MiB; at the end {} MiB", peaks, now);
   }
   std::signal(SIGINT, SIG_DFL);

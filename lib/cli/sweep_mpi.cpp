@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -27,7 +28,7 @@ mpi_sweep::start_message mpi_sweep::wait_for_start() { return {}; }
 void mpi_sweep::abort(int code) { std::exit(code); }
 void mpi_sweep::send(int, std::uint64_t, const std::function<void(const piece_sink&)>&) {}
 std::string mpi_sweep::receive() { return {}; }
-std::vector<std::vector<std::uint64_t>> mpi_sweep::gather(const std::vector<std::uint64_t>&) { return {}; }
+gathered mpi_sweep::gather(const std::vector<std::uint64_t>&) { return {}; }
 
 #else
 
@@ -111,18 +112,22 @@ void mpi_sweep::abort(int code) {
   std::exit(code);  // MPI_Abort does not return; its declaration does not say so
 }
 
-std::vector<std::vector<std::uint64_t>> mpi_sweep::gather(const std::vector<std::uint64_t>& mine) {
+gathered mpi_sweep::gather(const std::vector<std::uint64_t>& mine) {
   const int n = static_cast<int>(mine.size());
   std::vector<int> counts(static_cast<std::size_t>(size_)), offsets(static_cast<std::size_t>(size_));
   check(MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD), "allgather");
-  int total = 0;
-  for (int r = 0; r < size_; ++r) offsets[static_cast<std::size_t>(r)] = total, total += counts[static_cast<std::size_t>(r)];
-  std::vector<std::uint64_t> all(static_cast<std::size_t>(total));
-  check(MPI_Allgatherv(mine.data(), n, MPI_UINT64_T, all.data(), counts.data(), offsets.data(), MPI_UINT64_T, MPI_COMM_WORLD), "allgatherv");
-  std::vector<std::vector<std::uint64_t>> out(static_cast<std::size_t>(size_));
-  for (int r = 0; r < size_; ++r)
-    out[static_cast<std::size_t>(r)].assign(all.begin() + offsets[static_cast<std::size_t>(r)],
-                                            all.begin() + offsets[static_cast<std::size_t>(r)] + counts[static_cast<std::size_t>(r)]);
+  gathered out;
+  std::int64_t total = 0;
+  for (int r = 0; r < size_; ++r) {
+    offsets[static_cast<std::size_t>(r)] = static_cast<int>(total);
+    out.offsets.push_back(static_cast<std::size_t>(total));
+    total += counts[static_cast<std::size_t>(r)];
+    if (total > std::numeric_limits<int>::max()) throw io::io_error("run: an all-gather of more than 2^31 words (MPI counts are ints)");
+  }
+  out.offsets.push_back(static_cast<std::size_t>(total));
+  out.words.resize(static_cast<std::size_t>(total));
+  check(MPI_Allgatherv(mine.data(), n, MPI_UINT64_T, out.words.data(), counts.data(), offsets.data(), MPI_UINT64_T, MPI_COMM_WORLD),
+        "allgatherv");
   return out;
 }
 

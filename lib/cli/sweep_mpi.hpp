@@ -25,7 +25,7 @@ class mpi_sweep final : public sweep_peers {
 
   [[nodiscard]] int rank() const override { return rank_; }
   [[nodiscard]] int size() const override { return size_; }
-  [[nodiscard]] std::vector<std::vector<std::uint64_t>> gather(const std::vector<std::uint64_t>& mine) override;
+  [[nodiscard]] gathered gather(const std::vector<std::uint64_t>& mine) override;
 
   /// Rank 0: the run goes ahead (or not: the others leave) and whether it resumes from the
   /// folder's checkpoint. Called once; the destructor says "no" if it was not.

@@ -13,10 +13,12 @@ namespace cellpotts::testing {
 class shared_exchange {
  public:
   explicit shared_exchange(int size) : slots_(static_cast<std::size_t>(size)), barrier_(size) {}
-  std::vector<std::vector<std::uint64_t>> gather(int rank, const std::vector<std::uint64_t>& mine) {
+  gathered gather(int rank, const std::vector<std::uint64_t>& mine) {
     slots_[static_cast<std::size_t>(rank)] = mine;
     barrier_.arrive_and_wait();
-    auto all = slots_;
+    gathered all;
+    for (const auto& s : slots_) all.offsets.push_back(all.words.size()), all.words.insert(all.words.end(), s.begin(), s.end());
+    all.offsets.push_back(all.words.size());
     barrier_.arrive_and_wait();  // every process has its copy before any slot is written again
     return all;
   }
@@ -32,7 +34,7 @@ class in_process_peers final : public sweep_peers {
   in_process_peers(shared_exchange& x, int rank, int size) : x_(x), rank_(rank), size_(size) {}
   [[nodiscard]] int rank() const override { return rank_; }
   [[nodiscard]] int size() const override { return size_; }
-  [[nodiscard]] std::vector<std::vector<std::uint64_t>> gather(const std::vector<std::uint64_t>& mine) override { return x_.gather(rank_, mine); }
+  [[nodiscard]] gathered gather(const std::vector<std::uint64_t>& mine) override { return x_.gather(rank_, mine); }
 
  private:
   shared_exchange& x_;

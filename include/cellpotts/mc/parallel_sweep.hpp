@@ -39,6 +39,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <numeric>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -411,13 +412,22 @@ class parallel_sweep {
       mine.push_back(blocks_[d].present.size());
       mine.insert(mine.end(), blocks_[d].present.begin(), blocks_[d].present.end());
     }
-    for (const auto& theirs : peers_->gather(mine))
+    const auto all = peers_->gather(mine);
+    for (std::size_t r = 0; r < all.size(); ++r) {
+      const auto theirs = all.of(r);
       for (std::size_t i = 0; i < theirs.size();) {
-        auto& b = blocks_.at(theirs.at(i));
-        const auto n = static_cast<std::size_t>(theirs.at(i + 1));
+        const auto n = static_cast<std::size_t>(word_of(theirs, i + 1));
+        auto& b = blocks_.at(word_of(theirs, i));
+        word_of(theirs, i + 1 + n);  // the list is whole
         b.present.assign(theirs.begin() + static_cast<std::ptrdiff_t>(i + 2), theirs.begin() + static_cast<std::ptrdiff_t>(i + 2 + n));
         i += 2 + n;
       }
+    }
+  }
+  /// Word i of what a process sent (std::logic_error beyond its end: a message cut short).
+  [[nodiscard]] static std::uint64_t word_of(std::span<const std::uint64_t> words, std::size_t i) {
+    if (i >= words.size()) throw std::logic_error("parallel_sweep: a process's message is shorter than it says");
+    return words[i];
   }
   /// The other processes' blocks of this phase made here: their counts taken, their accepted
   /// copies replayed in order (blocks of one phase commute, so in any block order).
@@ -429,26 +439,27 @@ class parallel_sweep {
       mine.insert(mine.end(), b.copies.begin(), b.copies.end());
     }
     const auto all = peers_->gather(mine);
-    for (int r = 0; r < peers_->size(); ++r) {
-      if (r == peers_->rank()) continue;
-      const auto& theirs = all[static_cast<std::size_t>(r)];
+    for (std::size_t r = 0; r < all.size(); ++r) {
+      if (static_cast<int>(r) == peers_->rank()) continue;
+      const auto theirs = all.of(r);
       for (std::size_t i = 0; i < theirs.size();) {
-        const std::size_t d = theirs.at(i);
+        const std::size_t d = word_of(theirs, i);
         auto& b = blocks_.at(d);
-        b.counts = {theirs.at(i + 1), theirs.at(i + 2), theirs.at(i + 3)};
-        b.held = theirs.at(i + 4);
-        const auto n = static_cast<std::size_t>(theirs.at(i + 5));
+        b.counts = {word_of(theirs, i + 1), word_of(theirs, i + 2), word_of(theirs, i + 3)};
+        b.held = word_of(theirs, i + 4);
+        const auto n = static_cast<std::size_t>(word_of(theirs, i + 5));
+        if (n > 0) word_of(theirs, i + 5 + n);  // the block's copies are whole
         if (distributed_) {
           // Their copies as labels: volumes and centres here, sites where this process keeps them.
           auto& lat = mc_.lattice();
           if (n % 4 != 0) throw std::logic_error("parallel_sweep: a distributed block's copies come in fours");
           for (std::size_t k = i + 6; k < i + 6 + n; k += 4)
-            lat.receive_copy(static_cast<site_index>(theirs.at(k) >> 32), static_cast<label_type>(theirs.at(k) & 0xffffffffu),
-                             unpacked(theirs.at(k + 2)), static_cast<label_type>(theirs.at(k + 1)), unpacked(theirs.at(k + 3)));
+            lat.receive_copy(static_cast<site_index>(theirs[k] >> 32), static_cast<label_type>(theirs[k] & 0xffffffffu), unpacked(theirs[k + 2]),
+                             static_cast<label_type>(theirs[k + 1]), unpacked(theirs[k + 3]));
         } else {
           const guard gd = guard_for(d, nullptr);
           for (std::size_t k = i + 6; k < i + 6 + n; ++k)
-            mc_.replay_copy(static_cast<site_index>(theirs.at(k) >> 32), static_cast<site_index>(theirs.at(k) & 0xffffffffu), gd);
+            mc_.replay_copy(static_cast<site_index>(theirs[k] >> 32), static_cast<site_index>(theirs[k] & 0xffffffffu), gd);
         }
         i += 6 + n;
       }

@@ -2,7 +2,10 @@
 // (mc/parallel_sweep.hpp; the command line's MPI implementation is lib/cli/sweep_mpi.cpp).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <span>
+#include <stdexcept>
 #include <vector>
 
 namespace cellpotts {
@@ -13,6 +16,18 @@ namespace cellpotts {
 /// of their own, without member lists; lattice::receive_copy).
 enum class sharing { replicated, distributed };
 
+/// What an all-gather brought: every process's words, one buffer in rank order (no second copy
+/// of what may be every copy of a phase).
+struct gathered {
+  std::vector<std::uint64_t> words;
+  std::vector<std::size_t> offsets;  ///< process r's words are [offsets[r], offsets[r + 1])
+  [[nodiscard]] std::size_t size() const noexcept { return offsets.empty() ? 0 : offsets.size() - 1; }
+  [[nodiscard]] std::span<const std::uint64_t> of(std::size_t rank) const {
+    if (rank + 1 >= offsets.size() || offsets[rank + 1] > words.size()) throw std::logic_error("gathered: no such process");
+    return std::span<const std::uint64_t>(words).subspan(offsets[rank], offsets[rank + 1] - offsets[rank]);
+  }
+};
+
 /// The processes (MPI ranks) a parallel sweep's subdomains are spread over. Each sweeps the blocks
 /// of its own subdomains and learns of the others' copies (sharing), so that the output is that of
 /// the same subdomains on one process, bit for bit.
@@ -22,7 +37,7 @@ class sweep_peers {
   [[nodiscard]] virtual int rank() const = 0;
   [[nodiscard]] virtual int size() const = 0;
   /// Every process's `mine`, in rank order (an all-gather); every process calls it in step.
-  [[nodiscard]] virtual std::vector<std::vector<std::uint64_t>> gather(const std::vector<std::uint64_t>& mine) = 0;
+  [[nodiscard]] virtual gathered gather(const std::vector<std::uint64_t>& mine) = 0;
 };
 
 }  // namespace cellpotts

@@ -28,6 +28,8 @@ mpi_sweep::start_message mpi_sweep::wait_for_start() { return {}; }
 void mpi_sweep::abort(int code) { std::exit(code); }
 void mpi_sweep::send(int, std::uint64_t, const std::function<void(const piece_sink&)>&) {}
 std::string mpi_sweep::receive() { return {}; }
+void mpi_sweep::send_pieces(int, const std::function<void(const piece_sink&)>&) {}
+void mpi_sweep::receive_pieces(const piece_sink&) {}
 gathered mpi_sweep::gather(const std::vector<std::uint64_t>&) { return {}; }
 
 #else
@@ -105,6 +107,32 @@ std::string mpi_sweep::receive() {
     check(MPI_Recv(bytes.data() + at, static_cast<int>(std::min(message_piece, size - at)), MPI_BYTE, 0, 1, MPI_COMM_WORLD, MPI_STATUS_IGNORE),
           "receive");
   return bytes;
+}
+
+void mpi_sweep::send_pieces(int to, const std::function<void(const piece_sink&)>& write) {
+  write([&](std::string_view piece) {
+    if (piece.empty()) return;  // the empty message ends the list
+    if (piece.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) throw std::logic_error("mpi_sweep::send_pieces: a piece of 2 GB or more");
+    check(MPI_Send(piece.data(), static_cast<int>(piece.size()), MPI_BYTE, to, 2, MPI_COMM_WORLD), "send");
+  });
+  check(MPI_Send(nullptr, 0, MPI_BYTE, to, 2, MPI_COMM_WORLD), "send");
+}
+
+void mpi_sweep::receive_pieces(const piece_sink& take) {
+  std::string piece;
+  for (;;) {
+    MPI_Status status;
+    check(MPI_Probe(0, 2, MPI_COMM_WORLD, &status), "probe");
+    int n = 0;
+    check(MPI_Get_count(&status, MPI_BYTE, &n), "get count");
+    if (n == 0) {
+      check(MPI_Recv(nullptr, 0, MPI_BYTE, 0, 2, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "receive");
+      return;
+    }
+    piece.resize(static_cast<std::size_t>(n));
+    check(MPI_Recv(piece.data(), n, MPI_BYTE, 0, 2, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "receive");
+    take(piece);
+  }
 }
 
 void mpi_sweep::abort(int code) {

@@ -41,6 +41,10 @@ class mpi_sweep final : public sweep_peers {
   using piece_sink = std::function<void(std::string_view)>;
   void send(int to, std::uint64_t size, const std::function<void(const piece_sink&)>& write);
   [[nodiscard]] std::string receive();
+  /// Rank 0: every piece `write(emit)` passes to emit, as one message each, to rank `to`, whose
+  /// receive_pieces() gives each to `take` in order — never more than one piece in memory.
+  void send_pieces(int to, const std::function<void(const piece_sink&)>& write);
+  void receive_pieces(const piece_sink& take);
   /// Ends every rank (a rank that cannot follow, or rank 0 interrupted mid-run).
   [[noreturn]] void abort(int code);
 

@@ -108,7 +108,7 @@ class tissue_engine {
   virtual void recount() = 0;
   [[nodiscard]] virtual double total() const = 0;
   /// The whole state, or (a window) what one process of a distributed run needs of it.
-  virtual void save(io::checkpoint_archive& a, const plane_window& share) const = 0;
+  virtual void save(io::checkpoint_archive& a, const plane_window& share, bool sites) const = 0;
   virtual void load_sweep(const io::checkpoint_archive& a) = 0;
   virtual void load_terms(const io::checkpoint_archive& a) = 0;
 };
@@ -290,10 +290,10 @@ class engine_of final : public tissue_engine<Dim, Label> {
   }
   void recount() override { extras().template term<surface_term>().recount(lat_); }
   [[nodiscard]] double total() const override { return h_.total(lat_); }
-  void save(io::checkpoint_archive& a, const plane_window& share) const override {
+  void save(io::checkpoint_archive& a, const plane_window& share, bool sites) const override {
     io::save_sweep(a, mc_);
     if (share.whole()) io::save_lattice(a, lat_);
-    else io::save_lattice_share(a, lat_, share);
+    else io::save_lattice_share(a, lat_, share, sites);
     io::save_terms(a, h_);
     for (std::size_t k = 0; k < fields_.size(); ++k) io::save_field(a, field_names_[k], lat_, *fields_[k]);
   }
@@ -726,11 +726,11 @@ double tissue<Dim, Label>::total_energy() const {
 
 template <std::size_t Dim, class Label>
 void tissue<Dim, Label>::save(io::checkpoint_archive& a) const {
-  save_share(a, {});
+  save_share(a, {}, true);  // the whole lattice
 }
 template <std::size_t Dim, class Label>
-void tissue<Dim, Label>::save_share(io::checkpoint_archive& a, const plane_window& window) const {
-  engine_->save(a, window);
+void tissue<Dim, Label>::save_share(io::checkpoint_archive& a, const plane_window& window, bool sites) const {
+  engine_->save(a, window, sites);
   io::save_generator(a, "rng", g_);
   io::save_counters(a, mcs_, counts_);
 }

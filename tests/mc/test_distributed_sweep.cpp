@@ -15,6 +15,8 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -205,10 +207,34 @@ TEST_CASE("lattice: a window of planes keeps only them, and pays memory only for
   lattice_type full(geo);
   full.add_type("A");
   CHECK_THROWS_WITH(cp::io::load_lattice(share, full), Catch::Matchers::Contains("a share of other planes"));
-  auto bad_stats = whole.stats(2);
-  CHECK_THROWS_WITH(from_share.restore_share({whole.info(0), whole.info(1), whole.info(2)}, {}, 1,
-                                             std::vector<cp::compartment_stats<3>>{whole.stats(0), whole.stats(1), bad_stats}, {}, {}),
-                    Catch::Matchers::Contains("this process keeps"));
+  // The same share with its sites in pieces of 1 000 (how rank 0 streams them).
+  cp::io::checkpoint_archive bare("window");
+  cp::io::save_lattice_share(bare, whole, {190, 210}, false);
+  lattice_type pieced(geo, {190, 210});
+  pieced.add_type("A");
+  cp::io::load_lattice(bare, pieced);
+  std::size_t sites = 0, pieces = 0;
+  cp::io::emit_share_sites(whole, {190, 210}, [&](std::string_view piece) { sites += cp::io::take_share_sites(pieced, sites, piece), ++pieces; }, 1000);
+  REQUIRE(sites == pieced.share_size());
+  REQUIRE(pieces == (sites + 999) / 1000);
+  whole.for_each_site([&](cp::site_index s) {
+    if (!part.keeps(s)) return;
+    REQUIRE(pieced[s] == part[s]);
+    REQUIRE(pieced.image(s) == part.image(s));
+  });
+  CHECK_THROWS_WITH(cp::io::take_share_sites(pieced, sites, std::string(12, '\0')), Catch::Matchers::Contains("does not hold the 0 sites"));
+  CHECK_THROWS_WITH(pieced.receive_share_sites(sites, std::vector<std::uint16_t>{2}, std::vector<std::array<std::int16_t, 3>>{{}}),
+                    Catch::Matchers::Contains("of a share of"));
+  CHECK_THROWS_WITH(pieced.receive_share_sites(0, std::vector<std::uint16_t>{9}, std::vector<std::array<std::int16_t, 3>>{{}}),
+                    Catch::Matchers::Contains("a label outside the table"));
+  std::vector<cp::label_info> info;
+  std::vector<cp::compartment_stats<3>> totals;
+  for (std::size_t l = 0; l < whole.label_count(); ++l) info.push_back(whole.info(static_cast<std::uint16_t>(l))), totals.push_back(whole.stats(static_cast<std::uint16_t>(l)));
+  auto fewer = totals;
+  fewer.pop_back();
+  CHECK_THROWS_WITH(pieced.restore_share(info, {}, whole.last_cell(), fewer), Catch::Matchers::Contains("label totals for"));
+  totals[2].volume += 1;
+  CHECK_THROWS_WITH(pieced.restore_share(info, {}, whole.last_cell(), totals), Catch::Matchers::Contains("do not add up"));
   CHECK_THROWS_WITH(cp::io::save_lattice(saved, part), Catch::Matchers::Contains("keeps only a window of its planes"));
 
   // Sites outside the window are not this process's to paint; nor are member lists or a boundary set.

@@ -16,6 +16,9 @@
 #if __has_include(<sys/resource.h>)
 #include <sys/resource.h>
 #endif
+#if __has_include(<sys/mman.h>)
+#include <sys/mman.h>
+#endif
 
 namespace cellpotts {
 
@@ -62,24 +65,44 @@ namespace cellpotts {
 [[nodiscard]] inline double peak_resident_bytes() { return process_status_bytes("VmHWM"); }
 [[nodiscard]] inline double resident_bytes() { return process_status_bytes("VmRSS"); }
 
-/// An allocator whose memory starts zeroed (calloc) and whose value-initialisation writes
-/// nothing: a large zero buffer takes the system's untouched zero pages, which cost no physical
-/// memory until written. A field that is zero away from a few cells (the paper's F-actin) and
-/// its solver's second buffer then hold memory where they are nonzero only.
+/// An allocator whose memory starts zeroed and whose value-initialisation writes nothing: a large
+/// zero buffer takes the system's untouched zero pages, which cost no physical memory until
+/// written. A field that is zero away from a few cells (the paper's F-actin) and its solver's
+/// second buffer then hold memory where they are nonzero only, and a lattice that keeps a window
+/// of planes (a process of a distributed sweep) only there. From 1 MiB on the pages come from
+/// mmap itself: calloc would take them from the heap once glibc's dynamic mmap threshold has
+/// risen past the size (after a large free), and then write the zeros.
 template <class T>
 struct zeroed_allocator {
   static_assert(std::is_trivially_copyable_v<T>);
   using value_type = T;
+  static constexpr std::size_t mapped_from = std::size_t{1} << 20;
   zeroed_allocator() = default;
   template <class U>
   zeroed_allocator(const zeroed_allocator<U>&) noexcept {}
   [[nodiscard]] T* allocate(std::size_t n) {
+    if (n > std::numeric_limits<std::size_t>::max() / sizeof(T)) throw std::bad_alloc();
+#if __has_include(<sys/mman.h>)
+    if (n * sizeof(T) >= mapped_from) {
+      void* p = ::mmap(nullptr, n * sizeof(T), PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+      if (p == MAP_FAILED) throw std::bad_alloc();
+      return static_cast<T*>(p);
+    }
+#endif
     if (void* p = std::calloc(n, sizeof(T))) return static_cast<T*>(p);
     throw std::bad_alloc();
   }
-  void deallocate(T* p, std::size_t) noexcept { std::free(p); }
+  void deallocate(T* p, std::size_t n) noexcept {
+#if __has_include(<sys/mman.h>)
+    if (n * sizeof(T) >= mapped_from) {
+      ::munmap(p, n * sizeof(T));
+      return;
+    }
+#endif
+    std::free(p);
+  }
   template <class U>
-  void construct(U*) noexcept {}  // already zero: calloc's
+  void construct(U*) noexcept {}  // already zero
   template <class U, class... Args>
   void construct(U* p, Args&&... args) {
     ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);

@@ -25,8 +25,10 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -145,10 +147,12 @@ void save_lattice(checkpoint_archive& a, const lattice<Dim, Label>& lat) {
 }
 
 /// What one process of a distributed sweep needs of a whole lattice (lattice::restore_share):
-/// the sites of `window`'s planes, every label's totals and the label table, as section
-/// "lattice.share" (and "labels") in place of save_lattice's "lattice". load_lattice reads either.
+/// every label's totals and the label table, and — with `sites` — the sites of `window`'s planes,
+/// as section "lattice.share" (and "labels") in place of save_lattice's "lattice". load_lattice
+/// reads either; without the sites they follow in pieces (emit_share_sites, take_share_sites),
+/// so that a process never holds its whole share at once.
 template <std::size_t Dim, class Label>
-void save_lattice_share(checkpoint_archive& a, const lattice<Dim, Label>& lat, const plane_window& window) {
+void save_lattice_share(checkpoint_archive& a, const lattice<Dim, Label>& lat, const plane_window& window, bool sites = true) {
   if (lat.windowed() || lat.tracks_members() || lat.tracks_boundary())
     throw std::logic_error("save_lattice_share: a share is cut from a whole lattice without member lists or a boundary set");
   using image_type = typename lattice<Dim, Label>::image_type;
@@ -156,14 +160,58 @@ void save_lattice_share(checkpoint_archive& a, const lattice<Dim, Label>& lat, c
   detail::put_lattice_head(w, lat);
   w.put(static_cast<std::int32_t>(window.lo));
   w.put(static_cast<std::int32_t>(window.hi));
-  std::size_t sites = 0;
-  lat.for_each_site_of(window, [&](site_index) { ++sites; });
-  w.put_sequence<Label>(sites, [&](auto&& emit) { lat.for_each_site_of(window, [&](site_index s) { emit(lat[s]); }); });
-  w.put_sequence<image_type>(sites, [&](auto&& emit) { lat.for_each_site_of(window, [&](site_index s) { emit(lat.image(s)); }); });
+  w.put(static_cast<std::uint8_t>(sites ? 1 : 0));
+  if (sites) {
+    std::size_t n = 0;
+    lat.for_each_site_of(window, [&](site_index) { ++n; });
+    w.put_sequence<Label>(n, [&](auto&& emit) { lat.for_each_site_of(window, [&](site_index s) { emit(lat[s]); }); });
+    w.put_sequence<image_type>(n, [&](auto&& emit) { lat.for_each_site_of(window, [&](site_index s) { emit(lat.image(s)); }); });
+  }
   std::vector<compartment_stats<Dim>> stats;
   for (std::size_t l = 0; l < lat.label_count(); ++l) stats.push_back(lat.stats(static_cast<Label>(l)));
   w.put_vector(stats);
   detail::save_label_table(a, lat);
+}
+
+/// The sites of `window`'s share of `lat`, to emit(std::string_view) in pieces of at most
+/// `per_piece` sites, each [count: u64][labels][images] (take_share_sites reads one).
+template <std::size_t Dim, class Label, class Emit>
+void emit_share_sites(const lattice<Dim, Label>& lat, const plane_window& window, Emit&& emit, std::size_t per_piece = std::size_t{1} << 18) {
+  using image_type = typename lattice<Dim, Label>::image_type;
+  std::vector<Label> labels;
+  std::vector<image_type> images;
+  std::string piece;
+  const auto flush = [&] {
+    const std::uint64_t n = labels.size();
+    piece.assign(reinterpret_cast<const char*>(&n), sizeof n);
+    piece.append(reinterpret_cast<const char*>(labels.data()), n * sizeof(Label));
+    piece.append(reinterpret_cast<const char*>(images.data()), n * sizeof(image_type));
+    emit(std::string_view(piece));
+    labels.clear(), images.clear();
+  };
+  lat.for_each_site_of(window, [&](site_index s) {
+    labels.push_back(lat[s]), images.push_back(lat.image(s));
+    if (labels.size() == per_piece) flush();
+  });
+  if (!labels.empty()) flush();
+}
+/// One of emit_share_sites' pieces onto `lat` (restoring its share: load_lattice of a share
+/// without sites first), as sites [first, …); returns how many it held. std::invalid_argument for
+/// a piece that is not one.
+template <std::size_t Dim, class Label>
+std::size_t take_share_sites(lattice<Dim, Label>& lat, std::size_t first, std::string_view piece) {
+  using image_type = typename lattice<Dim, Label>::image_type;
+  std::uint64_t n = 0;
+  if (piece.size() < sizeof n) throw std::invalid_argument("a share's piece without its count");
+  std::memcpy(&n, piece.data(), sizeof n);
+  if (n > (piece.size() - sizeof n) / (sizeof(Label) + sizeof(image_type)) || piece.size() != sizeof n + n * (sizeof(Label) + sizeof(image_type)))
+    throw std::invalid_argument("a share's piece of " + std::to_string(piece.size()) + " bytes does not hold the " + std::to_string(n) + " sites it says");
+  std::vector<Label> labels(n);
+  std::vector<image_type> images(n);
+  std::memcpy(labels.data(), piece.data() + sizeof n, n * sizeof(Label));
+  std::memcpy(images.data(), piece.data() + sizeof n + n * sizeof(Label), n * sizeof(image_type));
+  lat.receive_share_sites(first, labels, images);
+  return static_cast<std::size_t>(n);
 }
 
 /// Restores onto a lattice built by the model's set-up (same geometry, types registered,
@@ -177,13 +225,20 @@ void load_lattice(const checkpoint_archive& a, lattice<Dim, Label>& lat) {
     detail::check_lattice_head(r, lat);
     const plane_window window{r.template get<std::int32_t>(), r.template get<std::int32_t>()};
     if (!(window == lat.window())) r.fail("a share of other planes than this process keeps");
-    const auto labels = r.template get_vector<Label>();
-    const auto images = r.template get_vector<image_type>();
+    const auto sites = r.template get<std::uint8_t>();
+    if (sites > 1) r.fail("a sites flag that is neither 0 nor 1");
+    std::vector<Label> labels;
+    std::vector<image_type> images;
+    if (sites) labels = r.template get_vector<Label>(), images = r.template get_vector<image_type>();
     const auto stats = r.template get_vector<compartment_stats<Dim>>();
     r.finish();
+    if (sites && labels.size() != lat.share_size()) r.fail("a share of " + std::to_string(labels.size()) + " sites for " + std::to_string(lat.share_size()));
     auto t = a.read("labels");
     auto table = detail::load_label_table(lat, t);
-    detail::checked(t, [&] { lat.restore_share(std::move(table.info), std::move(table.free), table.last_cell, stats, labels, images); });
+    detail::checked(t, [&] {
+      lat.restore_share(std::move(table.info), std::move(table.free), table.last_cell, stats);
+      if (sites) lat.receive_share_sites(0, labels, images);
+    });
     return;
   }
   auto r = a.read("lattice");

@@ -148,15 +148,26 @@ class lattice {
   template <class F>
   void for_each_site_of(const plane_window& w, F&& f) const {
     if (w.whole()) return for_each_site(f);
+    const std::size_t per_plane = sites_per_plane();
+    for (const int r : planes_of(w))
+      for (std::size_t k = 0; k < per_plane; ++k) f(geo_.real_site(static_cast<std::size_t>(r) * per_plane + k));
+  }
+  /// The real planes of `w` in for_each_site_of's order.
+  [[nodiscard]] std::vector<int> planes_of(const plane_window& w) const {
     constexpr std::size_t z = Dim - 1;
     const int L = geo_.extent(z);
-    const std::size_t per_plane = geo_.site_count() / static_cast<std::size_t>(L);
+    std::vector<int> planes;
+    if (w.whole()) {
+      for (int r = 0; r < L; ++r) planes.push_back(r);
+      return planes;
+    }
     for (int p = w.lo; p < w.hi && p - w.lo < L; ++p) {
       const int r = geo_.periodic(z) ? ((p % L) + L) % L : p;
-      if (r < 0 || r >= L) continue;
-      for (std::size_t k = 0; k < per_plane; ++k) f(geo_.real_site(static_cast<std::size_t>(r) * per_plane + k));
+      if (r >= 0 && r < L) planes.push_back(r);
     }
+    return planes;
   }
+  [[nodiscard]] std::size_t sites_per_plane() const noexcept { return geo_.site_count() / static_cast<std::size_t>(geo_.extent(Dim - 1)); }
 
   // ----- registry (label_registry.hpp; the lattice keeps its per-label arrays in step) ----
   [[nodiscard]] const registry_type& registry() const noexcept { return registry_; }
@@ -465,39 +476,48 @@ class lattice {
       for_each_site([&](site_index s) { assign_directions(s); });
     }
   }
-  /// A process's share of a saved state (a distributed sweep's start): the label table as for
-  /// restore, every label's volume and centre sums as they are on the whole lattice, and the
-  /// labels and images of this lattice's window's sites (for_each_site_of's order). Everything is
-  /// checked before anything changes (std::invalid_argument).
+  /// A process's share of a saved state (a distributed sweep's start), first part: the label
+  /// table as for restore and every label's volume and centre sums as they are on the whole
+  /// lattice (checked before anything changes: std::invalid_argument). The window's sites then
+  /// come in pieces, receive_share_sites.
   void restore_share(std::vector<label_info> info, std::vector<Label> free, std::uint32_t last_cell,
-                     std::span<const compartment_stats<Dim>> stats, std::span<const Label> labels, std::span<const image_type> images) {
+                     std::span<const compartment_stats<Dim>> stats) {
     auto invalid = [](const std::string& what) { throw std::invalid_argument(what); };
     const auto is_free = registry_.check_saved(info, free, last_cell);
-    std::size_t sites = 0;
-    for_each_site_of(window_, [&](site_index) { ++sites; });
-    if (labels.size() != sites || images.size() != sites || stats.size() != info.size())
-      invalid("it holds " + std::to_string(labels.size()) + " labels, " + std::to_string(images.size()) + " images and " +
-              std::to_string(stats.size()) + " label totals; this process keeps " + std::to_string(sites) + " sites of " +
-              std::to_string(info.size()) + " labels");
+    if (stats.size() != info.size())
+      invalid("it holds " + std::to_string(stats.size()) + " label totals for " + std::to_string(info.size()) + " labels");
     std::int64_t volume = 0;
     for (std::size_t l = 0; l < stats.size(); ++l) {
       if (stats[l].volume < 0 || (is_free[l] && stats[l].volume != 0)) invalid("label " + std::to_string(l) + " has a volume that cannot be");
       if (l != outside) volume += stats[l].volume;
     }
     if (volume != static_cast<std::int64_t>(site_count())) invalid("the labels' volumes do not add up to the lattice's sites");
-    for (std::size_t k = 0; k < labels.size(); ++k) {
-      if (labels[k] == outside || labels[k] >= info.size() || is_free[labels[k]]) invalid("site " + std::to_string(k) + " has a label outside the table");
-      for (std::size_t a = 0; a < Dim; ++a)
-        if (!geo_.periodic(a) && images[k][a] != 0) invalid("site " + std::to_string(k) + " has an image offset on a bounded axis");
-    }
     registry_.restore(std::move(info), std::move(free), last_cell);
     stats_.assign(stats.begin(), stats.end());
-    std::size_t k = 0;
-    for_each_site_of(window_, [&](site_index s) {
+    share_planes_ = planes_of(window_);
+  }
+  /// The sites of this lattice's share (for_each_site_of(window()) counts them).
+  [[nodiscard]] std::size_t share_size() const noexcept { return planes_of(window_).size() * sites_per_plane(); }
+  /// Sites [first, first + labels.size()) of the share, in for_each_site_of's order: their labels
+  /// and images (std::invalid_argument for a label outside the table, an image on a bounded axis,
+  /// or sites beyond the share).
+  void receive_share_sites(std::size_t first, std::span<const Label> labels, std::span<const image_type> images) {
+    const std::size_t per_plane = sites_per_plane();
+    if (share_planes_.empty()) share_planes_ = planes_of(window_);
+    if (images.size() != labels.size() || first + labels.size() > share_planes_.size() * per_plane)
+      throw std::invalid_argument("sites " + std::to_string(first) + " to " + std::to_string(first + labels.size()) + " of a share of " +
+                                  std::to_string(share_planes_.size() * per_plane));
+    for (std::size_t k = 0; k < labels.size(); ++k) {
+      if (labels[k] == outside || !registry_.contains(labels[k]))
+        throw std::invalid_argument("share site " + std::to_string(first + k) + " has a label outside the table");
+      for (std::size_t a = 0; a < Dim; ++a)
+        if (!geo_.periodic(a) && images[k][a] != 0)
+          throw std::invalid_argument("share site " + std::to_string(first + k) + " has an image offset on a bounded axis");
+      const std::size_t at = first + k;
+      const site_index s = geo_.real_site(static_cast<std::size_t>(share_planes_[at / per_plane]) * per_plane + at % per_plane);
       write(s, labels[k]);
       image_[s] = images[k];
-      ++k;
-    });
+    }
   }
 
   /// The per-label lists of members (label 0 first), concatenated: what restore_member_order takes.
@@ -833,6 +853,7 @@ class lattice {
   std::vector<site_index, zeroed_allocator<site_index>> canonical_;
   plane_window window_;
   std::vector<std::uint8_t> kept_planes_;  ///< per storage plane of the last axis; empty: every plane
+  std::vector<int> share_planes_;          ///< the window's real planes, while its share arrives
   std::vector<std::uint64_t> seam_bits_;  ///< sites within stencil reach of a periodic edge
   bool periodic_ = false;                 ///< some axis is periodic (else every image is 0)
   bool tracking_ = false;

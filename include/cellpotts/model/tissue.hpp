@@ -435,8 +435,9 @@ class tissue {
   void load(const io::checkpoint_archive& a);
   /// What process `rank` of a distributed run needs of this (whole) tissue's state: save()'s
   /// sections with only `window`'s planes of the lattice (window_of(spec(), rank, ranks)); the
-  /// share's tissue, built with that window, load()s it.
-  void save_share(io::checkpoint_archive& a, const plane_window& window) const;
+  /// share's tissue, built with that window, load()s it. Without `sites` the planes' sites are
+  /// left out, to follow in pieces (io::emit_share_sites, io::take_share_sites).
+  void save_share(io::checkpoint_archive& a, const plane_window& window, bool sites = true) const;
 
  private:
   tissue(tissue_spec spec, plane_window window, bool initialise);

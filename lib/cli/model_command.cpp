@@ -236,10 +236,8 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
     if (not_distributed.empty()) {
       for (int r = 1; r < peers->size(); ++r) {  // each other rank starts from its share of this state, streamed
         const auto window = Tissue::window_of(m.spec, r, peers->size());
-        const auto save_share = [&](io::checkpoint_archive& a) { t.save_share(a, window, false); };  // the sites follow
-        std::uint64_t size = 0;
-        io::checkpoint_archive::stream(Tissue::checkpoint_model(), save_share, [&](std::string_view p) { size += p.size(); });
-        peers->send(r, size, [&](const mpi_sweep::piece_sink& emit) { io::checkpoint_archive::stream(Tissue::checkpoint_model(), save_share, emit); });
+        const auto save_share = [&](io::checkpoint_archive& a) { t.save_share(a, window); };  // the sites follow
+        peers->send_pieces(r, [&](const mpi_sweep::piece_sink& emit) { io::checkpoint_archive::stream(Tissue::checkpoint_model(), save_share, emit); });
         peers->send_pieces(r, [&](const mpi_sweep::piece_sink& emit) { io::emit_share_sites(t.lattice(), window, emit); });
       }
       spdlog::info("spread over {} MPI ranks, distributed: each keeps the planes it sweeps, rank 0 all of them", peers->size());
@@ -332,7 +330,10 @@ int follow_tissue(const model::model_file& m, const model_folder& out, mpi_sweep
     if (model::distributed_refusal(m.spec).empty()) {  // as run_tissue decides: this rank's planes, rank 0's state
       t = std::make_unique<Tissue>(m.spec, Tissue::window_of(m.spec, peers.rank(), peers.size()));
       t->spread_over(&peers, sharing::distributed);
-      t->load(io::checkpoint_archive::decode(peers.receive(), "rank 0's share of the state", Tissue::checkpoint_model()));
+      std::string share;
+      peers.receive_pieces([&](std::string_view piece) { share += piece; });
+      t->load(io::checkpoint_archive::decode(share, "rank 0's share of the state", Tissue::checkpoint_model()));
+      share = std::string();
       std::size_t sites = 0;  // then the planes' sites, a piece at a time
       peers.receive_pieces([&](std::string_view piece) { sites += io::take_share_sites(t->lattice(), sites, piece); });
       if (sites != t->lattice().share_size())

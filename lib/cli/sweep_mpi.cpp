@@ -5,7 +5,6 @@
 // subdomains, byte for byte. Rank 0 holds the whole lattice and writes the outputs.
 #include "sweep_mpi.hpp"
 
-#include <algorithm>
 #include <cstdlib>
 #include <limits>
 #include <stdexcept>
@@ -26,8 +25,6 @@ mpi_sweep::~mpi_sweep() = default;
 void mpi_sweep::begin(bool, bool) {}
 mpi_sweep::start_message mpi_sweep::wait_for_start() { return {}; }
 void mpi_sweep::abort(int code) { std::exit(code); }
-void mpi_sweep::send(int, std::uint64_t, const std::function<void(const piece_sink&)>&) {}
-std::string mpi_sweep::receive() { return {}; }
 void mpi_sweep::send_pieces(int, const std::function<void(const piece_sink&)>&) {}
 void mpi_sweep::receive_pieces(const piece_sink&) {}
 gathered mpi_sweep::gather(const std::vector<std::uint64_t>&) { return {}; }
@@ -74,39 +71,6 @@ mpi_sweep::start_message mpi_sweep::wait_for_start() {
   std::uint64_t msg[2] = {0, 0};
   check(MPI_Bcast(msg, 2, MPI_UINT64_T, 0, MPI_COMM_WORLD), "broadcast");
   return {msg[0] == 1, msg[1] == 1};
-}
-
-// In pieces: MPI counts are ints, and a piece is all a sender holds of a message at once.
-constexpr std::uint64_t message_piece = std::uint64_t{1} << 22;
-
-void mpi_sweep::send(int to, std::uint64_t size, const std::function<void(const piece_sink&)>& write) {
-  check(MPI_Send(&size, 1, MPI_UINT64_T, to, 1, MPI_COMM_WORLD), "send");
-  std::string chunk;
-  std::uint64_t sent = 0;
-  const auto flush = [&](bool all) {
-    while (chunk.size() >= message_piece || (all && !chunk.empty())) {
-      const auto n = std::min<std::uint64_t>(message_piece, chunk.size());
-      check(MPI_Send(chunk.data(), static_cast<int>(n), MPI_BYTE, to, 1, MPI_COMM_WORLD), "send");
-      chunk.erase(0, n);
-      sent += n;
-    }
-  };
-  write([&](std::string_view piece) {
-    chunk += piece;
-    flush(false);
-  });
-  flush(true);
-  if (sent != size) throw std::logic_error("mpi_sweep::send: the pieces are not the size announced");
-}
-
-std::string mpi_sweep::receive() {
-  std::uint64_t size = 0;
-  check(MPI_Recv(&size, 1, MPI_UINT64_T, 0, 1, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "receive");
-  std::string bytes(size, '\0');
-  for (std::uint64_t at = 0; at < size; at += message_piece)
-    check(MPI_Recv(bytes.data() + at, static_cast<int>(std::min(message_piece, size - at)), MPI_BYTE, 0, 1, MPI_COMM_WORLD, MPI_STATUS_IGNORE),
-          "receive");
-  return bytes;
 }
 
 void mpi_sweep::send_pieces(int to, const std::function<void(const piece_sink&)>& write) {

@@ -35,14 +35,10 @@ class mpi_sweep final : public sweep_peers {
   };
   /// The other ranks: rank 0's begin().
   [[nodiscard]] start_message wait_for_start();
-  /// Rank 0: `size` bytes to rank `to` (a distributed run's share of the state), which receive()s
-  /// them; `write(emit)` passes them in pieces to emit(std::string_view), so that they need not
-  /// be in memory at once.
+  /// Rank 0: every piece `write(emit)` passes to emit(std::string_view), as one message each, to
+  /// rank `to` (a distributed run's share of the state), whose receive_pieces() gives each to
+  /// `take` in order — never more than one piece in memory at either end.
   using piece_sink = std::function<void(std::string_view)>;
-  void send(int to, std::uint64_t size, const std::function<void(const piece_sink&)>& write);
-  [[nodiscard]] std::string receive();
-  /// Rank 0: every piece `write(emit)` passes to emit, as one message each, to rank `to`, whose
-  /// receive_pieces() gives each to `take` in order — never more than one piece in memory.
   void send_pieces(int to, const std::function<void(const piece_sink&)>& write);
   void receive_pieces(const piece_sink& take);
   /// Ends every rank (a rank that cannot follow, or rank 0 interrupted mid-run).

@@ -108,7 +108,7 @@ class tissue_engine {
   virtual void recount() = 0;
   [[nodiscard]] virtual double total() const = 0;
   /// The whole state, or (a window) what one process of a distributed run needs of it.
-  virtual void save(io::checkpoint_archive& a, const plane_window& share, bool sites) const = 0;
+  virtual void save(io::checkpoint_archive& a, const plane_window& share) const = 0;
   virtual void load_sweep(const io::checkpoint_archive& a) = 0;
   virtual void load_terms(const io::checkpoint_archive& a) = 0;
 };
@@ -290,10 +290,10 @@ class engine_of final : public tissue_engine<Dim, Label> {
   }
   void recount() override { extras().template term<surface_term>().recount(lat_); }
   [[nodiscard]] double total() const override { return h_.total(lat_); }
-  void save(io::checkpoint_archive& a, const plane_window& share, bool sites) const override {
+  void save(io::checkpoint_archive& a, const plane_window& share) const override {
     io::save_sweep(a, mc_);
     if (share.whole()) io::save_lattice(a, lat_);
-    else io::save_lattice_share(a, lat_, share, sites);
+    else io::save_lattice_share(a, lat_, share);
     io::save_terms(a, h_);
     for (std::size_t k = 0; k < fields_.size(); ++k) io::save_field(a, field_names_[k], lat_, *fields_[k]);
   }
@@ -374,15 +374,13 @@ tissue<Dim, Label>::tissue(tissue_spec spec, plane_window window) : tissue(std::
 template <std::size_t Dim, class Label>
 plane_window tissue<Dim, Label>::window_of(const tissue_spec& spec, int rank, int ranks) {
   const auto geo = tissue_detail::geometry_of<Dim>(spec);
-  const int reach = reach_of_order<Dim>(spec.copy_order), separation = block_separation(reach);
-  const decomposition<Dim> layout(geo, decomposition<Dim>::grid_for(geo, resolved_subdomains(spec), separation), separation);
-  return layout.window_of(rank, ranks, reach + stencil_reach);  // parallel_sweep::ghost_for
+  const int reach = reach_of_order<Dim>(spec.copy_order);
+  return decomposition<Dim>::of(geo, resolved_subdomains(spec), block_separation(reach)).window_of(rank, ranks, ghost_planes(reach));
 }
 template <std::size_t Dim, class Label>
 tissue<Dim, Label>::tissue(tissue_spec spec, plane_window window, bool initialise)
     : spec_(std::move(spec)), lat_(tissue_detail::geometry_of<Dim>(spec_), window), g_(spec_.seed) {
-  if (!initialise)  // a process's share of a distributed run
-    if (const auto why = distributed_refusal(spec_); !why.empty()) throw std::invalid_argument("model: cannot be distributed: " + why);
+  if (!initialise) require_distributable();  // a process's share of a distributed run
   std::vector<type_id> types;
   for (const auto& t : spec_.types) types.push_back(lat_.add_type(t.name, t.frozen));
   if (!spec_.fields.empty()) lat_.track_members();  // the fields' sources are read from the members
@@ -446,9 +444,12 @@ std::uint64_t tissue<Dim, Label>::held_back() const {
 }
 template <std::size_t Dim, class Label>
 void tissue<Dim, Label>::spread_over(sweep_peers* peers, sharing how) {
-  if (how == sharing::distributed)
-    if (const auto why = distributed_refusal(spec_); !why.empty()) throw std::invalid_argument("model: cannot be distributed: " + why);
+  if (how == sharing::distributed) require_distributable();
   engine_->spread_over(peers, how);
+}
+template <std::size_t Dim, class Label>
+void tissue<Dim, Label>::require_distributable() const {
+  if (const auto why = distributed_refusal(spec_); !why.empty()) throw std::invalid_argument("model: cannot be distributed: " + why);
 }
 template <std::size_t Dim, class Label>
 void tissue<Dim, Label>::set_threads(int threads) {
@@ -726,11 +727,11 @@ double tissue<Dim, Label>::total_energy() const {
 
 template <std::size_t Dim, class Label>
 void tissue<Dim, Label>::save(io::checkpoint_archive& a) const {
-  save_share(a, {}, true);  // the whole lattice
+  save_share(a, {});  // the whole lattice
 }
 template <std::size_t Dim, class Label>
-void tissue<Dim, Label>::save_share(io::checkpoint_archive& a, const plane_window& window, bool sites) const {
-  engine_->save(a, window, sites);
+void tissue<Dim, Label>::save_share(io::checkpoint_archive& a, const plane_window& window) const {
+  engine_->save(a, window);
   io::save_generator(a, "rng", g_);
   io::save_counters(a, mcs_, counts_);
 }

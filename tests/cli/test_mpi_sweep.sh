@@ -22,11 +22,13 @@ same() {
   cmp -s <(grep -v '^threads = ' "$a/model.toml") <(grep -v '^threads = ' "$b/model.toml") || { ok=0; echo "  differs: model.toml"; }
   [[ $ok == 1 ]]
 }
-# Starts `command... --out DIR` in the background and kills it and every rank with SIGKILL once
-# its first checkpoint is written.
-kill_mid_run() {
-  local dir=$1 pid
-  shift
+# Starts `command... --out DIR` in the background, kills it and every rank with SIGKILL once its
+# first checkpoint is written, resumes it on RANKS ranks and compares it with the uninterrupted
+# run in WHOLE; the resume's log must say PHRASE too.
+# usage: kill_and_resume DIR RANKS WHOLE PHRASE WHAT command...
+kill_and_resume() {
+  local dir=$1 ranks=$2 whole=$3 phrase=$4 what=$5 pid
+  shift 5
   "$@" --out "$dir" &
   pid=$!
   for _ in $(seq 1 2000); do [[ -s "$dir/checkpoint.bin" ]] && break; sleep 0.01; done
@@ -35,6 +37,11 @@ kill_mid_run() {
   pkill -9 -f "run .*--out $dir\$" 2> /dev/null
   wait "$pid" 2> /dev/null
   sleep 0.5
+  [[ ! -e "$dir/cells.csv" && -s "$dir/checkpoint.bin" ]] && ok "$what: killed mid-run" || bad "$what: not killed mid-run"
+  rm -f "$dir/.lock"
+  "$mpirun" -np "$ranks" "$bin" run --resume "$dir" > "$dir.log" 2>&1 || bad "$what: resume on $ranks ranks (exit $?): $(tail -3 "$dir.log")"
+  grep -q "resumed at MCS" "$dir.log" && grep -q "$phrase" "$dir.log" && same "$whole" "$dir" \
+    && ok "$what: resumed on $ranks ranks, every output identical" || bad "$what: the resumed run differs"
 }
 for ranks in 1 2 4; do
   "$mpirun" -np "$ranks" "$bin" --log-level warn run "$model" "${opts[@]}" --out "$work/r$ranks" || bad "mpirun -np $ranks (exit $?)"
@@ -50,12 +57,7 @@ same "$work/wide1" "$work/wide2" && cmp -s "$work/one/cells.csv" "$work/wide2/ce
 # Killed mid-run on 4 ranks, resumed on 2: the outputs of the uninterrupted one-process run.
 long=(--steps 4000 --seed 2 --set potts.subdomains=4 --set output.checkpoint_every=100 --set output.frame_every=2000)
 "$bin" --log-level warn run "$model" "${long[@]}" --out "$work/long" || bad "one process, 4000 MCS"
-kill_mid_run "$work/killed" "$mpirun" -np 4 "$bin" --log-level warn run "$model" "${long[@]}"
-[[ ! -e "$work/killed/cells.csv" && -s "$work/killed/checkpoint.bin" ]] && ok "4-rank run killed mid-run" || bad "the 4-rank run was not killed mid-run"
-rm -f "$work/killed/.lock"
-"$mpirun" -np 2 "$bin" run --resume "$work/killed" > "$work/resume.log" 2>&1 || bad "resume on 2 ranks (exit $?): $(tail -3 "$work/resume.log")"
-grep -q "resumed at MCS" "$work/resume.log" || bad "resume: $(tail -1 "$work/resume.log")"
-same "$work/long" "$work/killed" && ok "killed on 4 ranks, resumed on 2: every output identical" || bad "the resumed MPI run differs"
+kill_and_resume "$work/killed" 2 "$work/long" "replicated" "4-rank run" "$mpirun" -np 4 "$bin" --log-level warn run "$model" "${long[@]}"
 # Refusals.
 err=$("$mpirun" -np 8 "$bin" run "$model" "${opts[@]}" --out "$work/eight" 2>&1); code=$?
 [[ $code -ne 0 && "$err" == *"at most the number of subdomains (4)"* && ! -e "$work/eight/cells.csv" ]] \
@@ -66,7 +68,9 @@ err=$("$mpirun" -np 2 "$bin" run "$model" --steps 20 --set potts.subdomains=1 --
 # lattice as 1 process x 2 threads does (the same bytes).
 "$bin" --log-level warn run "$model" --steps 200 --threads 2 --out "$work/t2" || bad "one process, 2 threads"
 "$mpirun" -np 2 "$bin" run "$model" --steps 200 --threads 1 --out "$work/np2" > "$work/np2.log" 2>&1 || bad "mpirun -np 2 --threads 1"
-grep -q "replicated (each holds the whole model): its division rule reads the cells' member lists" "$work/np2.log"   && same "$work/t2" "$work/np2" && ok "the default subdomains over 2 ranks = over 2 threads; a dividing tissue replicated, saying why"   || bad "default subdomains over ranks: $(grep -i spread "$work/np2.log")"
+grep -q "replicated (each holds the whole model): its division rule reads the cells' member lists" "$work/np2.log" \
+  && same "$work/t2" "$work/np2" && ok "the default subdomains over 2 ranks = over 2 threads; a dividing tissue replicated, saying why" \
+  || bad "default subdomains over ranks: $(grep -i spread "$work/np2.log")"
 
 # Distributed (each rank keeps the planes it sweeps): CompuCell3D's cellsort_2D, contact and volume.
 sort2="$root/examples/models/cellsort_2d.toml"
@@ -74,20 +78,19 @@ sopts=(--steps 400 --seed 3 --set potts.subdomains=4 --set output.checkpoint_eve
 "$bin" --log-level warn run "$sort2" "${sopts[@]}" --out "$work/s1" || bad "cellsort_2d, one process"
 for ranks in 2 4; do
   "$mpirun" -np "$ranks" "$bin" run "$sort2" "${sopts[@]}" --out "$work/s$ranks" > "$work/s$ranks.log" 2>&1 || bad "cellsort_2d on $ranks ranks (exit $?)"
-  grep -q "distributed: each keeps the planes it sweeps" "$work/s$ranks.log" && grep -q "memory per MPI rank: peak" "$work/s$ranks.log"     && same "$work/s1" "$work/s$ranks" && ok "cellsort_2D distributed over $ranks ranks: the one-process run's bytes"     || bad "cellsort_2D distributed over $ranks ranks: $(grep -iE 'spread|error' "$work/s$ranks.log" | head -2)"
+  grep -q "distributed: each keeps the planes it sweeps" "$work/s$ranks.log" && grep -q "memory per MPI rank: peak" "$work/s$ranks.log" \
+    && same "$work/s1" "$work/s$ranks" && ok "cellsort_2D distributed over $ranks ranks: the one-process run's bytes" \
+    || bad "cellsort_2D distributed over $ranks ranks: $(grep -iE 'spread|error' "$work/s$ranks.log" | head -2)"
 done
 # 3D, periodic on every axis (windows across the seam): the large tissue's model at 48³, 3 ranks.
 big="$root/examples/models/large_tissue_3d.toml"
 bopts=(--steps 30 --set 'potts.dimensions=[48, 48, 48]' --set 'initializers.0.box_max=[48, 48, 48]' --set potts.subdomains=6 --set output.record_every=10)
 "$bin" --log-level warn run "$big" "${bopts[@]}" --out "$work/b1" || bad "48³ tissue, one process"
 "$mpirun" -np 3 "$bin" run "$big" "${bopts[@]}" --threads 1 --out "$work/b3" > "$work/b3.log" 2>&1 || bad "48³ tissue on 3 ranks"
-grep -q "distributed" "$work/b3.log" && same "$work/b1" "$work/b3" && ok "a periodic 3D tissue distributed over 3 ranks: the same bytes"   || bad "48³ tissue over 3 ranks: $(grep -iE 'spread|error' "$work/b3.log" | head -2)"
+grep -q "distributed" "$work/b3.log" && same "$work/b1" "$work/b3" && ok "a periodic 3D tissue distributed over 3 ranks: the same bytes" \
+  || bad "48³ tissue over 3 ranks: $(grep -iE 'spread|error' "$work/b3.log" | head -2)"
 # Killed mid-run on 4 distributed ranks, resumed on 3: the uninterrupted one-process run's bytes.
 klong=(--steps 3000 --seed 3 --set potts.subdomains=4 --set output.checkpoint_every=100 --set output.frame_every=1500)
 "$bin" --log-level warn run "$sort2" "${klong[@]}" --out "$work/slong" || bad "cellsort_2d, 3000 MCS"
-kill_mid_run "$work/skilled" "$mpirun" -np 4 "$bin" --log-level warn run "$sort2" "${klong[@]}"
-[[ ! -e "$work/skilled/cells.csv" && -s "$work/skilled/checkpoint.bin" ]] && ok "a distributed 4-rank run killed mid-run" || bad "the distributed run was not killed mid-run"
-rm -f "$work/skilled/.lock"
-"$mpirun" -np 3 "$bin" run --resume "$work/skilled" > "$work/sresume.log" 2>&1 || bad "distributed resume on 3 ranks (exit $?): $(tail -3 "$work/sresume.log")"
-grep -q "resumed at MCS" "$work/sresume.log" && grep -q "distributed" "$work/sresume.log" && same "$work/slong" "$work/skilled"   && ok "distributed: killed on 4 ranks, resumed on 3, every output identical" || bad "the resumed distributed run differs"
+kill_and_resume "$work/skilled" 3 "$work/slong" "distributed" "distributed 4-rank run" "$mpirun" -np 4 "$bin" --log-level warn run "$sort2" "${klong[@]}"
 finish

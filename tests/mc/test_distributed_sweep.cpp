@@ -109,7 +109,7 @@ template <std::size_t Dim>
 std::vector<std::unique_ptr<sorting_process<Dim>>> run_distributed(const cp::io::checkpoint_archive& state, const cp::geometry<Dim>& geo,
                                                                    const typename sorting_process<Dim>::energy& terms,
                                                                    const cp::decomposition<Dim>& layout, int ranks, bool whole_rank0, int steps) {
-  const int ghost = cp::reach_of_order<Dim>(2) + cp::stencil_reach;
+  const int ghost = cp::ghost_planes(cp::reach_of_order<Dim>(2));
   cp::testing::shared_exchange x(ranks);
   std::vector<cp::testing::in_process_peers> peers;
   std::vector<std::unique_ptr<sorting_process<Dim>>> procs;
@@ -187,32 +187,16 @@ TEST_CASE("lattice: a window of planes keeps only them, and pays memory only for
   });
   for (std::size_t l = 0; l < whole.label_count(); ++l) REQUIRE(part.stats(static_cast<std::uint16_t>(l)) == whole.stats(static_cast<std::uint16_t>(l)));
 
-  // A share (what rank 0 sends a process: its planes, every label's totals) gives the same
-  // lattice; a share of other planes, or one whose totals do not add up, is refused.
+  // A share (what rank 0 sends a process: every label's totals, then its planes' sites in pieces,
+  // here of 1 000) gives the same lattice; a share of other planes, or one whose totals do not
+  // add up, is refused.
   cp::io::checkpoint_archive share("window");
   cp::io::save_lattice_share(share, whole, {190, 210});
   REQUIRE(share.raw("lattice.share").size() < saved.raw("lattice").size() / 5);
-  lattice_type from_share(geo, {190, 210});
-  from_share.add_type("A");
-  cp::io::load_lattice(share, from_share);
-  whole.for_each_site([&](cp::site_index s) {
-    if (!part.keeps(s)) return;
-    REQUIRE(from_share[s] == part[s]);
-    REQUIRE(from_share.image(s) == part.image(s));
-  });
-  for (std::size_t l = 0; l < whole.label_count(); ++l) REQUIRE(from_share.stats(static_cast<std::uint16_t>(l)) == whole.stats(static_cast<std::uint16_t>(l)));
-  lattice_type other(geo, {0, 20});
-  other.add_type("A");
-  CHECK_THROWS_WITH(cp::io::load_lattice(share, other), Catch::Matchers::Contains("a share of other planes than this process keeps"));
-  lattice_type full(geo);
-  full.add_type("A");
-  CHECK_THROWS_WITH(cp::io::load_lattice(share, full), Catch::Matchers::Contains("a share of other planes"));
-  // The same share with its sites in pieces of 1 000 (how rank 0 streams them).
-  cp::io::checkpoint_archive bare("window");
-  cp::io::save_lattice_share(bare, whole, {190, 210}, false);
   lattice_type pieced(geo, {190, 210});
   pieced.add_type("A");
-  cp::io::load_lattice(bare, pieced);
+  cp::io::load_lattice(share, pieced);
+  for (std::size_t l = 0; l < whole.label_count(); ++l) REQUIRE(pieced.stats(static_cast<std::uint16_t>(l)) == whole.stats(static_cast<std::uint16_t>(l)));
   std::size_t sites = 0, pieces = 0;
   cp::io::emit_share_sites(whole, {190, 210}, [&](std::string_view piece) { sites += cp::io::take_share_sites(pieced, sites, piece), ++pieces; }, 1000);
   REQUIRE(sites == pieced.share_size());
@@ -222,6 +206,12 @@ TEST_CASE("lattice: a window of planes keeps only them, and pays memory only for
     REQUIRE(pieced[s] == part[s]);
     REQUIRE(pieced.image(s) == part.image(s));
   });
+  lattice_type other(geo, {0, 20});
+  other.add_type("A");
+  CHECK_THROWS_WITH(cp::io::load_lattice(share, other), Catch::Matchers::Contains("a share of other planes than this process keeps"));
+  lattice_type full(geo);
+  full.add_type("A");
+  CHECK_THROWS_WITH(cp::io::load_lattice(share, full), Catch::Matchers::Contains("a share of other planes"));
   CHECK_THROWS_WITH(cp::io::take_share_sites(pieced, sites, std::string(12, '\0')), Catch::Matchers::Contains("does not hold the 0 sites"));
   CHECK_THROWS_WITH(pieced.receive_share_sites(sites, std::vector<std::uint16_t>{2}, std::vector<std::array<std::int16_t, 3>>{{}}),
                     Catch::Matchers::Contains("of a share of"));

@@ -66,6 +66,10 @@ template <class T, class Lattice>
 concept CheckedTerm = requires(const T& term, const Lattice& lat) { term.check(lat); };
 template <class T, class Lattice>
 concept SweepListener = requires(T& term, const Lattice& lat) { term.after_sweep(lat); };
+/// A term with state of its own that copies or sweeps change (a surface count, an activity per
+/// site): what a distributed sweep cannot share (hamiltonian::keeps_copy_state).
+template <class T, class Lattice>
+concept KeepsCopyState = CopyListener<T, Lattice> || SweepListener<T, Lattice>;
 template <class T, class Lattice>
 concept PreparedTerm = requires(const T& term, const Lattice& lat) { term.prepare(lat); };
 template <class T>

@@ -136,7 +136,7 @@ class hamiltonian {
   template <class Lattice, class T>
   static bool keeps_copy_state_of(const T& t) {
     if constexpr (requires { t.template keeps_copy_state<Lattice>(); }) return t.template keeps_copy_state<Lattice>();
-    else return CopyListener<T, Lattice> || SweepListener<T, Lattice>;
+    else return KeepsCopyState<T, Lattice>;
   }
   template <class T, class Lattice>
   static bool allowed_by(const T& t, const Lattice& lat, const attempt_of<Lattice>& a) {

@@ -109,8 +109,7 @@ class switchable_set {
   [[nodiscard]] bool keeps_copy_state() const noexcept {
     return [&]<std::size_t... I>(std::index_sequence<I...>) {
       using members = std::tuple<Terms...>;
-      return (false || ... ||
-              (on<I>() && (CopyListener<std::tuple_element_t<I, members>, Lattice> || SweepListener<std::tuple_element_t<I, members>, Lattice>)));
+      return (false || ... || (on<I>() && KeepsCopyState<std::tuple_element_t<I, members>, Lattice>));
     }(indices);
   }
   template <class Lattice>

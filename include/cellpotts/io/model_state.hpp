@@ -146,27 +146,19 @@ void save_lattice(checkpoint_archive& a, const lattice<Dim, Label>& lat) {
   if (lat.tracks_boundary()) a.add("boundary").put_vector(lat.boundary_sites().items());
 }
 
-/// What one process of a distributed sweep needs of a whole lattice (lattice::restore_share):
-/// every label's totals and the label table, and — with `sites` — the sites of `window`'s planes,
-/// as section "lattice.share" (and "labels") in place of save_lattice's "lattice". load_lattice
-/// reads either; without the sites they follow in pieces (emit_share_sites, take_share_sites),
-/// so that a process never holds its whole share at once.
+/// What one process of a distributed sweep needs of a whole lattice (lattice::restore_share),
+/// but for its sites: every label's totals and the label table, as section "lattice.share" (and
+/// "labels") in place of save_lattice's "lattice", which load_lattice reads instead. The sites of
+/// `window`'s planes follow in pieces (emit_share_sites, take_share_sites), so that a process
+/// never holds its whole share at once.
 template <std::size_t Dim, class Label>
-void save_lattice_share(checkpoint_archive& a, const lattice<Dim, Label>& lat, const plane_window& window, bool sites = true) {
+void save_lattice_share(checkpoint_archive& a, const lattice<Dim, Label>& lat, const plane_window& window) {
   if (lat.windowed() || lat.tracks_members() || lat.tracks_boundary())
     throw std::logic_error("save_lattice_share: a share is cut from a whole lattice without member lists or a boundary set");
-  using image_type = typename lattice<Dim, Label>::image_type;
   auto& w = a.add("lattice.share");
   detail::put_lattice_head(w, lat);
   w.put(static_cast<std::int32_t>(window.lo));
   w.put(static_cast<std::int32_t>(window.hi));
-  w.put(static_cast<std::uint8_t>(sites ? 1 : 0));
-  if (sites) {
-    std::size_t n = 0;
-    lat.for_each_site_of(window, [&](site_index) { ++n; });
-    w.put_sequence<Label>(n, [&](auto&& emit) { lat.for_each_site_of(window, [&](site_index s) { emit(lat[s]); }); });
-    w.put_sequence<image_type>(n, [&](auto&& emit) { lat.for_each_site_of(window, [&](site_index s) { emit(lat.image(s)); }); });
-  }
   std::vector<compartment_stats<Dim>> stats;
   for (std::size_t l = 0; l < lat.label_count(); ++l) stats.push_back(lat.stats(static_cast<Label>(l)));
   w.put_vector(stats);
@@ -195,8 +187,8 @@ void emit_share_sites(const lattice<Dim, Label>& lat, const plane_window& window
   });
   if (!labels.empty()) flush();
 }
-/// One of emit_share_sites' pieces onto `lat` (restoring its share: load_lattice of a share
-/// without sites first), as sites [first, …); returns how many it held. std::invalid_argument for
+/// One of emit_share_sites' pieces onto `lat` (restoring its share: load_lattice of the share
+/// first), as sites [first, …); returns how many it held. std::invalid_argument for
 /// a piece that is not one.
 template <std::size_t Dim, class Label>
 std::size_t take_share_sites(lattice<Dim, Label>& lat, std::size_t first, std::string_view piece) {
@@ -216,7 +208,8 @@ std::size_t take_share_sites(lattice<Dim, Label>& lat, std::size_t first, std::s
 
 /// Restores onto a lattice built by the model's set-up (same geometry, types registered,
 /// members and boundary tracked as when saved), from save_lattice's sections, or onto a
-/// lattice that keeps a window of planes from save_lattice_share's for that window.
+/// lattice that keeps a window of planes from save_lattice_share's for that window (its sites
+/// then still to come: take_share_sites).
 template <std::size_t Dim, class Label>
 void load_lattice(const checkpoint_archive& a, lattice<Dim, Label>& lat) {
   using image_type = typename lattice<Dim, Label>::image_type;
@@ -225,20 +218,11 @@ void load_lattice(const checkpoint_archive& a, lattice<Dim, Label>& lat) {
     detail::check_lattice_head(r, lat);
     const plane_window window{r.template get<std::int32_t>(), r.template get<std::int32_t>()};
     if (!(window == lat.window())) r.fail("a share of other planes than this process keeps");
-    const auto sites = r.template get<std::uint8_t>();
-    if (sites > 1) r.fail("a sites flag that is neither 0 nor 1");
-    std::vector<Label> labels;
-    std::vector<image_type> images;
-    if (sites) labels = r.template get_vector<Label>(), images = r.template get_vector<image_type>();
     const auto stats = r.template get_vector<compartment_stats<Dim>>();
     r.finish();
-    if (sites && labels.size() != lat.share_size()) r.fail("a share of " + std::to_string(labels.size()) + " sites for " + std::to_string(lat.share_size()));
     auto t = a.read("labels");
     auto table = detail::load_label_table(lat, t);
-    detail::checked(t, [&] {
-      lat.restore_share(std::move(table.info), std::move(table.free), table.last_cell, stats);
-      if (sites) lat.receive_share_sites(0, labels, images);
-    });
+    detail::checked(t, [&] { lat.restore_share(std::move(table.info), std::move(table.free), table.last_cell, stats); });
     return;
   }
   auto r = a.read("lattice");

@@ -147,12 +147,11 @@ class lattice {
   /// (restore_share). The whole lattice for an empty window, in for_each_site's order.
   template <class F>
   void for_each_site_of(const plane_window& w, F&& f) const {
-    if (w.whole()) return for_each_site(f);
     const std::size_t per_plane = sites_per_plane();
     for (const int r : planes_of(w))
       for (std::size_t k = 0; k < per_plane; ++k) f(geo_.real_site(static_cast<std::size_t>(r) * per_plane + k));
   }
-  /// The real planes of `w` in for_each_site_of's order.
+  /// The real planes of `w` in for_each_site_of's order (each once, however wide the window).
   [[nodiscard]] std::vector<int> planes_of(const plane_window& w) const {
     constexpr std::size_t z = Dim - 1;
     const int L = geo_.extent(z);
@@ -168,6 +167,8 @@ class lattice {
     return planes;
   }
   [[nodiscard]] std::size_t sites_per_plane() const noexcept { return geo_.site_count() / static_cast<std::size_t>(geo_.extent(Dim - 1)); }
+  /// The real sites of `w`'s planes (what for_each_site_of visits).
+  [[nodiscard]] std::size_t site_count_of(const plane_window& w) const { return planes_of(w).size() * sites_per_plane(); }
 
   // ----- registry (label_registry.hpp; the lattice keeps its per-label arrays in step) ----
   [[nodiscard]] const registry_type& registry() const noexcept { return registry_; }
@@ -451,9 +452,8 @@ class lattice {
       invalid("it holds " + std::to_string(labels.size()) + " labels and " + std::to_string(images.size()) +
               " images, the lattice " + std::to_string(site_count()) + " sites");
     for (std::size_t k = 0; k < labels.size(); ++k) {
-      if (labels[k] == outside || labels[k] >= info.size() || is_free[labels[k]]) invalid("site " + std::to_string(k) + " has a label outside the table");
-      for (std::size_t a = 0; a < Dim; ++a)
-        if (!geo_.periodic(a) && images[k][a] != 0) invalid("site " + std::to_string(k) + " has an image offset on a bounded axis");
+      if (labels[k] < info.size() && is_free[labels[k]]) invalid("site " + std::to_string(k) + " has a label outside the table");
+      require_saved_site("site", k, labels[k], images[k], info.size());
     }
     registry_.restore(std::move(info), std::move(free), last_cell);
     stats_.assign(registry_.size(), {});
@@ -494,27 +494,22 @@ class lattice {
     if (volume != static_cast<std::int64_t>(site_count())) invalid("the labels' volumes do not add up to the lattice's sites");
     registry_.restore(std::move(info), std::move(free), last_cell);
     stats_.assign(stats.begin(), stats.end());
-    share_planes_ = planes_of(window_);
   }
-  /// The sites of this lattice's share (for_each_site_of(window()) counts them).
-  [[nodiscard]] std::size_t share_size() const noexcept { return planes_of(window_).size() * sites_per_plane(); }
+  /// The sites of this lattice's share.
+  [[nodiscard]] std::size_t share_size() const { return site_count_of(window_); }
   /// Sites [first, first + labels.size()) of the share, in for_each_site_of's order: their labels
   /// and images (std::invalid_argument for a label outside the table, an image on a bounded axis,
   /// or sites beyond the share).
   void receive_share_sites(std::size_t first, std::span<const Label> labels, std::span<const image_type> images) {
     const std::size_t per_plane = sites_per_plane();
-    if (share_planes_.empty()) share_planes_ = planes_of(window_);
-    if (images.size() != labels.size() || first + labels.size() > share_planes_.size() * per_plane)
+    const auto planes = planes_of(window_);
+    if (images.size() != labels.size() || first + labels.size() > planes.size() * per_plane)
       throw std::invalid_argument("sites " + std::to_string(first) + " to " + std::to_string(first + labels.size()) + " of a share of " +
-                                  std::to_string(share_planes_.size() * per_plane));
+                                  std::to_string(planes.size() * per_plane));
     for (std::size_t k = 0; k < labels.size(); ++k) {
-      if (labels[k] == outside || !registry_.contains(labels[k]))
-        throw std::invalid_argument("share site " + std::to_string(first + k) + " has a label outside the table");
-      for (std::size_t a = 0; a < Dim; ++a)
-        if (!geo_.periodic(a) && images[k][a] != 0)
-          throw std::invalid_argument("share site " + std::to_string(first + k) + " has an image offset on a bounded axis");
       const std::size_t at = first + k;
-      const site_index s = geo_.real_site(static_cast<std::size_t>(share_planes_[at / per_plane]) * per_plane + at % per_plane);
+      require_saved_site("share site", at, labels[k], images[k], registry_.size());
+      const site_index s = geo_.real_site(static_cast<std::size_t>(planes[at / per_plane]) * per_plane + at % per_plane);
       write(s, labels[k]);
       image_[s] = images[k];
     }
@@ -666,6 +661,14 @@ class lattice {
                                   " is not a real site of this " + geo_.describe() + " lattice (storage indices: geometry::index)");
   }
 
+  /// A saved site's label (of a table of `labels`, not `outside`) and image (none on a bounded
+  /// axis), named `what` k in the error (std::invalid_argument).
+  void require_saved_site(const char* what, std::size_t k, Label l, const image_type& img, std::size_t labels) const {
+    if (l == outside || l >= labels) throw std::invalid_argument(std::string(what) + " " + std::to_string(k) + " has a label outside the table");
+    for (std::size_t a = 0; a < Dim; ++a)
+      if (!geo_.periodic(a) && img[a] != 0)
+        throw std::invalid_argument(std::string(what) + " " + std::to_string(k) + " has an image offset on a bounded axis");
+  }
   void require_whole(const char* what) const {
     if (windowed()) throw std::logic_error(std::string("lattice: ") + what + " need every plane; this lattice keeps a window of them (a distributed sweep)");
   }
@@ -678,17 +681,12 @@ class lattice {
     const int L = geo_.extent(z);
     if (w.lo > w.hi) invalid_parameter("lattice", "window", std::to_string(w.lo) + ".." + std::to_string(w.hi), "planes lo <= hi");
     if (w.whole() || w.hi - w.lo >= L) return;  // every plane
-    kept_planes_.assign(static_cast<std::size_t>(geo_.padded_extent(z)), 0);
-    bool any = false;
-    for (int p = w.lo; p < w.hi; ++p) {
-      const int r = geo_.periodic(z) ? ((p % L) + L) % L : p;
-      if (r < 0 || r >= L) continue;
-      kept_planes_[static_cast<std::size_t>(r + halo_width)] = 1;
-      any = true;
-    }
-    if (!any)
+    const auto planes = planes_of(w);
+    if (planes.empty())
       invalid_parameter("lattice", "window", std::to_string(w.lo) + ".." + std::to_string(w.hi),
                         "planes that overlap the lattice's 0.." + std::to_string(L - 1));
+    kept_planes_.assign(static_cast<std::size_t>(geo_.padded_extent(z)), 0);
+    for (const int r : planes) kept_planes_[static_cast<std::size_t>(r + halo_width)] = 1;
     for (int h = 1; h <= halo_width; ++h) {
       const bool periodic = geo_.periodic(z);
       kept_planes_[static_cast<std::size_t>(halo_width - h)] = kept_planes_[static_cast<std::size_t>(periodic ? L - h + halo_width : halo_width)];
@@ -853,7 +851,6 @@ class lattice {
   std::vector<site_index, zeroed_allocator<site_index>> canonical_;
   plane_window window_;
   std::vector<std::uint8_t> kept_planes_;  ///< per storage plane of the last axis; empty: every plane
-  std::vector<int> share_planes_;          ///< the window's real planes, while its share arrives
   std::vector<std::uint64_t> seam_bits_;  ///< sites within stencil reach of a periodic edge
   bool periodic_ = false;                 ///< some axis is periodic (else every image is 0)
   bool tracking_ = false;

@@ -71,6 +71,9 @@ namespace cellpotts {
 /// The least half thickness of a decomposition for copies reaching `copy_reach` sites per axis:
 /// a target beyond each of two blocks, and the halo between them (what the terms read around a target).
 [[nodiscard]] constexpr int block_separation(int copy_reach) noexcept { return 2 * copy_reach + stencil_reach; }
+/// The planes beyond its layers that a process of a distributed sweep keeps: its zones reach
+/// `copy_reach` beyond them, and the terms read `stencil_reach` around a target.
+[[nodiscard]] constexpr int ghost_planes(int copy_reach) noexcept { return copy_reach + stencil_reach; }
 
 /// How a lattice is cut for a parallel sweep (see the top of this file).
 template <std::size_t Dim>
@@ -93,6 +96,11 @@ class decomposition {
     }
     subdomains_ = 1;
     for (int n : counts) subdomains_ *= n;
+  }
+
+  /// The decomposition of `geo` into `subdomains` subdomains (grid_for's grid).
+  [[nodiscard]] static decomposition of(const geometry<Dim>& geo, int subdomains, int separation) {
+    return decomposition(geo, grid_for(geo, subdomains, separation), separation);
   }
 
   /// The grid for `subdomains` subdomains on `geo`: the fewest cut axes (fewest phases), then the
@@ -231,18 +239,13 @@ class parallel_sweep {
   static constexpr std::size_t dimension = lattice_type::dimension;
 
   [[nodiscard]] static int separation_for(const Metropolis& mc) { return block_separation(mc.copy_reach()); }
-  /// The planes beyond its layers that a process of a distributed sweep keeps: its zones reach
-  /// `copy_reach` beyond them, and the terms read `stencil_reach` around a target.
-  [[nodiscard]] static int ghost_for(const Metropolis& mc) { return mc.copy_reach() + stencil_reach; }
+  [[nodiscard]] static int ghost_for(const Metropolis& mc) { return ghost_planes(mc.copy_reach()); }
 
   /// `subdomains` subdomains (decomposition::grid_for) on `threads` threads; holds a
   /// reference to `mc`, which must outlive it. The terms are checked (check_parallel), and the
   /// lattice's boundary set is dropped (blocks draw their sources uniformly).
   parallel_sweep(Metropolis& mc, int subdomains, int threads)
-      : parallel_sweep(mc, decomposition<dimension>(mc.lattice().geo(),
-                                                    decomposition<dimension>::grid_for(mc.lattice().geo(), subdomains, separation_for(mc)),
-                                                    separation_for(mc)),
-                       threads) {}
+      : parallel_sweep(mc, decomposition<dimension>::of(mc.lattice().geo(), subdomains, separation_for(mc)), threads) {}
   parallel_sweep(Metropolis& mc, decomposition<dimension> layout, int threads)
       : mc_(mc), layout_(std::move(layout)), team_(threads), blocks_(static_cast<std::size_t>(layout_.subdomains())) {
     // Each block's environment changes in an allocation of their own, beyond its few entries:
@@ -285,11 +288,10 @@ class parallel_sweep {
     peers_ = peers && peers->size() > 1 ? peers : nullptr;
     distributed_ = peers_ && how == sharing::distributed;
     local_.clear();
-    const auto layers = layout_.layers_of(distributed_ ? rank : 0, distributed_ ? ranks : 1);
+    const auto layers = distributed_ ? layout_.layers_of(rank, ranks) : std::pair{0, 0};
     for (std::size_t d = 0; d < blocks_.size(); ++d) {
-      const bool mine = distributed_ ? layout_.layer_of(static_cast<int>(d)) >= layers.first && layout_.layer_of(static_cast<int>(d)) < layers.second
-                                     : !peers_ || static_cast<int>(d % static_cast<std::size_t>(peers_->size())) == peers_->rank();
-      if (mine) local_.push_back(d);
+      const int layer = layout_.layer_of(static_cast<int>(d));
+      if (!peers_ || (distributed_ ? layer >= layers.first && layer < layers.second : static_cast<int>(d) % ranks == rank)) local_.push_back(d);
     }
   }
   [[nodiscard]] bool distributed() const noexcept { return distributed_; }

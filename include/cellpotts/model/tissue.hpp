@@ -433,14 +433,15 @@ class tissue {
   /// counters; load() after building the model afresh from the same spec.
   void save(io::checkpoint_archive& a) const;
   void load(const io::checkpoint_archive& a);
-  /// What process `rank` of a distributed run needs of this (whole) tissue's state: save()'s
-  /// sections with only `window`'s planes of the lattice (window_of(spec(), rank, ranks)); the
-  /// share's tissue, built with that window, load()s it. Without `sites` the planes' sites are
-  /// left out, to follow in pieces (io::emit_share_sites, io::take_share_sites).
-  void save_share(io::checkpoint_archive& a, const plane_window& window, bool sites = true) const;
+  /// What process `rank` of a distributed run needs of this (whole) tissue's state but for its
+  /// planes' sites: save()'s sections with the lattice's as io::save_lattice_share writes it for
+  /// `window` (window_of(spec(), rank, ranks)). The share's tissue, built with that window,
+  /// load()s it; the sites follow in pieces (io::emit_share_sites, io::take_share_sites).
+  void save_share(io::checkpoint_archive& a, const plane_window& window) const;
 
  private:
   tissue(tissue_spec spec, plane_window window, bool initialise);
+  void require_distributable() const;
   void adopt(label_type l, bool recount);
   void apply(const rule_spec& r);
   /// The labels new cells take must be free: std::length_error naming potts.label_bits otherwise.

@@ -262,6 +262,7 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
               [&, stops = m.stop.max_cells > 0 || m.stop.min_cells > 0](const auto& s, std::uint64_t) {
                 if (!stops) return run::verdict::proceed;  // no condition: no count of the cells
                 auto why = m.stop.met(s.cell_count());
+                if (peers) (void)peers->rank0_says(!why.empty());  // the other ranks stop with this one (follow_tissue)
                 if (why.empty()) return run::verdict::proceed;
                 status = std::move(why);
                 return run::verdict::stop;
@@ -347,7 +348,8 @@ int follow_tissue(const model::model_file& m, const model_folder& out, mpi_sweep
     const bool stops = m.stop.max_cells > 0 || m.stop.min_cells > 0;
     while (t->mcs() < total) {  // rank 0's run_until, its stop condition included
       t->step();
-      if (stops && m.stop.check_every != 0 && t->mcs() % m.stop.check_every == 0 && !m.stop.met(t->cell_count()).empty()) break;
+      // Rank 0's count decides: a distributed rank's totals of cells away from its planes are stale.
+      if (stops && m.stop.check_every != 0 && t->mcs() % m.stop.check_every == 0 && peers.rank0_says(false)) break;
     }
     (void)peers.gather({static_cast<std::uint64_t>(peak_resident_bytes()), static_cast<std::uint64_t>(resident_bytes())});  // rank 0's report
   } catch (const std::exception& e) {

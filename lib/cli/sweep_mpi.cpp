@@ -28,6 +28,8 @@ void mpi_sweep::abort(int code) { std::exit(code); }
 void mpi_sweep::send_pieces(int, const std::function<void(const piece_sink&)>&) {}
 void mpi_sweep::receive_pieces(const piece_sink&) {}
 gathered mpi_sweep::gather(const std::vector<std::uint64_t>&) { return {}; }
+gathered mpi_sweep::exchange(const std::vector<std::vector<std::uint64_t>>&) { return {}; }
+bool mpi_sweep::rank0_says(bool verdict) { return verdict; }
 
 #else
 
@@ -99,6 +101,12 @@ void mpi_sweep::receive_pieces(const piece_sink& take) {
   }
 }
 
+bool mpi_sweep::rank0_says(bool verdict) {
+  std::uint64_t word = verdict ? 1 : 0;
+  check(MPI_Bcast(&word, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD), "broadcast");
+  return word == 1;
+}
+
 void mpi_sweep::abort(int code) {
   MPI_Abort(MPI_COMM_WORLD, code);
   std::exit(code);  // MPI_Abort does not return; its declaration does not say so
@@ -121,6 +129,38 @@ gathered mpi_sweep::gather(const std::vector<std::uint64_t>& mine) {
   check(MPI_Allgatherv(mine.data(), n, MPI_UINT64_T, out.words.data(), counts.data(), offsets.data(), MPI_UINT64_T, MPI_COMM_WORLD),
         "allgatherv");
   return out;
+}
+
+// The counts first (MPI_Alltoall: one int per pair of ranks), then the words (MPI_Alltoallv).
+gathered mpi_sweep::exchange(const std::vector<std::vector<std::uint64_t>>& to) {
+  if (to.size() != static_cast<std::size_t>(size_)) throw std::logic_error("mpi_sweep::exchange: one list per rank");
+  const auto n = static_cast<std::size_t>(size_);
+  std::vector<int> send_counts(n), send_offsets(n), counts(n), offsets(n);
+  std::vector<std::uint64_t> out_words;
+  std::int64_t total = 0;
+  for (std::size_t r = 0; r < n; ++r) {
+    send_offsets[r] = static_cast<int>(total);
+    send_counts[r] = static_cast<int>(to[r].size());
+    total += static_cast<std::int64_t>(to[r].size());
+    if (total > std::numeric_limits<int>::max()) throw io::io_error("run: an exchange of more than 2^31 words (MPI counts are ints)");
+  }
+  out_words.reserve(static_cast<std::size_t>(total));
+  for (const auto& w : to) out_words.insert(out_words.end(), w.begin(), w.end());
+  check(MPI_Alltoall(send_counts.data(), 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD), "alltoall");
+  gathered in;
+  total = 0;
+  for (std::size_t r = 0; r < n; ++r) {
+    offsets[r] = static_cast<int>(total);
+    in.offsets.push_back(static_cast<std::size_t>(total));
+    total += counts[r];
+    if (total > std::numeric_limits<int>::max()) throw io::io_error("run: an exchange of more than 2^31 words (MPI counts are ints)");
+  }
+  in.offsets.push_back(static_cast<std::size_t>(total));
+  in.words.resize(static_cast<std::size_t>(total));
+  check(MPI_Alltoallv(out_words.data(), send_counts.data(), send_offsets.data(), MPI_UINT64_T, in.words.data(), counts.data(), offsets.data(),
+                      MPI_UINT64_T, MPI_COMM_WORLD),
+        "alltoallv");
+  return in;
 }
 
 #endif

@@ -26,6 +26,7 @@ class mpi_sweep final : public sweep_peers {
   [[nodiscard]] int rank() const override { return rank_; }
   [[nodiscard]] int size() const override { return size_; }
   [[nodiscard]] gathered gather(const std::vector<std::uint64_t>& mine) override;
+  [[nodiscard]] gathered exchange(const std::vector<std::vector<std::uint64_t>>& to) override;
 
   /// Rank 0: the run goes ahead (or not: the others leave) and whether it resumes from the
   /// folder's checkpoint. Called once; the destructor says "no" if it was not.
@@ -41,6 +42,9 @@ class mpi_sweep final : public sweep_peers {
   using piece_sink = std::function<void(std::string_view)>;
   void send_pieces(int to, const std::function<void(const piece_sink&)>& write);
   void receive_pieces(const piece_sink& take);
+  /// Rank 0's `verdict`, on every rank (a broadcast): decisions only rank 0 can make exactly — a
+  /// distributed rank knows the totals of the cells its planes hold, not every cell's.
+  [[nodiscard]] bool rank0_says(bool verdict);
   /// Ends every rank (a rank that cannot follow, or rank 0 interrupted mid-run).
   [[noreturn]] void abort(int code);
 

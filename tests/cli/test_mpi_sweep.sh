@@ -82,6 +82,14 @@ for ranks in 2 4; do
     && same "$work/s1" "$work/s$ranks" && ok "cellsort_2D distributed over $ranks ranks: the one-process run's bytes" \
     || bad "cellsort_2D distributed over $ranks ranks: $(grep -iE 'spread|error' "$work/s$ranks.log" | head -2)"
 done
+# A stop condition on a distributed run: rank 0's count decides for every rank (the others' totals
+# of cells away from their planes are stale), and every rank stops at the same MCS.
+stopopts=("${sopts[@]}" --set stop.max_cells=1 --set stop.check_every=30)
+"$bin" --log-level warn run "$sort2" "${stopopts[@]}" --out "$work/stop1" || bad "cellsort_2d with a stop, one process"
+timeout 300 "$mpirun" -np 3 "$bin" run "$sort2" "${stopopts[@]}" --out "$work/stop3" > "$work/stop3.log" 2>&1 || bad "cellsort_2d with a stop on 3 ranks (exit $?)"
+grep -q "distributed" "$work/stop3.log" && grep -q "after 30 MCS" "$work/stop3.log" && same "$work/stop1" "$work/stop3" \
+  && ok "a distributed run's stop condition: every rank stops at rank 0's MCS, the one-process run's bytes" \
+  || bad "stop condition over 3 ranks: $(grep -iE 'after|error' "$work/stop3.log" | head -2)"
 # 3D, periodic on every axis (windows across the seam): the large tissue's model at 48³, 3 ranks.
 big="$root/examples/models/large_tissue_3d.toml"
 bopts=(--steps 30 --set 'potts.dimensions=[48, 48, 48]' --set 'initializers.0.box_max=[48, 48, 48]' --set potts.subdomains=6 --set output.record_every=10)

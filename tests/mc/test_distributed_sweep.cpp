@@ -6,6 +6,8 @@
 //     processes (windowed ones next to one that keeps everything), 2D bounded and 3D periodic
 //     (windows that wrap around the seam; cells that cross it);
 //   - a checkpoint of the one-process run resumed by 3 windowed processes: the uninterrupted run;
+//   - the halo exchange: nothing point to point between processes whose windows share neither
+//     planes nor cells; cells that come into a window arrive with their totals;
 //   - the memory a window leaves out is never touched (mincore over the label array);
 //   - what cannot be distributed is refused by name.
 #include <sys/mman.h>
@@ -88,27 +90,41 @@ std::pair<std::unique_ptr<cp::io::checkpoint_archive>, typename sorting_process<
   return {std::move(state), typename sorting_process<Dim>::energy{contact, volume}};
 }
 
-/// Every kept site's label and image, every label's volume and centre sums, the sweep's counts.
+/// Every kept site's label and image; the volume and centre sums of the environment's labels and
+/// of every cell with a site in the window (the ones a process holds; a windowed process's
+/// totals of the others may be stale), the sweep's counts.
 template <std::size_t Dim>
 void require_same(const sorting_process<Dim>& part, const sorting_process<Dim>& whole) {
   std::size_t kept = 0;
+  std::vector<bool> held(whole.lat.label_count());
   whole.lat.for_each_site([&](cp::site_index s) {
     if (!part.lat.keeps(s)) return;
     ++kept;
     REQUIRE(part.lat[s] == whole.lat[s]);
     REQUIRE(part.lat.image(s) == whole.lat.image(s));
+    held[whole.lat[s]] = true;
   });
   REQUIRE(kept > 0);
   REQUIRE(part.lat.label_count() == whole.lat.label_count());
-  for (std::size_t l = 0; l < whole.lat.label_count(); ++l) REQUIRE(part.lat.stats(static_cast<std::uint16_t>(l)) == whole.lat.stats(static_cast<std::uint16_t>(l)));
+  std::size_t compared = 0;
+  for (std::size_t l = 0; l < whole.lat.label_count(); ++l) {
+    const auto label = static_cast<std::uint16_t>(l);
+    if (!held[l] && whole.lat.cell_of(label) != cp::environment) continue;
+    ++compared;
+    INFO("label " << l);
+    REQUIRE(part.lat.stats(label) == whole.lat.stats(label));
+  }
+  REQUIRE(compared > 1);
 }
 
 /// `ranks` processes from `state`, each on its own thread for `steps` MCS; rank 0 keeps every
 /// plane when `whole_rank0` (a mix of windowed and whole lattices), the others their windows.
+/// `traffic`, when given: the words each process sent each other one point to point.
 template <std::size_t Dim>
 std::vector<std::unique_ptr<sorting_process<Dim>>> run_distributed(const cp::io::checkpoint_archive& state, const cp::geometry<Dim>& geo,
                                                                    const typename sorting_process<Dim>::energy& terms,
-                                                                   const cp::decomposition<Dim>& layout, int ranks, bool whole_rank0, int steps) {
+                                                                   const cp::decomposition<Dim>& layout, int ranks, bool whole_rank0, int steps,
+                                                                   std::vector<std::vector<std::uint64_t>>* traffic = nullptr) {
   const int ghost = cp::ghost_planes(cp::reach_of_order<Dim>(2));
   cp::testing::shared_exchange x(ranks);
   std::vector<cp::testing::in_process_peers> peers;
@@ -126,6 +142,7 @@ std::vector<std::unique_ptr<sorting_process<Dim>>> run_distributed(const cp::io:
       for (int t = 0; t < steps; ++t) p.step(3);
     });
   for (auto& t : threads) t.join();
+  if (traffic) *traffic = x.sent_words();
   return procs;
 }
 
@@ -267,6 +284,50 @@ TEST_CASE("parallel sweep: distributed over processes that keep their planes, th
         }
         REQUIRE(procs[1]->lat.windowed());
       }
+  }
+  SECTION("2D: the halo exchange reaches only the neighbours; cells that come into a window get their totals") {
+    // 1 x 4 subdomains, a layer each: windows [-3, 28), [22, 53), [47, 78), [72, 103) along y.
+    // Cubes of side 4 never span two windows that do not overlap, so processes 0 and 2, 0 and 3,
+    // 1 and 3 have nothing to say to each other point to point.
+    const cp::geometry<2> geo({100, 100}, {boundary::bounded, boundary::bounded});
+    auto [state, terms] = initial_state<2>(geo, {10, 10}, {90, 90});
+    const cp::decomposition<2> layout(geo, {1, 4}, cp::block_separation(1));
+    sorting_process<2> one(*state, geo, {}, terms, layout);
+    for (int t = 0; t < 30; ++t) one.step(3);
+    std::vector<std::vector<std::uint64_t>> traffic;
+    const auto procs = run_distributed<2>(*state, geo, terms, layout, 4, false, 30, &traffic);
+    for (const auto& p : procs) require_same(*p, one);
+    for (const auto [a, b] : {std::pair{0, 2}, std::pair{0, 3}, std::pair{1, 3}}) {
+      INFO("processes " << a << " and " << b);
+      CHECK(traffic[a][b] == 0);
+      CHECK(traffic[b][a] == 0);
+    }
+    for (int r = 0; r + 1 < 4; ++r) CHECK(traffic[r][r + 1] > 0);
+    std::uint64_t arrivals = 0, copies = 0, sent = 0;
+    for (const auto& p : procs) arrivals += p->sweep.halo().arrivals, copies += p->sweep.halo().copies, sent += p->sweep.halo().copies_sent;
+    CHECK(arrivals > 0);  // cells came into windows (their totals from a holder): the path was taken
+    CHECK(sent < copies);  // most copies concern their own process only
+  }
+  SECTION("2D: a cell squeezed out in one window is dead on every process (its volume 0 everywhere)") {
+    const cp::geometry<2> geo({100, 100}, {boundary::bounded, boundary::bounded});
+    auto [state, terms] = initial_state<2>(geo, {10, 10}, {90, 90});
+    const cp::decomposition<2> layout(geo, {1, 4}, cp::block_separation(1));
+    std::vector<std::uint16_t> doomed;  // cells well inside process 2's layer (y in [50, 75)), target volume 0
+    {
+      const sorting_process<2> probe(*state, geo, {}, terms, layout);
+      for (std::size_t l = 2; l < probe.lat.label_count() && doomed.size() < 3; ++l)
+        if (const auto c = probe.lat.center_of_mass(static_cast<std::uint16_t>(l)); c[1] > 57 && c[1] < 68) doomed.push_back(static_cast<std::uint16_t>(l));
+    }
+    REQUIRE(doomed.size() == 3);
+    for (const auto l : doomed) terms.template term<cp::volume_constraint>().set(l, 50.0, 0.0);
+    sorting_process<2> one(*state, geo, {}, terms, layout);
+    for (int t = 0; t < 40; ++t) one.step(3);
+    for (const auto l : doomed) REQUIRE(one.lat.volume(l) == 0);
+    const auto procs = run_distributed<2>(*state, geo, terms, layout, 4, false, 40);
+    for (const auto& p : procs) {
+      require_same(*p, one);
+      for (const auto l : doomed) CHECK(p->lat.stats(l) == one.lat.stats(l));  // processes 0 and 3 never held them
+    }
   }
   SECTION("3D, periodic: 24 x 24 x 48 filled with cubes, 1 x 2 x 4 subdomains (windows across the seam)") {
     const cp::geometry<3> geo({24, 24, 48}, {boundary::periodic, boundary::periodic, boundary::periodic});

@@ -203,6 +203,9 @@ class lattice {
   /// Gives compartment `l` another type of the same frozen-ness (CompuCell3D's cell.type = …);
   /// terms that read types see it at once, sweeps re-check the terms (label_version changes).
   void set_type(Label l, type_id t) { registry_.set_type(l, t); }
+  /// Changes whenever sites change other than by copies (painted, converted, assigned, restored):
+  /// a distributed sweep recounts what its window holds then.
+  [[nodiscard]] std::uint64_t painted_version() const noexcept { return painted_; }
   /// Changes whenever a label is added, released, reused or retyped: the key of terms' per-label caches.
   [[nodiscard]] std::uint64_t label_version() const noexcept { return registry_.version(); }
   /// Labels waiting to be reused.
@@ -318,6 +321,7 @@ class lattice {
   /// Paints label `l` onto real site `s` (set-up and model rules such as conversions).
   /// The site takes the periodic image nearest to l's current centre of mass.
   void set_label(site_index s, Label l) {
+    ++painted_;
     require_real_site("set_label", s);
     if (l == outside || !registry_.contains(l)) throw std::invalid_argument("set_label: bad label");
     const Label old = labels_[s];
@@ -348,6 +352,7 @@ class lattice {
   /// Changes the label of real site `s` keeping its periodic image: a compartment switch
   /// inside one cell (e.g. cytoplasm to lamellipodium), where the site does not move.
   void convert(site_index s, Label l) {
+    ++painted_;
     require_real_site("convert", s);
     if (l == outside || !registry_.contains(l)) throw std::invalid_argument("convert: bad label");
     const Label old = labels_[s];
@@ -359,6 +364,7 @@ class lattice {
   /// Places label `l` on real site `s` at an explicit periodic image (restoring a saved
   /// state). Every invariant is kept.
   void assign(site_index s, Label l, const image_type& img) {
+    ++painted_;
     require_real_site("assign", s);
     if (l == outside || !registry_.contains(l)) throw std::invalid_argument("assign: bad label");
     for (std::size_t a = 0; a < Dim; ++a)
@@ -388,18 +394,23 @@ class lattice {
     env.clear();
   }
   /// A copy made by another process of a distributed sweep (mc/parallel_sweep.hpp): real site
-  /// `target` went from label `was` at image `was_image` to `now` at `now_image`. Volumes and
-  /// centres change as the copy changed them; the site itself only where its plane is kept.
+  /// `target` went from label `was` at image `was_image` to `now` at `now_image`. The cells'
+  /// volumes and centres change as the copy changed them (the environment's labels' come summed
+  /// per block, apply()); the site itself only where its plane is kept.
   /// Neither members, the boundary set nor listeners are involved (a distributed sweep has none:
   /// a windowed lattice refuses them, and its terms keep no state of their own).
   void receive_copy(site_index target, Label was, const image_type& was_image, Label now, const image_type& now_image) {
     CELLPOTTS_ASSERT(target < geo_.storage_size() && registry_.contains(was) && registry_.contains(now), "a copy of this lattice");
     const coord<Dim> c = geo_.coordinate(target);
-    auto& o = stats_[was];
-    auto& n = stats_[now];
-    const auto before = unwrapped_at(c, was_image), after = unwrapped_at(c, now_image);
-    --o.volume, ++n.volume;
-    for (std::size_t a = 0; a < Dim; ++a) o.sum[a] -= before[a], n.sum[a] += after[a];
+    const auto count = [&](Label l, const image_type& img, std::int64_t sign) {
+      if (registry_[l].cell == environment) return;
+      auto& st = stats_[l];
+      const auto u = unwrapped_at(c, img);
+      st.volume += sign;
+      for (std::size_t a = 0; a < Dim; ++a) st.sum[a] += sign * u[a];
+    };
+    count(was, was_image, -1);
+    count(now, now_image, 1);
     if (!keeps(target)) return;
     if (periodic_) image_[target] = now_image;
     write(target, now, c);
@@ -446,6 +457,7 @@ class lattice {
   /// before anything changes; std::invalid_argument names what does not fit.
   void restore(std::vector<label_info> info, std::vector<Label> free, std::uint32_t last_cell,
                std::span<const Label> labels, std::span<const image_type> images) {
+    ++painted_;
     auto invalid = [](const std::string& what) { throw std::invalid_argument(what); };
     const auto is_free = registry_.check_saved(info, free, last_cell);
     if (labels.size() != site_count() || images.size() != site_count())
@@ -482,6 +494,7 @@ class lattice {
   /// come in pieces, receive_share_sites.
   void restore_share(std::vector<label_info> info, std::vector<Label> free, std::uint32_t last_cell,
                      std::span<const compartment_stats<Dim>> stats) {
+    ++painted_;
     auto invalid = [](const std::string& what) { throw std::invalid_argument(what); };
     const auto is_free = registry_.check_saved(info, free, last_cell);
     if (stats.size() != info.size())
@@ -495,12 +508,20 @@ class lattice {
     registry_.restore(std::move(info), std::move(free), last_cell);
     stats_.assign(stats.begin(), stats.end());
   }
+  /// Label `l`'s volume and centre sums as another process of a distributed sweep has them (this
+  /// process's window has just come to hold the label's cell; mc/parallel_sweep.hpp).
+  void receive_totals(Label l, const compartment_stats<Dim>& st) {
+    require_label(l);
+    if (st.volume < 0) throw std::invalid_argument("receive_totals: a negative volume");
+    stats_[l] = st;
+  }
   /// The sites of this lattice's share.
   [[nodiscard]] std::size_t share_size() const { return site_count_of(window_); }
   /// Sites [first, first + labels.size()) of the share, in for_each_site_of's order: their labels
   /// and images (std::invalid_argument for a label outside the table, an image on a bounded axis,
   /// or sites beyond the share).
   void receive_share_sites(std::size_t first, std::span<const Label> labels, std::span<const image_type> images) {
+    ++painted_;
     const std::size_t per_plane = sites_per_plane();
     const auto planes = planes_of(window_);
     if (images.size() != labels.size() || first + labels.size() > planes.size() * per_plane)
@@ -857,6 +878,7 @@ class lattice {
   bool tracking_members_ = false;
   std::vector<std::vector<site_index>> members_;
   std::vector<std::uint32_t> member_pos_;
+  std::uint64_t painted_ = 0;  ///< painted_version()
   std::vector<std::uint32_t> environment_pos_;  ///< the environment labels' positions (empty: in member_pos_)
   std::vector<std::int32_t> copy_offsets_;
   std::vector<int> opposite_;  ///< copy direction k's reverse, by index

@@ -287,6 +287,7 @@ class parallel_sweep {
     }
     peers_ = peers && peers->size() > 1 ? peers : nullptr;
     distributed_ = peers_ && how == sharing::distributed;
+    halo_counted_ = false;
     local_.clear();
     const auto layers = distributed_ ? layout_.layers_of(rank, ranks) : std::pair{0, 0};
     for (std::size_t d = 0; d < blocks_.size(); ++d) {
@@ -314,11 +315,19 @@ class parallel_sweep {
     rng pick = block_stream(seed, mcs, static_cast<std::uint64_t>(layout_.colours()), 0);
     for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[uniform_below(pick, i)]);
 
+    if (distributed_ && (!halo_counted_ || lat.painted_version() != halo_painted_)) count_halo();
+    if (distributed_ && lat.label_count() != halo_labels_)
+      throw std::logic_error("parallel_sweep: labels were added during a distributed sweep (it cannot share new labels)");
+
     for (const int colour : order) {
       ++stamp_;
       each_block([&](std::size_t d) { scan_zone(static_cast<int>(d), colour); });
-      if (peers_) share_present();
-      hold_back_shared_cells(mcs, colour);
+      if (distributed_) {
+        hold_back_shared_cells_of_halo(mcs, colour);
+      } else {
+        if (peers_) share_present();
+        hold_back_shared_cells(mcs, colour);
+      }
       each_block([&](std::size_t d) {
         rng g = block_stream(seed, mcs, static_cast<std::uint64_t>(colour), d);
         auto& b = blocks_[d];
@@ -326,7 +335,8 @@ class parallel_sweep {
         const guard gd = guard_for(d, peers_ ? &b.copies : nullptr);
         mc_.sweep_block(layout_.block(static_cast<int>(d), colour), g, b.counts, gd);
       });
-      if (peers_) replay_others();
+      if (distributed_) share_copies_over_halo();
+      else if (peers_) replay_others();
       for (auto& b : blocks_) lat.apply(b.env);  // in block order: the same lists on any threads and processes
     }
     mc_.end_blocks();
@@ -339,6 +349,14 @@ class parallel_sweep {
   [[nodiscard]] int threads() const noexcept { return team_.size(); }
   /// Its threads, for the model's other per-MCS work (the diffusion solvers' rows).
   [[nodiscard]] worker_team& team() noexcept { return team_; }
+  /// A distributed sweep's traffic from this process so far (docs/cluster.md's scaling model).
+  struct halo_counts {
+    std::uint64_t copies = 0;       ///< accepted copies made here
+    std::uint64_t copies_sent = 0;  ///< of them, those that concerned another process (sent to one or more)
+    std::uint64_t words_sent = 0;   ///< words sent point to point (zones, copies, totals), all-gathers not counted
+    std::uint64_t arrivals = 0;     ///< cells that came into this window (their totals sent by a holder)
+  };
+  [[nodiscard]] const halo_counts& halo() const noexcept { return halo_; }
   /// Attempts held back so far: their cell had sites in several blocks' zones and another block owned it.
   [[nodiscard]] std::uint64_t held_back() const noexcept { return held_back_; }
 
@@ -402,7 +420,8 @@ class parallel_sweep {
     sweep_counts counts;
     std::uint64_t held = 0;
     std::vector<std::uint64_t> seen;      ///< per label: the stamp of the last phase this block's zone held it
-    std::vector<std::uint32_t> present;   ///< the cells in this block's zone this phase
+    std::vector<std::uint32_t> present;   ///< the cells in this block's zone this phase (once per label)
+    std::vector<label_type> labels;       ///< and their labels, in the same order
     std::vector<std::uint64_t> copies;    ///< this phase's accepted copies (source << 32 | target), with peers
   };
 
@@ -431,8 +450,8 @@ class parallel_sweep {
     if (i >= words.size()) throw std::logic_error("parallel_sweep: a process's message is shorter than it says");
     return words[i];
   }
-  /// The other processes' blocks of this phase made here: their counts taken, their accepted
-  /// copies replayed in order (blocks of one phase commute, so in any block order).
+  /// Replicated: the other processes' blocks of this phase made here — their counts taken, their
+  /// accepted copies replayed in order (blocks of one phase commute, so in any block order).
   void replay_others() {
     std::vector<std::uint64_t> mine;
     for (const std::size_t d : local_) {
@@ -451,18 +470,9 @@ class parallel_sweep {
         b.held = word_of(theirs, i + 4);
         const auto n = static_cast<std::size_t>(word_of(theirs, i + 5));
         if (n > 0) word_of(theirs, i + 5 + n);  // the block's copies are whole
-        if (distributed_) {
-          // Their copies as labels: volumes and centres here, sites where this process keeps them.
-          auto& lat = mc_.lattice();
-          if (n % 4 != 0) throw std::logic_error("parallel_sweep: a distributed block's copies come in fours");
-          for (std::size_t k = i + 6; k < i + 6 + n; k += 4)
-            lat.receive_copy(static_cast<site_index>(theirs[k] >> 32), static_cast<label_type>(theirs[k] & 0xffffffffu), unpacked(theirs[k + 2]),
-                             static_cast<label_type>(theirs[k + 1]), unpacked(theirs[k + 3]));
-        } else {
-          const guard gd = guard_for(d, nullptr);
-          for (std::size_t k = i + 6; k < i + 6 + n; ++k)
-            mc_.replay_copy(static_cast<site_index>(theirs[k] >> 32), static_cast<site_index>(theirs[k] & 0xffffffffu), gd);
-        }
+        const guard gd = guard_for(d, nullptr);
+        for (std::size_t k = i + 6; k < i + 6 + n; ++k)
+          mc_.replay_copy(static_cast<site_index>(theirs[k] >> 32), static_cast<site_index>(theirs[k] & 0xffffffffu), gd);
         i += 6 + n;
       }
     }
@@ -487,6 +497,7 @@ class parallel_sweep {
     const auto& lat = mc_.lattice();
     auto& b = blocks_[static_cast<std::size_t>(d)];
     b.present.clear();
+    b.labels.clear();
     b.seen.resize(lat.label_count());
     const auto zone = layout_.zone(d, colour, mc_.copy_reach());
     const auto& geo = lat.geo();
@@ -505,7 +516,7 @@ class parallel_sweep {
     for (std::size_t l = 0; l < lat.label_count(); ++l)
       if (seen[l] == stamp) {
         const std::uint32_t cell = index_of(lat.cell_of(static_cast<label_type>(l)));
-        if (cell != index_of(environment)) b.present.push_back(cell);
+        if (cell != index_of(environment)) b.present.push_back(cell), b.labels.push_back(static_cast<label_type>(l));
       }
   }
 
@@ -521,9 +532,7 @@ class parallel_sweep {
         if (o.stamp != stamp_) {
           o = {stamp_, static_cast<std::uint32_t>(d), 1};
         } else if (o.block != d && o.last != d) {
-          ++o.blocks;
-          std::uint64_t key = (mcs * 0x9e3779b97f4a7c15ULL) ^ (static_cast<std::uint64_t>(colour) << 48) ^ (std::uint64_t{cell} << 8) ^ o.blocks;
-          if (splitmix64(key) % o.blocks == 0) o.block = static_cast<std::uint32_t>(d);
+          if (takes_over(mcs, colour, cell, ++o.blocks)) o.block = static_cast<std::uint32_t>(d);
           shared = true;
         }
         o.last = static_cast<std::uint32_t>(d);
@@ -533,6 +542,243 @@ class parallel_sweep {
     for (std::size_t l = 0; l < lat.label_count(); ++l) {
       const auto& o = owner_[index_of(lat.cell_of(static_cast<label_type>(l)))];
       if (o.stamp == stamp_ && o.blocks > 1) held_[l] = {stamp_, o.block};
+    }
+  }
+
+  /// Whether the k-th block (k >= 2, in block order) whose zone holds `cell` this phase takes its
+  /// ownership from the k - 1 before it: with probability 1/k, so each is the owner with 1/k.
+  [[nodiscard]] static bool takes_over(std::uint64_t mcs, int colour, std::uint32_t cell, std::uint32_t k) noexcept {
+    std::uint64_t key = (mcs * 0x9e3779b97f4a7c15ULL) ^ (static_cast<std::uint64_t>(colour) << 48) ^ (std::uint64_t{cell} << 8) ^ k;
+    return splitmix64(key) % k == 0;
+  }
+
+  // ----- a distributed sweep's halo exchange ---------------------------------------------------
+  // Each process keeps the planes of its window and, per cell, the totals of its labels while the
+  // window holds a site of it. What a process tells the others in a phase goes only to those it
+  // concerns: a cell's zones to the cell's other holders, a copy to the processes that keep its
+  // site or hold its cells (lattice::receive_copy), the environment's totals and the counts to all
+  // (a few words per block), and a cell whose site a copy brought into a window for the first time
+  // gets its totals from the lowest process that held it before (which learnt of every copy of it).
+  // The holders of each cell are known to every process alike: each announces its comings and goings.
+
+  [[nodiscard]] std::uint32_t cell_index(label_type l) const { return index_of(mc_.lattice().cell_of(l)); }
+  /// The storage plane (along the last axis) of storage site s.
+  [[nodiscard]] std::size_t plane_of(site_index s) const noexcept {
+    return static_cast<std::size_t>(s / static_cast<site_index>(mc_.lattice().geo().stride(dimension - 1)));
+  }
+
+  /// Counts the window's sites per cell and learns every process's window and cells (collective):
+  /// at the first sweep after spread_over and whenever sites were painted or restored since.
+  void count_halo() {
+    auto& lat = mc_.lattice();
+    const auto& geo = lat.geo();
+    const std::size_t cells = static_cast<std::size_t>(lat.last_cell()) + 1, env = index_of(environment);
+    cell_label_start_.assign(cells + 1, 0);
+    for (std::size_t l = 0; l < lat.label_count(); ++l)
+      if (const auto c = cell_index(static_cast<label_type>(l)); c != env) ++cell_label_start_[c + 1];
+    std::partial_sum(cell_label_start_.begin(), cell_label_start_.end(), cell_label_start_.begin());
+    cell_labels_.resize(cell_label_start_.back());
+    std::vector<std::uint32_t> fill(cell_label_start_.begin(), cell_label_start_.end() - 1);
+    for (std::size_t l = 0; l < lat.label_count(); ++l)
+      if (const auto c = cell_index(static_cast<label_type>(l)); c != env) cell_labels_[fill[c]++] = static_cast<std::uint32_t>(l);
+    halo_labels_ = lat.label_count();
+
+    kept_.assign(cells, 0);
+    touched_at_.assign(cells, 0);
+    lat.for_each_site_of(lat.window(), [&](site_index s) {
+      if (const auto c = cell_index(lat[s]); c != env) ++kept_[c];
+    });
+    std::vector<std::uint64_t> mine{static_cast<std::uint64_t>(static_cast<std::int64_t>(lat.window().lo)),
+                                    static_cast<std::uint64_t>(static_cast<std::int64_t>(lat.window().hi))};
+    for (std::size_t c = 0; c < cells; ++c)
+      if (kept_[c] > 0) mine.push_back(c);
+    const auto all = peers_->gather(mine);
+    holders_.assign(cells, {});
+    keepers_.assign(geo.storage_size() / static_cast<std::size_t>(geo.stride(dimension - 1)), {});
+    const std::size_t per_plane = lat.sites_per_plane();
+    for (std::size_t r = 0; r < all.size(); ++r) {
+      const auto theirs = all.of(r);
+      const plane_window w{static_cast<int>(static_cast<std::int64_t>(word_of(theirs, 0))), static_cast<int>(static_cast<std::int64_t>(word_of(theirs, 1)))};
+      for (const int z : lat.planes_of(w)) keepers_[plane_of(geo.real_site(static_cast<std::size_t>(z) * per_plane))].push_back(static_cast<std::uint32_t>(r));
+      for (std::size_t i = 2; i < theirs.size(); ++i) holders_.at(theirs[i]).push_back(static_cast<std::uint32_t>(r));
+    }
+    halo_painted_ = lat.painted_version();
+    halo_counted_ = true;
+  }
+
+  /// hold_back_shared_cells for a distributed sweep: each process sends the cells of its blocks'
+  /// zones to the cells' other holders only (every block whose zone holds a cell is a holder's),
+  /// and decides the owners of the cells in its own zones as every process would; it marks the
+  /// labels its blocks will see.
+  void hold_back_shared_cells_of_halo(std::uint64_t mcs, int colour) {
+    const auto me = static_cast<std::uint32_t>(peers_->rank());
+    std::vector<std::vector<std::uint64_t>> to(static_cast<std::size_t>(peers_->size()));
+    std::vector<std::uint64_t> claims;  // cell << 32 | block
+    for (const std::size_t d : local_)
+      for (const std::uint32_t cell : blocks_[d].present) {
+        claims.push_back(std::uint64_t{cell} << 32 | d);
+        for (const std::uint32_t r : holders_[cell])
+          if (r != me) to[r].push_back(std::uint64_t{cell} << 32 | d);
+      }
+    for (const auto& w : to) halo_.words_sent += w.size();
+    const auto in = peers_->exchange(to);
+    claims.insert(claims.end(), in.words.begin(), in.words.end());
+    std::sort(claims.begin(), claims.end());
+    claims.erase(std::unique(claims.begin(), claims.end()), claims.end());
+    for (std::size_t i = 0; i < claims.size();) {
+      const auto cell = static_cast<std::uint32_t>(claims[i] >> 32);
+      if (cell >= owner_.size() || (claims[i] & 0xffffffffu) >= blocks_.size()) throw std::logic_error("parallel_sweep: a process claimed a cell or block that is not");
+      auto& o = owner_[cell];
+      o = {stamp_, static_cast<std::uint32_t>(claims[i] & 0xffffffffu), 1, 0};
+      for (++i; i < claims.size() && (claims[i] >> 32) == cell; ++i)
+        if (takes_over(mcs, colour, cell, ++o.blocks)) o.block = static_cast<std::uint32_t>(claims[i] & 0xffffffffu);
+    }
+    for (const std::size_t d : local_) {
+      const auto& b = blocks_[d];
+      for (std::size_t k = 0; k < b.labels.size(); ++k)
+        if (const auto& o = owner_[b.present[k]]; o.stamp == stamp_ && o.blocks > 1) held_[b.labels[k]] = {stamp_, o.block};
+    }
+  }
+
+  /// One copy (target, was, now) at a site this process keeps: the per-cell counts of its window.
+  void count_kept(label_type was, label_type now) {
+    const auto env = index_of(environment);
+    const auto cw = cell_index(was), cn = cell_index(now);
+    if (cw == cn) return;
+    for (const auto [c, step] : {std::pair{cw, -1}, std::pair{cn, 1}}) {
+      if (c == env) continue;
+      kept_[c] = static_cast<std::uint32_t>(static_cast<std::int64_t>(kept_[c]) + step);
+      if (touched_at_[c] != stamp_) touched_at_[c] = stamp_, touched_.push_back(c);
+    }
+  }
+
+  /// After a phase's blocks: this process's copies to those they concern, theirs applied here;
+  /// every block's counts and environment totals and every process's comings and goings to all;
+  /// the totals of a cell to the processes that have just come to hold it.
+  void share_copies_over_halo() {
+    auto& lat = mc_.lattice();
+    const auto me = static_cast<std::uint32_t>(peers_->rank());
+    const auto ranks = static_cast<std::size_t>(peers_->size());
+    const auto env = index_of(environment);
+    touched_.clear();
+    std::vector<std::vector<std::uint64_t>> to(ranks);
+    std::vector<std::size_t> sent(ranks, ~std::size_t{0});  // the last copy sent to each process
+    std::size_t n = 0;
+    for (const std::size_t d : local_) {
+      const auto& copies = blocks_[d].copies;
+      for (std::size_t k = 0; k < copies.size(); k += 4, ++n) {
+        const auto target = static_cast<site_index>(copies[k] >> 32);
+        const auto was = static_cast<label_type>(copies[k] & 0xffffffffu), now = static_cast<label_type>(copies[k + 1]);
+        count_kept(was, now);
+        bool concerns_others = false;
+        const auto send = [&](std::uint32_t r) {
+          if (r == me || sent[r] == n) return;
+          sent[r] = n, concerns_others = true;
+          to[r].insert(to[r].end(), copies.begin() + static_cast<std::ptrdiff_t>(k), copies.begin() + static_cast<std::ptrdiff_t>(k + 4));
+        };
+        for (const std::uint32_t r : keepers_[plane_of(target)]) send(r);
+        for (const auto c : {cell_index(was), cell_index(now)})
+          if (c != env)
+            for (const std::uint32_t r : holders_[c]) send(r);
+        halo_.copies_sent += concerns_others;
+      }
+    }
+    halo_.copies += n;
+    for (const auto& w : to) halo_.words_sent += w.size();
+    const auto in = peers_->exchange(to);
+    if (in.words.size() % 4 != 0) throw std::logic_error("parallel_sweep: a distributed process's copies come in fours");
+    for (std::size_t k = 0; k < in.words.size(); k += 4) {
+      const auto target = static_cast<site_index>(in.words[k] >> 32);
+      const auto was = static_cast<label_type>(in.words[k] & 0xffffffffu), now = static_cast<label_type>(in.words[k + 1]);
+      if (target >= lat.geo().storage_size() || was >= lat.label_count() || in.words[k + 1] >= lat.label_count())
+        throw std::logic_error("parallel_sweep: a process sent a copy of a site or label that is not");
+      lat.receive_copy(target, was, unpacked(in.words[k + 2]), now, unpacked(in.words[k + 3]));
+      if (lat.keeps(target)) count_kept(was, now);
+    }
+
+    // Counts and environment totals of each block here, then the cells this window came to hold or left.
+    std::vector<std::uint64_t> mine{local_.size()};
+    for (const std::size_t d : local_) {
+      const auto& b = blocks_[d];
+      mine.insert(mine.end(), {d, b.counts.attempts, b.counts.evaluated, b.counts.accepted, b.held, b.env.stats.size()});
+      for (const auto& [l, st] : b.env.stats) {
+        mine.push_back(l);
+        mine.push_back(static_cast<std::uint64_t>(st.volume));
+        for (const auto x : st.sum) mine.push_back(static_cast<std::uint64_t>(x));
+      }
+    }
+    const std::size_t events_at = mine.size();
+    mine.push_back(0);
+    for (const std::uint32_t c : touched_) {
+      const bool held_before = std::binary_search(holders_[c].begin(), holders_[c].end(), me), holds = kept_[c] > 0;
+      if (held_before != holds) mine.push_back(std::uint64_t{c} << 1 | (holds ? 1u : 0u));
+    }
+    mine[events_at] = mine.size() - events_at - 1;
+    const auto all = peers_->gather(mine);
+
+    std::vector<std::vector<std::uint64_t>> totals(ranks);
+    bool anyone_came = false;
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> events;  // (event, process), applied once all are read
+    for (std::size_t r = 0; r < all.size(); ++r) {
+      const auto theirs = all.of(r);
+      std::size_t i = 1;
+      for (std::size_t j = 0, blocks = word_of(theirs, 0); j < blocks; ++j) {
+        auto& b = blocks_.at(word_of(theirs, i));
+        const auto envs = static_cast<std::size_t>(word_of(theirs, i + 5));
+        if (r != me) {
+          b.counts = {word_of(theirs, i + 1), word_of(theirs, i + 2), word_of(theirs, i + 3)};
+          b.held = word_of(theirs, i + 4);
+          b.env.stats.clear();
+          for (std::size_t e = 0; e < envs; ++e) {
+            const std::size_t at = i + 6 + e * (2 + dimension);
+            compartment_stats<dimension> st;
+            st.volume = static_cast<std::int64_t>(word_of(theirs, at + 1));
+            for (std::size_t a = 0; a < dimension; ++a) st.sum[a] = static_cast<std::int64_t>(word_of(theirs, at + 2 + a));
+            b.env.stats.emplace_back(static_cast<std::uint32_t>(word_of(theirs, at)), st);
+          }
+        }
+        i += 6 + envs * (2 + dimension);
+      }
+      for (std::size_t e = 0, count = word_of(theirs, i); e < count; ++e) {
+        const std::uint64_t ev = word_of(theirs, i + 1 + e);
+        const auto c = static_cast<std::size_t>(ev >> 1);
+        if (c >= holders_.size() || c == env) throw std::logic_error("parallel_sweep: a process came to hold or left a cell that is not");
+        events.emplace_back(ev, static_cast<std::uint32_t>(r));
+        if ((ev & 1u) == 0) continue;
+        anyone_came = true;
+        if (holders_[c].empty()) throw std::logic_error("parallel_sweep: a cell came into a window from none");
+        if (holders_[c].front() != me) continue;
+        auto& t = totals[r];
+        for (std::uint32_t k = cell_label_start_[c]; k < cell_label_start_[c + 1]; ++k) {
+          const auto& st = lat.stats(static_cast<label_type>(cell_labels_[k]));
+          t.push_back(cell_labels_[k]);
+          t.push_back(static_cast<std::uint64_t>(st.volume));
+          for (const auto x : st.sum) t.push_back(static_cast<std::uint64_t>(x));
+        }
+      }
+    }
+    for (const auto& [ev, r] : events) {
+      auto& h = holders_[ev >> 1];
+      const auto at = std::lower_bound(h.begin(), h.end(), r);
+      if (ev & 1u) h.insert(at, r);
+      else if (at != h.end() && *at == r) h.erase(at);
+    }
+    // A cell no window holds has no site left: it died (squeezed out), and every process says so
+    // (its volume 0 everywhere, so that "alive" — a growth rule's, a stop condition's — is exact).
+    for (const auto& [ev, r] : events)
+      if (const auto c = ev >> 1; (ev & 1u) == 0 && holders_[c].empty())
+        for (std::uint32_t k = cell_label_start_[c]; k < cell_label_start_[c + 1]; ++k) lat.receive_totals(static_cast<label_type>(cell_labels_[k]), {});
+    if (!anyone_came) return;  // every process saw the same events
+    for (const auto& w : totals) halo_.words_sent += w.size();
+    const auto came = peers_->exchange(totals);
+    halo_.arrivals += came.words.size() / (2 + dimension);
+    if (came.words.size() % (2 + dimension) != 0) throw std::logic_error("parallel_sweep: a cell's totals come in records of 2 + dimension words");
+    for (std::size_t k = 0; k < came.words.size(); k += 2 + dimension) {
+      if (came.words[k] >= lat.label_count()) throw std::logic_error("parallel_sweep: a process sent totals of a label that is not");
+      compartment_stats<dimension> st;
+      st.volume = static_cast<std::int64_t>(came.words[k + 1]);
+      for (std::size_t a = 0; a < dimension; ++a) st.sum[a] = static_cast<std::int64_t>(came.words[k + 2 + a]);
+      lat.receive_totals(static_cast<label_type>(came.words[k]), st);
     }
   }
 
@@ -551,6 +797,17 @@ class parallel_sweep {
   std::vector<std::size_t> local_;  ///< the subdomains this process sweeps
   std::vector<hold> held_;           ///< per label
   std::vector<claim> owner_;         ///< per cell: the block whose zone holds it this phase
+  // A distributed sweep's halo (count_halo):
+  std::vector<std::vector<std::uint32_t>> keepers_;  ///< per storage plane of the last axis: the processes that keep it
+  std::vector<std::vector<std::uint32_t>> holders_;  ///< per cell: the processes whose windows hold a site of it, ascending
+  std::vector<std::uint32_t> kept_;                  ///< per cell: the sites of this process's window it has
+  std::vector<std::uint64_t> touched_at_;            ///< per cell: the last phase kept_ changed
+  std::vector<std::uint32_t> touched_;               ///< the cells kept_ changed for this phase
+  std::vector<std::uint32_t> cell_label_start_, cell_labels_;  ///< the labels of each cell (CSR)
+  std::size_t halo_labels_ = 0;                      ///< the labels when counted
+  std::uint64_t halo_painted_ = 0;                   ///< the lattice's painted_version when counted
+  bool halo_counted_ = false;
+  halo_counts halo_;
   std::uint64_t stamp_ = 0;  ///< numbers the phases (0: none yet)
   std::uint64_t held_back_ = 0;
   std::uint64_t checked_labels_ = ~std::uint64_t{0};

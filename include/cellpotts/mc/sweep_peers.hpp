@@ -16,8 +16,8 @@ namespace cellpotts {
 /// of their own, without member lists; lattice::receive_copy).
 enum class sharing { replicated, distributed };
 
-/// What an all-gather brought: every process's words, one buffer in rank order (no second copy
-/// of what may be every copy of a phase).
+/// What an all-gather or an exchange brought: every process's words (for this process), one
+/// buffer in rank order (no second copy of what may be many copies of a phase).
 struct gathered {
   std::vector<std::uint64_t> words;
   std::vector<std::size_t> offsets;  ///< process r's words are [offsets[r], offsets[r + 1])
@@ -38,6 +38,10 @@ class sweep_peers {
   [[nodiscard]] virtual int size() const = 0;
   /// Every process's `mine`, in rank order (an all-gather); every process calls it in step.
   [[nodiscard]] virtual gathered gather(const std::vector<std::uint64_t>& mine) = 0;
+  /// What every process sent this one: `to[r]` goes to process r only (to.size() == size(); an
+  /// all-to-all: a distributed sweep's copies go to the processes that keep their site or hold
+  /// their cells, not to all). Every process calls it in step.
+  [[nodiscard]] virtual gathered exchange(const std::vector<std::vector<std::uint64_t>>& to) = 0;
 };
 
 }  // namespace cellpotts

@@ -125,6 +125,20 @@ std::string contacts_row(const Lattice& lat, std::uint64_t t) {
   return r + "\n";
 }
 
+/// The MCS at which rank 0 of a distributed run writes from its whole lattice (rows, frames, a
+/// checkpoint) and so first gathers it (tissue::gather_whole): run_tissue and follow_tissue alike.
+bool whole_due(const model::model_file& m, std::uint64_t at) {
+  return run::every{m.output.record_every}(at) || run::every{m.output.frame_every}(at) || run::every{m.output.checkpoint_every}(at);
+}
+
+/// What an MPI rank reports at the end of a run: its peak and final memory, its halo traffic.
+template <class Tissue>
+std::vector<std::uint64_t> rank_report(const Tissue& t) {
+  const auto h = t.halo();
+  return {static_cast<std::uint64_t>(peak_resident_bytes()), static_cast<std::uint64_t>(resident_bytes()), h.copies, h.copies_sent, h.words_sent,
+          h.arrivals};
+}
+
 struct model_run_options {
   std::optional<fs::path> model, out, resume;
   std::vector<std::string> sets;
@@ -240,7 +254,7 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
         peers->send_pieces(r, [&](const mpi_sweep::piece_sink& emit) { io::checkpoint_archive::stream(Tissue::checkpoint_model(), save_share, emit); });
         peers->send_pieces(r, [&](const mpi_sweep::piece_sink& emit) { io::emit_share_sites(t.lattice(), window, emit); });
       }
-      spdlog::info("spread over {} MPI ranks, distributed: each keeps the planes it sweeps, rank 0 all of them", peers->size());
+      spdlog::info("spread over {} MPI ranks, distributed: each keeps the planes it sweeps, rank 0 all of them (gathered when it writes)", peers->size());
     } else {
       spdlog::info("spread over {} MPI ranks, replicated (each holds the whole model): {}", peers->size(), not_distributed);
     }
@@ -249,8 +263,14 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
   std::signal(SIGINT, on_model_signal);
   std::signal(SIGTERM, on_model_signal);
   std::string status = "completed";
+  const bool distributed = peers && not_distributed.empty();
   run::run_until(
       t, total,
+      // First: rank 0's planes beyond its window, before anything reads them (follow_tissue in step).
+      run::on(run::always{},
+              [&](const auto&, std::uint64_t at) {
+                if (distributed && whole_due(m, at)) t.gather_whole();
+              }),
       run::on(run::every{m.output.record_every},
               [&](const auto& s, std::uint64_t at) {
                 cells.write(cell_rows(s, m.output, at));
@@ -270,23 +290,37 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
       run::on(run::every{m.output.checkpoint_every}, [&](const auto&, std::uint64_t) { save(); }),
       run::stop_on_flag(model_interrupted,
                         [&] {
-                          save();
+                          // Distributed: rank 0's lattice is current only in its window now; the
+                          // last checkpoint stands (a resumed run gives the same bytes from it).
+                          if (!distributed) save();
                           status = "interrupted";
                         }),
       run::on(run::always{}, [&](const auto&, std::uint64_t at) { meter.update(at - resumed_at); }));
   meter.finish();
+  if (distributed && status != "interrupted" && !whole_due(m, t.mcs())) t.gather_whole();  // for the final outputs
   if (peers && status != "interrupted") {  // every rank's peak memory (follow_tissue's gather)
     std::string peaks, now;
     const auto mib = [](std::uint64_t b) { return std::to_string(static_cast<long long>(static_cast<double>(b) / 1048576.0 + 0.5)); };
-    const auto all = peers->gather({static_cast<std::uint64_t>(peak_resident_bytes()), static_cast<std::uint64_t>(resident_bytes())});
-    for (std::size_t r = 0; r < all.size(); ++r)
-      peaks += (peaks.empty() ? "" : ", ") + mib(all.of(r)[0]), now += (now.empty() ? "" : ", ") + mib(all.of(r)[1]);
+    const auto all = peers->gather(rank_report(t));
+    std::string shared, words;
+    for (std::size_t r = 0; r < all.size(); ++r) {
+      const auto w = all.of(r);
+      if (w.size() != 6) throw std::logic_error("an MPI rank's report is not 6 words");
+      peaks += (peaks.empty() ? "" : ", ") + mib(w[0]), now += (now.empty() ? "" : ", ") + mib(w[1]);
+      shared += (shared.empty() ? "" : ", ") + std::to_string(w[2] ? static_cast<long long>(100.0 * static_cast<double>(w[3]) / static_cast<double>(w[2]) + 0.5) : 0) + " %";
+      words += (words.empty() ? "" : ", ") + mib(8 * w[4]);
+    }
     spdlog::info("memory per MPI rank: peak {} MiB; at the end {} MiB", peaks, now);
+    if (not_distributed.empty())
+      spdlog::info("halo exchange per MPI rank: copies that concerned another rank {}; sent point to point {} MiB", shared, words);
   }
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   if (status == "interrupted") {
-    spdlog::info("interrupted at MCS {}; `cellpotts run --resume {}` continues", t.mcs(), out.dir.string());
+    if (distributed)
+      spdlog::info("interrupted at MCS {}; `cellpotts run --resume {}` continues from the last checkpoint", t.mcs(), out.dir.string());
+    else
+      spdlog::info("interrupted at MCS {}; `cellpotts run --resume {}` continues", t.mcs(), out.dir.string());
     return 130;
   }
   if (t.mcs() % m.output.record_every != 0) {  // a run that stopped early: its tables end at its final state
@@ -346,12 +380,15 @@ int follow_tissue(const model::model_file& m, const model_folder& out, mpi_sweep
     }
     const std::uint64_t total = m.spec.steps + m.spec.anneal;
     const bool stops = m.stop.max_cells > 0 || m.stop.min_cells > 0;
+    const bool distributed = model::distributed_refusal(m.spec).empty();
     while (t->mcs() < total) {  // rank 0's run_until, its stop condition included
       t->step();
+      if (distributed && whole_due(m, t->mcs())) t->gather_whole();
       // Rank 0's count decides: a distributed rank's totals of cells away from its planes are stale.
       if (stops && m.stop.check_every != 0 && t->mcs() % m.stop.check_every == 0 && peers.rank0_says(false)) break;
     }
-    (void)peers.gather({static_cast<std::uint64_t>(peak_resident_bytes()), static_cast<std::uint64_t>(resident_bytes())});  // rank 0's report
+    if (distributed && !whole_due(m, t->mcs())) t->gather_whole();  // rank 0's final outputs
+    (void)peers.gather(rank_report(*t));  // rank 0's report
   } catch (const std::exception& e) {
     spdlog::error("MPI rank {}: {}", peers.rank(), e.what());
     peers.abort(2);

@@ -90,6 +90,8 @@ class tissue_engine {
   virtual void spread_over(sweep_peers* peers, sharing how) = 0;
   [[nodiscard]] virtual std::string sweep_layout() const = 0;
   [[nodiscard]] virtual std::uint64_t held_back() const = 0;
+  [[nodiscard]] virtual halo_traffic halo() const = 0;
+  virtual void gather_whole() = 0;
   virtual void quench() = 0;
   virtual void solve() = 0;  ///< one MCS of every field, in the spec's order
   [[nodiscard]] virtual std::span<const double> field_storage(std::size_t field) const noexcept = 0;
@@ -230,6 +232,10 @@ class engine_of final : public tissue_engine<Dim, Label> {
   }
   [[nodiscard]] std::string sweep_layout() const override { return parallel_ ? parallel_->layout().describe() : std::string(); }
   [[nodiscard]] std::uint64_t held_back() const override { return held_before_ + (parallel_ ? parallel_->held_back() : 0); }
+  [[nodiscard]] halo_traffic halo() const override { return parallel_ ? parallel_->halo() : halo_traffic{}; }
+  void gather_whole() override {
+    if (parallel_) parallel_->gather_whole();
+  }
   void quench() override { mc_.quench(); }
   void solve() override {
     // On the parallel sweep's threads (the same field on any number of them); every MPI
@@ -441,6 +447,14 @@ std::string tissue<Dim, Label>::sweep_layout() const {
 template <std::size_t Dim, class Label>
 std::uint64_t tissue<Dim, Label>::held_back() const {
   return engine_->held_back();
+}
+template <std::size_t Dim, class Label>
+void tissue<Dim, Label>::gather_whole() {
+  engine_->gather_whole();
+}
+template <std::size_t Dim, class Label>
+halo_traffic tissue<Dim, Label>::halo() const {
+  return engine_->halo();
 }
 template <std::size_t Dim, class Label>
 void tissue<Dim, Label>::spread_over(sweep_peers* peers, sharing how) {

@@ -119,12 +119,13 @@ void require_same(const sorting_process<Dim>& part, const sorting_process<Dim>& 
 
 /// `ranks` processes from `state`, each on its own thread for `steps` MCS; rank 0 keeps every
 /// plane when `whole_rank0` (a mix of windowed and whole lattices), the others their windows.
-/// `traffic`, when given: the words each process sent each other one point to point.
+/// `traffic`, when given: the words each process sent each other one point to point. At the end
+/// the whole lattice is brought up to date (parallel_sweep::gather_whole) unless `gather` is false.
 template <std::size_t Dim>
 std::vector<std::unique_ptr<sorting_process<Dim>>> run_distributed(const cp::io::checkpoint_archive& state, const cp::geometry<Dim>& geo,
                                                                    const typename sorting_process<Dim>::energy& terms,
                                                                    const cp::decomposition<Dim>& layout, int ranks, bool whole_rank0, int steps,
-                                                                   std::vector<std::vector<std::uint64_t>>* traffic = nullptr) {
+                                                                   std::vector<std::vector<std::uint64_t>>* traffic = nullptr, bool gather = true) {
   const int ghost = cp::ghost_planes(cp::reach_of_order<Dim>(2));
   cp::testing::shared_exchange x(ranks);
   std::vector<cp::testing::in_process_peers> peers;
@@ -140,6 +141,7 @@ std::vector<std::unique_ptr<sorting_process<Dim>>> run_distributed(const cp::io:
       auto& p = *procs[static_cast<std::size_t>(r)];
       p.sweep.spread_over(&peers[static_cast<std::size_t>(r)], cp::sharing::distributed);
       for (int t = 0; t < steps; ++t) p.step(3);
+      if (gather) p.sweep.gather_whole();
     });
   for (auto& t : threads) t.join();
   if (traffic) *traffic = x.sent_words();
@@ -303,6 +305,13 @@ TEST_CASE("parallel sweep: distributed over processes that keep their planes, th
       CHECK(traffic[b][a] == 0);
     }
     for (int r = 0; r + 1 < 4; ++r) CHECK(traffic[r][r + 1] > 0);
+    // A rank 0 that keeps every plane hears of copies in its window only, until gather_whole().
+    const auto stale = run_distributed<2>(*state, geo, terms, layout, 4, true, 30, &traffic, false);
+    CHECK(traffic[2][0] == 0);
+    CHECK(traffic[3][0] == 0);
+    bool behind = false;
+    one.lat.for_each_site([&](cp::site_index s) { behind |= stale[0]->lat[s] != one.lat[s]; });
+    CHECK(behind);
     std::uint64_t arrivals = 0, copies = 0, sent = 0;
     for (const auto& p : procs) arrivals += p->sweep.halo().arrivals, copies += p->sweep.halo().copies, sent += p->sweep.halo().copies_sent;
     CHECK(arrivals > 0);  // cells came into windows (their totals from a holder): the path was taken

@@ -515,6 +515,33 @@ class lattice {
     if (st.volume < 0) throw std::invalid_argument("receive_totals: a negative volume");
     stats_[l] = st;
   }
+  /// Real plane `plane`'s sites (along the last axis; for_each_site_of's order) as another process
+  /// of a distributed sweep has them: labels and images written, totals left to recount_totals().
+  /// Checked like a share's sites (std::invalid_argument).
+  void receive_plane(int plane, std::span<const Label> labels, std::span<const image_type> images) {
+    const std::size_t per_plane = sites_per_plane();
+    if (plane < 0 || plane >= geo_.extent(Dim - 1) || labels.size() != per_plane || images.size() != per_plane)
+      throw std::invalid_argument("receive_plane: plane " + std::to_string(plane) + " with " + std::to_string(labels.size()) + " sites, of a lattice of " +
+                                  std::to_string(geo_.extent(Dim - 1)) + " planes of " + std::to_string(per_plane));
+    for (std::size_t k = 0; k < per_plane; ++k) {
+      require_saved_site("plane site", k, labels[k], images[k], registry_.size());
+      const site_index s = geo_.real_site(static_cast<std::size_t>(plane) * per_plane + k);
+      if (!keeps(s)) throw std::logic_error("receive_plane: a plane this lattice does not keep");
+      write(s, labels[k]);
+      image_[s] = images[k];
+    }
+  }
+  /// Every label's volume and centre sums counted again from the sites (after receive_plane).
+  void recount_totals() {
+    require_whole("recount_totals");
+    for (auto& st : stats_) st = {};
+    for_each_site([&](site_index s) {
+      auto& st = stats_[labels_[s]];
+      ++st.volume;
+      const auto u = unwrapped(s);
+      for (std::size_t a = 0; a < Dim; ++a) st.sum[a] += u[a];
+    });
+  }
   /// The sites of this lattice's share.
   [[nodiscard]] std::size_t share_size() const { return site_count_of(window_); }
   /// Sites [first, first + labels.size()) of the share, in for_each_site_of's order: their labels

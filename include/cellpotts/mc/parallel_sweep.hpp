@@ -208,9 +208,14 @@ class decomposition {
   /// side (what its blocks' attempts read); one process keeps them all.
   [[nodiscard]] plane_window window_of(int rank, int ranks, int ghost) const {
     if (ranks == 1) return {};
+    const auto [lo, hi] = planes_of(rank, ranks);
+    return {lo - ghost, hi + ghost};
+  }
+  /// The planes [lo, hi) of process `rank`'s layers: the sites only its blocks change.
+  [[nodiscard]] std::pair<int, int> planes_of(int rank, int ranks) const {
     const auto [first, last] = layers_of(rank, ranks);
     const auto& cuts = cuts_[Dim - 1];
-    return {cuts[static_cast<std::size_t>(first)] - ghost, cuts[static_cast<std::size_t>(last)] + ghost};
+    return {cuts[static_cast<std::size_t>(first)], cuts[static_cast<std::size_t>(last)]};
   }
 
   /// "2 x 1 x 1 subdomains, 2 colours".
@@ -287,7 +292,7 @@ class parallel_sweep {
     }
     peers_ = peers && peers->size() > 1 ? peers : nullptr;
     distributed_ = peers_ && how == sharing::distributed;
-    halo_counted_ = false;
+    halo_counted_ = false, halo_ = {};
     local_.clear();
     const auto layers = distributed_ ? layout_.layers_of(rank, ranks) : std::pair{0, 0};
     for (std::size_t d = 0; d < blocks_.size(); ++d) {
@@ -349,14 +354,62 @@ class parallel_sweep {
   [[nodiscard]] int threads() const noexcept { return team_.size(); }
   /// Its threads, for the model's other per-MCS work (the diffusion solvers' rows).
   [[nodiscard]] worker_team& team() noexcept { return team_; }
-  /// A distributed sweep's traffic from this process so far (docs/cluster.md's scaling model).
-  struct halo_counts {
-    std::uint64_t copies = 0;       ///< accepted copies made here
-    std::uint64_t copies_sent = 0;  ///< of them, those that concerned another process (sent to one or more)
-    std::uint64_t words_sent = 0;   ///< words sent point to point (zones, copies, totals), all-gathers not counted
-    std::uint64_t arrivals = 0;     ///< cells that came into this window (their totals sent by a holder)
-  };
-  [[nodiscard]] const halo_counts& halo() const noexcept { return halo_; }
+  /// Distributed: brings the lattices that keep every plane (rank 0's, which writes the outputs)
+  /// up to date beyond their windows — every process sends them the planes of its layers, and
+  /// they recount every label's totals (collective: every process calls it in step, between
+  /// sweeps). Between two calls such a lattice is current only in its own window. No-op otherwise.
+  void gather_whole() {
+    if (!distributed_) return;
+    auto& lat = mc_.lattice();
+    if (!halo_counted_ || lat.painted_version() != halo_painted_) count_halo();
+    const auto me = static_cast<std::uint32_t>(peers_->rank());
+    const auto ranks = peers_->size();
+    if (wholes_.empty()) return;  // every process knows the same wholes
+    const auto& geo = lat.geo();
+    const std::size_t per_plane = lat.sites_per_plane();
+    const bool periodic = [&] {
+      for (std::size_t a = 0; a < dimension; ++a)
+        if (geo.periodic(a)) return true;
+      return false;
+    }();
+    const std::size_t words = periodic ? 2 : 1;  // a site: its label (and its image)
+    int rounds = 0;
+    for (int r = 0; r < ranks; ++r) rounds = std::max(rounds, layout_.planes_of(r, ranks).second - layout_.planes_of(r, ranks).first);
+    const auto [lo, hi] = layout_.planes_of(static_cast<int>(me), ranks);
+    const bool whole_here = std::binary_search(wholes_.begin(), wholes_.end(), me);
+    std::vector<std::vector<std::uint64_t>> to(static_cast<std::size_t>(ranks));
+    std::vector<label_type> labels(per_plane);
+    std::vector<image_type> images(per_plane);
+    for (int k = 0; k < rounds; ++k) {  // a plane per process per round: bounded messages
+      for (auto& t : to) t.clear();
+      if (lo + k < hi) {
+        std::vector<std::uint64_t> plane;
+        plane.reserve(1 + words * per_plane);
+        plane.push_back(static_cast<std::uint64_t>(lo + k));
+        lat.for_each_site_of({lo + k, lo + k + 1}, [&](site_index s) {
+          plane.push_back(lat[s]);
+          if (periodic) plane.push_back(packed(lat.image(s)));
+        });
+        for (const std::uint32_t w : wholes_)
+          if (w != me) to[w] = plane;
+      }
+      const auto in = peers_->exchange(to);
+      if (!whole_here) continue;
+      for (std::size_t r = 0; r < in.size(); ++r) {
+        const auto theirs = in.of(r);
+        if (theirs.empty()) continue;
+        if (theirs.size() != 1 + words * per_plane) throw std::logic_error("parallel_sweep: a process sent a plane of the wrong size");
+        for (std::size_t i = 0; i < per_plane; ++i) {
+          labels[i] = static_cast<label_type>(theirs[1 + words * i]);
+          images[i] = periodic ? unpacked(theirs[2 + words * i]) : image_type{};
+        }
+        lat.receive_plane(static_cast<int>(theirs[0]), labels, images);
+      }
+    }
+    if (whole_here) lat.recount_totals();
+  }
+  /// A distributed sweep's traffic from this process since spread_over.
+  [[nodiscard]] const halo_traffic& halo() const noexcept { return halo_; }
   /// Attempts held back so far: their cell had sites in several blocks' zones and another block owned it.
   [[nodiscard]] std::uint64_t held_back() const noexcept { return held_back_; }
 
@@ -583,25 +636,33 @@ class parallel_sweep {
       if (const auto c = cell_index(static_cast<label_type>(l)); c != env) cell_labels_[fill[c]++] = static_cast<std::uint32_t>(l);
     halo_labels_ = lat.label_count();
 
+    // A lattice that keeps every plane sweeps as its window would (the others do not tell it of
+    // copies beyond it); gather_whole() brings it the rest.
+    const plane_window window = lat.windowed() ? lat.window() : layout_.window_of(peers_->rank(), peers_->size(), ghost_for(mc_));
     kept_.assign(cells, 0);
     touched_at_.assign(cells, 0);
-    lat.for_each_site_of(lat.window(), [&](site_index s) {
+    lat.for_each_site_of(window, [&](site_index s) {
       if (const auto c = cell_index(lat[s]); c != env) ++kept_[c];
     });
-    std::vector<std::uint64_t> mine{static_cast<std::uint64_t>(static_cast<std::int64_t>(lat.window().lo)),
-                                    static_cast<std::uint64_t>(static_cast<std::int64_t>(lat.window().hi))};
+    std::vector<std::uint64_t> mine{static_cast<std::uint64_t>(static_cast<std::int64_t>(window.lo)),
+                                    static_cast<std::uint64_t>(static_cast<std::int64_t>(window.hi)), lat.windowed() ? 0u : 1u};
     for (std::size_t c = 0; c < cells; ++c)
       if (kept_[c] > 0) mine.push_back(c);
     const auto all = peers_->gather(mine);
     holders_.assign(cells, {});
     keepers_.assign(geo.storage_size() / static_cast<std::size_t>(geo.stride(dimension - 1)), {});
+    wholes_.clear();
     const std::size_t per_plane = lat.sites_per_plane();
     for (std::size_t r = 0; r < all.size(); ++r) {
       const auto theirs = all.of(r);
       const plane_window w{static_cast<int>(static_cast<std::int64_t>(word_of(theirs, 0))), static_cast<int>(static_cast<std::int64_t>(word_of(theirs, 1)))};
       for (const int z : lat.planes_of(w)) keepers_[plane_of(geo.real_site(static_cast<std::size_t>(z) * per_plane))].push_back(static_cast<std::uint32_t>(r));
-      for (std::size_t i = 2; i < theirs.size(); ++i) holders_.at(theirs[i]).push_back(static_cast<std::uint32_t>(r));
+      if (word_of(theirs, 2) == 1) wholes_.push_back(static_cast<std::uint32_t>(r));
+      for (std::size_t i = 3; i < theirs.size(); ++i) holders_.at(theirs[i]).push_back(static_cast<std::uint32_t>(r));
     }
+    const auto me = static_cast<std::uint32_t>(peers_->rank());
+    sweeps_plane_.assign(keepers_.size(), 0);
+    for (std::size_t p = 0; p < keepers_.size(); ++p) sweeps_plane_[p] = std::find(keepers_[p].begin(), keepers_[p].end(), me) != keepers_[p].end();
     halo_painted_ = lat.painted_version();
     halo_counted_ = true;
   }
@@ -693,7 +754,7 @@ class parallel_sweep {
       if (target >= lat.geo().storage_size() || was >= lat.label_count() || in.words[k + 1] >= lat.label_count())
         throw std::logic_error("parallel_sweep: a process sent a copy of a site or label that is not");
       lat.receive_copy(target, was, unpacked(in.words[k + 2]), now, unpacked(in.words[k + 3]));
-      if (lat.keeps(target)) count_kept(was, now);
+      if (sweeps_plane_[plane_of(target)]) count_kept(was, now);
     }
 
     // Counts and environment totals of each block here, then the cells this window came to hold or left.
@@ -804,10 +865,12 @@ class parallel_sweep {
   std::vector<std::uint64_t> touched_at_;            ///< per cell: the last phase kept_ changed
   std::vector<std::uint32_t> touched_;               ///< the cells kept_ changed for this phase
   std::vector<std::uint32_t> cell_label_start_, cell_labels_;  ///< the labels of each cell (CSR)
+  std::vector<char> sweeps_plane_;                   ///< per storage plane: in this process's window
+  std::vector<std::uint32_t> wholes_;                ///< the processes whose lattices keep every plane
   std::size_t halo_labels_ = 0;                      ///< the labels when counted
   std::uint64_t halo_painted_ = 0;                   ///< the lattice's painted_version when counted
   bool halo_counted_ = false;
-  halo_counts halo_;
+  halo_traffic halo_;
   std::uint64_t stamp_ = 0;  ///< numbers the phases (0: none yet)
   std::uint64_t held_back_ = 0;
   std::uint64_t checked_labels_ = ~std::uint64_t{0};

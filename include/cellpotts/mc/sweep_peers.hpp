@@ -28,6 +28,15 @@ struct gathered {
   }
 };
 
+/// What one process of a distributed sweep has told the others so far (parallel_sweep::halo;
+/// docs/cluster.md's scaling model is built from these).
+struct halo_traffic {
+  std::uint64_t copies = 0;       ///< accepted copies made here
+  std::uint64_t copies_sent = 0;  ///< of them, those that concerned another process (sent to one or more)
+  std::uint64_t words_sent = 0;   ///< 64-bit words sent point to point (zones, copies, totals); all-gathers not counted
+  std::uint64_t arrivals = 0;     ///< labels of cells that came into this window (their totals sent by a holder)
+};
+
 /// The processes (MPI ranks) a parallel sweep's subdomains are spread over. Each sweeps the blocks
 /// of its own subdomains and learns of the others' copies (sharing), so that the output is that of
 /// the same subdomains on one process, bit for bit.

@@ -354,6 +354,12 @@ class tissue {
   /// sweep; and the attempts it held back (a cell in two blocks' zones) so far in this process.
   [[nodiscard]] std::string sweep_layout() const;
   [[nodiscard]] std::uint64_t held_back() const;
+  /// Distributed: brings a lattice that keeps every plane (rank 0's) up to date beyond its own
+  /// window (parallel_sweep::gather_whole; collective, every process in step). Between two calls
+  /// such a lattice is current only in its window. No-op otherwise.
+  void gather_whole();
+  /// A distributed sweep's traffic from this process (parallel_sweep::halo); zeros otherwise.
+  [[nodiscard]] halo_traffic halo() const;
   /// Sweeps on `threads` threads from now on (the parallel sweep's; the output is unchanged).
   void set_threads(int threads);
   /// Shares the parallel sweep's subdomains with other processes (MPI ranks) from now on: each

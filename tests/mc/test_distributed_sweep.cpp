@@ -355,6 +355,33 @@ TEST_CASE("parallel sweep: distributed over processes that keep their planes, th
   }
 }
 
+TEST_CASE("holder_table: a cell's holders, inline up to three and in the side table beyond, against a sorted list", "[parallel][distributed]") {
+  cp::holder_table table;
+  table.assign(5);
+  std::vector<std::vector<std::uint32_t>> oracle(5);
+  cp::rng g(11);
+  for (int step = 0; step < 4000; ++step) {
+    const auto c = static_cast<std::size_t>(cp::uniform_below(g, 5));
+    const auto r = static_cast<std::uint32_t>(cp::uniform_below(g, 9));
+    auto& o = oracle[c];
+    const auto at = std::lower_bound(o.begin(), o.end(), r);
+    if (cp::uniform_below(g, 2) == 0) {
+      table.insert(c, r);
+      if (at == o.end() || *at != r) o.insert(at, r);
+    } else {
+      table.erase(c, r);
+      if (at != o.end() && *at == r) o.erase(at);
+    }
+    std::vector<std::uint32_t> listed;
+    table.for_each(c, [&](std::uint32_t x) { listed.push_back(x); });
+    REQUIRE(listed == o);
+    REQUIRE(table.empty(c) == o.empty());
+    if (!o.empty()) REQUIRE(table.front(c) == o.front());
+    REQUIRE(table.contains(c, r) == std::binary_search(o.begin(), o.end(), r));
+  }
+  REQUIRE_THROWS_AS(table.insert(0, 70000), std::logic_error);
+}
+
 TEST_CASE("parallel sweep: a one-process checkpoint resumed by three windowed processes continues the same run", "[parallel][distributed]") {
   const cp::geometry<2> geo({90, 120}, {boundary::periodic, boundary::periodic});
   auto [state, terms] = initial_state<2>(geo, {0, 0}, {90, 120});

@@ -43,6 +43,7 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -231,6 +232,78 @@ class decomposition {
   std::vector<std::size_t> cut_;  ///< the axes cut (more than one subdomain), in axis order
   int subdomains_ = 1;
   int separation_ = 1;
+};
+
+/// The processes of a distributed sweep whose windows hold each cell, ascending: up to three in
+/// the cell's own 8 bytes (almost every cell is in one window or two), more in a side table —
+/// every process keeps it for every cell, so its size is per cell of the whole tissue.
+class holder_table {
+ public:
+  static constexpr std::size_t most_processes = 65535;
+  void assign(std::size_t cells) {
+    small_.assign(cells, {});
+    more_.clear();
+  }
+  [[nodiscard]] std::size_t size() const noexcept { return small_.size(); }
+  [[nodiscard]] bool empty(std::size_t c) const noexcept { return small_[c].count == 0; }
+  template <class F>
+  void for_each(std::size_t c, F&& f) const {
+    const auto& e = small_[c];
+    if (e.count <= inline_count) {
+      for (std::size_t k = 0; k < e.count; ++k) f(std::uint32_t{e.ranks[k]});
+    } else {
+      for (const std::uint32_t r : more_.at(static_cast<std::uint32_t>(c))) f(r);
+    }
+  }
+  [[nodiscard]] std::uint32_t front(std::size_t c) const {
+    const auto& e = small_[c];
+    return e.count <= inline_count ? e.ranks[0] : more_.at(static_cast<std::uint32_t>(c)).front();
+  }
+  [[nodiscard]] bool contains(std::size_t c, std::uint32_t r) const {
+    bool found = false;
+    for_each(c, [&](std::uint32_t x) { found |= x == r; });
+    return found;
+  }
+  void insert(std::size_t c, std::uint32_t r) {
+    auto list = ranks_of(c);
+    const auto at = std::lower_bound(list.begin(), list.end(), r);
+    if (at != list.end() && *at == r) return;
+    list.insert(at, r);
+    store(c, list);
+  }
+  void erase(std::size_t c, std::uint32_t r) {
+    auto list = ranks_of(c);
+    const auto at = std::lower_bound(list.begin(), list.end(), r);
+    if (at == list.end() || *at != r) return;
+    list.erase(at);
+    store(c, list);
+  }
+
+ private:
+  static constexpr std::size_t inline_count = 3;
+  struct entry {
+    std::uint16_t count = 0;
+    std::array<std::uint16_t, inline_count> ranks{};
+  };
+  [[nodiscard]] std::vector<std::uint32_t> ranks_of(std::size_t c) const {
+    std::vector<std::uint32_t> list;
+    for_each(c, [&](std::uint32_t r) { list.push_back(r); });
+    return list;
+  }
+  void store(std::size_t c, const std::vector<std::uint32_t>& list) {
+    if (list.size() > most_processes || (!list.empty() && list.back() >= most_processes))
+      throw std::logic_error("holder_table: more than 65 535 processes");
+    auto& e = small_[c];
+    e.count = static_cast<std::uint16_t>(list.size());
+    if (list.size() <= inline_count) {
+      for (std::size_t k = 0; k < list.size(); ++k) e.ranks[k] = static_cast<std::uint16_t>(list[k]);
+      more_.erase(static_cast<std::uint32_t>(c));
+    } else {
+      more_[static_cast<std::uint32_t>(c)] = list;
+    }
+  }
+  std::vector<entry> small_;
+  std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> more_;
 };
 
 /// A metropolis sweep (mc/metropolis.hpp) in blocks on several threads. Its MCS is another chain
@@ -649,7 +722,7 @@ class parallel_sweep {
     for (std::size_t c = 0; c < cells; ++c)
       if (kept_[c] > 0) mine.push_back(c);
     const auto all = peers_->gather(mine);
-    holders_.assign(cells, {});
+    holders_.assign(cells);
     keepers_.assign(geo.storage_size() / static_cast<std::size_t>(geo.stride(dimension - 1)), {});
     wholes_.clear();
     const std::size_t per_plane = lat.sites_per_plane();
@@ -658,7 +731,10 @@ class parallel_sweep {
       const plane_window w{static_cast<int>(static_cast<std::int64_t>(word_of(theirs, 0))), static_cast<int>(static_cast<std::int64_t>(word_of(theirs, 1)))};
       for (const int z : lat.planes_of(w)) keepers_[plane_of(geo.real_site(static_cast<std::size_t>(z) * per_plane))].push_back(static_cast<std::uint32_t>(r));
       if (word_of(theirs, 2) == 1) wholes_.push_back(static_cast<std::uint32_t>(r));
-      for (std::size_t i = 3; i < theirs.size(); ++i) holders_.at(theirs[i]).push_back(static_cast<std::uint32_t>(r));
+      for (std::size_t i = 3; i < theirs.size(); ++i) {
+        if (theirs[i] >= holders_.size()) throw std::logic_error("parallel_sweep: a process holds a cell that is not");
+        holders_.insert(theirs[i], static_cast<std::uint32_t>(r));
+      }
     }
     const auto me = static_cast<std::uint32_t>(peers_->rank());
     sweeps_plane_.assign(keepers_.size(), 0);
@@ -678,8 +754,9 @@ class parallel_sweep {
     for (const std::size_t d : local_)
       for (const std::uint32_t cell : blocks_[d].present) {
         claims.push_back(std::uint64_t{cell} << 32 | d);
-        for (const std::uint32_t r : holders_[cell])
+        holders_.for_each(cell, [&](std::uint32_t r) {
           if (r != me) to[r].push_back(std::uint64_t{cell} << 32 | d);
+        });
       }
     for (const auto& w : to) halo_.words_sent += w.size();
     const auto in = peers_->exchange(to);
@@ -740,7 +817,7 @@ class parallel_sweep {
         for (const std::uint32_t r : keepers_[plane_of(target)]) send(r);
         for (const auto c : {cell_index(was), cell_index(now)})
           if (c != env)
-            for (const std::uint32_t r : holders_[c]) send(r);
+            holders_.for_each(c, send);
         halo_.copies_sent += concerns_others;
       }
     }
@@ -771,7 +848,7 @@ class parallel_sweep {
     const std::size_t events_at = mine.size();
     mine.push_back(0);
     for (const std::uint32_t c : touched_) {
-      const bool held_before = std::binary_search(holders_[c].begin(), holders_[c].end(), me), holds = kept_[c] > 0;
+      const bool held_before = holders_.contains(c, me), holds = kept_[c] > 0;
       if (held_before != holds) mine.push_back(std::uint64_t{c} << 1 | (holds ? 1u : 0u));
     }
     mine[events_at] = mine.size() - events_at - 1;
@@ -807,8 +884,8 @@ class parallel_sweep {
         events.emplace_back(ev, static_cast<std::uint32_t>(r));
         if ((ev & 1u) == 0) continue;
         anyone_came = true;
-        if (holders_[c].empty()) throw std::logic_error("parallel_sweep: a cell came into a window from none");
-        if (holders_[c].front() != me) continue;
+        if (holders_.empty(c)) throw std::logic_error("parallel_sweep: a cell came into a window from none");
+        if (holders_.front(c) != me) continue;
         auto& t = totals[r];
         for (std::uint32_t k = cell_label_start_[c]; k < cell_label_start_[c + 1]; ++k) {
           const auto& st = lat.stats(static_cast<label_type>(cell_labels_[k]));
@@ -819,15 +896,13 @@ class parallel_sweep {
       }
     }
     for (const auto& [ev, r] : events) {
-      auto& h = holders_[ev >> 1];
-      const auto at = std::lower_bound(h.begin(), h.end(), r);
-      if (ev & 1u) h.insert(at, r);
-      else if (at != h.end() && *at == r) h.erase(at);
+      if (ev & 1u) holders_.insert(ev >> 1, r);
+      else holders_.erase(ev >> 1, r);
     }
     // A cell no window holds has no site left: it died (squeezed out), and every process says so
     // (its volume 0 everywhere, so that "alive" — a growth rule's, a stop condition's — is exact).
     for (const auto& [ev, r] : events)
-      if (const auto c = ev >> 1; (ev & 1u) == 0 && holders_[c].empty())
+      if (const auto c = ev >> 1; (ev & 1u) == 0 && holders_.empty(c))
         for (std::uint32_t k = cell_label_start_[c]; k < cell_label_start_[c + 1]; ++k) lat.receive_totals(static_cast<label_type>(cell_labels_[k]), {});
     if (!anyone_came) return;  // every process saw the same events
     for (const auto& w : totals) halo_.words_sent += w.size();
@@ -860,7 +935,7 @@ class parallel_sweep {
   std::vector<claim> owner_;         ///< per cell: the block whose zone holds it this phase
   // A distributed sweep's halo (count_halo):
   std::vector<std::vector<std::uint32_t>> keepers_;  ///< per storage plane of the last axis: the processes that keep it
-  std::vector<std::vector<std::uint32_t>> holders_;  ///< per cell: the processes whose windows hold a site of it, ascending
+  holder_table holders_;                             ///< per cell: the processes whose windows hold a site of it
   std::vector<std::uint32_t> kept_;                  ///< per cell: the sites of this process's window it has
   std::vector<std::uint64_t> touched_at_;            ///< per cell: the last phase kept_ changed
   std::vector<std::uint32_t> touched_;               ///< the cells kept_ changed for this phase

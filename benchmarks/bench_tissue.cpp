@@ -22,12 +22,16 @@
 
 #include <algorithm>
 #include <array>
+#include <string>
 #include <vector>
 
 #include "cellpotts/hamiltonian/hamiltonian.hpp"
+#include "cellpotts/hamiltonian/interface_energy.hpp"
+#include "cellpotts/hamiltonian/volume_constraint.hpp"
 #include "cellpotts/mc/metropolis.hpp"
 #include "cellpotts/mc/parallel_sweep.hpp"
 #include "cellpotts/model/cell_sorting.hpp"
+#include "cellpotts/model/initializers.hpp"
 #include "cellpotts/pde/diffusion_solver.hpp"
 
 namespace cp = cellpotts;
@@ -260,6 +264,33 @@ void learn_copy(benchmark::State& state) {
 
 }  // namespace
 
+/// A periodic box of side range(0) packed with cubes of side 4 (CompuCell3D's cellsort energies),
+/// swept in range(1)³ subdomains on one thread, its zones read for their cells by labels
+/// (range(2) == 0: O(labels) per block and phase) or by sites (parallel_sweep::zone_scan).
+void zone_scan(benchmark::State& state) {
+  const int side = static_cast<int>(state.range(0)), n = static_cast<int>(state.range(1));
+  const cp::geometry<3> geo({side, side, side}, {cp::boundary::periodic, cp::boundary::periodic, cp::boundary::periodic});
+  cp::lattice<3> lat(geo);
+  const auto a = lat.add_type("Condensing"), b = lat.add_type("NonCondensing");
+  cp::rng g(7);
+  const auto made = cp::model::uniform_initializer(lat, cp::model::uniform_layout<3>{{0, 0, 0}, {side, side, side}, 4, 0, {a, b}}, g);
+  cp::interface_energy<3, 2> contact(geo, lat.type_count());
+  contact.set_external(cp::medium_type, a, 16), contact.set_external(cp::medium_type, b, 16);
+  contact.set_external(a, a, 2), contact.set_external(b, b, 16), contact.set_external(a, b, 11);
+  cp::volume_constraint volume;
+  for (const auto l : made) volume.set(l, 2.0, 64.0);
+  cp::hamiltonian<cp::interface_energy<3, 2>, cp::volume_constraint> h{contact, volume};
+  cp::metropolis<cp::lattice<3>, decltype(h), cp::uniform_sampler> mc(lat, h, 10.0, 2);
+  cp::parallel_sweep<decltype(mc)> sweep(mc, cp::decomposition<3>(geo, {n, n, n}, cp::block_separation(mc.copy_reach())), 1);
+  using scan = cp::parallel_sweep<decltype(mc)>::zone_scan;
+  sweep.set_zone_scan(state.range(2) == 0 ? scan::by_labels : scan::by_sites);
+  std::uint64_t t = 0;
+  for (; t < 5; ++t) sweep.sweep(7, t);
+  for (auto _ : state) sweep.sweep(7, t++);
+  state.counters["cells"] = static_cast<double>(made.size());
+  state.SetLabel(std::string(state.range(2) == 0 ? "by labels, " : "by sites, ") + sweep.layout().describe());
+}
+
 BENCHMARK(floor_part<2, false>)->Name("floor/2d/draws")->Unit(benchmark::kMicrosecond);
 BENCHMARK(floor_part<2, true>)->Name("floor/2d/null_test")->Unit(benchmark::kMicrosecond);
 BENCHMARK(floor_part<3, false>)->Name("floor/3d/draws")->Unit(benchmark::kMillisecond);
@@ -280,6 +311,7 @@ BENCHMARK(parallel)->Name("parallel/3d")->ArgsProduct({{100, 200}, {2, 4, 8}, {1
 BENCHMARK(field)->Name("field/3d")->ArgsProduct({{100, 200}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(learn_copy<true>)->Name("distributed/receive_copy")->Unit(benchmark::kMicrosecond);
 BENCHMARK(learn_copy<false>)->Name("distributed/replay_copy")->Unit(benchmark::kMicrosecond);
+BENCHMARK(zone_scan)->Name("parallel/zone_scan")->ArgsProduct({{96}, {2, 4, 6}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK(parallel_field)->Name("parallel_field/3d")->ArgsProduct({{200}, {8}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -355,6 +355,20 @@ TEST_CASE("parallel sweep: distributed over processes that keep their planes, th
   }
 }
 
+TEST_CASE("parallel sweep: zones read for their cells by labels or by sites, the same run bit for bit", "[parallel][distributed]") {
+  const cp::geometry<3> geo({24, 24, 48}, {boundary::periodic, boundary::periodic, boundary::periodic});
+  auto [state, terms] = initial_state<3>(geo, {0, 0, 0}, {24, 24, 48});
+  const cp::decomposition<3> layout(geo, {1, 2, 4}, cp::block_separation(1));
+  using scan = cp::parallel_sweep<sorting_process<3>::sweep_type>::zone_scan;
+  sorting_process<3> by_labels(*state, geo, {}, terms, layout), by_sites(*state, geo, {}, terms, layout);
+  by_labels.sweep.set_zone_scan(scan::by_labels);
+  by_sites.sweep.set_zone_scan(scan::by_sites);
+  for (int t = 0; t < 12; ++t) by_labels.step(3), by_sites.step(3);
+  require_same(by_sites, by_labels);
+  REQUIRE(by_sites.sweep.held_back() == by_labels.sweep.held_back());
+  REQUIRE(by_labels.sweep.held_back() > 0);  // cells in several zones: the lists decided owners
+}
+
 TEST_CASE("holder_table: a cell's holders, inline up to three and in the side table beyond, against a sorted list", "[parallel][distributed]") {
   cp::holder_table table;
   table.assign(5);

@@ -481,6 +481,12 @@ class parallel_sweep {
     }
     if (whole_here) lat.recount_totals();
   }
+  /// How the blocks' zones are read for their cells at each phase (scan_zone): automatic (by
+  /// labels unless the lattice has more labels than a zone has sites: about where the two cost
+  /// the same, `bench_tissue parallel/zone_scan`), or one way always — the same sets either way
+  /// (tested), for tests and benchmarks.
+  enum class zone_scan { automatic, by_labels, by_sites };
+  void set_zone_scan(zone_scan how) noexcept { scan_ = how; }
   /// A distributed sweep's traffic from this process since spread_over.
   [[nodiscard]] const halo_traffic& halo() const noexcept { return halo_; }
   /// Attempts held back so far: their cell had sites in several blocks' zones and another block owned it.
@@ -616,9 +622,12 @@ class parallel_sweep {
   }
 
   /// The cells (environment excepted) with a site in block (d, colour)'s zone, read from the
-  /// labels row by row (halo rows stand for the periodic image; outside is environment). Each
-  /// site stamps its label without a branch (a branch on "same label as the last site" is
-  /// mispredicted at every cell border); the stamped labels are then gathered per cell.
+  /// labels row by row (halo rows stand for the periodic image; outside is environment). Two
+  /// ways, the same sets (their order matters to no one: owners are drawn per cell over the blocks
+  /// in order): by labels, each site stamps its label without a branch (a branch on "same label as
+  /// the last site" is mispredicted at every cell border) and the stamped labels are then read —
+  /// O(labels) per block and phase; by sites, a site whose label is not stamped yet lists it — for
+  /// tissues of more labels than a zone has sites (a large packed tissue on many blocks).
   void scan_zone(int d, int colour) {
     const auto& lat = mc_.lattice();
     auto& b = blocks_[static_cast<std::size_t>(d)];
@@ -626,6 +635,7 @@ class parallel_sweep {
     b.labels.clear();
     b.seen.resize(lat.label_count());
     const auto zone = layout_.zone(d, colour, mc_.copy_reach());
+    const bool by_sites = scan_ == zone_scan::by_sites || (scan_ == zone_scan::automatic && lat.label_count() > zone.site_count());
     const auto& geo = lat.geo();
     const auto* labels = lat.data();
     std::uint64_t* seen = b.seen.data();
@@ -634,16 +644,25 @@ class parallel_sweep {
     const std::size_t rows = zone.site_count() / static_cast<std::size_t>(zone.extent[0]);
     for (std::size_t r = 0; r < rows; ++r) {
       const label_type* row = labels + geo.index(c);
-      for (int x = 0; x < zone.extent[0]; ++x) seen[row[x]] = stamp;
+      if (by_sites) {
+        for (int x = 0; x < zone.extent[0]; ++x)
+          if (const label_type l = row[x]; seen[l] != stamp) seen[l] = stamp, b.labels.push_back(l);
+      } else {
+        for (int x = 0; x < zone.extent[0]; ++x) seen[row[x]] = stamp;
+      }
       for (std::size_t a = 1; a < dimension && ++c[a] == zone.lo[a] + zone.extent[a]; ++a) c[a] = zone.lo[a];
     }
+    if (!by_sites)
+      for (std::size_t l = 0; l < lat.label_count(); ++l)
+        if (seen[l] == stamp) b.labels.push_back(static_cast<label_type>(l));
     // A cell with several labels in the zone is listed once per label: hold_back_shared_cells
     // compares blocks, not counts.
-    for (std::size_t l = 0; l < lat.label_count(); ++l)
-      if (seen[l] == stamp) {
-        const std::uint32_t cell = index_of(lat.cell_of(static_cast<label_type>(l)));
-        if (cell != index_of(environment)) b.present.push_back(cell), b.labels.push_back(static_cast<label_type>(l));
-      }
+    std::size_t kept = 0;
+    for (const label_type l : b.labels) {
+      const std::uint32_t cell = index_of(lat.cell_of(l));
+      if (cell != index_of(environment)) b.present.push_back(cell), b.labels[kept++] = l;
+    }
+    b.labels.resize(kept);
   }
 
   /// A cell present in several zones this phase gets one owner among their blocks, drawn
@@ -946,6 +965,7 @@ class parallel_sweep {
   std::uint64_t halo_painted_ = 0;                   ///< the lattice's painted_version when counted
   bool halo_counted_ = false;
   halo_traffic halo_;
+  zone_scan scan_ = zone_scan::automatic;
   std::uint64_t stamp_ = 0;  ///< numbers the phases (0: none yet)
   std::uint64_t held_back_ = 0;
   std::uint64_t checked_labels_ = ~std::uint64_t{0};

@@ -270,7 +270,7 @@ TEST_CASE("lattice: a window's planes left out take no memory", "[lattice][distr
 }
 
 TEST_CASE("parallel sweep: distributed over processes that keep their planes, the one-process sweep bit for bit", "[parallel][distributed]") {
-  SECTION("2D, bounded: 100 x 100, 1 x 4 subdomains") {
+  SECTION("2D, bounded: 100 x 100, 1 x 4 subdomains; what travels where") {
     const cp::geometry<2> geo({100, 100}, {boundary::bounded, boundary::bounded});
     auto [state, terms] = initial_state<2>(geo, {10, 10}, {90, 90});
     const cp::decomposition<2> layout(geo, {1, 4}, cp::block_separation(1));
@@ -286,16 +286,10 @@ TEST_CASE("parallel sweep: distributed over processes that keep their planes, th
         }
         REQUIRE(procs[1]->lat.windowed());
       }
-  }
-  SECTION("2D: the halo exchange reaches only the neighbours; cells that come into a window get their totals") {
-    // 1 x 4 subdomains, a layer each: windows [-3, 28), [22, 53), [47, 78), [72, 103) along y.
-    // Cubes of side 4 never span two windows that do not overlap, so processes 0 and 2, 0 and 3,
-    // 1 and 3 have nothing to say to each other point to point.
-    const cp::geometry<2> geo({100, 100}, {boundary::bounded, boundary::bounded});
-    auto [state, terms] = initial_state<2>(geo, {10, 10}, {90, 90});
-    const cp::decomposition<2> layout(geo, {1, 4}, cp::block_separation(1));
-    sorting_process<2> one(*state, geo, {}, terms, layout);
-    for (int t = 0; t < 30; ++t) one.step(3);
+    // The halo exchange reaches only the neighbours; cells that come into a window get their
+    // totals. 1 x 4 subdomains, a layer each: windows [-3, 28), [22, 53), [47, 78), [72, 103)
+    // along y. Cubes of side 4 never span two windows that do not overlap, so processes 0 and 2,
+    // 0 and 3, 1 and 3 have nothing to say to each other point to point.
     std::vector<std::vector<std::uint64_t>> traffic;
     const auto procs = run_distributed<2>(*state, geo, terms, layout, 4, false, 30, &traffic);
     for (const auto& p : procs) require_same(*p, one);

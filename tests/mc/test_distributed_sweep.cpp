@@ -109,7 +109,13 @@ void require_same(const sorting_process<Dim>& part, const sorting_process<Dim>& 
   std::size_t compared = 0;
   for (std::size_t l = 0; l < whole.lat.label_count(); ++l) {
     const auto label = static_cast<std::uint16_t>(l);
-    if (!held[l] && whole.lat.cell_of(label) != cp::environment) continue;
+    if (!held[l] && whole.lat.cell_of(label) != cp::environment) {
+      // What a process keeps of a cell away from its window: its totals when it last held it
+      // (or at the start), zero once it died; so exactly the living cells have a volume.
+      INFO("label " << l << ", not held");
+      REQUIRE((part.lat.volume(label) > 0) == (whole.lat.volume(label) > 0));
+      continue;
+    }
     ++compared;
     INFO("label " << l);
     REQUIRE(part.lat.stats(label) == whole.lat.stats(label));

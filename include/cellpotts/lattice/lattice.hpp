@@ -395,11 +395,13 @@ class lattice {
   }
   /// A copy made by another process of a distributed sweep (mc/parallel_sweep.hpp): real site
   /// `target` went from label `was` at image `was_image` to `now` at `now_image`. The cells'
-  /// volumes and centres change as the copy changed them (the environment's labels' come summed
-  /// per block, apply()); the site itself only where its plane is kept.
+  /// volumes and centres change as the copy changed them — those of `was` and `now` unless told
+  /// not to (a process keeps the totals of the cells its window holds only); the environment's
+  /// labels' come summed per block, apply() — and the site itself only where its plane is kept.
   /// Neither members, the boundary set nor listeners are involved (a distributed sweep has none:
   /// a windowed lattice refuses them, and its terms keep no state of their own).
-  void receive_copy(site_index target, Label was, const image_type& was_image, Label now, const image_type& now_image) {
+  void receive_copy(site_index target, Label was, const image_type& was_image, Label now, const image_type& now_image, bool count_was = true,
+                    bool count_now = true) {
     CELLPOTTS_ASSERT(target < geo_.storage_size() && registry_.contains(was) && registry_.contains(now), "a copy of this lattice");
     const coord<Dim> c = geo_.coordinate(target);
     const auto count = [&](Label l, const image_type& img, std::int64_t sign) {
@@ -409,8 +411,8 @@ class lattice {
       st.volume += sign;
       for (std::size_t a = 0; a < Dim; ++a) st.sum[a] += sign * u[a];
     };
-    count(was, was_image, -1);
-    count(now, now_image, 1);
+    if (count_was) count(was, was_image, -1);
+    if (count_now) count(now, now_image, 1);
     if (!keeps(target)) return;
     if (periodic_) image_[target] = now_image;
     write(target, now, c);

@@ -849,7 +849,10 @@ class parallel_sweep {
       const auto was = static_cast<label_type>(in.words[k] & 0xffffffffu), now = static_cast<label_type>(in.words[k + 1]);
       if (target >= lat.geo().storage_size() || was >= lat.label_count() || in.words[k + 1] >= lat.label_count())
         throw std::logic_error("parallel_sweep: a process sent a copy of a site or label that is not");
-      lat.receive_copy(target, was, unpacked(in.words[k + 2]), now, unpacked(in.words[k + 3]));
+      // Only the totals of the cells held since the phase began: another's would drift from
+      // what they were when last held (its copies are not all sent here), and "alive" is read from them.
+      lat.receive_copy(target, was, unpacked(in.words[k + 2]), now, unpacked(in.words[k + 3]), holders_.contains(cell_index(was), me),
+                       holders_.contains(cell_index(now), me));
       if (sweeps_plane_[plane_of(target)]) count_kept(was, now);
     }
 

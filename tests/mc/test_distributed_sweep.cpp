@@ -299,7 +299,7 @@ TEST_CASE("parallel sweep: distributed over processes that keep their planes, th
     std::vector<std::vector<std::uint64_t>> traffic;
     const auto procs = run_distributed<2>(*state, geo, terms, layout, 4, false, 30, &traffic);
     for (const auto& p : procs) require_same(*p, one);
-    for (const auto [a, b] : {std::pair{0, 2}, std::pair{0, 3}, std::pair{1, 3}}) {
+    for (const auto& [a, b] : {std::pair{0, 2}, std::pair{0, 3}, std::pair{1, 3}}) {
       INFO("processes " << a << " and " << b);
       CHECK(traffic[a][b] == 0);
       CHECK(traffic[b][a] == 0);

@@ -571,7 +571,7 @@ class parallel_sweep {
       for (std::size_t i = 0; i < theirs.size();) {
         const auto n = static_cast<std::size_t>(word_of(theirs, i + 1));
         auto& b = blocks_.at(word_of(theirs, i));
-        word_of(theirs, i + 1 + n);  // the list is whole
+        (void)word_of(theirs, i + 1 + n);  // the list is whole
         b.present.assign(theirs.begin() + static_cast<std::ptrdiff_t>(i + 2), theirs.begin() + static_cast<std::ptrdiff_t>(i + 2 + n));
         i += 2 + n;
       }
@@ -601,7 +601,7 @@ class parallel_sweep {
         b.counts = {word_of(theirs, i + 1), word_of(theirs, i + 2), word_of(theirs, i + 3)};
         b.held = word_of(theirs, i + 4);
         const auto n = static_cast<std::size_t>(word_of(theirs, i + 5));
-        if (n > 0) word_of(theirs, i + 5 + n);  // the block's copies are whole
+        if (n > 0) (void)word_of(theirs, i + 5 + n);  // the block's copies are whole
         const guard gd = guard_for(d, nullptr);
         for (std::size_t k = i + 6; k < i + 6 + n; ++k)
           mc_.replay_copy(static_cast<site_index>(theirs[k] >> 32), static_cast<site_index>(theirs[k] & 0xffffffffu), gd);
@@ -802,7 +802,7 @@ class parallel_sweep {
     const auto env = index_of(environment);
     const auto cw = cell_index(was), cn = cell_index(now);
     if (cw == cn) return;
-    for (const auto [c, step] : {std::pair{cw, -1}, std::pair{cn, 1}}) {
+    for (const auto& [c, step] : {std::pair{cw, -1}, std::pair{cn, 1}}) {
       if (c == env) continue;
       kept_[c] = static_cast<std::uint32_t>(static_cast<std::int64_t>(kept_[c]) + step);
       if (touched_at_[c] != stamp_) touched_at_[c] = stamp_, touched_.push_back(c);

@@ -303,12 +303,12 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
     const auto mib = [](std::uint64_t b) { return std::to_string(static_cast<long long>(static_cast<double>(b) / 1048576.0 + 0.5)); };
     const auto all = peers->gather(rank_report(t));
     std::string shared, words;
+    const auto add = [](std::string& list, const std::string& item) { list += (list.empty() ? "" : ", ") + item; };
     for (std::size_t r = 0; r < all.size(); ++r) {
       const auto w = all.of(r);
       if (w.size() != 6) throw std::logic_error("an MPI rank's report is not 6 words");
-      peaks += (peaks.empty() ? "" : ", ") + mib(w[0]), now += (now.empty() ? "" : ", ") + mib(w[1]);
-      shared += (shared.empty() ? "" : ", ") + std::to_string(w[2] ? static_cast<long long>(100.0 * static_cast<double>(w[3]) / static_cast<double>(w[2]) + 0.5) : 0) + " %";
-      words += (words.empty() ? "" : ", ") + mib(8 * w[4]);
+      add(peaks, mib(w[0])), add(now, mib(w[1])), add(words, mib(8 * w[4]));
+      add(shared, std::to_string(w[2] ? static_cast<long long>(100.0 * static_cast<double>(w[3]) / static_cast<double>(w[2]) + 0.5) : 0) + " %");
     }
     spdlog::info("memory per MPI rank: peak {} MiB; at the end {} MiB", peaks, now);
     if (not_distributed.empty())
@@ -317,10 +317,8 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   if (status == "interrupted") {
-    if (distributed)
-      spdlog::info("interrupted at MCS {}; `cellpotts run --resume {}` continues from the last checkpoint", t.mcs(), out.dir.string());
-    else
-      spdlog::info("interrupted at MCS {}; `cellpotts run --resume {}` continues", t.mcs(), out.dir.string());
+    spdlog::info("interrupted at MCS {}; `cellpotts run --resume {}` continues{}", t.mcs(), out.dir.string(),
+                 distributed ? " from the last checkpoint" : "");
     return 130;
   }
   if (t.mcs() % m.output.record_every != 0) {  // a run that stopped early: its tables end at its final state
@@ -362,7 +360,8 @@ int follow_tissue(const model::model_file& m, const model_folder& out, mpi_sweep
   if (!start.go) return 0;
   try {
     std::unique_ptr<Tissue> t;
-    if (model::distributed_refusal(m.spec).empty()) {  // as run_tissue decides: this rank's planes, rank 0's state
+    const bool distributed = model::distributed_refusal(m.spec).empty();  // as run_tissue decides
+    if (distributed) {  // this rank's planes, rank 0's state
       t = std::make_unique<Tissue>(m.spec, Tissue::window_of(m.spec, peers.rank(), peers.size()));
       t->spread_over(&peers, sharing::distributed);
       std::string share;
@@ -380,7 +379,6 @@ int follow_tissue(const model::model_file& m, const model_folder& out, mpi_sweep
     }
     const std::uint64_t total = m.spec.steps + m.spec.anneal;
     const bool stops = m.stop.max_cells > 0 || m.stop.min_cells > 0;
-    const bool distributed = model::distributed_refusal(m.spec).empty();
     while (t->mcs() < total) {  // rank 0's run_until, its stop condition included
       t->step();
       if (distributed && whole_due(m, t->mcs())) t->gather_whole();

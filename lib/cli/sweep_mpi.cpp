@@ -9,6 +9,8 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "cellpotts/io/files.hpp"
 
@@ -37,6 +39,28 @@ namespace {
 
 void check(int rc, const char* what) {
   if (rc != MPI_SUCCESS) throw io::io_error(std::string("run: MPI ") + what + " failed");
+}
+
+/// Where each rank's words start when `counts` are laid end to end (MPI's int displacements),
+/// and their total; io_error beyond 2^31 words, which MPI's int counts cannot say.
+std::pair<std::vector<int>, std::size_t> laid_end_to_end(const std::vector<int>& counts, const char* what) {
+  std::vector<int> at(counts.size());
+  std::int64_t total = 0;
+  for (std::size_t r = 0; r < counts.size(); ++r) {
+    at[r] = static_cast<int>(total);
+    total += counts[r];
+    if (total > std::numeric_limits<int>::max()) throw io::io_error(std::string("run: ") + what + " of more than 2^31 words (MPI counts are ints)");
+  }
+  return {std::move(at), static_cast<std::size_t>(total)};
+}
+
+/// A buffer for `total` words received as `at` says, in gathered's form.
+gathered receive_buffer(const std::vector<int>& at, std::size_t total) {
+  gathered g;
+  g.offsets.assign(at.begin(), at.end());
+  g.offsets.push_back(total);
+  g.words.resize(total);
+  return g;
 }
 
 }  // namespace
@@ -113,19 +137,12 @@ void mpi_sweep::abort(int code) {
 }
 
 gathered mpi_sweep::gather(const std::vector<std::uint64_t>& mine) {
+  if (mine.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) throw io::io_error("run: an all-gather of more than 2^31 words (MPI counts are ints)");
   const int n = static_cast<int>(mine.size());
-  std::vector<int> counts(static_cast<std::size_t>(size_)), offsets(static_cast<std::size_t>(size_));
+  std::vector<int> counts(static_cast<std::size_t>(size_));
   check(MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD), "allgather");
-  gathered out;
-  std::int64_t total = 0;
-  for (int r = 0; r < size_; ++r) {
-    offsets[static_cast<std::size_t>(r)] = static_cast<int>(total);
-    out.offsets.push_back(static_cast<std::size_t>(total));
-    total += counts[static_cast<std::size_t>(r)];
-    if (total > std::numeric_limits<int>::max()) throw io::io_error("run: an all-gather of more than 2^31 words (MPI counts are ints)");
-  }
-  out.offsets.push_back(static_cast<std::size_t>(total));
-  out.words.resize(static_cast<std::size_t>(total));
+  const auto [offsets, total] = laid_end_to_end(counts, "an all-gather");
+  gathered out = receive_buffer(offsets, total);
   check(MPI_Allgatherv(mine.data(), n, MPI_UINT64_T, out.words.data(), counts.data(), offsets.data(), MPI_UINT64_T, MPI_COMM_WORLD),
         "allgatherv");
   return out;
@@ -135,28 +152,18 @@ gathered mpi_sweep::gather(const std::vector<std::uint64_t>& mine) {
 gathered mpi_sweep::exchange(const std::vector<std::vector<std::uint64_t>>& to) {
   if (to.size() != static_cast<std::size_t>(size_)) throw std::logic_error("mpi_sweep::exchange: one list per rank");
   const auto n = static_cast<std::size_t>(size_);
-  std::vector<int> send_counts(n), send_offsets(n), counts(n), offsets(n);
-  std::vector<std::uint64_t> out_words;
-  std::int64_t total = 0;
+  std::vector<int> send_counts(n), counts(n);
   for (std::size_t r = 0; r < n; ++r) {
-    send_offsets[r] = static_cast<int>(total);
+    if (to[r].size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) throw io::io_error("run: an exchange of more than 2^31 words (MPI counts are ints)");
     send_counts[r] = static_cast<int>(to[r].size());
-    total += static_cast<std::int64_t>(to[r].size());
-    if (total > std::numeric_limits<int>::max()) throw io::io_error("run: an exchange of more than 2^31 words (MPI counts are ints)");
   }
-  out_words.reserve(static_cast<std::size_t>(total));
+  const auto [send_offsets, send_total] = laid_end_to_end(send_counts, "an exchange");
+  std::vector<std::uint64_t> out_words;
+  out_words.reserve(send_total);
   for (const auto& w : to) out_words.insert(out_words.end(), w.begin(), w.end());
   check(MPI_Alltoall(send_counts.data(), 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD), "alltoall");
-  gathered in;
-  total = 0;
-  for (std::size_t r = 0; r < n; ++r) {
-    offsets[r] = static_cast<int>(total);
-    in.offsets.push_back(static_cast<std::size_t>(total));
-    total += counts[r];
-    if (total > std::numeric_limits<int>::max()) throw io::io_error("run: an exchange of more than 2^31 words (MPI counts are ints)");
-  }
-  in.offsets.push_back(static_cast<std::size_t>(total));
-  in.words.resize(static_cast<std::size_t>(total));
+  const auto [offsets, total] = laid_end_to_end(counts, "an exchange");
+  gathered in = receive_buffer(offsets, total);
   check(MPI_Alltoallv(out_words.data(), send_counts.data(), send_offsets.data(), MPI_UINT64_T, in.words.data(), counts.data(), offsets.data(),
                       MPI_UINT64_T, MPI_COMM_WORLD),
         "alltoallv");

@@ -39,6 +39,16 @@ template <std::size_t Dim>
 struct compartment_stats {
   std::int64_t volume = 0;
   std::array<std::int64_t, Dim> sum{};  ///< sum of unwrapped coordinates
+  /// A site at unwrapped coordinate `u` joins (sign +1) or leaves (sign −1).
+  void add(const std::array<std::int64_t, Dim>& u, std::int64_t sign) noexcept {
+    volume += sign;
+    for (std::size_t a = 0; a < Dim; ++a) sum[a] += sign * u[a];
+  }
+  compartment_stats& operator+=(const compartment_stats& o) noexcept {
+    volume += o.volume;
+    for (std::size_t a = 0; a < Dim; ++a) sum[a] += o.sum[a];
+    return *this;
+  }
   friend bool operator==(const compartment_stats&, const compartment_stats&) = default;
 };
 
@@ -141,6 +151,8 @@ class lattice {
     return kept_planes_.empty() || kept_planes_[static_cast<std::size_t>(s / static_cast<site_index>(geo_.stride(Dim - 1)))];
   }
   [[nodiscard]] bool windowed() const noexcept { return !kept_planes_.empty(); }
+  /// Some axis is periodic (else every image is 0, and a saved state carries none).
+  [[nodiscard]] bool has_periodic_axis() const noexcept { return periodic_; }
   [[nodiscard]] const plane_window& window() const noexcept { return window_; }
   /// Calls f(site) for every real site in the planes of `w` (wrapped or clipped as a lattice
   /// keeps them), plane by plane from w.lo, axis 0 fastest within a plane: the order of a share
@@ -383,10 +395,7 @@ class lattice {
   /// Makes a block's environment changes (volumes, centre sums, then its member changes in
   /// their order); `env` is then cleared. Blocks applied in the same order give the same lists.
   void apply(environment_changes<Dim>& env) {
-    for (const auto& [l, c] : env.stats) {
-      stats_[l].volume += c.volume;
-      for (std::size_t a = 0; a < Dim; ++a) stats_[l].sum[a] += c.sum[a];
-    }
+    for (const auto& [l, c] : env.stats) stats_[l] += c;
     for (const auto& m : env.members) {
       if (m.joins) add_member(m.site, static_cast<Label>(m.label));
       else remove_member(m.site, static_cast<Label>(m.label));
@@ -404,15 +413,8 @@ class lattice {
                     bool count_now = true) {
     CELLPOTTS_ASSERT(target < geo_.storage_size() && registry_.contains(was) && registry_.contains(now), "a copy of this lattice");
     const coord<Dim> c = geo_.coordinate(target);
-    const auto count = [&](Label l, const image_type& img, std::int64_t sign) {
-      if (registry_[l].cell == environment) return;
-      auto& st = stats_[l];
-      const auto u = unwrapped_at(c, img);
-      st.volume += sign;
-      for (std::size_t a = 0; a < Dim; ++a) st.sum[a] += sign * u[a];
-    };
-    if (count_was) count(was, was_image, -1);
-    if (count_now) count(now, now_image, 1);
+    if (count_was && registry_[was].cell != environment) stats_[was].add(unwrapped_at(c, was_image), -1);
+    if (count_now && registry_[now].cell != environment) stats_[now].add(unwrapped_at(c, now_image), 1);
     if (!keeps(target)) return;
     if (periodic_) image_[target] = now_image;
     write(target, now, c);
@@ -478,10 +480,7 @@ class lattice {
         write(s, labels[k], c);
         image_[s] = images[k];
       }
-      auto& st = stats_[labels[k]];
-      ++st.volume;
-      const auto u = unwrapped_at(c, images[k]);
-      for (std::size_t a = 0; a < Dim; ++a) st.sum[a] += u[a];
+      stats_[labels[k]].add(unwrapped_at(c, images[k]), 1);
       ++k;
     });
     if (tracking_members_) track_members();
@@ -525,24 +524,14 @@ class lattice {
     if (plane < 0 || plane >= geo_.extent(Dim - 1) || labels.size() != per_plane || images.size() != per_plane)
       throw std::invalid_argument("receive_plane: plane " + std::to_string(plane) + " with " + std::to_string(labels.size()) + " sites, of a lattice of " +
                                   std::to_string(geo_.extent(Dim - 1)) + " planes of " + std::to_string(per_plane));
-    for (std::size_t k = 0; k < per_plane; ++k) {
-      require_saved_site("plane site", k, labels[k], images[k], registry_.size());
-      const site_index s = geo_.real_site(static_cast<std::size_t>(plane) * per_plane + k);
-      if (!keeps(s)) throw std::logic_error("receive_plane: a plane this lattice does not keep");
-      write(s, labels[k]);
-      image_[s] = images[k];
-    }
+    if (!keeps(geo_.real_site(static_cast<std::size_t>(plane) * per_plane))) throw std::logic_error("receive_plane: a plane this lattice does not keep");
+    write_saved_sites("plane site", {plane}, 0, labels, images);
   }
   /// Every label's volume and centre sums counted again from the sites (after receive_plane).
   void recount_totals() {
     require_whole("recount_totals");
     for (auto& st : stats_) st = {};
-    for_each_site([&](site_index s) {
-      auto& st = stats_[labels_[s]];
-      ++st.volume;
-      const auto u = unwrapped(s);
-      for (std::size_t a = 0; a < Dim; ++a) st.sum[a] += u[a];
-    });
+    for_each_site([&](site_index s) { stats_[labels_[s]].add(unwrapped(s), 1); });
   }
   /// The sites of this lattice's share.
   [[nodiscard]] std::size_t share_size() const { return site_count_of(window_); }
@@ -551,18 +540,11 @@ class lattice {
   /// or sites beyond the share).
   void receive_share_sites(std::size_t first, std::span<const Label> labels, std::span<const image_type> images) {
     ++painted_;
-    const std::size_t per_plane = sites_per_plane();
     const auto planes = planes_of(window_);
-    if (images.size() != labels.size() || first + labels.size() > planes.size() * per_plane)
+    if (images.size() != labels.size() || first + labels.size() > planes.size() * sites_per_plane())
       throw std::invalid_argument("sites " + std::to_string(first) + " to " + std::to_string(first + labels.size()) + " of a share of " +
-                                  std::to_string(planes.size() * per_plane));
-    for (std::size_t k = 0; k < labels.size(); ++k) {
-      const std::size_t at = first + k;
-      require_saved_site("share site", at, labels[k], images[k], registry_.size());
-      const site_index s = geo_.real_site(static_cast<std::size_t>(planes[at / per_plane]) * per_plane + at % per_plane);
-      write(s, labels[k]);
-      image_[s] = images[k];
-    }
+                                  std::to_string(planes.size() * sites_per_plane()));
+    write_saved_sites("share site", planes, first, labels, images);
   }
 
   /// The per-label lists of members (label 0 first), concatenated: what restore_member_order takes.
@@ -711,6 +693,19 @@ class lattice {
                                   " is not a real site of this " + geo_.describe() + " lattice (storage indices: geometry::index)");
   }
 
+  /// Sites [first, first + labels.size()) of `planes` (for_each_site_of's order) given their saved
+  /// labels and images, each checked (require_saved_site) as it is written; totals untouched.
+  void write_saved_sites(const char* what, const std::vector<int>& planes, std::size_t first, std::span<const Label> labels,
+                         std::span<const image_type> images) {
+    const std::size_t per_plane = sites_per_plane();
+    for (std::size_t k = 0; k < labels.size(); ++k) {
+      const std::size_t at = first + k;
+      require_saved_site(what, at, labels[k], images[k], registry_.size());
+      const site_index s = geo_.real_site(static_cast<std::size_t>(planes[at / per_plane]) * per_plane + at % per_plane);
+      write(s, labels[k]);
+      image_[s] = images[k];
+    }
+  }
   /// A saved site's label (of a table of `labels`, not `outside`) and image (none on a bounded
   /// axis), named `what` k in the error (std::invalid_argument).
   void require_saved_site(const char* what, std::size_t k, Label l, const image_type& img, std::size_t labels) const {
@@ -779,14 +774,9 @@ class lattice {
     const auto before = unwrapped_at(c, periodic_ ? image_[s] : image_type{});
     [[maybe_unused]] const bool old_shared = Deferring && registry_[old_label].cell == environment;
     [[maybe_unused]] const bool new_shared = Deferring && registry_[new_label].cell == environment;
-    auto& o = Deferring && old_shared ? env->of(old_label) : stats_[old_label];
-    --o.volume;
-    for (std::size_t a = 0; a < Dim; ++a) o.sum[a] -= before[a];
+    (Deferring && old_shared ? env->of(old_label) : stats_[old_label]).add(before, -1);
     if (periodic_) image_[s] = img;
-    const auto after = unwrapped_at(c, img);
-    auto& n = Deferring && new_shared ? env->of(new_label) : stats_[new_label];
-    ++n.volume;
-    for (std::size_t a = 0; a < Dim; ++a) n.sum[a] += after[a];
+    (Deferring && new_shared ? env->of(new_label) : stats_[new_label]).add(unwrapped_at(c, img), 1);
     write(s, new_label, c);
     if (tracking_members_) {
       if constexpr (Deferring) {

@@ -365,7 +365,7 @@ class parallel_sweep {
     }
     peers_ = peers && peers->size() > 1 ? peers : nullptr;
     distributed_ = peers_ && how == sharing::distributed;
-    halo_counted_ = false, halo_ = {};
+    halo_painted_ = unhaloed, halo_ = {};
     local_.clear();
     const auto layers = distributed_ ? layout_.layers_of(rank, ranks) : std::pair{0, 0};
     for (std::size_t d = 0; d < blocks_.size(); ++d) {
@@ -393,9 +393,7 @@ class parallel_sweep {
     rng pick = block_stream(seed, mcs, static_cast<std::uint64_t>(layout_.colours()), 0);
     for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[uniform_below(pick, i)]);
 
-    if (distributed_ && (!halo_counted_ || lat.painted_version() != halo_painted_)) count_halo();
-    if (distributed_ && lat.label_count() != halo_labels_)
-      throw std::logic_error("parallel_sweep: labels were added during a distributed sweep (it cannot share new labels)");
+    if (distributed_) count_halo_if_stale();
 
     for (const int colour : order) {
       ++stamp_;
@@ -434,20 +432,18 @@ class parallel_sweep {
   void gather_whole() {
     if (!distributed_) return;
     auto& lat = mc_.lattice();
-    if (!halo_counted_ || lat.painted_version() != halo_painted_) count_halo();
+    count_halo_if_stale();
     const auto me = static_cast<std::uint32_t>(peers_->rank());
     const auto ranks = peers_->size();
     if (wholes_.empty()) return;  // every process knows the same wholes
-    const auto& geo = lat.geo();
     const std::size_t per_plane = lat.sites_per_plane();
-    const bool periodic = [&] {
-      for (std::size_t a = 0; a < dimension; ++a)
-        if (geo.periodic(a)) return true;
-      return false;
-    }();
+    const bool periodic = lat.has_periodic_axis();
     const std::size_t words = periodic ? 2 : 1;  // a site: its label (and its image)
     int rounds = 0;
-    for (int r = 0; r < ranks; ++r) rounds = std::max(rounds, layout_.planes_of(r, ranks).second - layout_.planes_of(r, ranks).first);
+    for (int r = 0; r < ranks; ++r) {
+      const auto [first, last] = layout_.planes_of(r, ranks);
+      rounds = std::max(rounds, last - first);
+    }
     const auto [lo, hi] = layout_.planes_of(static_cast<int>(me), ranks);
     const bool whole_here = std::binary_search(wholes_.begin(), wholes_.end(), me);
     std::vector<std::vector<std::uint64_t>> to(static_cast<std::size_t>(ranks));
@@ -712,22 +708,36 @@ class parallel_sweep {
     return static_cast<std::size_t>(s / static_cast<site_index>(mc_.lattice().geo().stride(dimension - 1)));
   }
 
-  /// Counts the window's sites per cell and learns every process's window and cells (collective):
-  /// at the first sweep after spread_over and whenever sites were painted or restored since.
+  /// The labels of cell `c` (by its index): what travels as its totals.
+  [[nodiscard]] std::vector<label_type> labels_of_cell(std::size_t c) const { return mc_.lattice().registry().labels_of(cell_id(static_cast<std::uint32_t>(c))); }
+  /// One label's totals as words (label, volume, sums), and back from words[at...].
+  static void put_totals(std::vector<std::uint64_t>& words, std::uint64_t label, const compartment_stats<dimension>& st) {
+    words.push_back(label);
+    words.push_back(static_cast<std::uint64_t>(st.volume));
+    for (const auto x : st.sum) words.push_back(static_cast<std::uint64_t>(x));
+  }
+  static constexpr std::size_t totals_words = 2 + dimension;
+  [[nodiscard]] static compartment_stats<dimension> totals_at(std::span<const std::uint64_t> words, std::size_t at) {
+    compartment_stats<dimension> st;
+    st.volume = static_cast<std::int64_t>(word_of(words, at + 1));
+    for (std::size_t a = 0; a < dimension; ++a) st.sum[a] = static_cast<std::int64_t>(word_of(words, at + 2 + a));
+    return st;
+  }
+
+  /// count_halo() at the first sweep after spread_over and whenever sites were painted or
+  /// restored since (collective: every process paints and restores in step); the cells a sweep
+  /// may not add (std::logic_error).
+  void count_halo_if_stale() {
+    const auto& lat = mc_.lattice();
+    if (lat.painted_version() != halo_painted_) count_halo();
+    else if (static_cast<std::size_t>(lat.last_cell()) + 1 != kept_.size())
+      throw std::logic_error("parallel_sweep: cells were added during a distributed sweep (it cannot share new cells)");
+  }
+  /// Counts the window's sites per cell and learns every process's window and cells (collective).
   void count_halo() {
     auto& lat = mc_.lattice();
     const auto& geo = lat.geo();
     const std::size_t cells = static_cast<std::size_t>(lat.last_cell()) + 1, env = index_of(environment);
-    cell_label_start_.assign(cells + 1, 0);
-    for (std::size_t l = 0; l < lat.label_count(); ++l)
-      if (const auto c = cell_index(static_cast<label_type>(l)); c != env) ++cell_label_start_[c + 1];
-    std::partial_sum(cell_label_start_.begin(), cell_label_start_.end(), cell_label_start_.begin());
-    cell_labels_.resize(cell_label_start_.back());
-    std::vector<std::uint32_t> fill(cell_label_start_.begin(), cell_label_start_.end() - 1);
-    for (std::size_t l = 0; l < lat.label_count(); ++l)
-      if (const auto c = cell_index(static_cast<label_type>(l)); c != env) cell_labels_[fill[c]++] = static_cast<std::uint32_t>(l);
-    halo_labels_ = lat.label_count();
-
     // A lattice that keeps every plane sweeps as its window would (the others do not tell it of
     // copies beyond it); gather_whole() brings it the rest.
     const plane_window window = lat.windowed() ? lat.window() : layout_.window_of(peers_->rank(), peers_->size(), ghost_for(mc_));
@@ -755,11 +765,12 @@ class parallel_sweep {
         holders_.insert(theirs[i], static_cast<std::uint32_t>(r));
       }
     }
-    const auto me = static_cast<std::uint32_t>(peers_->rank());
-    sweeps_plane_.assign(keepers_.size(), 0);
-    for (std::size_t p = 0; p < keepers_.size(); ++p) sweeps_plane_[p] = std::find(keepers_[p].begin(), keepers_[p].end(), me) != keepers_[p].end();
     halo_painted_ = lat.painted_version();
-    halo_counted_ = true;
+  }
+  /// Whether storage plane p is in this process's window (it keeps p among the processes that do).
+  [[nodiscard]] bool sweeps_plane(std::size_t p) const {
+    const auto& k = keepers_[p];
+    return std::find(k.begin(), k.end(), static_cast<std::uint32_t>(peers_->rank())) != k.end();
   }
 
   /// hold_back_shared_cells for a distributed sweep: each process sends the cells of its blocks'
@@ -853,7 +864,7 @@ class parallel_sweep {
       // what they were when last held (its copies are not all sent here), and "alive" is read from them.
       lat.receive_copy(target, was, unpacked(in.words[k + 2]), now, unpacked(in.words[k + 3]), holders_.contains(cell_index(was), me),
                        holders_.contains(cell_index(now), me));
-      if (sweeps_plane_[plane_of(target)]) count_kept(was, now);
+      if (sweeps_plane(plane_of(target))) count_kept(was, now);
     }
 
     // Counts and environment totals of each block here, then the cells this window came to hold or left.
@@ -861,11 +872,7 @@ class parallel_sweep {
     for (const std::size_t d : local_) {
       const auto& b = blocks_[d];
       mine.insert(mine.end(), {d, b.counts.attempts, b.counts.evaluated, b.counts.accepted, b.held, b.env.stats.size()});
-      for (const auto& [l, st] : b.env.stats) {
-        mine.push_back(l);
-        mine.push_back(static_cast<std::uint64_t>(st.volume));
-        for (const auto x : st.sum) mine.push_back(static_cast<std::uint64_t>(x));
-      }
+      for (const auto& [l, st] : b.env.stats) put_totals(mine, l, st);
     }
     const std::size_t events_at = mine.size();
     mine.push_back(0);
@@ -890,14 +897,11 @@ class parallel_sweep {
           b.held = word_of(theirs, i + 4);
           b.env.stats.clear();
           for (std::size_t e = 0; e < envs; ++e) {
-            const std::size_t at = i + 6 + e * (2 + dimension);
-            compartment_stats<dimension> st;
-            st.volume = static_cast<std::int64_t>(word_of(theirs, at + 1));
-            for (std::size_t a = 0; a < dimension; ++a) st.sum[a] = static_cast<std::int64_t>(word_of(theirs, at + 2 + a));
-            b.env.stats.emplace_back(static_cast<std::uint32_t>(word_of(theirs, at)), st);
+            const std::size_t at = i + 6 + e * totals_words;
+            b.env.stats.emplace_back(static_cast<std::uint32_t>(word_of(theirs, at)), totals_at(theirs, at));
           }
         }
-        i += 6 + envs * (2 + dimension);
+        i += 6 + envs * totals_words;
       }
       for (std::size_t e = 0, count = word_of(theirs, i); e < count; ++e) {
         const std::uint64_t ev = word_of(theirs, i + 1 + e);
@@ -908,13 +912,7 @@ class parallel_sweep {
         anyone_came = true;
         if (holders_.empty(c)) throw std::logic_error("parallel_sweep: a cell came into a window from none");
         if (holders_.front(c) != me) continue;
-        auto& t = totals[r];
-        for (std::uint32_t k = cell_label_start_[c]; k < cell_label_start_[c + 1]; ++k) {
-          const auto& st = lat.stats(static_cast<label_type>(cell_labels_[k]));
-          t.push_back(cell_labels_[k]);
-          t.push_back(static_cast<std::uint64_t>(st.volume));
-          for (const auto x : st.sum) t.push_back(static_cast<std::uint64_t>(x));
-        }
+        for (const label_type l : labels_of_cell(c)) put_totals(totals[r], l, lat.stats(l));
       }
     }
     for (const auto& [ev, r] : events) {
@@ -925,18 +923,15 @@ class parallel_sweep {
     // (its volume 0 everywhere, so that "alive" — a growth rule's, a stop condition's — is exact).
     for (const auto& [ev, r] : events)
       if (const auto c = ev >> 1; (ev & 1u) == 0 && holders_.empty(c))
-        for (std::uint32_t k = cell_label_start_[c]; k < cell_label_start_[c + 1]; ++k) lat.receive_totals(static_cast<label_type>(cell_labels_[k]), {});
+        for (const label_type l : labels_of_cell(c)) lat.receive_totals(l, {});
     if (!anyone_came) return;  // every process saw the same events
     for (const auto& w : totals) halo_.words_sent += w.size();
     const auto came = peers_->exchange(totals);
-    halo_.arrivals += came.words.size() / (2 + dimension);
-    if (came.words.size() % (2 + dimension) != 0) throw std::logic_error("parallel_sweep: a cell's totals come in records of 2 + dimension words");
-    for (std::size_t k = 0; k < came.words.size(); k += 2 + dimension) {
+    halo_.arrivals += came.words.size() / totals_words;
+    if (came.words.size() % totals_words != 0) throw std::logic_error("parallel_sweep: a cell's totals come in records of 2 + dimension words");
+    for (std::size_t k = 0; k < came.words.size(); k += totals_words) {
       if (came.words[k] >= lat.label_count()) throw std::logic_error("parallel_sweep: a process sent totals of a label that is not");
-      compartment_stats<dimension> st;
-      st.volume = static_cast<std::int64_t>(came.words[k + 1]);
-      for (std::size_t a = 0; a < dimension; ++a) st.sum[a] = static_cast<std::int64_t>(came.words[k + 2 + a]);
-      lat.receive_totals(static_cast<label_type>(came.words[k]), st);
+      lat.receive_totals(static_cast<label_type>(came.words[k]), totals_at(came.words, k));
     }
   }
 
@@ -961,12 +956,9 @@ class parallel_sweep {
   std::vector<std::uint32_t> kept_;                  ///< per cell: the sites of this process's window it has
   std::vector<std::uint64_t> touched_at_;            ///< per cell: the last phase kept_ changed
   std::vector<std::uint32_t> touched_;               ///< the cells kept_ changed for this phase
-  std::vector<std::uint32_t> cell_label_start_, cell_labels_;  ///< the labels of each cell (CSR)
-  std::vector<char> sweeps_plane_;                   ///< per storage plane: in this process's window
   std::vector<std::uint32_t> wholes_;                ///< the processes whose lattices keep every plane
-  std::size_t halo_labels_ = 0;                      ///< the labels when counted
-  std::uint64_t halo_painted_ = 0;                   ///< the lattice's painted_version when counted
-  bool halo_counted_ = false;
+  static constexpr std::uint64_t unhaloed = ~std::uint64_t{0};
+  std::uint64_t halo_painted_ = unhaloed;            ///< the lattice's painted_version when counted (unhaloed: not yet)
   halo_traffic halo_;
   zone_scan scan_ = zone_scan::automatic;
   std::uint64_t stamp_ = 0;  ///< numbers the phases (0: none yet)

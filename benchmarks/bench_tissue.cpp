@@ -299,10 +299,12 @@ BENCHMARK(energy<2>)->Name("energy/2d");
 BENCHMARK(energy<3>)->Name("energy/3d");
 BENCHMARK(tissue<2, cp::pair_sampler>)->Name("tissue/2d/pairs")->Unit(benchmark::kMicrosecond);
 BENCHMARK(tissue<2, cp::uniform_sampler>)->Name("tissue/2d/uniform")->Unit(benchmark::kMicrosecond);
+BENCHMARK(tissue<2, cp::uniform_lanes_sampler>)->Name("tissue/2d/lanes")->Unit(benchmark::kMicrosecond);
 BENCHMARK(tissue<2, cp::boundary_sampler>)->Name("tissue/2d/boundary")->Unit(benchmark::kMicrosecond);
 BENCHMARK(tissue<2, cp::auto_sampler>)->Name("tissue/2d/auto")->Unit(benchmark::kMicrosecond);
 BENCHMARK(tissue<3, cp::pair_sampler>)->Name("tissue/3d/pairs")->Unit(benchmark::kMillisecond);
 BENCHMARK(tissue<3, cp::uniform_sampler>)->Name("tissue/3d/uniform")->Unit(benchmark::kMillisecond);
+BENCHMARK(tissue<3, cp::uniform_lanes_sampler>)->Name("tissue/3d/lanes")->Unit(benchmark::kMillisecond);
 BENCHMARK(tissue<3, cp::boundary_sampler>)->Name("tissue/3d/boundary")->Unit(benchmark::kMillisecond);
 BENCHMARK(tissue<3, cp::auto_sampler>)->Name("tissue/3d/auto")->Unit(benchmark::kMillisecond);
 

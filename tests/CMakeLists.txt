@@ -19,6 +19,7 @@ add_executable(cellpotts_tests
   hamiltonian/test_activity.cpp
   hamiltonian/test_persistence.cpp
   mc/test_samplers.cpp
+  mc/test_uniform_lanes.cpp
   mc/test_parallel_sweep.cpp
   mc/test_distributed_sweep.cpp
   mc/test_acceptance.cpp

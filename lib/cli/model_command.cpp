@@ -439,8 +439,8 @@ int model_run_command(const std::vector<std::string>& args) {
     if (o.model || o.out || !o.sets.empty() || o.seed || o.steps) throw io::config_error("--resume DIR takes no other input but --threads");
     out.dir = *o.resume;
     // --threads N on a resumed run: the same subdomains (the same output) on N threads.
-    m = model::read_model_file(out.model(), o.threads ? std::vector<std::string>{"potts.threads=" + std::to_string(*o.threads)}
-                                                      : std::vector<std::string>{});
+    m = model::read_run_model(out.model(), o.threads ? std::vector<std::string>{"potts.threads=" + std::to_string(*o.threads)}
+                                                     : std::vector<std::string>{});
   } else {
     if (!o.out) throw io::config_error(std::string("--out DIR is required\n") + model_usage);
     if (o.out->empty()) throw io::config_error("--out: empty folder name");

@@ -349,6 +349,9 @@ model_file read_document(const toml::table& doc, std::string_view source, const 
     std::string sampler = "auto";
     f.text("sampler", decl(P, "sampler"), sampler);
     s.sampler = sampler_named(sampler);
+    std::string draws(name_of(s.draws));
+    f.text("uniform_draws", decl(P, "uniform_draws"), draws);
+    s.draws = uniform_draws_named(draws);
     f.number("steps", decl(P, "steps"), s.steps);
     f.number("anneal", decl(P, "anneal"), s.anneal);
     f.number("seed", decl(P, "seed"), s.seed);
@@ -932,6 +935,19 @@ model_file read_model_file(const std::filesystem::path& path, const std::vector<
   return parse_model_toml(text, path.string(), folder, overrides);
 }
 
+model_file read_run_model(const std::filesystem::path& path, std::vector<std::string> overrides) {
+  // A model.toml written before potts.uniform_draws existed: its run drew serially.
+  bool draws_given = false;
+  try {
+    const auto table = toml::parse(toml_input::read_file(path.string(), "model file"), path.string());
+    draws_given = static_cast<bool>(table["potts"]["uniform_draws"]);
+  } catch (const toml::parse_error&) {
+    // (read_model_file names the error)
+  }
+  if (!draws_given) overrides.insert(overrides.begin(), "potts.uniform_draws=serial");
+  return read_model_file(path, overrides);
+}
+
 namespace {
 /// What a run folder's model.toml records of a key the spec may leave to the library (the
 /// subdomains, the label width): the value resolved, so that a resumed run keeps the decomposition
@@ -985,7 +1001,7 @@ std::string to_toml(const model_file& m) {
   std::vector<std::string> bcs;
   for (auto b : s.boundaries) bcs.push_back(b == boundary::periodic ? "periodic" : "bounded");
   o << "[potts]\ndimensions = " << ints(s.extent) << "\nboundaries = " << words(bcs) << "\ntemperature = " << num(s.temperature)
-    << "\ncopy_order = " << s.copy_order << "\nsampler = " << q(sampler) << "\nsteps = " << s.steps << "\nanneal = " << s.anneal
+    << "\ncopy_order = " << s.copy_order << "\nsampler = " << q(sampler) << "\nuniform_draws = " << q(std::string(name_of(s.draws))) << "\nsteps = " << s.steps << "\nanneal = " << s.anneal
     << "\nseed = " << s.seed << "\nthreads = " << s.threads << "\nsubdomains = " << written([&] { return resolved_subdomains(s); }, s.subdomains)
     << "\nlabel_bits = " << written([&] { return label_bits_of(s); }, s.label_bits)
     << "\nact_mean = \"" << (s.act_mean == activity_mean::arithmetic ? "arithmetic" : "geometric") << "\"\n\n";

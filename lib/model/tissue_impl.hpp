@@ -179,7 +179,7 @@ class engine_of final : public tissue_engine<Dim, Label> {
                           activity_constraint<Dim>(lat, s.act_mean))),
         // The parallel sweep draws its sources uniformly: no sampler that keeps the boundary set
         // (its checkpoint then says so, and a resumed run finds it so).
-        mc_(lat, h_, s.temperature, s.copy_order, chosen_sampler(tissue_detail::subdomains_of(s) > 1 ? chosen_sampler::kind::uniform : s.sampler)),
+        mc_(lat, h_, s.temperature, s.copy_order, chosen_sampler(tissue_detail::subdomains_of(s) > 1 ? chosen_sampler::kind::uniform : s.sampler, s.draws)),
         block_seed_(s.seed ^ 0x6a09e667f3bcc909ULL) {
     if (const int n = tissue_detail::subdomains_of(s); n > 1) parallel_ = std::make_unique<parallel_type>(mc_, n, std::min(s.threads, n));
     auto type_of = [&](const std::string& name) {

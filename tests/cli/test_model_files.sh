@@ -132,6 +132,12 @@ killed_mid_run "$work/killed" 0.3 "$bin" --log-level warn run "$root/examples/mo
 grep -q "resumed at MCS" "$work/resume.log" || bad "resume: $(tail -1 "$work/resume.log")"
 same_outputs "$work/ref" "$work/killed" && ok "resumed after kill -9: cells.csv, contacts.csv and every frame identical" || bad "resumed run differs"
 "$bin" run --resume "$work/killed" > "$work/again.log" 2>&1 && grep -q "complete" "$work/again.log" && ok "resuming a finished run says so" || bad "resume of a finished run"
+# potts.uniform_draws: serial is the stream of runs before the key, another than the default lanes'
+# (a run folder whose model.toml lacks the key resumes serially: tests/model/test_model_file.cpp).
+"$bin" --log-level warn run "$root/examples/models/cellsort_2d.toml" "${opts[@]}" --set potts.uniform_draws=serial --out "$work/sref" || bad "serial run"
+grep -q '^uniform_draws = "serial"$' "$work/sref/model.toml" && grep -q '^uniform_draws = "lanes"$' "$work/ref/model.toml" \
+  && ! cmp -s "$work/ref/cells.csv" "$work/sref/cells.csv" && ok "potts.uniform_draws: lanes (the default) and serial, two streams" \
+  || bad "potts.uniform_draws: $(grep uniform_draws "$work/ref/model.toml" "$work/sref/model.toml")"
 
 # The parallel sweep: 2 subdomains on 2 threads or on 1 give the same bytes; a run on 2 threads
 # killed with SIGKILL and resumed on 1 thread (--resume DIR --threads 1) ends as the uninterrupted one.

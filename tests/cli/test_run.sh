@@ -132,13 +132,13 @@ for k in 1 2 3 4; do
     kill -9 "$pid" 2>/dev/null && [[ -e "$dir/trajectory.csv.part" ]] && kills=2
     wait "$pid" 2>/dev/null
   fi
-  if [[ -e "$dir/trajectory.csv.part" ]]; then
-    if [[ -e "$dir/checkpoint.bin" ]]; then
-      "$bin" --log-level warn run --resume "$dir"
-    else  # killed before the first checkpoint: nothing to resume, start again
-      rm -rf "$dir"
-      "$bin" --log-level warn run --out "$dir" "${resume_args[@]}"
-    fi
+  if [[ -e "$dir/trajectory.csv.part" && -e "$dir/checkpoint.bin" ]]; then
+    "$bin" --log-level warn run --resume "$dir"
+  elif [[ ! -e "$dir/trajectory.csv" ]]; then
+    # Killed before the first checkpoint (or, on a loaded machine, before the trajectory was
+    # opened): nothing to resume, start again.
+    rm -rf "$dir"
+    "$bin" --log-level warn run --out "$dir" "${resume_args[@]}"
   fi
   cmp -s "$work/ref/trajectory.csv" "$dir/trajectory.csv" && ok "resume after $kills SIGKILL(s) (#$k): identical trajectory" \
     || bad "resume after SIGKILL (#$k)"

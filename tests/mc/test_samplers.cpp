@@ -399,13 +399,16 @@ const std::vector<replica_means>& uniform_replicas() {
   return r;
 }
 template <class Sampler>
-constexpr std::uint64_t replica_seeds = std::is_same_v<Sampler, cp::boundary_sampler> ? 2000 : std::is_same_v<Sampler, cp::pair_sampler> ? 3000 : 4000;
+constexpr std::uint64_t replica_seeds = std::is_same_v<Sampler, cp::boundary_sampler> ? 2000
+                                       : std::is_same_v<Sampler, cp::pair_sampler>   ? 3000
+                                       : std::is_same_v<Sampler, cp::auto_sampler>   ? 4000
+                                                                                     : 5000;
 }  // namespace
 
 // The conformance suite of samplers: every sampler the library offers (add a new one to the
 // list) must give the reference's dynamics in distribution on the same system.
 TEMPLATE_TEST_CASE("every sampler gives dynamics indistinguishable from the uniform sampler", "[mc][sampler][conformance]",
-                   cp::boundary_sampler, cp::pair_sampler, cp::auto_sampler) {
+                   cp::boundary_sampler, cp::pair_sampler, cp::auto_sampler, cp::uniform_lanes_sampler) {
   static_assert(cp::Sampler<TestType>);
   const auto& reference = uniform_replicas();
   std::vector<double> acc_u, acc_s, vol_u, vol_s, area_u, area_s;

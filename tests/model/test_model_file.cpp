@@ -46,11 +46,12 @@ bool same_labels(const A& a, const B& b) {
 /// The hand assembly of examples/030 without its surface term: make_cell_sorting, then the
 /// default sweep, `mcs` MCS with the generator that laid out the blob.
 template <std::size_t Dim>
-auto hand_cell_sorting(const model::cell_sorting_params& p, std::uint64_t seed, int mcs) {
+auto hand_cell_sorting(const model::cell_sorting_params& p, std::uint64_t seed, int mcs, cp::uniform_draws draws = cp::uniform_draws::lanes) {
   cp::rng g(seed);
   auto s = model::make_cell_sorting<Dim>(p, g);
   cp::hamiltonian<decltype(s.contact), cp::volume_constraint> h(s.contact, s.volume);
-  cp::metropolis<decltype(s.lat), decltype(h)> mc(s.lat, h, p.temperature, p.order);
+  // The tissue's sampler: auto, its uniform phases drawn as potts.uniform_draws says (default: lanes).
+  cp::metropolis<decltype(s.lat), decltype(h)> mc(s.lat, h, p.temperature, p.order, cp::auto_sampler(draws));
   for (int i = 0; i < mcs; ++i) mc.sweep(g);
   return std::move(s.lat);
 }
@@ -121,6 +122,13 @@ TEST_CASE("model file: CompuCell3D's cellsort_2D.xml is make_cell_sorting, site 
   CHECK(same_labels(t.lattice(), hand_cell_sorting<2>(p, 1, 0)));
   for (int i = 0; i < 30; ++i) t.step();
   CHECK(same_labels(t.lattice(), hand_cell_sorting<2>(p, 1, 30)));
+  // potts.uniform_draws = "serial": the stream of every run before the key (cellpotts' metropolis default).
+  auto serial = m.spec;
+  serial.draws = cp::uniform_draws::serial;
+  model::tissue<2> old(serial);
+  for (int i = 0; i < 30; ++i) old.step();
+  CHECK(same_labels(old.lattice(), hand_cell_sorting<2>(p, 1, 30, cp::uniform_draws::serial)));
+  CHECK_FALSE(same_labels(old.lattice(), t.lattice()));
 }
 
 TEST_CASE("model file: cellsort_3D.xml (at 40^3) is make_cell_sorting in 3D", "[model][model_file]") {
@@ -184,8 +192,29 @@ TEST_CASE("model file: --set overrides reach any key, array elements by name or 
   CHECK(m.spec.types[0].frozen);
   CHECK(std::get<model::uniform_spec>(m.spec.initializers[0]).width == 5);
   CHECK(m.spec.sampler == cp::chosen_sampler::kind::uniform);
+  CHECK(m.spec.draws == cp::uniform_draws::lanes);  // the default
+  CHECK(model::parse_model_toml(small_model, "small.toml", ".", {"potts.uniform_draws=serial"}).spec.draws == cp::uniform_draws::serial);
+  CHECK_THAT(error_of(small_model, "m.toml", {"potts.uniform_draws=vector"}),
+             Catch::Matchers::Contains("potts.uniform_draws") && Catch::Matchers::Contains("lanes") && Catch::Matchers::Contains("serial"));
   CHECK_THAT(error_of(small_model, "m.toml", {"cell_types.C.volume.target=1"}), Catch::Matchers::Contains("no element 'C'"));
   CHECK_THAT(error_of(small_model, "m.toml", {"potts.temperature=-1"}), Catch::Matchers::Contains("potts.temperature"));
+}
+
+TEST_CASE("model file: a run folder's model.toml without potts.uniform_draws (written before the key) draws serially", "[model][model_file]") {
+  const fs::path dir = fs::temp_directory_path() / "cellpotts-run-model";
+  fs::create_directories(dir);
+  const auto path = dir / "model.toml";
+  std::string text(small_model);
+  cp::io::write_file_atomically(path, text);
+  CHECK(model::read_run_model(path).spec.draws == cp::uniform_draws::serial);
+  CHECK(model::read_model_file(path).spec.draws == cp::uniform_draws::lanes);  // a model file: the default
+  CHECK(model::read_run_model(path, {"potts.threads=2"}).spec.threads == 2);
+  const auto pos = text.find("[potts]");
+  REQUIRE(pos != std::string::npos);
+  text.insert(pos + 7, "\nuniform_draws = \"lanes\"");
+  cp::io::write_file_atomically(path, text);
+  CHECK(model::read_run_model(path).spec.draws == cp::uniform_draws::lanes);
+  fs::remove_all(dir);
 }
 
 TEST_CASE("model file: bad files are refused with file, line and key", "[model][model_file][misuse]") {
@@ -615,7 +644,7 @@ file = "cells.piff"
     volume.set(l, type == cyto ? 2.0 : 3.0, type == cyto ? 24.0 : 18.0);
   }
   cp::hamiltonian<decltype(contact), cp::volume_constraint> h(contact, volume);
-  cp::metropolis<decltype(lat), decltype(h)> mc(lat, h, 8.0, 2);
+  cp::metropolis<decltype(lat), decltype(h)> mc(lat, h, 8.0, 2, cp::auto_sampler(cp::uniform_draws::lanes));
   cp::rng g(7);
   CHECK(same_labels(t.lattice(), lat));
   CHECK(t.total_energy() == Approx(h.total(lat)).epsilon(1e-12));

@@ -157,11 +157,13 @@ class metropolis {
     if constexpr (requires { h_.begin_blocks(); }) h_.begin_blocks();
   }
   /// One block: as many attempts as `box` has sites, each source uniform in the box and a
-  /// uniform direction (uniform_sampler::sweep_box), each copy made through `guard`.
+  /// uniform direction (uniform_sampler::sweep_box, drawn as the sampler draws its uniform
+  /// attempts: uniform_draws_of), each copy made through `guard`.
   /// Blocks of one MCS may run at once when no attempt of one reads what another writes.
   template <class Generator, class Guard>
   void sweep_block(const site_box<Lattice::dimension>& box, Generator& g, sweep_counts& c, const Guard& guard) {
-    with_local_copy(g, [&](Generator& local) { uniform_sampler{}.sweep_box(lat_, local, visitor<Generator, Guard>{*this, local, c, guard}, box); });
+    const uniform_sampler blocks{uniform_draws_of(sampler_)};
+    with_local_copy(g, [&](Generator& local) { blocks.sweep_box(lat_, local, visitor<Generator, Guard>{*this, local, c, guard}, box); });
     c.attempts += box.site_count();
   }
   /// The end of an MCS swept in blocks: the terms' after_sweep hooks.
@@ -220,6 +222,8 @@ class metropolis {
     const Guard& guard;
     // Always inlined, as the local visitor they replace was: a call per attempt shows (callgrind).
     [[nodiscard]] std::size_t directions() const noexcept { return m.copy_offsets_.size(); }
+    /// The linear offset of each direction (a target is source + offset away from periodic seams).
+    [[nodiscard]] const std::int32_t* copy_offsets() const noexcept { return m.copy_offsets_.data(); }
     void site(site_index source) { m.attempt(source, g, c, guard); }
     bool pair(site_index source, std::size_t direction) { return m.attempt_along(source, direction, g, c, guard); }
     [[nodiscard, gnu::always_inline]] site_index target(site_index source, std::size_t direction) const noexcept { return m.target_of(source, direction); }

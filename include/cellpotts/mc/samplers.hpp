@@ -50,6 +50,7 @@
 #include "cellpotts/core/random.hpp"
 #include "cellpotts/lattice/geometry.hpp"
 #include "cellpotts/lattice/lattice.hpp"
+#include "cellpotts/mc/uniform_lanes.hpp"
 
 namespace cellpotts {
 
@@ -124,8 +125,16 @@ concept Sampler = requires(S& s, const Lattice& lat, rng& g, sampler_visit_arche
   s.sweep(lat, g, v);
 };
 
+/// How the uniform sampler draws its N attempts — the same law, two streams: `serial`, one
+/// number of the sweep's generator per attempt (the stream of every uniform run before lanes
+/// came); `lanes`, sixteen at a time from eight generators seeded by it (mc/uniform_lanes.hpp),
+/// the vector units drawing them.
+enum class uniform_draws : std::uint8_t { serial, lanes };
+[[nodiscard]] constexpr std::string_view name_of(uniform_draws d) noexcept { return d == uniform_draws::lanes ? "lanes" : "serial"; }
+
 struct uniform_sampler {
   static constexpr bool needs_boundary = false;
+  uniform_draws draws = uniform_draws::serial;
   template <class Lattice, class Generator, class Visit>
   [[gnu::always_inline]] void sweep(const Lattice& lat, Generator& g, Visit&& visit) const {
     sweep_box(lat, g, visit, lat.geo().whole());
@@ -134,10 +143,28 @@ struct uniform_sampler {
   /// parallel sweep, mc/parallel_sweep.hpp); the targets may lie outside it.
   template <class Lattice, class Generator, class Visit>
   [[gnu::always_inline]] void sweep_box(const Lattice& lat, Generator& g, Visit&& visit, const site_box<Lattice::dimension>& box) const {
+    if (draws == uniform_draws::lanes) return in_lanes(lat, g, visit, box, lane_kernels_for(chosen_kernel_isa()));
     const uniform_pair_draw<Lattice::dimension> draw(lat.geo(), visit.directions(), box);
     if (lat.geo().storage_size() <= cached_sites) plain(lat, g, visit, draw);
     else blocked(lat, g, visit, draw);
   }
+  /// The lanes' sweep of `box` with the kernels of one instruction set (for tests: each gives
+  /// the same attempts).
+  template <class Lattice, class Generator, class Visit>
+  static void in_lanes(const Lattice& lat, Generator& g, Visit&& visit, const site_box<Lattice::dimension>& box, const lane_kernels& k) {
+    const lane_draw<Lattice::dimension> draw(lat.geo(), visit.directions(), box);
+    // The block's size changes no attempt and no visit (only how many candidates wait): small
+    // on lattices that stay in cache, where each copy rescans the rest of its block; large
+    // beyond, where the block's label loads overlap.
+    const std::size_t steps = (lat.geo().storage_size() <= cached_sites ? 64 : lane_block::most) / draw.per_step();
+    generator_lanes lanes = generator_lanes::seeded_from(g);
+    lane_block b;
+    for (std::size_t left = draw.sites(); left > 0;) {
+      draw.draw(k, lanes, steps, b);
+      left -= visit_lane_block(lat, visit, b, steps * draw.per_step(), left, k);
+    }
+  }
+
   /// Labels of up to this many sites (512 KB at 16 bits) are taken to stay in cache, where
   /// blocks cost more than they save (cellsort_2D: 21 KB); larger ones (cellsort_3D: 2 MB) are
   /// sampled in blocks. Counted in sites, not bytes: the choice changes the random stream (a
@@ -168,6 +195,71 @@ struct uniform_sampler {
         visit.pair(source, direction);
       }
     }
+  }
+
+  /// The attempts among a lane block's m candidates (at most `left`: the sweep's last block
+  /// ends at its N-th attempt) visited in order, the null ones passed over as visit_block passes
+  /// them (a copy flags the later candidates that read its target; the visit rejects one that
+  /// stayed null). Returns the attempts it held.
+  template <class Lattice, class Visit>
+  static std::size_t visit_lane_block(const Lattice& lat, Visit& visit, lane_block& b, std::size_t m, std::size_t left, const lane_kernels& k) {
+    constexpr std::size_t words = lane_block::most / 64;
+    std::array<std::uint64_t, words> attempt{}, live{};
+    if constexpr (requires { { visit.pair(b.source[0], b.direction[0]) } -> std::same_as<bool>; visit.target(b.source[0], b.direction[0]); }) {
+      const auto* labels = lat.data();
+      constexpr bool offsets_known = requires { visit.copy_offsets(); };
+      if (offsets_known && !lat.has_periodic_axis() && (sizeof(*labels) == 2 || sizeof(*labels) == 4)) {
+        if constexpr (offsets_known) k.null_test(b, m, visit.copy_offsets(), visit.directions(), labels, sizeof(*labels), live.data());
+      } else {
+        for (std::size_t i = 0; i < m; ++i) {
+          const site_index t = visit.target(b.source[i], b.direction[i]);
+          b.target[i] = t;
+          live[i / 64] |= static_cast<std::uint64_t>(labels[b.source[i]] != labels[t]) << (i % 64);
+        }
+      }
+      attempt = b.ok;
+      const std::size_t held = keep_first(attempt, left);
+      for (std::size_t w = 0; w < words; ++w) live[w] &= attempt[w];
+      if constexpr (requires { visit.prefetch_around(b.target[0]); })
+        if (lat.geo().storage_size() > cached_sites)  // (in cache, the hints only cost)
+          for (std::size_t w = 0; w < words; ++w)
+            for (std::uint64_t bits = live[w]; bits != 0; bits &= bits - 1) visit.prefetch_around(b.target[64 * w + static_cast<std::size_t>(std::countr_zero(bits))]);
+      for (std::size_t w = 0; w < words; ++w) {
+        while (live[w] != 0) {
+          const std::size_t i = 64 * w + static_cast<std::size_t>(std::countr_zero(live[w]));
+          live[w] &= live[w] - 1;
+          if (!visit.pair(b.source[i], b.direction[i])) continue;
+          std::array<std::uint64_t, words> reads{};
+          k.later_readers(b, i + 1, m, b.target[i], reads.data());
+          for (std::size_t v = w; v < words; ++v) live[v] |= reads[v] & attempt[v];
+        }
+      }
+      return held;
+    } else {  // a visitor that reports no copies: every attempt in turn
+      attempt = b.ok;
+      const std::size_t held = keep_first(attempt, left);
+      for (std::size_t w = 0; w < words; ++w)
+        for (std::uint64_t bits = attempt[w]; bits != 0; bits &= bits - 1) {
+          const std::size_t i = 64 * w + static_cast<std::size_t>(std::countr_zero(bits));
+          visit.pair(b.source[i], b.direction[i]);
+        }
+      return held;
+    }
+  }
+  /// Clears the set bits after the first `n`; the number kept.
+  template <std::size_t Words>
+  static std::size_t keep_first(std::array<std::uint64_t, Words>& bits, std::size_t n) noexcept {
+    std::size_t kept = 0;
+    for (auto& w : bits) {
+      const auto c = static_cast<std::size_t>(std::popcount(w));
+      if (kept + c <= n) {
+        kept += c;
+        continue;
+      }
+      while (static_cast<std::size_t>(std::popcount(w)) > n - kept) w &= ~(std::uint64_t{1} << (63 - std::countl_zero(w)));
+      kept = n;
+    }
+    return kept;
   }
 
   /// The pairs of one block, each one's labels requested as soon as it is drawn (the block's
@@ -268,6 +360,11 @@ struct uniform_sampler {
       }
     }
   }
+};
+
+/// The uniform sampler drawing in lanes (a sampler type of its own, for metropolis<…, Sampler>).
+struct uniform_lanes_sampler : uniform_sampler {
+  uniform_lanes_sampler() : uniform_sampler{uniform_draws::lanes} {}
 };
 
 /// Geometric(|B|/N) by inversion, floor(log U / log(1 − |B|/N)), with 1/log(1 − |B|/N)
@@ -390,6 +487,10 @@ class auto_sampler {
   static constexpr bool needs_boundary = false;  // decided at run time: uses_boundary()
   static constexpr double dense_share = 0.06;
   static constexpr std::uint64_t review_every = 50;
+  auto_sampler() = default;
+  /// `draws`: how its uniform phases draw (uniform_draws).
+  explicit auto_sampler(uniform_draws draws) : uniform_sampler_{draws} {}
+  [[nodiscard]] uniform_draws draws() const noexcept { return uniform_sampler_.draws; }
 
   /// Decides from the lattice as it is now; `copy_offsets` are the copy directions.
   template <class Lattice>
@@ -428,7 +529,7 @@ class auto_sampler {
 
   template <class Lattice, class Generator, class Visit>
   void sweep(const Lattice& lat, Generator& g, Visit&& visit) {
-    if (uniform_) uniform_sampler{}.sweep(lat, g, visit);
+    if (uniform_) uniform_sampler_.sweep(lat, g, visit);
     else pairs_.sweep(lat, g, visit);
   }
 
@@ -468,6 +569,7 @@ class auto_sampler {
   }
 
   pair_sampler pairs_;
+  uniform_sampler uniform_sampler_;
   bool uniform_ = false;
   std::uint64_t since_review_ = 0;
 };
@@ -480,8 +582,11 @@ class chosen_sampler {
   enum class kind : std::uint8_t { pairs, boundary, uniform, automatic, artistoo };
   static constexpr bool needs_boundary = false;  // decided at run time: uses_boundary()
 
-  explicit chosen_sampler(kind k = kind::pairs) : kind_(k) {}
+  /// `draws`: how the uniform kinds (uniform, automatic's uniform phases, the parallel sweep's
+  /// blocks) draw their attempts (uniform_draws).
+  explicit chosen_sampler(kind k = kind::pairs, uniform_draws draws = uniform_draws::serial) : kind_(k), uniform_{draws}, automatic_(draws) {}
   [[nodiscard]] kind chosen() const noexcept { return kind_; }
+  [[nodiscard]] uniform_draws draws() const noexcept { return uniform_.draws; }
   template <class Lattice>
   void choose(const Lattice& lat, const std::vector<std::int32_t>& copy_offsets) {
     if (kind_ == kind::automatic) automatic_.choose(lat, copy_offsets);
@@ -514,7 +619,7 @@ class chosen_sampler {
     switch (kind_) {
       case kind::pairs: pairs_.sweep(lat, g, visit); return;
       case kind::boundary: boundary_.sweep(lat, g, visit); return;
-      case kind::uniform: uniform_sampler{}.sweep(lat, g, visit); return;
+      case kind::uniform: uniform_.sweep(lat, g, visit); return;
       case kind::automatic: automatic_.sweep(lat, g, visit); return;
       case kind::artistoo: artistoo_.sweep(lat, g, visit); return;
     }
@@ -522,6 +627,7 @@ class chosen_sampler {
 
  private:
   kind kind_;
+  uniform_sampler uniform_;
   pair_sampler pairs_;
   boundary_sampler boundary_;
   auto_sampler automatic_;
@@ -539,6 +645,20 @@ class chosen_sampler {
   }
   return "pairs";
 }
+/// The draws called `name` ("serial", "lanes"); std::invalid_argument for another name.
+[[nodiscard]] inline uniform_draws uniform_draws_named(std::string_view name) {
+  for (auto d : {uniform_draws::serial, uniform_draws::lanes})
+    if (name_of(d) == name) return d;
+  throw std::invalid_argument("uniform_draws: \"" + std::string(name) + "\" is not allowed: serial or lanes");
+}
+/// How a sampler's uniform attempts are drawn: its draws() where it has them, else serially.
+template <class S>
+[[nodiscard]] constexpr uniform_draws uniform_draws_of(const S& s) noexcept {
+  if constexpr (requires { { s.draws() } -> std::same_as<uniform_draws>; }) return s.draws();
+  else if constexpr (std::is_base_of_v<uniform_sampler, S>) return s.draws;
+  else return uniform_draws::serial;
+}
+
 /// The kind called `name`; std::invalid_argument for another name.
 [[nodiscard]] inline chosen_sampler::kind sampler_named(std::string_view name) {
   for (auto k : {chosen_sampler::kind::pairs, chosen_sampler::kind::boundary, chosen_sampler::kind::uniform,

@@ -92,6 +92,10 @@ struct model_file {
 /// ("potts.temperature=12", "cell_types.Condensing.volume.target=30", values in TOML syntax)
 /// and checks everything. Paths in it (a PIF file) are relative to the file's folder.
 [[nodiscard]] model_file read_model_file(const std::filesystem::path& path, const std::vector<std::string>& overrides = {});
+/// A run folder's model.toml (what `cellpotts run --resume` rebuilds the run from): as
+/// read_model_file, but a file written before potts.uniform_draws existed takes "serial", the
+/// stream its run was started with.
+[[nodiscard]] model_file read_run_model(const std::filesystem::path& path, std::vector<std::string> overrides = {});
 [[nodiscard]] model_file parse_model_toml(std::string_view text, std::string_view source, const std::filesystem::path& folder,
                                           const std::vector<std::string>& overrides = {});
 [[nodiscard]] model_file parse_cc3d_xml(std::string_view text, std::string_view source, const std::filesystem::path& folder);

@@ -239,6 +239,9 @@ struct tissue_spec {
   double temperature = 10;
   int copy_order = 1, contact_order = 1, surface_order = 1;
   chosen_sampler::kind sampler = chosen_sampler::kind::automatic;
+  /// How uniform attempts are drawn (the uniform sampler, auto's uniform phases, the parallel
+  /// sweep's blocks): lanes by default; serial is the stream of every run before the key.
+  uniform_draws draws = uniform_draws::lanes;
   activity_mean act_mean = activity_mean::geometric;  ///< Artistoo's ACT_MEAN
   std::uint64_t seed = 1;
   /// The parallel sweep (mc/parallel_sweep.hpp) when the subdomains (resolved_subdomains) are more
@@ -262,7 +265,7 @@ struct tissue_spec {
   std::vector<rule_spec> rules;
   std::vector<field_spec> fields;  ///< the diffusing fields, solved in this order after the sweep, before the rules
 
-  static constexpr std::array<parameter_info, 16> parameters{{
+  static constexpr std::array<parameter_info, 17> parameters{{
       {"act_mean", parameter_kind::text, 0, 0, "geometric", "", "the Act model's mean over a site's Moore neighbours of its cell", "", "ACT_MEAN",
        "geometric|arithmetic"},
       {"steps", parameter_kind::integer, 0, 1e12, "1000", "MCS", "Monte Carlo steps at the temperature", "Potts/Steps", ""},
@@ -281,6 +284,9 @@ struct tissue_spec {
        "the peer whose neighbour-order defaults apply: compucell3d (1, 1, 1) or artistoo (Moore everywhere: 2 in 2D, 3 in 3D)", "",
        "", "compucell3d|artistoo"},
       {"sampler", parameter_kind::text, 0, 0, "auto", "", "copy-attempt sampler: auto, pairs, boundary, uniform (all N exact attempts per MCS) or artistoo (Artistoo's clock: attempts until the sum of 1/|border| reaches 1)", "", "CPM.timeStep", "auto|pairs|boundary|uniform|artistoo"},
+      {"uniform_draws", parameter_kind::text, 0, 0, "lanes", "",
+       "how uniform attempts are drawn (the same law): lanes (16 at a time from 8 generators, vectorised) or serial (one number per "
+       "attempt: the random stream of runs before this key, and of run folders that lack it)", "", "", "lanes|serial"},
       {"seed", parameter_kind::integer, 0, 9.2e18, "1", "", "random seed (initialisers, then the sweeps)", "Potts/RandomSeed", "seed"},
       {"threads", parameter_kind::integer, 1, 1024, "1", "", "threads of the sweep and the fields' solver (more than 1: the parallel sweep; the output does not depend on them)", "", ""},
       {"subdomains", parameter_kind::integer, 0, 65535, "0: up to four per thread (halves >= 16 sites)", "",

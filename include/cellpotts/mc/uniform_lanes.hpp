@@ -30,6 +30,8 @@
 
 #if CELLPOTTS_KERNEL_DISPATCH
 #include <immintrin.h>
+#elif defined(__SSE2__)
+#include <emmintrin.h>
 #endif
 
 // GCC 12's AVX-512 headers pass an uninitialised "undefined" vector to the unmasked forms and
@@ -121,22 +123,141 @@ namespace detail {
 /// Bits j in [from, to) of `bits` set where source[j] or target[j] is t (one body, each version).
 [[gnu::always_inline]] inline void later_readers_body(const lane_block& b, std::size_t from, std::size_t to, site_index t,
                                                       std::uint64_t* bits) noexcept {
-  for (std::size_t j = from; j < to; ++j) bits[j / 64] |= static_cast<std::uint64_t>((b.source[j] == t) | (b.target[j] == t)) << (j % 64);
+  for (std::size_t w = from / 64; w * 64 < to; ++w) {  // a word's bits in a register
+    std::uint64_t hit = 0;
+    for (std::size_t j = std::max(from, w * 64), end = std::min(to, w * 64 + 64); j < end; ++j)
+      hit |= static_cast<std::uint64_t>((b.source[j] == t) | (b.target[j] == t)) << (j % 64);
+    bits[w] |= hit;
+  }
 }
 
+#if defined(__SSE2__)
+/// The portable version on x86-64, whose baseline has SSE2: the body two lanes per register.
+inline void draw_lanes_portable(generator_lanes& lanes, const lane_plan& p, std::size_t steps, lane_block& b) noexcept {
+  __m128i s[4][4];
+  for (std::size_t w = 0; w < 4; ++w)
+    for (std::size_t h = 0; h < 4; ++h) s[w][h] = _mm_load_si128(reinterpret_cast<const __m128i*>(lanes.s[w].data() + 2 * h));
+  const __m128i e0 = _mm_set1_epi64x(p.extent[0]), e1 = _mm_set1_epi64x(p.extent[1]), e2 = _mm_set1_epi64x(p.extent[2]);
+  const __m128i directions = _mm_set1_epi64x(p.directions), first = _mm_set1_epi64x(p.first);
+  const __m128i st1 = _mm_set1_epi64x(p.stride[0]), st2 = _mm_set1_epi64x(p.stride[1]);
+  b.ok = {};
+  for (std::size_t step = 0; step < steps; ++step) {
+    const std::size_t at = step * 16;
+    std::uint64_t ok = 0;
+    for (std::size_t h = 0; h < 4; ++h) {  // lanes 2h, 2h + 1
+      __m128i &s0 = s[0][h], &s1 = s[1][h], &s2 = s[2][h], &s3 = s[3][h];
+      const __m128i five = _mm_add_epi64(s1, _mm_slli_epi64(s1, 2));
+      const __m128i r7 = _mm_or_si128(_mm_slli_epi64(five, 7), _mm_srli_epi64(five, 57));
+      const __m128i out = _mm_add_epi64(r7, _mm_slli_epi64(r7, 3));
+      const __m128i t = _mm_slli_epi64(s1, 17);
+      s2 = _mm_xor_si128(s2, s0);
+      s3 = _mm_xor_si128(s3, s1);
+      s1 = _mm_xor_si128(s1, s2);
+      s0 = _mm_xor_si128(s0, s3);
+      s2 = _mm_xor_si128(s2, t);
+      s3 = _mm_or_si128(_mm_slli_epi64(s3, 45), _mm_srli_epi64(s3, 19));
+      for (std::size_t half = 0; half < 2; ++half) {  // candidates 8·half + 2h, + 1
+        const __m128i u = half == 0 ? out : _mm_srli_epi64(out, 32);
+        const __m128i mx = _mm_mul_epu32(u, e0), my = _mm_mul_epu32(mx, e1), mz = _mm_mul_epu32(my, e2), mk = _mm_mul_epu32(mz, directions);
+        const __m128i source = _mm_add_epi64(_mm_add_epi64(first, _mm_srli_epi64(mx, 32)),
+                                             _mm_add_epi64(_mm_mul_epu32(_mm_srli_epi64(my, 32), st1), _mm_mul_epu32(_mm_srli_epi64(mz, 32), st2)));
+        alignas(16) std::array<std::uint64_t, 2> src, k;
+        _mm_store_si128(reinterpret_cast<__m128i*>(src.data()), source);
+        _mm_store_si128(reinterpret_cast<__m128i*>(k.data()), mk);
+        const std::size_t c = at + 8 * half + 2 * h;
+        for (std::size_t i = 0; i < 2; ++i) {
+          b.source[c + i] = static_cast<site_index>(src[i]);
+          b.direction[c + i] = static_cast<std::uint8_t>(k[i] >> 32);
+          ok |= static_cast<std::uint64_t>((k[i] & 0xffffffffu) >= p.threshold) << (c + i - at);
+        }
+      }
+    }
+    b.ok[at / 64] |= ok << (at % 64);
+  }
+  for (std::size_t w = 0; w < 4; ++w)
+    for (std::size_t h = 0; h < 4; ++h) _mm_store_si128(reinterpret_cast<__m128i*>(lanes.s[w].data() + 2 * h), s[w][h]);
+}
+/// The scan with SSE2's compares, 4 candidates at a time (bits before `from` masked off).
+inline void later_readers_portable(const lane_block& b, std::size_t from, std::size_t to, site_index t, std::uint64_t* bits) noexcept {
+  const __m128i tv = _mm_set1_epi32(static_cast<int>(t));
+  std::size_t j = from / 4 * 4;
+  for (; j + 4 <= to; j += 4) {
+    const __m128i s = _mm_load_si128(reinterpret_cast<const __m128i*>(b.source.data() + j));
+    const __m128i g = _mm_load_si128(reinterpret_cast<const __m128i*>(b.target.data() + j));
+    auto hit = static_cast<std::uint64_t>(static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(_mm_or_si128(_mm_cmpeq_epi32(s, tv), _mm_cmpeq_epi32(g, tv))))));
+    if (j < from) hit &= ~std::uint64_t{0} << (from - j);
+    bits[j / 64] |= hit << (j % 64);
+  }
+  for (j = std::max(j, from); j < to; ++j) bits[j / 64] |= static_cast<std::uint64_t>((b.source[j] == t) | (b.target[j] == t)) << (j % 64);
+}
+#else
 inline void draw_lanes_portable(generator_lanes& lanes, const lane_plan& p, std::size_t steps, lane_block& b) noexcept {
   draw_lanes_body(lanes, p, steps, b);
 }
 inline void later_readers_portable(const lane_block& b, std::size_t from, std::size_t to, site_index t, std::uint64_t* bits) noexcept {
   later_readers_body(b, from, to, t, bits);
 }
+#endif
 #if CELLPOTTS_KERNEL_DISPATCH
-CELLPOTTS_KERNEL_TARGET("avx2") inline void draw_lanes_avx2(generator_lanes& lanes, const lane_plan& p, std::size_t steps, lane_block& b) noexcept {
-  draw_lanes_body(lanes, p, steps, b);
+/// The body in AVX2 instructions: two ymm per state word (lanes 0–3, 4–7).
+CELLPOTTS_KERNEL_TARGET("avx2")
+inline void draw_lanes_avx2(generator_lanes& lanes, const lane_plan& p, std::size_t steps, lane_block& b) noexcept {
+  __m256i s[4][2];
+  for (std::size_t w = 0; w < 4; ++w)
+    for (std::size_t h = 0; h < 2; ++h) s[w][h] = _mm256_load_si256(reinterpret_cast<const __m256i*>(lanes.s[w].data() + 4 * h));
+  const __m256i e0 = _mm256_set1_epi64x(p.extent[0]), e1 = _mm256_set1_epi64x(p.extent[1]), e2 = _mm256_set1_epi64x(p.extent[2]);
+  const __m256i directions = _mm256_set1_epi64x(p.directions), threshold = _mm256_set1_epi64x(p.threshold), low = _mm256_set1_epi64x(0xffffffff);
+  const __m256i first = _mm256_set1_epi64x(p.first), st1 = _mm256_set1_epi64x(p.stride[0]), st2 = _mm256_set1_epi64x(p.stride[1]);
+  const __m256i evens = _mm256_setr_epi32(0, 2, 4, 6, 0, 2, 4, 6);
+  b.ok = {};
+  for (std::size_t step = 0; step < steps; ++step) {
+    const std::size_t at = step * 16;
+    std::uint64_t ok = 0;
+    for (std::size_t h = 0; h < 2; ++h) {  // lanes 4h .. 4h + 3
+      __m256i &s0 = s[0][h], &s1 = s[1][h], &s2 = s[2][h], &s3 = s[3][h];
+      const __m256i five = _mm256_add_epi64(s1, _mm256_slli_epi64(s1, 2));
+      const __m256i r7 = _mm256_or_si256(_mm256_slli_epi64(five, 7), _mm256_srli_epi64(five, 57));
+      const __m256i out = _mm256_add_epi64(r7, _mm256_slli_epi64(r7, 3));
+      const __m256i t = _mm256_slli_epi64(s1, 17);
+      s2 = _mm256_xor_si256(s2, s0);
+      s3 = _mm256_xor_si256(s3, s1);
+      s1 = _mm256_xor_si256(s1, s2);
+      s0 = _mm256_xor_si256(s0, s3);
+      s2 = _mm256_xor_si256(s2, t);
+      s3 = _mm256_or_si256(_mm256_slli_epi64(s3, 45), _mm256_srli_epi64(s3, 19));
+      for (std::size_t half = 0; half < 2; ++half) {  // candidates 8·half + 4h .. + 3
+        const __m256i u = half == 0 ? out : _mm256_srli_epi64(out, 32);
+        const __m256i mx = _mm256_mul_epu32(u, e0), my = _mm256_mul_epu32(mx, e1), mz = _mm256_mul_epu32(my, e2), mk = _mm256_mul_epu32(mz, directions);
+        const auto rejected = static_cast<unsigned>(_mm256_movemask_pd(_mm256_castsi256_pd(_mm256_cmpgt_epi64(threshold, _mm256_and_si256(mk, low)))));
+        const std::size_t c = at + 8 * half + 4 * h;
+        ok |= std::uint64_t{~rejected & 0xfu} << (c - at);
+        const __m256i source = _mm256_add_epi64(_mm256_add_epi64(first, _mm256_srli_epi64(mx, 32)),
+                                                _mm256_add_epi64(_mm256_mul_epu32(_mm256_srli_epi64(my, 32), st1), _mm256_mul_epu32(_mm256_srli_epi64(mz, 32), st2)));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(b.source.data() + c), _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(source, evens)));
+        alignas(32) std::array<std::uint64_t, 4> k;
+        _mm256_store_si256(reinterpret_cast<__m256i*>(k.data()), _mm256_srli_epi64(mk, 32));
+        for (std::size_t i = 0; i < 4; ++i) b.direction[c + i] = static_cast<std::uint8_t>(k[i]);
+      }
+    }
+    b.ok[at / 64] |= ok << (at % 64);
+  }
+  for (std::size_t w = 0; w < 4; ++w)
+    for (std::size_t h = 0; h < 2; ++h) _mm256_store_si256(reinterpret_cast<__m256i*>(lanes.s[w].data() + 4 * h), s[w][h]);
 }
+/// The scan in AVX2: 8 candidates per compare, whole aligned vectors (bits before `from` masked off).
 CELLPOTTS_KERNEL_TARGET("avx2")
 inline void later_readers_avx2(const lane_block& b, std::size_t from, std::size_t to, site_index t, std::uint64_t* bits) noexcept {
-  later_readers_body(b, from, to, t, bits);
+  const __m256i tv = _mm256_set1_epi32(static_cast<int>(t));
+  std::size_t j = from / 8 * 8;
+  for (; j + 8 <= to; j += 8) {
+    const __m256i s = _mm256_load_si256(reinterpret_cast<const __m256i*>(b.source.data() + j));
+    const __m256i g = _mm256_load_si256(reinterpret_cast<const __m256i*>(b.target.data() + j));
+    const __m256i eq = _mm256_or_si256(_mm256_cmpeq_epi32(s, tv), _mm256_cmpeq_epi32(g, tv));
+    auto hit = static_cast<std::uint64_t>(static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(eq))));
+    if (j < from) hit &= ~std::uint64_t{0} << (from - j);
+    bits[j / 64] |= hit << (j % 64);
+  }
+  for (j = std::max(j, from); j < to; ++j) bits[j / 64] |= static_cast<std::uint64_t>((b.source[j] == t) | (b.target[j] == t)) << (j % 64);
 }
 /// The body in AVX-512 instructions (GCC does not vectorize it by itself): a zmm per state word,
 /// the 64-bit lanes' low and high halves as two groups of eight candidates.
@@ -213,6 +334,7 @@ inline void null_test_portable(lane_block& b, std::size_t m, const std::int32_t*
   null_test_body(b, m, offsets, directions, labels, label_bytes, live);
 }
 #if CELLPOTTS_KERNEL_DISPATCH
+/// AVX2's gathers cost more than the loads they replace (measured, docs/benchmarks.md): the body.
 CELLPOTTS_KERNEL_TARGET("avx2")
 inline void null_test_avx2(lane_block& b, std::size_t m, const std::int32_t* offsets, std::size_t directions, const void* labels, std::size_t label_bytes,
                            std::uint64_t* live) noexcept {

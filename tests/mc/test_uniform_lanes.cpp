@@ -135,6 +135,12 @@ TEST_CASE("uniform lanes: eight rng lanes, each candidate the digits of 32 bits,
   // n >= 2^32: a whole 64-bit number per candidate.
   REQUIRE(cp::lane_draw<2>(large, 8, large.whole()).wide());
   CHECK(candidates_against_reference(large, large.whole(), 8, 6) < 1e-6);
+  // Bad input: a direction is a byte of a block; an empty box draws nothing.
+  CHECK_THROWS_WITH(cp::lane_draw<2>(square, 257, square.whole()), Catch::Matchers::Contains("directions") && Catch::Matchers::Contains("1..256"));
+  CHECK_THROWS_AS(cp::lane_draw<2>(square, 0, square.whole()), std::invalid_argument);
+  cp::site_box<2> empty{};
+  empty.lo = {0, 0}, empty.extent = {0, 5};
+  CHECK(cp::lane_draw<2>(square, 8, empty).sites() == 0);
 }
 
 namespace {

@@ -22,8 +22,10 @@
 #include <bit>
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
+#include "cellpotts/core/checks.hpp"
 #include "cellpotts/core/isa.hpp"
 #include "cellpotts/core/random.hpp"
 #include "cellpotts/lattice/geometry.hpp"
@@ -401,6 +403,8 @@ class lane_draw {
  public:
   lane_draw(const geometry<Dim>& geo, std::uint64_t directions, const site_box<Dim>& box) : sites_(box.site_count()) {
     static_assert(Dim >= 1 && Dim <= 3);
+    if (directions < 1 || directions > 256)  // a direction is one byte of a block
+      invalid_parameter("lane_draw", "directions", std::to_string(directions), "an integer in 1..256");
     pairs_ = directions;
     for (std::size_t a = 0; a < Dim; ++a) {
       radix_[a] = static_cast<std::uint64_t>(box.extent[a]);
@@ -410,6 +414,7 @@ class lane_draw {
     radix_[3] = directions;
     plan_.first = geo.index(box.lo);
     wide_ = pairs_ >= (std::uint64_t{1} << 32);
+    if (pairs_ == 0) return;  // an empty box: no attempt to draw
     if (wide_) {
       threshold_ = detail::rejection_threshold(pairs_);
     } else {

@@ -25,6 +25,7 @@
 #include "cellpotts/model/cell_sorting.hpp"
 #include "support/catch.hpp"
 #include "support/random_system.hpp"
+#include "support/tissues.hpp"
 
 namespace cp = cellpotts;
 using cp::boundary;
@@ -359,31 +360,20 @@ TEST_CASE("uniform sampler: visiting only the attempts not null is visiting ever
   // as visiting all, bit for bit. Tissues (bounded, integer J, both ΔE tables) and a random
   // lattice (periodic seams, frozen walls, random J and volumes).
   SECTION("cellsort_3D on 70³") {
-    cp::model::cell_sorting_params p = cp::model::cellsort_3d_params();
-    p.extent = 70;
-    p.radius = 28;
-    cp::rng g(8);
-    auto s = cp::model::make_cell_sorting<3>(p, g);
-    REQUIRE(s.lat.geo().storage_size() > cp::uniform_sampler::cached_sites);
-    REQUIRE(s.lat.label_count() > cp::interface_energy<3, 2>::max_dense_labels);
-    const cp::hamiltonian<cp::interface_energy<3, 2>, cp::volume_constraint> h{s.contact, s.volume};
-    CHECK(uniform_against_every_attempt(s.lat, h, p.temperature, p.order, 12, 21) == 0);
+    const auto t = cp::testing::make_cellsort<3>(8, 70, 28);
+    REQUIRE(t.s.lat.geo().storage_size() > cp::uniform_sampler::cached_sites);
+    REQUIRE(t.s.lat.label_count() > cp::interface_energy<3, 2>::max_dense_labels);
+    CHECK(uniform_against_every_attempt(t.s.lat, t.h, t.p.temperature, t.p.order, 12, 21) == 0);
   }
   SECTION("cellsort_2D (labels in cache: the plain loop, which passes over same-label attempts itself)") {
-    cp::model::cell_sorting_params p;
-    cp::rng g(10);
-    auto s = cp::model::make_cell_sorting<2>(p, g);
-    REQUIRE(s.lat.geo().storage_size() <= cp::uniform_sampler::cached_sites);
-    const cp::hamiltonian<cp::interface_energy<2, 2>, cp::volume_constraint> h{s.contact, s.volume};
-    CHECK(uniform_against_every_attempt(s.lat, h, p.temperature, p.order, 60, 23) == 0);
+    const auto t = cp::testing::make_cellsort<2>(10);
+    REQUIRE(t.s.lat.geo().storage_size() <= cp::uniform_sampler::cached_sites);
+    CHECK(uniform_against_every_attempt(t.s.lat, t.h, t.p.temperature, t.p.order, 60, 23) == 0);
   }
   SECTION("a random lattice of 72³, periodic in x and y, with walls") {
-    cp::rng g(9);
-    auto sys = cp::testing::make_random_system<3>({72, 72, 72}, {boundary::periodic, boundary::periodic, boundary::bounded}, g);
-    REQUIRE(sys.lat.geo().storage_size() > cp::uniform_sampler::cached_sites);
-    const cp::hamiltonian<cp::interface_energy<3, 2>, cp::volume_constraint> h{cp::testing::random_contact<3, 2>(sys, g),
-                                                                              cp::testing::random_volume(sys, g)};
-    CHECK(uniform_against_every_attempt(sys.lat, h, 8.0, 2, 3, 22) == 0);
+    const auto t = cp::testing::make_random_tissue<3>({72, 72, 72}, {boundary::periodic, boundary::periodic, boundary::bounded}, 9);
+    REQUIRE(t.sys.lat.geo().storage_size() > cp::uniform_sampler::cached_sites);
+    CHECK(uniform_against_every_attempt(t.sys.lat, t.h, 8.0, 2, 3, 22) == 0);
   }
 }
 

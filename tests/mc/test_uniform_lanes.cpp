@@ -16,7 +16,7 @@
 #include "cellpotts/mc/metropolis.hpp"
 #include "cellpotts/model/cell_sorting.hpp"
 #include "support/catch.hpp"
-#include "support/random_system.hpp"
+#include "support/tissues.hpp"
 
 namespace cp = cellpotts;
 using cp::boundary;
@@ -207,43 +207,26 @@ TEST_CASE("uniform lanes: visiting only the live attempts is visiting every atte
   // axes, the canonical targets otherwise) and visits the live attempts only, plus those a copy
   // made live again: the same lattice, counts and generator as visiting all, bit for bit.
   SECTION("cellsort_3D on 70³ (beyond the caches: blocks of 256)") {
-    cp::model::cell_sorting_params p = cp::model::cellsort_3d_params();
-    p.extent = 70;
-    p.radius = 28;
-    cp::rng g(8);
-    auto s = cp::model::make_cell_sorting<3>(p, g);
-    REQUIRE(s.lat.geo().storage_size() > cp::uniform_sampler::cached_sites);
-    const cp::hamiltonian<cp::interface_energy<3, 2>, cp::volume_constraint> h{s.contact, s.volume};
-    CHECK(lanes_against_every_attempt(s.lat, h, p.temperature, p.order, 8, 21) == 0);
+    const auto t = cp::testing::make_cellsort<3>(8, 70, 28);
+    REQUIRE(t.s.lat.geo().storage_size() > cp::uniform_sampler::cached_sites);
+    CHECK(lanes_against_every_attempt(t.s.lat, t.h, t.p.temperature, t.p.order, 8, 21) == 0);
   }
   SECTION("cellsort_2D (in cache: blocks of 64)") {
-    cp::model::cell_sorting_params p;
-    cp::rng g(10);
-    auto s = cp::model::make_cell_sorting<2>(p, g);
-    REQUIRE(s.lat.geo().storage_size() <= cp::uniform_sampler::cached_sites);
-    const cp::hamiltonian<cp::interface_energy<2, 2>, cp::volume_constraint> h{s.contact, s.volume};
-    CHECK(lanes_against_every_attempt(s.lat, h, p.temperature, p.order, 40, 23) == 0);
+    const auto t = cp::testing::make_cellsort<2>(10);
+    REQUIRE(t.s.lat.geo().storage_size() <= cp::uniform_sampler::cached_sites);
+    CHECK(lanes_against_every_attempt(t.s.lat, t.h, t.p.temperature, t.p.order, 40, 23) == 0);
   }
   SECTION("cellsort_2D with 32-bit labels") {
-    cp::model::cell_sorting_params p;
-    cp::rng g(12);
-    auto s = cp::model::make_cell_sorting<2, std::uint32_t>(p, g);
-    const cp::hamiltonian<cp::interface_energy<2, 2>, cp::volume_constraint> h{s.contact, s.volume};
-    CHECK(lanes_against_every_attempt(s.lat, h, p.temperature, p.order, 40, 25) == 0);
+    const auto t = cp::testing::make_cellsort<2, std::uint32_t>(12);
+    CHECK(lanes_against_every_attempt(t.s.lat, t.h, t.p.temperature, t.p.order, 40, 25) == 0);
   }
   SECTION("a random lattice of 40³, periodic in x and y, with walls (targets across the seams)") {
-    cp::rng g(9);
-    auto sys = cp::testing::make_random_system<3>({40, 40, 40}, {boundary::periodic, boundary::periodic, boundary::bounded}, g);
-    const cp::hamiltonian<cp::interface_energy<3, 2>, cp::volume_constraint> h{cp::testing::random_contact<3, 2>(sys, g),
-                                                                              cp::testing::random_volume(sys, g)};
-    CHECK(lanes_against_every_attempt(sys.lat, h, 8.0, 2, 3, 22) == 0);
+    const auto t = cp::testing::make_random_tissue<3>({40, 40, 40}, {boundary::periodic, boundary::periodic, boundary::bounded}, 9);
+    CHECK(lanes_against_every_attempt(t.sys.lat, t.h, 8.0, 2, 3, 22) == 0);
   }
   SECTION("a random bounded lattice of 30 x 40 x 20, order 4 (targets two sites away, into the halo corners)") {
-    cp::rng g(11);
-    auto sys = cp::testing::make_random_system<3>({30, 40, 20}, {boundary::bounded, boundary::bounded, boundary::bounded}, g);
-    const cp::hamiltonian<cp::interface_energy<3, 2>, cp::volume_constraint> h{cp::testing::random_contact<3, 2>(sys, g),
-                                                                              cp::testing::random_volume(sys, g)};
-    CHECK(lanes_against_every_attempt(sys.lat, h, 8.0, 4, 3, 24) == 0);
+    const auto t = cp::testing::make_random_tissue<3>({30, 40, 20}, {boundary::bounded, boundary::bounded, boundary::bounded}, 11);
+    CHECK(lanes_against_every_attempt(t.sys.lat, t.h, 8.0, 4, 3, 24) == 0);
   }
 }
 

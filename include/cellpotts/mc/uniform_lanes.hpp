@@ -23,7 +23,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
-#include <vector>
 
 #include "cellpotts/core/checks.hpp"
 #include "cellpotts/core/isa.hpp"
@@ -190,7 +189,7 @@ inline void later_readers_portable(const lane_block& b, std::size_t from, std::s
     if (j < from) hit &= ~std::uint64_t{0} << (from - j);
     bits[j / 64] |= hit << (j % 64);
   }
-  for (j = std::max(j, from); j < to; ++j) bits[j / 64] |= static_cast<std::uint64_t>((b.source[j] == t) | (b.target[j] == t)) << (j % 64);
+  later_readers_body(b, std::max(j, from), to, t, bits);  // the rest one by one
 }
 #else
 inline void draw_lanes_portable(generator_lanes& lanes, const lane_plan& p, std::size_t steps, lane_block& b) noexcept {
@@ -259,7 +258,7 @@ inline void later_readers_avx2(const lane_block& b, std::size_t from, std::size_
     if (j < from) hit &= ~std::uint64_t{0} << (from - j);
     bits[j / 64] |= hit << (j % 64);
   }
-  for (j = std::max(j, from); j < to; ++j) bits[j / 64] |= static_cast<std::uint64_t>((b.source[j] == t) | (b.target[j] == t)) << (j % 64);
+  later_readers_body(b, std::max(j, from), to, t, bits);  // the rest one by one
 }
 /// The body in AVX-512 instructions (GCC does not vectorize it by itself): a zmm per state word,
 /// the 64-bit lanes' low and high halves as two groups of eight candidates.
@@ -313,17 +312,17 @@ inline void later_readers_avx512(const lane_block& b, std::size_t from, std::siz
     if (j < from) hit &= ~std::uint64_t{0} << (from - j);
     bits[j / 64] |= hit << (j % 64);
   }
-  for (j = std::max(j, from); j < to; ++j) bits[j / 64] |= static_cast<std::uint64_t>((b.source[j] == t) | (b.target[j] == t)) << (j % 64);
+  later_readers_body(b, std::max(j, from), to, t, bits);  // the rest one by one
 }
 #endif
 
-/// The null test of candidates [0, m) on a lattice without periodic axes (a target is its
+/// The null test of candidates [from, m) on a lattice without periodic axes (a target is its
 /// source plus the direction's offset, no halo image to map back): target[i], and bit i of
 /// `live` where the two labels differ. Labels of `label_bytes` (2 or 4) bytes.
-[[gnu::always_inline]] inline void null_test_body(lane_block& b, std::size_t m, const std::int32_t* offsets, std::size_t directions, const void* labels,
+[[gnu::always_inline]] inline void null_test_body(lane_block& b, std::size_t from, std::size_t m, const std::int32_t* offsets, std::size_t directions, const void* labels,
                                                   std::size_t label_bytes, std::uint64_t* live) noexcept {
   (void)directions;  // (the vector version keeps up to 32 offsets in registers)
-  for (std::size_t i = 0; i < m; ++i) {
+  for (std::size_t i = from; i < m; ++i) {
     const auto t = static_cast<site_index>(static_cast<std::int64_t>(b.source[i]) + offsets[b.direction[i]]);
     b.target[i] = t;
     const bool differ = label_bytes == 2 ? static_cast<const std::uint16_t*>(labels)[b.source[i]] != static_cast<const std::uint16_t*>(labels)[t]
@@ -333,14 +332,14 @@ inline void later_readers_avx512(const lane_block& b, std::size_t from, std::siz
 }
 inline void null_test_portable(lane_block& b, std::size_t m, const std::int32_t* offsets, std::size_t directions, const void* labels, std::size_t label_bytes,
                                std::uint64_t* live) noexcept {
-  null_test_body(b, m, offsets, directions, labels, label_bytes, live);
+  null_test_body(b, 0, m, offsets, directions, labels, label_bytes, live);
 }
 #if CELLPOTTS_KERNEL_DISPATCH
 /// AVX2's gathers cost more than the loads they replace (measured, docs/benchmarks.md): the body.
 CELLPOTTS_KERNEL_TARGET("avx2")
 inline void null_test_avx2(lane_block& b, std::size_t m, const std::int32_t* offsets, std::size_t directions, const void* labels, std::size_t label_bytes,
                            std::uint64_t* live) noexcept {
-  null_test_body(b, m, offsets, directions, labels, label_bytes, live);
+  null_test_body(b, 0, m, offsets, directions, labels, label_bytes, live);
 }
 /// Sixteen candidates per step: the offsets and both labels gathered. A 16-bit label is read as
 /// the aligned 32-bit word that holds it (never beyond the array's last word: the allocators
@@ -368,13 +367,7 @@ inline void null_test_avx512(lane_block& b, std::size_t m, const std::int32_t* o
     _mm512_store_si512(b.target.data() + i, tgt);
     live[i / 64] |= std::uint64_t{_mm512_cmpneq_epi32_mask(label_at(src), label_at(tgt))} << (i % 64);
   }
-  for (; i < m; ++i) {
-    const auto t = static_cast<site_index>(static_cast<std::int64_t>(b.source[i]) + offsets[b.direction[i]]);
-    b.target[i] = t;
-    const bool differ = label_bytes == 2 ? static_cast<const std::uint16_t*>(labels)[b.source[i]] != static_cast<const std::uint16_t*>(labels)[t]
-                                         : static_cast<const std::uint32_t*>(labels)[b.source[i]] != static_cast<const std::uint32_t*>(labels)[t];
-    live[i / 64] |= static_cast<std::uint64_t>(differ) << (i % 64);
-  }
+  null_test_body(b, i, m, offsets, directions, labels, label_bytes, live);  // the rest one by one
 }
 #endif
 
@@ -425,7 +418,6 @@ class lane_draw {
   }
   [[nodiscard]] std::size_t sites() const noexcept { return sites_; }
   [[nodiscard]] bool wide() const noexcept { return wide_; }
-  [[nodiscard]] const lane_plan& plan() const noexcept { return plan_; }
   [[nodiscard]] std::size_t per_step() const noexcept { return wide_ ? generator_lanes::count : lane_block::per_step; }
 
   /// `steps` steps of candidates into b (per_step() each).

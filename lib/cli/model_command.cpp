@@ -117,18 +117,33 @@ std::string contacts_header(const Lattice& lat) {
     h += "," + lat.type_name(type_id(static_cast<std::uint8_t>(a))) + "-" + lat.type_name(type_id(static_cast<std::uint8_t>(b)));
   return h + "\n";
 }
+/// contacts.csv's row at MCS t from the bonds by type pair (contact_bonds_by_type).
 template <class Lattice>
-std::string contacts_row(const Lattice& lat, std::uint64_t t) {
-  const auto m = contact_bonds_by_type(lat);
+std::string contacts_row(const Lattice& lat, const std::vector<std::int64_t>& m, std::uint64_t t) {
   std::string r = std::to_string(t);
   for (const auto& [a, b] : type_pairs(lat)) r += "," + std::to_string(m[a * lat.type_count() + b]);
   return r + "\n";
 }
 
-/// The MCS at which rank 0 of a distributed run writes from its whole lattice (rows, frames, a
-/// checkpoint) and so first gathers it (tissue::gather_whole): run_tissue and follow_tissue alike.
+/// Whether cells.csv's columns read the lattice's sites (contacts, surfaces), not only each
+/// cell's totals and parameters.
+bool rows_read_sites(const model::model_outputs& o) {
+  return std::any_of(o.cell_columns.begin(), o.cell_columns.end(),
+                     [](const std::string& c) { return c == "neighbours" || c == "medium_contact" || c == "surface"; });
+}
+/// The MCS at which rank 0 of a distributed run writes from its whole lattice (frames, a
+/// checkpoint, rows whose columns read sites) and so first gathers it (tissue::gather_whole).
 bool whole_due(const model::model_file& m, std::uint64_t at) {
-  return run::every{m.output.record_every}(at) || run::every{m.output.frame_every}(at) || run::every{m.output.checkpoint_every}(at);
+  return run::every{m.output.frame_every}(at) || run::every{m.output.checkpoint_every}(at) ||
+         (rows_read_sites(m.output) && run::every{m.output.record_every}(at));
+}
+/// A distributed run's gathers before rank 0 writes at MCS `at` (collective: run_tissue and
+/// follow_tissue alike): the whole lattice when whole_due, else, for rows of volumes and centres,
+/// every cell's totals (contacts.csv is summed over the processes' planes: tissue::contact_bonds_by_type).
+template <class Tissue>
+void gather_for_outputs(Tissue& t, const model::model_file& m, std::uint64_t at) {
+  if (whole_due(m, at)) t.gather_whole();
+  else if (run::every{m.output.record_every}(at)) t.gather_totals();
 }
 
 /// What an MPI rank reports at the end of a run: its peak and final memory, its halo traffic.
@@ -229,7 +244,7 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
     cells.start();
     contacts.start();
     cells.write(cells_header(Dim, m.output.cell_columns) + cell_rows(t, m.output, 0));
-    contacts.write(contacts_header(lat) + contacts_row(lat, 0));
+    contacts.write(contacts_header(lat) + contacts_row(lat, contact_bonds_by_type(lat), 0));  // rank 0 holds every site now
     if (m.output.frame_every) frame(0);
   }
   io::progress_meter meter(total > t.mcs() ? total - t.mcs() : 0);
@@ -269,12 +284,12 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
       // First: rank 0's planes beyond its window, before anything reads them (follow_tissue in step).
       run::on(run::always{},
               [&](const auto&, std::uint64_t at) {
-                if (distributed && whole_due(m, at)) t.gather_whole();
+                if (distributed) gather_for_outputs(t, m, at);
               }),
       run::on(run::every{m.output.record_every},
               [&](const auto& s, std::uint64_t at) {
                 cells.write(cell_rows(s, m.output, at));
-                contacts.write(contacts_row(s.lattice(), at));
+                contacts.write(contacts_row(s.lattice(), t.contact_bonds_by_type(), at));  // collective (follow_tissue in step)
               }),
       run::on(run::every{m.output.frame_every}, [&](const auto&, std::uint64_t at) { frame(at); }),
       // Before the checkpoint: a run resumed from MCS k never skips the check at k.
@@ -323,7 +338,7 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
   }
   if (t.mcs() % m.output.record_every != 0) {  // a run that stopped early: its tables end at its final state
     cells.write(cell_rows(t, m.output, t.mcs()));
-    contacts.write(contacts_row(lat, t.mcs()));
+    contacts.write(contacts_row(lat, contact_bonds_by_type(lat), t.mcs()));  // rank 0 has gathered every site
   }
   frame(t.mcs());
   std::vector<std::pair<double, std::string>> series;
@@ -381,7 +396,10 @@ int follow_tissue(const model::model_file& m, const model_folder& out, mpi_sweep
     const bool stops = m.stop.max_cells > 0 || m.stop.min_cells > 0;
     while (t->mcs() < total) {  // rank 0's run_until, its stop condition included
       t->step();
-      if (distributed && whole_due(m, t->mcs())) t->gather_whole();
+      if (distributed) {
+        gather_for_outputs(*t, m, t->mcs());
+        if (run::every{m.output.record_every}(t->mcs())) (void)t->contact_bonds_by_type();  // rank 0's contacts.csv row
+      }
       // Rank 0's count decides: a distributed rank's totals of cells away from its planes are stale.
       if (stops && m.stop.check_every != 0 && t->mcs() % m.stop.check_every == 0 && peers.rank0_says(false)) break;
     }

@@ -20,6 +20,7 @@
 #include "cellpotts/hamiltonian/volume_constraint.hpp"
 #include "cellpotts/io/model_state.hpp"
 #include "cellpotts/io/pif.hpp"
+#include "cellpotts/lattice/contacts.hpp"
 #include "cellpotts/mc/parallel_sweep.hpp"
 #include "cellpotts/model/initializers.hpp"
 #include "cellpotts/model/tissue.hpp"
@@ -92,6 +93,8 @@ class tissue_engine {
   [[nodiscard]] virtual std::uint64_t held_back() const = 0;
   [[nodiscard]] virtual halo_traffic halo() const = 0;
   virtual void gather_whole() = 0;
+  virtual void gather_totals() = 0;
+  [[nodiscard]] virtual std::vector<std::int64_t> contact_bonds_by_type() = 0;
   virtual void quench() = 0;
   virtual void solve() = 0;  ///< one MCS of every field, in the spec's order
   [[nodiscard]] virtual std::span<const double> field_storage(std::size_t field) const noexcept = 0;
@@ -235,6 +238,13 @@ class engine_of final : public tissue_engine<Dim, Label> {
   [[nodiscard]] halo_traffic halo() const override { return parallel_ ? parallel_->halo() : halo_traffic{}; }
   void gather_whole() override {
     if (parallel_) parallel_->gather_whole();
+  }
+  void gather_totals() override {
+    if (parallel_) parallel_->gather_totals();
+  }
+  [[nodiscard]] std::vector<std::int64_t> contact_bonds_by_type() override {
+    const auto count = [&](const plane_window& planes) { return cellpotts::contact_bonds_by_type(lat_, 1, planes); };
+    return parallel_ ? parallel_->summed_over_layers(count) : count(plane_window{});
   }
   void quench() override { mc_.quench(); }
   void solve() override {
@@ -451,6 +461,14 @@ std::uint64_t tissue<Dim, Label>::held_back() const {
 template <std::size_t Dim, class Label>
 void tissue<Dim, Label>::gather_whole() {
   engine_->gather_whole();
+}
+template <std::size_t Dim, class Label>
+void tissue<Dim, Label>::gather_totals() {
+  engine_->gather_totals();
+}
+template <std::size_t Dim, class Label>
+std::vector<std::int64_t> tissue<Dim, Label>::contact_bonds_by_type() {
+  return engine_->contact_bonds_by_type();
 }
 template <std::size_t Dim, class Label>
 halo_traffic tissue<Dim, Label>::halo() const {

@@ -74,7 +74,7 @@ grep -q "replicated (each holds the whole model): its division rule reads the ce
 
 # Distributed (each rank keeps the planes it sweeps): CompuCell3D's cellsort_2D, contact and volume.
 sort2="$root/examples/models/cellsort_2d.toml"
-sopts=(--steps 400 --seed 3 --set potts.subdomains=4 --set output.checkpoint_every=50 --set output.frame_every=200)
+sopts=(--steps 400 --seed 3 --set potts.subdomains=4 --set output.checkpoint_every=50 --set output.frame_every=200 --set output.record_every=30)  # rows between the gathers of every site
 "$bin" --log-level warn run "$sort2" "${sopts[@]}" --out "$work/s1" || bad "cellsort_2d, one process"
 for ranks in 2 4; do
   "$mpirun" -np "$ranks" "$bin" run "$sort2" "${sopts[@]}" --out "$work/s$ranks" > "$work/s$ranks.log" 2>&1 || bad "cellsort_2d on $ranks ranks (exit $?)"

@@ -8,6 +8,9 @@
 //   - a checkpoint of the one-process run resumed by 3 windowed processes: the uninterrupted run;
 //   - the halo exchange: nothing point to point between processes whose windows share neither
 //     planes nor cells; cells that come into a window arrive with their totals;
+//   - rows without the sites: gather_totals gives rank 0 every label's totals, and the contact
+//     counts summed over the processes' planes are the whole lattice's, while its sites beyond
+//     its window stay stale;
 //   - the memory a window leaves out is never touched (mincore over the label array);
 //   - what cannot be distributed is refused by name.
 #include <sys/mman.h>
@@ -15,6 +18,7 @@
 
 #include <algorithm>
 #include <array>
+#include <functional>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -28,6 +32,7 @@
 #include "cellpotts/hamiltonian/volume_constraint.hpp"
 #include "cellpotts/io/checkpoint.hpp"
 #include "cellpotts/io/model_state.hpp"
+#include "cellpotts/lattice/contacts.hpp"
 #include "cellpotts/mc/metropolis.hpp"
 #include "cellpotts/mc/parallel_sweep.hpp"
 #include "cellpotts/model/initializers.hpp"
@@ -131,7 +136,8 @@ template <std::size_t Dim>
 std::vector<std::unique_ptr<sorting_process<Dim>>> run_distributed(const cp::io::checkpoint_archive& state, const cp::geometry<Dim>& geo,
                                                                    const typename sorting_process<Dim>::energy& terms,
                                                                    const cp::decomposition<Dim>& layout, int ranks, bool whole_rank0, int steps,
-                                                                   std::vector<std::vector<std::uint64_t>>* traffic = nullptr, bool gather = true) {
+                                                                   std::vector<std::vector<std::uint64_t>>* traffic = nullptr, bool gather = true,
+                                                                   const std::function<void(sorting_process<Dim>&, int)>& at_end = {}) {
   const int ghost = cp::ghost_planes(cp::reach_of_order<Dim>(2));
   cp::testing::shared_exchange x(ranks);
   std::vector<cp::testing::in_process_peers> peers;
@@ -148,6 +154,7 @@ std::vector<std::unique_ptr<sorting_process<Dim>>> run_distributed(const cp::io:
       p.sweep.spread_over(&peers[static_cast<std::size_t>(r)], cp::sharing::distributed);
       for (int t = 0; t < steps; ++t) p.step(3);
       if (gather) p.sweep.gather_whole();
+      if (at_end) at_end(p, r);  // in step on every process (collectives)
     });
   for (auto& t : threads) t.join();
   if (traffic) *traffic = x.sent_words();
@@ -352,6 +359,47 @@ TEST_CASE("parallel sweep: distributed over processes that keep their planes, th
       const auto procs = run_distributed<3>(*state, geo, terms, layout, ranks, false, 12);
       for (const auto& p : procs) require_same(*p, one);
     }
+  }
+}
+
+TEST_CASE("parallel sweep: a distributed rank 0 gets every cell's totals and the contact counts without the sites", "[parallel][distributed]") {
+  const auto check = [](const auto& one, const auto& procs, const auto& sums, const auto& whole_count) {
+    const auto& rank0 = *procs[0];
+    for (std::size_t l = 0; l < one.lat.label_count(); ++l) {
+      INFO("label " << l);
+      REQUIRE(rank0.lat.stats(static_cast<std::uint16_t>(l)) == one.lat.stats(static_cast<std::uint16_t>(l)));
+    }
+    bool behind = false;  // the sites beyond its window were not sent
+    one.lat.for_each_site([&](cp::site_index s) { behind |= rank0.lat[s] != one.lat[s]; });
+    CHECK(behind);
+    REQUIRE(sums[0] == whole_count);
+    for (std::size_t r = 1; r < sums.size(); ++r) CHECK(sums[r] != whole_count);  // a share of it
+  };
+  SECTION("2D, bounded: 1 x 4 subdomains") {
+    const cp::geometry<2> geo({100, 100}, {boundary::bounded, boundary::bounded});
+    auto [state, terms] = initial_state<2>(geo, {10, 10}, {90, 90});
+    const cp::decomposition<2> layout(geo, {1, 4}, cp::block_separation(1));
+    sorting_process<2> one(*state, geo, {}, terms, layout);
+    for (int t = 0; t < 30; ++t) one.step(3);
+    std::vector<std::vector<std::int64_t>> sums(4);
+    const auto procs = run_distributed<2>(*state, geo, terms, layout, 4, true, 30, nullptr, false, [&](sorting_process<2>& p, int r) {
+      p.sweep.gather_totals();
+      sums[static_cast<std::size_t>(r)] = p.sweep.summed_over_layers([&](const cp::plane_window& w) { return cp::contact_bonds_by_type(p.lat, 1, w); });
+    });
+    check(one, procs, sums, cp::contact_bonds_by_type(one.lat));
+  }
+  SECTION("3D, periodic: 1 x 2 x 4 subdomains, windows across the seam, order-2 bonds") {
+    const cp::geometry<3> geo({24, 24, 48}, {boundary::periodic, boundary::periodic, boundary::periodic});
+    auto [state, terms] = initial_state<3>(geo, {0, 0, 0}, {24, 24, 48});
+    const cp::decomposition<3> layout(geo, {1, 2, 4}, cp::block_separation(1));
+    sorting_process<3> one(*state, geo, {}, terms, layout);
+    for (int t = 0; t < 8; ++t) one.step(3);
+    std::vector<std::vector<std::int64_t>> sums(3);
+    const auto procs = run_distributed<3>(*state, geo, terms, layout, 3, true, 8, nullptr, false, [&](sorting_process<3>& p, int r) {
+      p.sweep.gather_totals();
+      sums[static_cast<std::size_t>(r)] = p.sweep.summed_over_layers([&](const cp::plane_window& w) { return cp::contact_bonds_by_type(p.lat, 2, w); });
+    });
+    check(one, procs, sums, cp::contact_bonds_by_type(one.lat, 2));
   }
 }
 

@@ -32,7 +32,7 @@ namespace detail {
 /// Calls f(a, b) once for every bond {a, b} of stencil order `order` between two different
 /// labels, neither of them `outside`.
 template <class Lattice, class F>
-void for_each_contact_bond(const Lattice& lat, int order, F&& f) {
+void for_each_contact_bond(const Lattice& lat, int order, F&& f, const plane_window& planes = {}) {
   const auto st = stencil_of_order<Lattice::dimension>(order);
   if (st.empty()) throw std::invalid_argument("contacts: stencil order must be 1..4");
   std::vector<std::int32_t> half;  // one of each pair of opposite offsets: each bond once
@@ -40,7 +40,7 @@ void for_each_contact_bond(const Lattice& lat, int order, F&& f) {
     const auto d = static_cast<std::int32_t>(lat.geo().linear_offset(o));
     if (d > 0) half.push_back(d);
   }
-  lat.for_each_site([&](site_index s) {
+  lat.for_each_site_of(planes, [&](site_index s) {
     const auto a = lat[s];
     for (const std::int32_t d : half) {
       const auto b = lat[lat.neighbour(s, d)];
@@ -67,15 +67,21 @@ std::vector<std::vector<neighbour_contact>> neighbour_table(const Lattice& lat, 
 /// Bonds between different labels by the pair of their types: a symmetric types × types
 /// matrix, row-major (entry [t·types + u]), each bond counted once (in both [t][u] and [u][t]
 /// when t ≠ u; once on the diagonal when t = u).
+/// `planes`: only the bonds from the sites of those planes (along the last axis) towards the
+/// later ones — a share of the whole count, the shares of disjoint planes adding up to it (a
+/// distributed sweep's processes each count their own: parallel_sweep::summed_over_layers).
 template <class Lattice>
-std::vector<std::int64_t> contact_bonds_by_type(const Lattice& lat, int order = 1) {
+std::vector<std::int64_t> contact_bonds_by_type(const Lattice& lat, int order = 1, const plane_window& planes = {}) {
   const std::size_t n = lat.type_count();
   std::vector<std::int64_t> m(n * n, 0);
-  detail::for_each_contact_bond(lat, order, [&](auto a, auto b) {
-    const std::size_t t = index_of(lat.type_of(a)), u = index_of(lat.type_of(b));
-    ++m[t * n + u];
-    if (t != u) ++m[u * n + t];
-  });
+  detail::for_each_contact_bond(
+      lat, order,
+      [&](auto a, auto b) {
+        const std::size_t t = index_of(lat.type_of(a)), u = index_of(lat.type_of(b));
+        ++m[t * n + u];
+        if (t != u) ++m[u * n + t];
+      },
+      planes);
   return m;
 }
 

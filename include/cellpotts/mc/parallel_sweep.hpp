@@ -477,6 +477,56 @@ class parallel_sweep {
     }
     if (whole_here) lat.recount_totals();
   }
+  /// Distributed: brings the lattices that keep every plane every cell's totals (volume and
+  /// centre sums: what gather_whole's recount gives them) without the sites — each cell's from
+  /// the first process whose window holds it, which heard of every copy of it (collective, as
+  /// gather_whole). Their sites beyond their windows stay as they were. No-op otherwise.
+  void gather_totals() {
+    if (!distributed_) return;
+    auto& lat = mc_.lattice();
+    count_halo_if_stale();
+    if (wholes_.empty()) return;
+    const auto me = static_cast<std::uint32_t>(peers_->rank());
+    const auto env = index_of(environment);
+    std::vector<std::uint64_t> mine;
+    for (std::size_t c = 0; c < holders_.size(); ++c)
+      if (c != env && !holders_.empty(c) && holders_.front(c) == me)
+        for (const label_type l : labels_of_cell(c)) put_totals(mine, l, lat.stats(l));
+    std::vector<std::vector<std::uint64_t>> to(static_cast<std::size_t>(peers_->size()));
+    for (const std::uint32_t w : wholes_)
+      if (w != me) to[w] = mine;
+    const auto in = peers_->exchange(to);
+    if (!std::binary_search(wholes_.begin(), wholes_.end(), me)) return;
+    if (in.words.size() % totals_words != 0) throw std::logic_error("parallel_sweep: a cell's totals come in records of 2 + dimension words");
+    for (std::size_t k = 0; k < in.words.size(); k += totals_words) {
+      if (in.words[k] >= lat.label_count()) throw std::logic_error("parallel_sweep: a process sent totals of a label that is not");
+      lat.receive_totals(static_cast<label_type>(in.words[k]), totals_at(in.words, k));
+    }
+  }
+  /// A count over the lattice that adds up over disjoint planes (contact_bonds_by_type's):
+  /// `count(planes)` over every plane here; distributed, each process counts the planes of its own
+  /// layers (current there and in its ghost planes) and the processes that keep every plane get
+  /// the sum, the others their own share (collective, as gather_whole).
+  template <class Count>
+  [[nodiscard]] std::vector<std::int64_t> summed_over_layers(Count&& count) {
+    if (!distributed_) return count(plane_window{});
+    count_halo_if_stale();
+    const auto me = static_cast<std::uint32_t>(peers_->rank());
+    const auto [lo, hi] = layout_.planes_of(static_cast<int>(me), peers_->size());
+    std::vector<std::int64_t> sum = count(plane_window{lo, hi});
+    std::vector<std::vector<std::uint64_t>> to(static_cast<std::size_t>(peers_->size()));
+    for (const std::uint32_t w : wholes_)
+      if (w != me) to[w].assign(sum.begin(), sum.end());
+    const auto in = peers_->exchange(to);
+    if (!std::binary_search(wholes_.begin(), wholes_.end(), me)) return sum;
+    for (std::size_t r = 0; r < in.size(); ++r) {
+      const auto theirs = in.of(r);
+      if (theirs.empty()) continue;
+      if (theirs.size() != sum.size()) throw std::logic_error("parallel_sweep: a process sent a count of another size");
+      for (std::size_t i = 0; i < sum.size(); ++i) sum[i] += static_cast<std::int64_t>(theirs[i]);
+    }
+    return sum;
+  }
   /// How the blocks' zones are read for their cells at each phase (scan_zone): automatic (by
   /// labels unless the lattice has more labels than a zone has sites: about where the two cost
   /// the same, `bench_tissue parallel/zone_scan`), or one way always — the same sets either way

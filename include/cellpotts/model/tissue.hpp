@@ -364,6 +364,13 @@ class tissue {
   /// window (parallel_sweep::gather_whole; collective, every process in step). Between two calls
   /// such a lattice is current only in its window. No-op otherwise.
   void gather_whole();
+  /// Distributed: brings a lattice that keeps every plane every cell's totals (volumes, centres)
+  /// without the sites (parallel_sweep::gather_totals; collective, as gather_whole): what rows of
+  /// volumes and centres need. No-op otherwise.
+  void gather_totals();
+  /// contact_bonds_by_type(lattice()) — distributed, counted by every process over its own planes
+  /// and summed at the one that keeps every plane (the others get their share; collective).
+  [[nodiscard]] std::vector<std::int64_t> contact_bonds_by_type();
   /// A distributed sweep's traffic from this process (parallel_sweep::halo); zeros otherwise.
   [[nodiscard]] halo_traffic halo() const;
   /// Sweeps on `threads` threads from now on (the parallel sweep's; the output is unchanged).

@@ -5,6 +5,7 @@
 // subdomains, byte for byte. Rank 0 holds the whole lattice and writes the outputs.
 #include "sweep_mpi.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <limits>
 #include <stdexcept>
@@ -16,6 +17,7 @@
 
 #ifdef CELLPOTTS_HAVE_MPI
 #include <mpi.h>
+#include <sched.h>
 #endif
 
 namespace cellpotts::cli {
@@ -148,25 +150,58 @@ gathered mpi_sweep::gather(const std::vector<std::uint64_t>& mine) {
   return out;
 }
 
-// The counts first (MPI_Alltoall: one int per pair of ranks), then the words (MPI_Alltoallv).
+// Sparse: the words go only where there are some, and no rank learns the others' counts first
+// (an MPI_Alltoall costs about R latencies per call). The "NBX" exchange of Hoefler, Siebert and
+// Lumsdaine (PPoPP 2010): synchronous sends, which complete once received; each rank receives
+// whatever arrives until, its own sends all received, it has entered a non-blocking barrier that
+// every rank has entered — then every message of the exchange has been received. O(log R)
+// latencies beside the messages themselves. Two tags alternate between consecutive exchanges:
+// a rank that has left the barrier may already send the next exchange's words to one that is
+// still receiving this one's (it cannot be two exchanges ahead). Words arrive in any order;
+// they are laid out by source rank, so the result is the same bytes whatever the timing.
 gathered mpi_sweep::exchange(const std::vector<std::vector<std::uint64_t>>& to) {
   if (to.size() != static_cast<std::size_t>(size_)) throw std::logic_error("mpi_sweep::exchange: one list per rank");
-  const auto n = static_cast<std::size_t>(size_);
-  std::vector<int> send_counts(n), counts(n);
-  for (std::size_t r = 0; r < n; ++r) {
-    if (to[r].size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) throw io::io_error("run: an exchange of more than 2^31 words (MPI counts are ints)");
-    send_counts[r] = static_cast<int>(to[r].size());
+  const int tag = exchange_tag + static_cast<int>(exchanges_++ & 1u);
+  std::vector<MPI_Request> sends;
+  for (int r = 0; r < size_; ++r) {
+    const auto& w = to[static_cast<std::size_t>(r)];
+    if (r == rank_ || w.empty()) continue;
+    if (w.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) throw io::io_error("run: an exchange of more than 2^31 words (MPI counts are ints)");
+    sends.emplace_back();
+    check(MPI_Issend(w.data(), static_cast<int>(w.size()), MPI_UINT64_T, r, tag, MPI_COMM_WORLD, &sends.back()), "issend");
   }
-  const auto [send_offsets, send_total] = laid_end_to_end(send_counts, "an exchange");
-  std::vector<std::uint64_t> out_words;
-  out_words.reserve(send_total);
-  for (const auto& w : to) out_words.insert(out_words.end(), w.begin(), w.end());
-  check(MPI_Alltoall(send_counts.data(), 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD), "alltoall");
+  std::vector<std::vector<std::uint64_t>> from(static_cast<std::size_t>(size_));
+  from[static_cast<std::size_t>(rank_)] = to[static_cast<std::size_t>(rank_)];
+  MPI_Request barrier = MPI_REQUEST_NULL;
+  for (bool done = false; !done;) {
+    int arrived = 0;
+    MPI_Status status;
+    check(MPI_Iprobe(MPI_ANY_SOURCE, tag, MPI_COMM_WORLD, &arrived, &status), "iprobe");
+    if (arrived) {
+      int n = 0;
+      check(MPI_Get_count(&status, MPI_UINT64_T, &n), "get count");
+      auto& w = from.at(static_cast<std::size_t>(status.MPI_SOURCE));
+      if (!w.empty()) throw std::logic_error("mpi_sweep::exchange: two messages from one rank in one exchange");
+      w.resize(static_cast<std::size_t>(n));
+      check(MPI_Recv(w.data(), n, MPI_UINT64_T, status.MPI_SOURCE, tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "receive");
+    }
+    else
+      sched_yield();  // nothing yet: a rank sharing this core (mpirun --oversubscribe) may run
+    if (barrier == MPI_REQUEST_NULL) {
+      int sent = 0;
+      check(MPI_Testall(static_cast<int>(sends.size()), sends.data(), &sent, MPI_STATUSES_IGNORE), "testall");
+      if (sent) check(MPI_Ibarrier(MPI_COMM_WORLD, &barrier), "ibarrier");
+    } else {
+      int passed = 0;
+      check(MPI_Test(&barrier, &passed, MPI_STATUS_IGNORE), "test");
+      done = passed != 0;
+    }
+  }
+  std::vector<int> counts(static_cast<std::size_t>(size_));
+  for (std::size_t r = 0; r < from.size(); ++r) counts[r] = static_cast<int>(from[r].size());
   const auto [offsets, total] = laid_end_to_end(counts, "an exchange");
   gathered in = receive_buffer(offsets, total);
-  check(MPI_Alltoallv(out_words.data(), send_counts.data(), send_offsets.data(), MPI_UINT64_T, in.words.data(), counts.data(), offsets.data(),
-                      MPI_UINT64_T, MPI_COMM_WORLD),
-        "alltoallv");
+  for (std::size_t r = 0; r < from.size(); ++r) std::copy(from[r].begin(), from[r].end(), in.words.begin() + offsets[r]);
   return in;
 }
 

@@ -52,6 +52,8 @@ class mpi_sweep final : public sweep_peers {
   mpi_sweep() = default;
   int rank_ = 0, size_ = 1;
   bool begun_ = false;
+  static constexpr int exchange_tag = 16;  ///< exchange()'s two tags: 16 and 17 (send_pieces uses 2)
+  std::uint64_t exchanges_ = 0;            ///< exchange() calls so far (every rank makes them in step)
 };
 
 }  // namespace cellpotts::cli

@@ -7,12 +7,15 @@
 //   checkpoint.bin  every checkpoint_every MCS and at the end; summary.json at the end
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <initializer_list>
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "arguments.hpp"
@@ -58,16 +61,37 @@ std::string cells_header(std::size_t dim, const std::vector<std::string>& column
   return h + "\n";
 }
 
+/// What a record's rows read from the sites (only what the outputs ask for): contacts.csv's bonds
+/// by type pair, and for cells.csv the neighbour table and the surfaces.
+struct site_counts {
+  std::vector<std::int64_t> bonds_by_type;
+  std::vector<std::vector<neighbour_contact>> table;  ///< per label: neighbours, medium_contact
+  std::vector<std::int64_t> surfaces;
+};
+/// `summed`: every process of a distributed run counts its own planes and rank 0 gets the sums
+/// (tissue::summed_*: collective, follow_tissue makes the same calls); else rank 0's own lattice,
+/// whole and current (the start, the end).
+template <class Tissue>
+site_counts counts_for_rows(Tissue& tissue, const model::model_outputs& o, bool summed) {
+  const auto asks = [&](std::initializer_list<std::string_view> columns) {
+    return std::any_of(o.cell_columns.begin(), o.cell_columns.end(),
+                       [&](const std::string& c) { return std::find(columns.begin(), columns.end(), c) != columns.end(); });
+  };
+  const auto& lat = tissue.lattice();
+  site_counts c;
+  c.bonds_by_type = summed ? tissue.summed_contact_bonds_by_type() : contact_bonds_by_type(lat);
+  if (asks({"neighbours", "medium_contact"})) c.table = summed ? tissue.summed_neighbour_table() : neighbour_table(lat);
+  if (asks({"surface"})) c.surfaces = summed ? tissue.summed_surfaces() : tissue.surfaces();
+  return c;
+}
+
 /// The rows of cells.csv at MCS t: every living cell of the followed types, the chosen columns.
 template <class Tissue>
-std::string cell_rows(const Tissue& tissue, const model::model_outputs& o, std::uint64_t t) {
+std::string cell_rows(const Tissue& tissue, const model::model_outputs& o, const site_counts& counts, std::uint64_t t) {
   const auto& lat = tissue.lattice();
   using label_type = typename std::decay_t<decltype(lat)>::label_type;
-  const bool contacts = std::any_of(o.cell_columns.begin(), o.cell_columns.end(),
-                                    [](const std::string& c) { return c == "neighbours" || c == "medium_contact"; });
-  const auto table = contacts ? neighbour_table(lat) : decltype(neighbour_table(lat)){};
-  const bool surface = std::find(o.cell_columns.begin(), o.cell_columns.end(), "surface") != o.cell_columns.end();
-  const auto surfaces = surface ? tissue.surfaces() : std::vector<std::int64_t>{};
+  const auto& table = counts.table;
+  const auto& surfaces = counts.surfaces;
   std::string out;
   for (std::size_t l = 2; l < lat.label_count(); ++l) {
     const auto label = static_cast<label_type>(l);
@@ -125,21 +149,14 @@ std::string contacts_row(const Lattice& lat, const std::vector<std::int64_t>& m,
   return r + "\n";
 }
 
-/// Whether cells.csv's columns read the lattice's sites (contacts, surfaces), not only each
-/// cell's totals and parameters.
-bool rows_read_sites(const model::model_outputs& o) {
-  return std::any_of(o.cell_columns.begin(), o.cell_columns.end(),
-                     [](const std::string& c) { return c == "neighbours" || c == "medium_contact" || c == "surface"; });
-}
 /// The MCS at which rank 0 of a distributed run writes from its whole lattice (frames, a
-/// checkpoint, rows whose columns read sites) and so first gathers it (tissue::gather_whole).
+/// checkpoint) and so first gathers it (tissue::gather_whole).
 bool whole_due(const model::model_file& m, std::uint64_t at) {
-  return run::every{m.output.frame_every}(at) || run::every{m.output.checkpoint_every}(at) ||
-         (rows_read_sites(m.output) && run::every{m.output.record_every}(at));
+  return run::every{m.output.frame_every}(at) || run::every{m.output.checkpoint_every}(at);
 }
 /// A distributed run's gathers before rank 0 writes at MCS `at` (collective: run_tissue and
-/// follow_tissue alike): the whole lattice when whole_due, else, for rows of volumes and centres,
-/// every cell's totals (contacts.csv is summed over the processes' planes: tissue::contact_bonds_by_type).
+/// follow_tissue alike): the whole lattice when whole_due, else, for rows, every cell's totals
+/// (what rows read from the sites is summed over the processes' planes: counts_for_rows).
 template <class Tissue>
 void gather_for_outputs(Tissue& t, const model::model_file& m, std::uint64_t at) {
   if (whole_due(m, at)) t.gather_whole();
@@ -243,8 +260,9 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
   } else {
     cells.start();
     contacts.start();
-    cells.write(cells_header(Dim, m.output.cell_columns) + cell_rows(t, m.output, 0));
-    contacts.write(contacts_header(lat) + contacts_row(lat, contact_bonds_by_type(lat), 0));  // rank 0 holds every site now
+    const auto counts = counts_for_rows(t, m.output, false);  // rank 0 holds every site now
+    cells.write(cells_header(Dim, m.output.cell_columns) + cell_rows(t, m.output, counts, 0));
+    contacts.write(contacts_header(lat) + contacts_row(lat, counts.bonds_by_type, 0));
     if (m.output.frame_every) frame(0);
   }
   io::progress_meter meter(total > t.mcs() ? total - t.mcs() : 0);
@@ -287,9 +305,10 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
                 if (distributed) gather_for_outputs(t, m, at);
               }),
       run::on(run::every{m.output.record_every},
-              [&](const auto& s, std::uint64_t at) {
-                cells.write(cell_rows(s, m.output, at));
-                contacts.write(contacts_row(s.lattice(), t.contact_bonds_by_type(), at));  // collective (follow_tissue in step)
+              [&](const auto&, std::uint64_t at) {
+                const auto counts = counts_for_rows(t, m.output, distributed);  // collective (follow_tissue in step)
+                cells.write(cell_rows(t, m.output, counts, at));
+                contacts.write(contacts_row(lat, counts.bonds_by_type, at));
               }),
       run::on(run::every{m.output.frame_every}, [&](const auto&, std::uint64_t at) { frame(at); }),
       // Before the checkpoint: a run resumed from MCS k never skips the check at k.
@@ -337,8 +356,9 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
     return 130;
   }
   if (t.mcs() % m.output.record_every != 0) {  // a run that stopped early: its tables end at its final state
-    cells.write(cell_rows(t, m.output, t.mcs()));
-    contacts.write(contacts_row(lat, contact_bonds_by_type(lat), t.mcs()));  // rank 0 has gathered every site
+    const auto counts = counts_for_rows(t, m.output, false);  // rank 0 has gathered every site
+    cells.write(cell_rows(t, m.output, counts, t.mcs()));
+    contacts.write(contacts_row(lat, counts.bonds_by_type, t.mcs()));
   }
   frame(t.mcs());
   std::vector<std::pair<double, std::string>> series;
@@ -398,7 +418,7 @@ int follow_tissue(const model::model_file& m, const model_folder& out, mpi_sweep
       t->step();
       if (distributed) {
         gather_for_outputs(*t, m, t->mcs());
-        if (run::every{m.output.record_every}(t->mcs())) (void)t->contact_bonds_by_type();  // rank 0's contacts.csv row
+        if (run::every{m.output.record_every}(t->mcs())) (void)counts_for_rows(*t, m.output, true);  // rank 0's rows
       }
       // Rank 0's count decides: a distributed rank's totals of cells away from its planes are stale.
       if (stops && m.stop.check_every != 0 && t->mcs() % m.stop.check_every == 0 && peers.rank0_says(false)) break;

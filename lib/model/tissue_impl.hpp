@@ -6,6 +6,7 @@
 #include <cmath>
 #include <algorithm>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <set>
 #include <stdexcept>
@@ -94,7 +95,11 @@ class tissue_engine {
   [[nodiscard]] virtual halo_traffic halo() const = 0;
   virtual void gather_whole() = 0;
   virtual void gather_totals() = 0;
-  [[nodiscard]] virtual std::vector<std::int64_t> contact_bonds_by_type() = 0;
+  /// parallel_sweep::summed_over_layers, and its parts (own_planes, words_at_wholes): the whole
+  /// lattice and nothing without a distributed sweep.
+  [[nodiscard]] virtual std::vector<std::int64_t> summed_over_planes(const std::function<std::vector<std::int64_t>(const plane_window&)>& count) = 0;
+  [[nodiscard]] virtual plane_window own_planes() const = 0;
+  [[nodiscard]] virtual gathered words_at_writer(const std::vector<std::uint64_t>& mine) = 0;
   virtual void quench() = 0;
   virtual void solve() = 0;  ///< one MCS of every field, in the spec's order
   [[nodiscard]] virtual std::span<const double> field_storage(std::size_t field) const noexcept = 0;
@@ -242,9 +247,12 @@ class engine_of final : public tissue_engine<Dim, Label> {
   void gather_totals() override {
     if (parallel_) parallel_->gather_totals();
   }
-  [[nodiscard]] std::vector<std::int64_t> contact_bonds_by_type() override {
-    const auto count = [&](const plane_window& planes) { return cellpotts::contact_bonds_by_type(lat_, 1, planes); };
+  [[nodiscard]] std::vector<std::int64_t> summed_over_planes(const std::function<std::vector<std::int64_t>(const plane_window&)>& count) override {
     return parallel_ ? parallel_->summed_over_layers(count) : count(plane_window{});
+  }
+  [[nodiscard]] plane_window own_planes() const override { return parallel_ ? parallel_->own_planes() : plane_window{}; }
+  [[nodiscard]] gathered words_at_writer(const std::vector<std::uint64_t>& mine) override {
+    return parallel_ ? parallel_->words_at_wholes(mine) : gathered{};
   }
   void quench() override { mc_.quench(); }
   void solve() override {
@@ -467,8 +475,35 @@ void tissue<Dim, Label>::gather_totals() {
   engine_->gather_totals();
 }
 template <std::size_t Dim, class Label>
-std::vector<std::int64_t> tissue<Dim, Label>::contact_bonds_by_type() {
-  return engine_->contact_bonds_by_type();
+std::vector<std::int64_t> tissue<Dim, Label>::summed_contact_bonds_by_type() {
+  return engine_->summed_over_planes([&](const plane_window& planes) { return contact_bonds_by_type(lat_, 1, planes); });
+}
+template <std::size_t Dim, class Label>
+std::vector<std::int64_t> tissue<Dim, Label>::summed_surfaces() {
+  return engine_->summed_over_planes([&](const plane_window& planes) { return surfaces_of(planes); });
+}
+template <std::size_t Dim, class Label>
+std::vector<std::vector<neighbour_contact>> tissue<Dim, Label>::summed_neighbour_table() {
+  auto table = neighbour_table(lat_, 1, engine_->own_planes());
+  std::vector<std::uint64_t> mine;  // each pair once: (a, b, area) with a < b
+  for (std::size_t a = 0; a < table.size(); ++a)
+    for (const auto& [b, area] : table[a])
+      if (a < b) mine.insert(mine.end(), {a, b, static_cast<std::uint64_t>(area)});
+  const auto in = engine_->words_at_writer(mine);
+  if (in.words.size() % 3 != 0) throw std::logic_error("tissue: a process's contacts come in threes");
+  const auto add = [&](std::size_t a, std::size_t b, std::int64_t area) {
+    if (a >= table.size() || b >= table.size()) throw std::logic_error("tissue: a process sent a contact of a label that is not");
+    auto& row = table[a];
+    const auto it = std::lower_bound(row.begin(), row.end(), b, [](const neighbour_contact& c, std::size_t l) { return c.label < l; });
+    if (it != row.end() && it->label == b) it->area += area;
+    else row.insert(it, {b, area});
+  };
+  for (std::size_t k = 0; k < in.words.size(); k += 3) {
+    const auto a = static_cast<std::size_t>(in.words[k]), b = static_cast<std::size_t>(in.words[k + 1]);
+    const auto area = static_cast<std::int64_t>(in.words[k + 2]);
+    add(a, b, area), add(b, a, area);
+  }
+  return table;
 }
 template <std::size_t Dim, class Label>
 halo_traffic tissue<Dim, Label>::halo() const {
@@ -590,16 +625,22 @@ std::pair<double, double> tissue<Dim, Label>::cell_surface(label_type l) const {
 
 template <std::size_t Dim, class Label>
 std::vector<std::int64_t> tissue<Dim, Label>::surfaces() const {
+  return surfaces_of({});
+}
+template <std::size_t Dim, class Label>
+std::vector<std::int64_t> tissue<Dim, Label>::surfaces_of(const plane_window& planes) const {
   // CompuCell3D's SurfaceTracker: per label, the neighbours (of the surface order) of its sites
   // that belong to another label, the lattice's outside excluded; the surface term's own
-  // count where it keeps one (the same number while its state is exact).
+  // count where it keeps one (the same number while its state is exact) — over the whole
+  // lattice only: a share of planes counts sites (a distributed run keeps no surface term).
   std::vector<std::int64_t> out(lat_.label_count(), 0);
   std::vector<std::int32_t> offsets;
   for (const auto& o : stencil_of_order<Dim>(spec_.surface_order)) offsets.push_back(static_cast<std::int32_t>(lat_.geo().linear_offset(o)));
   std::vector<bool> kept(lat_.label_count(), false);
-  for (std::size_t l = 2; l < lat_.label_count(); ++l)
-    if (const auto k = engine_->kept_surface(static_cast<label_type>(l))) out[l] = *k, kept[l] = true;
-  lat_.for_each_site([&](site_index s) {
+  if (planes.whole())
+    for (std::size_t l = 2; l < lat_.label_count(); ++l)
+      if (const auto k = engine_->kept_surface(static_cast<label_type>(l))) out[l] = *k, kept[l] = true;
+  lat_.for_each_site_of(planes, [&](site_index s) {
     const auto l = lat_[s];
     if (kept[l]) return;
     for (const auto d : offsets) {

@@ -4,7 +4,8 @@
 # 4-rank run killed with SIGKILL and resumed on 2 ranks ends as the uninterrupted one; more ranks
 # than subdomains, or a serial model, is refused with exit 2 and nothing written. A dividing
 # tissue is spread replicated (every rank the whole model); cellsort_2D and a periodic 3D tissue
-# distributed (each rank its planes), with the same bytes, killed on 4 ranks and resumed on 3.
+# distributed (each rank its planes), with the same bytes — rows of volumes, centres, surfaces and
+# neighbours between the gathers of every site too — killed on 4 ranks and resumed on 3.
 # usage: test_mpi_sweep.sh PATH/TO/cellpotts PATH/TO/mpirun SOURCE_ROOT
 set -uo pipefail
 bin=$1
@@ -97,6 +98,17 @@ bopts=(--steps 30 --set 'potts.dimensions=[48, 48, 48]' --set 'initializers.0.bo
 "$mpirun" -np 3 "$bin" run "$big" "${bopts[@]}" --threads 1 --out "$work/b3" > "$work/b3.log" 2>&1 || bad "48³ tissue on 3 ranks"
 grep -q "distributed" "$work/b3.log" && same "$work/b1" "$work/b3" && ok "a periodic 3D tissue distributed over 3 ranks: the same bytes" \
   || bad "48³ tissue over 3 ranks: $(grep -iE 'spread|error' "$work/b3.log" | head -2)"
+# Rows that read the sites (surfaces, neighbours, medium contact), counted by each rank over its
+# own planes and summed at rank 0 between the gathers of every site: bounded 2D and periodic 3D.
+cols='output.cell_columns=["volume", "centre", "surface", "neighbours", "medium_contact"]'
+"$bin" --log-level warn run "$sort2" "${sopts[@]}" --steps 200 --set "$cols" --out "$work/c1" || bad "cellsort_2d with site columns, one process"
+"$mpirun" -np 3 "$bin" run "$sort2" "${sopts[@]}" --steps 200 --set "$cols" --out "$work/c3" > "$work/c3.log" 2>&1 || bad "cellsort_2d with site columns on 3 ranks"
+"$bin" --log-level warn run "$big" "${bopts[@]}" --set "$cols" --out "$work/cb1" || bad "48³ tissue with site columns, one process"
+"$mpirun" -np 3 "$bin" run "$big" "${bopts[@]}" --set "$cols" --threads 1 --out "$work/cb3" > "$work/cb3.log" 2>&1 || bad "48³ tissue with site columns on 3 ranks"
+grep -q "distributed" "$work/c3.log" && grep -q "distributed" "$work/cb3.log" && grep -q ',surface,neighbours,medium_contact' "$work/c1/cells.csv" \
+  && same "$work/c1" "$work/c3" && same "$work/cb1" "$work/cb3" \
+  && ok "rows of surfaces, neighbours and medium contact summed over 3 distributed ranks: the one-process bytes (2D, periodic 3D)" \
+  || bad "site columns over 3 ranks: $(grep -iE 'spread|error' "$work/c3.log" "$work/cb3.log" | head -2)"
 # Killed mid-run on 4 distributed ranks, resumed on 3: the uninterrupted one-process run's bytes.
 klong=(--steps 3000 --seed 3 --set potts.subdomains=4 --set output.checkpoint_every=100 --set output.frame_every=1500)
 "$bin" --log-level warn run "$sort2" "${klong[@]}" --out "$work/slong" || bad "cellsort_2d, 3000 MCS"

@@ -51,8 +51,9 @@ void for_each_contact_bond(const Lattice& lat, int order, F&& f, const plane_win
 }  // namespace detail
 
 /// Per label (index = label): its neighbours and the area shared with each, sorted by label.
+/// `planes`: the bonds from those planes' sites only (as contact_bonds_by_type's).
 template <class Lattice>
-std::vector<std::vector<neighbour_contact>> neighbour_table(const Lattice& lat, int order = 1) {
+std::vector<std::vector<neighbour_contact>> neighbour_table(const Lattice& lat, int order = 1, const plane_window& planes = {}) {
   std::vector<std::vector<neighbour_contact>> table(lat.label_count());
   const auto add = [&](std::size_t a, std::size_t b) {
     auto& row = table[a];
@@ -60,7 +61,7 @@ std::vector<std::vector<neighbour_contact>> neighbour_table(const Lattice& lat, 
     if (it != row.end() && it->label == b) ++it->area;
     else row.insert(it, {b, 1});
   };
-  detail::for_each_contact_bond(lat, order, [&](auto a, auto b) { add(a, b), add(b, a); });
+  detail::for_each_contact_bond(lat, order, [&](auto a, auto b) { add(a, b), add(b, a); }, planes);
   return table;
 }
 

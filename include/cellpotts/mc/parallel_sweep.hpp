@@ -503,22 +503,32 @@ class parallel_sweep {
       lat.receive_totals(static_cast<label_type>(in.words[k]), totals_at(in.words, k));
     }
   }
-  /// A count over the lattice that adds up over disjoint planes (contact_bonds_by_type's):
-  /// `count(planes)` over every plane here; distributed, each process counts the planes of its own
-  /// layers (current there and in its ghost planes) and the processes that keep every plane get
-  /// the sum, the others their own share (collective, as gather_whole).
-  template <class Count>
-  [[nodiscard]] std::vector<std::int64_t> summed_over_layers(Count&& count) {
-    if (!distributed_) return count(plane_window{});
+  /// The planes whose counts this process makes for the outputs: distributed, those of its own
+  /// layers (current there and in its ghost planes: a count may read a bond's far site); else all.
+  [[nodiscard]] plane_window own_planes() const {
+    if (!distributed_) return {};
+    const auto [lo, hi] = layout_.planes_of(peers_->rank(), peers_->size());
+    return {lo, hi};
+  }
+  /// Distributed: `mine` to the processes that keep every plane, which get every other process's
+  /// words (in rank order), the others nothing (collective, as gather_whole). Else nothing.
+  [[nodiscard]] gathered words_at_wholes(const std::vector<std::uint64_t>& mine) {
+    if (!distributed_) return {};
     count_halo_if_stale();
     const auto me = static_cast<std::uint32_t>(peers_->rank());
-    const auto [lo, hi] = layout_.planes_of(static_cast<int>(me), peers_->size());
-    std::vector<std::int64_t> sum = count(plane_window{lo, hi});
     std::vector<std::vector<std::uint64_t>> to(static_cast<std::size_t>(peers_->size()));
     for (const std::uint32_t w : wholes_)
-      if (w != me) to[w].assign(sum.begin(), sum.end());
-    const auto in = peers_->exchange(to);
-    if (!std::binary_search(wholes_.begin(), wholes_.end(), me)) return sum;
+      if (w != me) to[w] = mine;
+    return peers_->exchange(to);
+  }
+  /// A count over the lattice that adds up over disjoint planes (contact_bonds_by_type's):
+  /// count(own_planes()), plus, at the processes that keep every plane, every other process's
+  /// (collective, as gather_whole): the whole lattice's count there, a share elsewhere.
+  template <class Count>
+  [[nodiscard]] std::vector<std::int64_t> summed_over_layers(Count&& count) {
+    std::vector<std::int64_t> sum = count(own_planes());
+    if (!distributed_) return sum;
+    const auto in = words_at_wholes(std::vector<std::uint64_t>(sum.begin(), sum.end()));
     for (std::size_t r = 0; r < in.size(); ++r) {
       const auto theirs = in.of(r);
       if (theirs.empty()) continue;

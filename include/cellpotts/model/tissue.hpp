@@ -37,6 +37,7 @@
 #include "cellpotts/hamiltonian/activity_constraint.hpp"
 #include "cellpotts/hamiltonian/chemotaxis.hpp"
 #include "cellpotts/io/checkpoint.hpp"
+#include "cellpotts/lattice/contacts.hpp"
 #include "cellpotts/lattice/lattice.hpp"
 #include "cellpotts/mc/metropolis.hpp"
 #include "cellpotts/mc/samplers.hpp"
@@ -368,9 +369,13 @@ class tissue {
   /// without the sites (parallel_sweep::gather_totals; collective, as gather_whole): what rows of
   /// volumes and centres need. No-op otherwise.
   void gather_totals();
-  /// contact_bonds_by_type(lattice()) — distributed, counted by every process over its own planes
-  /// and summed at the one that keeps every plane (the others get their share; collective).
-  [[nodiscard]] std::vector<std::int64_t> contact_bonds_by_type();
+  /// What output rows read from the sites, over the whole lattice: contact_bonds_by_type,
+  /// neighbour_table (lattice/contacts.hpp) and surfaces() of lattice(). Distributed, every process
+  /// counts its own planes and the one that keeps every plane gets the sum, the others their share
+  /// (collective: every process calls them in step); otherwise the plain counts.
+  [[nodiscard]] std::vector<std::int64_t> summed_contact_bonds_by_type();
+  [[nodiscard]] std::vector<std::vector<neighbour_contact>> summed_neighbour_table();
+  [[nodiscard]] std::vector<std::int64_t> summed_surfaces();
   /// A distributed sweep's traffic from this process (parallel_sweep::halo); zeros otherwise.
   [[nodiscard]] halo_traffic halo() const;
   /// Sweeps on `threads` threads from now on (the parallel sweep's; the output is unchanged).
@@ -467,6 +472,8 @@ class tissue {
   void require_labels(std::size_t n, const char* what) const;
   /// Member lists from now on (divisions and removals read a cell's sites from them).
   void keep_members();
+  /// surfaces() counted over the sites of `planes` only (whole: every site, and the kept counts).
+  [[nodiscard]] std::vector<std::int64_t> surfaces_of(const plane_window& planes) const;
   tissue_spec spec_;
   lattice_type lat_;
   rng g_;

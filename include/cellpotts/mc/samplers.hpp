@@ -220,10 +220,9 @@ struct uniform_sampler {
       attempt = b.ok;
       const std::size_t held = keep_first(attempt, left);
       for (std::size_t w = 0; w < words; ++w) live[w] &= attempt[w];
-      if constexpr (requires { visit.prefetch_around(b.target[0]); })
-        if (lat.geo().storage_size() > cached_sites)  // (in cache, the hints only cost)
-          for (std::size_t w = 0; w < words; ++w)
-            for (std::uint64_t bits = live[w]; bits != 0; bits &= bits - 1) visit.prefetch_around(b.target[64 * w + static_cast<std::size_t>(std::countr_zero(bits))]);
+      // No prefetch_around for the live candidates here (the serial blocks have it): after the
+      // null test has loaded each target's line, the hints only queued behind the misses —
+      // without them cellsort_3D ran 0.96–0.97× the time (docs/benchmarks.md).
       for (std::size_t w = 0; w < words; ++w) {
         while (live[w] != 0) {
           const std::size_t i = 64 * w + static_cast<std::size_t>(std::countr_zero(live[w]));

@@ -59,11 +59,6 @@ class metropolis {
     if (st.empty()) throw std::invalid_argument("metropolis: copy order must be 1..4");
     for (const auto& o : st) copy_offsets_.push_back(static_cast<std::int32_t>(lat.geo().linear_offset(o)));
     copy_order_ = copy_order;
-    for (auto o : st) {  // the rows (axis 0 fastest) the copy stencil reaches: a target's neighbourhood
-      o[0] = 0;
-      const auto r = static_cast<std::int32_t>(lat.geo().linear_offset(o));
-      if (std::find(rows_.begin(), rows_.end(), r) == rows_.end()) rows_.push_back(r);
-    }
     bool boundary = Sampler::needs_boundary;
     if constexpr (adaptive) {
       sampler_.choose(lat, copy_offsets_);  // a sampler that decides from the lattice (auto_sampler)
@@ -233,11 +228,6 @@ class metropolis {
       __builtin_prefetch(labels + source);
       __builtin_prefetch(labels + static_cast<std::int64_t>(source) + m.copy_offsets_[direction]);
     }
-    /// A hint: the sites the energy of a copy onto `target` will read.
-    [[gnu::always_inline]] void prefetch_around(site_index target) const noexcept {
-      const auto* t = m.lat_.data() + target;
-      for (std::int32_t r : m.rows_) __builtin_prefetch(t + r);
-    }
     void live_pair(site_index source, std::size_t direction) { m.template attempt_along<true>(source, direction, g, c, guard); }
   };
   template <class Generator>
@@ -260,7 +250,6 @@ class metropolis {
   std::vector<std::int32_t> copy_offsets_;
   std::size_t checked_types_ = 0;
   std::uint64_t checked_labels_ = 0;
-  std::vector<std::int32_t> rows_;  ///< linear offsets of the rows around a site the stencil reaches (0 included)
 };
 
 }  // namespace cellpotts

@@ -113,7 +113,6 @@ struct sampler_visit_archetype {
   bool pair(site_index, std::size_t);
   [[nodiscard]] site_index target(site_index, std::size_t) const noexcept;
   void prefetch(site_index, std::size_t) const noexcept;
-  void prefetch_around(site_index) const noexcept;
   void live_pair(site_index, std::size_t);
 };
 /// A sampler: whether it needs the lattice's boundary set, and sweep(lattice, generator,
@@ -220,9 +219,9 @@ struct uniform_sampler {
       attempt = b.ok;
       const std::size_t held = keep_first(attempt, left);
       for (std::size_t w = 0; w < words; ++w) live[w] &= attempt[w];
-      // No prefetch_around for the live candidates here (the serial blocks have it): after the
-      // null test has loaded each target's line, the hints only queued behind the misses —
-      // without them cellsort_3D ran 0.96–0.97× the time (docs/benchmarks.md).
+      // No hints for the rows around the live candidates' targets: once the null test has
+      // loaded each target's line they only queued behind the misses (cellsort_3D ran 0.95×
+      // the time without them, docs/benchmarks.md).
       for (std::size_t w = 0; w < words; ++w) {
         while (live[w] != 0) {
           const std::size_t i = 64 * w + static_cast<std::size_t>(std::countr_zero(live[w]));
@@ -339,9 +338,6 @@ struct uniform_sampler {
       readers.note(target[i], i);
     }
     const std::size_t words = (m + 63) / 64;
-    if constexpr (requires { visit.prefetch_around(target[0]); })
-      for (std::size_t w = 0; w < words; ++w)
-        for (std::uint64_t bits = live[w]; bits != 0; bits &= bits - 1) visit.prefetch_around(target[64 * w + static_cast<std::size_t>(std::countr_zero(bits))]);
     for (std::size_t w = 0; w < words; ++w) {
       while (live[w] != 0) {
         const std::size_t i = 64 * w + static_cast<std::size_t>(std::countr_zero(live[w]));

@@ -222,14 +222,15 @@ struct uniform_sampler {
       // No hints for the rows around the live candidates' targets: once the null test has
       // loaded each target's line they only queued behind the misses (cellsort_3D ran 0.95×
       // the time without them, docs/benchmarks.md).
-      for (std::size_t w = 0; w < words; ++w) {
+      const std::size_t used = (m + 63) / 64;  // one word in cache-sized blocks
+      for (std::size_t w = 0; w < used; ++w) {
         while (live[w] != 0) {
           const std::size_t i = 64 * w + static_cast<std::size_t>(std::countr_zero(live[w]));
           live[w] &= live[w] - 1;
-          if (!visit.pair(b.source[i], b.direction[i])) continue;
+          if (!visit.pair(b.source[i], b.direction[i]) || i + 1 == m) continue;
           std::array<std::uint64_t, words> reads{};
           k.later_readers(b, i + 1, m, b.target[i], reads.data());
-          for (std::size_t v = w; v < words; ++v) live[v] |= reads[v] & attempt[v];
+          for (std::size_t v = w; v < used; ++v) live[v] |= reads[v] & attempt[v];
         }
       }
       return held;

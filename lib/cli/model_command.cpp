@@ -238,6 +238,13 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
     spdlog::info("parallel sweep: {} on {} thread(s)", layout, std::min(m.spec.threads, m.spec.subdomains > 0 ? m.spec.subdomains : m.spec.threads));
 
   io::trajectory_file cells(out.dir / "cells.csv.part"), contacts(out.dir / "contacts.csv.part");
+  // A record's rows at MCS `at`, from counts summed over a distributed run's ranks (collective)
+  // or from rank 0's own lattice (whole and current: the start, the end).
+  const auto write_rows = [&](std::uint64_t at, bool summed) {
+    const auto counts = counts_for_rows(t, m.output, summed);
+    cells.write(cell_rows(t, m.output, counts, at));
+    contacts.write(contacts_row(lat, counts.bonds_by_type, at));
+  };
   const std::uint64_t resumed_at = t.mcs();
   auto frame = [&](std::uint64_t at) {
     const std::string name = "mcs_" + std::to_string(at);
@@ -260,9 +267,9 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
   } else {
     cells.start();
     contacts.start();
-    const auto counts = counts_for_rows(t, m.output, false);  // rank 0 holds every site now
-    cells.write(cells_header(Dim, m.output.cell_columns) + cell_rows(t, m.output, counts, 0));
-    contacts.write(contacts_header(lat) + contacts_row(lat, counts.bonds_by_type, 0));
+    cells.write(cells_header(Dim, m.output.cell_columns));
+    contacts.write(contacts_header(lat));
+    write_rows(0, false);  // rank 0 holds every site now
     if (m.output.frame_every) frame(0);
   }
   io::progress_meter meter(total > t.mcs() ? total - t.mcs() : 0);
@@ -305,11 +312,7 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
                 if (distributed) gather_for_outputs(t, m, at);
               }),
       run::on(run::every{m.output.record_every},
-              [&](const auto&, std::uint64_t at) {
-                const auto counts = counts_for_rows(t, m.output, distributed);  // collective (follow_tissue in step)
-                cells.write(cell_rows(t, m.output, counts, at));
-                contacts.write(contacts_row(lat, counts.bonds_by_type, at));
-              }),
+              [&](const auto&, std::uint64_t at) { write_rows(at, distributed); }),  // collective (follow_tissue in step)
       run::on(run::every{m.output.frame_every}, [&](const auto&, std::uint64_t at) { frame(at); }),
       // Before the checkpoint: a run resumed from MCS k never skips the check at k.
       run::on(run::every{m.stop.check_every},
@@ -355,11 +358,8 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
                  distributed ? " from the last checkpoint" : "");
     return 130;
   }
-  if (t.mcs() % m.output.record_every != 0) {  // a run that stopped early: its tables end at its final state
-    const auto counts = counts_for_rows(t, m.output, false);  // rank 0 has gathered every site
-    cells.write(cell_rows(t, m.output, counts, t.mcs()));
-    contacts.write(contacts_row(lat, counts.bonds_by_type, t.mcs()));
-  }
+  // A run that stopped early: its tables end at its final state (rank 0 has gathered every site).
+  if (t.mcs() % m.output.record_every != 0) write_rows(t.mcs(), false);
   frame(t.mcs());
   std::vector<std::pair<double, std::string>> series;
   for (const auto f : frames) series.emplace_back(static_cast<double>(f), "frames/mcs_" + std::to_string(f) + ".vti");

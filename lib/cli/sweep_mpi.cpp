@@ -184,9 +184,9 @@ gathered mpi_sweep::exchange(const std::vector<std::vector<std::uint64_t>>& to) 
       if (!w.empty()) throw std::logic_error("mpi_sweep::exchange: two messages from one rank in one exchange");
       w.resize(static_cast<std::size_t>(n));
       check(MPI_Recv(w.data(), n, MPI_UINT64_T, status.MPI_SOURCE, tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "receive");
-    }
-    else
+    } else {
       sched_yield();  // nothing yet: a rank sharing this core (mpirun --oversubscribe) may run
+    }
     if (barrier == MPI_REQUEST_NULL) {
       int sent = 0;
       check(MPI_Testall(static_cast<int>(sends.size()), sends.data(), &sent, MPI_STATUSES_IGNORE), "testall");

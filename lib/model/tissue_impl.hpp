@@ -99,7 +99,7 @@ class tissue_engine {
   /// lattice and nothing without a distributed sweep.
   [[nodiscard]] virtual std::vector<std::int64_t> summed_over_planes(const std::function<std::vector<std::int64_t>(const plane_window&)>& count) = 0;
   [[nodiscard]] virtual plane_window own_planes() const = 0;
-  [[nodiscard]] virtual gathered words_at_writer(const std::vector<std::uint64_t>& mine) = 0;
+  [[nodiscard]] virtual gathered words_at_wholes(const std::vector<std::uint64_t>& mine) = 0;
   virtual void quench() = 0;
   virtual void solve() = 0;  ///< one MCS of every field, in the spec's order
   [[nodiscard]] virtual std::span<const double> field_storage(std::size_t field) const noexcept = 0;
@@ -251,7 +251,7 @@ class engine_of final : public tissue_engine<Dim, Label> {
     return parallel_ ? parallel_->summed_over_layers(count) : count(plane_window{});
   }
   [[nodiscard]] plane_window own_planes() const override { return parallel_ ? parallel_->own_planes() : plane_window{}; }
-  [[nodiscard]] gathered words_at_writer(const std::vector<std::uint64_t>& mine) override {
+  [[nodiscard]] gathered words_at_wholes(const std::vector<std::uint64_t>& mine) override {
     return parallel_ ? parallel_->words_at_wholes(mine) : gathered{};
   }
   void quench() override { mc_.quench(); }
@@ -489,19 +489,13 @@ std::vector<std::vector<neighbour_contact>> tissue<Dim, Label>::summed_neighbour
   for (std::size_t a = 0; a < table.size(); ++a)
     for (const auto& [b, area] : table[a])
       if (a < b) mine.insert(mine.end(), {a, b, static_cast<std::uint64_t>(area)});
-  const auto in = engine_->words_at_writer(mine);
+  const auto in = engine_->words_at_wholes(mine);  // nothing arrives but where every plane is kept
   if (in.words.size() % 3 != 0) throw std::logic_error("tissue: a process's contacts come in threes");
-  const auto add = [&](std::size_t a, std::size_t b, std::int64_t area) {
-    if (a >= table.size() || b >= table.size()) throw std::logic_error("tissue: a process sent a contact of a label that is not");
-    auto& row = table[a];
-    const auto it = std::lower_bound(row.begin(), row.end(), b, [](const neighbour_contact& c, std::size_t l) { return c.label < l; });
-    if (it != row.end() && it->label == b) it->area += area;
-    else row.insert(it, {b, area});
-  };
   for (std::size_t k = 0; k < in.words.size(); k += 3) {
     const auto a = static_cast<std::size_t>(in.words[k]), b = static_cast<std::size_t>(in.words[k + 1]);
+    if (a >= table.size() || b >= table.size()) throw std::logic_error("tissue: a process sent a contact of a label that is not");
     const auto area = static_cast<std::int64_t>(in.words[k + 2]);
-    add(a, b, area), add(b, a, area);
+    add_contact(table, a, b, area), add_contact(table, b, a, area);
   }
   return table;
 }

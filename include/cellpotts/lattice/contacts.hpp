@@ -50,18 +50,20 @@ void for_each_contact_bond(const Lattice& lat, int order, F&& f, const plane_win
 }
 }  // namespace detail
 
+/// `area` more bonds between labels a and b in a neighbour table's row of a (kept sorted by label).
+inline void add_contact(std::vector<std::vector<neighbour_contact>>& table, std::size_t a, std::size_t b, std::int64_t area = 1) {
+  auto& row = table[a];
+  const auto it = std::lower_bound(row.begin(), row.end(), b, [](const neighbour_contact& c, std::size_t l) { return c.label < l; });
+  if (it != row.end() && it->label == b) it->area += area;
+  else row.insert(it, {b, area});
+}
+
 /// Per label (index = label): its neighbours and the area shared with each, sorted by label.
 /// `planes`: the bonds from those planes' sites only (as contact_bonds_by_type's).
 template <class Lattice>
 std::vector<std::vector<neighbour_contact>> neighbour_table(const Lattice& lat, int order = 1, const plane_window& planes = {}) {
   std::vector<std::vector<neighbour_contact>> table(lat.label_count());
-  const auto add = [&](std::size_t a, std::size_t b) {
-    auto& row = table[a];
-    const auto it = std::lower_bound(row.begin(), row.end(), b, [](const neighbour_contact& c, std::size_t l) { return c.label < l; });
-    if (it != row.end() && it->label == b) ++it->area;
-    else row.insert(it, {b, 1});
-  };
-  detail::for_each_contact_bond(lat, order, [&](auto a, auto b) { add(a, b), add(b, a); }, planes);
+  detail::for_each_contact_bond(lat, order, [&](auto a, auto b) { add_contact(table, a, b), add_contact(table, b, a); }, planes);
   return table;
 }
 

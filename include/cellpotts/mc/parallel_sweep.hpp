@@ -492,11 +492,7 @@ class parallel_sweep {
     for (std::size_t c = 0; c < holders_.size(); ++c)
       if (c != env && !holders_.empty(c) && holders_.front(c) == me)
         for (const label_type l : labels_of_cell(c)) put_totals(mine, l, lat.stats(l));
-    std::vector<std::vector<std::uint64_t>> to(static_cast<std::size_t>(peers_->size()));
-    for (const std::uint32_t w : wholes_)
-      if (w != me) to[w] = mine;
-    const auto in = peers_->exchange(to);
-    if (!std::binary_search(wholes_.begin(), wholes_.end(), me)) return;
+    const auto in = words_at_wholes(mine);  // nothing arrives elsewhere
     if (in.words.size() % totals_words != 0) throw std::logic_error("parallel_sweep: a cell's totals come in records of 2 + dimension words");
     for (std::size_t k = 0; k < in.words.size(); k += totals_words) {
       if (in.words[k] >= lat.label_count()) throw std::logic_error("parallel_sweep: a process sent totals of a label that is not");

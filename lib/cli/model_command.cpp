@@ -149,18 +149,37 @@ std::string contacts_row(const Lattice& lat, const std::vector<std::int64_t>& m,
   return r + "\n";
 }
 
-/// The MCS at which rank 0 of a distributed run writes from its whole lattice (frames, a
-/// checkpoint) and so first gathers it (tissue::gather_whole).
-bool whole_due(const model::model_file& m, std::uint64_t at) {
-  return run::every{m.output.frame_every}(at) || run::every{m.output.checkpoint_every}(at);
-}
-/// A distributed run's gathers before rank 0 writes at MCS `at` (collective: run_tissue and
-/// follow_tissue alike): the whole lattice when whole_due, else, for rows, every cell's totals
-/// (what rows read from the sites is summed over the processes' planes: counts_for_rows).
+/// A distributed run's gathers before rank 0 writes rows at MCS `at` (collective: run_tissue and
+/// follow_tissue alike): every cell's totals (what rows read from the sites is summed over the
+/// processes' planes: counts_for_rows). Frames and checkpoints gather nothing: their sites are
+/// sent to rank 0 a plane at a time as it writes (tissue::for_each_plane_at_writer).
 template <class Tissue>
-void gather_for_outputs(Tissue& t, const model::model_file& m, std::uint64_t at) {
-  if (whole_due(m, at)) t.gather_whole();
-  else if (run::every{m.output.record_every}(at)) t.gather_totals();
+void gather_for_rows(Tissue& t, const model::model_file& m, std::uint64_t at) {
+  if (run::every{m.output.record_every}(at)) t.gather_totals();
+}
+
+/// A process's tissue of a distributed run from its share of a whole tissue's state (as
+/// tissue::save_share cuts it): `state(take)` hands take(std::string_view) the state's bytes in
+/// pieces, then `sites(take)` the share's sites' pieces (io::emit_share_sites).
+template <class Tissue, class State, class Sites>
+std::unique_ptr<Tissue> tissue_from_share(const model::tissue_spec& spec, sweep_peers& peers, State&& state, Sites&& sites) {
+  auto t = std::make_unique<Tissue>(spec, Tissue::window_of(spec, peers.rank(), peers.size()));
+  t->spread_over(&peers, sharing::distributed);
+  std::string share;
+  state([&](std::string_view piece) { share += piece; });
+  t->load(io::checkpoint_archive::decode(share, "rank 0's share of the state", Tissue::checkpoint_model()));
+  share = std::string();
+  std::size_t n = 0;  // then the planes' sites, a piece at a time
+  sites([&](std::string_view piece) { n += io::take_share_sites(t->lattice(), n, piece); });
+  if (n != t->lattice().share_size())
+    throw std::logic_error("rank 0 sent " + std::to_string(n) + " sites of the " + std::to_string(t->lattice().share_size()) + " this rank keeps");
+  return t;
+}
+/// Each process of a distributed run starts from its own window (tissue::windows_set_up) when the
+/// run is fresh and the model allows it: then no process builds the whole lattice.
+template <class Tissue>
+bool windows_start(const model::model_file& m, bool resumed) {
+  return !resumed && Tissue::windows_set_up(m.spec);
 }
 
 /// What an MPI rank reports at the end of a run: its peak and final memory, its halo traffic.
@@ -183,22 +202,37 @@ template <class Tissue>
 int run_tissue(const model::model_file& m, const model_folder& out, bool resume, mpi_sweep* peers) {
   constexpr std::size_t Dim = Tissue::dimension;
   const std::string model_text = model::to_toml(m);
+  // Distributed where the model allows it: each rank keeps only the planes it sweeps, rank 0
+  // too (it writes frames and checkpoints from the planes the others send it as it writes);
+  // follow_tissue decides the same from the same spec.
+  const std::string not_distributed = peers ? model::distributed_refusal(m.spec) : std::string();
+  const bool distributed = peers && not_distributed.empty();
+  const bool own_window = distributed && windows_start<Tissue>(m, resume);
   {  // A lattice beyond this machine's memory is a clear error, not an allocation failure later.
     coord<Dim> e{};
     std::array<boundary, Dim> bc{};
     for (std::size_t a = 0; a < Dim; ++a) e[a] = m.spec.extent[a], bc[a] = m.spec.boundaries[a];
-    // The per-site arrays, about as much again for the boundary set and the sampler, 64 MB else.
-    const double need = 2.0 * static_cast<double>(Tissue::lattice_type::bytes_needed(geometry<Dim>(e, bc))) + 64e6;
+    const geometry<Dim> geo(e, bc);
+    // The per-site arrays (of rank 0's window where it sets up only that), about as much again
+    // for the boundary set and the sampler, 64 MB else.
+    double share = 1;
+    if (own_window) {
+      const auto w = Tissue::window_of(m.spec, 0, peers->size());
+      share = std::min(1.0, static_cast<double>(w.hi - w.lo) / static_cast<double>(geo.extent(Dim - 1)));
+    }
+    const double need = 2.0 * share * static_cast<double>(Tissue::lattice_type::bytes_needed(geo)) + 64e6;
     if (need > available_memory_bytes())
-      throw io::config_error("potts.dimensions: the lattice " + geometry<Dim>(e, bc).describe() + " needs about " +
-                             std::to_string(static_cast<long long>(need / 1048576.0)) + " MiB; " + available_memory_text() + " available");
+      throw io::config_error("potts.dimensions: the lattice " + geo.describe() + " needs about " +
+                             std::to_string(static_cast<long long>(need / 1048576.0)) + " MiB" + (own_window ? " on rank 0" : "") + "; " +
+                             available_memory_text() + " available");
   }
-  // Built before anything is written: a model that cannot be made leaves nothing behind.
-  Tissue t(m.spec);
-  // Distributed where the model allows it (each rank then keeps only the planes it sweeps);
-  // follow_tissue decides the same from the same spec.
-  const std::string not_distributed = peers ? model::distributed_refusal(m.spec) : std::string();
-  if (peers) t.spread_over(peers, not_distributed.empty() ? sharing::distributed : sharing::replicated);
+  // Built before anything is written: a model that cannot be made leaves nothing behind. A rank
+  // that starts from its own window never builds the whole lattice; otherwise rank 0 builds it
+  // (or reads it back) once, to send every rank its share.
+  std::unique_ptr<Tissue> whole, mine;
+  if (own_window) mine = std::make_unique<Tissue>(m.spec, Tissue::window_of(m.spec, 0, peers->size()), Tissue::window_start::by_initialisers);
+  else whole = std::make_unique<Tissue>(m.spec);
+  if (peers && !distributed) whole->spread_over(peers, sharing::replicated);
   const std::uint64_t total = m.spec.steps + m.spec.anneal;
   std::optional<io::folder_lock> lock;
   lock.emplace(out.dir);
@@ -218,7 +252,7 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
     frames = r.template get_vector<std::uint64_t>();
     wall_before = r.template get<double>();
     r.finish();
-    t.load(*saved);
+    whole->load(*saved);
   } else {
     if (fs::exists(out.checkpoint()) || fs::exists(out.dir / "cells.csv") || fs::exists(out.dir / "cells.csv.part"))
       throw io::config_error(out.dir.string() + ": already holds a run (use --resume, or another --out)");
@@ -230,18 +264,54 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
   if (ec) throw io::io_error(out.frames().string() + ": cannot create the folder: " + ec.message());
   const std::string stored_model = io::read_file(out.model());
 
+  {
+    const Tissue& first = whole ? *whole : *mine;
+    spdlog::info("cellpotts {} model '{}': {}D {} sites ({}-bit labels), {} types, {} cells, T = {}, seed {}, {} MCS{} -> {}", version_string,
+                 m.spec.name, Dim, first.lattice().site_count(), 8 * sizeof(typename Tissue::label_type), m.spec.types.size(), first.cell_count(),
+                 m.spec.temperature, m.spec.seed, m.spec.steps,
+                 m.spec.anneal ? " + " + std::to_string(m.spec.anneal) + " at T = 0" : std::string(), out.dir.string());
+    if (const auto layout = first.sweep_layout(); !layout.empty())
+      spdlog::info("parallel sweep: {} on {} thread(s)", layout, std::min(m.spec.threads, m.spec.subdomains > 0 ? m.spec.subdomains : m.spec.threads));
+  }
+  if (peers) {
+    peers->begin(true, saved.has_value());
+    if (distributed) {
+      if (own_window) {
+        mine->spread_over(peers, sharing::distributed);
+      } else {  // every rank starts from its share of the whole state, rank 0 too; then the whole goes
+        const auto share_of = [&](int r) {
+          const auto window = Tissue::window_of(m.spec, r, peers->size());
+          return std::pair{[&, window](const mpi_sweep::piece_sink& emit) {
+                             io::checkpoint_archive::stream(Tissue::checkpoint_model(), [&](io::checkpoint_archive& a) { whole->save_share(a, window); }, emit);
+                           },
+                           [&, window](const mpi_sweep::piece_sink& emit) { io::emit_share_sites(whole->lattice(), window, emit); }};
+        };
+        for (int r = 1; r < peers->size(); ++r) {  // streamed
+          const auto [state, sites] = share_of(r);
+          peers->send_pieces(r, state);
+          peers->send_pieces(r, sites);
+        }
+        const auto [state, sites] = share_of(0);
+        mine = tissue_from_share<Tissue>(m.spec, *peers, state, sites);
+        whole.reset();
+      }
+      spdlog::info("spread over {} MPI ranks, distributed: each keeps the planes it sweeps{}", peers->size(),
+                   own_window ? ", set up by itself" : ", sent by rank 0");
+    } else {
+      spdlog::info("spread over {} MPI ranks, replicated (each holds the whole model): {}", peers->size(), not_distributed);
+    }
+  }
+  Tissue& t = whole ? *whole : *mine;
   const auto& lat = t.lattice();
-  spdlog::info("cellpotts {} model '{}': {}D {} sites ({}-bit labels), {} types, {} cells, T = {}, seed {}, {} MCS{} -> {}", version_string,
-               m.spec.name, Dim, lat.site_count(), 8 * sizeof(typename Tissue::label_type), m.spec.types.size(), t.cell_count(), m.spec.temperature, m.spec.seed,
-               m.spec.steps, m.spec.anneal ? " + " + std::to_string(m.spec.anneal) + " at T = 0" : std::string(), out.dir.string());
-  if (const auto layout = t.sweep_layout(); !layout.empty())
-    spdlog::info("parallel sweep: {} on {} thread(s)", layout, std::min(m.spec.threads, m.spec.subdomains > 0 ? m.spec.subdomains : m.spec.threads));
+  // The sites writers read: a distributed run's planes, sent to rank 0 as it writes (each
+  // writer then ends the other ranks' serve_writer: frame, save), else its own lattice.
+  const auto sites = distributed ? t.planes_at_writer() : lat.planes();
 
   io::trajectory_file cells(out.dir / "cells.csv.part"), contacts(out.dir / "contacts.csv.part");
-  // A record's rows at MCS `at`, from counts summed over a distributed run's ranks (collective)
-  // or from rank 0's own lattice (whole and current: the start, the end).
-  const auto write_rows = [&](std::uint64_t at, bool summed) {
-    const auto counts = counts_for_rows(t, m.output, summed);
+  // A record's rows at MCS `at`, from counts summed over a distributed run's ranks (collective,
+  // its totals gathered first: gather_for_rows) or from rank 0's own lattice.
+  const auto write_rows = [&](std::uint64_t at) {
+    const auto counts = counts_for_rows(t, m.output, distributed);
     cells.write(cell_rows(t, m.output, counts, at));
     contacts.write(contacts_row(lat, counts.bonds_by_type, at));
   };
@@ -254,8 +324,9 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
       fields.push_back({m.spec.fields[k].name, [f](site_index s) { return f[s]; }});
     }
     io::write_file_streamed(out.frames() / (name + ".vti"),
-                            [&](const auto& emit) { io::vti_to(lat, fields, at, m.spec.name, {true, true, true}, emit); });
-    const auto img = io::render(lat, {io::view_kind::frame, -1, io::colour_mode::type, Dim == 2 ? 4 : 3, true, true});
+                            [&](const auto& emit) { io::vti_to(lat, sites, fields, at, m.spec.name, {true, true, true}, emit); });
+    const auto img = io::render(lat, sites, {io::view_kind::frame, -1, io::colour_mode::type, Dim == 2 ? 4 : 3, true, true});
+    if (distributed) t.writer_done();
     io::write_png(out.frames() / (name + ".png"), img.width, img.height, img.pixels,
                   "cellpotts " + std::string(version_string) + ", " + m.spec.name + ", MCS " + std::to_string(at));
     if (frames.empty() || frames.back() != at) frames.push_back(at);
@@ -263,13 +334,14 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
   if (saved) {
     io::load_observer(*saved, "observer.cells", cells);
     io::load_observer(*saved, "observer.contacts", contacts);
+    saved.reset();  // the whole file's bytes
     spdlog::info("resumed at MCS {}", resumed_at);
   } else {
     cells.start();
     contacts.start();
     cells.write(cells_header(Dim, m.output.cell_columns));
     contacts.write(contacts_header(lat));
-    write_rows(0, false);  // rank 0 holds every site now
+    write_rows(0);  // collective (follow_tissue in step): every rank has every cell's totals now
     if (m.output.frame_every) frame(0);
   }
   io::progress_meter meter(total > t.mcs() ? total - t.mcs() : 0);
@@ -278,41 +350,26 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
     io::write_checkpoint(out.checkpoint(), Tissue::checkpoint_model(), [&](io::checkpoint_archive& a) {
       io::save_observer(a, "observer.cells", cells);  // the rows on disk before the state that follows them
       io::save_observer(a, "observer.contacts", contacts);
-      t.save(a);
+      t.save(a, sites);
       auto& w = a.add("run");
       w.put_string(stored_model);
       w.put_vector(frames);
       w.put(wall);
     });
+    if (distributed) t.writer_done();
   };
-  if (peers) {
-    peers->begin(true, saved.has_value());
-    if (not_distributed.empty()) {
-      for (int r = 1; r < peers->size(); ++r) {  // each other rank starts from its share of this state, streamed
-        const auto window = Tissue::window_of(m.spec, r, peers->size());
-        const auto save_share = [&](io::checkpoint_archive& a) { t.save_share(a, window); };  // the sites follow
-        peers->send_pieces(r, [&](const mpi_sweep::piece_sink& emit) { io::checkpoint_archive::stream(Tissue::checkpoint_model(), save_share, emit); });
-        peers->send_pieces(r, [&](const mpi_sweep::piece_sink& emit) { io::emit_share_sites(t.lattice(), window, emit); });
-      }
-      spdlog::info("spread over {} MPI ranks, distributed: each keeps the planes it sweeps, rank 0 all of them (gathered when it writes)", peers->size());
-    } else {
-      spdlog::info("spread over {} MPI ranks, replicated (each holds the whole model): {}", peers->size(), not_distributed);
-    }
-  }
   model_interrupted = 0;
   std::signal(SIGINT, on_model_signal);
   std::signal(SIGTERM, on_model_signal);
   std::string status = "completed";
-  const bool distributed = peers && not_distributed.empty();
   run::run_until(
       t, total,
-      // First: rank 0's planes beyond its window, before anything reads them (follow_tissue in step).
+      // First: the cells' totals for rows, before anything reads them (follow_tissue in step).
       run::on(run::always{},
               [&](const auto&, std::uint64_t at) {
-                if (distributed) gather_for_outputs(t, m, at);
+                if (distributed) gather_for_rows(t, m, at);
               }),
-      run::on(run::every{m.output.record_every},
-              [&](const auto&, std::uint64_t at) { write_rows(at, distributed); }),  // collective (follow_tissue in step)
+      run::on(run::every{m.output.record_every}, [&](const auto&, std::uint64_t at) { write_rows(at); }),  // collective (follow_tissue in step)
       run::on(run::every{m.output.frame_every}, [&](const auto&, std::uint64_t at) { frame(at); }),
       // Before the checkpoint: a run resumed from MCS k never skips the check at k.
       run::on(run::every{m.stop.check_every},
@@ -327,15 +384,34 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
       run::on(run::every{m.output.checkpoint_every}, [&](const auto&, std::uint64_t) { save(); }),
       run::stop_on_flag(model_interrupted,
                         [&] {
-                          // Distributed: rank 0's lattice is current only in its window now; the
-                          // last checkpoint stands (a resumed run gives the same bytes from it).
+                          // Distributed: a checkpoint now would need the other ranks, which are
+                          // still sweeping; the last periodic one stands (a resumed run gives the
+                          // same bytes from it).
                           if (!distributed) save();
                           status = "interrupted";
                         }),
       run::on(run::always{}, [&](const auto&, std::uint64_t at) { meter.update(at - resumed_at); }));
   meter.finish();
-  if (distributed && status != "interrupted" && !whole_due(m, t.mcs())) t.gather_whole();  // for the final outputs
-  if (peers && status != "interrupted") {  // every rank's peak memory (follow_tissue's gather)
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (status == "interrupted") {
+    spdlog::info("interrupted at MCS {}; `cellpotts run --resume {}` continues{}", t.mcs(), out.dir.string(),
+                 distributed ? " from the last checkpoint" : "");
+    return 130;
+  }
+  // A run that stopped early: its tables end at its final state. (Collective from here to the
+  // report, follow_tissue in step.)
+  if (t.mcs() % m.output.record_every != 0) {
+    if (distributed) t.gather_totals();
+    write_rows(t.mcs());
+  }
+  frame(t.mcs());
+  std::vector<std::pair<double, std::string>> series;
+  for (const auto f : frames) series.emplace_back(static_cast<double>(f), "frames/mcs_" + std::to_string(f) + ".vti");
+  io::write_file_atomically(out.dir / "frames.pvd", io::pvd_of(series));
+  save();
+  const double energy = t.summed_total_energy();  // the totals are those of the last rows
+  if (peers) {  // every rank's peak memory (follow_tissue's gather)
     std::string peaks, now;
     const auto mib = [](std::uint64_t b) { return std::to_string(static_cast<long long>(static_cast<double>(b) / 1048576.0 + 0.5)); };
     const auto all = peers->gather(rank_report(t));
@@ -348,23 +424,8 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
       add(shared, std::to_string(w[2] ? static_cast<long long>(100.0 * static_cast<double>(w[3]) / static_cast<double>(w[2]) + 0.5) : 0) + " %");
     }
     spdlog::info("memory per MPI rank: peak {} MiB; at the end {} MiB", peaks, now);
-    if (not_distributed.empty())
-      spdlog::info("halo exchange per MPI rank: copies that concerned another rank {}; sent point to point {} MiB", shared, words);
+    if (distributed) spdlog::info("halo exchange per MPI rank: copies that concerned another rank {}; sent point to point {} MiB", shared, words);
   }
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
-  if (status == "interrupted") {
-    spdlog::info("interrupted at MCS {}; `cellpotts run --resume {}` continues{}", t.mcs(), out.dir.string(),
-                 distributed ? " from the last checkpoint" : "");
-    return 130;
-  }
-  // A run that stopped early: its tables end at its final state (rank 0 has gathered every site).
-  if (t.mcs() % m.output.record_every != 0) write_rows(t.mcs(), false);
-  frame(t.mcs());
-  std::vector<std::pair<double, std::string>> series;
-  for (const auto f : frames) series.emplace_back(static_cast<double>(f), "frames/mcs_" + std::to_string(f) + ".vti");
-  io::write_file_atomically(out.dir / "frames.pvd", io::pvd_of(series));
-  save();
   cells.finish(out.dir / "cells.csv");
   contacts.finish(out.dir / "contacts.csv");
   const auto& c = t.counts();
@@ -376,7 +437,7 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
                 "  \"resumed_at\": %llu\n}\n",
                 version_string, io::printable(m.spec.name).c_str(), status.c_str(), static_cast<unsigned long long>(t.mcs()),
                 t.cell_count(), static_cast<unsigned long long>(c.attempts), static_cast<unsigned long long>(c.accepted),
-                t.total_energy(), wall, static_cast<unsigned long long>(resumed_at));
+                energy, wall, static_cast<unsigned long long>(resumed_at));
   io::write_file_atomically(out.summary(), json);
   if (!t.sweep_layout().empty())
     spdlog::info("parallel sweep: {} attempts held back this session (a cell in several blocks' zones, owned by another)", t.held_back());
@@ -385,8 +446,9 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
 }
 
 /// The ranks of an MPI run but rank 0: rank 0 decides and writes; these hold the same model and
-/// step it in lock-step (their share of the subdomains swept, the others' replayed). Signals are
-/// left to rank 0, which checkpoints and then ends every rank.
+/// step it in lock-step (their share of the subdomains swept, the others' replayed or sent as
+/// labels), making the same collectives as run_tissue in the same order. Signals are left to
+/// rank 0, which checkpoints and then ends every rank.
 template <class Tissue>
 int follow_tissue(const model::model_file& m, const model_folder& out, mpi_sweep& peers) {
   std::signal(SIGINT, SIG_IGN);
@@ -396,34 +458,42 @@ int follow_tissue(const model::model_file& m, const model_folder& out, mpi_sweep
   try {
     std::unique_ptr<Tissue> t;
     const bool distributed = model::distributed_refusal(m.spec).empty();  // as run_tissue decides
-    if (distributed) {  // this rank's planes, rank 0's state
-      t = std::make_unique<Tissue>(m.spec, Tissue::window_of(m.spec, peers.rank(), peers.size()));
+    if (distributed && windows_start<Tissue>(m, start.resumed)) {  // this rank's planes, set up here
+      t = std::make_unique<Tissue>(m.spec, Tissue::window_of(m.spec, peers.rank(), peers.size()), Tissue::window_start::by_initialisers);
       t->spread_over(&peers, sharing::distributed);
-      std::string share;
-      peers.receive_pieces([&](std::string_view piece) { share += piece; });
-      t->load(io::checkpoint_archive::decode(share, "rank 0's share of the state", Tissue::checkpoint_model()));
-      share = std::string();
-      std::size_t sites = 0;  // then the planes' sites, a piece at a time
-      peers.receive_pieces([&](std::string_view piece) { sites += io::take_share_sites(t->lattice(), sites, piece); });
-      if (sites != t->lattice().share_size())
-        throw std::logic_error("rank 0 sent " + std::to_string(sites) + " sites of the " + std::to_string(t->lattice().share_size()) + " this rank keeps");
+    } else if (distributed) {  // this rank's planes, rank 0's state
+      const auto from_rank0 = [&](const mpi_sweep::piece_sink& take) { peers.receive_pieces(take); };
+      t = tissue_from_share<Tissue>(m.spec, peers, from_rank0, from_rank0);
     } else {
       t = std::make_unique<Tissue>(m.spec);
       t->spread_over(&peers, sharing::replicated);
       if (start.resumed) t->load(io::read_checkpoint(out.checkpoint(), Tissue::checkpoint_model()));
     }
+    const auto rows = [&] { (void)counts_for_rows(*t, m.output, true); };  // rank 0's
+    if (distributed && !start.resumed) {  // rank 0's outputs at MCS 0
+      rows();
+      if (m.output.frame_every) t->serve_writer();
+    }
     const std::uint64_t total = m.spec.steps + m.spec.anneal;
     const bool stops = m.stop.max_cells > 0 || m.stop.min_cells > 0;
     while (t->mcs() < total) {  // rank 0's run_until, its stop condition included
       t->step();
+      const std::uint64_t at = t->mcs();
       if (distributed) {
-        gather_for_outputs(*t, m, t->mcs());
-        if (run::every{m.output.record_every}(t->mcs())) (void)counts_for_rows(*t, m.output, true);  // rank 0's rows
+        gather_for_rows(*t, m, at);
+        if (run::every{m.output.record_every}(at)) rows();
+        if (run::every{m.output.frame_every}(at)) t->serve_writer();
       }
       // Rank 0's count decides: a distributed rank's totals of cells away from its planes are stale.
-      if (stops && m.stop.check_every != 0 && t->mcs() % m.stop.check_every == 0 && peers.rank0_says(false)) break;
+      if (stops && m.stop.check_every != 0 && at % m.stop.check_every == 0 && peers.rank0_says(false)) break;
+      if (distributed && run::every{m.output.checkpoint_every}(at)) t->serve_writer();
     }
-    if (distributed && !whole_due(m, t->mcs())) t->gather_whole();  // rank 0's final outputs
+    if (distributed) {  // rank 0's final outputs
+      if (t->mcs() % m.output.record_every != 0) t->gather_totals(), rows();
+      t->serve_writer();  // the frame
+      t->serve_writer();  // the checkpoint
+      (void)t->summed_total_energy();
+    }
     (void)peers.gather(rank_report(*t));  // rank 0's report
   } catch (const std::exception& e) {
     spdlog::error("MPI rank {}: {}", peers.rank(), e.what());

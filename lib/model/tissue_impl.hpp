@@ -3,6 +3,7 @@
 // combination, and the model around it. Private to lib/model/.
 #pragma once
 
+#include <bit>
 #include <cmath>
 #include <algorithm>
 #include <fstream>
@@ -95,11 +96,18 @@ class tissue_engine {
   [[nodiscard]] virtual halo_traffic halo() const = 0;
   virtual void gather_whole() = 0;
   virtual void gather_totals() = 0;
-  /// parallel_sweep::summed_over_layers, and its parts (own_planes, words_at_wholes): the whole
+  /// parallel_sweep::summed_over_layers, and its parts (own_planes, words_at_writers): the whole
   /// lattice and nothing without a distributed sweep.
   [[nodiscard]] virtual std::vector<std::int64_t> summed_over_planes(const std::function<std::vector<std::int64_t>(const plane_window&)>& count) = 0;
   [[nodiscard]] virtual plane_window own_planes() const = 0;
-  [[nodiscard]] virtual gathered words_at_wholes(const std::vector<std::uint64_t>& mine) = 0;
+  [[nodiscard]] virtual gathered words_at_writers(const std::vector<std::uint64_t>& mine) = 0;
+  /// parallel_sweep::planes_at_writer, serve_writer, writer_done: the lattice's own planes and
+  /// nothing without a distributed sweep.
+  virtual void planes_at_writer(const plane_window& w, const plane_visitor<Label, typename lattice_type::image_type>& visit) = 0;
+  virtual void serve_writer() = 0;
+  virtual void writer_done() = 0;
+  /// total() summed over a distributed run's processes at process 0 (collective); else total().
+  [[nodiscard]] virtual double summed_total() = 0;
   virtual void quench() = 0;
   virtual void solve() = 0;  ///< one MCS of every field, in the spec's order
   [[nodiscard]] virtual std::span<const double> field_storage(std::size_t field) const noexcept = 0;
@@ -118,7 +126,8 @@ class tissue_engine {
   virtual void recount() = 0;
   [[nodiscard]] virtual double total() const = 0;
   /// The whole state, or (a window) what one process of a distributed run needs of it.
-  virtual void save(io::checkpoint_archive& a, const plane_window& share) const = 0;
+  /// `from`: the sites to save (a distributed run's writer: planes_at_writer), else the lattice's.
+  virtual void save(io::checkpoint_archive& a, const plane_window& share, const typename lattice_type::planes_type* from = nullptr) const = 0;
   virtual void load_sweep(const io::checkpoint_archive& a) = 0;
   virtual void load_terms(const io::checkpoint_archive& a) = 0;
 };
@@ -251,8 +260,31 @@ class engine_of final : public tissue_engine<Dim, Label> {
     return parallel_ ? parallel_->summed_over_layers(count) : count(plane_window{});
   }
   [[nodiscard]] plane_window own_planes() const override { return parallel_ ? parallel_->own_planes() : plane_window{}; }
-  [[nodiscard]] gathered words_at_wholes(const std::vector<std::uint64_t>& mine) override {
-    return parallel_ ? parallel_->words_at_wholes(mine) : gathered{};
+  [[nodiscard]] gathered words_at_writers(const std::vector<std::uint64_t>& mine) override {
+    return parallel_ ? parallel_->words_at_writers(mine) : gathered{};
+  }
+  void planes_at_writer(const plane_window& w, const plane_visitor<Label, typename lattice_type::image_type>& visit) override {
+    if (parallel_) parallel_->planes_at_writer(w, visit);
+    else lat_.visit_planes(w, visit);
+  }
+  void serve_writer() override {
+    if (parallel_) parallel_->serve_writer();
+  }
+  void writer_done() override {
+    if (parallel_) parallel_->writer_done();
+  }
+  [[nodiscard]] double summed_total() override {
+    if (!parallel_ || !parallel_->distributed()) return total();
+    // The interface term over each process's own planes (it reads the ghost planes around
+    // them), summed at process 0 in rank order; the other terms read totals, which process 0
+    // has (gather_totals first): total()'s terms in its order, rounded in another.
+    double contact = h_.template term<0>().total_over(lat_, parallel_->own_planes());
+    const auto in = parallel_->words_at_writers({std::bit_cast<std::uint64_t>(contact)});
+    for (std::size_t r = 0; r < in.size(); ++r)
+      if (const auto theirs = in.of(r); !theirs.empty()) contact += std::bit_cast<double>(theirs[0]);
+    double e = 0.0 + contact + h_.template term<1>().total(lat_);
+    if constexpr (ConservativeTerm<optional_terms, lattice_type>) e += h_.template term<2>().total(lat_);
+    return e;
   }
   void quench() override { mc_.quench(); }
   void solve() override {
@@ -314,9 +346,10 @@ class engine_of final : public tissue_engine<Dim, Label> {
   }
   void recount() override { extras().template term<surface_term>().recount(lat_); }
   [[nodiscard]] double total() const override { return h_.total(lat_); }
-  void save(io::checkpoint_archive& a, const plane_window& share) const override {
+  void save(io::checkpoint_archive& a, const plane_window& share, const typename lattice_type::planes_type* from) const override {
     io::save_sweep(a, mc_);
-    if (share.whole()) io::save_lattice(a, lat_);
+    if (from) io::save_lattice(a, lat_, *from);
+    else if (share.whole()) io::save_lattice(a, lat_);
     else io::save_lattice_share(a, lat_, share);
     io::save_terms(a, h_);
     for (std::size_t k = 0; k < fields_.size(); ++k) io::save_field(a, field_names_[k], lat_, *fields_[k]);
@@ -392,9 +425,16 @@ std::unique_ptr<tissue_engine<Dim, Label>> make_engine(lattice<Dim, Label>& lat,
 
 // ----- the model ---------------------------------------------------------------------------------
 template <std::size_t Dim, class Label>
-tissue<Dim, Label>::tissue(tissue_spec spec) : tissue(std::move(spec), plane_window{}, true) {}
+tissue<Dim, Label>::tissue(tissue_spec spec) : tissue(std::move(spec), plane_window{}, true, false) {}
 template <std::size_t Dim, class Label>
-tissue<Dim, Label>::tissue(tissue_spec spec, plane_window window) : tissue(std::move(spec), window, false) {}
+tissue<Dim, Label>::tissue(tissue_spec spec, plane_window window) : tissue(std::move(spec), window, false, false) {}
+template <std::size_t Dim, class Label>
+tissue<Dim, Label>::tissue(tissue_spec spec, plane_window window, window_start start)
+    : tissue(std::move(spec), window, start == window_start::by_initialisers, true) {}
+template <std::size_t Dim, class Label>
+bool tissue<Dim, Label>::windows_set_up(const tissue_spec& spec) {
+  return spec.initializers.empty() || (spec.initializers.size() == 1 && !std::holds_alternative<pif_spec>(spec.initializers.front()));
+}
 template <std::size_t Dim, class Label>
 plane_window tissue<Dim, Label>::window_of(const tissue_spec& spec, int rank, int ranks) {
   const auto geo = tissue_detail::geometry_of<Dim>(spec);
@@ -402,9 +442,12 @@ plane_window tissue<Dim, Label>::window_of(const tissue_spec& spec, int rank, in
   return decomposition<Dim>::of(geo, resolved_subdomains(spec), block_separation(reach)).window_of(rank, ranks, ghost_planes(reach));
 }
 template <std::size_t Dim, class Label>
-tissue<Dim, Label>::tissue(tissue_spec spec, plane_window window, bool initialise)
+tissue<Dim, Label>::tissue(tissue_spec spec, plane_window window, bool initialise, bool windowed_start)
     : spec_(std::move(spec)), lat_(tissue_detail::geometry_of<Dim>(spec_), window), g_(spec_.seed) {
-  if (!initialise) require_distributable();  // a process's share of a distributed run
+  if (!initialise || windowed_start) require_distributable();  // a process of a distributed run
+  if (initialise && windowed_start && !windows_set_up(spec_))
+    throw std::invalid_argument("model: a process cannot set up its own window of this model (a PIF file, or several initialisers): "
+                                "start it from a whole tissue's share");
   std::vector<type_id> types;
   for (const auto& t : spec_.types) types.push_back(lat_.add_type(t.name, t.frozen));
   if (!spec_.fields.empty()) lat_.track_members();  // the fields' sources are read from the members
@@ -421,6 +464,7 @@ tissue<Dim, Label>::tissue(tissue_spec spec, plane_window window, bool initialis
                                     : std::string("model: potts.label_bits: the initialisers place more than 65 534 cells, more than 16-bit "
                                                   "labels hold (model::with_tissue_type builds a tissue with 32-bit labels)"));
   std::vector<label_type> made;
+  if (initialise && lat_.windowed()) lat_.follow_paints_beyond_window(true);  // every process paints every site
   try {  // an explicit 16 bits can still be too few (a PIF's lines only bound its cells): named
     for (std::size_t i = 0; initialise && i < spec_.initializers.size(); ++i) {
       const auto& init = spec_.initializers[i];
@@ -447,6 +491,7 @@ tissue<Dim, Label>::tissue(tissue_spec spec, plane_window window, bool initialis
     throw std::invalid_argument("model: potts.label_bits: the initialisers place more cells than " + std::to_string(bits) +
                                 "-bit labels hold" + (bits < 32 ? std::string(": set potts.label_bits = 32") : std::string()));
   }
+  if (lat_.windowed()) lat_.follow_paints_beyond_window(false);
   // The sweep is assembled on the initial lattice (an automatic sampler chooses from it, as a
   // hand-built metropolis does after its initialiser), then every cell gets its type's defaults.
   engine_ = make_engine<Dim, Label>(lat_, spec_, types);
@@ -489,7 +534,7 @@ std::vector<std::vector<neighbour_contact>> tissue<Dim, Label>::summed_neighbour
   for (std::size_t a = 0; a < table.size(); ++a)
     for (const auto& [b, area] : table[a])
       if (a < b) mine.insert(mine.end(), {a, b, static_cast<std::uint64_t>(area)});
-  const auto in = engine_->words_at_wholes(mine);  // nothing arrives but where every plane is kept
+  const auto in = engine_->words_at_writers(mine);  // nothing arrives but at the writers
   if (in.words.size() % 3 != 0) throw std::logic_error("tissue: a process's contacts come in threes");
   for (std::size_t k = 0; k < in.words.size(); k += 3) {
     const auto a = static_cast<std::size_t>(in.words[k]), b = static_cast<std::size_t>(in.words[k + 1]);
@@ -498,6 +543,26 @@ std::vector<std::vector<neighbour_contact>> tissue<Dim, Label>::summed_neighbour
     add_contact(table, a, b, area), add_contact(table, b, a, area);
   }
   return table;
+}
+template <std::size_t Dim, class Label>
+void tissue<Dim, Label>::for_each_plane_at_writer(const plane_window& w, const plane_visitor<label_type, typename lattice_type::image_type>& visit) {
+  engine_->planes_at_writer(w, visit);
+}
+template <std::size_t Dim, class Label>
+void tissue<Dim, Label>::serve_writer() {
+  engine_->serve_writer();
+}
+template <std::size_t Dim, class Label>
+void tissue<Dim, Label>::writer_done() {
+  engine_->writer_done();
+}
+template <std::size_t Dim, class Label>
+typename tissue<Dim, Label>::lattice_type::planes_type tissue<Dim, Label>::planes_at_writer() {
+  return [this](const plane_window& w, const plane_visitor<label_type, typename lattice_type::image_type>& visit) { for_each_plane_at_writer(w, visit); };
+}
+template <std::size_t Dim, class Label>
+double tissue<Dim, Label>::summed_total_energy() {
+  return engine_->summed_total();
 }
 template <std::size_t Dim, class Label>
 halo_traffic tissue<Dim, Label>::halo() const {
@@ -797,8 +862,16 @@ void tissue<Dim, Label>::save(io::checkpoint_archive& a) const {
   save_share(a, {});  // the whole lattice
 }
 template <std::size_t Dim, class Label>
+void tissue<Dim, Label>::save(io::checkpoint_archive& a, const typename lattice_type::planes_type& from) const {
+  save_with(a, {}, &from);
+}
+template <std::size_t Dim, class Label>
 void tissue<Dim, Label>::save_share(io::checkpoint_archive& a, const plane_window& window) const {
-  engine_->save(a, window);
+  save_with(a, window, nullptr);
+}
+template <std::size_t Dim, class Label>
+void tissue<Dim, Label>::save_with(io::checkpoint_archive& a, const plane_window& window, const typename lattice_type::planes_type* from) const {
+  engine_->save(a, window, from);
   io::save_generator(a, "rng", g_);
   io::save_counters(a, mcs_, counts_);
 }

@@ -79,8 +79,12 @@ sopts=(--steps 400 --seed 3 --set potts.subdomains=4 --set output.checkpoint_eve
 "$bin" --log-level warn run "$sort2" "${sopts[@]}" --out "$work/s1" || bad "cellsort_2d, one process"
 for ranks in 2 4; do
   "$mpirun" -np "$ranks" "$bin" run "$sort2" "${sopts[@]}" --out "$work/s$ranks" > "$work/s$ranks.log" 2>&1 || bad "cellsort_2d on $ranks ranks (exit $?)"
-  grep -q "distributed: each keeps the planes it sweeps" "$work/s$ranks.log" && grep -q "memory per MPI rank: peak" "$work/s$ranks.log" \
-    && same "$work/s1" "$work/s$ranks" && ok "cellsort_2D distributed over $ranks ranks: the one-process run's bytes" \
+  # Every rank, rank 0 too, set up its own window (no whole lattice anywhere), frames and
+  # checkpoints written from the planes the others send rank 0; the final energy summed over
+  # the ranks' planes (cellsort's integer energies: exact in any order).
+  grep -q "distributed: each keeps the planes it sweeps, set up by itself" "$work/s$ranks.log" && grep -q "memory per MPI rank: peak" "$work/s$ranks.log" \
+    && [[ "$(grep total_energy "$work/s1/summary.json")" == "$(grep total_energy "$work/s$ranks/summary.json")" ]] \
+    && same "$work/s1" "$work/s$ranks" && ok "cellsort_2D distributed over $ranks ranks (each set up on its window): the one-process run's bytes and energy" \
     || bad "cellsort_2D distributed over $ranks ranks: $(grep -iE 'spread|error' "$work/s$ranks.log" | head -2)"
 done
 # A stop condition on a distributed run: rank 0's count decides for every rank (the others' totals
@@ -112,5 +116,5 @@ grep -q "distributed" "$work/c3.log" && grep -q "distributed" "$work/cb3.log" &&
 # Killed mid-run on 4 distributed ranks, resumed on 3: the uninterrupted one-process run's bytes.
 klong=(--steps 3000 --seed 3 --set potts.subdomains=4 --set output.checkpoint_every=100 --set output.frame_every=1500)
 "$bin" --log-level warn run "$sort2" "${klong[@]}" --out "$work/slong" || bad "cellsort_2d, 3000 MCS"
-kill_and_resume "$work/skilled" 3 "$work/slong" "distributed" "distributed 4-rank run" "$mpirun" -np 4 "$bin" --log-level warn run "$sort2" "${klong[@]}"
+kill_and_resume "$work/skilled" 3 "$work/slong" "distributed: each keeps the planes it sweeps, sent by rank 0" "distributed 4-rank run" "$mpirun" -np 4 "$bin" --log-level warn run "$sort2" "${klong[@]}"
 finish

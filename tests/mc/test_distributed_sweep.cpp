@@ -11,6 +11,8 @@
 //   - rows without the sites: gather_totals gives rank 0 every label's totals, and the contact
 //     counts summed over the processes' planes are the whole lattice's, while its sites beyond
 //     its window stay stale;
+//   - a windowed rank 0 writes from the planes the others send it (planes_at_writer): the
+//     one-process lattice's sites in order, and its checkpoint section and .vti byte for byte;
 //   - the memory a window leaves out is never touched (mincore over the label array);
 //   - what cannot be distributed is refused by name.
 #include <sys/mman.h>
@@ -21,6 +23,8 @@
 #include <functional>
 #include <cstdint>
 #include <memory>
+#include <numeric>
+#include <span>
 #include <string>
 #include <string_view>
 #include <thread>
@@ -32,6 +36,7 @@
 #include "cellpotts/hamiltonian/volume_constraint.hpp"
 #include "cellpotts/io/checkpoint.hpp"
 #include "cellpotts/io/model_state.hpp"
+#include "cellpotts/io/vti.hpp"
 #include "cellpotts/lattice/contacts.hpp"
 #include "cellpotts/mc/metropolis.hpp"
 #include "cellpotts/mc/parallel_sweep.hpp"
@@ -400,6 +405,79 @@ TEST_CASE("parallel sweep: a distributed rank 0 gets every cell's totals and the
       sums[static_cast<std::size_t>(r)] = p.sweep.summed_over_layers([&](const cp::plane_window& w) { return cp::contact_bonds_by_type(p.lat, 2, w); });
     });
     check(one, procs, sums, cp::contact_bonds_by_type(one.lat, 2));
+  }
+}
+
+TEST_CASE("parallel sweep: a windowed rank 0 writes the whole lattice from the planes the others send it", "[parallel][distributed]") {
+  // Every process windowed (rank 0 too): rank 0's planes_at_writer visits every plane in order —
+  // the one-process lattice's labels and images —, its totals and summed counts are the whole
+  // lattice's, and a checkpoint section and a .vti written from those planes are the one-process
+  // run's bytes; the others serve_writer() until writer_done().
+  const auto check = [](auto dim, const auto& geo, auto lo, auto hi, const auto& layout, int ranks, int steps, int order) {
+    constexpr std::size_t Dim = decltype(dim)::value;
+    auto [state, terms] = initial_state<Dim>(geo, lo, hi);
+    sorting_process<Dim> one(*state, geo, {}, terms, layout);
+    for (int t = 0; t < steps; ++t) one.step(3);
+    using label_type = std::uint16_t;
+    using image_type = typename cp::lattice<Dim>::image_type;
+    std::vector<label_type> labels;
+    std::vector<image_type> images;
+    std::vector<int> planes, some;
+    std::vector<std::int64_t> sums;
+    cp::io::checkpoint_archive saved("sorting");
+    std::string vti;
+    const auto procs = run_distributed<Dim>(*state, geo, terms, layout, ranks, false, steps, nullptr, false, [&](sorting_process<Dim>& p, int r) {
+      p.sweep.gather_totals();
+      auto sum = p.sweep.summed_over_layers([&](const cp::plane_window& w) { return cp::contact_bonds_by_type(p.lat, order, w); });
+      if (r != 0) return p.sweep.serve_writer();
+      sums = std::move(sum);
+      p.sweep.planes_at_writer({}, [&](int z, std::span<const label_type> l, std::span<const image_type> i) {
+        planes.push_back(z);
+        labels.insert(labels.end(), l.begin(), l.end());
+        images.insert(images.end(), i.begin(), i.end());
+      });
+      const int L = geo.extent(Dim - 1);
+      p.sweep.planes_at_writer({L / 2, L / 2 + 2}, [&](int z, auto, auto) { some.push_back(z); });
+      const typename cp::lattice<Dim>::planes_type source = [&](const cp::plane_window& w, const auto& visit) { p.sweep.planes_at_writer(w, visit); };
+      cp::io::save_lattice(saved, p.lat, source);
+      cp::io::vti_to(p.lat, source, {}, 7, "test", {}, [&](std::string_view piece) { vti += piece; });
+      p.sweep.writer_done();
+    });
+    const auto& rank0 = procs[0]->lat;
+    REQUIRE(rank0.windowed());
+    std::vector<int> every(static_cast<std::size_t>(geo.extent(Dim - 1)));
+    std::iota(every.begin(), every.end(), 0);
+    CHECK(planes == every);
+    CHECK(some == std::vector<int>{geo.extent(Dim - 1) / 2, geo.extent(Dim - 1) / 2 + 1});
+    REQUIRE(labels.size() == one.lat.site_count());
+    std::size_t k = 0, behind = 0;
+    one.lat.for_each_site([&](cp::site_index s) {
+      REQUIRE(labels[k] == one.lat[s]);
+      REQUIRE(images[k] == one.lat.image(s));
+      behind += !rank0.keeps(s);
+      ++k;
+    });
+    CHECK(behind > 0);  // rank 0 kept only its window
+    for (std::size_t l = 0; l < one.lat.label_count(); ++l) {
+      INFO("label " << l);
+      REQUIRE(rank0.stats(static_cast<label_type>(l)) == one.lat.stats(static_cast<label_type>(l)));
+    }
+    CHECK(sums == cp::contact_bonds_by_type(one.lat, order));
+    cp::io::checkpoint_archive direct("sorting");
+    cp::io::save_lattice(direct, one.lat);
+    CHECK(saved.raw("lattice") == direct.raw("lattice"));
+    CHECK(saved.raw("labels") == direct.raw("labels"));
+    CHECK(vti == cp::io::vti_of(one.lat, {}, 7, "test"));
+  };
+  SECTION("2D, bounded: 1 x 4 subdomains on 4 processes") {
+    const cp::geometry<2> geo({100, 100}, {boundary::bounded, boundary::bounded});
+    check(std::integral_constant<std::size_t, 2>{}, geo, cp::coord<2>{10, 10}, cp::coord<2>{90, 90}, cp::decomposition<2>(geo, {1, 4}, cp::block_separation(1)),
+          4, 30, 1);
+  }
+  SECTION("3D, periodic: 1 x 2 x 4 subdomains on 3 processes, windows across the seam, order-2 bonds") {
+    const cp::geometry<3> geo({24, 24, 48}, {boundary::periodic, boundary::periodic, boundary::periodic});
+    check(std::integral_constant<std::size_t, 3>{}, geo, cp::coord<3>{0, 0, 0}, cp::coord<3>{24, 24, 48},
+          cp::decomposition<3>(geo, {1, 2, 4}, cp::block_separation(1)), 3, 8, 2);
   }
 }
 

@@ -301,6 +301,63 @@ TEST_CASE("tissue: one-call checkpoints resume to the same lattice, connectivity
   CHECK_THROWS_AS(c.load(saved), cp::io::io_error);
 }
 
+TEST_CASE("tissue: processes that set themselves up on their windows hold the whole tissue's sites and totals", "[model][tissue][distributed]") {
+  // window_start::by_initialisers: each process paints every site, keeps only its window's, and
+  // follows every paint in the totals — so every label's volume and centre sums, and every kept
+  // site's label and image, are those of the tissue built whole (cellsort_2D's blob; the large
+  // tissue's periodic box at 48³, cells across the seams).
+  const auto check = [](const model::model_file& m, int ranks) {
+    model::with_tissue_type(m.spec, [&]<class T>(std::type_identity<T>) {
+      REQUIRE(T::windows_set_up(m.spec));
+      const T whole(m.spec);
+      const auto& all = whole.lattice();
+      for (int r = 0; r < ranks; ++r) {
+        INFO("process " << r << " of " << ranks);
+        const T part(m.spec, T::window_of(m.spec, r, ranks), T::window_start::by_initialisers);
+        const auto& lat = part.lattice();
+        REQUIRE(lat.windowed());
+        REQUIRE(lat.label_count() == all.label_count());
+        std::size_t kept = 0;
+        all.for_each_site([&](cp::site_index s) {
+          if (!lat.keeps(s)) return;
+          ++kept;
+          REQUIRE(lat[s] == all[s]);
+          REQUIRE(lat.image(s) == all.image(s));
+        });
+        CHECK(kept < all.site_count());
+        for (std::size_t l = 0; l < all.label_count(); ++l) {
+          const auto label = static_cast<typename T::label_type>(l);
+          INFO("label " << l);
+          REQUIRE(lat.stats(label) == all.stats(label));
+          REQUIRE(lat.info(label).cell == all.info(label).cell);
+          REQUIRE(lat.type_of(label) == all.type_of(label));
+        }
+        CHECK(part.cell_count() == whole.cell_count());
+      }
+    });
+  };
+  check(model::read_model_file(models / "cellsort_2d.toml", {"potts.subdomains=4"}), 4);
+  check(model::read_model_file(models / "large_tissue_3d.toml", {"potts.dimensions=[48, 48, 48]", "initializers.0.box_max=[48, 48, 48]", "potts.subdomains=6"}),
+        3);
+  // A PIF, or two initialisers that may paint a site twice: the processes start from a share.
+  auto two = model::read_model_file(models / "cellsort_2d.toml", {"potts.subdomains=4"});
+  two.spec.initializers.push_back(two.spec.initializers.front());
+  CHECK_FALSE(model::tissue<2>::windows_set_up(two.spec));
+  CHECK_THROWS_WITH(model::tissue<2>(two.spec, model::tissue<2>::window_of(two.spec, 1, 2), model::tissue<2>::window_start::by_initialisers),
+                    Catch::Matchers::Contains("start it from a whole tissue's share"));
+  // A lattice that follows paints beyond its window refuses to paint a cell's site again.
+  cp::lattice<2> lat(cp::geometry<2>({20, 20}, {cp::boundary::bounded, cp::boundary::bounded}), {0, 5});
+  const auto type = lat.add_type("A");
+  const auto a = lat.add_compartment(lat.new_cell(), type), b = lat.add_compartment(lat.new_cell(), type);
+  CHECK_THROWS_WITH(lat.set_label(lat.index({3, 15}), a), Catch::Matchers::Contains("outside the planes"));
+  lat.follow_paints_beyond_window(true);
+  lat.set_label(lat.index({3, 15}), a);  // beyond: the totals only
+  lat.set_label(lat.index({3, 2}), a);
+  CHECK(lat.volume(a) == 2);
+  CHECK(lat[lat.index({3, 15})] == cp::lattice<2>::medium);
+  CHECK_THROWS_WITH(lat.set_label(lat.index({3, 2}), b), Catch::Matchers::Contains("paints each site once"));
+}
+
 TEST_CASE("tissue: by-type defaults reach every cell; connected types stay connected", "[model][tissue]") {
   const auto m = model::parse_model_toml(small_model, "small.toml", ".", {"potts.temperature=40"});
   model::tissue<2> t(m.spec);

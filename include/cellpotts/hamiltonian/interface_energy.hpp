@@ -140,9 +140,16 @@ class interface_energy {
   /// Brute-force total over every bond of the lattice (the oracle for delta()).
   template <class Lattice>
   [[nodiscard]] double total(const Lattice& lat) const {
+    return total_over(lat, plane_window{});
+  }
+  /// The share of total() of the sites in the planes of `planes` (each bond half from either
+  /// end): shares of disjoint planes add up to total() — a distributed run sums its processes'
+  /// (each reads its ghost planes; tissue::summed_total_energy).
+  template <class Lattice>
+  [[nodiscard]] double total_over(const Lattice& lat, const plane_window& planes) const {
     double e = 0.0;
     const auto* labels = lat.data();
-    lat.for_each_site([&](site_index s) {
+    lat.for_each_site_of(planes, [&](site_index s) {
       for (std::int32_t d : linear_) e += pair(lat, labels[s], labels[static_cast<std::int64_t>(s) + d]);
     });
     return 0.5 * e;

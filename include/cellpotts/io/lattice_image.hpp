@@ -118,9 +118,10 @@ template <std::size_t Dim>
   return d;
 }
 
-/// The picture of `lat` as `o` asks.
+/// The picture as `o` asks of the sites `planes` gives (a distributed run's, sent to its writer:
+/// a horizontal section asks for one plane), `lat` giving the geometry and the label table.
 template <std::size_t Dim, class Label>
-[[nodiscard]] rgb_image render(const lattice<Dim, Label>& lat, const view_options& o = {}) {
+[[nodiscard]] rgb_image render(const lattice<Dim, Label>& lat, const typename lattice<Dim, Label>::planes_type& planes, const view_options& o = {}) {
   static_assert(Dim == 2 || Dim == 3, "render: 2D or 3D lattices");
   const auto& geo = lat.geo();
   if (o.scale < 1) throw std::invalid_argument("render: scale must be >= 1");
@@ -143,37 +144,28 @@ template <std::size_t Dim, class Label>
     level = o.level >= 0 ? o.level : vertical ? wrap(depth / 2 + o.offset[1], depth) : depth / 2;
     if (o.kind != view_kind::top && level >= depth) throw std::invalid_argument("render: the section lies outside the lattice");
   }
-  // The label shown at each point (x, y) of the picture (y up).
+  // The label shown at each point (x, y) of the picture (y up), from the planes of the last axis
+  // (2D: the rows y; 3D: the sections z) in order: a plane's site (x, y) is at x + w y.
+  using image_type = typename lattice<Dim, Label>::image_type;
   std::vector<Label> shown(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      coord<Dim> c{};
-      c[0] = wrap(x + o.offset[0], w);
-      c[1] = vertical ? level : wrap(y + o.offset[1], geo.extent(1));
-      Label l;
-      if constexpr (Dim == 3) {
-        if (vertical) {
-          c[2] = y;
-          l = lat.at(c);
-        } else if (o.kind == view_kind::top) {
-          c[2] = 0;
-          l = lat.at(c);
-          for (int z = geo.extent(2) - 1; z >= 0; --z) {
-            c[2] = z;
-            if (lat.cell_of(lat.at(c)) != environment) {
-              l = lat.at(c);
-              break;
-            }
-          }
-        } else {
-          c[2] = level;
-          l = lat.at(c);
-        }
-      } else {
-        l = lat.at(c);
-      }
-      shown[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)] = l;
+  const auto at = [&](int x, int y) -> Label& { return shown[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)]; };
+  const bool top = Dim == 3 && o.kind == view_kind::top, horizontal = Dim == 3 && !vertical && !top;
+  planes(horizontal ? plane_window{level, level + 1} : plane_window{}, [&](int z, std::span<const Label> plane, std::span<const image_type>) {
+    const auto site = [&](int x, int y) { return plane[static_cast<std::size_t>(x) + static_cast<std::size_t>(w) * static_cast<std::size_t>(y)]; };
+    if (Dim == 2) {  // the row y = z: the picture's row whose wrapped y it is
+      const int y = wrap(z - o.offset[1], h);
+      for (int x = 0; x < w; ++x) at(x, y) = plane[static_cast<std::size_t>(wrap(x + o.offset[0], w))];
+    } else if (vertical) {  // the section's row z
+      for (int x = 0; x < w; ++x) at(x, z) = site(wrap(x + o.offset[0], w), level);
+    } else if (top) {  // the highest site of a cell above each point, else the bottom's
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+          if (const Label l = site(wrap(x + o.offset[0], w), wrap(y + o.offset[1], h)); z == 0 || lat.cell_of(l) != environment) at(x, y) = l;
+    } else {
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) at(x, y) = site(wrap(x + o.offset[0], w), wrap(y + o.offset[1], h));
     }
+  });
   auto label_at = [&](int x, int y) { return shown[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)]; };
   auto colour_of = [&](Label l) {
     const auto& i = lat.info(l);
@@ -221,6 +213,11 @@ template <std::size_t Dim, class Label>
     y0 += row;
   }
   return img;
+}
+/// The picture of `lat` as `o` asks.
+template <std::size_t Dim, class Label>
+[[nodiscard]] rgb_image render(const lattice<Dim, Label>& lat, const view_options& o = {}) {
+  return render(lat, lat.planes(), o);
 }
 
 /// The images one below the other (left-aligned, white where one is narrower), `gap` pixel rows

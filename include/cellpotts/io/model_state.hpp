@@ -129,21 +129,37 @@ void check_lattice_head(byte_reader& r, const lattice<Dim, Label>& lat) {
 }
 }  // namespace detail
 
+/// Section "lattice" (with "labels", and "members" / "boundary" where the lattice tracks them)
+/// of the sites `planes` gives — `lat`'s own, or a distributed run's sent to its writer
+/// (parallel_sweep::planes_at_writer: `lat` then gives the label table) — labels, then images,
+/// in site order (one pass of the planes each, and none in a checkpoint's count pass).
+template <std::size_t Dim, class Label>
+void save_lattice(checkpoint_archive& a, const lattice<Dim, Label>& lat, const typename lattice<Dim, Label>::planes_type& planes) {
+  using image_type = typename lattice<Dim, Label>::image_type;
+  auto& w = a.add("lattice");
+  detail::put_lattice_head(w, lat);
+  // Written in place (put_vector's layout): no per-site temporaries at the checkpoint's peak.
+  w.reserve(2 * sizeof(std::uint64_t) + lat.site_count() * (sizeof(Label) + sizeof(image_type)) + 64);
+  w.put_sequence<Label>(lat.site_count(), [&](auto&& emit) {
+    planes({}, [&](int, std::span<const Label> labels, std::span<const image_type>) {
+      for (const Label l : labels) emit(l);
+    });
+  });
+  w.put_sequence<image_type>(lat.site_count(), [&](auto&& emit) {
+    planes({}, [&](int, std::span<const Label>, std::span<const image_type> images) {
+      for (const image_type& i : images) emit(i);
+    });
+  });
+  detail::save_label_table(a, lat);
+  if (lat.tracks_members()) a.add("members").put_vector(lat.member_order());
+  if (lat.tracks_boundary()) a.add("boundary").put_vector(lat.boundary_sites().items());
+}
 template <std::size_t Dim, class Label>
 void save_lattice(checkpoint_archive& a, const lattice<Dim, Label>& lat) {
   if (lat.windowed())
     throw std::logic_error("save_lattice: this lattice keeps only a window of its planes (a process of a distributed sweep); "
-                           "a process that keeps every plane saves the run");
-  auto& w = a.add("lattice");
-  detail::put_lattice_head(w, lat);
-  // Written in place (put_vector's layout): no per-site temporaries at the checkpoint's peak.
-  w.reserve(2 * sizeof(std::uint64_t) + lat.site_count() * (sizeof(Label) + sizeof(typename lattice<Dim, Label>::image_type)) + 64);
-  w.put_sequence<Label>(lat.site_count(), [&](auto&& emit) { lat.for_each_site([&](site_index s) { emit(lat[s]); }); });
-  w.put_sequence<typename lattice<Dim, Label>::image_type>(lat.site_count(),
-                                                           [&](auto&& emit) { lat.for_each_site([&](site_index s) { emit(lat.image(s)); }); });
-  detail::save_label_table(a, lat);
-  if (lat.tracks_members()) a.add("members").put_vector(lat.member_order());
-  if (lat.tracks_boundary()) a.add("boundary").put_vector(lat.boundary_sites().items());
+                           "its writer saves the run from the planes every process sends it");
+  save_lattice(a, lat, lat.planes());
 }
 
 /// What one process of a distributed sweep needs of a whole lattice (lattice::restore_share),

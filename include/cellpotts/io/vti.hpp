@@ -43,19 +43,30 @@ constexpr const char* vtk_type() {
 
 /// The .vti file in pieces to `emit(std::string_view)`, each array produced in chunks: a
 /// snapshot of a large lattice (tens of MB) is never held whole. `comment` goes into an XML
-/// comment after the declaration (provenance).
+/// comment after the declaration (provenance). The sites come from `planes` (one pass per
+/// label array: a distributed run's planes, sent to its writer), `lat` giving the geometry and
+/// the label table; the fields are read at the sites of `lat` (a lattice that keeps every plane).
 template <std::size_t Dim, class Label, class Emit>
-void vti_to(const lattice<Dim, Label>& lat, const std::vector<vti_field>& fields, std::uint64_t mcs, const std::string& comment,
-            vti_arrays arrays, Emit&& emit) {
+void vti_to(const lattice<Dim, Label>& lat, const typename lattice<Dim, Label>::planes_type& planes, const std::vector<vti_field>& fields,
+            std::uint64_t mcs, const std::string& comment, vti_arrays arrays, Emit&& emit) {
   static_assert(Dim == 2 || Dim == 3);
+  using image_type = typename lattice<Dim, Label>::image_type;
   const auto& ext = lat.geo().extent();
   const std::uint64_t n = lat.site_count();
-  // The arrays in the file's order: visit(name, a value of the element type, value at a site).
+  // The arrays in the file's order: visit(name, a value of the element type, each(value)).
   auto each_array = [&](auto&& visit) {
-    if (arrays.type) visit("type", std::uint8_t{}, [&](site_index s) { return static_cast<std::uint8_t>(index_of(lat.type_of(lat[s]))); });
-    if (arrays.label) visit("label", Label{}, [&](site_index s) { return lat[s]; });
-    if (arrays.cell) visit("cell", std::uint32_t{}, [&](site_index s) { return index_of(lat.cell_of(lat[s])); });
-    for (const auto& f : fields) visit(f.name, double{}, [&](site_index s) { return f.value(s); });
+    const auto of_labels = [&](auto&& value_of) {
+      return [&, value_of](auto&& put) {
+        planes({}, [&](int, std::span<const Label> labels, std::span<const image_type>) {
+          for (const Label l : labels) put(value_of(l));
+        });
+      };
+    };
+    if (arrays.type) visit("type", std::uint8_t{}, of_labels([&](Label l) { return static_cast<std::uint8_t>(index_of(lat.type_of(l))); }));
+    if (arrays.label) visit("label", Label{}, of_labels([](Label l) { return l; }));
+    if (arrays.cell) visit("cell", std::uint32_t{}, of_labels([&](Label l) { return index_of(lat.cell_of(l)); }));
+    for (const auto& f : fields)
+      visit(f.name, double{}, [&](auto&& put) { lat.for_each_site([&](site_index s) { put(f.value(s)); }); });
   };
   std::string entries;
   std::uint64_t offset = 0;
@@ -78,7 +89,7 @@ void vti_to(const lattice<Dim, Label>& lat, const std::vector<vti_field>& fields
       << "  <AppendedData encoding=\"raw\">\n   _";
   emit(std::string_view(xml.str()));
   // Each array: its size, then its values a chunk at a time.
-  each_array([&]<class T>(const std::string&, T, auto&& value_at) {
+  each_array([&]<class T>(const std::string& name, T, auto&& each) {
     const std::uint64_t bytes = n * sizeof(T);
     emit(std::string_view(reinterpret_cast<const char*>(&bytes), sizeof bytes));
     std::vector<T> chunk;
@@ -88,13 +99,22 @@ void vti_to(const lattice<Dim, Label>& lat, const std::vector<vti_field>& fields
       emit(std::string_view(reinterpret_cast<const char*>(chunk.data()), chunk.size() * sizeof(T)));
       chunk.clear();
     };
-    lat.for_each_site([&](site_index s) {
-      chunk.push_back(value_at(s));
+    std::uint64_t values = 0;
+    each([&](T v) {
+      chunk.push_back(v);
+      ++values;
       if (chunk.size() == chunk_size) out();
     });
     if (!chunk.empty()) out();
+    if (values != n) throw std::logic_error("vti_to: the array '" + name + "' got " + std::to_string(values) + " values for " + std::to_string(n) + " sites");
   });
   emit(std::string_view("\n  </AppendedData>\n</VTKFile>\n"));
+}
+/// The same of `lat`'s own sites.
+template <std::size_t Dim, class Label, class Emit>
+void vti_to(const lattice<Dim, Label>& lat, const std::vector<vti_field>& fields, std::uint64_t mcs, const std::string& comment,
+            vti_arrays arrays, Emit&& emit) {
+  vti_to(lat, lat.planes(), fields, mcs, comment, arrays, std::forward<Emit>(emit));
 }
 
 /// The whole .vti file in one string (vti_to's bytes).

@@ -86,6 +86,16 @@ struct plane_window {
   friend bool operator==(const plane_window&, const plane_window&) = default;
 };
 
+/// A writer's view of a lattice's sites a plane (of the last axis) at a time: visit(plane, labels,
+/// images) per plane, in lattice::visit_planes's order. A plane_source(window, visit) visits the
+/// real planes of `window` (empty: every plane) — a lattice's own (lattice::planes()), or those a
+/// distributed run's processes send its writer (parallel_sweep::planes_at_writer), so that
+/// frames and checkpoints are written of a lattice no process keeps whole.
+template <class Label, class Image>
+using plane_visitor = std::function<void(int, std::span<const Label>, std::span<const Image>)>;
+template <class Label, class Image>
+using plane_source = std::function<void(const plane_window&, const plane_visitor<Label, Image>&)>;
+
 template <std::size_t Dim, std::unsigned_integral Label = std::uint16_t>
 class lattice {
  public:
@@ -151,6 +161,12 @@ class lattice {
     return kept_planes_.empty() || kept_planes_[static_cast<std::size_t>(s / static_cast<site_index>(geo_.stride(Dim - 1)))];
   }
   [[nodiscard]] bool windowed() const noexcept { return !kept_planes_.empty(); }
+  /// From now on (until called with false) set_label follows paints beyond the window in the
+  /// totals (set_label); std::logic_error on a lattice that keeps every plane.
+  void follow_paints_beyond_window(bool on) {
+    if (on && !windowed()) throw std::logic_error("follow_paints_beyond_window: this lattice keeps every plane");
+    following_paints_ = on;
+  }
   /// Some axis is periodic (else every image is 0, and a saved state carries none).
   [[nodiscard]] bool has_periodic_axis() const noexcept { return periodic_; }
   [[nodiscard]] const plane_window& window() const noexcept { return window_; }
@@ -162,6 +178,31 @@ class lattice {
     const std::size_t per_plane = sites_per_plane();
     for (const int r : planes_of(w))
       for (std::size_t k = 0; k < per_plane; ++k) f(geo_.real_site(static_cast<std::size_t>(r) * per_plane + k));
+  }
+  /// Calls visit(plane, labels, images) for each real plane of `w` in planes_of's order: the
+  /// plane's labels and images (all 0 without a periodic axis) in for_each_site_of's order —
+  /// what a writer streams (io::vti_to, io::save_lattice) and a process of a distributed run
+  /// sends the writer (parallel_sweep::planes_at_writer). The planes must be kept.
+  template <class Visit>
+  void visit_planes(const plane_window& w, Visit&& visit) const {
+    const std::size_t per_plane = sites_per_plane();
+    std::vector<Label> labels(per_plane);
+    std::vector<image_type> images(per_plane);
+    for (const int r : planes_of(w)) {
+      const std::size_t first = static_cast<std::size_t>(r) * per_plane;
+      if (!keeps(geo_.real_site(first))) throw std::logic_error("visit_planes: a plane this lattice does not keep");
+      for (std::size_t k = 0; k < per_plane; ++k) {
+        const site_index s = geo_.real_site(first + k);
+        labels[k] = labels_[s];
+        images[k] = periodic_ ? image_[s] : image_type{};
+      }
+      visit(r, std::span<const Label>(labels), std::span<const image_type>(images));
+    }
+  }
+  using planes_type = plane_source<Label, image_type>;
+  /// This lattice's own planes as a plane_source (visit_planes); valid while the lattice is.
+  [[nodiscard]] planes_type planes() const {
+    return [this](const plane_window& w, const plane_visitor<Label, image_type>& visit) { visit_planes(w, visit); };
   }
   /// The real planes of `w` in for_each_site_of's order (each once, however wide the window).
   [[nodiscard]] std::vector<int> planes_of(const plane_window& w) const {
@@ -332,18 +373,36 @@ class lattice {
 
   /// Paints label `l` onto real site `s` (set-up and model rules such as conversions).
   /// The site takes the periodic image nearest to l's current centre of mass.
+  /// A windowed lattice paints only the planes it keeps — but while it follows paints beyond its
+  /// window (follow_paints_beyond_window: a process of a distributed run setting itself up, every
+  /// process painting every site in the same order) a site beyond it changes the totals only, so
+  /// each process has every label's whole volume and centre, and the images of its sites, as
+  /// one whole lattice painted so would. That holds while each site is painted at most once,
+  /// over medium (an initialiser's cubes on a fresh lattice): painting again a kept site that is
+  /// not medium is then a std::logic_error, since no process knows such a site's old label
+  /// beyond its window.
   void set_label(site_index s, Label l) {
     ++painted_;
-    require_real_site("set_label", s);
+    if (!following_paints_ || keeps(s) || s >= geo_.storage_size()) require_real_site("set_label", s);
+    else require_real_coordinate("set_label", s);  // beyond the window: no canonical record
     if (l == outside || !registry_.contains(l)) throw std::invalid_argument("set_label: bad label");
-    const Label old = labels_[s];
+    const Label old = labels_[s];  // medium on a plane beyond the window (never written)
     if (old == l) return;
+    if (following_paints_ && old != medium)
+      throw std::logic_error("set_label: a lattice that follows paints beyond its window paints each site once, over medium");
     image_type img{};
     if (stats_[l].volume > 0) {
       const auto com = center_of_mass(l);
       std::array<std::int64_t, Dim> near{};
       for (std::size_t a = 0; a < Dim; ++a) near[a] = static_cast<std::int64_t>(com[a] >= 0 ? com[a] + 0.5 : com[a] - 0.5);
       img = nearest_image(geo_.coordinate(s), near);
+    }
+    if (!keeps(s)) {  // another process's site: only the totals follow
+      if (!listeners_.list.empty()) throw std::logic_error("set_label: a site beyond this lattice's window, with terms listening");
+      const coord<Dim> c = geo_.coordinate(s);
+      stats_[old].add(unwrapped_at(c, image_type{}), -1);
+      stats_[l].add(unwrapped_at(c, img), 1);
+      return;
     }
     move_site(s, old, l, img);
     notify(s, old);
@@ -684,6 +743,14 @@ class lattice {
 
  private:
   /// Model rules and set-up pass storage indices: one that is no real site is an error.
+  /// A site of a plane this lattice does not keep: real when its coordinate lies in the lattice.
+  void require_real_coordinate(const char* what, site_index s) const {
+    const coord<Dim> c = geo_.coordinate(s);
+    for (std::size_t a = 0; a < Dim; ++a)
+      if (c[a] < 0 || c[a] >= geo_.extent(a))
+        throw std::invalid_argument(std::string("lattice::") + what + ": site " + std::to_string(s) +
+                                    " is not a real site of this " + geo_.describe() + " lattice (storage indices: geometry::index)");
+  }
   void require_real_site(const char* what, site_index s) const {
     if (s < geo_.storage_size() && !keeps(s))
       throw std::invalid_argument(std::string("lattice::") + what + ": site " + std::to_string(s) + " lies outside the planes " +
@@ -898,6 +965,7 @@ class lattice {
   std::vector<std::vector<site_index>> members_;
   std::vector<std::uint32_t> member_pos_;
   std::uint64_t painted_ = 0;  ///< painted_version()
+  bool following_paints_ = false;  ///< follow_paints_beyond_window
   std::vector<std::uint32_t> environment_pos_;  ///< the environment labels' positions (empty: in member_pos_)
   std::vector<std::int32_t> copy_offsets_;
   std::vector<int> opposite_;  ///< copy direction k's reverse, by index

@@ -477,22 +477,22 @@ class parallel_sweep {
     }
     if (whole_here) lat.recount_totals();
   }
-  /// Distributed: brings the lattices that keep every plane every cell's totals (volume and
-  /// centre sums: what gather_whole's recount gives them) without the sites — each cell's from
-  /// the first process whose window holds it, which heard of every copy of it (collective, as
-  /// gather_whole). Their sites beyond their windows stay as they were. No-op otherwise.
+  /// Distributed: brings the writers (process 0, and any process whose lattice keeps every
+  /// plane) every cell's totals (volume and centre sums: what gather_whole's recount gives them)
+  /// without the sites — each cell's from the first process whose window holds it, which heard
+  /// of every copy of it (collective, as gather_whole). Sites beyond their windows stay as they
+  /// were. No-op otherwise.
   void gather_totals() {
     if (!distributed_) return;
     auto& lat = mc_.lattice();
     count_halo_if_stale();
-    if (wholes_.empty()) return;
     const auto me = static_cast<std::uint32_t>(peers_->rank());
     const auto env = index_of(environment);
     std::vector<std::uint64_t> mine;
     for (std::size_t c = 0; c < holders_.size(); ++c)
       if (c != env && !holders_.empty(c) && holders_.front(c) == me)
         for (const label_type l : labels_of_cell(c)) put_totals(mine, l, lat.stats(l));
-    const auto in = words_at_wholes(mine);  // nothing arrives elsewhere
+    const auto in = words_at_writers(mine);  // nothing arrives elsewhere
     if (in.words.size() % totals_words != 0) throw std::logic_error("parallel_sweep: a cell's totals come in records of 2 + dimension words");
     for (std::size_t k = 0; k < in.words.size(); k += totals_words) {
       if (in.words[k] >= lat.label_count()) throw std::logic_error("parallel_sweep: a process sent totals of a label that is not");
@@ -506,25 +506,26 @@ class parallel_sweep {
     const auto [lo, hi] = layout_.planes_of(peers_->rank(), peers_->size());
     return {lo, hi};
   }
-  /// Distributed: `mine` to the processes that keep every plane, which get every other process's
-  /// words (in rank order), the others nothing (collective, as gather_whole). Else nothing.
-  [[nodiscard]] gathered words_at_wholes(const std::vector<std::uint64_t>& mine) {
+  /// Distributed: `mine` to the writers (process 0 and the processes that keep every plane),
+  /// which get every other process's words (in rank order), the others nothing (collective, as
+  /// gather_whole). Else nothing.
+  [[nodiscard]] gathered words_at_writers(const std::vector<std::uint64_t>& mine) {
     if (!distributed_) return {};
     count_halo_if_stale();
     const auto me = static_cast<std::uint32_t>(peers_->rank());
     std::vector<std::vector<std::uint64_t>> to(static_cast<std::size_t>(peers_->size()));
-    for (const std::uint32_t w : wholes_)
+    for (const std::uint32_t w : writers_)
       if (w != me) to[w] = mine;
     return peers_->exchange(to);
   }
   /// A count over the lattice that adds up over disjoint planes (contact_bonds_by_type's):
-  /// count(own_planes()), plus, at the processes that keep every plane, every other process's
-  /// (collective, as gather_whole): the whole lattice's count there, a share elsewhere.
+  /// count(own_planes()), plus, at the writers, every other process's (collective, as
+  /// gather_whole): the whole lattice's count there, a share elsewhere.
   template <class Count>
   [[nodiscard]] std::vector<std::int64_t> summed_over_layers(Count&& count) {
     std::vector<std::int64_t> sum = count(own_planes());
     if (!distributed_) return sum;
-    const auto in = words_at_wholes(std::vector<std::uint64_t>(sum.begin(), sum.end()));
+    const auto in = words_at_writers(std::vector<std::uint64_t>(sum.begin(), sum.end()));
     for (std::size_t r = 0; r < in.size(); ++r) {
       const auto theirs = in.of(r);
       if (theirs.empty()) continue;
@@ -532,6 +533,36 @@ class parallel_sweep {
       for (std::size_t i = 0; i < sum.size(); ++i) sum[i] += static_cast<std::int64_t>(theirs[i]);
     }
     return sum;
+  }
+  /// Process 0 (the writer) visits the sites of the real planes of `w` (empty: every plane) in
+  /// plane order, visit(plane, labels, images) as lattice::visit_planes passes them: its own
+  /// layers' planes from its lattice, every other plane sent by the process whose layers hold
+  /// it, one plane per round — so a writer streams a frame or a checkpoint of a lattice no
+  /// process keeps whole. Distributed, every other process serves it at the same point
+  /// (serve_writer) until process 0 calls writer_done. Else the lattice's own planes.
+  template <class Visit>
+  void planes_at_writer(const plane_window& w, Visit&& visit) {
+    if (!distributed_) return mc_.lattice().visit_planes(w, visit);
+    if (peers_->rank() != 0) throw std::logic_error("parallel_sweep::planes_at_writer: process 0 writes; the others serve_writer()");
+    (void)peers_->gather({1, static_cast<std::uint64_t>(static_cast<std::int64_t>(w.lo)), static_cast<std::uint64_t>(static_cast<std::int64_t>(w.hi))});
+    stream_planes(w, visit);
+  }
+  /// Distributed, a process other than 0: sends process 0 the planes its planes_at_writer calls
+  /// ask for, until its writer_done (collective: at the same point of the run). Else nothing.
+  void serve_writer() {
+    if (!distributed_) return;
+    for (;;) {
+      const auto asked = peers_->gather({});
+      const auto r0 = asked.of(0);
+      if (r0.empty() || r0[0] == 0) return;
+      if (r0.size() != 3) throw std::logic_error("parallel_sweep: process 0 asked for planes in another form");
+      stream_planes({static_cast<int>(static_cast<std::int64_t>(r0[1])), static_cast<int>(static_cast<std::int64_t>(r0[2]))},
+                    [](int, std::span<const label_type>, std::span<const image_type>) {});
+    }
+  }
+  /// Process 0: its planes_at_writer calls of this point are over (the others' serve_writer returns).
+  void writer_done() {
+    if (distributed_) (void)peers_->gather({0});
   }
   /// How the blocks' zones are read for their cells at each phase (scan_zone): automatic (by
   /// labels unless the lattice has more labels than a zone has sites: about where the two cost
@@ -780,6 +811,47 @@ class parallel_sweep {
     return st;
   }
 
+  /// planes_at_writer's rounds (every process in step): each plane of `w` in order, from its
+  /// owner (the process whose layers hold it) to process 0, which visits it.
+  template <class Visit>
+  void stream_planes(const plane_window& w, Visit&& visit) {
+    const auto& lat = mc_.lattice();
+    const int me = peers_->rank(), ranks = peers_->size();
+    const std::size_t per_plane = lat.sites_per_plane();
+    const bool periodic = lat.has_periodic_axis();
+    const std::size_t words = periodic ? 2 : 1;  // a site: its label (and its image)
+    std::vector<label_type> labels(per_plane);
+    std::vector<image_type> images(per_plane);
+    std::vector<std::vector<std::uint64_t>> to(static_cast<std::size_t>(ranks));
+    for (const int z : lat.planes_of(w)) {
+      int owner = 0;
+      while (owner + 1 < ranks && layout_.planes_of(owner, ranks).second <= z) ++owner;
+      if (owner == 0) {  // process 0's own: no round
+        if (me == 0) lat.visit_planes({z, z + 1}, visit);
+        continue;
+      }
+      for (auto& t : to) t.clear();
+      if (me == owner) {
+        auto& plane = to[0];
+        plane.reserve(1 + words * per_plane);
+        plane.push_back(static_cast<std::uint64_t>(z));
+        lat.for_each_site_of({z, z + 1}, [&](site_index s) {
+          plane.push_back(lat[s]);
+          if (periodic) plane.push_back(packed(lat.image(s)));
+        });
+      }
+      const auto in = peers_->exchange(to);
+      if (me != 0) continue;
+      const auto theirs = in.of(static_cast<std::size_t>(owner));
+      if (theirs.size() != 1 + words * per_plane || theirs[0] != static_cast<std::uint64_t>(z))
+        throw std::logic_error("parallel_sweep: a process sent the writer another plane, or one of the wrong size");
+      for (std::size_t i = 0; i < per_plane; ++i) {
+        labels[i] = static_cast<label_type>(theirs[1 + words * i]);
+        images[i] = periodic ? unpacked(theirs[2 + words * i]) : image_type{};
+      }
+      visit(z, std::span<const label_type>(labels), std::span<const image_type>(images));
+    }
+  }
   /// count_halo() at the first sweep after spread_over and whenever sites were painted or
   /// restored since (collective: every process paints and restores in step); the cells a sweep
   /// may not add (std::logic_error).
@@ -821,6 +893,8 @@ class parallel_sweep {
         holders_.insert(theirs[i], static_cast<std::uint32_t>(r));
       }
     }
+    writers_ = wholes_;  // process 0 writes the outputs, windowed or not
+    if (writers_.empty() || writers_.front() != 0) writers_.insert(writers_.begin(), 0);
     halo_painted_ = lat.painted_version();
   }
   /// Whether storage plane p is in this process's window (it keeps p among the processes that do).
@@ -1013,6 +1087,7 @@ class parallel_sweep {
   std::vector<std::uint64_t> touched_at_;            ///< per cell: the last phase kept_ changed
   std::vector<std::uint32_t> touched_;               ///< the cells kept_ changed for this phase
   std::vector<std::uint32_t> wholes_;                ///< the processes whose lattices keep every plane
+  std::vector<std::uint32_t> writers_;               ///< process 0 and the wholes: where totals and counts go
   static constexpr std::uint64_t unhaloed = ~std::uint64_t{0};
   std::uint64_t halo_painted_ = unhaloed;            ///< the lattice's painted_version when counted (unhaloed: not yet)
   halo_traffic halo_;

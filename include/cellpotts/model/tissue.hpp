@@ -346,6 +346,17 @@ class tissue {
   /// One process's share of a distributed run (sharing::distributed): its lattice keeps only
   /// `window`'s planes (window_of) and no initialiser runs — load() then gives it the run's state.
   tissue(tissue_spec spec, plane_window window);
+  /// How a process of a distributed run starts: from a share of a whole tissue's state (load()),
+  /// or by running the initialisers itself on its window (windows_set_up(spec)), every process
+  /// painting every site in the same order — its planes' sites kept, every label's totals
+  /// followed — so that no process builds the whole lattice.
+  enum class window_start { from_share, by_initialisers };
+  tissue(tissue_spec spec, plane_window window, window_start start);
+  /// Whether each process of a distributed run of `spec` can run the initialisers on its own
+  /// window (window_start::by_initialisers): at most one initialiser, a blob or a uniform box —
+  /// cubes that paint each site at most once, over medium (lattice::set_label). A PIF file, or
+  /// several initialisers that may paint a site twice, start from a whole tissue's share.
+  [[nodiscard]] static bool windows_set_up(const tissue_spec& spec);
   /// The planes process `rank` of `ranks` keeps in a distributed run of `spec`
   /// (decomposition::window_of with the sweep's ghost planes).
   [[nodiscard]] static plane_window window_of(const tissue_spec& spec, int rank, int ranks);
@@ -376,6 +387,19 @@ class tissue {
   [[nodiscard]] std::vector<std::int64_t> summed_contact_bonds_by_type();
   [[nodiscard]] std::vector<std::vector<neighbour_contact>> summed_neighbour_table();
   [[nodiscard]] std::vector<std::int64_t> summed_surfaces();
+  /// Distributed, at process 0 (the writer): visits the sites of the planes of `w` (empty: all)
+  /// in order, its own from its lattice and the others' sent by their processes, which call
+  /// serve_writer() at the same point of the run until this one calls writer_done()
+  /// (parallel_sweep::planes_at_writer). Otherwise the lattice's own planes.
+  void for_each_plane_at_writer(const plane_window& w, const plane_visitor<label_type, typename lattice_type::image_type>& visit);
+  void serve_writer();
+  void writer_done();
+  /// The sites for a writer as a plane_source (for_each_plane_at_writer), valid while this is.
+  [[nodiscard]] typename lattice_type::planes_type planes_at_writer();
+  /// total_energy() of a distributed run at process 0, each process's planes' share of the
+  /// interface term summed there (collective; its totals gathered first: gather_totals) — the
+  /// same energy, rounded in another order; total_energy() otherwise.
+  [[nodiscard]] double summed_total_energy();
   /// A distributed sweep's traffic from this process (parallel_sweep::halo); zeros otherwise.
   [[nodiscard]] halo_traffic halo() const;
   /// Sweeps on `threads` threads from now on (the parallel sweep's; the output is unchanged).
@@ -456,6 +480,8 @@ class tissue {
   /// The whole state in one call: sweep, lattice, terms (connectivity included), generator,
   /// counters; load() after building the model afresh from the same spec.
   void save(io::checkpoint_archive& a) const;
+  /// save() with the sites `from` gives (a distributed run's writer: planes_at_writer()).
+  void save(io::checkpoint_archive& a, const typename lattice_type::planes_type& from) const;
   void load(const io::checkpoint_archive& a);
   /// What process `rank` of a distributed run needs of this (whole) tissue's state but for its
   /// planes' sites: save()'s sections with the lattice's as io::save_lattice_share writes it for
@@ -464,8 +490,10 @@ class tissue {
   void save_share(io::checkpoint_archive& a, const plane_window& window) const;
 
  private:
-  tissue(tissue_spec spec, plane_window window, bool initialise);
+  tissue(tissue_spec spec, plane_window window, bool initialise, bool windowed_start);
   void require_distributable() const;
+  /// save() and save_share(): the window's share, or with the sites `from` gives.
+  void save_with(io::checkpoint_archive& a, const plane_window& window, const typename lattice_type::planes_type* from) const;
   void adopt(label_type l, bool recount);
   void apply(const rule_spec& r);
   /// The labels new cells take must be free: std::length_error naming potts.label_bits otherwise.

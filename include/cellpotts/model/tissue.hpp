@@ -372,18 +372,19 @@ class tissue {
   /// sweep; and the attempts it held back (a cell in two blocks' zones) so far in this process.
   [[nodiscard]] std::string sweep_layout() const;
   [[nodiscard]] std::uint64_t held_back() const;
-  /// Distributed: brings a lattice that keeps every plane (rank 0's) up to date beyond its own
-  /// window (parallel_sweep::gather_whole; collective, every process in step). Between two calls
-  /// such a lattice is current only in its window. No-op otherwise.
+  /// Distributed: brings a process that keeps every plane (built whole) up to date beyond its
+  /// own window (parallel_sweep::gather_whole; collective, every process in step). Between two
+  /// calls such a lattice is current only in its window. No-op otherwise. (The command line's
+  /// rank 0 keeps a window and writes from planes: for_each_plane_at_writer.)
   void gather_whole();
-  /// Distributed: brings a lattice that keeps every plane every cell's totals (volumes, centres)
-  /// without the sites (parallel_sweep::gather_totals; collective, as gather_whole): what rows of
-  /// volumes and centres need. No-op otherwise.
+  /// Distributed: brings process 0 (the writer, windowed or not) every cell's totals (volumes,
+  /// centres) without the sites (parallel_sweep::gather_totals; collective, as gather_whole):
+  /// what rows of volumes and centres, and summed_total_energy, need. No-op otherwise.
   void gather_totals();
   /// What output rows read from the sites, over the whole lattice: contact_bonds_by_type,
   /// neighbour_table (lattice/contacts.hpp) and surfaces() of lattice(). Distributed, every process
-  /// counts its own planes and the one that keeps every plane gets the sum, the others their share
-  /// (collective: every process calls them in step); otherwise the plain counts.
+  /// counts its own planes and process 0 gets the sum, the others their share (collective:
+  /// every process calls them in step); otherwise the plain counts.
   [[nodiscard]] std::vector<std::int64_t> summed_contact_bonds_by_type();
   [[nodiscard]] std::vector<std::vector<neighbour_contact>> summed_neighbour_table();
   [[nodiscard]] std::vector<std::int64_t> summed_surfaces();

@@ -74,15 +74,19 @@ int dispatch(std::vector<std::string> args) {
         if (c.name == command) return c.run(args);
     throw cellpotts::io::config_error("unknown command '" + command + "'\n" + full_usage());
   } catch (const std::exception& e) {
-    // Bad input (a config, an option, a data file) is 2; I/O failures 4; anything else 1.
-    // Messages quote outside input: printable() keeps them valid text on any terminal.
-    const bool io = dynamic_cast<const cellpotts::io::io_error*>(&e) || dynamic_cast<const std::filesystem::filesystem_error*>(&e) ||
-                    dynamic_cast<const std::ios_base::failure*>(&e);
-    const bool bad_input = dynamic_cast<const cellpotts::io::config_error*>(&e) || dynamic_cast<const std::invalid_argument*>(&e) ||
-                           dynamic_cast<const cellpotts::analysis::analysis_error*>(&e);
-    std::fprintf(stderr, "cellpotts: %s%s\n", io ? "I/O error: " : "error: ", cellpotts::io::printable(e.what()).c_str());
-    return io ? 4 : bad_input ? 2 : 1;
+    return report_failure(e);
   }
+}
+
+int report_failure(const std::exception& e) {
+  // Bad input (a config, an option, a data file) is 2; I/O failures 4; anything else 1.
+  // Messages quote outside input: printable() keeps them valid text on any terminal.
+  const bool io = dynamic_cast<const cellpotts::io::io_error*>(&e) || dynamic_cast<const std::filesystem::filesystem_error*>(&e) ||
+                  dynamic_cast<const std::ios_base::failure*>(&e);
+  const bool bad_input = dynamic_cast<const cellpotts::io::config_error*>(&e) || dynamic_cast<const std::invalid_argument*>(&e) ||
+                         dynamic_cast<const cellpotts::analysis::analysis_error*>(&e);
+  std::fprintf(stderr, "cellpotts: %s%s\n", io ? "I/O error: " : "error: ", cellpotts::io::printable(e.what()).c_str());
+  return io ? 4 : bad_input ? 2 : 1;
 }
 
 }  // namespace cellpotts::cli

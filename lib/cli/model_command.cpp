@@ -175,6 +175,12 @@ std::unique_ptr<Tissue> tissue_from_share(const model::tissue_spec& spec, sweep_
     throw std::logic_error("rank 0 sent " + std::to_string(n) + " sites of the " + std::to_string(t->lattice().share_size()) + " this rank keeps");
   return t;
 }
+/// A windowed tissue (spread over its peers) given its share of a checkpoint, read by this process.
+template <class Tissue, class Share>
+void load_share(Tissue& t, const Share& share) {
+  t.load(share.archive());
+  share.take_sites(t.lattice());
+}
 /// Each process of a distributed run starts from its own window (tissue::windows_set_up) when the
 /// run is fresh and the model allows it: then no process builds the whole lattice.
 template <class Tissue>
@@ -208,6 +214,7 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
   const std::string not_distributed = peers ? model::distributed_refusal(m.spec) : std::string();
   const bool distributed = peers && not_distributed.empty();
   const bool own_window = distributed && windows_start<Tissue>(m, resume);
+  const bool read_share = distributed && resume;  // each rank reads its own share of the checkpoint
   {  // A lattice beyond this machine's memory is a clear error, not an allocation failure later.
     coord<Dim> e{};
     std::array<boundary, Dim> bc{};
@@ -216,21 +223,23 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
     // The per-site arrays (of rank 0's window where it sets up only that), about as much again
     // for the boundary set and the sampler, 64 MB else.
     double share = 1;
-    if (own_window) {
+    if (own_window || read_share) {
       const auto w = Tissue::window_of(m.spec, 0, peers->size());
       share = std::min(1.0, static_cast<double>(w.hi - w.lo) / static_cast<double>(geo.extent(Dim - 1)));
     }
     const double need = 2.0 * share * static_cast<double>(Tissue::lattice_type::bytes_needed(geo)) + 64e6;
     if (need > available_memory_bytes())
       throw io::config_error("potts.dimensions: the lattice " + geo.describe() + " needs about " +
-                             std::to_string(static_cast<long long>(need / 1048576.0)) + " MiB" + (own_window ? " on rank 0" : "") + "; " +
+                             std::to_string(static_cast<long long>(need / 1048576.0)) + " MiB" + (own_window || read_share ? " on rank 0" : "") + "; " +
                              available_memory_text() + " available");
   }
   // Built before anything is written: a model that cannot be made leaves nothing behind. A rank
-  // that starts from its own window never builds the whole lattice; otherwise rank 0 builds it
-  // (or reads it back) once, to send every rank its share.
+  // that starts from its own window (set up by itself, or its share read from the checkpoint)
+  // never builds the whole lattice; otherwise (a PIF, several initialisers) rank 0 builds it
+  // once, to send every rank its share.
   std::unique_ptr<Tissue> whole, mine;
   if (own_window) mine = std::make_unique<Tissue>(m.spec, Tissue::window_of(m.spec, 0, peers->size()), Tissue::window_start::by_initialisers);
+  else if (read_share) mine = std::make_unique<Tissue>(m.spec, Tissue::window_of(m.spec, 0, peers->size()));  // loaded below
   else whole = std::make_unique<Tissue>(m.spec);
   if (peers && !distributed) whole->spread_over(peers, sharing::replicated);
   const std::uint64_t total = m.spec.steps + m.spec.anneal;
@@ -239,6 +248,8 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
   std::vector<std::uint64_t> frames;
   double wall_before = 0;
   std::optional<io::checkpoint_archive> saved;
+  std::optional<io::checkpoint_share<Dim, typename Tissue::label_type>> share;
+  const io::checkpoint_archive* from = nullptr;  // the checkpoint resumed from (saved, or this rank's share)
   if (resume) {
     if (fs::exists(out.dir / "cells.csv")) {
       std::printf("%s: the run is complete; nothing to resume\n", out.dir.string().c_str());
@@ -246,13 +257,19 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
     }
     if (!fs::exists(out.checkpoint()))
       throw io::config_error(out.dir.string() + ": no checkpoint.bin to resume from (the run was killed before its first checkpoint)");
-    saved = io::read_checkpoint(out.checkpoint(), Tissue::checkpoint_model());
-    auto r = saved->read("run");
+    if (read_share) {
+      from = &share.emplace(out.checkpoint(), Tissue::checkpoint_model(), mine->lattice()).archive();
+    } else {
+      saved = io::read_checkpoint(out.checkpoint(), Tissue::checkpoint_model());
+      from = &*saved;
+    }
+    auto r = from->read("run");
     if (r.get_string() != io::read_file(out.model())) throw io::config_error(out.model().string() + ": changed since the checkpoint was written");
     frames = r.template get_vector<std::uint64_t>();
     wall_before = r.template get<double>();
     r.finish();
-    whole->load(*saved);
+    if (whole) whole->load(*saved);
+    else load_share(*mine, *share);
   } else {
     if (fs::exists(out.checkpoint()) || fs::exists(out.dir / "cells.csv") || fs::exists(out.dir / "cells.csv.part"))
       throw io::config_error(out.dir.string() + ": already holds a run (use --resume, or another --out)");
@@ -274,9 +291,9 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
       spdlog::info("parallel sweep: {} on {} thread(s)", layout, std::min(m.spec.threads, m.spec.subdomains > 0 ? m.spec.subdomains : m.spec.threads));
   }
   if (peers) {
-    peers->begin(true, saved.has_value());
+    peers->begin(true, resume);
     if (distributed) {
-      if (own_window) {
+      if (own_window || read_share) {
         mine->spread_over(peers, sharing::distributed);
       } else {  // every rank starts from its share of the whole state, rank 0 too; then the whole goes
         const auto share_of = [&](int r) {
@@ -296,7 +313,7 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
         whole.reset();
       }
       spdlog::info("spread over {} MPI ranks, distributed: each keeps the planes it sweeps{}", peers->size(),
-                   own_window ? ", set up by itself" : ", sent by rank 0");
+                   own_window ? ", set up by itself" : read_share ? ", read from the checkpoint by itself" : ", sent by rank 0");
     } else {
       spdlog::info("spread over {} MPI ranks, replicated (each holds the whole model): {}", peers->size(), not_distributed);
     }
@@ -331,10 +348,10 @@ int run_tissue(const model::model_file& m, const model_folder& out, bool resume,
                   "cellpotts " + std::string(version_string) + ", " + m.spec.name + ", MCS " + std::to_string(at));
     if (frames.empty() || frames.back() != at) frames.push_back(at);
   };
-  if (saved) {
-    io::load_observer(*saved, "observer.cells", cells);
-    io::load_observer(*saved, "observer.contacts", contacts);
-    saved.reset();  // the whole file's bytes
+  if (from) {
+    io::load_observer(*from, "observer.cells", cells);
+    io::load_observer(*from, "observer.contacts", contacts);
+    from = nullptr, saved.reset(), share.reset();  // the whole file's bytes
     spdlog::info("resumed at MCS {}", resumed_at);
   } else {
     cells.start();
@@ -461,6 +478,11 @@ int follow_tissue(const model::model_file& m, const model_folder& out, mpi_sweep
     if (distributed && windows_start<Tissue>(m, start.resumed)) {  // this rank's planes, set up here
       t = std::make_unique<Tissue>(m.spec, Tissue::window_of(m.spec, peers.rank(), peers.size()), Tissue::window_start::by_initialisers);
       t->spread_over(&peers, sharing::distributed);
+    } else if (distributed && start.resumed) {  // this rank's planes, read from the checkpoint here
+      t = std::make_unique<Tissue>(m.spec, Tissue::window_of(m.spec, peers.rank(), peers.size()));
+      t->spread_over(&peers, sharing::distributed);
+      const io::checkpoint_share<Tissue::dimension, typename Tissue::label_type> share(out.checkpoint(), Tissue::checkpoint_model(), t->lattice());
+      load_share(*t, share);
     } else if (distributed) {  // this rank's planes, rank 0's state
       const auto from_rank0 = [&](const mpi_sweep::piece_sink& take) { peers.receive_pieces(take); };
       t = tissue_from_share<Tissue>(m.spec, peers, from_rank0, from_rank0);
@@ -571,7 +593,13 @@ int model_run_command(const std::vector<std::string>& args) {
   if (peers && peers->size() > 1 && peers->rank() > 0)
     return model::with_tissue_type(m.spec, [&]<class T>(std::type_identity<T>) { return follow_tissue<T>(m, out, *peers); });
   mpi_sweep* shared = peers && peers->size() > 1 ? peers.get() : nullptr;
-  const int code = model::with_tissue_type(m.spec, [&]<class T>(std::type_identity<T>) { return run_tissue<T>(m, out, o.resume.has_value(), shared); });
+  int code = 0;
+  try {
+    code = model::with_tissue_type(m.spec, [&]<class T>(std::type_identity<T>) { return run_tissue<T>(m, out, o.resume.has_value(), shared); });
+  } catch (const std::exception& e) {
+    if (!shared || !shared->begun()) throw;  // before the start the others are told to stop (~mpi_sweep)
+    shared->abort(report_failure(e));          // after it they may wait in a collective: they end too
+  }
   if (code == 130 && shared) shared->abort(130);  // interrupted: its checkpoint is written; the others wait in the sweep
   return code;
 }

@@ -31,6 +31,8 @@ class mpi_sweep final : public sweep_peers {
   /// Rank 0: the run goes ahead (or not: the others leave) and whether it resumes from the
   /// folder's checkpoint. Called once; the destructor says "no" if it was not.
   void begin(bool go, bool resumed);
+  /// Whether rank 0 has begin()-ed the run (until then the others can still be told to stop).
+  [[nodiscard]] bool begun() const noexcept { return begun_; }
   struct start_message {
     bool go = false, resumed = false;
   };

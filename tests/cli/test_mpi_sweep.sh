@@ -116,5 +116,5 @@ grep -q "distributed" "$work/c3.log" && grep -q "distributed" "$work/cb3.log" &&
 # Killed mid-run on 4 distributed ranks, resumed on 3: the uninterrupted one-process run's bytes.
 klong=(--steps 3000 --seed 3 --set potts.subdomains=4 --set output.checkpoint_every=100 --set output.frame_every=1500)
 "$bin" --log-level warn run "$sort2" "${klong[@]}" --out "$work/slong" || bad "cellsort_2d, 3000 MCS"
-kill_and_resume "$work/skilled" 3 "$work/slong" "distributed: each keeps the planes it sweeps, sent by rank 0" "distributed 4-rank run" "$mpirun" -np 4 "$bin" --log-level warn run "$sort2" "${klong[@]}"
+kill_and_resume "$work/skilled" 3 "$work/slong" "distributed: each keeps the planes it sweeps, read from the checkpoint by itself" "distributed 4-rank run" "$mpirun" -np 4 "$bin" --log-level warn run "$sort2" "${klong[@]}"
 finish

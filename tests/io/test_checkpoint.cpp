@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <string>
 
 #include <unistd.h>
@@ -192,6 +193,9 @@ TEST_CASE("checkpoint: truncated, corrupted, foreign or old files are refused", 
   const std::string bytes = io::read_file(s.dir / "c.bin");
   auto refusal = [&](const std::string& content) -> std::string {
     io::write_file_atomically(s.dir / "d.bin", content);
+    // The reader a piece at a time (a distributed run's share) refuses the same files.
+    std::map<std::string, io::checkpoint_archive::file_extent> skipped;
+    CHECK_THROWS_AS(io::checkpoint_archive::read_skipping(s.dir / "d.bin", m::simulation::checkpoint_model, {"lattice"}, skipped), io::io_error);
     try {
       (void)m::read_run_checkpoint(s.dir / "d.bin");
     } catch (const io::io_error& e) {
@@ -224,6 +228,30 @@ TEST_CASE("checkpoint: truncated, corrupted, foreign or old files are refused", 
   const std::uint64_t huge = 1ULL << 40;
   std::memcpy(many.data() + count_at, &huge, 8);
   CHECK(refusal(with_checksum(many)).find("truncated") != std::string::npos);
+}
+
+TEST_CASE("checkpoint: read a piece at a time, the sections decode() reads, and where the skipped ones lie", "[io][checkpoint]") {
+  scratch s;
+  m::simulation sim(small_cell(), 3);
+  for (int i = 0; i < 20; ++i) sim.step();
+  m::write_run_checkpoint(s.dir / "c.bin", sim, {0, 0, 0.0, "x"});
+  const std::string bytes = io::read_file(s.dir / "c.bin");
+  const auto whole = io::checkpoint_archive::decode(bytes, s.dir / "c.bin");
+  std::map<std::string, io::checkpoint_archive::file_extent> skipped;
+  const auto part = io::checkpoint_archive::read_skipping(s.dir / "c.bin", whole.model(), {"lattice", "no such section"}, skipped);
+  REQUIRE(skipped.size() == 1);
+  const auto [offset, size] = skipped.at("lattice");
+  CHECK(bytes.substr(offset, size) == whole.raw("lattice"));
+  CHECK_FALSE(part.has("lattice"));
+  std::vector<std::string> rest;
+  for (const auto& n : whole.section_names())
+    if (n != "lattice") {
+      rest.push_back(n);
+      CHECK(part.raw(n) == whole.raw(n));
+    }
+  CHECK(part.section_names() == rest);
+  CHECK_THROWS_WITH(io::checkpoint_archive::read_skipping(s.dir / "c.bin", "another-model", {}, skipped), Catch::Matchers::Contains("another-model"));
+  CHECK_THROWS_WITH(io::checkpoint_archive::read_skipping(s.dir / "none.bin", "", {}, skipped), Catch::Matchers::Contains("cannot open"));
 }
 
 TEST_CASE("checkpoint: the streamed file is encode()'s bytes, its checksum that of a plain FNV-1a over them", "[io][checkpoint]") {

@@ -20,6 +20,7 @@
 
 #include <algorithm>
 #include <array>
+#include <filesystem>
 #include <functional>
 #include <cstdint>
 #include <memory>
@@ -479,6 +480,51 @@ TEST_CASE("parallel sweep: a windowed rank 0 writes the whole lattice from the p
     check(std::integral_constant<std::size_t, 3>{}, geo, cp::coord<3>{0, 0, 0}, cp::coord<3>{24, 24, 48},
           cp::decomposition<3>(geo, {1, 2, 4}, cp::block_separation(1)), 3, 8, 2);
   }
+}
+
+TEST_CASE("checkpoint_share: a window's share read from a checkpoint file a piece at a time is the one cut from the whole lattice", "[parallel][distributed][checkpoint]") {
+  // A periodic 3D tissue after 8 MCS (cells across the seams: images), saved whole to a file; a
+  // windowed lattice per process gets its share of the file (io::checkpoint_share: the totals
+  // counted from the file's sites, its planes' sites): every label's totals and every kept site
+  // the whole lattice's, the sections that are not the lattice's the file's.
+  const cp::geometry<3> geo({24, 24, 48}, {boundary::periodic, boundary::periodic, boundary::periodic});
+  auto [state, terms] = initial_state<3>(geo, {0, 0, 0}, {24, 24, 48});
+  const cp::decomposition<3> layout(geo, {1, 2, 4}, cp::block_separation(1));
+  sorting_process<3> one(*state, geo, {}, terms, layout);
+  for (int t = 0; t < 8; ++t) one.step(3);
+  bool images = false;
+  one.lat.for_each_site([&](cp::site_index s) { images |= one.lat.image(s) != std::array<std::int16_t, 3>{}; });
+  REQUIRE(images);
+  const auto path = std::filesystem::temp_directory_path() / ("cellpotts-share-" + std::to_string(::getpid()) + ".bin");
+  cp::io::checkpoint_archive saved("sorting");
+  one.save(saved);
+  cp::io::write_checkpoint(path, saved);
+  const int ghost = cp::ghost_planes(cp::reach_of_order<3>(2));
+  for (int r = 0; r < 3; ++r) {
+    INFO("process " << r);
+    cp::lattice<3> lat(geo, layout.window_of(r, 3, ghost));
+    lat.add_type("Condensing"), lat.add_type("NonCondensing");
+    const cp::io::checkpoint_share<3, std::uint16_t> share(path, "sorting", lat);
+    CHECK_FALSE(share.archive().has("lattice"));
+    CHECK(share.archive().raw("mcs") == saved.raw("mcs"));
+    cp::io::load_lattice(share.archive(), lat);
+    share.take_sites(lat);
+    std::size_t kept = 0;
+    one.lat.for_each_site([&](cp::site_index s) {
+      if (!lat.keeps(s)) return;
+      ++kept;
+      REQUIRE(lat[s] == one.lat[s]);
+      REQUIRE(lat.image(s) == one.lat.image(s));
+    });
+    CHECK(kept < one.lat.site_count());
+    for (std::size_t l = 0; l < one.lat.label_count(); ++l) {
+      INFO("label " << l);
+      REQUIRE(lat.stats(static_cast<std::uint16_t>(l)) == one.lat.stats(static_cast<std::uint16_t>(l)));
+    }
+  }
+  cp::lattice<3> whole(geo);
+  CHECK_THROWS_WITH((cp::io::checkpoint_share<3, std::uint16_t>(path, "sorting", whole)), Catch::Matchers::Contains("keeps a window"));
+  std::filesystem::remove(path);
 }
 
 TEST_CASE("parallel sweep: zones read for their cells by labels or by sites, the same run bit for bit", "[parallel][distributed]") {

@@ -262,19 +262,14 @@ class checkpoint_archive {
   [[nodiscard]] static checkpoint_archive decode(std::string_view data, const std::filesystem::path& path,
                                                  std::string_view expected_model = {}) {
     const std::string file = path.string();
-    if (data.size() >= 8 && std::memcmp(data.data(), "CPCKPT", 6) == 0 && std::memcmp(data.data(), checkpoint_magic, 8) != 0)
-      throw io_error(file + ": a checkpoint of format " + std::string(data.substr(6, 2)) +
-                     " (an older cellpotts); this version reads format 03: remove it and start the run again");
-    if (data.size() < sizeof checkpoint_magic + 8 || std::memcmp(data.data(), checkpoint_magic, sizeof checkpoint_magic) != 0)
-      throw io_error(file + ": not a cellpotts checkpoint");
+    check_magic(data, file);
     std::uint64_t stored;
     std::memcpy(&stored, data.data() + data.size() - 8, 8);
     if (stored != content_hash(data.substr(0, data.size() - 8)))
       throw io_error(file + ": checkpoint checksum mismatch (corrupt file)");
     byte_reader r(data.substr(sizeof checkpoint_magic, data.size() - 8 - sizeof checkpoint_magic), file);
     checkpoint_archive a(r.get_string(), path);
-    if (!expected_model.empty() && a.model_ != expected_model)
-      throw io_error(file + ": a checkpoint of model '" + a.model_ + "', not of '" + std::string(expected_model) + "'");
+    a.check_model(expected_model);
     const auto n = r.get<std::uint64_t>();
     for (std::uint64_t i = 0; i < n; ++i) {
       const std::string name = r.get_string();
@@ -286,7 +281,30 @@ class checkpoint_archive {
     return a;
   }
 
+  /// Where a section left out of memory lies in its file (read_skipping).
+  struct file_extent {
+    std::uint64_t offset = 0, size = 0;
+  };
+  /// Reads the file at `path` a piece at a time, its checksum checked over every byte, keeping
+  /// every section in memory but those named in `skip`, whose place in the file `skipped` gets
+  /// (what a process of a distributed run reads of a checkpoint whose lattice it cannot hold
+  /// whole: io::read_checkpoint_share). decode()'s errors otherwise.
+  [[nodiscard]] static checkpoint_archive read_skipping(const std::filesystem::path& path, std::string_view expected_model,
+                                                        const std::vector<std::string>& skip, std::map<std::string, file_extent>& skipped);
+
  private:
+  /// decode()'s first test of a file's first bytes (at least 16 of a whole file).
+  static void check_magic(std::string_view first, const std::string& file) {
+    if (first.size() >= 8 && std::memcmp(first.data(), "CPCKPT", 6) == 0 && std::memcmp(first.data(), checkpoint_magic, 8) != 0)
+      throw io_error(file + ": a checkpoint of format " + std::string(first.substr(6, 2)) +
+                     " (an older cellpotts); this version reads format 03: remove it and start the run again");
+    if (first.size() < sizeof checkpoint_magic + 8 || std::memcmp(first.data(), checkpoint_magic, sizeof checkpoint_magic) != 0)
+      throw io_error(file + ": not a cellpotts checkpoint");
+  }
+  void check_model(std::string_view expected_model) const {
+    if (!expected_model.empty() && model_ != expected_model)
+      throw io_error(where() + ": a checkpoint of model '" + model_ + "', not of '" + std::string(expected_model) + "'");
+  }
   enum class mode : std::uint8_t { memory, count, stream };
   void in_memory(const char* what) const {
     if (mode_ != mode::memory) throw std::logic_error(std::string("checkpoint: ") + what + " of a streamed checkpoint");

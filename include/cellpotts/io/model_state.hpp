@@ -23,9 +23,14 @@
 // section in its io_error.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -120,6 +125,15 @@ void put_lattice_head(byte_writer& w, const lattice<Dim, Label>& lat) {
   w.put(static_cast<std::uint32_t>(sizeof(Label)));
   for (std::size_t d = 0; d < Dim; ++d) w.put(static_cast<std::int32_t>(lat.geo().extent(d)));
 }
+/// Section "lattice.share": the lattice's head, the window, every label's totals.
+template <std::size_t Dim, class Label>
+void put_share(checkpoint_archive& a, const lattice<Dim, Label>& lat, const plane_window& window, const std::vector<compartment_stats<Dim>>& stats) {
+  auto& w = a.add("lattice.share");
+  put_lattice_head(w, lat);
+  w.put(static_cast<std::int32_t>(window.lo));
+  w.put(static_cast<std::int32_t>(window.hi));
+  w.put_vector(stats);
+}
 template <std::size_t Dim, class Label>
 void check_lattice_head(byte_reader& r, const lattice<Dim, Label>& lat) {
   if (r.template get<std::uint32_t>() != Dim || r.template get<std::uint32_t>() != sizeof(Label))
@@ -171,13 +185,9 @@ template <std::size_t Dim, class Label>
 void save_lattice_share(checkpoint_archive& a, const lattice<Dim, Label>& lat, const plane_window& window) {
   if (lat.windowed() || lat.tracks_members() || lat.tracks_boundary())
     throw std::logic_error("save_lattice_share: a share is cut from a whole lattice without member lists or a boundary set");
-  auto& w = a.add("lattice.share");
-  detail::put_lattice_head(w, lat);
-  w.put(static_cast<std::int32_t>(window.lo));
-  w.put(static_cast<std::int32_t>(window.hi));
   std::vector<compartment_stats<Dim>> stats;
   for (std::size_t l = 0; l < lat.label_count(); ++l) stats.push_back(lat.stats(static_cast<Label>(l)));
-  w.put_vector(stats);
+  detail::put_share(a, lat, window, stats);
   detail::save_label_table(a, lat);
 }
 
@@ -221,6 +231,97 @@ std::size_t take_share_sites(lattice<Dim, Label>& lat, std::size_t first, std::s
   lat.receive_share_sites(first, labels, images);
   return static_cast<std::size_t>(n);
 }
+
+/// One process's share of the checkpoint at `path` for a lattice that keeps a window of planes,
+/// read a piece at a time — no process of a distributed run resuming holds the whole lattice:
+/// archive() has every section but "lattice" (the checksum checked over the whole file), with
+/// save_lattice_share's "lattice.share" for the window in its place — every label's totals
+/// counted from the file's sites — for load_lattice; take_sites(lat) then gives the window's
+/// sites to that lattice (after load_lattice), a plane at a time. The lattice section is read
+/// three times (the checksum, the totals, the window's planes).
+template <std::size_t Dim, class Label>
+class checkpoint_share {
+ public:
+  using image_type = typename lattice<Dim, Label>::image_type;
+  checkpoint_share(const std::filesystem::path& path, std::string_view expected_model, const lattice<Dim, Label>& lat) : path_(path) {
+    if (!lat.windowed()) throw std::logic_error("checkpoint_share: a share is read for a lattice that keeps a window of planes");
+    std::map<std::string, checkpoint_archive::file_extent> skipped;
+    archive_ = checkpoint_archive::read_skipping(path, expected_model, {"lattice"}, skipped);
+    if (!skipped.count("lattice")) throw io_error(path.string() + ": checkpoint has no section 'lattice' (a share of another run?)");
+    const auto extent = skipped.at("lattice");
+    // The section: the head, then the labels and the images as put_sequence lays them out.
+    std::ifstream in(path, std::ios::binary);
+    const std::size_t head_bytes = 8 + 4 * Dim, n = lat.site_count();
+    std::string head(head_bytes + 8, '\0');
+    in.seekg(static_cast<std::streamoff>(extent.offset));
+    if (!in.read(head.data(), static_cast<std::streamsize>(head.size()))) fail("its lattice section is shorter than its head");
+    byte_reader r(head, path.string() + ": checkpoint section 'lattice'");
+    detail::check_lattice_head(r, lat);
+    if (r.template get<std::uint64_t>() != n) fail("its lattice holds another number of sites");
+    labels_at_ = extent.offset + head_bytes + 8;
+    images_at_ = labels_at_ + n * sizeof(Label) + 8;
+    if (images_at_ + n * sizeof(image_type) != extent.offset + extent.size) fail("its lattice section is not the size of its sites");
+    // Every label's totals: labels and images in step, a chunk at a time.
+    auto t = archive_.read("labels");
+    (void)t.template get<std::uint32_t>();                // save_label_table: the type count, then the labels' cells
+    const auto labels = t.template get<std::uint64_t>();
+    if (labels > std::uint64_t{std::numeric_limits<Label>::max()} + 1) fail("its label table is longer than its labels can say");
+    std::vector<compartment_stats<Dim>> stats(static_cast<std::size_t>(labels));
+    const auto& geo = lat.geo();
+    each_site(0, n, [&](std::size_t k, Label l, const image_type& img) {
+      if (l >= stats.size() || l == lattice<Dim, Label>::outside) fail("a site has a label outside the table");
+      std::array<std::int64_t, Dim> u{};
+      std::size_t rest = k;
+      for (std::size_t a = 0; a < Dim; ++a) {
+        const auto e = static_cast<std::size_t>(geo.extent(a));
+        u[a] = static_cast<std::int64_t>(rest % e) + static_cast<std::int64_t>(geo.extent(a)) * img[a];
+        rest /= e;
+      }
+      stats[l].add(u, 1);
+    });
+    detail::put_share(archive_, lat, lat.window(), stats);
+  }
+  [[nodiscard]] const checkpoint_archive& archive() const noexcept { return archive_; }
+  /// The window's sites onto `lat` (load_lattice of archive() first), a plane at a time.
+  void take_sites(lattice<Dim, Label>& lat) const {
+    const std::size_t per_plane = lat.sites_per_plane();
+    std::vector<Label> labels;
+    std::vector<image_type> images;
+    std::size_t first = 0;
+    for (const int z : lat.planes_of(lat.window())) {
+      labels.clear(), images.clear();
+      each_site(static_cast<std::size_t>(z) * per_plane, per_plane, [&](std::size_t, Label l, const image_type& img) {
+        labels.push_back(l), images.push_back(img);
+      });
+      lat.receive_share_sites(first, labels, images);
+      first += per_plane;
+    }
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& what) const { throw io_error(path_.string() + ": checkpoint " + what); }
+  /// visit(k, label, image) for the sites [from, from + count) of the file's lattice section.
+  template <class Visit>
+  void each_site(std::size_t from, std::size_t count, Visit&& visit) const {
+    std::ifstream labels(path_, std::ios::binary), images(path_, std::ios::binary);
+    labels.seekg(static_cast<std::streamoff>(labels_at_ + from * sizeof(Label)));
+    images.seekg(static_cast<std::streamoff>(images_at_ + from * sizeof(image_type)));
+    constexpr std::size_t chunk = std::size_t{1} << 16;
+    std::vector<Label> l(chunk);
+    std::vector<image_type> i(chunk);
+    for (std::size_t k = 0; k < count;) {
+      const std::size_t m = std::min(chunk, count - k);
+      if (!labels.read(reinterpret_cast<char*>(l.data()), static_cast<std::streamsize>(m * sizeof(Label))) ||
+          !images.read(reinterpret_cast<char*>(i.data()), static_cast<std::streamsize>(m * sizeof(image_type))))
+        fail("read error in its lattice section");
+      for (std::size_t j = 0; j < m; ++j) visit(from + k + j, l[j], i[j]);
+      k += m;
+    }
+  }
+  std::filesystem::path path_;
+  checkpoint_archive archive_{""};
+  std::uint64_t labels_at_ = 0, images_at_ = 0;
+};
 
 /// Restores onto a lattice built by the model's set-up (same geometry, types registered,
 /// members and boundary tracked as when saved), from save_lattice's sections, or onto a

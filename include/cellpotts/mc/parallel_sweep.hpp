@@ -425,7 +425,7 @@ class parallel_sweep {
   [[nodiscard]] int threads() const noexcept { return team_.size(); }
   /// Its threads, for the model's other per-MCS work (the diffusion solvers' rows).
   [[nodiscard]] worker_team& team() noexcept { return team_; }
-  /// Distributed: brings the lattices that keep every plane (rank 0's, which writes the outputs)
+  /// Distributed: brings the lattices that keep every plane (a process built whole, as tests build one)
   /// up to date beyond their windows — every process sends them the planes of its layers, and
   /// they recount every label's totals (collective: every process calls it in step, between
   /// sweeps). Between two calls such a lattice is current only in its own window. No-op otherwise.

@@ -8,14 +8,14 @@ cd "$(dirname "$0")/.."
 seconds=${1:-60}
 shift || true
 harnesses=("$@")
-((${#harnesses[@]})) || harnesses=(config tracks_csv checkpoint trackmate_xml run_trajectory per_cell_fits pif vti model_toml cc3d_xml)
+((${#harnesses[@]})) || harnesses=(config tracks_csv checkpoint checkpoint_share trackmate_xml run_trajectory per_cell_fits pif vti model_toml cc3d_xml)
 scripts/install-deps.sh
 command -v clang++ >/dev/null || { echo "fuzz: needs clang++ (apt-get install clang libclang-rt-14-dev)" >&2; exit 1; }
 build_dir=${BUILD_DIR:-build-fuzz}
 CXX=clang++ cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCELLPOTTS_BUILD_FUZZERS=ON \
   -DCELLPOTTS_SANITIZE=address,undefined -DCELLPOTTS_BUILD_TESTS=OFF -DCELLPOTTS_BUILD_EXAMPLES=OFF \
   -DCELLPOTTS_BUILD_BENCHMARKS=OFF -DCELLPOTTS_WITH_PYTHON=OFF -DCELLPOTTS_WITH_MPI=OFF >/dev/null
-cmake --build "$build_dir" -j "$(nproc)" --target fuzz_config fuzz_tracks_csv fuzz_checkpoint fuzz_trackmate_xml fuzz_run_trajectory fuzz_per_cell_fits fuzz_pif fuzz_vti fuzz_model_toml fuzz_cc3d_xml fuzz_make_corpus
+cmake --build "$build_dir" -j "$(nproc)" --target fuzz_config fuzz_tracks_csv fuzz_checkpoint fuzz_checkpoint_share fuzz_trackmate_xml fuzz_run_trajectory fuzz_per_cell_fits fuzz_pif fuzz_vti fuzz_model_toml fuzz_cc3d_xml fuzz_make_corpus
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 root=$PWD

@@ -230,7 +230,12 @@ class engine_of final : public tissue_engine<Dim, Label> {
       }
     }
   }
-  sweep_counts sweep(rng& g, std::uint64_t mcs) override { return parallel_ ? parallel_->sweep(block_seed_, mcs) : mc_.sweep(g); }
+  sweep_counts sweep(rng& g, std::uint64_t mcs) override {
+    // A window's halo beyond its planes holds no labels: only its own blocks may be swept.
+    if (lat_.windowed() && !(parallel_ && parallel_->distributed()))
+      throw std::logic_error("tissue: a process's window of the lattice steps only spread distributed over the run's processes (spread_over)");
+    return parallel_ ? parallel_->sweep(block_seed_, mcs) : mc_.sweep(g);
+  }
   void set_threads(int threads) override {
     if (!parallel_) return;  // one subdomain (threads 1, checked): the serial sweep
     held_before_ += parallel_->held_back();

@@ -2,7 +2,7 @@
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "CELLPOTTS_BUILD_FUZZERS needs clang (CXX=clang++)")
 endif()
-foreach(h fuzz_config fuzz_tracks_csv fuzz_checkpoint fuzz_trackmate_xml fuzz_run_trajectory fuzz_per_cell_fits fuzz_pif fuzz_vti
+foreach(h fuzz_config fuzz_tracks_csv fuzz_checkpoint fuzz_checkpoint_share fuzz_trackmate_xml fuzz_run_trajectory fuzz_per_cell_fits fuzz_pif fuzz_vti
           fuzz_model_toml fuzz_cc3d_xml)
   add_executable(${h} ${h}.cpp)
   cellpotts_configure_target(${h})

@@ -11,6 +11,7 @@
 #include "cellpotts/io/checkpoint.hpp"
 #include "cellpotts/io/files.hpp"
 #include "cellpotts/model/crawling_cell/simulation.hpp"
+#include "with_valid_checksum.hpp"
 
 namespace {
 cellpotts::model::simulation_params corpus_model() {
@@ -22,13 +23,7 @@ cellpotts::model::simulation_params corpus_model() {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  std::string bytes(reinterpret_cast<const char*>(data), size);
-  if (size > 8 && (data[0] & 1)) {  // replace the stored checksum by the right one
-    bytes[0] = 'C';
-    bytes.resize(size - 8);
-    const std::uint64_t h = cellpotts::io::content_hash(bytes);
-    bytes.append(reinterpret_cast<const char*>(&h), 8);
-  }
+  const std::string bytes = with_valid_checksum(data, size);
   try {
     const auto a = cellpotts::io::checkpoint_archive::decode(bytes, "fuzz.bin", cellpotts::model::simulation::checkpoint_model);
     cellpotts::model::simulation sim(corpus_model(), 1);

@@ -333,6 +333,10 @@ TEST_CASE("tissue: processes that set themselves up on their windows hold the wh
           REQUIRE(lat.type_of(label) == all.type_of(label));
         }
         CHECK(part.cell_count() == whole.cell_count());
+        if (r == 1) {  // a window alone has no labels beyond its planes' halo: it steps only spread distributed
+          T alone(m.spec, T::window_of(m.spec, r, ranks), T::window_start::by_initialisers);
+          CHECK_THROWS_WITH(alone.step(), Catch::Matchers::Contains("steps only spread distributed"));
+        }
       }
     });
   };

@@ -265,7 +265,10 @@ class checkpoint_share {
     auto t = archive_.read("labels");
     (void)t.template get<std::uint32_t>();                // save_label_table: the type count, then the labels' cells
     const auto labels = t.template get<std::uint64_t>();
-    if (labels > std::uint64_t{std::numeric_limits<Label>::max()} + 1) fail("its label table is longer than its labels can say");
+    // (Its cells, types and frozen flags take 6 bytes a label: a table the section cannot hold is
+    // refused before anything is allocated for it.)
+    if (labels > std::uint64_t{std::numeric_limits<Label>::max()} + 1 || labels > archive_.raw("labels").size() / 6)
+      fail("its label table is longer than its labels can say, or than its section");
     std::vector<compartment_stats<Dim>> stats(static_cast<std::size_t>(labels));
     const auto& geo = lat.geo();
     each_site(0, n, [&](std::size_t k, Label l, const image_type& img) {

@@ -341,18 +341,19 @@ inline void null_test_avx2(lane_block& b, std::size_t m, const std::int32_t* off
                            std::uint64_t* live) noexcept {
   null_test_body(b, 0, m, offsets, directions, labels, label_bytes, live);
 }
-/// Sixteen candidates per step: the offsets and both labels gathered. A 16-bit label is read as
-/// the aligned 32-bit word that holds it (never beyond the array's last word: the allocators
-/// round every array to 8 bytes or more).
+/// The labels at sixteen sites. A 16-bit label is read as the aligned 32-bit word that holds it
+/// (never beyond the array's last word: the allocators round every array to 8 bytes or more).
+/// (A function, not a lambda in null_test_avx512: clang gives a lambda no target of its own.)
+CELLPOTTS_KERNEL_TARGET("avx512f,avx512bw,avx512dq,avx512vl")
+inline __m512i labels_at_avx512(__m512i idx, const void* labels, std::size_t label_bytes) noexcept {
+  if (label_bytes == 4) return _mm512_i32gather_epi32(idx, labels, 4);
+  const __m512i word = _mm512_i32gather_epi32(_mm512_srli_epi32(idx, 1), labels, 4);
+  return _mm512_and_si512(_mm512_srlv_epi32(word, _mm512_slli_epi32(_mm512_and_si512(idx, _mm512_set1_epi32(1)), 4)), _mm512_set1_epi32(0xffff));
+}
+/// Sixteen candidates per step: the offsets and both labels gathered.
 CELLPOTTS_KERNEL_TARGET("avx512f,avx512bw,avx512dq,avx512vl")
 inline void null_test_avx512(lane_block& b, std::size_t m, const std::int32_t* offsets, std::size_t directions, const void* labels, std::size_t label_bytes,
                              std::uint64_t* live) noexcept {
-  const __m512i one = _mm512_set1_epi32(1), half = _mm512_set1_epi32(0xffff);
-  const auto label_at = [&](__m512i idx) {
-    if (label_bytes == 4) return _mm512_i32gather_epi32(idx, labels, 4);
-    const __m512i word = _mm512_i32gather_epi32(_mm512_srli_epi32(idx, 1), labels, 4);
-    return _mm512_and_si512(_mm512_srlv_epi32(word, _mm512_slli_epi32(_mm512_and_si512(idx, one), 4)), half);
-  };
   // Up to 32 directions' offsets in two registers (a permute per 16 candidates, no gather).
   alignas(64) std::array<std::int32_t, 32> table{};
   const bool in_registers = directions <= table.size();
@@ -365,7 +366,7 @@ inline void null_test_avx512(lane_block& b, std::size_t m, const std::int32_t* o
     const __m512i off = in_registers ? _mm512_permutex2var_epi32(lo, dir, hi) : _mm512_i32gather_epi32(dir, offsets, 4);
     const __m512i tgt = _mm512_add_epi32(src, off);
     _mm512_store_si512(b.target.data() + i, tgt);
-    live[i / 64] |= std::uint64_t{_mm512_cmpneq_epi32_mask(label_at(src), label_at(tgt))} << (i % 64);
+    live[i / 64] |= std::uint64_t{_mm512_cmpneq_epi32_mask(labels_at_avx512(src, labels, label_bytes), labels_at_avx512(tgt, labels, label_bytes))} << (i % 64);
   }
   null_test_body(b, i, m, offsets, directions, labels, label_bytes, live);  // the rest one by one
 }

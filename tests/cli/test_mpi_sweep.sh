@@ -4,8 +4,10 @@
 # 4-rank run killed with SIGKILL and resumed on 2 ranks ends as the uninterrupted one; more ranks
 # than subdomains, or a serial model, is refused with exit 2 and nothing written. A dividing
 # tissue is spread replicated (every rank the whole model); cellsort_2D and a periodic 3D tissue
-# distributed (each rank its planes), with the same bytes — rows of volumes, centres, surfaces and
-# neighbours between the gathers of every site too — killed on 4 ranks and resumed on 3.
+# distributed (each rank its planes, rank 0 too: set up by itself, frames and checkpoints written
+# from the planes the others send it), with the same bytes and final energy — rows of volumes,
+# centres, surfaces and neighbours summed over the ranks too — killed on 4 ranks and resumed on 3
+# (each rank reading its share of the checkpoint).
 # usage: test_mpi_sweep.sh PATH/TO/cellpotts PATH/TO/mpirun SOURCE_ROOT
 set -uo pipefail
 bin=$1
@@ -75,7 +77,7 @@ grep -q "replicated (each holds the whole model): its division rule reads the ce
 
 # Distributed (each rank keeps the planes it sweeps): CompuCell3D's cellsort_2D, contact and volume.
 sort2="$root/examples/models/cellsort_2d.toml"
-sopts=(--steps 400 --seed 3 --set potts.subdomains=4 --set output.checkpoint_every=50 --set output.frame_every=200 --set output.record_every=30)  # rows between the gathers of every site
+sopts=(--steps 400 --seed 3 --set potts.subdomains=4 --set output.checkpoint_every=50 --set output.frame_every=200 --set output.record_every=30)  # rows between the frames and checkpoints
 "$bin" --log-level warn run "$sort2" "${sopts[@]}" --out "$work/s1" || bad "cellsort_2d, one process"
 for ranks in 2 4; do
   "$mpirun" -np "$ranks" "$bin" run "$sort2" "${sopts[@]}" --out "$work/s$ranks" > "$work/s$ranks.log" 2>&1 || bad "cellsort_2d on $ranks ranks (exit $?)"
@@ -103,7 +105,7 @@ bopts=(--steps 30 --set 'potts.dimensions=[48, 48, 48]' --set 'initializers.0.bo
 grep -q "distributed" "$work/b3.log" && same "$work/b1" "$work/b3" && ok "a periodic 3D tissue distributed over 3 ranks: the same bytes" \
   || bad "48³ tissue over 3 ranks: $(grep -iE 'spread|error' "$work/b3.log" | head -2)"
 # Rows that read the sites (surfaces, neighbours, medium contact), counted by each rank over its
-# own planes and summed at rank 0 between the gathers of every site: bounded 2D and periodic 3D.
+# own planes and summed at rank 0: bounded 2D and periodic 3D.
 cols='output.cell_columns=["volume", "centre", "surface", "neighbours", "medium_contact"]'
 "$bin" --log-level warn run "$sort2" "${sopts[@]}" --steps 200 --set "$cols" --out "$work/c1" || bad "cellsort_2d with site columns, one process"
 "$mpirun" -np 3 "$bin" run "$sort2" "${sopts[@]}" --steps 200 --set "$cols" --out "$work/c3" > "$work/c3.log" 2>&1 || bad "cellsort_2d with site columns on 3 ranks"

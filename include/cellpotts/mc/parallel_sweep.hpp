@@ -452,13 +452,7 @@ class parallel_sweep {
     for (int k = 0; k < rounds; ++k) {  // a plane per process per round: bounded messages
       for (auto& t : to) t.clear();
       if (lo + k < hi) {
-        std::vector<std::uint64_t> plane;
-        plane.reserve(1 + words * per_plane);
-        plane.push_back(static_cast<std::uint64_t>(lo + k));
-        lat.for_each_site_of({lo + k, lo + k + 1}, [&](site_index s) {
-          plane.push_back(lat[s]);
-          if (periodic) plane.push_back(packed(lat.image(s)));
-        });
+        const auto plane = plane_words(lo + k);
         for (const std::uint32_t w : wholes_)
           if (w != me) to[w] = plane;
       }
@@ -468,10 +462,7 @@ class parallel_sweep {
         const auto theirs = in.of(r);
         if (theirs.empty()) continue;
         if (theirs.size() != 1 + words * per_plane) throw std::logic_error("parallel_sweep: a process sent a plane of the wrong size");
-        for (std::size_t i = 0; i < per_plane; ++i) {
-          labels[i] = static_cast<label_type>(theirs[1 + words * i]);
-          images[i] = periodic ? unpacked(theirs[2 + words * i]) : image_type{};
-        }
+        unpack_plane(theirs, labels, images);
         lat.receive_plane(static_cast<int>(theirs[0]), labels, images);
       }
     }
@@ -811,6 +802,28 @@ class parallel_sweep {
     return st;
   }
 
+  /// Plane z of this lattice as it travels between processes: z, then per site its label (and
+  /// its packed image where an axis is periodic) — gather_whole's and stream_planes' message.
+  [[nodiscard]] std::vector<std::uint64_t> plane_words(int z) const {
+    const auto& lat = mc_.lattice();
+    std::vector<std::uint64_t> plane;
+    plane.reserve(1 + (lat.has_periodic_axis() ? 2 : 1) * lat.sites_per_plane());
+    plane.push_back(static_cast<std::uint64_t>(z));
+    lat.for_each_site_of({z, z + 1}, [&](site_index s) {
+      plane.push_back(lat[s]);
+      if (lat.has_periodic_axis()) plane.push_back(packed(lat.image(s)));
+    });
+    return plane;
+  }
+  /// plane_words' sites back into `labels` and `images` (their sizes: a plane's; size checked first).
+  void unpack_plane(std::span<const std::uint64_t> plane, std::vector<label_type>& labels, std::vector<image_type>& images) const {
+    const bool periodic = mc_.lattice().has_periodic_axis();
+    const std::size_t words = periodic ? 2 : 1;
+    for (std::size_t i = 0; i < labels.size(); ++i) {
+      labels[i] = static_cast<label_type>(plane[1 + words * i]);
+      images[i] = periodic ? unpacked(plane[2 + words * i]) : image_type{};
+    }
+  }
   /// planes_at_writer's rounds (every process in step): each plane of `w` in order, from its
   /// owner (the process whose layers hold it) to process 0, which visits it.
   template <class Visit>
@@ -831,24 +844,13 @@ class parallel_sweep {
         continue;
       }
       for (auto& t : to) t.clear();
-      if (me == owner) {
-        auto& plane = to[0];
-        plane.reserve(1 + words * per_plane);
-        plane.push_back(static_cast<std::uint64_t>(z));
-        lat.for_each_site_of({z, z + 1}, [&](site_index s) {
-          plane.push_back(lat[s]);
-          if (periodic) plane.push_back(packed(lat.image(s)));
-        });
-      }
+      if (me == owner) to[0] = plane_words(z);
       const auto in = peers_->exchange(to);
       if (me != 0) continue;
       const auto theirs = in.of(static_cast<std::size_t>(owner));
       if (theirs.size() != 1 + words * per_plane || theirs[0] != static_cast<std::uint64_t>(z))
         throw std::logic_error("parallel_sweep: a process sent the writer another plane, or one of the wrong size");
-      for (std::size_t i = 0; i < per_plane; ++i) {
-        labels[i] = static_cast<label_type>(theirs[1 + words * i]);
-        images[i] = periodic ? unpacked(theirs[2 + words * i]) : image_type{};
-      }
+      unpack_plane(theirs, labels, images);
       visit(z, std::span<const label_type>(labels), std::span<const image_type>(images));
     }
   }
